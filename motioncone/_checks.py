@@ -1,0 +1,236 @@
+"""Argument validation and broadcasting shared by every public function.
+
+Every public function of motioncone validates its arguments here, once, at the
+top, and then works on broadcast float64 arrays. A bad argument raises a
+:class:`ValueError` whose message names the parameter, the offending value and
+what was expected, e.g. ``mu must be finite and >= 0 (a Coulomb friction
+coefficient), got -0.1``.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+FloatArray = NDArray[np.float64]
+
+__all__ = [
+    "FloatArray",
+    "as_float_array",
+    "broadcast_named",
+    "check_contact",
+    "scalar_or_array",
+]
+
+
+def _describe(value: NDArray[Any], bad: NDArray[np.bool_]) -> str:
+    """Name the first offending element of ``value``."""
+    if value.ndim == 0:
+        return repr(value.item())
+    index = tuple(int(i) for i in np.argwhere(bad)[0])
+    return f"{value[index].item()!r} at index {index}"
+
+
+def as_float_array(
+    name: str,
+    value: ArrayLike,
+    *,
+    finite: bool = True,
+    lower: float | None = None,
+    strict: bool = False,
+    upper: float | None = None,
+    meaning: str = "",
+) -> FloatArray:
+    """Convert ``value`` to a float64 array and check its range.
+
+    Parameters
+    ----------
+    name : str
+        Parameter name used in error messages.
+    value : array_like
+        Scalar or array of real numbers (ints, floats of any precision).
+    finite : bool, optional
+        Require every element to be finite (default True).
+    lower : float, optional
+        Lower bound, inclusive unless ``strict``.
+    strict : bool, optional
+        Make ``lower`` exclusive (default False).
+    upper : float, optional
+        Inclusive upper bound.
+    meaning : str, optional
+        What the parameter is, appended to error messages.
+
+    Returns
+    -------
+    numpy.ndarray
+        float64 array with the shape of ``value``.
+
+    Raises
+    ------
+    ValueError
+        If ``value`` is not real-valued or breaks a bound.
+
+    Examples
+    --------
+    >>> as_float_array("mu", [0.1, 0.2], lower=0.0)
+    array([0.1, 0.2])
+    >>> as_float_array("mu", -1.0, lower=0.0)
+    Traceback (most recent call last):
+    ...
+    ValueError: mu must be finite and >= 0.0, got -1.0
+    """
+    try:
+        raw = np.asarray(value)
+    except Exception as exc:  # pragma: no cover - numpy raises many types here
+        raise ValueError(f"{name} must be a real number or array, got {value!r}") from exc
+    if raw.dtype == object or not (
+        np.issubdtype(raw.dtype, np.integer)
+        or np.issubdtype(raw.dtype, np.floating)
+        or raw.dtype == np.bool_
+    ):
+        raise ValueError(f"{name} must be a real number or array of them, got {value!r}")
+    if raw.dtype == np.bool_:
+        raise ValueError(f"{name} must be a real number, not a boolean, got {value!r}")
+    arr = raw.astype(np.float64, copy=False)
+    parts = []
+    if finite:
+        parts.append("finite")
+    if lower is not None:
+        parts.append(f"{'>' if strict else '>='} {lower}")
+    if upper is not None:
+        parts.append(f"<= {upper}")
+    expected = " and ".join(parts)
+    suffix = f" ({meaning})" if meaning else ""
+    bad = np.isnan(arr)
+    if finite:
+        bad = bad | ~np.isfinite(arr)
+    if lower is not None:
+        bad = bad | ((arr <= lower) if strict else (arr < lower))
+    if upper is not None:
+        bad = bad | (arr > upper)
+    if bad.any():
+        raise ValueError(f"{name} must be {expected}{suffix}, got {_describe(arr, bad)}")
+    return arr
+
+
+def broadcast_named(**arrays: NDArray[Any]) -> tuple[int, ...]:
+    """Return the broadcast shape of named arrays, or say which ones clash.
+
+    Parameters
+    ----------
+    **arrays : numpy.ndarray
+        The arrays to broadcast, keyed by parameter name.
+
+    Returns
+    -------
+    tuple of int
+        The common broadcast shape.
+
+    Raises
+    ------
+    ValueError
+        If the shapes do not broadcast; the message lists every parameter shape.
+
+    Examples
+    --------
+    >>> broadcast_named(mu=np.zeros(3), d_ro=np.zeros((2, 1)))
+    (2, 3)
+    """
+    try:
+        return tuple(np.broadcast_shapes(*(a.shape for a in arrays.values())))
+    except ValueError:
+        shapes = ", ".join(f"{k} with shape {v.shape}" for k, v in arrays.items())
+        raise ValueError(
+            f"parameters do not broadcast together under NumPy rules: {shapes}"
+        ) from None
+
+
+def check_contact(
+    contact: ArrayLike,
+    width: FloatArray | None,
+    *,
+    rtol: float = 1e-12,
+) -> tuple[FloatArray, FloatArray]:
+    """Validate a contact segment ``(y_1, y_2)`` on the pushed face.
+
+    Parameters
+    ----------
+    contact : array_like, shape (..., 2)
+        Contact endpoints in the object frame, ``y_1 <= y_2``.
+    width : numpy.ndarray or None
+        Extent of the pushed face; the contact must lie within
+        ``[-width/2, width/2]``. ``None`` skips that check.
+    rtol : float, optional
+        Relative slack (times ``width``) allowed on the face limits, default 1e-12.
+
+    Returns
+    -------
+    y_1, y_2 : numpy.ndarray
+        The endpoints, shape ``(...)``.
+
+    Raises
+    ------
+    ValueError
+        If the last axis is not of length 2, an endpoint is not finite,
+        ``y_1 > y_2``, or the segment leaves the face.
+
+    Examples
+    --------
+    >>> check_contact((-0.1, 0.2), np.float64(0.48))
+    (array(-0.1), array(0.2))
+    >>> check_contact((0.2, -0.1), None)
+    Traceback (most recent call last):
+    ...
+    ValueError: contact must have y_1 <= y_2, got (0.2, -0.1)
+    """
+    arr = as_float_array("contact", contact, meaning="contact endpoints (y_1, y_2) in metres")
+    if arr.ndim == 0 or arr.shape[-1] != 2:
+        raise ValueError(
+            f"contact must have shape (..., 2) holding (y_1, y_2), got shape {arr.shape}"
+        )
+    y1, y2 = arr[..., 0], arr[..., 1]
+    bad = y1 > y2
+    if bad.any():
+        idx = tuple(int(i) for i in np.argwhere(bad)[0]) if bad.ndim else ()
+        raise ValueError(
+            f"contact must have y_1 <= y_2, got ({y1[idx].item()!r}, {y2[idx].item()!r})"
+            + (f" at index {idx}" if idx else "")
+        )
+    if width is not None:
+        half = np.broadcast_to(0.5 * width, np.broadcast_shapes(width.shape, y1.shape))
+        y1b, y2b = np.broadcast_arrays(y1, y2)
+        y1b = np.broadcast_to(y1b, half.shape)
+        y2b = np.broadcast_to(y2b, half.shape)
+        slack = rtol * half
+        out = (y1b < -half - slack) | (y2b > half + slack)
+        if out.any():
+            idx = tuple(int(i) for i in np.argwhere(out)[0]) if out.ndim else ()
+            raise ValueError(
+                "contact must lie on the pushed face, -width/2 <= y_1 <= y_2 <= width/2 = "
+                f"{half[idx].item()!r}, got ({y1b[idx].item()!r}, {y2b[idx].item()!r})"
+                + (f" at index {idx}" if idx else "")
+            )
+    return y1, y2
+
+
+def scalar_or_array(value: NDArray[Any]) -> Any:
+    """Return a NumPy scalar for 0-d arrays, the array itself otherwise.
+
+    Parameters
+    ----------
+    value : numpy.ndarray
+        Any array.
+
+    Returns
+    -------
+    numpy.generic or numpy.ndarray
+        ``value[()]`` when ``value.ndim == 0``.
+
+    Examples
+    --------
+    >>> scalar_or_array(np.array(2.0))
+    np.float64(2.0)
+    """
+    return value[()] if value.ndim == 0 else value
