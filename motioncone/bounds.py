@@ -9,7 +9,7 @@ for which the contact sticks, for arrays of configurations at once.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -253,7 +253,8 @@ def compute_curvature_bounds(
         half_span = np.full(shape, np.nan)
     else:
         dep = as_float_array("depth", depth, lower=0.0, strict=True, meaning="metres")
-        wid = as_float_array("width", width, lower=0.0, strict=True, meaning="metres")
+        wid = as_float_array("width", cast(ArrayLike, width), lower=0.0, strict=True,
+                             meaning="metres")
         broadcast_named(depth=dep, width=wid)
         if contact is None:
             y1, y2 = -0.5 * wid, 0.5 * wid

@@ -1,13 +1,13 @@
-"""The paper's closed-form curvature bounds and the exact condition for them.
+r"""The paper's closed-form curvature bounds and the exact condition for them.
 
-With friction angle :math:`\\theta_\\mu = \\arctan\\mu` and the object centre at
+With friction angle :math:`\theta_\mu = \arctan\mu` and the object centre at
 ``(d_ro, y_o)`` in R, the paper gives
 
 .. math::
 
-    k' = \\frac{\\sin\\theta_\\mu}{y_o\\sin\\theta_\\mu + d_{ro}\\cos\\theta_\\mu},
-    \\qquad
-    k'' = \\frac{\\sin\\theta_\\mu}{y_o\\sin\\theta_\\mu - d_{ro}\\cos\\theta_\\mu}.
+    k' = \frac{\sin\theta_\mu}{y_o\sin\theta_\mu + d_{ro}\cos\theta_\mu},
+    \qquad
+    k'' = \frac{\sin\theta_\mu}{y_o\sin\theta_\mu - d_{ro}\cos\theta_\mu}.
 
 They come from the two friction-edge facets of the wrench cone alone; they are
 the true bounds (under the ellipsoidal limit surface) iff the other two facets,
@@ -16,9 +16,9 @@ the contact ends, are inactive and the robot need not reverse. Working that out
 
 .. math::
 
-    y_1 \\le -\\ell^*, \\qquad y_2 \\ge \\ell^*, \\qquad \\mu |y_o| < d_{ro},
-    \\qquad \\ell^* = \\mu\\left(\\frac{\\text{depth}}{2}
-        + \\frac{1}{\\gamma^2 d_{ro}}\\right):
+    y_1 \le -\ell^*, \qquad y_2 \ge \ell^*, \qquad \mu |y_o| < d_{ro},
+    \qquad \ell^* = \mu\left(\frac{\text{depth}}{2}
+        + \frac{1}{\gamma^2 d_{ro}}\right):
 
 the contact must reach ``l*`` to both sides of the centre line. ``l*`` does not
 depend on ``y_o``. A point contact at ``y_c`` admits exactly one curvature if
@@ -163,12 +163,12 @@ def point_contact_curvature(
     y_c: ArrayLike,
     gamma: ArrayLike,
 ) -> FloatArray:
-    """The single curvature a point contact at ``y_c`` admits, or NaN for none.
+    r"""The single curvature a point contact at ``y_c`` admits, or NaN for none.
 
     A point contact's wrenches all have their line of action through the
     contact point; under the ellipsoidal limit surface that fixes
 
-    .. math:: k = \\frac{-y_c}{1/\\gamma^2 + d_{ro}\\,\\text{depth}/2 - y_c y_o},
+    .. math:: k = \frac{-y_c}{1/\gamma^2 + d_{ro}\,\text{depth}/2 - y_c y_o},
 
     admissible iff ``|y_c| <= l*`` (:func:`closed_form_half_span`) and the
     robot does not reverse (denominator >= 0; where it is 0 the one motion is

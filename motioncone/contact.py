@@ -1,4 +1,4 @@
-"""Contacts between the pusher and the object, and the contact Jacobian.
+r"""Contacts between the pusher and the object, and the contact Jacobian.
 
 A contact is a point ``p`` on the object's boundary with an inward unit normal
 ``n`` (from the pusher into the object), both in the object frame O. The
@@ -8,11 +8,11 @@ origin of O,
 
 .. math::
 
-    w = \\begin{pmatrix} f_x \\\\ f_y \\\\ \\tau \\end{pmatrix}
-      = \\begin{pmatrix} 1 & 0 \\\\ 0 & 1 \\\\ -p_y & p_x \\end{pmatrix}
-        \\begin{pmatrix} n & t \\end{pmatrix}
-        \\begin{pmatrix} f_n \\\\ f_t \\end{pmatrix},
-    \\qquad \\tau = p_x f_y - p_y f_x .
+    w = \begin{pmatrix} f_x \\ f_y \\ \tau \end{pmatrix}
+      = \begin{pmatrix} 1 & 0 \\ 0 & 1 \\ -p_y & p_x \end{pmatrix}
+        \begin{pmatrix} n & t \end{pmatrix}
+        \begin{pmatrix} f_n \\ f_t \end{pmatrix},
+    \qquad \tau = p_x f_y - p_y f_x .
 
 The bumper of a differential-drive robot touches the flat pushed face
 ``x = -depth/2`` along a segment ``y in [y_1, y_2]`` (line contact) or at one

@@ -1,13 +1,13 @@
-"""Coulomb friction cone at a contact between the pusher and the object.
+r"""Coulomb friction cone at a contact between the pusher and the object.
 
 The contact frame has its normal along the object's +x axis (from the pusher
 into the object, see ``docs/conventions.md``) and its tangent along +y. With
-friction coefficient :math:`\\mu = \\tan\\theta_\\mu` a contact force
+friction coefficient :math:`\mu = \tan\theta_\mu` a contact force
 :math:`f = (f_n, f_t)` sticks iff
 
-.. math:: |f_t| \\le \\mu f_n ,
+.. math:: |f_t| \le \mu f_n ,
 
-a planar cone of half-angle :math:`\\theta_\\mu = \\arctan\\mu`. It is given
+a planar cone of half-angle :math:`\theta_\mu = \arctan\mu`. It is given
 here both by its two unit edge forces (rays) and by its two inward facet
 normals.
 """

@@ -1,13 +1,13 @@
-"""Ellipsoidal limit surface of an object sliding on the floor.
+r"""Ellipsoidal limit surface of an object sliding on the floor.
 
 Under quasi-static sliding the pusher wrench ``w`` that balances floor friction
 lies on the limit surface; the ellipsoidal model (Lee & Cutkosky 1991) is
 
 .. math::
 
-    w^\\top H w = 1, \\qquad
-    H = \\operatorname{diag}\\!\\left(\\frac{1}{(\\mu_g N)^2},
-        \\frac{1}{(\\mu_g N)^2}, \\frac{\\gamma^2}{(\\mu_g N)^2}\\right),
+    w^\top H w = 1, \qquad
+    H = \operatorname{diag}\!\left(\frac{1}{(\mu_g N)^2},
+        \frac{1}{(\mu_g N)^2}, \frac{\gamma^2}{(\mu_g N)^2}\right),
 
 and the object twist is normal to it, ``t ∝ H w`` (normality). ``gamma`` has
 units 1/m: for a uniform pressure over a support patch ``S``,
@@ -43,14 +43,14 @@ def _positive(name: str, value: ArrayLike) -> FloatArray:
 
 
 def gamma_rectangle(depth: ArrayLike, width: ArrayLike) -> FloatArray:
-    """``gamma`` of a uniform pressure over a ``depth x width`` rectangle.
+    r"""``gamma`` of a uniform pressure over a ``depth x width`` rectangle.
 
     With half-sides ``a = depth/2``, ``b = width/2`` and ``d = sqrt(a^2+b^2)``,
 
     .. math::
 
-        \\gamma = \\frac{6ab}{2abd + a^3\\,\\operatorname{asinh}(b/a)
-                  + b^3\\,\\operatorname{asinh}(a/b)} .
+        \gamma = \frac{6ab}{2abd + a^3\,\operatorname{asinh}(b/a)
+                  + b^3\,\operatorname{asinh}(a/b)} .
 
     Parameters
     ----------

@@ -1,11 +1,11 @@
-"""Motion cones: object twists that keep the contact sticking, and the robot's.
+r"""Motion cones: object twists that keep the contact sticking, and the robot's.
 
 The object's motion cone is the image of the contact wrench cone ``W`` under
 the limit-surface normality map, ``V = {H w : w in W}``. A differential-drive
 robot moving with ``(v, omega)`` gives the object, while the contact sticks,
 the twist (in O)
 
-.. math:: t = (v - \\omega y_o,\\; \\omega d_{ro},\\; \\omega),
+.. math:: t = (v - \omega y_o,\; \omega d_{ro},\; \omega),
 
 which lies on the *nonholonomic plane* ``v_y = d_ro * omega`` (normal
 ``(0, 1, -d_ro)``). Stable pushing is ``t in V``: the robot's motion cone is

@@ -258,8 +258,8 @@ def cone_from_rays(rays: ArrayLike, *, tol: float = DEFAULT_TOL) -> PolyhedralCo
         nxt = np.roll(ext, -1, axis=0)
         facets = np.cross(ext, nxt)
         facets /= np.linalg.norm(facets, axis=1, keepdims=True)
-        # orient inward (towards c)
-        facets *= np.sign(facets @ c)[:, None]
+        # orient inward: towards the mean of the extreme rays (interior of the cone)
+        facets *= np.sign(facets @ ext.mean(axis=0))[:, None]
         return PolyhedralCone(rays=ext, facets=facets, equalities=_empty())
     facets = _facets_by_pairs(units, tol)
     if len(facets) == 0:
@@ -326,7 +326,7 @@ def cone_from_facets(
         if equalities is None
         else as_float_array("equalities", equalities).reshape(-1, 3)
     )
-    return dual_cone(PolyhedralCone(facets=np.vstack([f, e, -e])), tol=tol)
+    return dual_cone(cone_from_rays(np.vstack([f, e, -e]), tol=tol), tol=tol)
 
 
 def intersect_cone_with_plane(

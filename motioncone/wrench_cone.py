@@ -1,4 +1,4 @@
-"""Contact wrench cone: the generalized friction cone of all sticking contacts.
+r"""Contact wrench cone: the generalized friction cone of all sticking contacts.
 
 The wrenches that a set of sticking contacts can apply on the object form the
 conic hull of the edge wrenches of their friction cones (the paper's Eq. GFC).
@@ -9,11 +9,11 @@ and for zero friction:
 
 .. math::
 
-    \\mu f_x - f_y \\ge 0, \\quad \\mu f_x + f_y \\ge 0
-    \\quad \\text{(friction-cone edges)},
+    \mu f_x - f_y \ge 0, \quad \mu f_x + f_y \ge 0
+    \quad \text{(friction-cone edges)},
 
-    -(\\tau + a f_y + y_1 f_x) \\ge 0, \\quad \\tau + a f_y + y_2 f_x \\ge 0
-    \\quad \\text{(contact ends)}.
+    -(\tau + a f_y + y_1 f_x) \ge 0, \quad \tau + a f_y + y_2 f_x \ge 0
+    \quad \text{(contact ends)}.
 
 ``tau + a f_y + y f_x`` is the moment of the wrench about the face point
 ``(-a, y)``: the two contact-end facets say that the line of action crosses

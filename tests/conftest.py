@@ -1,0 +1,10 @@
+"""Shared fixtures."""
+
+import pytest
+
+from tests.helpers import HUSKY
+
+
+@pytest.fixture
+def husky():
+    return dict(HUSKY)

@@ -1,0 +1,82 @@
+import json
+import subprocess
+import sys
+
+import pytest
+
+from motioncone.cli import main
+
+
+def test_default_is_the_paper_husky_case(capsys):
+    assert main(["bounds"]) == 0
+    out = capsys.readouterr().out
+    assert "0.32206" in out and "-0.32206" in out and "closed_form" in out
+    assert "3.1051 m" in out  # 1/k'
+    assert "contact the closed form needs" in out
+
+
+def test_json_keys_and_values(capsys):
+    assert main(["bounds", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    for key in ("k_min", "k_max", "feasible", "regime"):
+        assert key in data
+    assert data["k_max"] == pytest.approx(0.3220553965, rel=1e-9)
+    assert data["feasible"] is True and data["regime"] == "closed_form"
+
+
+def test_friction_angle_and_mu_agree(capsys):
+    main(["bounds", "--json", "--friction-angle", "20"])
+    a = json.loads(capsys.readouterr().out)
+    main(["bounds", "--json", "--mu", "0.36397023426620234"])
+    b = json.loads(capsys.readouterr().out)
+    assert a["k_max"] == pytest.approx(b["k_max"], rel=1e-12)
+
+
+def test_short_contact_and_infeasible(capsys):
+    main(["bounds", "--json", "--contact", "0.0", "0.02"])
+    d = json.loads(capsys.readouterr().out)
+    assert d["regime"] == "contact_limited" and d["k_max"] < 0.32
+    main(["bounds", "--json", "--contact", "0.2", "0.2"])
+    d = json.loads(capsys.readouterr().out)
+    assert d["feasible"] is False and d["k_max"] == "nan"
+
+
+def test_closed_form_only(capsys):
+    main(["bounds", "--json", "--closed-form-only"])
+    d = json.loads(capsys.readouterr().out)
+    assert d["regime"] == "unchecked" and d["depth"] is None
+
+
+@pytest.mark.parametrize(
+    "argv, match",
+    [
+        (["bounds", "--mu", "-1"], "mu must be finite and >= 0.0"),
+        (["bounds", "--d-ro", "0"], "d_ro must be"),
+        (["bounds", "--contact", "0.3", "0.4"], "contact must lie on the pushed face"),
+        (["bounds", "--friction-angle", "95"], "--friction-angle must be in"),
+        (["bounds", "--mu", "0.2", "--friction-angle", "10"], "not allowed with"),
+        (["bounds", "--bogus"], "unrecognized arguments"),
+        (["bounds", "--mu", "abc"], "invalid float value"),
+    ],
+)
+def test_bad_options_exit_2_with_one_line(argv, match, capsys):
+    with pytest.raises(SystemExit) as exc:
+        code = main(argv)
+        raise SystemExit(code)
+    assert exc.value.code == 2
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and match in err
+
+
+def test_console_script_entry_point():
+    out = subprocess.run([sys.executable, "-m", "motioncone.cli", "bounds", "--json"],
+                         capture_output=True, text=True, check=True).stdout
+    assert json.loads(out)["regime"] == "closed_form"
+
+
+def test_help(capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["bounds", "--help"])
+    assert exc.value.code == 0
+    out = capsys.readouterr().out
+    assert "--friction-angle" in out and "Exit codes" in out

@@ -1,0 +1,101 @@
+"""The V-route (rays, hulls, plane cut) against the H-route used by compute_curvature_bounds."""
+
+import numpy as np
+import pytest
+
+from motioncone import (
+    EllipsoidalLimitSurface,
+    compute_curvature_bounds,
+    curvature_interval_from_half_planes,
+    curvature_interval_from_robot_rays,
+    face_wrench_cone_facets,
+    face_wrench_cone_rays,
+    gamma_rectangle,
+    object_motion_cone,
+    robot_command_from_twist,
+    robot_half_planes,
+    robot_motion_cone_rays,
+    twist_from_robot_command,
+    wrench_cone_from_contacts,
+)
+
+
+def v_route(mu, d_ro, y_o, depth, contact, gamma):
+    pts = [(-depth / 2, contact[0]), (-depth / 2, contact[1])]
+    w = wrench_cone_from_contacts(mu, pts)
+    v = object_motion_cone(w, EllipsoidalLimitSurface(gamma))
+    rays = robot_motion_cone_rays(v, d_ro, y_o)
+    return curvature_interval_from_robot_rays(rays)
+
+
+CASES = [
+    (0.2126, 0.66, 0.0, 0.32, (-0.24, 0.24)),  # Husky, closed form
+    (0.2126, 0.66, 0.1, 0.32, (-0.24, 0.24)),
+    (0.5, 0.66, 0.0, 0.32, (-0.01, 0.2)),  # short on one side
+    (0.5, 0.4, -0.2, 0.2, (0.01, 0.05)),  # one-sided
+    (0.3, 0.66, 0.0, 0.32, (0.02, 0.02)),  # point contact off centre
+    (0.3, 0.66, 0.0, 0.32, (0.0, 0.0)),  # point contact at centre
+    (0.0, 0.66, 0.0, 0.32, (-0.1, 0.1)),  # zero friction
+    (0.3, 0.66, 0.0, 0.32, (0.2, 0.2)),  # infeasible
+    (0.5, 0.3, 1.0, 0.32, (-0.24, 0.24)),  # unbounded below
+]
+
+
+@pytest.mark.parametrize("mu,d_ro,y_o,depth,contact", CASES)
+def test_v_route_equals_h_route(mu, d_ro, y_o, depth, contact):
+    g = float(gamma_rectangle(depth, 0.48))
+    lo, hi = v_route(mu, d_ro, y_o, depth, contact, g)
+    b = compute_curvature_bounds(mu, d_ro, y_o=y_o, depth=depth, width=0.48, contact=contact)
+    if not b.feasible:
+        assert np.isnan(lo) and np.isnan(hi)
+        return
+    for got, want in ((lo, b.k_min), (hi, b.k_max)):
+        if np.isinf(want):
+            assert got == want
+        else:
+            assert got == pytest.approx(float(want), rel=1e-9, abs=1e-12)
+
+
+def test_face_facets_describe_the_hull_of_the_face_rays():
+    rng = np.random.default_rng(5)
+    for _ in range(50):
+        mu = rng.uniform(0.01, 2)
+        y1 = rng.uniform(-0.3, 0.3)
+        y2 = y1 + rng.uniform(0.001, 0.3)
+        f = face_wrench_cone_facets(mu, 0.4, (y1, y2))
+        r = face_wrench_cone_rays(mu, 0.4, (y1, y2))
+        prod = r @ f.T  # (ray, facet)
+        assert np.all(prod >= -1e-12)
+        assert np.all((np.abs(prod) < 1e-12).sum(axis=0) == 2)  # each facet holds 2 rays
+        hull = wrench_cone_from_contacts(mu, [(-0.2, y1), (-0.2, y2)])
+        unit = f / np.linalg.norm(f, axis=1, keepdims=True)
+        for n in hull.facets:
+            assert np.min(np.linalg.norm(unit - n, axis=1)) < 1e-9
+
+
+def test_half_planes_from_generic_matrix_product():
+    rng = np.random.default_rng(6)
+    facets = rng.normal(size=(7, 4, 3))
+    gamma, d_ro, y_o = rng.uniform(1, 10, 7), rng.uniform(0.2, 2, 7), rng.uniform(-1, 1, 7)
+    alpha, beta = robot_half_planes(facets, gamma, d_ro, y_o)
+    for i in range(7):
+        hinv = np.linalg.inv(np.diag([1.0, 1.0, gamma[i] ** 2]))
+        b = np.array([-y_o[i], d_ro[i], 1.0])
+        np.testing.assert_allclose(alpha[i], facets[i] @ hinv @ [1.0, 0, 0], rtol=1e-13)
+        np.testing.assert_allclose(beta[i], facets[i] @ hinv @ b, rtol=1e-12, atol=1e-15)
+
+
+def test_twist_round_trip_and_plane():
+    t = twist_from_robot_command([0.1, 0.0, 0.3], [0.2, 1.0, -0.4], 0.66, 0.05)
+    np.testing.assert_allclose(t[:, 1], 0.66 * t[:, 2])
+    np.testing.assert_allclose(robot_command_from_twist(t, 0.05), [[0.1, 0.2], [0, 1], [0.3, -0.4]])
+
+
+def test_curvature_interval_edge_cases():
+    assert curvature_interval_from_robot_rays([[0.0, 1.0], [1.0, 0.0]]) == (0.0, np.inf)
+    assert curvature_interval_from_robot_rays([[-1.0, 0.0]]) == (np.nan, np.nan) or np.isnan(
+        curvature_interval_from_robot_rays([[-1.0, 0.0]])[0])
+    lo, hi = curvature_interval_from_robot_rays([[1, 0], [0, 1], [-1, 0], [0, -1]])
+    assert lo == -np.inf and hi == np.inf
+    k_min, k_max, *_ = curvature_interval_from_half_planes([[-1.0, 1.0]], [[0.0, 1.0]])
+    assert k_min[0] > k_max[0]  # beta == 0 > alpha blocks every forward motion
