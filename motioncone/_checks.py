@@ -9,6 +9,7 @@ coefficient), got -0.1``.
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
@@ -81,19 +82,42 @@ def as_float_array(
     ...
     ValueError: mu must be finite and >= 0.0, got -1.0
     """
+    if isinstance(value, float) or type(value) is int:  # fast path for scalars
+        x = float(value)
+        ok = x == x and (not finite or abs(x) != math.inf)
+        if ok and lower is not None:
+            ok = x > lower if strict else x >= lower
+        if ok and upper is not None:
+            ok = x <= upper
+        if ok:
+            return np.asarray(x)
     try:
         raw = np.asarray(value)
     except Exception as exc:  # pragma: no cover - numpy raises many types here
         raise ValueError(f"{name} must be a real number or array, got {value!r}") from exc
-    if raw.dtype == object or not (
-        np.issubdtype(raw.dtype, np.integer)
-        or np.issubdtype(raw.dtype, np.floating)
-        or raw.dtype == np.bool_
-    ):
-        raise ValueError(f"{name} must be a real number or array of them, got {value!r}")
     if raw.dtype == np.bool_:
         raise ValueError(f"{name} must be a real number, not a boolean, got {value!r}")
+    if raw.dtype.kind not in "iuf":
+        raise ValueError(f"{name} must be a real number or array of them, got {value!r}")
     arr = raw.astype(np.float64, copy=False)
+    if arr.size == 0:
+        return arr
+    # fast check: NaN propagates through min and max (Python's for tiny arrays)
+    if arr.size <= 8:
+        vals = arr.ravel().tolist()
+        lo = math.nan if any(v != v for v in vals) else min(vals)
+        hi = math.nan if lo != lo else max(vals)
+    else:
+        lo, hi = arr.min(), arr.max()
+    ok = lo == lo and hi == hi
+    if ok and finite:
+        ok = lo != -math.inf and hi != math.inf
+    if ok and lower is not None:
+        ok = bool(lo > lower) if strict else bool(lo >= lower)
+    if ok and upper is not None:
+        ok = bool(hi <= upper)
+    if ok:
+        return arr
     parts = []
     if finite:
         parts.append("finite")
@@ -110,9 +134,7 @@ def as_float_array(
         bad = bad | ((arr <= lower) if strict else (arr < lower))
     if upper is not None:
         bad = bad | (arr > upper)
-    if bad.any():
-        raise ValueError(f"{name} must be {expected}{suffix}, got {_describe(arr, bad)}")
-    return arr
+    raise ValueError(f"{name} must be {expected}{suffix}, got {_describe(arr, bad)}")
 
 
 def broadcast_named(**arrays: NDArray[Any]) -> tuple[int, ...]:
@@ -138,12 +160,15 @@ def broadcast_named(**arrays: NDArray[Any]) -> tuple[int, ...]:
     >>> broadcast_named(mu=np.zeros(3), d_ro=np.zeros((2, 1)))
     (2, 3)
     """
+    shapes = [a.shape for a in arrays.values()]
+    if all(sh == shapes[0] for sh in shapes):
+        return tuple(shapes[0])
     try:
-        return tuple(np.broadcast_shapes(*(a.shape for a in arrays.values())))
+        return tuple(np.broadcast_shapes(*shapes))
     except ValueError:
-        shapes = ", ".join(f"{k} with shape {v.shape}" for k, v in arrays.items())
+        listed = ", ".join(f"{k} with shape {v.shape}" for k, v in arrays.items())
         raise ValueError(
-            f"parameters do not broadcast together under NumPy rules: {shapes}"
+            f"parameters do not broadcast together under NumPy rules: {listed}"
         ) from None
 
 
@@ -191,6 +216,11 @@ def check_contact(
             f"contact must have shape (..., 2) holding (y_1, y_2), got shape {arr.shape}"
         )
     y1, y2 = arr[..., 0], arr[..., 1]
+    if arr.shape == (2,) and (width is None or width.ndim == 0):  # one contact: plain floats
+        a, b = arr.tolist()
+        reach = math.inf if width is None else (0.5 + 0.5 * rtol) * float(width)
+        if a <= b and -reach <= a and b <= reach:
+            return y1, y2
     bad = y1 > y2
     if bad.any():
         idx = tuple(int(i) for i in np.argwhere(bad)[0]) if bad.ndim else ()
@@ -199,18 +229,16 @@ def check_contact(
             + (f" at index {idx}" if idx else "")
         )
     if width is not None:
-        half = np.broadcast_to(0.5 * width, np.broadcast_shapes(width.shape, y1.shape))
-        y1b, y2b = np.broadcast_arrays(y1, y2)
-        y1b = np.broadcast_to(y1b, half.shape)
-        y2b = np.broadcast_to(y2b, half.shape)
-        slack = rtol * half
-        out = (y1b < -half - slack) | (y2b > half + slack)
+        limit = (0.5 + 0.5 * rtol) * width
+        out = (y1 < -limit) | (y2 > limit)
         if out.any():
-            idx = tuple(int(i) for i in np.argwhere(out)[0]) if out.ndim else ()
+            shape = np.broadcast_shapes(out.shape, y1.shape)
+            idx = tuple(int(i) for i in np.argwhere(np.broadcast_to(out, shape))[0])
+            half = np.broadcast_to(0.5 * width, shape)[idx].item()
+            a, b = np.broadcast_to(y1, shape)[idx].item(), np.broadcast_to(y2, shape)[idx].item()
             raise ValueError(
                 "contact must lie on the pushed face, -width/2 <= y_1 <= y_2 <= width/2 = "
-                f"{half[idx].item()!r}, got ({y1b[idx].item()!r}, {y2b[idx].item()!r})"
-                + (f" at index {idx}" if idx else "")
+                f"{half!r}, got ({a!r}, {b!r})" + (f" at index {idx}" if idx else "")
             )
     return y1, y2
 
@@ -233,4 +261,6 @@ def scalar_or_array(value: NDArray[Any]) -> Any:
     >>> scalar_or_array(np.array(2.0))
     np.float64(2.0)
     """
+    if isinstance(value, np.generic):
+        return value
     return value[()] if value.ndim == 0 else value

@@ -15,10 +15,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ._checks import FloatArray, as_float_array, broadcast_named, check_contact, scalar_or_array
-from .closed_form import closed_form_half_span
-from .limit_surface import EllipsoidalLimitSurface, gamma_rectangle
-from .motion_cone import curvature_interval_from_half_planes, robot_half_planes
-from .wrench_cone import face_wrench_cone_facets
+from .limit_surface import EllipsoidalLimitSurface, _mean_radius_half_sides
+from .motion_cone import face_motion_cone_cut
 
 __all__ = ["LIMITS", "REGIMES", "CurvatureBounds", "compute_curvature_bounds"]
 
@@ -35,8 +33,10 @@ REGIMES = (
 #: Values of :attr:`CurvatureBounds.k_min_limit` and ``k_max_limit``.
 LIMITS = ("friction_edge", "contact_end", "none")
 
-# facet rows of face_wrench_cone_facets -> which constraint they are
-_FACET_LIMIT = np.array(["friction_edge", "friction_edge", "contact_end", "contact_end", "none"])
+_REGIME_NAMES = np.array(REGIMES)
+_LIMIT_NAMES = np.array(LIMITS)
+_CLOSED, _CONTACT, _SINGLE, _UNBOUNDED, _INFEASIBLE, _UNCHECKED = range(6)
+_FRICTION, _END, _NONE = range(3)
 
 
 @dataclass(frozen=True)
@@ -56,8 +56,8 @@ class CurvatureBounds:
         one curvature sticks. NaN (both): no motion sticks.
     feasible : numpy.ndarray of bool
         True iff some forward motion (or turn in place) keeps the contact stuck.
-    regime : numpy.ndarray of str
-        One of :data:`REGIMES`:
+    regime_code : numpy.ndarray of int8
+        Index into :data:`REGIMES`; the property ``regime`` gives the names:
 
         * ``"closed_form"`` -- both bounds are set by friction-cone edges: they
           equal the paper's ``k'`` and ``k''``;
@@ -71,8 +71,9 @@ class CurvatureBounds:
         * ``"unchecked"`` -- no geometry was given: the bounds come from the
           friction cone alone (the paper's closed form); the contact length and
           the limit surface were not checked.
-    k_min_limit, k_max_limit : numpy.ndarray of str
-        The constraint that sets each bound, one of :data:`LIMITS`
+    k_min_limit_code, k_max_limit_code : numpy.ndarray of int8
+        Index into :data:`LIMITS` of the constraint that sets each bound; the
+        properties ``k_min_limit`` and ``k_max_limit`` give the names
         (``"none"`` for an infinite or infeasible bound).
     contact_checked : numpy.ndarray of bool
         Whether the contact segment and limit surface entered the computation.
@@ -84,11 +85,26 @@ class CurvatureBounds:
     k_min: Any
     k_max: Any
     feasible: Any
-    regime: Any
-    k_min_limit: Any
-    k_max_limit: Any
+    regime_code: Any
+    k_min_limit_code: Any
+    k_max_limit_code: Any
     contact_checked: Any
     closed_form_half_span: Any
+
+    @property
+    def regime(self) -> Any:
+        """Regime name(s), from :data:`REGIMES` (see the class docstring)."""
+        return scalar_or_array(_REGIME_NAMES[np.asarray(self.regime_code)])
+
+    @property
+    def k_min_limit(self) -> Any:
+        """Constraint setting ``k_min``, from :data:`LIMITS`."""
+        return scalar_or_array(_LIMIT_NAMES[np.asarray(self.k_min_limit_code)])
+
+    @property
+    def k_max_limit(self) -> Any:
+        """Constraint setting ``k_max``, from :data:`LIMITS`."""
+        return scalar_or_array(_LIMIT_NAMES[np.asarray(self.k_max_limit_code)])
 
     @property
     def shape(self) -> tuple[int, ...]:
@@ -131,11 +147,7 @@ class CurvatureBounds:
         return np.asarray(ok)
 
 
-def _limit_surface_gamma(
-    limit_surface: object, depth: FloatArray, width: FloatArray
-) -> FloatArray:
-    if limit_surface is None:
-        return gamma_rectangle(depth, width)
+def _limit_surface_gamma(limit_surface: object) -> FloatArray:
     if isinstance(limit_surface, EllipsoidalLimitSurface):
         return np.asarray(limit_surface.gamma)
     raise ValueError(
@@ -144,8 +156,123 @@ def _limit_surface_gamma(
     )
 
 
-def _labels(arg: NDArray[np.intp]) -> NDArray[np.str_]:
-    return _FACET_LIMIT[arg]  # index -1 -> "none"
+def _fit(x: Any, shape: tuple[int, ...]) -> Any:
+    """``x`` broadcast to ``shape`` (itself when it already has it: broadcast_to is slow)."""
+    return x if np.shape(x) == shape else np.broadcast_to(x, shape)
+
+
+def _curvature_from_q(
+    q_lo: FloatArray, q_hi: FloatArray, y: FloatArray
+) -> tuple[FloatArray, FloatArray, NDArray[np.bool_], Any, Any]:
+    """Map an interval of ``q = omega / v_x`` (v_x > 0) to curvatures ``k = omega / v``.
+
+    ``v = v_x h(q)`` with ``h(q) = 1 + y_o q``: only the part of ``[q_lo, q_hi]`` where
+    ``h >= 0`` keeps ``v >= 0`` (non-empty iff ``h`` is >= 0 at an end), and
+    ``k = q / h(q)`` increases with ``q`` there. An end with ``h <= 0`` is clipped to
+    the root ``q* = -1/y_o`` of ``h``: a turn in place, ``k = -sign(y_o) inf``.
+    Returns the clipped ends as masks, or ``None`` twice when nothing is clipped.
+    """
+    if not np.any(y):  # y_o == 0 everywhere: k == q
+        return q_lo, q_hi, q_lo <= q_hi, None, None
+    h_lo = y * q_lo
+    h_lo += 1.0
+    h_hi = y * q_hi
+    h_hi += 1.0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        k_lo = q_lo / h_lo
+        k_hi = q_hi / h_hi
+    clip_lo, clip_hi = h_lo <= 0, h_hi <= 0
+    feasible = q_lo <= q_hi
+    if not (clip_lo.any() or clip_hi.any()):
+        return k_lo, k_hi, feasible, None, None
+    # rare: part of the interval would need the robot to reverse
+    feasible &= np.maximum(h_lo, h_hi) >= 0
+    with np.errstate(invalid="ignore"):  # y_o == 0 never clips
+        turn = -np.sign(y) * np.inf
+    k_lo = np.where(clip_lo, turn, k_lo)
+    k_hi = np.where(clip_hi, turn, k_hi)
+    return k_lo, k_hi, feasible, clip_lo, clip_hi
+
+
+def _bounds_core(
+    mu: FloatArray,
+    d: FloatArray,
+    y: FloatArray,
+    depth: FloatArray | None,
+    width: FloatArray | None,
+    y1: FloatArray | None,
+    y2: FloatArray | None,
+    rho: FloatArray | None,
+) -> tuple[Any, ...]:
+    """Bounds and codes for validated, mutually broadcastable arrays (one chunk)."""
+    if depth is None:  # friction edges only: the paper's closed form
+        q_hi = mu / d
+        q_lo = -q_hi
+        lo_friction: Any = np.True_
+        hi_friction: Any = np.True_
+        half_span: Any = np.nan
+    else:
+        if rho is None:
+            rho = _mean_radius_half_sides(0.5 * depth, 0.5 * cast(FloatArray, width))
+        q_lo, q_hi, lo_friction, hi_friction, half_span = face_motion_cone_cut(
+            mu, d, depth, rho, cast(FloatArray, y1), cast(FloatArray, y2)
+        )
+    k_min, k_max, feasible, clip_lo, clip_hi = _curvature_from_q(q_lo, q_hi, y)
+    shapes = (np.shape(k_min), np.shape(k_max), np.shape(half_span))
+    shape = shapes[0] if shapes[0] == shapes[1] == shapes[2] else np.broadcast_shapes(*shapes)
+    k_min = np.array(_fit(k_min, shape))  # fresh arrays: edited in place below
+    k_max = np.array(_fit(k_max, shape))
+    infeasible = _fit(~feasible, shape)
+    any_infeasible = bool(infeasible.any())
+    if any_infeasible:
+        k_min[infeasible] = np.nan
+        k_max[infeasible] = np.nan
+    # limit codes: _FRICTION == 0, _END == 1, _NONE == 2
+    lim_min = np.array(_fit(~lo_friction, shape), dtype=np.int8)
+    lim_max = np.array(_fit(~hi_friction, shape), dtype=np.int8)
+    if clip_lo is not None:
+        lim_min[_fit(clip_lo, shape)] = _NONE
+        lim_max[_fit(clip_hi, shape)] = _NONE
+    if any_infeasible:
+        lim_min[infeasible] = _NONE
+        lim_max[infeasible] = _NONE
+    if depth is not None:
+        regime = np.array(lim_min | lim_max, dtype=np.int8)  # 0: both are friction edges
+        if clip_lo is not None:
+            regime[regime > _CONTACT] = _UNBOUNDED  # a "none" limit on a feasible bound
+        regime[k_min == k_max] = _SINGLE
+    else:
+        regime = np.full(shape, _UNCHECKED, dtype=np.int8)
+    if any_infeasible:
+        regime[infeasible] = _INFEASIBLE
+    return k_min, k_max, ~infeasible, regime, lim_min, lim_max, half_span
+
+
+#: Configurations evaluated per chunk: temporaries stay in cache, and no array of the
+#: full batch is allocated per intermediate step (allocation dominates elementwise work).
+CHUNK = 1 << 14
+
+
+def _chunked(
+    inputs: list[FloatArray | None], shape: tuple[int, ...]
+) -> tuple[NDArray[Any], ...]:
+    """Evaluate :func:`_bounds_core` over chunks of the flattened broadcast batch."""
+    size = int(np.prod(shape))
+    if size <= CHUNK:
+        outs = _bounds_core(*inputs)  # type: ignore[arg-type]
+        return tuple(_fit(o, shape) for o in outs)
+    flat = [
+        None if x is None else (x.reshape(()) if x.size == 1 else np.broadcast_to(x, shape).ravel())
+        for x in inputs
+    ]
+    dtypes = (np.float64, np.float64, np.bool_, np.int8, np.int8, np.int8, np.float64)
+    result = tuple(np.empty(size, dtype=t) for t in dtypes)
+    for start in range(0, size, CHUNK):
+        sl = slice(start, start + CHUNK)
+        part = [None if x is None else (x if x.ndim == 0 else x[sl]) for x in flat]
+        for out, value in zip(result, _bounds_core(*part), strict=True):  # type: ignore[arg-type]
+            out[sl] = value
+    return tuple(r.reshape(shape) for r in result)
 
 
 def compute_curvature_bounds(
@@ -203,11 +330,15 @@ def compute_curvature_bounds(
 
     Notes
     -----
-    Each of the four facets ``n`` of the contact wrench cone (two friction-cone
-    edges, two contact ends) turns into a half-plane
-    ``alpha v + beta omega >= 0`` of robot commands
-    (:func:`~motioncone.motion_cone.robot_half_planes`); the bounds are the
-    tightest of them. See ``docs/theory.md``.
+    Each of the four facets of the contact wrench cone (two friction-cone
+    edges, two contact ends), mapped through ``H^{-1}`` onto the nonholonomic
+    plane, is a half-plane of robot commands. In the plane's coordinate
+    ``q = omega / v_x`` they intersect in an interval that does not depend on
+    ``y_o`` (:func:`~motioncone.motion_cone.face_motion_cone_cut`); the
+    monotone map ``k = q / (1 + y_o q)`` (with ``v >= 0``) gives the bounds.
+    The tests check this against the half-planes of
+    :func:`~motioncone.motion_cone.robot_half_planes`, a linear program and
+    the ray-based construction. See ``docs/theory.md``.
 
     Examples
     --------
@@ -236,7 +367,9 @@ def compute_curvature_bounds(
     if (depth is None) != (width is None):
         given, missing = ("depth", "width") if width is None else ("width", "depth")
         raise ValueError(f"depth and width must be given together: got {given} but not {missing}")
-
+    # The cut of the motion cone by the nonholonomic plane is an interval of q = omega / v_x
+    # that does not depend on y_o (motion_cone.face_motion_cone_cut); y_o enters only the map
+    # from q to k = omega / v.
     if depth is None:
         for name, value in (("contact", contact), ("limit_surface", limit_surface)):
             if value is not None:
@@ -245,12 +378,7 @@ def compute_curvature_bounds(
                     f"{name}={value!r} without them"
                 )
         shape = broadcast_named(mu=mu_, d_ro=d, y_o=y)
-        # friction-edge facets only: alpha = mu, beta = -mu y_o -+ d_ro
-        alpha = np.stack(np.broadcast_arrays(mu_, mu_), axis=-1)
-        beta = np.stack(np.broadcast_arrays(-mu_ * y - d, -mu_ * y + d), axis=-1)
-        k_min, k_max, arg_min, arg_max = curvature_interval_from_half_planes(alpha, beta)
-        checked = np.zeros(shape, dtype=bool)
-        half_span = np.full(shape, np.nan)
+        inputs: list[FloatArray | None] = [mu_, d, y, None, None, None, None, None]
     else:
         dep = as_float_array("depth", depth, lower=0.0, strict=True, meaning="metres")
         wid = as_float_array("width", cast(ArrayLike, width), lower=0.0, strict=True,
@@ -260,42 +388,19 @@ def compute_curvature_bounds(
             y1, y2 = -0.5 * wid, 0.5 * wid
         else:
             y1, y2 = check_contact(contact, wid)
-        gamma = _limit_surface_gamma(limit_surface, dep, wid)
-        shape = broadcast_named(
-            mu=mu_, d_ro=d, y_o=y, depth=dep, width=wid, contact=y1, gamma=gamma
-        )
-        facets = face_wrench_cone_facets(mu_, dep, np.stack(np.broadcast_arrays(y1, y2), -1))
-        alpha, beta = robot_half_planes(facets, gamma, d, y)
-        k_min, k_max, arg_min, arg_max = curvature_interval_from_half_planes(alpha, beta)
-        checked = np.ones(shape, dtype=bool)
-        half_span = np.broadcast_to(closed_form_half_span(mu_, d, dep, gamma), shape)
-
-    k_min = np.broadcast_to(k_min, shape)
-    k_max = np.broadcast_to(k_max, shape)
-    feasible = k_min <= k_max
-    k_min = np.where(feasible, k_min, np.nan)
-    k_max = np.where(feasible, k_max, np.nan)
-    lim_min = np.where(feasible, _labels(np.broadcast_to(arg_min, shape)), "none")
-    lim_max = np.where(feasible, _labels(np.broadcast_to(arg_max, shape)), "none")
-
-    regime = np.where(
-        (lim_min == "friction_edge") & (lim_max == "friction_edge"),
-        "closed_form",
-        "contact_limited",
-    ).astype("<U16")
-    regime = np.where(np.isinf(k_min) | np.isinf(k_max), "unbounded", regime)
-    regime = np.where(k_min == k_max, "single_curvature", regime)
-    regime = np.where(checked, regime, "unchecked")
-    regime = np.where(feasible, regime, "infeasible")
-
+        rho = None if limit_surface is None else 1.0 / _limit_surface_gamma(limit_surface)
+        named = dict(mu=mu_, d_ro=d, y_o=y, depth=dep, width=wid, contact=y1)
+        shape = broadcast_named(**named, **({} if rho is None else {"limit_surface": rho}))
+        inputs = [mu_, d, y, dep, wid, y1, y2, rho]
+    k_min, k_max, feasible, regime, lim_min, lim_max, half_span = _chunked(inputs, shape)
     fields: dict[str, Any] = dict(
         k_min=k_min,
         k_max=k_max,
         feasible=feasible,
-        regime=regime,
-        k_min_limit=lim_min,
-        k_max_limit=lim_max,
-        contact_checked=checked,
+        regime_code=regime,
+        k_min_limit_code=lim_min,
+        k_max_limit_code=lim_max,
+        contact_checked=_fit(np.asarray(depth is not None), shape),
         closed_form_half_span=half_span,
     )
     return CurvatureBounds(**{k: scalar_or_array(np.asarray(v)) for k, v in fields.items()})

@@ -35,6 +35,7 @@ __all__ = [
     "gamma_from_points",
     "gamma_polygon",
     "gamma_rectangle",
+    "mean_radius_rectangle",
 ]
 
 
@@ -42,15 +43,57 @@ def _positive(name: str, value: ArrayLike) -> FloatArray:
     return as_float_array(name, value, lower=0.0, strict=True, meaning="metres")
 
 
-def gamma_rectangle(depth: ArrayLike, width: ArrayLike) -> FloatArray:
-    r"""``gamma`` of a uniform pressure over a ``depth x width`` rectangle.
+def mean_radius_rectangle(depth: ArrayLike, width: ArrayLike) -> FloatArray:
+    r"""Mean distance from the centre of a ``depth x width`` rectangle, ``1 / gamma``.
 
     With half-sides ``a = depth/2``, ``b = width/2`` and ``d = sqrt(a^2+b^2)``,
 
     .. math::
 
-        \gamma = \frac{6ab}{2abd + a^3\,\operatorname{asinh}(b/a)
-                  + b^3\,\operatorname{asinh}(a/b)} .
+        \bar r = \frac{2abd + a^3 \ln\frac{b+d}{a} + b^3 \ln\frac{a+d}{b}}{6ab}
+                = \frac{2abd + a^3\,\operatorname{asinh}(b/a)
+                  + b^3\,\operatorname{asinh}(a/b)}{6ab} .
+
+    Parameters
+    ----------
+    depth, width : array_like
+        Side lengths in metres, > 0, broadcasting together.
+
+    Returns
+    -------
+    numpy.ndarray
+        Mean radius in metres, broadcast shape.
+
+    Examples
+    --------
+    >>> bool(np.isclose(mean_radius_rectangle(1.0, 1.0), (np.sqrt(2) + np.arcsinh(1)) / 6))
+    True
+    """
+    a = 0.5 * _positive("depth", depth)
+    b = 0.5 * _positive("width", width)
+    broadcast_named(depth=a, width=b)
+    return _mean_radius_half_sides(a, b)
+
+
+def _mean_radius_half_sides(a: FloatArray, b: FloatArray) -> FloatArray:
+    """Mean radius from validated half-sides (the batched hot path: few temporaries)."""
+    a2, b2 = a * a, b * b
+    d = np.sqrt(a2 + b2)
+    ab = a * b
+    out = np.log((b + d) / a)
+    out *= a2 * a
+    t = np.log((a + d) / b)
+    t *= b2 * b
+    out += t
+    out += 2.0 * ab * d
+    out /= 6.0 * ab
+    return out
+
+
+def gamma_rectangle(depth: ArrayLike, width: ArrayLike) -> FloatArray:
+    """``gamma`` of a uniform pressure over a ``depth x width`` rectangle.
+
+    ``gamma = 1 / mean_radius_rectangle(depth, width)``.
 
     Parameters
     ----------
@@ -70,11 +113,7 @@ def gamma_rectangle(depth: ArrayLike, width: ArrayLike) -> FloatArray:
     >>> float(gamma_rectangle(1.0, 1.0) * (np.sqrt(2) + np.arcsinh(1)) / 6)
     1.0
     """
-    a = 0.5 * _positive("depth", depth)
-    b = 0.5 * _positive("width", width)
-    broadcast_named(depth=a, width=b)
-    d = np.hypot(a, b)
-    return 6.0 * a * b / (2.0 * a * b * d + a**3 * np.arcsinh(b / a) + b**3 * np.arcsinh(a / b))
+    return 1.0 / mean_radius_rectangle(depth, width)
 
 
 def gamma_disc(radius: ArrayLike) -> FloatArray:

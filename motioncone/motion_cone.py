@@ -28,6 +28,8 @@ Two independent routes are provided:
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 from numpy.typing import ArrayLike
 
@@ -41,6 +43,7 @@ from .polyhedral_cone import (
 )
 
 __all__ = [
+    "FaceMotionConeCut",
     "curvature_interval_from_half_planes",
     "curvature_interval_from_robot_rays",
     "nonholonomic_plane_normal",
@@ -48,6 +51,7 @@ __all__ = [
     "robot_command_from_twist",
     "robot_half_planes",
     "robot_motion_cone_rays",
+    "face_motion_cone_cut",
     "twist_from_robot_command",
 ]
 
@@ -376,3 +380,88 @@ def curvature_interval_from_half_planes(
     k_min = np.where(blocked, np.inf, k_min)
     k_max = np.where(blocked, -np.inf, k_max)
     return k_min, k_max, arg_min, arg_max
+
+
+class FaceMotionConeCut(NamedTuple):
+    """The motion cone of a face contact cut by the nonholonomic plane, in ``q = omega / v_x``.
+
+    Attributes
+    ----------
+    q_lo, q_hi : numpy.ndarray
+        The cut is ``{v_x > 0, q_lo <= omega / v_x <= q_hi}`` (empty if
+        ``q_lo > q_hi``).
+    lo_friction, hi_friction : numpy.ndarray of bool
+        True where that end is set by a friction-edge facet (ties included),
+        False where a contact-end facet sets it.
+    half_span : numpy.ndarray
+        The reach ``l* = mu (depth/2 + rho^2 / d_ro)`` of the friction edges.
+    """
+
+    q_lo: FloatArray
+    q_hi: FloatArray
+    lo_friction: np.ndarray
+    hi_friction: np.ndarray
+    half_span: FloatArray
+
+
+def face_motion_cone_cut(
+    mu: FloatArray,
+    d_ro: FloatArray,
+    depth: FloatArray,
+    mean_radius: FloatArray,
+    y_1: FloatArray,
+    y_2: FloatArray,
+) -> FaceMotionConeCut:
+    r"""Cut of a face contact's motion cone by the nonholonomic plane (batched, exact).
+
+    In the coordinates ``(v_x, omega)`` of the plane (``v_x = v - omega y_o``)
+    the four facets of the wrench cone, mapped through ``H^{-1} ∝ diag(1, 1,
+    \rho^2)`` (``\rho = 1/\gamma``), read
+
+    .. math::
+
+        \mu v_x \mp d_{ro}\,\omega \ge 0, \qquad
+        -y_2 v_x \le c\,\omega \le -y_1 v_x, \qquad c = \rho^2 + d_{ro}\,\text{depth}/2,
+
+    independent of ``y_o``; so the cut is the interval
+    ``max(-mu/d_ro, -y_2/c) <= omega/v_x <= min(mu/d_ro, -y_1/c)`` of
+    directions with ``v_x > 0``. Arguments must already be validated float
+    arrays that broadcast together.
+
+    Parameters
+    ----------
+    mu : numpy.ndarray
+        Friction coefficient.
+    d_ro : numpy.ndarray
+        x of the object centre in R.
+    depth : numpy.ndarray
+        Object extent along the push.
+    mean_radius : numpy.ndarray
+        ``rho = 1/gamma`` of the ellipsoidal limit surface.
+    y_1, y_2 : numpy.ndarray
+        Contact segment.
+
+    Returns
+    -------
+    FaceMotionConeCut
+        The interval of ``q`` and what sets each end.
+
+    Examples
+    --------
+    >>> cut = face_motion_cone_cut(*map(np.asarray, (0.2, 0.66, 0.32, 0.155, -0.24, 0.24)))
+    >>> round(float(cut.q_hi), 5), bool(cut.hi_friction)
+    (0.30303, True)
+    """
+    m = mu / d_ro
+    c = mean_radius * mean_radius
+    c += 0.5 * depth * d_ro
+    neg_c = -c
+    e_hi, e_lo = y_1 / neg_c, y_2 / neg_c
+    neg_m = -m
+    return FaceMotionConeCut(
+        q_lo=np.maximum(neg_m, e_lo),
+        q_hi=np.minimum(m, e_hi),
+        lo_friction=neg_m >= e_lo,
+        hi_friction=m <= e_hi,
+        half_span=m * c,
+    )

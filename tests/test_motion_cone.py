@@ -99,3 +99,39 @@ def test_curvature_interval_edge_cases():
     assert lo == -np.inf and hi == np.inf
     k_min, k_max, *_ = curvature_interval_from_half_planes([[-1.0, 1.0]], [[0.0, 1.0]])
     assert k_min[0] > k_max[0]  # beta == 0 > alpha blocks every forward motion
+
+
+def test_batched_cut_equals_the_facet_half_planes():
+    """compute_curvature_bounds (q-space cut) against the generic half-plane route."""
+    rng = np.random.default_rng(11)
+    n = 20000
+    mu = np.where(rng.random(n) < 0.1, 0.0, rng.uniform(0, 2, n))
+    d_ro = rng.uniform(0.05, 3, n)
+    y_o = np.where(rng.random(n) < 0.2, 0.0, rng.uniform(-3, 3, n))
+    depth, width = rng.uniform(0.05, 1, n), rng.uniform(0.05, 1, n)
+    c = np.sort(rng.uniform(-0.5, 0.5, (n, 2)) * width[:, None], axis=1)
+    point = rng.random(n) < 0.2
+    c[point, 1] = c[point, 0]
+    b = compute_curvature_bounds(mu, d_ro, y_o=y_o, depth=depth, width=width, contact=c)
+    facets = face_wrench_cone_facets(mu, depth, c)
+    alpha, beta = robot_half_planes(facets, gamma_rectangle(depth, width), d_ro, y_o)
+    k_min, k_max, arg_min, arg_max = curvature_interval_from_half_planes(alpha, beta)
+    feasible = k_min <= k_max
+    np.testing.assert_array_equal(b.feasible, feasible)
+    f = feasible
+    for got, want in ((b.k_min[f], k_min[f]), (b.k_max[f], k_max[f])):
+        inf = np.isinf(want)
+        np.testing.assert_array_equal(got[inf], want[inf])
+        np.testing.assert_allclose(got[~inf], want[~inf], rtol=1e-9, atol=1e-12)
+    # which facet sets each bound (ties aside)
+    friction = np.array(["friction_edge", "friction_edge", "contact_end", "contact_end"])
+    lim = np.where(arg_max >= 0, friction[arg_max], "none")
+    finite = f & np.isfinite(k_max)
+    other = np.where(arg_max < 2, np.min(np.where(beta[:, 2:] < 0, -alpha[:, 2:] / beta[:, 2:],
+                                                   np.inf), axis=1),
+                     np.min(np.where(beta[:, :2] < 0, -alpha[:, :2] / beta[:, :2], np.inf),
+                            axis=1))
+    with np.errstate(invalid="ignore"):  # inf - inf where no other facet bounds k
+        clear = finite & (np.abs(other - k_max) > 1e-9 * (1 + np.abs(k_max)))
+    np.testing.assert_array_equal(b.k_max_limit[clear], lim[clear])
+    assert clear.sum() > n / 2

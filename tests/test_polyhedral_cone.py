@@ -24,8 +24,8 @@ def random_pointed_rays(seed, m):
     axis = rng.normal(size=3)
     axis /= np.linalg.norm(axis)
     r = rng.normal(size=(m, 3))
-    r = r - np.outer(r @ axis, axis) * 0.0
-    return r + 2.5 * axis  # keep them in an open half-space
+    r = r - np.outer(r @ axis, axis)  # tangential part only
+    return r + 0.8 * axis  # all in the open half-space axis . x > 0: a pointed cone
 
 
 @given(st.integers(0, 10_000), st.integers(3, 12))

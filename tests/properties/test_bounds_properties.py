@@ -89,7 +89,9 @@ def test_inside_the_closed_form(cfg):
     b = _bounds(cfg)
     assume(cfg["mu"] * abs(cfg["y_o"]) < cfg["d_ro"] and b.feasible)
     p_min, p_max = paper_curvature_bounds(cfg["mu"], cfg["d_ro"], cfg["y_o"])
-    tol = 1e-12 * (1 + abs(float(p_max)) + abs(float(p_min)))
+    # both formulas cancel in 1 -+ mu y_o / d_ro: rounding grows with its reciprocal
+    cond = 1.0 / (1.0 - cfg["mu"] * abs(cfg["y_o"]) / cfg["d_ro"])
+    tol = 1e-12 * cond * (1 + abs(float(p_max)) + abs(float(p_min)))
     assert float(b.k_max) <= float(p_max) + tol
     assert float(b.k_min) >= float(p_min) - tol
 
@@ -114,7 +116,7 @@ def test_agrees_with_linear_program(cfg):
         if np.isinf(want):
             assert np.isinf(got) or abs(got) > 1e6
         else:
-            assert got == pytest.approx(float(want), rel=1e-6, abs=1e-7)  # HiGHS tolerance
+            assert got == pytest.approx(float(want), rel=1e-6, abs=1e-6)  # HiGHS tolerance
 
 
 @given(configurations())

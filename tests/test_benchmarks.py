@@ -1,0 +1,24 @@
+"""The benchmark scripts run (on tiny sizes; no timing is asserted in tests)."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+BENCH = Path(__file__).resolve().parents[1] / "benchmarks"
+
+
+@pytest.mark.parametrize(
+    "args",
+    [["bench_bounds.py", "--n", "3000", "--lp-sample", "5"], ["bench_symbolic.py"]],
+    ids=lambda a: a[0],
+)
+def test_benchmark_runs_and_agrees(args):
+    res = subprocess.run([sys.executable, str(BENCH / args[0]), *args[1:]],
+                         capture_output=True, text=True, timeout=600, cwd=BENCH.parent)
+    assert res.returncode == 0, res.stderr
+    if args[0] == "bench_bounds.py":
+        assert "agrees with (c) on the sample: True; with (d) everywhere: True" in res.stdout
+    else:
+        assert "(equal: True)" in res.stdout
