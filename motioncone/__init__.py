@@ -26,6 +26,12 @@ from .closed_form import (
     point_contact_curvature,
 )
 from .contact import contact_jacobian, edge_wrenches, face_contact_points, wrench_from_force
+from .exact_limit_surface import (
+    EllipsoidFit,
+    ExactLimitSurface,
+    exact_curvature_bounds,
+    rectangle_wrench_from_twist,
+)
 from .friction_cone import friction_cone_edges, friction_cone_facets, friction_half_angle
 from .limit_surface import (
     EllipsoidalLimitSurface,
@@ -33,6 +39,7 @@ from .limit_surface import (
     gamma_from_points,
     gamma_polygon,
     gamma_rectangle,
+    mean_radius_rectangle,
 )
 from .motion_cone import (
     curvature_interval_from_half_planes,
@@ -51,6 +58,8 @@ from .polyhedral_cone import (
     dual_cone,
     intersect_cone_with_plane,
 )
+from .pressure import PressureDistribution
+from .robust import RobustCurvatureBounds, compute_robust_curvature_bounds
 from .wrench_cone import (
     FACE_FACET_NAMES,
     face_wrench_cone_facets,
@@ -65,12 +74,17 @@ __all__ = [
     "LIMITS",
     "REGIMES",
     "CurvatureBounds",
+    "EllipsoidFit",
     "EllipsoidalLimitSurface",
+    "ExactLimitSurface",
     "PolyhedralCone",
+    "PressureDistribution",
+    "RobustCurvatureBounds",
     "__version__",
     "closed_form_half_span",
     "closed_form_is_valid",
     "compute_curvature_bounds",
+    "compute_robust_curvature_bounds",
     "cone_from_facets",
     "cone_from_rays",
     "contact_jacobian",
@@ -78,6 +92,7 @@ __all__ = [
     "curvature_interval_from_robot_rays",
     "dual_cone",
     "edge_wrenches",
+    "exact_curvature_bounds",
     "face_contact_points",
     "face_wrench_cone_facets",
     "face_wrench_cone_rays",
@@ -89,10 +104,12 @@ __all__ = [
     "gamma_polygon",
     "gamma_rectangle",
     "intersect_cone_with_plane",
+    "mean_radius_rectangle",
     "nonholonomic_plane_normal",
     "object_motion_cone",
     "paper_curvature_bounds",
     "point_contact_curvature",
+    "rectangle_wrench_from_twist",
     "robot_command_from_twist",
     "robot_half_planes",
     "robot_motion_cone_rays",

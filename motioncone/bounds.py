@@ -15,6 +15,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ._checks import FloatArray, as_float_array, broadcast_named, check_contact, scalar_or_array
+from .exact_limit_surface import ExactLimitSurface, exact_curvature_bounds
 from .limit_surface import EllipsoidalLimitSurface, _mean_radius_half_sides
 from .motion_cone import face_motion_cone_cut
 
@@ -151,9 +152,53 @@ def _limit_surface_gamma(limit_surface: object) -> FloatArray:
     if isinstance(limit_surface, EllipsoidalLimitSurface):
         return np.asarray(limit_surface.gamma)
     raise ValueError(
-        "limit_surface must be None (uniform pressure on the depth x width footprint) or an "
-        f"EllipsoidalLimitSurface, got {limit_surface!r}"
+        "limit_surface must be None (uniform pressure on the depth x width footprint), "
+        "'exact', an EllipsoidalLimitSurface or an ExactLimitSurface, "
+        f"got {limit_surface!r}"
     )
+
+
+def _is_exact(limit_surface: object) -> bool:
+    if isinstance(limit_surface, str):
+        if limit_surface != "exact":
+            _limit_surface_gamma(limit_surface)  # raises with the list of choices
+        return True
+    return isinstance(limit_surface, ExactLimitSurface)
+
+
+#: Configurations per chunk on the exact-limit-surface path (each is evaluated at
+#: a few hundred command angles).
+EXACT_CHUNK = 512
+
+
+def _exact_bounds(
+    shape: tuple[int, ...], mu: FloatArray, d: FloatArray, y: FloatArray, depth: FloatArray,
+    width: FloatArray, y1: FloatArray, y2: FloatArray, limit_surface: Any,
+) -> CurvatureBounds:
+    """Bounds under the exact limit surface, chunked over the flattened batch."""
+    flat = [np.broadcast_to(x, shape).ravel() for x in (mu, d, y, depth, width, y1, y2)]
+    size = int(np.prod(shape))
+    ls = None if isinstance(limit_surface, str) else limit_surface
+    out = [np.empty(size), np.empty(size), np.empty(size, bool), np.empty(size, np.int8),
+           np.empty(size, np.int8)]
+    for start in range(0, size, EXACT_CHUNK):
+        sl = slice(start, start + EXACT_CHUNK)
+        m, dd, yy, dep, wid, a, b = (x[sl] for x in flat)
+        res = exact_curvature_bounds(m, dd, yy, dep, a, b, ls, wid)
+        for o, r in zip(out, res, strict=True):
+            o[sl] = r
+    k_min, k_max, feasible, lim_min, lim_max = (o.reshape(shape) for o in out)
+    regime = np.array(lim_min | lim_max, dtype=np.int8)
+    regime[regime > _CONTACT] = _UNBOUNDED
+    regime[k_min == k_max] = _SINGLE
+    regime[~feasible] = _INFEASIBLE
+    fields: dict[str, Any] = dict(
+        k_min=k_min, k_max=k_max, feasible=feasible, regime_code=regime,
+        k_min_limit_code=lim_min, k_max_limit_code=lim_max,
+        contact_checked=np.ones(shape, dtype=bool),
+        closed_form_half_span=np.full(shape, np.nan),
+    )
+    return CurvatureBounds(**{k: scalar_or_array(np.asarray(v)) for k, v in fields.items()})
 
 
 def _fit(x: Any, shape: tuple[int, ...]) -> Any:
@@ -222,6 +267,8 @@ def _bounds_core(
     shape = shapes[0] if shapes[0] == shapes[1] == shapes[2] else np.broadcast_shapes(*shapes)
     k_min = np.array(_fit(k_min, shape))  # fresh arrays: edited in place below
     k_max = np.array(_fit(k_max, shape))
+    k_min += 0.0  # -0.0 (from 0 / -c) reads as 0.0
+    k_max += 0.0
     infeasible = _fit(~feasible, shape)
     any_infeasible = bool(infeasible.any())
     if any_infeasible:
@@ -283,7 +330,7 @@ def compute_curvature_bounds(
     depth: ArrayLike | None = None,
     width: ArrayLike | None = None,
     contact: ArrayLike | None = None,
-    limit_surface: EllipsoidalLimitSurface | None = None,
+    limit_surface: EllipsoidalLimitSurface | ExactLimitSurface | str | None = None,
 ) -> CurvatureBounds:
     """Curvature bounds ``k_min <= omega/v <= k_max`` of stable pushing.
 
@@ -312,9 +359,16 @@ def compute_curvature_bounds(
         Contact segment ``(y_1, y_2)`` on the face in the object frame,
         ``-width/2 <= y_1 <= y_2 <= width/2``; ``y_1 == y_2`` is a point
         contact. Default: the whole face.
-    limit_surface : EllipsoidalLimitSurface, optional
-        The object's limit surface; default: uniform pressure over the
-        ``depth x width`` footprint (:func:`~motioncone.gamma_rectangle`).
+    limit_surface : EllipsoidalLimitSurface, ExactLimitSurface or "exact", optional
+        The object's limit surface; default: the ellipsoid of a uniform
+        pressure over the ``depth x width`` footprint
+        (:func:`~motioncone.gamma_rectangle`). ``"exact"``: the exact limit
+        surface of that uniform pressure (closed form); an
+        :class:`~motioncone.ExactLimitSurface`: the exact surface of any
+        pressure distribution (one for all configurations). Under an exact
+        surface ``closed_form_half_span`` is NaN and ``regime ==
+        "closed_form"`` means "set by the friction edges" (the values then
+        differ from the paper's; see ``docs/limit_surfaces.md``).
 
     Returns
     -------
@@ -388,8 +442,11 @@ def compute_curvature_bounds(
             y1, y2 = -0.5 * wid, 0.5 * wid
         else:
             y1, y2 = check_contact(contact, wid)
-        rho = None if limit_surface is None else 1.0 / _limit_surface_gamma(limit_surface)
         named = dict(mu=mu_, d_ro=d, y_o=y, depth=dep, width=wid, contact=y1)
+        if _is_exact(limit_surface):
+            shape = broadcast_named(**named)
+            return _exact_bounds(shape, mu_, d, y, dep, wid, y1, y2, limit_surface)
+        rho = None if limit_surface is None else 1.0 / _limit_surface_gamma(limit_surface)
         shape = broadcast_named(**named, **({} if rho is None else {"limit_surface": rho}))
         inputs = [mu_, d, y, dep, wid, y1, y2, rho]
     k_min, k_max, feasible, regime, lim_min, lim_max, half_span = _chunked(inputs, shape)

@@ -1,0 +1,85 @@
+"""The error study: its table in the docs is recomputed, and its claims asserted."""
+
+import importlib.util
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from motioncone import (
+    PressureDistribution,
+    compute_curvature_bounds,
+    compute_robust_curvature_bounds,
+)
+
+ROOT = Path(__file__).resolve().parents[1]
+spec = importlib.util.spec_from_file_location("study", ROOT / "examples" /
+                                              "limit_surface_error_study.py")
+study = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(study)
+
+
+@pytest.fixture(scope="module")
+def rows():
+    return study.study_rows()
+
+
+def test_docs_table_is_current(rows):
+    page = (ROOT / "docs" / "limit_surfaces.md").read_text()
+    shown = re.search(r"<!-- error-study-table -->\n(.*?)\n<!-- /error-study-table -->", page,
+                      re.S).group(1)
+    assert shown.strip() == study.markdown_table(rows).strip()
+
+
+def test_claims(rows):
+    by = {(r["load"], r["depth"], r["angle"], r["d_ro"]): r for r in rows}
+    husky = by[("uniform", 0.32, 12, 0.66)]
+    assert 0.0 < study.overestimate(husky) < 0.5
+    uniform = [r for r in rows if r["load"] == "uniform" and r["depth"] == 0.32]
+    assert all(study.overestimate(r) >= -1e-9 for r in uniform)  # always on the unsafe side
+    assert max(study.overestimate(r) for r in uniform) > 5.0
+    front = by[("front-heavy 3:1", 0.32, 12, 0.66)]
+    assert front["exact_k_max"] < 0.30 < 0.32 < front["paper_k_max"]
+    left = by[("left-heavy 3:1", 0.32, 12, 0.66)]
+    assert abs(left["exact_k_min"]) > 1.05 * left["exact_k_max"]  # asymmetric interval
+
+
+def test_exact_bound_at_the_husky_setup_is_close_to_the_paper():
+    dist = PressureDistribution.uniform_rectangle_of(0.32, 0.48)
+    cfg = dist.configuration(0.66)
+    e = compute_curvature_bounds(np.tan(np.radians(12)), **cfg)
+    assert float(e.k_max) == pytest.approx(0.32206, rel=2e-3)
+
+
+def test_robust_bounds_equal_dense_sampling_of_the_box():
+    mu = np.tan(np.radians(12))
+    r = compute_robust_curvature_bounds((0.8 * mu, 1.2 * mu), 0.66, y_o=(-0.05, 0.08),
+                                        depth=0.32, width=0.48,
+                                        contact=((-0.24, -0.01), (0.02, 0.24)))
+    assert r.proven and r.feasible
+    rng = np.random.default_rng(1)
+    n = 20000
+    b = compute_curvature_bounds(rng.uniform(0.8 * mu, 1.2 * mu, n), 0.66,
+                                 y_o=rng.uniform(-0.05, 0.08, n), depth=0.32, width=0.48,
+                                 contact=np.c_[rng.uniform(-0.24, -0.01, n),
+                                               rng.uniform(0.02, 0.24, n)])
+    assert np.all(b.k_max >= r.k_max - 1e-12) and np.all(b.k_min <= r.k_min + 1e-12)
+    assert b.k_max.min() == pytest.approx(r.k_max, rel=0.02)  # the corner is nearly reached
+    # and the corner itself is attained
+    at = r.k_max_at
+    one = compute_curvature_bounds(at["mu"], 0.66, y_o=at["y_o"], depth=0.32, width=0.48,
+                                   contact=(at["y_1"], at["y_2"]))
+    assert float(one.k_max) == r.k_max
+
+
+def test_robust_exact_and_infeasible():
+    mu = np.tan(np.radians(12))
+    r = compute_robust_curvature_bounds((0.8 * mu, 1.2 * mu), 0.66, depth=0.32, width=0.48,
+                                        limit_surface="exact", samples=32)
+    assert not r.proven and r.feasible and r.k_max < 0.8 * mu / 0.66
+    bad = compute_robust_curvature_bounds(0.2, 0.66, depth=0.32, width=0.48,
+                                          contact=((0.1, 0.2), (0.2, 0.24)))
+    assert not bad.feasible and np.isnan(bad.k_max)
+    with pytest.raises(ValueError, match=r"mu must be a number or an interval"):
+        compute_robust_curvature_bounds((0.3, 0.1), 0.66, depth=0.32, width=0.48)

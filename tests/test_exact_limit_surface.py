@@ -1,0 +1,240 @@
+"""Exact limit surfaces: closed form against quadrature, physical invariants, bounds."""
+
+import numpy as np
+import pytest
+
+from motioncone import (
+    ExactLimitSurface,
+    PressureDistribution,
+    compute_curvature_bounds,
+    gamma_rectangle,
+    rectangle_wrench_from_twist,
+)
+
+RNG = np.random.default_rng(0)
+
+
+def _sampled_rectangle(depth, width, n):
+    """A uniform rectangle as plain midpoint samples (no closed-form flag)."""
+    p = PressureDistribution.uniform_rectangle_of(depth, width, resolution=n)
+    return PressureDistribution(p.points, p.weights, depth, width)
+
+
+def _twists(n, scale=0.2):
+    t = RNG.normal(size=(n, 3))
+    t[:, 2] /= scale
+    return t
+
+
+def test_rectangle_closed_form_matches_quadrature_at_rate_h2():
+    t = _twists(200)
+    exact = rectangle_wrench_from_twist(t, 0.16, 0.24)
+    errs = []
+    for n in (50, 100, 200):
+        q = ExactLimitSurface(_sampled_rectangle(0.32, 0.48, n)).wrench_from_twist(t)
+        errs.append(np.abs(q - exact).max())
+    assert errs[2] < 2e-4
+    assert errs[0] / errs[1] > 2.5 and errs[1] / errs[2] > 2.5  # ~h^2 (with a log)
+
+
+@pytest.mark.parametrize(
+    "dist",
+    [
+        PressureDistribution.uniform_rectangle_of(0.32, 0.48),
+        _sampled_rectangle(0.32, 0.48, 64),
+        PressureDistribution.uniform_disc(0.25),
+        PressureDistribution.uniform_polygon([(-0.2, -0.1), (0.2, -0.15), (0.1, 0.2), (-0.2, 0.1)]),
+        PressureDistribution.point_supports([(-0.1, -0.2), (-0.1, 0.2), (0.15, -0.2), (0.15, 0.2)],
+                                            [1, 1, 2, 2], depth=0.32, width=0.48),
+        PressureDistribution.from_density(lambda x, y: 1 + 3 * (x > 0), 0.32, 0.48),
+    ],
+    ids=["rect", "rect-samples", "disc", "polygon", "legs", "density"],
+)
+def test_physical_invariants(dist):
+    ls = ExactLimitSurface(dist, mu_g=0.5, normal_force=20.0)
+    scale = 10.0
+    # pure translation: the full friction force along the motion, no torque about the CoF
+    w = ls.wrench_from_twist([[1.0, 0, 0], [0, -2.0, 0]])
+    np.testing.assert_allclose(w, [[scale, 0, 0], [0, -scale, 0]], atol=1e-9 * scale)
+    # pure rotation about the CoF: torque = mu_g N x mean radius = mu_g N / gamma (the
+    # net force vanishes only for centrally symmetric supports)
+    w = ls.wrench_from_twist([0, 0, 3.0])
+    assert w[2] == pytest.approx(scale / ls.gamma, rel=1e-9)
+    pts = dist.points_O
+    mirrored = np.allclose(np.sort(pts, axis=0), np.sort(-pts, axis=0))
+    if mirrored and np.allclose(np.sort(dist.weights), np.sort(dist.weights[::-1])):
+        np.testing.assert_allclose(w[:2], 0.0, atol=1e-9 * scale)
+    # homogeneity, oddness, and maximum power dissipation: w(t).t >= w(t').t
+    t = _twists(300, dist.mean_radius)
+    wt = ls.wrench_from_twist(t)
+    np.testing.assert_allclose(ls.wrench_from_twist(2.5 * t), wt, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(ls.wrench_from_twist(-t), -wt, rtol=1e-9, atol=1e-12)
+    power = wt @ t.T  # power[i, j] = w(t_i) . t_j
+    assert np.all(np.diag(power)[None, :] >= power - 1e-9 * np.abs(power).max())
+    # inside the ball of radius mu_g N in force
+    assert np.all(np.hypot(wt[:, 0], wt[:, 1]) <= scale * (1 + 1e-12))
+
+
+def test_closed_form_and_gauss_branches_agree_across_the_switch():
+    # rotation centres from inside the box to 1e9 box sizes away, crossing the switch at 4
+    om = np.geomspace(1e-9, 1e2, 120)
+    t = np.c_[np.full(120, 1.0), np.full(120, 0.3), om]
+    w = rectangle_wrench_from_twist(t, 0.16, 0.24)
+    fine = ExactLimitSurface(_sampled_rectangle(0.32, 0.48, 400)).wrench_from_twist(t)
+    np.testing.assert_allclose(w, fine, atol=2e-5)  # the midpoint rule's own error
+    # no jump where the method changes (|omega| * 4 * (a + b) == |v|)
+    switch = np.hypot(1, 0.3) / (4 * 0.4)
+    pair = rectangle_wrench_from_twist([[1, 0.3, switch * (1 - 1e-9)],
+                                        [1, 0.3, switch * (1 + 1e-9)]], 0.16, 0.24)
+    np.testing.assert_allclose(pair[0], pair[1], atol=1e-12)
+    # the far-field torque tends to omega J / |v|, J = mean of (r . v_hat)^2 (first term
+    # of the expansion of v_hat in omega)
+    ux, uy = 1 / np.hypot(1, 0.3), 0.3 / np.hypot(1, 0.3)
+    j = (ux**2 * 0.16**2 + uy**2 * 0.24**2) / 3
+    np.testing.assert_allclose(w[:50, 2], om[:50] * j / np.hypot(1, 0.3), rtol=1e-6)
+
+
+def test_exact_bounds_match_brute_force_and_are_intervals():
+    for _ in range(12):
+        mu = RNG.uniform(0.05, 1.0)
+        d_ro, y_o = RNG.uniform(0.2, 1.5), RNG.uniform(-0.2, 0.2)
+        depth, width = RNG.uniform(0.1, 0.6), RNG.uniform(0.1, 0.6)
+        y1, y2 = np.sort(RNG.uniform(-0.5, 0.5, 2) * width)
+        b = compute_curvature_bounds(mu, d_ro, y_o=y_o, depth=depth, width=width,
+                                     contact=(y1, y2), limit_surface="exact")
+        psi = np.linspace(-np.pi / 2, np.pi / 2, 40001)
+        v, om = np.cos(psi), np.sin(psi)
+        t = np.c_[v - y_o * om, d_ro * om, om]
+        w = rectangle_wrench_from_twist(t, depth / 2, width / 2)
+        fx, fy, tau = w.T
+        a = depth / 2
+        ok = ((mu * fx - fy >= 0) & (mu * fx + fy >= 0) & (tau + a * fy + y1 * fx <= 0)
+              & (tau + a * fy + y2 * fx >= 0))
+        if not ok.any():
+            assert not b.feasible
+            continue
+        assert b.feasible
+        idx = np.flatnonzero(ok)
+        assert np.all(np.diff(idx) == 1), "the stable commands form one interval"
+        dpsi = psi[1] - psi[0]
+        lo, hi = np.arctan(float(b.k_min)), np.arctan(float(b.k_max))
+        assert psi[idx[0]] - dpsi <= lo <= psi[idx[0]] + 1e-12
+        assert psi[idx[-1]] - 1e-12 <= hi <= psi[idx[-1]] + dpsi
+
+
+def _sticks(k, mu, d_ro, y_o, depth, width, y1, y2):
+    """Direct check of one curvature against the wrench cone, under the exact surface."""
+    t = np.array([1.0 - y_o * k, d_ro * k, k])
+    fx, fy, tau = rectangle_wrench_from_twist(t, depth / 2, width / 2)
+    a = depth / 2
+    return (mu * fx - fy >= 0 and mu * fx + fy >= 0 and tau + a * fy + y1 * fx <= 0
+            and tau + a * fy + y2 * fx >= 0)
+
+
+def test_exact_bounds_are_located_to_1e6_relative():
+    for _ in range(30):
+        mu, d_ro, y_o = RNG.uniform(0.05, 1.0), RNG.uniform(0.2, 1.5), RNG.uniform(-0.2, 0.2)
+        depth, width = RNG.uniform(0.1, 0.6), RNG.uniform(0.1, 0.6)
+        y1, y2 = np.sort(RNG.uniform(-0.5, 0.5, 2) * width)
+        b = compute_curvature_bounds(mu, d_ro, y_o=y_o, depth=depth, width=width,
+                                     contact=(y1, y2), limit_surface="exact")
+        if not b.feasible:
+            continue
+        args = (mu, d_ro, y_o, depth, width, y1, y2)
+        for k, outward in ((float(b.k_max), 1.0), (float(b.k_min), -1.0)):
+            if not np.isfinite(k):
+                continue
+            step = 1e-6 * max(abs(k), 1e-3)
+            assert _sticks(k - outward * step, *args)
+            assert not _sticks(k + outward * step, *args)
+
+
+def test_flagged_rectangle_equals_the_exact_keyword_and_converges_from_samples():
+    mu, cfg = 0.3, dict(d_ro=0.66, depth=0.32, width=0.48, contact=(-0.03, 0.2))
+    kw = compute_curvature_bounds(mu, **cfg, limit_surface="exact")
+    obj = compute_curvature_bounds(
+        mu, **cfg, limit_surface=ExactLimitSurface(PressureDistribution.uniform_rectangle_of(0.32,
+                                                                                           0.48)))
+    assert float(kw.k_max) == float(obj.k_max) and float(kw.k_min) == float(obj.k_min)
+    errs = []
+    for n in (40, 80, 160):
+        s = compute_curvature_bounds(mu, **cfg,
+                                     limit_surface=ExactLimitSurface(_sampled_rectangle(0.32, 0.48,
+                                                                                        n)))
+        errs.append(max(abs(float(s.k_max) / float(kw.k_max) - 1),
+                        abs(float(s.k_min) / float(kw.k_min) - 1)))
+    assert errs[2] < 1e-3 and errs[2] < errs[0] / 3
+
+
+def test_exact_bounds_are_scale_free_in_mu_g_and_weight():
+    dist = PressureDistribution.uniform_disc(0.2)
+    a = compute_curvature_bounds(0.3, 0.66, depth=0.4, width=0.4, contact=(-0.05, 0.18),
+                                 limit_surface=ExactLimitSurface(dist))
+    b = compute_curvature_bounds(0.3, 0.66, depth=0.4, width=0.4, contact=(-0.05, 0.18),
+                                 limit_surface=ExactLimitSurface(dist, mu_g=0.2, normal_force=50))
+    assert float(a.k_max) == pytest.approx(float(b.k_max), rel=1e-12)
+    assert float(a.k_min) == pytest.approx(float(b.k_min), rel=1e-12)
+
+
+def test_exact_point_contact_and_symmetry():
+    e = compute_curvature_bounds(0.3, 0.66, depth=0.32, width=0.48, contact=(0.0, 0.0),
+                                 limit_surface="exact")
+    assert e.regime == "single_curvature" and abs(float(e.k_max)) < 1e-9
+    l1 = compute_curvature_bounds(0.3, 0.66, y_o=0.05, depth=0.32, width=0.48,
+                                  contact=(-0.1, 0.2), limit_surface="exact")
+    l2 = compute_curvature_bounds(0.3, 0.66, y_o=-0.05, depth=0.32, width=0.48,
+                                  contact=(-0.2, 0.1), limit_surface="exact")
+    assert float(l1.k_max) == pytest.approx(-float(l2.k_min), rel=1e-9)
+    assert float(l1.k_min) == pytest.approx(-float(l2.k_max), rel=1e-9)
+
+
+def test_exact_batches():
+    mu = np.array([0.1, 0.2, 0.4])
+    b = compute_curvature_bounds(mu[:, None], np.array([0.5, 1.0]), depth=0.32, width=0.48,
+                                 limit_surface="exact")
+    assert b.shape == (3, 2)
+    one = compute_curvature_bounds(0.2, 1.0, depth=0.32, width=0.48, limit_surface="exact")
+    assert float(one.k_max) == pytest.approx(float(b.k_max[1, 1]), rel=1e-12)
+    assert np.all(np.diff(b.k_max, axis=0) > 0)  # more friction, more curvature
+
+
+def test_off_centre_load_conversion():
+    legs = PressureDistribution.point_supports(
+        [(-0.12, -0.2), (-0.12, 0.2), (0.12, -0.2), (0.12, 0.2)], [1, 1, 1, 3],
+        depth=0.32, width=0.48)
+    cx, cy = legs.centre
+    assert cx > 0 and cy > 0
+    cfg = legs.configuration(0.66, 0.01)
+    assert cfg["d_ro"] == pytest.approx(0.66 + cx) and cfg["y_o"] == pytest.approx(0.01 + cy)
+    assert cfg["depth"] == pytest.approx(0.32 + 2 * cx)
+    np.testing.assert_allclose(cfg["contact"], [-0.24 - cy, 0.24 - cy])
+    b = compute_curvature_bounds(0.3, **cfg)
+    assert b.feasible
+    # the same physics, written in O by hand: face at -(0.16 + cx), points about the CoF
+    by_hand = ExactLimitSurface(PressureDistribution.point_supports(
+        legs.points_O, legs.weights, depth=0.32, width=0.48))
+    h = compute_curvature_bounds(0.3, 0.66 + cx, y_o=0.01 + cy, depth=0.32 + 2 * cx,
+                                 width=0.48 + 2 * cy, contact=(-0.24 - cy, 0.24 - cy),
+                                 limit_surface=by_hand)
+    assert float(h.k_max) == pytest.approx(float(b.k_max), rel=1e-12)
+
+
+def test_ellipsoid_fits():
+    ls = ExactLimitSurface(PressureDistribution.uniform_rectangle_of(0.32, 0.48))
+    paper, fitted = ls.fit_ellipsoid()
+    assert paper.gamma == pytest.approx(float(gamma_rectangle(0.32, 0.48)))
+    assert fitted.rms_error <= paper.rms_error
+    assert paper.max_error < 0.1 and fitted.rms_error < 0.05
+
+
+def test_bad_inputs():
+    with pytest.raises(ValueError, match="limit_surface must be None .*'exact'.*got 'exakt'"):
+        compute_curvature_bounds(0.2, 0.66, depth=0.32, width=0.48, limit_surface="exakt")
+    with pytest.raises(ValueError, match="t_O must be a non-zero twist"):
+        rectangle_wrench_from_twist([0, 0, 0], 0.1, 0.1)
+    with pytest.raises(ValueError, match="resolution must be a positive integer"):
+        PressureDistribution.uniform_disc(0.2, resolution=0)
+    with pytest.raises(ValueError, match="pressure must be a PressureDistribution"):
+        ExactLimitSurface("rectangle")
+    with pytest.raises(ValueError, match="weights must not all be zero"):
+        PressureDistribution.point_supports([(0, 0)], [0], depth=1, width=1)
