@@ -18,6 +18,7 @@ Examples
 
 from __future__ import annotations
 
+from . import sim
 from .bounds import LIMITS, REGIMES, CurvatureBounds, compute_curvature_bounds
 from .closed_form import (
     closed_form_half_span,
@@ -113,6 +114,7 @@ __all__ = [
     "robot_command_from_twist",
     "robot_half_planes",
     "robot_motion_cone_rays",
+    "sim",
     "twist_from_robot_command",
     "wrench_cone_from_contacts",
     "wrench_from_force",

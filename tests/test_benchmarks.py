@@ -12,7 +12,7 @@ BENCH = Path(__file__).resolve().parents[1] / "benchmarks"
 @pytest.mark.parametrize(
     "args",
     [["bench_bounds.py", "--n", "3000", "--lp-sample", "5"], ["bench_symbolic.py"],
-     ["bench_exact.py", "--n", "50"]],
+     ["bench_exact.py", "--n", "50"], ["bench_sim.py", "--arcs", "20"]],
     ids=lambda a: a[0],
 )
 def test_benchmark_runs_and_agrees(args):
@@ -23,5 +23,7 @@ def test_benchmark_runs_and_agrees(args):
         assert "agrees with (c) on the sample: True; with (d) everywhere: True" in res.stdout
     elif args[0] == "bench_symbolic.py":
         assert "(equal: True)" in res.stdout
-    else:
+    elif args[0] == "bench_exact.py":
         assert "batch of 50 configurations" in res.stdout
+    else:
+        assert "batch equals loop: True" in res.stdout

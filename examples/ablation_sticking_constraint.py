@@ -1,0 +1,61 @@
+"""Ablation: pushing to a goal with and without the sticking-contact constraint.
+
+Run: python examples/ablation_sticking_constraint.py
+
+A pure-pursuit controller steers the robot towards a goal for the box. Without the
+constraint it commands whatever curvature it likes and the box slides along the bumper
+(and eventually off it); with the constraint the curvature is clipped to
+[k_min, k_max] and the box stays put on the bumper (the paper's Fig. "without the sticking
+contact constraint").
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from motioncone import compute_curvature_bounds
+from motioncone.sim import MODES, simulate_push
+
+MU = float(np.tan(np.radians(12.0)))
+BOX = dict(mu=MU, d_ro=0.66, depth=0.32, width=0.48)
+GOALS = np.array([[3.5, 1.0], [2.0, 1.5], [1.5, -2.0]])  # box goals in the world, metres
+
+
+def controller(goals: np.ndarray, constrained: bool):
+    bounds = compute_curvature_bounds(**BOX)
+
+    def command(t, robot, obj):
+        # the goal seen from the robot; the arc whose circle carries the box (a rigid
+        # point d_ro ahead) through it: centre (0, 1/k) with |goal - c| = |box - c|
+        dx, dy = goals[:, 0] - robot[:, 0], goals[:, 1] - robot[:, 1]
+        c, s = np.cos(robot[:, 2]), np.sin(robot[:, 2])
+        gx, gy = c * dx + s * dy, -s * dx + c * dy
+        k = 2.0 * gy / np.maximum(gx**2 + gy**2 - BOX["d_ro"] ** 2, 1e-6)
+        if constrained:
+            k = np.clip(k, bounds.k_min, bounds.k_max)
+        near = np.hypot(goals[:, 0] - obj[:, 0], goals[:, 1] - obj[:, 1]) < 0.05
+        v = np.where(near, 0.0, 0.1)
+        return v, k * v
+
+    return command
+
+
+def main() -> None:
+    n = len(GOALS)
+    results = {}
+    for constrained in (False, True):
+        tr = simulate_push(np.zeros(n), np.zeros(n), duration=40.0, dt=0.02,
+                           controller=controller(GOALS, constrained), **BOX)
+        results[constrained] = tr
+        label = "with" if constrained else "without"
+        for i, g in enumerate(GOALS):
+            modes = set(np.array(MODES)[tr.mode[i]].tolist())
+            miss = np.hypot(*(tr.object_W[i, -1, :2] - g))
+            print(f"{label:7s} constraint, goal {g}: slid {tr.slid_distance[i] * 100:6.2f} cm, "
+                  f"box {miss:.2f} m from goal, modes {sorted(modes)}")
+    assert np.all(results[True].slid_distance < 1e-9)
+    assert np.any(results[False].slid_distance > 0.05)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,160 @@
+"""The quasi-static simulator against the curvature bounds and against itself."""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from motioncone import compute_curvature_bounds
+from motioncone.sim import MODES, simulate_push, slid_distance
+
+MU = float(np.tan(np.radians(12.0)))
+HUSKY = dict(mu=MU, d_ro=0.66, depth=0.32, width=0.48)
+finite = dict(allow_nan=False, allow_infinity=False)
+
+
+@st.composite
+def pushes(draw):
+    mu = draw(st.floats(0.05, 1.0, **finite))
+    d_ro = draw(st.floats(0.3, 1.5, **finite))
+    depth = draw(st.floats(0.1, 0.6, **finite))
+    width = draw(st.floats(0.1, 0.8, **finite))
+    y_o = draw(st.floats(-0.2, 0.2, **finite))
+    half = width / 2
+    kind = draw(st.sampled_from(["face", "segment", "point"]))
+    if kind == "face":
+        contact = None
+    elif kind == "point":
+        yc = draw(st.floats(-half, half, **finite))
+        contact = (yc, yc)
+    else:
+        a, b = sorted(draw(st.lists(st.floats(-half, half, **finite), min_size=2, max_size=2)))
+        contact = (a, b)
+    return dict(mu=mu, d_ro=d_ro, depth=depth, width=width, y_o=y_o, contact=contact)
+
+
+def _bounds(cfg):
+    return compute_curvature_bounds(cfg["mu"], cfg["d_ro"], y_o=cfg["y_o"], depth=cfg["depth"],
+                                    width=cfg["width"], contact=cfg["contact"])
+
+
+@given(pushes(), st.floats(0.0, 1.0, **finite))
+@settings(max_examples=60, deadline=None)
+def test_inside_the_bounds_the_object_sticks(cfg, u):
+    b = _bounds(cfg)
+    if not b.feasible or not np.isfinite(b.k_min) or not np.isfinite(b.k_max):
+        return
+    k = float(b.k_min) + u * (float(b.k_max) - float(b.k_min))
+    tr = simulate_push(0.1, 0.1 * k, duration=2.0, **cfg)
+    assert tr.slid_distance < 1e-9
+    assert np.abs(tr.object_R[..., 2]).max() < 1e-9
+    assert set(tr.mode_names.tolist()) == {"stick"}
+
+
+@given(pushes(), st.floats(0.02, 0.5, **finite), st.booleans())
+@settings(max_examples=60, deadline=None)
+def test_outside_the_bounds_it_slides_the_way_the_mechanics_says(cfg, excess, above):
+    b = _bounds(cfg)
+    if not b.feasible:
+        k = 0.0
+    elif above:
+        if not np.isfinite(b.k_max):
+            return
+        k = float(b.k_max) + excess * (1 + abs(float(b.k_max)))
+    else:
+        if not np.isfinite(b.k_min):
+            return
+        k = float(b.k_min) - excess * (1 + abs(float(b.k_min)))
+    tr = simulate_push(0.1, 0.1 * k, duration=1.0, **cfg)
+    first = MODES[tr.mode[0]]
+    assert first != "stick"
+    assert tr.slid_distance > 1e-6 or np.abs(tr.object_R[-1, 2]) > 1e-6
+    if not b.feasible:
+        return
+    limit = b.k_max_limit if above else b.k_min_limit
+    side = "right" if above else "left"  # the object slips outwards of the turn
+    if limit == "friction_edge":
+        assert first in (f"slide_{side}", f"pivot_slide_{side}")
+        # with a face contact, while the contact ends still hold (friction alone would
+        # allow k: mu -> infinity), the whole face slides without pivoting
+        ends = compute_curvature_bounds(1e6, cfg["d_ro"], y_o=cfg["y_o"], depth=cfg["depth"],
+                                        width=cfg["width"], contact=cfg["contact"])
+        within_ends = float(ends.k_min) < k < float(ends.k_max)
+        if within_ends and cfg["contact"] is None:
+            assert first == f"slide_{side}"
+    elif limit == "contact_end":
+        assert first.startswith("pivot")
+
+
+def test_step_size_convergence():
+    out = []
+    for dt in (0.02, 0.01, 0.005):
+        out.append(slid_distance([0.4, -0.2, 0.0], dt=dt, contact=(0.0, 0.0), **HUSKY))
+    out = np.array(out)
+    d1, d2 = np.abs(out[0] - out[1]), np.abs(out[1] - out[2])
+    assert np.all(d2 < 1e-3)  # dt = 0.01 is converged to a millimetre
+    assert np.all(d2 <= 0.6 * d1 + 1e-12)  # first order: the error halves with dt
+
+
+def test_sensitivity_claim_of_the_paper():
+    k_prime = float(compute_curvature_bounds(MU, 0.66, depth=0.32, width=0.48).k_max)
+    s = slid_distance(np.array([0.8, 1.0, 1.2]) * k_prime, **HUSKY)
+    assert s[0] < 1e-12 and s[1] < 1e-12
+    assert 0.0 < s[2] < 0.05  # the paper: within 0.05 m at +20 %
+
+
+def test_robot_follows_its_arc_and_a_stuck_object_rides_along():
+    v, w, T = 0.1, 0.02, 4.0  # k = 0.2, inside the Husky bounds
+    tr = simulate_push(v, w, duration=T, **HUSKY)
+    x, y, th = tr.robot_W[-1]
+    np.testing.assert_allclose([x, y, th], [v / w * np.sin(w * T), v / w * (1 - np.cos(w * T)),
+                                            w * T], atol=1e-12)
+    # stuck: the object's world pose is the robot's composed with the initial offset
+    ox = x + np.cos(th) * 0.66
+    oy = y + np.sin(th) * 0.66
+    np.testing.assert_allclose(tr.object_W[-1], [ox, oy, th], atol=1e-12)
+
+
+def test_batch_equals_loop():
+    k = np.array([[-0.5, 0.1], [0.35, 0.0]])
+    s = slid_distance(k, contact=(-0.2, 0.05), duration=1.0, **HUSKY)
+    assert s.shape == (2, 2)
+    for i in np.ndindex(2, 2):
+        one = slid_distance(k[i], contact=(-0.2, 0.05), duration=1.0, **HUSKY)
+        assert float(one) == pytest.approx(float(s[i]), rel=1e-12, abs=1e-15)
+
+
+def test_controller_is_called_with_poses():
+    calls = []
+
+    def ctrl(t, robot, obj):
+        calls.append(t)
+        assert robot.shape == (3, 3) and obj.shape == (3, 3)
+        return np.full(3, 0.1), np.array([0.0, 0.01, -0.01])
+
+    tr = simulate_push(np.zeros(3), np.zeros(3), duration=0.5, controller=ctrl, **HUSKY)
+    assert len(calls) == 50 and tr.slid_distance.max() < 1e-12
+    assert tr.robot_W[1, -1, 2] > 0 > tr.robot_W[2, -1, 2]
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        (dict(duration=-1.0), "duration must be finite and > 0.0"),
+        (dict(duration=np.inf), "duration must be finite"),
+        (dict(duration=1.0, dt=0.0), "dt must be finite and > 0.0"),
+        (dict(duration=1.0, dt=2.0), "dt must not exceed duration"),
+        (dict(duration=1.0, gap=0.01), "gap must be 0: the object has to touch the bumper"),
+        (dict(duration=1.0, contact=(0.1, 0.3)), "contact must lie on the pushed face"),
+    ],
+)
+def test_bad_input(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        simulate_push(0.1, 0.0, **HUSKY, **kwargs)
+
+
+def test_bad_speed():
+    with pytest.raises(ValueError, match="speed must be finite"):
+        slid_distance(0.1, speed=np.nan, **HUSKY)
+    with pytest.raises(ValueError, match="v must be finite"):
+        simulate_push(np.inf, 0.0, duration=1.0, **HUSKY)
