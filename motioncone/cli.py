@@ -58,7 +58,8 @@ def build_parser() -> argparse.ArgumentParser:
             "Husky case (theta_mu = 12 deg, d_ro = 0.66 m, box 0.32 x 0.48 m, full-face "
             "contact)."
         ),
-        epilog="Exit codes: 0 success (also when no motion sticks), 2 bad options or values.",
+        epilog="Exit codes: 0 success (also when no motion sticks), 2 bad options or values "
+               "(or a --plot file that cannot be written).",
     )
     fr = b.add_mutually_exclusive_group()
     fr.add_argument("--mu", type=float, help="pusher-object friction coefficient tan(theta_mu)")
@@ -81,6 +82,9 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--closed-form-only", action="store_true",
                    help="ignore depth/width/contact: the paper's closed form only")
     b.add_argument("--json", action="store_true", help="print the result as JSON")
+    b.add_argument("--plot", metavar="FILE",
+                   help="also write the motion-cone construction figure (panels a-e) to FILE "
+                        "(format from the extension: .png, .pdf, .svg)")
     return parser
 
 
@@ -204,7 +208,27 @@ def main(argv: Sequence[str] | None = None) -> int:
                           for k, v in report.items()}, indent=2))
     else:
         _print_table(report)
+    if args.plot:
+        try:
+            _write_plot(args, report)
+        except (OSError, ValueError) as exc:
+            print(f"motioncone: error: cannot write --plot {args.plot}: {exc}", file=sys.stderr)
+            return 2
+        if not args.json:
+            print(f"wrote {args.plot}")
     return 0
+
+
+def _write_plot(args: argparse.Namespace, report: dict[str, Any]) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from .plot import plot_construction
+
+    fig = plot_construction(report["mu"], args.d_ro, y_o=args.y_o, depth=args.depth,
+                            width=args.width,
+                            contact=None if args.contact is None else tuple(args.contact))
+    fig.savefig(args.plot, dpi=110)
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -80,3 +80,24 @@ def test_help(capsys):
     assert exc.value.code == 0
     out = capsys.readouterr().out
     assert "--friction-angle" in out and "Exit codes" in out
+
+
+def test_plot_writes_the_construction_figure(tmp_path, capsys):
+    out = tmp_path / "cone.png"
+    assert main(["bounds", "--plot", str(out)]) == 0
+    data = out.read_bytes()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 20_000
+    assert f"wrote {out}" in capsys.readouterr().out
+
+
+def test_plot_to_a_bad_path_exits_2(tmp_path, capsys):
+    assert main(["bounds", "--plot", str(tmp_path / "missing" / "x.png")]) == 2
+    assert "cannot write --plot" in capsys.readouterr().err
+
+
+def test_top_level_help_lists_the_subcommand(capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["--help"])
+    assert exc.value.code == 0
+    out = capsys.readouterr().out
+    assert "bounds" in out and "Exit codes" in out

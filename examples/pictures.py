@@ -1,0 +1,55 @@
+"""The pictures of motioncone.plot for the paper's Husky case.
+
+Run: python examples/pictures.py [--out DIR]
+
+Writes the scene, the motion-cone construction (panels a-e), the robot's wedge, the map of
+k' over (mu, d_ro) with the closed form's validity boundary, and the stable arcs for several
+curvature limits.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import numpy as np  # noqa: E402
+
+from motioncone import compute_curvature_bounds  # noqa: E402
+from motioncone.plot import (  # noqa: E402
+    plot_construction,
+    plot_curvature_map,
+    plot_robot_cone,
+    plot_scene,
+    plot_stable_arcs,
+)
+
+MU = float(np.tan(np.radians(12.0)))
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--out", default=".", help="directory for the PNG files")
+    out = Path(p.parse_args().out)
+    out.mkdir(parents=True, exist_ok=True)
+    figs = {
+        "scene": plot_scene(MU, 0.66, depth=0.32, width=0.48, contact=(-0.2, 0.24)).figure,
+        "construction": plot_construction(MU, 0.66, depth=0.32, width=0.48),
+        "robot_cone": plot_robot_cone(compute_curvature_bounds(MU, 0.66, depth=0.32,
+                                                               width=0.48)).figure,
+        "curvature_map": plot_curvature_map(np.linspace(0.05, 1.0, 60), np.linspace(0.2, 2.0, 50),
+                                            depth=0.32, width=0.48, contact=(-0.1, 0.24)).figure,
+        "stable_arcs": plot_stable_arcs([0.2, 0.32, 0.6, 1.2], (2.5, 1.5), mu=1.0, d_ro=0.66,
+                                        depth=0.32, width=0.48, duration=40.0).figure,
+    }
+    for name, fig in figs.items():
+        path = out / f"{name}.png"
+        fig.savefig(path, dpi=100)
+        print(f"wrote {path}")
+
+
+if __name__ == "__main__":
+    main()
