@@ -148,6 +148,29 @@ class CurvatureBounds:
         return np.asarray(ok)
 
 
+def _regime_codes(
+    lim_min: NDArray[np.int8], lim_max: NDArray[np.int8], k_min: FloatArray,
+    k_max: FloatArray, infeasible: NDArray[np.bool_] | None, clipped: bool = True,
+) -> NDArray[np.int8]:
+    """Regime code from the limit codes (_FRICTION 0, _END 1, _NONE 2) of both bounds."""
+    regime = np.array(lim_min | lim_max, dtype=np.int8)  # 0: both are friction edges
+    if clipped:
+        regime[regime > _CONTACT] = _UNBOUNDED  # a "none" limit on a feasible bound
+    regime[k_min == k_max] = _SINGLE
+    if infeasible is not None:
+        regime[infeasible] = _INFEASIBLE
+    return regime
+
+
+def _result(
+    k_min: Any, k_max: Any, feasible: Any, regime: Any, lim_min: Any, lim_max: Any,
+    checked: Any, half_span: Any,
+) -> CurvatureBounds:
+    """A CurvatureBounds with NumPy scalars for 0-d fields."""
+    fields = (k_min, k_max, feasible, regime, lim_min, lim_max, checked, half_span)
+    return CurvatureBounds(*(scalar_or_array(np.asarray(v)) for v in fields))
+
+
 def _limit_surface_gamma(limit_surface: object) -> FloatArray:
     if isinstance(limit_surface, EllipsoidalLimitSurface):
         return np.asarray(limit_surface.gamma)
@@ -188,22 +211,14 @@ def _exact_bounds(
         for o, r in zip(out, res, strict=True):
             o[sl] = r
     k_min, k_max, feasible, lim_min, lim_max = (o.reshape(shape) for o in out)
-    regime = np.array(lim_min | lim_max, dtype=np.int8)
-    regime[regime > _CONTACT] = _UNBOUNDED
-    regime[k_min == k_max] = _SINGLE
-    regime[~feasible] = _INFEASIBLE
-    fields: dict[str, Any] = dict(
-        k_min=k_min, k_max=k_max, feasible=feasible, regime_code=regime,
-        k_min_limit_code=lim_min, k_max_limit_code=lim_max,
-        contact_checked=np.ones(shape, dtype=bool),
-        closed_form_half_span=np.full(shape, np.nan),
-    )
-    return CurvatureBounds(**{k: scalar_or_array(np.asarray(v)) for k, v in fields.items()})
+    regime = _regime_codes(lim_min, lim_max, k_min, k_max, ~feasible)
+    return _result(k_min, k_max, feasible, regime, lim_min, lim_max, np.ones(shape, dtype=bool),
+                   np.full(shape, np.nan))
 
 
 def _fit(x: Any, shape: tuple[int, ...]) -> Any:
     """``x`` broadcast to ``shape`` (itself when it already has it: broadcast_to is slow)."""
-    return x if np.shape(x) == shape else np.broadcast_to(x, shape)
+    return x if getattr(x, "shape", None) == shape else np.broadcast_to(x, shape)
 
 
 def _curvature_from_q(
@@ -283,15 +298,13 @@ def _bounds_core(
     if any_infeasible:
         lim_min[infeasible] = _NONE
         lim_max[infeasible] = _NONE
+    mask = infeasible if any_infeasible else None
     if depth is not None:
-        regime = np.array(lim_min | lim_max, dtype=np.int8)  # 0: both are friction edges
-        if clip_lo is not None:
-            regime[regime > _CONTACT] = _UNBOUNDED  # a "none" limit on a feasible bound
-        regime[k_min == k_max] = _SINGLE
+        regime = _regime_codes(lim_min, lim_max, k_min, k_max, mask, clip_lo is not None)
     else:
         regime = np.full(shape, _UNCHECKED, dtype=np.int8)
-    if any_infeasible:
-        regime[infeasible] = _INFEASIBLE
+        if mask is not None:  # pragma: no cover - the friction edges alone always admit k
+            regime[mask] = _INFEASIBLE
     return k_min, k_max, ~infeasible, regime, lim_min, lim_max, half_span
 
 
@@ -306,8 +319,8 @@ def _chunked(
     """Evaluate :func:`_bounds_core` over chunks of the flattened broadcast batch."""
     size = int(np.prod(shape))
     if size <= CHUNK:
-        outs = _bounds_core(*inputs)  # type: ignore[arg-type]
-        return tuple(_fit(o, shape) for o in outs)
+        *outs, half_span = _bounds_core(*inputs)  # type: ignore[arg-type]
+        return (*(_fit(o, shape) for o in outs), _fit(np.asarray(half_span), shape))
     flat = [
         None if x is None else (x.reshape(()) if x.size == 1 else np.broadcast_to(x, shape).ravel())
         for x in inputs
@@ -450,14 +463,5 @@ def compute_curvature_bounds(
         shape = broadcast_named(**named, **({} if rho is None else {"limit_surface": rho}))
         inputs = [mu_, d, y, dep, wid, y1, y2, rho]
     k_min, k_max, feasible, regime, lim_min, lim_max, half_span = _chunked(inputs, shape)
-    fields: dict[str, Any] = dict(
-        k_min=k_min,
-        k_max=k_max,
-        feasible=feasible,
-        regime_code=regime,
-        k_min_limit_code=lim_min,
-        k_max_limit_code=lim_max,
-        contact_checked=_fit(np.asarray(depth is not None), shape),
-        closed_form_half_span=half_span,
-    )
-    return CurvatureBounds(**{k: scalar_or_array(np.asarray(v)) for k, v in fields.items()})
+    return _result(k_min, k_max, feasible, regime, lim_min, lim_max,
+                   _fit(np.asarray(depth is not None), shape), half_span)
