@@ -108,10 +108,33 @@ def markdown_table(rows: list[dict]) -> str:
     return "\n".join(lines)
 
 
+def fit_table() -> str:
+    """The paper's ellipsoid and a least-squares one against each exact limit surface."""
+    from motioncone import ExactLimitSurface
+
+    lines = [
+        "| load (0.32 x 0.48 m box) | paper's gamma | its RMS / max error | fitted gamma "
+        "| fitted force scale | its RMS / max error |",
+        "| --- | --- | --- | --- | --- | --- |",
+    ]
+    for name, dist in loads(0.32, 0.48).items():
+        paper, fitted = ExactLimitSurface(dist).fit_ellipsoid()
+        lines.append(
+            f"| {name} | {paper.gamma:.3f} 1/m | {paper.rms_error * 100:.2f} % / "
+            f"{paper.max_error * 100:.2f} % | {fitted.gamma:.3f} 1/m | {fitted.force_scale:.3f} "
+            f"| {fitted.rms_error * 100:.2f} % / {fitted.max_error * 100:.2f} % |"
+        )
+    return "\n".join(lines)
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--markdown", action="store_true", help="print only the summary table")
+    p.add_argument("--fits", action="store_true", help="print only the ellipsoid-fit table")
     args = p.parse_args()
+    if args.fits:
+        print(fit_table())
+        return
     rows = study_rows()
     table = markdown_table(rows)
     if args.markdown:
@@ -122,6 +145,7 @@ def main() -> None:
     uniform = [overestimate(r) for r in rows if r["load"] == "uniform"]
     print(f"uniform pressure: the closed form overestimates by {min(uniform):.3f} % "
           f"to {max(uniform):.2f} %")
+    print(fit_table())
 
 
 if __name__ == "__main__":

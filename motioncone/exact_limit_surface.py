@@ -348,7 +348,10 @@ def exact_curvature_bounds(
         0 friction edge, 1 contact end, 2 none.
     """
     m_cfg = mu.shape[0]
-    col = lambda x: np.asarray(x, float)[:, None]  # noqa: E731
+
+    def col(x: Any) -> FloatArray:
+        return np.asarray(x, float)[:, None]
+
     mu_c, d_c, y_c, a_c = col(mu), col(d_ro), col(y_o), col(0.5 * depth)
     y1_c, y2_c = col(y_1), col(y_2)
     point = y1_c == y2_c

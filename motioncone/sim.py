@@ -136,13 +136,15 @@ def _solve_modes(
     tau = np.stack([-n[:, 1], n[:, 0]], axis=-1)
     hdiag = np.stack([np.ones(b_sz), np.ones(b_sz), g2], axis=-1)  # H up to scale
 
-    def wrench_cols(p: FloatArray, d: FloatArray) -> FloatArray:
-        """Wrench (B, 3) of a unit force along d (B, 2) at p (B, 2)."""
+    def rows(p: FloatArray, d: FloatArray) -> FloatArray:
+        """``(d, p x d)`` (B, 3) for a direction d at p.
+
+        It is the wrench of a unit force along d at p, and equally the row whose
+        product with a twist is the velocity component ``d . v(p)``.
+        """
         return np.stack([d[:, 0], d[:, 1], p[:, 0] * d[:, 1] - p[:, 1] * d[:, 0]], axis=-1)
 
-    def rows(p: FloatArray, d: FloatArray) -> FloatArray:
-        """Row (B, 3) giving d . v(p) of a twist."""
-        return np.stack([d[:, 0], d[:, 1], p[:, 0] * d[:, 1] - p[:, 1] * d[:, 0]], axis=-1)
+    wrench_cols = rows
 
     best_mode = np.full(b_sz, _SEP, dtype=np.int8)
     best_rel = -t_rob.copy()  # separated: the object stops

@@ -83,3 +83,9 @@ def test_robust_exact_and_infeasible():
     assert not bad.feasible and np.isnan(bad.k_max)
     with pytest.raises(ValueError, match=r"mu must be a number or an interval"):
         compute_robust_curvature_bounds((0.3, 0.1), 0.66, depth=0.32, width=0.48)
+
+
+def test_docs_fit_table_is_current():
+    page = (ROOT / "docs" / "limit_surfaces.md").read_text()
+    shown = re.search(r"<!-- fit-table -->\n(.*?)\n<!-- /fit-table -->", page, re.S).group(1)
+    assert shown.strip() == study.fit_table().strip()
