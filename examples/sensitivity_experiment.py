@@ -35,6 +35,9 @@ def main() -> None:
     print(f"at 0.8 k': {s20[0] * 100:.3f} cm, at 1.2 k': {s20[1] * 100:.3f} cm "
           f"(the paper: < 5 cm) -> claim {'holds' if s20.max() < 0.05 else 'FAILS'}")
     assert np.all(s[k < k_prime * (1 - 1e-9)] < 1e-12) and s20.max() < 0.05
+    exact = slid_distance(np.array([0.8, 1.2]) * k_prime, limit_surface="exact", **BOX)
+    print(f"exact limit surface: at 0.8 k': {exact[0] * 100:.3f} cm, at 1.2 k': "
+          f"{exact[1] * 100:.3f} cm")
     # a front-heavy box (3:1 on the front legs): its centre of friction is 7 cm forward
     legs = PressureDistribution.point_supports(
         [(-0.13, -0.22), (-0.13, 0.22), (0.13, -0.22), (0.13, 0.22)], [1, 1, 3, 3],

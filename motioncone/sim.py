@@ -42,6 +42,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ._checks import FloatArray, as_float_array, broadcast_named, check_contact
+from .exact_limit_surface import ExactLimitSurface, _rectangle_wrench
 from .limit_surface import EllipsoidalLimitSurface, gamma_rectangle
 
 __all__ = ["MODES", "PushTrajectory", "simulate_push", "slid_distance"]
@@ -122,6 +123,7 @@ def _solve_modes(
     n_pts: NDArray[np.intp],
     mu: FloatArray,
     g2: FloatArray,
+    wrench_fn: Any = None,
 ) -> tuple[NDArray[np.int8], FloatArray, NDArray[np.bool_]]:
     """Contact mode and relative twist for each configuration of a batch.
 
@@ -130,6 +132,10 @@ def _solve_modes(
     inward normal in O; ``n_pts`` (B,): 2 line contact, 1 point contact, 0 none.
     Returns the mode (B,), the relative twist ``t_obj - t_rob`` (B, 3), and whether
     a consistent mode was found (else the contact would have to penetrate).
+
+    ``wrench_fn(t, idx)`` -- the exact limit surface, the wrench of twists ``t``
+    (k, ..., 3) of the configurations ``idx`` (k,) -- switches from the linear solve of
+    the ellipsoid (``t_obj = H w``) to :func:`_exact_mode_solve`.
     """
     b_sz = t_rob.shape[0]
     n = normal
@@ -158,6 +164,20 @@ def _solve_modes(
         if not todo.any():
             return
         m = len(cols)
+        if wrench_fn is not None:
+            idx = np.flatnonzero(todo)
+            xs, rels, oks = _exact_mode_solve(
+                np.stack(cols, axis=-1)[idx], np.stack(cons, axis=1)[idx], t_rob[idx], g2[idx],
+                lambda t, sub: wrench_fn(t, idx[sub]))
+            x = np.zeros((b_sz, m))
+            rel = np.zeros((b_sz, 3))
+            sel = np.zeros(b_sz, dtype=bool)
+            x[idx], rel[idx], sel[idx] = xs, rels, oks
+            ok = sel & checks(x, rel)
+            best_mode[ok] = mode
+            best_rel[ok] = rel[ok]
+            found = found | ok
+            return
         c = np.stack(cols, axis=-1)  # (B, 3, m): twist per unit of each unknown
         c = hdiag[:, :, None] * c
         a = np.stack([np.einsum("bi,bij->bj", k, c) for k in cons], axis=1)  # (B, m, m)
@@ -244,6 +264,120 @@ def _solve_modes(
     return best_mode, best_rel, consistent
 
 
+def _exact_mode_solve(
+    cols: FloatArray, cons: FloatArray, t_rob: FloatArray, g2: FloatArray, wrench: Any,
+) -> tuple[FloatArray, FloatArray, NDArray[np.bool_]]:
+    """One contact mode under an exact limit surface, for k configurations.
+
+    ``cols`` (k, 3, m): the wrenches of the mode's force unknowns; ``cons`` (k, m, 3): the
+    kinematic constraints on the relative twist. The relative twist ranges over the null
+    space of ``cons`` (dimension 3 - m) and the object's wrench ``W(t_rob + rel)`` must
+    lie in the span of ``cols``: 3 - m equations in 3 - m unknowns.
+
+    * m = 3 (line sticking): ``rel = 0``; decompose ``W(t_rob)``.
+    * m = 2 (sliding line, pivot): one unknown ``z`` along ``b = cons_0 x cons_1``; the
+      root of ``n . W(t_rob + z b)`` (``n = cols_0 x cols_1``) by a scan in
+      ``atan(z)`` and bisection.
+    * m = 1 (pivot and slide): the wrench direction is the single column, so the twist
+      direction is its preimage ``t*``, the minimiser of the dissipation ``D(t) = W(t).t``
+      on ``{col . t = 1}`` (Newton; ``grad D = W``), and ``t_rob + rel = lambda t*`` is
+      linear in ``(rel, lambda)``.
+
+    Returns the force coefficients (k, m) (up to a positive factor), the relative twist
+    (k, 3) and whether the mode's equations were solved.
+    """
+    k, _, m = cols.shape
+    sub_all = np.arange(k)
+    scale = np.linalg.norm(t_rob, axis=1)
+    if m == 3:
+        w = wrench(t_rob, sub_all)
+        x = np.linalg.solve(cols, w[..., None])[..., 0]
+        return x, np.zeros((k, 3)), np.ones(k, dtype=bool)
+    if m == 2:
+        b = np.cross(cons[:, 0], cons[:, 1])
+        b /= np.linalg.norm(b, axis=1, keepdims=True)
+        nrm = np.cross(cols[..., 0], cols[..., 1])
+        u = np.linspace(-np.pi / 2, np.pi / 2, 17)[1:-1]
+
+        def residual(uu: FloatArray) -> FloatArray:
+            z = scale[:, None] * np.tan(uu)
+            w = wrench(t_rob[:, None, :] + z[..., None] * b[:, None, :], sub_all)
+            return np.einsum("ki,kji->kj", nrm, w)
+
+        r = residual(np.broadcast_to(u, (k, len(u))))
+        change = np.signbit(r[:, :-1]) != np.signbit(r[:, 1:])
+        solved = change.any(axis=1)
+        j = np.argmax(change, axis=1)
+        lo, hi = u[j], u[j + 1]
+        r_lo = r[sub_all, j]
+        for _ in range(48):
+            mid = 0.5 * (lo + hi)
+            r_mid = residual(mid[:, None])[:, 0]
+            same = np.signbit(r_mid) == np.signbit(r_lo)
+            lo, r_lo = np.where(same, mid, lo), np.where(same, r_mid, r_lo)
+            hi = np.where(same, hi, mid)
+        z = scale * np.tan(0.5 * (lo + hi))
+        rel = z[:, None] * b
+        w = wrench(t_rob + rel, sub_all)
+        x = _lstsq2(cols, w)
+        return x, rel, solved
+    # m == 1
+    col = cols[..., 0]
+    cn = col / np.linalg.norm(col, axis=1, keepdims=True)
+    e = np.where(np.abs(cn[:, :1]) < 0.9, np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0]))
+    u1 = np.cross(cn, e)
+    u1 /= np.linalg.norm(u1, axis=1, keepdims=True)
+    u2 = np.cross(cn, u1)
+    t0 = cn
+    guess = np.stack([cn[:, 0], cn[:, 1], g2 * cn[:, 2]], axis=-1)  # the ellipsoid's preimage
+    guess /= np.einsum("ki,ki->k", guess, cn)[:, None]
+    z = np.stack([np.einsum("ki,ki->k", guess - t0, u1), np.einsum("ki,ki->k", guess - t0, u2)],
+                 axis=-1)
+    basis = np.stack([u1, u2], axis=-1)  # (k, 3, 2)
+    converged = np.zeros(k, dtype=bool)
+    for _ in range(30):
+        t = t0 + np.einsum("kij,kj->ki", basis, z)
+        g = np.einsum("kij,ki->kj", basis, wrench(t, sub_all))
+        h = 1e-6 * np.linalg.norm(t, axis=1)
+        hess = np.empty((k, 2, 2))
+        for a_ in range(2):
+            dp = wrench(t + h[:, None] * basis[..., a_], sub_all)
+            dm = wrench(t - h[:, None] * basis[..., a_], sub_all)
+            hess[:, :, a_] = np.einsum("kij,ki->kj", basis, dp - dm) / (2 * h[:, None])
+        hess = 0.5 * (hess + hess.transpose(0, 2, 1)) + 1e-12 * np.eye(2)
+        step = np.linalg.solve(hess, g[..., None])[..., 0]
+        limit = np.linalg.norm(t, axis=1, keepdims=True)
+        norm = np.linalg.norm(step, axis=1, keepdims=True)
+        step = np.where(norm > limit, step * limit / np.maximum(norm, 1e-300), step)
+        z = z - step
+        converged = np.linalg.norm(g, axis=1) <= 1e-11
+        if converged.all():
+            break
+    t_star = t0 + np.einsum("kij,kj->ki", basis, z)
+    # t_rob + rel = lambda t_star with rel in the null space of cons[:, 0]
+    c0 = cons[:, 0]
+    c0n = c0 / np.linalg.norm(c0, axis=1, keepdims=True)
+    e = np.where(np.abs(c0n[:, :1]) < 0.9, np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0]))
+    n1 = np.cross(c0, e)
+    n1 /= np.linalg.norm(n1, axis=1, keepdims=True)
+    n2 = np.cross(c0, n1)
+    n2 /= np.linalg.norm(n2, axis=1, keepdims=True)
+    a_mat = np.stack([n1, n2, -t_star], axis=-1)
+    sol = np.linalg.solve(a_mat, -t_rob[..., None])[..., 0]
+    rel = sol[:, :1] * n1 + sol[:, 1:2] * n2
+    lam = sol[:, 2]
+    w = wrench(t_star, sub_all)
+    x = (np.einsum("ki,ki->k", w, col) / np.einsum("ki,ki->k", col, col))[:, None]
+    return x, rel, converged & (lam > 0)
+
+
+def _lstsq2(cols: FloatArray, w: FloatArray) -> FloatArray:
+    """Coefficients of w (k, 3) in the two columns (k, 3, 2), by the normal equations."""
+    ata = np.einsum("kim,kin->kmn", cols, cols)
+    atb = np.einsum("kim,ki->km", cols, w)
+    return np.linalg.solve(ata, atb[..., None])[..., 0]
+
+
 def _contact_geometry(
     x: FloatArray, y: FloatArray, th: FloatArray, a: FloatArray, half_w: FloatArray,
     bumper_x: FloatArray, b_lo: FloatArray, b_hi: FloatArray, with_normal_r: bool = False,
@@ -267,7 +401,9 @@ def _contact_geometry(
     pts[line, 0] = np.stack([-a[line], y1[line]], axis=-1)
     pts[line, 1] = np.stack([-a[line], y2[line]], axis=-1)
     normal[line] = (1.0, 0.0)
-    n_pts[line] = np.where(y2[line] - y1[line] > 1e-12 * half_w[line], 2, 1)  # a point bumper
+    # a segment shorter than a millionth of the face is a point (its two ends would make
+    # the mode systems singular)
+    n_pts[line] = np.where(y2[line] - y1[line] > 1e-6 * half_w[line], 2, 1)
     # tilted: the face corner nearest the bumper, or a bumper end on the face
     c = np.where(np.sin(th) > 0, 1.0, -1.0)  # which corner (y_O = c * half_w) leads
     cx, cy = _rot(th, -a, c * half_w)
@@ -311,7 +447,7 @@ def simulate_push(
     contact: ArrayLike | None = None,
     duration: float,
     dt: float = 0.01,
-    limit_surface: EllipsoidalLimitSurface | None = None,
+    limit_surface: EllipsoidalLimitSurface | ExactLimitSurface | str | None = None,
     gap: ArrayLike = 0.0,
     controller: Any = None,
 ) -> PushTrajectory:
@@ -335,8 +471,12 @@ def simulate_push(
         Seconds, > 0.
     dt : float, optional
         Step, seconds (default 0.01).
-    limit_surface : EllipsoidalLimitSurface, optional
+    limit_surface : EllipsoidalLimitSurface, ExactLimitSurface or "exact", optional
         Default: the ellipsoid of a uniform ``depth x width`` footprint.
+        ``"exact"``: that footprint's exact limit surface (closed form); an
+        :class:`~motioncone.ExactLimitSurface`: any distribution (its object
+        frame must be the box centre). Exact surfaces solve each mode by root
+        finding (much slower: see ``docs/simulator.md``).
     gap : array_like, optional
         Initial gap between face and bumper, metres; must be 0 (within 1e-9):
         the object has to touch the bumper at the start.
@@ -386,14 +526,18 @@ def simulate_push(
         y2 = np.full(wid.shape, np.inf)
     else:
         y1, y2 = check_contact(contact, wid)
-    if limit_surface is None:
+    exact = isinstance(limit_surface, ExactLimitSurface) or (
+        isinstance(limit_surface, str) and limit_surface == "exact")
+    if limit_surface is None or (isinstance(limit_surface, str) and limit_surface == "exact"):
         gam = gamma_rectangle(dep, wid)
     elif isinstance(limit_surface, EllipsoidalLimitSurface):
         gam = np.asarray(limit_surface.gamma)
+    elif isinstance(limit_surface, ExactLimitSurface):
+        gam = np.asarray(limit_surface.gamma)
     else:
         raise ValueError(
-            "limit_surface must be None or an EllipsoidalLimitSurface for the simulator, got "
-            f"{limit_surface!r}"
+            "limit_surface must be None, 'exact', an EllipsoidalLimitSurface or an "
+            f"ExactLimitSurface, got {limit_surface!r}"
         )
     shape = broadcast_named(v=v_, omega=w_, mu=mu_, d_ro=d, y_o=y, depth=dep, width=wid,
                             contact=y1, limit_surface=gam)
@@ -407,6 +551,18 @@ def simulate_push(
     bumper_x = d - a
     b_lo, b_hi = y + y1, y + y2  # the bumper's extent in R (infinite by default)
     g2 = gam**2
+    wrench_fn = None
+    if exact:
+        if isinstance(limit_surface, ExactLimitSurface):
+            surface = limit_surface
+
+            def wrench_fn(t: FloatArray, idx: NDArray[np.intp]) -> FloatArray:
+                return surface.wrench_from_twist(t) / (surface.mu_g * surface.normal_force)
+        else:
+            def wrench_fn(t: FloatArray, idx: NDArray[np.intp]) -> FloatArray:
+                extra = (1,) * (t.ndim - 2)
+                return _rectangle_wrench(t, a[idx].reshape(-1, *extra),
+                                         half_w[idx].reshape(-1, *extra))
 
     obj = np.zeros((b_sz, n_steps + 1, 3))
     rob = np.zeros((b_sz, n_steps + 1, 3))
@@ -428,7 +584,7 @@ def simulate_push(
         vrx, vry = v_ - w_ * yy, w_ * x
         tx, ty = _rot(-th, vrx, vry)
         t_rob = np.stack([tx, ty, w_], axis=-1)
-        mode, rel, consistent = _solve_modes(t_rob, pts, normal, n_pts, mu_, g2)
+        mode, rel, consistent = _solve_modes(t_rob, pts, normal, n_pts, mu_, g2, wrench_fn)
         if not consistent.all():  # pragma: no cover - would be a bug in the mode set
             i = int(np.argmin(consistent))
             raise RuntimeError(f"no consistent contact mode at step {k} for configuration {i}")
@@ -479,7 +635,7 @@ def slid_distance(
     contact: ArrayLike | None = None,
     speed: float = 0.1,
     duration: float = 4.0,
-    limit_surface: EllipsoidalLimitSurface | None = None,
+    limit_surface: EllipsoidalLimitSurface | ExactLimitSurface | str | None = None,
     dt: float = 0.01,
 ) -> FloatArray:
     """Slid distance of the object after pushing along an arc of curvature ``k``.

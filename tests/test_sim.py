@@ -158,3 +158,33 @@ def test_bad_speed():
         slid_distance(0.1, speed=np.nan, **HUSKY)
     with pytest.raises(ValueError, match="v must be finite"):
         simulate_push(np.inf, 0.0, duration=1.0, **HUSKY)
+
+
+@given(pushes(), st.floats(0.05, 0.95, **finite), st.floats(0.05, 0.4, **finite))
+@settings(max_examples=12, deadline=None)
+def test_exact_limit_surface_sim_agrees_with_the_exact_bounds(cfg, u, excess):
+    b = compute_curvature_bounds(cfg["mu"], cfg["d_ro"], y_o=cfg["y_o"], depth=cfg["depth"],
+                                 width=cfg["width"], contact=cfg["contact"],
+                                 limit_surface="exact")
+    if not b.feasible or not (np.isfinite(b.k_min) and np.isfinite(b.k_max)):
+        return
+    lo, hi = float(b.k_min), float(b.k_max)
+    inside = lo + u * (hi - lo)
+    outside = hi + excess * (1 + abs(hi))
+    tr = simulate_push(0.1, 0.1 * np.array([inside, outside]), duration=0.5, dt=0.02,
+                       limit_surface="exact", **cfg)
+    if hi > lo:  # a point contact's single curvature is not hit by a random u
+        assert tr.slid_distance[0] < 1e-9 and set(tr.mode_names[0].tolist()) == {"stick"}
+    assert MODES[tr.mode[1, 0]] != "stick"
+
+
+def test_exact_sim_keyword_equals_the_rectangle_surface_object():
+    from motioncone import ExactLimitSurface, PressureDistribution
+
+    ls = ExactLimitSurface(PressureDistribution.uniform_rectangle_of(0.32, 0.48))
+    k = np.array([0.4, -0.25])
+    a = slid_distance(k, duration=1.0, dt=0.02, contact=(-0.24, 0.0), limit_surface="exact",
+                      **HUSKY)
+    b = slid_distance(k, duration=1.0, dt=0.02, contact=(-0.24, 0.0), limit_surface=ls, **HUSKY)
+    np.testing.assert_allclose(a, b, rtol=1e-9, atol=1e-12)
+    assert np.all(a > 1e-4)
