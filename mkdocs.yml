@@ -54,6 +54,7 @@ nav:
   - Gallery:
       - gallery/index.md
       - gallery/paper_case.md
+      - gallery/parameter_sweep.md
       - gallery/point_vs_line_contact.md
       - gallery/limit_surface_error_study.md
       - gallery/sensitivity_experiment.md

@@ -19,6 +19,7 @@ Examples
 from __future__ import annotations
 
 from . import sim
+from ._checks import as_float_array, check_contact
 from .bounds import LIMITS, REGIMES, CurvatureBounds, compute_curvature_bounds
 from .closed_form import (
     closed_form_half_span,
@@ -82,6 +83,8 @@ __all__ = [
     "PressureDistribution",
     "RobustCurvatureBounds",
     "__version__",
+    "as_float_array",
+    "check_contact",
     "closed_form_half_span",
     "closed_form_is_valid",
     "compute_curvature_bounds",
