@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from motioncone import compute_curvature_bounds
-from motioncone.sim import MODES, simulate_push
+from motioncone.sim import MODES, pursuit_controller, simulate_push
 
 MU = float(np.tan(np.radians(12.0)))
 BOX = dict(mu=MU, d_ro=0.66, depth=0.32, width=0.48)
@@ -22,22 +22,11 @@ GOALS = np.array([[3.5, 1.0], [2.0, 1.5], [1.5, -2.0]])  # box goals in the worl
 
 
 def controller(goals: np.ndarray, constrained: bool):
-    bounds = compute_curvature_bounds(**BOX)
-
-    def command(t, robot, obj):
-        # the goal seen from the robot; the arc whose circle carries the box (a rigid
-        # point d_ro ahead) through it: centre (0, 1/k) with |goal - c| = |box - c|
-        dx, dy = goals[:, 0] - robot[:, 0], goals[:, 1] - robot[:, 1]
-        c, s = np.cos(robot[:, 2]), np.sin(robot[:, 2])
-        gx, gy = c * dx + s * dy, -s * dx + c * dy
-        k = 2.0 * gy / np.maximum(gx**2 + gy**2 - BOX["d_ro"] ** 2, 1e-6)
-        if constrained:
-            k = np.clip(k, bounds.k_min, bounds.k_max)
-        near = np.hypot(goals[:, 0] - obj[:, 0], goals[:, 1] - obj[:, 1]) < 0.05
-        v = np.where(near, 0.0, 0.1)
-        return v, k * v
-
-    return command
+    """Pure pursuit of the goals, with or without the curvature bounds."""
+    if not constrained:
+        return pursuit_controller(goals, d_ro=BOX["d_ro"])
+    b = compute_curvature_bounds(**BOX)
+    return pursuit_controller(goals, d_ro=BOX["d_ro"], k_min=b.k_min, k_max=b.k_max)
 
 
 def main() -> None:

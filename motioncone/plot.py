@@ -323,9 +323,9 @@ def plot_stable_arcs(
 ) -> Axes:
     """Robot and box paths to a goal when the curvature is limited to ``|k| <= k_limit``.
 
-    A pure-pursuit controller carries the box towards ``goal`` (world frame; the
-    robot starts at the origin facing +x) with its curvature clipped to each
-    limit, simulated by :func:`motioncone.sim.simulate_push`.
+    :func:`motioncone.sim.pursuit_controller` carries the box towards ``goal``
+    (world frame; the robot starts at the origin facing +x) with its curvature
+    clipped to each limit, simulated by :func:`motioncone.sim.simulate_push`.
 
     Parameters
     ----------
@@ -345,20 +345,12 @@ def plot_stable_arcs(
     matplotlib.axes.Axes
         Two lines per limit (robot dashed, box solid), labelled with the limit.
     """
-    from .sim import simulate_push
+    from .sim import pursuit_controller, simulate_push
 
     ax = ax if ax is not None else plt.subplots(figsize=(5, 4))[1]
     lim = np.asarray(k_limits, dtype=float)
     g = np.asarray(goal, dtype=float)
-
-    def controller(t: float, robot: np.ndarray, obj: np.ndarray) -> tuple[Any, Any]:
-        dx, dy = g[0] - robot[:, 0], g[1] - robot[:, 1]
-        c, s = np.cos(robot[:, 2]), np.sin(robot[:, 2])
-        gx, gy = c * dx + s * dy, -s * dx + c * dy
-        k = np.clip(2.0 * gy / np.maximum(gx**2 + gy**2 - d_ro**2, 1e-6), -lim, lim)
-        v = np.where(np.hypot(g[0] - obj[:, 0], g[1] - obj[:, 1]) < 0.05, 0.0, 0.1)
-        return v, k * v
-
+    controller = pursuit_controller(np.tile(g, (len(lim), 1)), d_ro=d_ro, k_min=-lim, k_max=lim)
     tr = simulate_push(np.zeros(len(lim)), np.zeros(len(lim)), mu=mu, d_ro=d_ro, depth=depth,
                        width=width, duration=duration, dt=0.05, controller=controller)
     for i, k in enumerate(lim):

@@ -45,7 +45,7 @@ from ._checks import FloatArray, as_float_array, broadcast_named, check_contact
 from .exact_limit_surface import ExactLimitSurface, _rectangle_wrench
 from .limit_surface import EllipsoidalLimitSurface, gamma_rectangle
 
-__all__ = ["MODES", "PushTrajectory", "simulate_push", "slid_distance"]
+__all__ = ["MODES", "PushTrajectory", "pursuit_controller", "simulate_push", "slid_distance"]
 
 #: Contact modes, in the order they are tried.
 MODES = (
@@ -622,6 +622,70 @@ def simulate_push(
         object_W=obj_w.reshape(*shape, n_steps + 1, 3),
         mode=modes.reshape(*shape, n_steps),
     )
+
+
+def pursuit_controller(
+    goals: ArrayLike,
+    *,
+    d_ro: float,
+    k_min: ArrayLike = -np.inf,
+    k_max: ArrayLike = np.inf,
+    speed: float = 0.1,
+    tolerance: float = 0.05,
+) -> Any:
+    """A pure-pursuit controller that carries the box to a goal, within curvature limits.
+
+    At every step it takes the arc whose circle carries the box (a point ``d_ro`` ahead of
+    the robot, rigidly attached while it sticks) through the goal -- centre ``(0, 1/k)``
+    in R with ``|goal - c| = |box - c|``, i.e. ``k = 2 g_y / (g_x^2 + g_y^2 - d_ro^2)``
+    for the goal ``g`` seen from the robot -- clipped to ``[k_min, k_max]``, and stops
+    when the box is within ``tolerance`` of the goal.
+
+    Parameters
+    ----------
+    goals : array_like, shape (B, 2) or (2,)
+        Goal of the box in the world frame, per configuration of the batch.
+    d_ro : float
+        Distance of the box centre ahead of the wheel axis, metres.
+    k_min, k_max : array_like, optional
+        Curvature limits (default unlimited); e.g. from
+        :func:`motioncone.compute_curvature_bounds`.
+    speed : float, optional
+        Forward speed, m/s (default 0.1).
+    tolerance : float, optional
+        Stopping distance of the box from its goal, metres (default 0.05).
+
+    Returns
+    -------
+    callable
+        ``controller(t, robot_W, object_W) -> (v, omega)`` for :func:`simulate_push`.
+
+    Examples
+    --------
+    >>> ctrl = pursuit_controller([2.0, 1.0], d_ro=0.66, k_max=0.3)
+    >>> v, w = ctrl(0.0, np.zeros((1, 3)), np.array([[0.66, 0.0, 0.0]]))
+    >>> float(v[0]), float(w[0] / v[0])
+    (0.1, 0.3)
+    """
+    g = as_float_array("goals", goals, meaning="box goals in the world, metres")
+    if g.shape[-1:] != (2,):
+        raise ValueError(f"goals must have shape (B, 2) or (2,), got shape {g.shape}")
+    g = g.reshape(-1, 2)
+    lo = as_float_array("k_min", k_min, finite=False)
+    hi = as_float_array("k_max", k_max, finite=False)
+    sp_ = float(as_float_array("speed", speed, lower=0.0, meaning="m/s"))
+    tol = float(as_float_array("tolerance", tolerance, lower=0.0, meaning="metres"))
+    d = float(as_float_array("d_ro", d_ro, lower=0.0, strict=True, meaning="metres"))
+
+    def controller(t: float, robot: FloatArray, obj: FloatArray) -> tuple[FloatArray, FloatArray]:
+        dx, dy = g[:, 0] - robot[:, 0], g[:, 1] - robot[:, 1]
+        c, s = np.cos(robot[:, 2]), np.sin(robot[:, 2])
+        gx, gy = c * dx + s * dy, -s * dx + c * dy
+        k = np.clip(2.0 * gy / np.maximum(gx**2 + gy**2 - d**2, 1e-6), lo, hi)
+        v = np.where(np.hypot(g[:, 0] - obj[:, 0], g[:, 1] - obj[:, 1]) < tol, 0.0, sp_)
+        return v, k * v
+
+    return controller
 
 
 def slid_distance(

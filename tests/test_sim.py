@@ -188,3 +188,16 @@ def test_exact_sim_keyword_equals_the_rectangle_surface_object():
     b = slid_distance(k, duration=1.0, dt=0.02, contact=(-0.24, 0.0), limit_surface=ls, **HUSKY)
     np.testing.assert_allclose(a, b, rtol=1e-9, atol=1e-12)
     assert np.all(a > 1e-4)
+
+
+def test_pursuit_controller_clips_to_the_bounds_and_stops_at_the_goal():
+    from motioncone.sim import pursuit_controller
+
+    b = compute_curvature_bounds(MU, 0.66, depth=0.32, width=0.48)
+    ctrl = pursuit_controller([[0.0, 3.0], [5.0, 0.0]], d_ro=0.66, k_min=b.k_min, k_max=b.k_max)
+    robot = np.zeros((2, 3))
+    v, w = ctrl(0.0, robot, np.array([[0.66, 0, 0], [5.0, 0.01, 0]]))
+    assert v[0] == 0.1 and w[0] / v[0] == pytest.approx(float(b.k_max))  # clipped sharp turn
+    assert v[1] == 0.0  # the box is within 5 cm of its goal
+    with pytest.raises(ValueError, match=r"goals must have shape \(B, 2\)"):
+        pursuit_controller([1.0, 2.0, 3.0], d_ro=0.66)
