@@ -18,9 +18,10 @@ constraints):
   the kinematic constraints of the touching points); it is solved, and kept if
   it is consistent: normal forces >= 0, sticking forces inside the friction
   cone, sliding in the direction the friction opposes, separating points
-  moving apart. Modes are tried in the order of :data:`MODES` (the first
-  consistent one is taken; for the ellipsoidal model exactly one is found in
-  all the tests); if the object loses the bumper it stops (zero twist).
+  moving apart. Modes are tried in the order of :data:`MODES` and the first
+  consistent one is taken (a fixed priority, since quasi-static pushing with
+  Coulomb friction is not always unique); if the object loses the bumper it
+  stops (zero twist).
 * **integration.** The relative twist found is held for the step and the
   relative pose is advanced by the exact exponential of that twist, the robot
   by its exact arc: a sticking step changes the relative pose by round-off
