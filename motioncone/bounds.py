@@ -232,7 +232,7 @@ def _curvature_from_q(
     the root ``q* = -1/y_o`` of ``h``: a turn in place, ``k = -sign(y_o) inf``.
     Returns the clipped ends as masks, or ``None`` twice when nothing is clipped.
     """
-    if not np.any(y):  # y_o == 0 everywhere: k == q
+    if not y.any():  # y_o == 0 everywhere: k == q
         return q_lo, q_hi, q_lo <= q_hi, None, None
     h_lo = y * q_lo
     h_lo += 1.0
@@ -278,7 +278,7 @@ def _bounds_core(
             mu, d, depth, rho, cast(FloatArray, y1), cast(FloatArray, y2)
         )
     k_min, k_max, feasible, clip_lo, clip_hi = _curvature_from_q(q_lo, q_hi, y)
-    shapes = (np.shape(k_min), np.shape(k_max), np.shape(half_span))
+    shapes = tuple(getattr(x, "shape", ()) for x in (k_min, k_max, half_span))
     shape = shapes[0] if shapes[0] == shapes[1] == shapes[2] else np.broadcast_shapes(*shapes)
     k_min = np.array(_fit(k_min, shape))  # fresh arrays: edited in place below
     k_max = np.array(_fit(k_max, shape))
