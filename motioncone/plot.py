@@ -291,7 +291,9 @@ def plot_curvature_map(
     -------
     matplotlib.axes.Axes
         A ``pcolormesh`` of ``k_max`` (rows ``d_ro``, columns ``mu``) and, where
-        the grid has both regimes, a contour labelled ``"closed form valid"``.
+        the grid has both regimes, the contour ``l*(mu, d_ro) = min(-y_1, y_2)``
+        (the closed form holds on its low-friction side), labelled
+        ``"closed form valid"``.
     """
     ax = ax if ax is not None else plt.subplots(figsize=(5, 4))[1]
     m = np.asarray(mu, dtype=float)
@@ -300,9 +302,11 @@ def plot_curvature_map(
                                  contact=contact)
     mesh = ax.pcolormesh(m, d, b.k_max, shading="auto", cmap="viridis")
     plt.colorbar(mesh, ax=ax, label="k' [1/m]")
-    valid = (b.regime == "closed_form").astype(float)
-    if 0 < valid.mean() < 1:
-        cs = ax.contour(m, d, valid, levels=[0.5], colors="w", linewidths=2)
+    # the boundary is where the reach l* of the friction edges meets the nearer contact end
+    y1, y2 = _contact(width, contact)
+    margin = min(-y1, y2) - np.asarray(b.closed_form_half_span)
+    if margin.min() < 0 < margin.max():
+        cs = ax.contour(m, d, margin, levels=[0.0], colors="w", linewidths=2)
         cs.set_label("closed form valid")
     ax.set_xlabel("mu")
     ax.set_ylabel("d_ro [m]")

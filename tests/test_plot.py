@@ -100,7 +100,12 @@ def test_curvature_map_shows_the_bounds_and_the_boundary():
     want = compute_curvature_bounds(mu[None, :], d[:, None], depth=0.32, width=0.48,
                                     contact=(-0.1, 0.24)).k_max
     np.testing.assert_allclose(np.asarray(mesh.get_array()).reshape(want.shape), want)
-    assert any(c.get_label() == "closed form valid" for c in ax.collections)
+    (cs,) = [c for c in ax.collections if c.get_label() == "closed form valid"]
+    # on the drawn boundary the reach l* equals the nearer contact end (0.1 m)
+    from motioncone import closed_form_half_span, gamma_rectangle
+    pts = np.vstack([p.vertices for p in cs.get_paths()])
+    ell = closed_form_half_span(pts[:, 0], pts[:, 1], 0.32, gamma_rectangle(0.32, 0.48))
+    np.testing.assert_allclose(ell, 0.1, rtol=0.05)  # linear interpolation in grid cells
 
 
 def test_stable_arcs_one_pair_of_paths_per_limit():
