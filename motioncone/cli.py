@@ -18,6 +18,7 @@ import numpy as np
 from . import __version__
 from .bounds import compute_curvature_bounds
 from .closed_form import paper_curvature_bounds
+from .limit_surface import EllipsoidalLimitSurface
 
 __all__ = ["build_parser", "main"]
 
@@ -79,12 +80,19 @@ def build_parser() -> argparse.ArgumentParser:
                    help="extent of the pushed face (default %(default)s)")
     b.add_argument("--contact", type=float, nargs=2, metavar=("Y1", "Y2"),
                    help="contact segment on the face in the object frame (default: whole face)")
+    ls = b.add_mutually_exclusive_group()
+    ls.add_argument("--limit-surface", choices=("ellipsoid", "exact"), default="ellipsoid",
+                    help="the box's limit surface for uniform pressure on the footprint "
+                         "(default: the paper's ellipsoid)")
+    ls.add_argument("--gamma", type=float, metavar="1/M",
+                    help="ellipsoid with this gamma instead of the footprint's")
     b.add_argument("--closed-form-only", action="store_true",
                    help="ignore depth/width/contact: the paper's closed form only")
     b.add_argument("--json", action="store_true", help="print the result as JSON")
     b.add_argument("--plot", metavar="FILE",
                    help="also write the motion-cone construction figure (panels a-e) to FILE "
-                        "(format from the extension: .png, .pdf, .svg)")
+                        "(format from the extension: .png, .pdf, .svg); the construction "
+                        "is the ellipsoid's, whatever --limit-surface says")
     return parser
 
 
@@ -108,9 +116,15 @@ def _bounds_report(args: argparse.Namespace) -> dict[str, Any]:
     if args.closed_form_only:
         b = compute_curvature_bounds(mu, args.d_ro, y_o=args.y_o)
     else:
+        surface: Any = None
+        if args.gamma is not None:
+            surface = EllipsoidalLimitSurface(args.gamma)
+        elif args.limit_surface == "exact":
+            surface = "exact"
         b = compute_curvature_bounds(
             mu, args.d_ro, y_o=args.y_o, depth=args.depth, width=args.width,
             contact=None if args.contact is None else tuple(args.contact),
+            limit_surface=surface,
         )
     k_min, k_max = float(b.k_min), float(b.k_max)
     paper_min, paper_max = (float(x) for x in paper_curvature_bounds(mu, args.d_ro, args.y_o))
@@ -127,6 +141,8 @@ def _bounds_report(args: argparse.Namespace) -> dict[str, Any]:
         "contact": None if args.closed_form_only else (
             list(args.contact) if args.contact else [-args.width / 2, args.width / 2]
         ),
+        "limit_surface": None if args.closed_form_only else (
+            f"ellipsoid, gamma = {args.gamma}" if args.gamma is not None else args.limit_surface),
         "k_min": k_min,
         "k_max": k_max,
         "feasible": bool(b.feasible),
@@ -159,6 +175,7 @@ def _print_table(r: dict[str, Any]) -> None:
         rows += [
             ("object", f"depth = {r['depth']:.5g} m, width = {r['width']:.5g} m"),
             ("contact", f"y in [{y1:.5g}, {y2:.5g}] m (length {y2 - y1:.5g} m)"),
+            ("limit surface", str(r["limit_surface"])),
         ]
     rows += [
         ("k' (k_max)", num(r["k_max"], " 1/m") + f"   [{r['k_max_limit']}]"),
@@ -169,7 +186,7 @@ def _print_table(r: dict[str, Any]) -> None:
         ("regime", r["regime"]),
         ("paper's closed form", f"k' = {r['paper_k_max']:.5g}, k'' = {r['paper_k_min']:.5g} 1/m"),
     ]
-    if r["depth"] is not None:
+    if r["depth"] is not None and not math.isnan(r["closed_form_half_span"]):
         rows.append((
             "contact the closed form needs",
             f"y in [-{r['closed_form_half_span']:.4g}, {r['closed_form_half_span']:.4g}] m "
@@ -225,9 +242,11 @@ def _write_plot(args: argparse.Namespace, report: dict[str, Any]) -> None:
     matplotlib.use("Agg")
     from .plot import plot_construction
 
+    surface = None if args.gamma is None else EllipsoidalLimitSurface(args.gamma)
     fig = plot_construction(report["mu"], args.d_ro, y_o=args.y_o, depth=args.depth,
                             width=args.width,
-                            contact=None if args.contact is None else tuple(args.contact))
+                            contact=None if args.contact is None else tuple(args.contact),
+                            limit_surface=surface)
     fig.savefig(args.plot, dpi=110)
 
 

@@ -101,3 +101,18 @@ def test_top_level_help_lists_the_subcommand(capsys):
     assert exc.value.code == 0
     out = capsys.readouterr().out
     assert "bounds" in out and "Exit codes" in out
+
+
+def test_limit_surface_options(capsys):
+    main(["bounds", "--json", "--limit-surface", "exact"])
+    exact = json.loads(capsys.readouterr().out)
+    assert exact["limit_surface"] == "exact"
+    assert exact["k_max"] == pytest.approx(0.3217164781, rel=1e-8)  # the exact surface
+    assert exact["closed_form_half_span"] == "nan"
+    main(["bounds", "--json", "--gamma", "20", "--contact", "-0.24", "0.02"])
+    stiff = json.loads(capsys.readouterr().out)
+    main(["bounds", "--json", "--contact", "-0.24", "0.02"])
+    default = json.loads(capsys.readouterr().out)
+    assert stiff["k_min"] != default["k_min"]  # gamma moves the contact-end bound
+    assert main(["bounds", "--limit-surface", "exact"]) == 0
+    assert "limit surface" in capsys.readouterr().out
