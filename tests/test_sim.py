@@ -201,3 +201,23 @@ def test_pursuit_controller_clips_to_the_bounds_and_stops_at_the_goal():
     assert v[1] == 0.0  # the box is within 5 cm of its goal
     with pytest.raises(ValueError, match=r"goals must have shape \(B, 2\)"):
         pursuit_controller([1.0, 2.0, 3.0], d_ro=0.66)
+
+
+@pytest.mark.parametrize("k", [0.45, -0.5])
+def test_full_face_slide_matches_the_analytic_solution(k):
+    """Beyond k' with the whole face in contact the box slides along the bumper with its
+    lateral force on the friction-cone edge: under the ellipsoid the force is parallel to the
+    velocity of the centre of friction, so v_y = -+mu v_x, i.e. y' = -+mu (v - omega y) - d_ro
+    omega (signs for sliding right / left), a linear ODE solved in closed form."""
+    v, T, d = 0.1, 4.0, 0.66
+    w = k * v
+    sgn = 1.0 if k > 0 else -1.0  # slides right (y decreases) when turning left too sharply
+    a, c = sgn * MU * w, sgn * MU * v - d * w
+    y_exact = c / a * (1 - np.exp(-a * T))
+    errors = []
+    for dt in (0.01, 0.001):
+        tr = simulate_push(v, w, duration=T, dt=dt, **HUSKY)
+        assert set(tr.mode_names.tolist()) == {"slide_right" if k > 0 else "slide_left"}
+        np.testing.assert_allclose(tr.object_R[:, 0], 0.66, atol=1e-12)  # stays flush
+        errors.append(abs(tr.object_R[-1, 1] / y_exact - 1))
+    assert errors[0] < 1e-4 and errors[1] < errors[0] / 8  # first order in dt
