@@ -116,3 +116,9 @@ def test_limit_surface_options(capsys):
     assert stiff["k_min"] != default["k_min"]  # gamma moves the contact-end bound
     assert main(["bounds", "--limit-surface", "exact"]) == 0
     assert "limit surface" in capsys.readouterr().out
+
+
+def test_python_dash_m():
+    out = subprocess.run([sys.executable, "-m", "motioncone", "bounds", "--json"],
+                         capture_output=True, text=True, check=True).stdout
+    assert json.loads(out)["k_max"] == pytest.approx(0.3220553965, rel=1e-9)
