@@ -238,3 +238,25 @@ def test_bad_inputs():
         ExactLimitSurface("rectangle")
     with pytest.raises(ValueError, match="weights must not all be zero"):
         PressureDistribution.point_supports([(0, 0)], [0], depth=1, width=1)
+
+
+def test_exact_bounds_of_a_sampled_surface_are_located_to_1e6_relative():
+    legs = ExactLimitSurface(PressureDistribution.point_supports(
+        [(-0.14, -0.22), (-0.14, 0.22), (0.14, -0.22), (0.14, 0.22)], [1, 2, 3, 1],
+        depth=0.32, width=0.48))
+    cfg = dict(d_ro=0.7, y_o=0.03, depth=0.32, width=0.48, contact=(-0.2, 0.05))
+    mu = 0.35
+    b = compute_curvature_bounds(mu, **cfg, limit_surface=legs)
+    assert b.feasible and np.isfinite(b.k_min) and np.isfinite(b.k_max)
+
+    def sticks(k):
+        t = np.array([1.0 - cfg["y_o"] * k, cfg["d_ro"] * k, k])
+        fx, fy, tau = legs.wrench_from_twist(t)
+        a = cfg["depth"] / 2
+        y1, y2 = cfg["contact"]
+        return (mu * fx - fy >= 0 and mu * fx + fy >= 0 and tau + a * fy + y1 * fx <= 0
+                and tau + a * fy + y2 * fx >= 0)
+
+    for k, outward in ((float(b.k_max), 1.0), (float(b.k_min), -1.0)):
+        step = 1e-6 * abs(k)
+        assert sticks(k - outward * step) and not sticks(k + outward * step)
