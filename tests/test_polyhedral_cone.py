@@ -133,3 +133,18 @@ def test_bad_inputs():
         cone_from_rays([1, 2, 3])
     with pytest.raises(ValueError, match="normal must be a non-zero"):
         intersect_cone_with_plane(cone_from_rays(np.eye(3)), [0, 0, 0])
+
+
+@given(st.floats(1e-9, 1e-3), st.integers(0, 1000))
+@settings(max_examples=60, deadline=None)
+def test_nearly_parallel_rays(angle, seed):
+    """A thin cone (rays within `angle` of each other) keeps its rays inside its facets."""
+    rng = np.random.default_rng(seed)
+    base = np.array([1.0, 0.2, -0.3])
+    rays = base + angle * rng.normal(size=(5, 3))
+    cone = cone_from_rays(rays)
+    units = rays / np.linalg.norm(rays, axis=1, keepdims=True)
+    if len(cone.facets):
+        assert np.all(units @ cone.facets.T >= -1e-7)
+    assert bool(cone.contains(units.mean(axis=0), tol=1e-6))
+    assert not bool(cone.contains(-base))

@@ -200,3 +200,26 @@ def test_stable_twists_push_and_regime_is_consistent(cfg):
         assert b.k_min == b.k_max
     if cfg["contact"][0] > 1e-9 or cfg["contact"][1] < -1e-9:
         assert not b.admits(1.0, 0.0)
+
+
+@given(configurations(), st.floats(1e-12, 1e-6, **finite))
+@settings(max_examples=150, deadline=None)
+def test_degenerate_limits_are_continuous(cfg, eps):
+    """mu -> 0 and a segment shrinking to a point approach the degenerate answers."""
+    b0 = _bounds(cfg, mu=0.0)
+    be = _bounds(cfg, mu=eps)
+    if b0.feasible:
+        assert be.feasible
+        scale = 1 + abs(float(be.k_max)) + abs(float(be.k_min))
+        assert abs(float(be.k_max) - float(b0.k_max)) <= 1e3 * eps * scale
+        assert abs(float(be.k_min) - float(b0.k_min)) <= 1e3 * eps * scale
+    y1, y2 = cfg["contact"]
+    yc = 0.5 * (y1 + y2)
+    point = _bounds(cfg, contact=(yc, yc))
+    tiny = _bounds(cfg, contact=(yc - eps * cfg["width"], yc + eps * cfg["width"])) if (
+        abs(yc) + eps * cfg["width"] <= cfg["width"] / 2) else point
+    if point.feasible and np.isfinite(point.k_max):
+        assert tiny.feasible
+        tol = 1e4 * eps * (1 + abs(float(point.k_max)))
+        assert float(tiny.k_min) <= float(point.k_max) <= float(tiny.k_max)
+        assert float(tiny.k_max) - float(tiny.k_min) <= tol
