@@ -278,7 +278,7 @@ def _exact_mode_solve(
     * m = 3 (line sticking): ``rel = 0``; decompose ``W(t_rob)``.
     * m = 2 (sliding line, pivot): one unknown ``z`` along ``b = cons_0 x cons_1``; the
       root of ``n . W(t_rob + z b)`` (``n = cols_0 x cols_1``) by a scan in
-      ``atan(z)`` and bisection.
+      ``asinh(z)`` over ``|z| <= 1e4 |t_rob|`` and bisection.
     * m = 1 (pivot and slide): the wrench direction is the single column, so the twist
       direction is its preimage ``t*``, the minimiser of the dissipation ``D(t) = W(t).t``
       on ``{col . t = 1}`` (Newton; ``grad D = W``), and ``t_rob + rel = lambda t*`` is
@@ -298,10 +298,12 @@ def _exact_mode_solve(
         b = np.cross(cons[:, 0], cons[:, 1])
         b /= np.linalg.norm(b, axis=1, keepdims=True)
         nrm = np.cross(cols[..., 0], cols[..., 1])
-        u = np.linspace(-np.pi / 2, np.pi / 2, 17)[1:-1]
+        # scan z = scale sinh(u) from -1e4 to 1e4 robot-twist sizes (a pivot about a near
+        # corner can need a fast relative rotation), then bisect the bracket in u
+        u = np.linspace(-np.arcsinh(1e4), np.arcsinh(1e4), 41)
 
         def residual(uu: FloatArray) -> FloatArray:
-            z = scale[:, None] * np.tan(uu)
+            z = scale[:, None] * np.sinh(uu)
             w = wrench(t_rob[:, None, :] + z[..., None] * b[:, None, :], sub_all)
             return np.einsum("ki,kji->kj", nrm, w)
 
@@ -311,13 +313,13 @@ def _exact_mode_solve(
         j = np.argmax(change, axis=1)
         lo, hi = u[j], u[j + 1]
         r_lo = r[sub_all, j]
-        for _ in range(48):
+        for _ in range(52):
             mid = 0.5 * (lo + hi)
             r_mid = residual(mid[:, None])[:, 0]
             same = np.signbit(r_mid) == np.signbit(r_lo)
             lo, r_lo = np.where(same, mid, lo), np.where(same, r_mid, r_lo)
             hi = np.where(same, hi, mid)
-        z = scale * np.tan(0.5 * (lo + hi))
+        z = scale * np.sinh(0.5 * (lo + hi))
         rel = z[:, None] * b
         w = wrench(t_rob + rel, sub_all)
         x = _lstsq2(cols, w)
