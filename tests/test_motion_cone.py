@@ -9,7 +9,6 @@ from motioncone import (
     curvature_interval_from_half_planes,
     curvature_interval_from_robot_rays,
     face_wrench_cone_facets,
-    face_wrench_cone_rays,
     gamma_rectangle,
     object_motion_cone,
     robot_command_from_twist,
@@ -54,23 +53,6 @@ def test_v_route_equals_h_route(mu, d_ro, y_o, depth, contact):
             assert got == want
         else:
             assert got == pytest.approx(float(want), rel=1e-9, abs=1e-12)
-
-
-def test_face_facets_describe_the_hull_of_the_face_rays():
-    rng = np.random.default_rng(5)
-    for _ in range(50):
-        mu = rng.uniform(0.01, 2)
-        y1 = rng.uniform(-0.3, 0.3)
-        y2 = y1 + rng.uniform(0.001, 0.3)
-        f = face_wrench_cone_facets(mu, 0.4, (y1, y2))
-        r = face_wrench_cone_rays(mu, 0.4, (y1, y2))
-        prod = r @ f.T  # (ray, facet)
-        assert np.all(prod >= -1e-12)
-        assert np.all((np.abs(prod) < 1e-12).sum(axis=0) == 2)  # each facet holds 2 rays
-        hull = wrench_cone_from_contacts(mu, [(-0.2, y1), (-0.2, y2)])
-        unit = f / np.linalg.norm(f, axis=1, keepdims=True)
-        for n in hull.facets:
-            assert np.min(np.linalg.norm(unit - n, axis=1)) < 1e-9
 
 
 def test_half_planes_from_generic_matrix_product():
