@@ -11,7 +11,7 @@ which lies on the *nonholonomic plane* ``v_y = d_ro * omega`` (normal
 ``(0, 1, -d_ro)``). Stable pushing is ``t in V``: the robot's motion cone is
 ``V`` cut by that plane, mapped to ``(v, omega)``.
 
-Two independent routes are provided:
+Three routes are provided, and the tests hold them against each other:
 
 * **V-route** (rays): edge wrenches -> ``H`` -> twist rays -> plane cut by
   double description (:func:`~motioncone.polyhedral_cone.intersect_cone_with_plane`)
@@ -22,8 +22,12 @@ Two independent routes are provided:
   ``H^{-1}`` and the plane's parametrisation ``t = v e_1 + omega b``, a
   half-plane ``alpha v + beta omega >= 0`` of robot commands
   (:func:`robot_half_planes`); their intersection with ``v >= 0`` is an
-  interval of curvatures (:func:`curvature_interval_from_half_planes`). This is
-  what :func:`~motioncone.compute_curvature_bounds` uses.
+  interval of curvatures (:func:`curvature_interval_from_half_planes`).
+* **closed-form cut** (batched, fastest): for a face contact under the ellipsoid
+  the four half-planes, written in the plane coordinate ``q = omega / v_x``,
+  intersect in ``max(-mu/d_ro, -y_2/c) <= q <= min(mu/d_ro, -y_1/c)``
+  (:func:`face_motion_cone_cut`). This is what
+  :func:`~motioncone.compute_curvature_bounds` uses.
 """
 
 from __future__ import annotations

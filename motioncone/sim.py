@@ -6,7 +6,8 @@ world. The input is the robot command ``(v, omega)``. Every step resolves the
 contact mode exactly under quasi-static mechanics, with Coulomb friction at the
 contact and the ellipsoidal limit surface ``t = H w`` (the object's twist is
 ``H`` times the total contact wrench; its magnitude is fixed by the contact
-constraints):
+constraints) or, on request, the exact limit surface (each mode then solved by
+root finding, :func:`_exact_mode_solve`):
 
 * **mode enumeration.** With the object face flush on the bumper the contact is
   the segment shared by face and bumper, i.e. its two end points; with the
