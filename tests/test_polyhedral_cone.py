@@ -147,4 +147,6 @@ def test_nearly_parallel_rays(angle, seed):
     if len(cone.facets):
         assert np.all(units @ cone.facets.T >= -1e-7)
     assert bool(cone.contains(units.mean(axis=0), tol=1e-6))
-    assert not bool(cone.contains(-base))
+    # a facet of a cone this thin is within ~angle of containing -base: membership can only
+    # tell them apart with a tolerance below the cone's own size
+    assert not bool(cone.contains(-base, tol=1e-3 * angle))

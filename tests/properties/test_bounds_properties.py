@@ -195,7 +195,9 @@ def test_stable_twists_push_and_regime_is_consistent(cfg):
             assert v_x >= -1e-9
     if b.regime == "closed_form":
         p_min, p_max = paper_curvature_bounds(cfg["mu"], cfg["d_ro"], cfg["y_o"])
-        assert _close(b.k_min, p_min) and _close(b.k_max, p_max)
+        # both formulas cancel in 1 -+ mu y_o / d_ro (as in test_inside_the_closed_form)
+        cond = 1.0 / (1.0 - cfg["mu"] * abs(cfg["y_o"]) / cfg["d_ro"])
+        assert _close(b.k_min, p_min, rel=1e-9 * cond) and _close(b.k_max, p_max, rel=1e-9 * cond)
     if b.regime == "single_curvature":
         assert b.k_min == b.k_max
     if cfg["contact"][0] > 1e-9 or cfg["contact"][1] < -1e-9:
