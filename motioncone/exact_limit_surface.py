@@ -39,6 +39,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ._checks import FloatArray, as_float_array
+from .limit_surface import _mean_radius_half_sides
 from .pressure import PressureDistribution
 
 __all__ = [
@@ -357,9 +358,7 @@ def exact_curvature_bounds(
     point = y1_c == y2_c
     if limit_surface is None:
         half = (a_c, col(0.5 * np.asarray(width)))
-        from .limit_surface import mean_radius_rectangle
-
-        rho = col(mean_radius_rectangle(depth, np.asarray(width)))
+        rho = col(_mean_radius_half_sides(0.5 * depth, 0.5 * np.asarray(width)))
     else:
         half = None
         rho = np.full((m_cfg, 1), limit_surface.pressure.mean_radius)

@@ -33,6 +33,7 @@ from .bounds import CurvatureBounds, compute_curvature_bounds
 from .limit_surface import EllipsoidalLimitSurface, gamma_rectangle
 from .motion_cone import nonholonomic_plane_normal
 from .polyhedral_cone import cone_from_rays, intersect_cone_with_plane
+from .sim import pursuit_controller, simulate_push
 from .wrench_cone import face_wrench_cone_rays
 
 __all__ = [
@@ -349,8 +350,6 @@ def plot_stable_arcs(
     matplotlib.axes.Axes
         Two lines per limit (robot dashed, box solid), labelled with the limit.
     """
-    from .sim import pursuit_controller, simulate_push
-
     ax = ax if ax is not None else plt.subplots(figsize=(5, 4))[1]
     lim = np.asarray(k_limits, dtype=float)
     g = np.asarray(goal, dtype=float)

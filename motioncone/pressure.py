@@ -36,6 +36,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ._checks import FloatArray, as_float_array, check_contact
+from .limit_surface import mean_radius_rectangle
 
 __all__ = ["PressureDistribution"]
 
@@ -258,8 +259,6 @@ class PressureDistribution:
     def mean_radius(self) -> float:
         """Mean distance of the support from the centre of friction, ``1 / gamma``."""
         if self.uniform_rectangle:
-            from .limit_surface import mean_radius_rectangle
-
             return float(mean_radius_rectangle(self.depth, self.width))
         return float(self.weights @ np.linalg.norm(self.points_O, axis=1))
 
