@@ -5,7 +5,12 @@ robot pushing an object with a flat bumper, computed from first principles:
 friction cones -> contact wrench cone -> limit surface -> object motion cone ->
 nonholonomic plane -> robot motion cone -> ``k_min <= omega/v <= k_max``.
 
-Frames, signs and units are in ``docs/conventions.md``.
+The top level holds what a user calls; each mechanical object has its own module
+(``friction_cone``, ``contact``, ``wrench_cone``, ``limit_surface``,
+``exact_limit_surface``, ``pressure``, ``polyhedral_cone``, ``motion_cone``,
+``closed_form``), the independent routes that cross-check the core are in
+``motioncone.reference``, the simulator in ``motioncone.sim``. Frames, signs and
+units are in ``docs/conventions.md``; the layers in ``docs/architecture.md``.
 
 Examples
 --------
@@ -18,8 +23,9 @@ Examples
 
 from __future__ import annotations
 
-from . import sim
-from ._checks import as_float_array, check_contact
+import importlib
+from typing import Any
+
 from .bounds import LIMITS, REGIMES, CurvatureBounds, compute_curvature_bounds
 from .closed_form import (
     closed_form_half_span,
@@ -27,98 +33,70 @@ from .closed_form import (
     paper_curvature_bounds,
     point_contact_curvature,
 )
-from .contact import contact_jacobian, edge_wrenches, face_contact_points, wrench_from_force
-from .exact_limit_surface import (
-    EllipsoidFit,
-    ExactLimitSurface,
-    exact_curvature_bounds,
-    rectangle_wrench_from_twist,
-)
-from .friction_cone import friction_cone_edges, friction_cone_facets, friction_half_angle
+from .contact import contact_jacobian
+from .exact_limit_surface import ExactLimitSurface
 from .limit_surface import (
     EllipsoidalLimitSurface,
+    LimitSurface,
     gamma_disc,
     gamma_from_points,
     gamma_polygon,
     gamma_rectangle,
-    mean_radius_rectangle,
 )
-from .motion_cone import (
-    curvature_interval_from_half_planes,
-    curvature_interval_from_robot_rays,
-    nonholonomic_plane_normal,
-    object_motion_cone,
-    robot_command_from_twist,
-    robot_half_planes,
-    robot_motion_cone_rays,
-    twist_from_robot_command,
-)
-from .polyhedral_cone import (
-    PolyhedralCone,
-    cone_from_facets,
-    cone_from_rays,
-    dual_cone,
-    intersect_cone_with_plane,
-)
+from .motion_cone import robot_command_from_twist, twist_from_robot_command
 from .pressure import PressureDistribution
+from .push import PushConfiguration, bumper_from_contact, contact_from_bumper
 from .robust import RobustCurvatureBounds, compute_robust_curvature_bounds
-from .wrench_cone import (
-    FACE_FACET_NAMES,
-    face_wrench_cone_facets,
-    face_wrench_cone_rays,
-    wrench_cone_from_contacts,
-)
+from .wrench_cone import face_wrench_cone_facets, face_wrench_cone_rays
 
 __version__ = "0.1.0"
 
+#: Names imported on first use (the simulator and its dependencies stay unloaded
+#: until then): name -> module.
+_LAZY = {"simulate_push": "motioncone.sim", "PushTrajectory": "motioncone.sim"}
+_SUBMODULES = ("sim", "plot", "symbolic", "reference")
+
 __all__ = [
-    "FACE_FACET_NAMES",
     "LIMITS",
     "REGIMES",
     "CurvatureBounds",
-    "EllipsoidFit",
     "EllipsoidalLimitSurface",
     "ExactLimitSurface",
-    "PolyhedralCone",
+    "LimitSurface",
     "PressureDistribution",
+    "PushConfiguration",
+    "PushTrajectory",
     "RobustCurvatureBounds",
     "__version__",
-    "as_float_array",
-    "check_contact",
+    "bumper_from_contact",
     "closed_form_half_span",
     "closed_form_is_valid",
     "compute_curvature_bounds",
     "compute_robust_curvature_bounds",
-    "cone_from_facets",
-    "cone_from_rays",
+    "contact_from_bumper",
     "contact_jacobian",
-    "curvature_interval_from_half_planes",
-    "curvature_interval_from_robot_rays",
-    "dual_cone",
-    "edge_wrenches",
-    "exact_curvature_bounds",
-    "face_contact_points",
     "face_wrench_cone_facets",
     "face_wrench_cone_rays",
-    "friction_cone_edges",
-    "friction_cone_facets",
-    "friction_half_angle",
     "gamma_disc",
     "gamma_from_points",
     "gamma_polygon",
     "gamma_rectangle",
-    "intersect_cone_with_plane",
-    "mean_radius_rectangle",
-    "nonholonomic_plane_normal",
-    "object_motion_cone",
     "paper_curvature_bounds",
     "point_contact_curvature",
-    "rectangle_wrench_from_twist",
     "robot_command_from_twist",
-    "robot_half_planes",
-    "robot_motion_cone_rays",
-    "sim",
+    "simulate_push",
     "twist_from_robot_command",
-    "wrench_cone_from_contacts",
-    "wrench_from_force",
 ]
+
+
+def __getattr__(name: str) -> Any:
+    """Load the simulator (and the optional subpackages) on first use."""
+    if name in _LAZY:
+        return getattr(importlib.import_module(_LAZY[name]), name)
+    if name in _SUBMODULES:
+        return importlib.import_module(f"motioncone.{name}")
+    raise AttributeError(f"module 'motioncone' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__) | set(_SUBMODULES))

@@ -14,10 +14,12 @@ from typing import Any, cast
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._checks import FloatArray, as_float_array, broadcast_named, check_contact, scalar_or_array
-from .exact_limit_surface import ExactLimitSurface, exact_curvature_bounds
-from .limit_surface import EllipsoidalLimitSurface, _mean_radius_half_sides
-from .motion_cone import face_motion_cone_cut
+from ._checks import FloatArray, as_float_array, scalar_or_array
+from .exact_limit_surface import ExactLimitSurface
+from .limit_surface import EllipsoidalLimitSurface, mean_radius_of_half_sides
+from .motion_cone import face_motion_cone_cut, robot_twist
+from .push import LimitSurfaceLike, PushConfiguration, as_push, push_fields_shape
+from .wrench_cone import face_facets
 
 __all__ = ["LIMITS", "REGIMES", "CurvatureBounds", "compute_curvature_bounds"]
 
@@ -38,6 +40,12 @@ _REGIME_NAMES = np.array(REGIMES)
 _LIMIT_NAMES = np.array(LIMITS)
 _CLOSED, _CONTACT, _SINGLE, _UNBOUNDED, _INFEASIBLE, _UNCHECKED = range(6)
 _FRICTION, _END, _NONE = range(3)
+
+#: Lengths (metres) whose magnitude lies outside ``[LENGTH_RANGE[0], LENGTH_RANGE[1]]``
+#: are computed in units of ``d_ro`` (the mechanics is scale-free: ``k`` scales as
+#: 1/length); inside it the formulas neither overflow nor underflow (they square and
+#: cube lengths).
+LENGTH_RANGE = (1e-60, 1e60)
 
 
 @dataclass(frozen=True)
@@ -150,15 +158,14 @@ class CurvatureBounds:
 
 def _regime_codes(
     lim_min: NDArray[np.int8], lim_max: NDArray[np.int8], k_min: FloatArray,
-    k_max: FloatArray, infeasible: NDArray[np.bool_] | None, clipped: bool = True,
+    k_max: FloatArray, feasible: NDArray[np.bool_],
 ) -> NDArray[np.int8]:
-    """Regime code from the limit codes (_FRICTION 0, _END 1, _NONE 2) of both bounds."""
-    regime = np.array(lim_min | lim_max, dtype=np.int8)  # 0: both are friction edges
-    if clipped:
-        regime[regime > _CONTACT] = _UNBOUNDED  # a "none" limit on a feasible bound
+    """Regime code of each configuration, from what sets each bound (see :data:`REGIMES`)."""
+    regime = np.full(np.shape(lim_min), _CLOSED, dtype=np.int8)
+    regime[(lim_min == _END) | (lim_max == _END)] = _CONTACT
+    regime[(lim_min == _NONE) | (lim_max == _NONE)] = _UNBOUNDED
     regime[k_min == k_max] = _SINGLE
-    if infeasible is not None:
-        regime[infeasible] = _INFEASIBLE
+    regime[~feasible] = _INFEASIBLE
     return regime
 
 
@@ -171,141 +178,97 @@ def _result(
     return CurvatureBounds(*(scalar_or_array(np.asarray(v)) for v in fields))
 
 
-def _limit_surface_gamma(limit_surface: object) -> FloatArray:
-    if isinstance(limit_surface, EllipsoidalLimitSurface):
-        return np.asarray(limit_surface.gamma)
-    raise ValueError(
-        "limit_surface must be None (uniform pressure on the depth x width footprint), "
-        "'exact', an EllipsoidalLimitSurface or an ExactLimitSurface, "
-        f"got {limit_surface!r}"
-    )
-
-
-def _is_exact(limit_surface: object) -> bool:
-    if isinstance(limit_surface, str):
-        if limit_surface != "exact":
-            _limit_surface_gamma(limit_surface)  # raises with the list of choices
-        return True
-    return isinstance(limit_surface, ExactLimitSurface)
-
-
-#: Configurations per chunk on the exact-limit-surface path (each is evaluated at
-#: a few hundred command angles).
-EXACT_CHUNK = 512
-
-
-def _exact_bounds(
-    shape: tuple[int, ...], mu: FloatArray, d: FloatArray, y: FloatArray, depth: FloatArray,
-    width: FloatArray, y1: FloatArray, y2: FloatArray, limit_surface: Any,
-) -> CurvatureBounds:
-    """Bounds under the exact limit surface, chunked over the flattened batch."""
-    flat = [np.broadcast_to(x, shape).ravel() for x in (mu, d, y, depth, width, y1, y2)]
-    size = int(np.prod(shape))
-    ls = None if isinstance(limit_surface, str) else limit_surface
-    out = [np.empty(size), np.empty(size), np.empty(size, bool), np.empty(size, np.int8),
-           np.empty(size, np.int8)]
-    for start in range(0, size, EXACT_CHUNK):
-        sl = slice(start, start + EXACT_CHUNK)
-        m, dd, yy, dep, wid, a, b = (x[sl] for x in flat)
-        res = exact_curvature_bounds(m, dd, yy, dep, a, b, ls, wid)
-        for o, r in zip(out, res, strict=True):
-            o[sl] = r
-    k_min, k_max, feasible, lim_min, lim_max = (o.reshape(shape) for o in out)
-    regime = _regime_codes(lim_min, lim_max, k_min, k_max, ~feasible)
-    return _result(k_min, k_max, feasible, regime, lim_min, lim_max, np.ones(shape, dtype=bool),
-                   np.full(shape, np.nan))
-
-
 def _fit(x: Any, shape: tuple[int, ...]) -> Any:
     """``x`` broadcast to ``shape`` (itself when it already has it: broadcast_to is slow)."""
     return x if getattr(x, "shape", None) == shape else np.broadcast_to(x, shape)
 
 
-def _curvature_from_q(
-    q_lo: FloatArray, q_hi: FloatArray, y: FloatArray
+def _curvature_from_fractions(
+    num_lo: FloatArray, den_lo: FloatArray, num_hi: FloatArray, den_hi: FloatArray,
+    y: FloatArray, feasible: NDArray[np.bool_],
 ) -> tuple[FloatArray, FloatArray, NDArray[np.bool_], Any, Any]:
-    """Map an interval of ``q = omega / v_x`` (v_x > 0) to curvatures ``k = omega / v``.
+    """Map the interval ``[num_lo/den_lo, num_hi/den_hi]`` of ``q = omega/v_x`` to ``k``.
 
-    ``v = v_x h(q)`` with ``h(q) = 1 + y_o q``: only the part of ``[q_lo, q_hi]`` where
-    ``h >= 0`` keeps ``v >= 0`` (non-empty iff ``h`` is >= 0 at an end), and
-    ``k = q / h(q)`` increases with ``q`` there. An end with ``h <= 0`` is clipped to
-    the root ``q* = -1/y_o`` of ``h``: a turn in place, ``k = -sign(y_o) inf``.
-    Returns the clipped ends as masks, or ``None`` twice when nothing is clipped.
+    ``v = v_x (1 + y_o q)``, so an end ``q = num/den`` (``den > 0``) is the curvature
+    ``k = num / (den + y_o num)``: the pole ``den + y_o num == 0`` is computed from one
+    sum (``d_ro + mu y_o`` at a friction edge), so ``k``, the regime and
+    :meth:`CurvatureBounds.admits` agree to the last bit. Only the part of the interval
+    with ``1 + y_o q >= 0`` keeps ``v >= 0`` (non-empty iff that holds at an end, and
+    ``k`` increases with ``q`` there); an end beyond is clipped to the turn in place,
+    ``k = -sign(y_o) inf``. Returns the clipped ends as masks, or ``None`` twice.
     """
-    if not y.any():  # y_o == 0 everywhere: k == q
-        return q_lo, q_hi, q_lo <= q_hi, None, None
-    h_lo = y * q_lo
-    h_lo += 1.0
-    h_hi = y * q_hi
-    h_hi += 1.0
+    if not y.any():  # y_o == 0 everywhere
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return num_lo / den_lo, num_hi / den_hi, feasible, None, None
+    h_lo = y * num_lo
+    h_lo += den_lo
+    h_hi = y * num_hi
+    h_hi += den_hi
     with np.errstate(divide="ignore", invalid="ignore"):
-        k_lo = q_lo / h_lo
-        k_hi = q_hi / h_hi
+        k_lo = num_lo / h_lo
+        k_hi = num_hi / h_hi
     clip_lo, clip_hi = h_lo <= 0, h_hi <= 0
-    feasible = q_lo <= q_hi
     if not (clip_lo.any() or clip_hi.any()):
         return k_lo, k_hi, feasible, None, None
     # rare: part of the interval would need the robot to reverse
-    feasible &= np.maximum(h_lo, h_hi) >= 0
-    with np.errstate(invalid="ignore"):  # y_o == 0 never clips
-        turn = -np.sign(y) * np.inf
+    feasible = feasible & (np.maximum(h_lo, h_hi) >= 0)
+    turn = np.where(y > 0, -np.inf, np.inf)  # y_o == 0 never clips
     k_lo = np.where(clip_lo, turn, k_lo)
     k_hi = np.where(clip_hi, turn, k_hi)
     return k_lo, k_hi, feasible, clip_lo, clip_hi
 
 
 def _bounds_core(
-    mu: FloatArray,
-    d: FloatArray,
-    y: FloatArray,
-    depth: FloatArray | None,
-    width: FloatArray | None,
-    y1: FloatArray | None,
-    y2: FloatArray | None,
+    mu: FloatArray, d: FloatArray, y: FloatArray, depth: FloatArray | None,
+    width: FloatArray | None, y1: FloatArray | None, y2: FloatArray | None,
     rho: FloatArray | None,
 ) -> tuple[Any, ...]:
-    """Bounds and codes for validated, mutually broadcastable arrays (one chunk)."""
+    """Bounds and codes under the ellipsoid for validated, broadcastable arrays (one chunk)."""
     if depth is None:  # friction edges only: the paper's closed form
-        q_hi = mu / d
-        q_lo = -q_hi
+        neg_mu = -mu
+        num_lo, den_lo, num_hi, den_hi = neg_mu, d, mu, d
         lo_friction: Any = np.True_
         hi_friction: Any = np.True_
         half_span: Any = np.nan
+        feasible: Any = np.True_
     else:
         if rho is None:
-            rho = _mean_radius_half_sides(0.5 * depth, 0.5 * cast(FloatArray, width))
-        q_lo, q_hi, lo_friction, hi_friction, half_span = face_motion_cone_cut(
-            mu, d, depth, rho, cast(FloatArray, y1), cast(FloatArray, y2)
-        )
-    k_min, k_max, feasible, clip_lo, clip_hi = _curvature_from_q(q_lo, q_hi, y)
+            rho = mean_radius_of_half_sides(0.5 * depth, 0.5 * cast(FloatArray, width))
+        y1_, y2_ = cast(FloatArray, y1), cast(FloatArray, y2)
+        cut = face_motion_cone_cut(mu, d, depth, rho, y1_, y2_)
+        lo_friction, hi_friction, half_span = cut.lo_friction, cut.hi_friction, cut.half_span
+        num_lo = np.where(lo_friction, -mu, -y2_)
+        num_hi = np.where(hi_friction, mu, -y1_)
+        den_lo = np.where(lo_friction, d, cut.end_scale)
+        den_hi = np.where(hi_friction, d, cut.end_scale)
+        feasible = cut.q_lo <= cut.q_hi
+    k_min, k_max, feasible, clip_lo, clip_hi = _curvature_from_fractions(
+        num_lo, den_lo, num_hi, den_hi, y, feasible)
+    # an interval narrower than the rounding of its ends: one curvature
+    k_min = np.where(k_min > k_max, k_max, k_min)
     shapes = tuple(getattr(x, "shape", ()) for x in (k_min, k_max, half_span))
     shape = shapes[0] if shapes[0] == shapes[1] == shapes[2] else np.broadcast_shapes(*shapes)
     k_min = np.array(_fit(k_min, shape))  # fresh arrays: edited in place below
     k_max = np.array(_fit(k_max, shape))
     k_min += 0.0  # -0.0 (from 0 / -c) reads as 0.0
     k_max += 0.0
-    infeasible = _fit(~feasible, shape)
-    any_infeasible = bool(infeasible.any())
-    if any_infeasible:
-        k_min[infeasible] = np.nan
-        k_max[infeasible] = np.nan
-    # limit codes: _FRICTION == 0, _END == 1, _NONE == 2
-    lim_min = np.array(_fit(~lo_friction, shape), dtype=np.int8)
-    lim_max = np.array(_fit(~hi_friction, shape), dtype=np.int8)
+    feasible = np.array(_fit(feasible, shape))
+    infeasible = ~feasible
+    lim_min = np.where(_fit(lo_friction, shape), _FRICTION, _END).astype(np.int8)
+    lim_max = np.where(_fit(hi_friction, shape), _FRICTION, _END).astype(np.int8)
     if clip_lo is not None:
         lim_min[_fit(clip_lo, shape)] = _NONE
         lim_max[_fit(clip_hi, shape)] = _NONE
-    if any_infeasible:
+    if infeasible.any():
+        k_min[infeasible] = np.nan
+        k_max[infeasible] = np.nan
         lim_min[infeasible] = _NONE
         lim_max[infeasible] = _NONE
-    mask = infeasible if any_infeasible else None
     if depth is not None:
-        regime = _regime_codes(lim_min, lim_max, k_min, k_max, mask, clip_lo is not None)
+        regime = _regime_codes(lim_min, lim_max, k_min, k_max, feasible)
     else:
         regime = np.full(shape, _UNCHECKED, dtype=np.int8)
-        if mask is not None:  # pragma: no cover - the friction edges alone always admit k
-            regime[mask] = _INFEASIBLE
-    return k_min, k_max, ~infeasible, regime, lim_min, lim_max, half_span
+    return k_min, k_max, feasible, regime, lim_min, lim_max, half_span
 
 
 #: Configurations evaluated per chunk: temporaries stay in cache, and no array of the
@@ -335,15 +298,232 @@ def _chunked(
     return tuple(r.reshape(shape) for r in result)
 
 
+# --------------------------------------------------------------- the exact limit surface
+
+#: Command angles ``psi = atan(k)`` of the first scan of the exact-surface search.
+EXACT_GRID = 65
+#: Slack, relative to the force scale ``mu_g N``, within which a wrench-cone facet counts
+#: as satisfied when the stable set has no interior (point contacts, ``mu == 0``).
+EXACT_SLACK = 1e-12
+#: Configurations per chunk on the exact-limit-surface path (each is evaluated at a few
+#: hundred command angles).
+EXACT_CHUNK = 512
+
+
+def _exact_margin(
+    w: FloatArray, mu: FloatArray, a: FloatArray, y1: FloatArray, y2: FloatArray,
+    rho: FloatArray, pinned: NDArray[np.bool_],
+) -> tuple[FloatArray, NDArray[np.intp]]:
+    """Smallest wrench-cone facet value of wrenches ``w`` and which facet it is.
+
+    The facets are :func:`~motioncone.wrench_cone.face_facets` (the contact-end rows
+    scaled by ``1/rho`` to newtons) and ``f_x >= 0``. Where the cone is pinned to a
+    plane (a point contact's ends, ``mu == 0``'s friction edges) the pair is the
+    equality ``-|n . w|``.
+    """
+    facets = face_facets(mu, a, y1, y2)  # (M, 1, 4, 3) against w (M, G, 3)
+    g = np.einsum("...fi,...i->...f", facets, w)
+    g[..., 2:] /= rho[..., None]
+    point, frictionless = pinned
+    g[..., 2] = np.where(point, -np.abs(g[..., 3]), g[..., 2])
+    g[..., 3] = np.where(point, g[..., 2], g[..., 3])
+    g[..., 0] = np.where(frictionless, -np.abs(g[..., 1]), g[..., 0])
+    g[..., 1] = np.where(frictionless, g[..., 0], g[..., 1])
+    g = np.concatenate([g, w[..., :1]], axis=-1)
+    return g.min(axis=-1), g.argmin(axis=-1)
+
+
+def _exact_most_stable(margin: Any, thin: NDArray[np.bool_]) -> tuple[FloatArray, FloatArray]:
+    """The command angle of largest facet margin: grid, then golden section where thin."""
+    psi = np.linspace(-np.pi / 2, np.pi / 2, EXACT_GRID)[None, :]
+    h_grid = margin(psi)[0]
+    j = np.argmax(h_grid, axis=1)
+    step = psi[0, 1] - psi[0, 0]
+    lo = psi[0, 0] + np.maximum(j - 1, 0)[:, None] * step
+    hi = psi[0, 0] + np.minimum(j + 1, EXACT_GRID - 1)[:, None] * step
+    r = (np.sqrt(5) - 1) / 2
+    x1, x2 = hi - r * (hi - lo), lo + r * (hi - lo)
+    f1, f2 = margin(x1)[0], margin(x2)[0]
+    needs = (h_grid.max(axis=1) <= 1e3 * EXACT_SLACK) | thin[:, 0]
+    for _ in range(80 if needs.any() else 0):
+        left = f1 > f2  # the maximum lies in [lo, x2]
+        hi = np.where(left, x2, hi)
+        lo = np.where(left, lo, x1)
+        xn = np.where(left, hi - r * (hi - lo), lo + r * (hi - lo))
+        fn = margin(xn)[0]
+        x1, x2 = np.where(left, xn, x2), np.where(left, x1, xn)
+        f1, f2 = np.where(left, fn, f2), np.where(left, f1, fn)
+        if np.all(hi - lo < 1e-14):
+            break
+    best = 0.5 * (lo + hi)
+    h_best = margin(best)[0]
+    grid_better = h_grid.max(axis=1, keepdims=True) >= h_best
+    best = np.where(grid_better, psi[0, j][:, None], best)
+    return best, np.maximum(h_best, h_grid.max(axis=1, keepdims=True))
+
+
+def _exact_edges(
+    margin: Any, best: FloatArray, strict: NDArray[np.bool_]
+) -> tuple[FloatArray, NDArray[np.bool_], NDArray[np.intp]]:
+    """Bisect from the most stable angle to the edges of stability, both sides at once.
+
+    The returned edge angles are on the stable side: the facet margin there is >= 0
+    (>= ``-EXACT_SLACK`` where ``strict`` is False), so the bounds are rounded inwards.
+    """
+    psi = np.linspace(-np.pi / 2, np.pi / 2, EXACT_GRID)[None, :]
+    step = psi[0, 1] - psi[0, 0]
+    threshold = np.where(strict, 0.0, -EXACT_SLACK)
+    h_grid = margin(psi)[0]
+    offset = psi - best
+    below = (offset < 0) & (h_grid < threshold)
+    above = (offset > 0) & (h_grid < threshold)
+    k_lo = np.where(below.any(axis=1), EXACT_GRID - 1 - np.argmax(below[:, ::-1], axis=1), -1)
+    k_hi = np.where(above.any(axis=1), np.argmax(above, axis=1), -1)
+    bounded = np.stack([k_lo >= 0, k_hi >= 0], axis=1)
+    ends = np.array([[-np.pi / 2, np.pi / 2]])
+    grid_pt = psi[0, 0] + np.maximum(np.stack([k_lo, k_hi], axis=1), 0) * step
+    outer = np.where(bounded, grid_pt, ends)
+    inner = np.repeat(best, 2, axis=1)
+    for _ in range(46):  # from a grid step (0.05 rad) to below 1e-15 rad
+        mid = 0.5 * (inner + outer)
+        ok = margin(mid)[0] >= threshold
+        inner = np.where(ok, mid, inner)
+        outer = np.where(ok, outer, mid)
+    which = margin(outer)[1]
+    return np.where(bounded, inner, ends), bounded, which
+
+
+def _angle_to_curvature(psi: FloatArray, toward: FloatArray) -> FloatArray:
+    """``k = tan(psi)``, +-inf at +-pi/2, rounded one step towards ``toward`` (inwards)."""
+    k = np.tan(psi)
+    k = np.where(psi >= np.pi / 2 - 1e-15, np.inf, k)
+    k = np.where(psi <= -np.pi / 2 + 1e-15, -np.inf, k)
+    inward = np.isfinite(k) & (k != toward)
+    return np.where(inward, np.nextafter(k, toward), k)
+
+
+def _exact_chunk(
+    cfg: list[FloatArray], surface: ExactLimitSurface
+) -> tuple[FloatArray, ...]:
+    """Bounds and limit codes of flattened configurations under an exact surface."""
+    mu, d, y, dep, y1, y2, *sides = (np.asarray(x, float)[:, None] for x in cfg)
+    a = 0.5 * dep
+    half_sides = (sides[0], sides[1]) if surface.pressure is None else None
+    rho = np.broadcast_to(np.asarray(surface.mean_radius if half_sides is None else
+                                     mean_radius_of_half_sides(*half_sides)), a.shape)
+    pinned = np.stack([y1 == y2, mu == 0])  # (2, M, 1)
+
+    def margin(psi: FloatArray) -> tuple[FloatArray, NDArray[np.intp]]:
+        t = robot_twist(np.cos(psi), np.sin(psi), d, y)
+        w = surface.unit_wrench(t, half_sides and (half_sides[0], half_sides[1]))
+        return _exact_margin(w, mu, a, y1, y2, rho, pinned)
+
+    thin = (y1 == y2) | (mu == 0)
+    best, h_best = _exact_most_stable(margin, thin)
+    feasible = h_best[:, 0] >= -EXACT_SLACK
+    edges, bounded, which = _exact_edges(margin, best, ~thin & (h_best > 1e3 * EXACT_SLACK))
+    edges = np.where(thin, best, edges)  # an equality pins one curvature
+    k_lo = _angle_to_curvature(edges[:, 0], np.tan(best[:, 0]))
+    k_hi = _angle_to_curvature(edges[:, 1], np.tan(best[:, 0]))
+    code = np.array([_FRICTION, _FRICTION, _END, _END, _FRICTION], dtype=np.int8)
+    lims = np.where(bounded, code[which], _NONE).astype(np.int8)
+    lims = np.where(thin, np.where(y1 == y2, _END, _FRICTION), lims)
+    k_lo = np.where(thin[:, 0], k_hi, k_lo)
+    lims = np.where(feasible[:, None], lims, _NONE)
+    nan = np.full_like(k_lo, np.nan)
+    return (np.where(feasible, k_lo, nan), np.where(feasible, k_hi, nan), feasible,
+            lims[:, 0], lims[:, 1])
+
+
+def _exact_bounds(
+    shape: tuple[int, ...], fields: dict[str, Any], surface: ExactLimitSurface
+) -> CurvatureBounds:
+    """Bounds under an exact limit surface, chunked over the flattened batch."""
+    seg = fields["contact"]
+    cols = [fields["mu"], fields["d_ro"], fields["y_o"], fields["depth"], seg[..., 0],
+            seg[..., 1]]
+    if surface.pressure is None:  # a batch of uniform rectangles: their own sizes
+        cols += [0.5 * surface.depth, 0.5 * surface.width]
+    flat = [np.broadcast_to(x, shape).ravel() for x in cols]
+    size = int(np.prod(shape))
+    out = [np.empty(size), np.empty(size), np.empty(size, bool), np.empty(size, np.int8),
+           np.empty(size, np.int8)]
+    for start in range(0, size, EXACT_CHUNK):
+        sl = slice(start, start + EXACT_CHUNK)
+        for o, r in zip(out, _exact_chunk([x[sl] for x in flat], surface), strict=True):
+            o[sl] = r
+    k_min, k_max, feasible, lim_min, lim_max = (o.reshape(shape) for o in out)
+    regime = _regime_codes(lim_min, lim_max, k_min, k_max, feasible)
+    return _result(k_min, k_max, feasible, regime, lim_min, lim_max, np.ones(shape, dtype=bool),
+                   np.full(shape, np.nan))
+
+
+def _rescaled(fields: dict[str, Any]) -> tuple[dict[str, Any], Any]:
+    """Fields in units of ``d_ro`` when a length is outside :data:`LENGTH_RANGE`.
+
+    Returns the fields to compute with and the factor ``1/d_ro`` that turns their
+    curvatures back into 1/m (``None`` when no rescaling was needed).
+    """
+    # the positive lengths set the scale; offsets (y_o, the contact) may be as small as
+    # they like (they only add to those), but not huge
+    sizes = [fields["d_ro"]] + ([fields["depth"], fields["width"]]
+                                if fields["depth"] is not None else [])
+    offsets = [fields["y_o"]] + ([fields["contact"]] if fields["depth"] is not None else [])
+    lo, hi = LENGTH_RANGE
+
+    def outside(sizes: list[Any], offsets: list[Any]) -> bool:
+        small = any(np.any(x < lo) for x in sizes)
+        return small or any(np.any(np.abs(x) > hi) for x in sizes + offsets)
+
+    if not outside(sizes, offsets):
+        return fields, None
+    surface = fields["limit_surface"]
+    if isinstance(surface, ExactLimitSurface) and surface.pressure is not None:
+        raise ValueError(
+            f"lengths outside {LENGTH_RANGE} m cannot be used with an ExactLimitSurface of a "
+            "pressure distribution: describe the object in metres of ordinary size"
+        )
+    d = fields["d_ro"]
+    out = dict(fields, d_ro=np.ones_like(d), y_o=fields["y_o"] / d)
+    if fields["depth"] is not None:
+        out.update(depth=fields["depth"] / d, width=fields["width"] / d,
+                   contact=fields["contact"] / d[..., None])
+        if isinstance(surface, EllipsoidalLimitSurface):
+            out["limit_surface"] = EllipsoidalLimitSurface(surface.gamma * d)
+        elif isinstance(surface, ExactLimitSurface):
+            out["limit_surface"] = ExactLimitSurface.uniform_rectangle(out["depth"], out["width"])
+    has_geometry = fields["depth"] is not None
+    if outside([out["depth"], out["width"]] if has_geometry else [],
+               [out["y_o"]] + ([out["contact"]] if has_geometry else [])):
+        raise ValueError(
+            "the lengths d_ro, y_o, depth, width and contact span more than "
+            f"{LENGTH_RANGE[1] / LENGTH_RANGE[0]:.0e} in ratio: the result cannot be "
+            "represented in floating point"
+        )
+    return out, 1.0 / d
+
+
+def _scaled(b: CurvatureBounds, factor: Any) -> CurvatureBounds:
+    """Bounds computed in units of ``d_ro``, back in 1/m."""
+    if factor is None:
+        return b
+    with np.errstate(over="ignore"):
+        k_min, k_max = b.k_min * factor, b.k_max * factor
+    half = b.closed_form_half_span / factor
+    return _result(k_min, k_max, b.feasible, b.regime_code, b.k_min_limit_code,
+                   b.k_max_limit_code, b.contact_checked, half)
+
+
 def compute_curvature_bounds(
-    mu: ArrayLike,
-    d_ro: ArrayLike,
+    mu: ArrayLike | PushConfiguration,
+    d_ro: ArrayLike | None = None,
     *,
     y_o: ArrayLike = 0.0,
     depth: ArrayLike | None = None,
     width: ArrayLike | None = None,
     contact: ArrayLike | None = None,
-    limit_surface: EllipsoidalLimitSurface | ExactLimitSurface | str | None = None,
+    limit_surface: LimitSurfaceLike = None,
+    bumper: ArrayLike | None = None,
 ) -> CurvatureBounds:
     """Curvature bounds ``k_min <= omega/v <= k_max`` of stable pushing.
 
@@ -351,14 +531,15 @@ def compute_curvature_bounds(
     pushed face ``x = -depth/2`` (object frame) touches the bumper along
     ``contact``. The contact sticks iff the object twist the robot imposes lies
     in the object's motion cone (wrench cone of the contact mapped through the
-    ellipsoidal limit surface); this is evaluated exactly, for every contact
-    segment including a point contact, through the cone's facets.
+    limit surface); this is evaluated exactly, for every contact segment
+    including a point contact.
 
     Parameters
     ----------
-    mu : array_like
+    mu : array_like or PushConfiguration
         Pusher-object Coulomb friction coefficient ``tan(theta_mu)``, finite,
-        >= 0.
+        >= 0; or a whole :class:`~motioncone.PushConfiguration` (then no other
+        argument is given).
     d_ro : array_like
         x of the object centre in the robot frame, metres, > 0.
     y_o : array_like, optional
@@ -371,29 +552,36 @@ def compute_curvature_bounds(
     contact : array_like, shape (..., 2), optional
         Contact segment ``(y_1, y_2)`` on the face in the object frame,
         ``-width/2 <= y_1 <= y_2 <= width/2``; ``y_1 == y_2`` is a point
-        contact. Default: the whole face.
-    limit_surface : EllipsoidalLimitSurface, ExactLimitSurface or "exact", optional
-        The object's limit surface; default: the ellipsoid of a uniform
-        pressure over the ``depth x width`` footprint
-        (:func:`~motioncone.gamma_rectangle`). ``"exact"``: the exact limit
-        surface of that uniform pressure (closed form); an
-        :class:`~motioncone.ExactLimitSurface`: the exact surface of any
-        pressure distribution (one for all configurations). Under an exact
-        surface ``closed_form_half_span`` is NaN and ``regime ==
-        "closed_form"`` means "set by the friction edges" (the values then
-        differ from the paper's; see ``docs/limit_surfaces.md``).
+        contact. Default: where ``bumper`` meets the face, else the whole face.
+    limit_surface : None, "ellipsoid", "exact", EllipsoidalLimitSurface or ExactLimitSurface
+        The object's limit surface (:func:`~motioncone.push.resolve_limit_surface`);
+        default: the paper's ellipsoid of a uniform pressure over the
+        ``depth x width`` footprint (:func:`~motioncone.gamma_rectangle`).
+        ``"exact"``: the exact limit surface of that uniform pressure (closed
+        form); an :class:`~motioncone.ExactLimitSurface`: the exact surface of
+        any pressure distribution, whose extent in O must match ``depth`` and
+        ``width``. Under an exact surface ``closed_form_half_span`` is NaN and
+        ``regime == "closed_form"`` means "set by the friction edges" (the
+        values then differ from the paper's; see ``docs/limit_surfaces.md``).
+    bumper : array_like, shape (..., 2), optional
+        The bumper's extent ``(y_lo, y_hi)`` across the robot, in R: the
+        default contact is where it meets the face
+        (:func:`~motioncone.contact_from_bumper`).
 
     Returns
     -------
     CurvatureBounds
-        Fields of the broadcast shape of all parameters.
+        Fields of the broadcast shape of all parameters. Every finite bound is
+        rounded inwards: the bound itself sticks.
 
     Raises
     ------
     ValueError
         For a non-finite or out-of-range parameter, a contact off the face or
-        with ``y_1 > y_2``, only one of ``depth``/``width``, or shapes that do
-        not broadcast. The message names the parameter and the value.
+        with ``y_1 > y_2``, only one of ``depth``/``width``, a limit surface
+        that does not fit the footprint, lengths whose ratio floating point
+        cannot represent, or shapes that do not broadcast. The message names
+        the parameter and the value.
 
     Notes
     -----
@@ -404,8 +592,10 @@ def compute_curvature_bounds(
     ``y_o`` (:func:`~motioncone.motion_cone.face_motion_cone_cut`); the
     monotone map ``k = q / (1 + y_o q)`` (with ``v >= 0``) gives the bounds.
     The tests check this against the half-planes of
-    :func:`~motioncone.motion_cone.robot_half_planes`, a linear program and
-    the ray-based construction. See ``docs/theory.md``.
+    :func:`~motioncone.reference.robot_half_planes`, a linear program and
+    the ray-based construction (:mod:`motioncone.reference`). Under an exact
+    surface the bounds are found by a search over the command angle
+    ``atan(k)``. See ``docs/theory.md``.
 
     Examples
     --------
@@ -426,42 +616,25 @@ def compute_curvature_bounds(
     >>> compute_curvature_bounds([0.1, 0.2, 0.4], 0.66).k_max.round(4)
     array([0.1515, 0.303 , 0.6061])
     """
-    mu_ = as_float_array("mu", mu, lower=0.0, meaning="a Coulomb friction coefficient")
-    d = as_float_array(
-        "d_ro", d_ro, lower=0.0, strict=True, meaning="x of the object centre in R, metres"
-    )
-    y = as_float_array("y_o", y_o, meaning="y of the object centre in R, metres")
-    if (depth is None) != (width is None):
-        given, missing = ("depth", "width") if width is None else ("width", "depth")
-        raise ValueError(f"depth and width must be given together: got {given} but not {missing}")
-    # The cut of the motion cone by the nonholonomic plane is an interval of q = omega / v_x
-    # that does not depend on y_o (motion_cone.face_motion_cone_cut); y_o enters only the map
-    # from q to k = omega / v.
-    if depth is None:
-        for name, value in (("contact", contact), ("limit_surface", limit_surface)):
-            if value is not None:
-                raise ValueError(
-                    f"{name} needs the object geometry: pass depth and width too, got "
-                    f"{name}={value!r} without them"
-                )
-        shape = broadcast_named(mu=mu_, d_ro=d, y_o=y)
-        inputs: list[FloatArray | None] = [mu_, d, y, None, None, None, None, None]
-    else:
-        dep = as_float_array("depth", depth, lower=0.0, strict=True, meaning="metres")
-        wid = as_float_array("width", cast(ArrayLike, width), lower=0.0, strict=True,
-                             meaning="metres")
-        broadcast_named(depth=dep, width=wid)
-        if contact is None:
-            y1, y2 = -0.5 * wid, 0.5 * wid
-        else:
-            y1, y2 = check_contact(contact, wid)
-        named = dict(mu=mu_, d_ro=d, y_o=y, depth=dep, width=wid, contact=y1)
-        if _is_exact(limit_surface):
-            shape = broadcast_named(**named)
-            return _exact_bounds(shape, mu_, d, y, dep, wid, y1, y2, limit_surface)
-        rho = None if limit_surface is None else 1.0 / _limit_surface_gamma(limit_surface)
-        shape = broadcast_named(**named, **({} if rho is None else {"limit_surface": rho}))
-        inputs = [mu_, d, y, dep, wid, y1, y2, rho]
+    fields, _ = as_push(mu, d_ro, y_o=y_o, depth=depth, width=width, contact=contact,
+                        limit_surface=limit_surface, bumper=bumper)
+    fields, factor = _rescaled(fields)
+    shape = push_fields_shape(fields)
+    surface = fields["limit_surface"]
+    if isinstance(surface, ExactLimitSurface):
+        if surface.pressure is None:
+            shape = tuple(np.broadcast_shapes(shape, np.shape(surface.depth),
+                                              np.shape(surface.width)))
+        return _scaled(_exact_bounds(shape, fields, surface), factor)
+    seg = fields["contact"]
+    inputs: list[FloatArray | None] = [fields["mu"], fields["d_ro"], fields["y_o"], None, None,
+                                       None, None, None]
+    if fields["depth"] is not None:
+        rho = None if surface is None else 1.0 / np.asarray(surface.gamma)
+        if rho is not None:
+            shape = tuple(np.broadcast_shapes(shape, rho.shape))
+        inputs[3:] = [fields["depth"], fields["width"], seg[..., 0], seg[..., 1], rho]
     k_min, k_max, feasible, regime, lim_min, lim_max, half_span = _chunked(inputs, shape)
-    return _result(k_min, k_max, feasible, regime, lim_min, lim_max,
-                   _fit(np.asarray(depth is not None), shape), half_span)
+    b = _result(k_min, k_max, feasible, regime, lim_min, lim_max,
+                _fit(np.asarray(fields["depth"] is not None), shape), half_span)
+    return _scaled(b, factor)

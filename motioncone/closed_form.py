@@ -27,6 +27,8 @@ depend on ``y_o``. A point contact at ``y_c`` admits exactly one curvature if
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from numpy.typing import ArrayLike
 
@@ -40,6 +42,34 @@ __all__ = [
 ]
 
 
+def reach(mu: Any, d_ro: Any, half_depth: Any, mean_radius: Any) -> FloatArray:
+    """``l* = mu (a + rho^2 / d_ro)``: the batched kernel (no validation).
+
+    The one home of the closed form's reach (:func:`closed_form_half_span` validates
+    and calls it; :func:`~motioncone.motion_cone.face_motion_cone_cut` returns it).
+
+    Parameters
+    ----------
+    mu, d_ro : numpy.ndarray
+        Friction coefficient and x of the object centre in R.
+    half_depth : numpy.ndarray
+        ``a = depth / 2``.
+    mean_radius : numpy.ndarray
+        ``rho = 1 / gamma``.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``l*`` in metres.
+
+    Examples
+    --------
+    >>> round(float(reach(0.2, 0.66, 0.16, 1 / 6.9)), 5)
+    0.03836
+    """
+    return mu * (half_depth + mean_radius * mean_radius / d_ro)
+
+
 def _common(mu: ArrayLike, d_ro: ArrayLike) -> tuple[FloatArray, FloatArray]:
     mu_ = as_float_array("mu", mu, lower=0.0, meaning="a Coulomb friction coefficient")
     d = as_float_array(
@@ -51,7 +81,7 @@ def _common(mu: ArrayLike, d_ro: ArrayLike) -> tuple[FloatArray, FloatArray]:
 def paper_curvature_bounds(
     mu: ArrayLike, d_ro: ArrayLike, y_o: ArrayLike = 0.0
 ) -> tuple[FloatArray, FloatArray]:
-    """The paper's ``(k'', k')``, literally as printed.
+    """The paper's ``(k'', k')``, as printed (divided through by ``cos theta_mu``).
 
     Parameters
     ----------
@@ -77,10 +107,12 @@ def paper_curvature_bounds(
     mu_, d = _common(mu, d_ro)
     y = as_float_array("y_o", y_o, meaning="y of the object centre in R, metres")
     broadcast_named(mu=mu_, d_ro=d, y_o=y)
-    theta = np.arctan(mu_)
-    s, c = np.sin(theta), np.cos(theta)
-    with np.errstate(divide="ignore"):
-        return s / (y * s - d * c), s / (y * s + d * c)
+    # sin / (y sin -+ d cos) divided through by cos: mu / (mu y -+ d). One rounded
+    # product mu y decides the sign of both denominators, so the pole falls exactly
+    # where mu |y_o| == d_ro in floating point (no trigonometric rounding).
+    mu_y = mu_ * y
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return mu_ / (mu_y - d), mu_ / (mu_y + d)
 
 
 def closed_form_half_span(
@@ -113,7 +145,7 @@ def closed_form_half_span(
     a = 0.5 * as_float_array("depth", depth, lower=0.0, strict=True, meaning="metres")
     g = as_float_array("gamma", gamma, lower=0.0, strict=True, meaning="1/m")
     broadcast_named(mu=mu_, d_ro=d, depth=a, gamma=g)
-    return mu_ * (a + 1.0 / (g**2 * d))
+    return reach(mu_, d, a, 1.0 / g)
 
 
 def closed_form_is_valid(

@@ -34,7 +34,45 @@ from numpy.typing import ArrayLike
 from ._checks import FloatArray, as_float_array, broadcast_named, check_contact
 from .friction_cone import friction_cone_edges
 
-__all__ = ["contact_jacobian", "edge_wrenches", "face_contact_points", "wrench_from_force"]
+__all__ = [
+    "contact_jacobian",
+    "edge_wrenches",
+    "face_contact_points",
+    "force_wrench",
+    "wrench_from_force",
+]
+
+
+def force_wrench(point_O: FloatArray, force_O: FloatArray) -> FloatArray:
+    """Wrench ``(f_x, f_y, x f_y - y f_x)`` of forces at points: the batched kernel.
+
+    The one home of the contact Jacobian's torque row. Read the other way, the row
+    ``(d_x, d_y, p_x d_y - p_y d_x)`` of a direction ``d`` at ``p`` maps a twist
+    to the velocity component ``d . v(p)`` of the body point ``p``. No validation:
+    arrays of validated floats, shape ``(..., 2)`` each, broadcasting together.
+
+    Parameters
+    ----------
+    point_O : numpy.ndarray, shape (..., 2)
+        Points of application in O, metres.
+    force_O : numpy.ndarray, shape (..., 2)
+        Forces (or directions) in O.
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 3)
+        The wrenches about the origin of O.
+
+    Examples
+    --------
+    >>> force_wrench(np.array([-0.16, 0.1]), np.array([1.0, 0.0]))
+    array([ 1. ,  0. , -0.1])
+    """
+    p = np.asarray(point_O)
+    f = np.asarray(force_O)
+    fx, fy = f[..., 0], f[..., 1]
+    tau = p[..., 0] * fy - p[..., 1] * fx
+    return np.stack(np.broadcast_arrays(fx, fy, tau), axis=-1)
 
 
 def _unit_normal(normal_O: ArrayLike) -> FloatArray:
@@ -83,13 +121,7 @@ def contact_jacobian(point_O: ArrayLike, normal_O: ArrayLike = (1.0, 0.0)) -> Fl
     p = np.broadcast_to(p, (*shape, 2))
     n = np.broadcast_to(n, (*shape, 2))
     t = np.stack([-n[..., 1], n[..., 0]], axis=-1)
-    basis = np.stack([n, t], axis=-1)  # (..., 2, 2): columns n, t
-    grasp = np.zeros((*shape, 3, 2))
-    grasp[..., 0, 0] = 1.0
-    grasp[..., 1, 1] = 1.0
-    grasp[..., 2, 0] = -p[..., 1]
-    grasp[..., 2, 1] = p[..., 0]
-    return grasp @ basis
+    return np.stack([force_wrench(p, n), force_wrench(p, t)], axis=-1)
 
 
 def wrench_from_force(f_O: ArrayLike, point_O: ArrayLike) -> FloatArray:
@@ -115,9 +147,7 @@ def wrench_from_force(f_O: ArrayLike, point_O: ArrayLike) -> FloatArray:
     f = _points("f_O", f_O)
     p = _points("point_O", point_O)
     broadcast_named(f_O=f[..., 0], point_O=p[..., 0])
-    tau = p[..., 0] * f[..., 1] - p[..., 1] * f[..., 0]
-    fx, fy, tau = np.broadcast_arrays(f[..., 0], f[..., 1], tau)
-    return np.stack([fx, fy, tau], axis=-1)
+    return force_wrench(p, f)
 
 
 def face_contact_points(depth: ArrayLike, contact: ArrayLike) -> FloatArray:

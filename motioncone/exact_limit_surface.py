@@ -1,4 +1,4 @@
-r"""Exact limit surface of a pressure distribution, and stable pushing under it.
+r"""Exact limit surface of a pressure distribution.
 
 For an object twist ``t = (v_x, v_y, omega)`` (in O, at the centre of friction)
 each support point ``r`` slides with ``v(r) = (v_x - omega r_y, v_y + omega r_x)``
@@ -23,11 +23,9 @@ It is evaluated
   velocity contributes nothing (the subgradient choice at a kink of the
   surface).
 
-The contact sticks for a twist iff ``w(t)`` lies in the contact wrench cone.
-:func:`exact_curvature_bounds` finds the interval of robot curvatures for which
-it does: batched over configurations, a grid in the command angle
-``psi = atan(k)``, a golden-section search for the most stable command, and
-bisection to ``1e-13`` rad for each bound.
+The contact sticks for a twist iff ``w(t)`` lies in the contact wrench cone;
+:func:`motioncone.compute_curvature_bounds` finds the curvatures for which it
+does (``limit_surface="exact"`` or an :class:`ExactLimitSurface`).
 """
 
 from __future__ import annotations
@@ -39,13 +37,12 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ._checks import FloatArray, as_float_array
-from .limit_surface import _mean_radius_half_sides
+from .limit_surface import mean_radius_of_half_sides
 from .pressure import PressureDistribution
 
 __all__ = [
     "EllipsoidFit",
     "ExactLimitSurface",
-    "exact_curvature_bounds",
     "rectangle_wrench_from_twist",
 ]
 
@@ -189,38 +186,165 @@ class EllipsoidFit:
 class ExactLimitSurface:
     """Exact limit surface of a pressure distribution (object frame at its centre of friction).
 
+    It answers what every limit surface answers (:class:`~motioncone.LimitSurface`):
+    the wrench of a twist, the twist of a wrench, its ``gamma`` (the paper's
+    ellipsoid of the same pressure), ``matrix`` (``None``: no ellipsoid), its
+    footprint and its frame.
+
     Parameters
     ----------
-    pressure : PressureDistribution
-        The support pressure; a uniform rectangle uses the closed form.
+    pressure : PressureDistribution, optional
+        The support pressure; a uniform rectangle uses the closed form. Give it,
+        or ``depth`` and ``width``.
     mu_g : float, optional
         Object-floor friction coefficient (scale only; default 1).
     normal_force : float, optional
         Object weight ``N`` (scale only; default 1).
+    depth, width : array_like, optional
+        Instead of ``pressure``: a uniform pressure over a ``depth x width``
+        rectangle (closed form), batched: arrays broadcast with the
+        configurations of a computation. :meth:`uniform_rectangle` builds it.
+
+    Raises
+    ------
+    ValueError
+        If neither or both of ``pressure`` and ``depth``/``width`` are given, or a
+        value is out of range.
 
     Examples
     --------
     >>> ls = ExactLimitSurface(PressureDistribution.uniform_rectangle_of(0.32, 0.48))
     >>> ls.wrench_from_twist([1.0, 0.0, 0.0]).round(12).tolist()
     [1.0, 0.0, 0.0]
+    >>> t = ls.twist_from_wrench(ls.wrench_from_twist([0.3, 0.1, 2.0]))
+    >>> (t / t[0] * 0.3).round(8).tolist()
+    [0.3, 0.1, 2.0]
     """
 
-    pressure: PressureDistribution
+    pressure: PressureDistribution | None = None
     mu_g: float = 1.0
     normal_force: float = 1.0
+    depth: Any = None
+    width: Any = None
 
     def __post_init__(self) -> None:
-        if not isinstance(self.pressure, PressureDistribution):
-            raise ValueError(
-                f"pressure must be a PressureDistribution, got {type(self.pressure).__name__}"
-            )
+        sized = (self.depth is not None, self.width is not None)
+        if self.pressure is None:
+            if not all(sized):
+                raise ValueError(
+                    "ExactLimitSurface needs a pressure distribution or both depth and "
+                    f"width, got pressure=None, depth={self.depth!r}, width={self.width!r}"
+                )
+            dep = as_float_array("depth", self.depth, lower=0.0, strict=True, meaning="metres")
+            wid = as_float_array("width", self.width, lower=0.0, strict=True, meaning="metres")
+            object.__setattr__(self, "depth", dep)
+            object.__setattr__(self, "width", wid)
+        else:
+            if not isinstance(self.pressure, PressureDistribution):
+                raise ValueError(
+                    "pressure must be a PressureDistribution, got "
+                    f"{type(self.pressure).__name__}"
+                )
+            if any(sized):
+                raise ValueError(
+                    "ExactLimitSurface takes a pressure distribution or depth and width, "
+                    f"not both: got depth={self.depth!r}, width={self.width!r}"
+                )
         as_float_array("mu_g", self.mu_g, lower=0.0, strict=True)
         as_float_array("normal_force", self.normal_force, lower=0.0, strict=True)
 
+    @classmethod
+    def uniform_rectangle(
+        cls, depth: ArrayLike, width: ArrayLike, mu_g: float = 1.0, normal_force: float = 1.0
+    ) -> ExactLimitSurface:
+        """Uniform pressure on ``depth x width`` footprints, batched (closed form).
+
+        Parameters
+        ----------
+        depth, width : array_like
+            Footprint sides, metres, > 0; arrays broadcast with a computation's
+            configurations.
+        mu_g, normal_force : float, optional
+            Floor friction and weight (scale only).
+
+        Returns
+        -------
+        ExactLimitSurface
+            The surface.
+        """
+        return cls(None, mu_g, normal_force, depth=depth, width=width)
+
     @property
-    def gamma(self) -> float:
+    def matrix(self) -> None:
+        """``None``: the exact surface is no ellipsoid (see :attr:`gamma` for the paper's)."""
+        return None
+
+    @property
+    def footprint(self) -> tuple[Any, Any]:
+        """``(depth, width)`` of the footprint rectangle, metres (the footprint frame's box)."""
+        if self.pressure is None:
+            return self.depth, self.width
+        return self.pressure.depth, self.pressure.width
+
+    @property
+    def centre(self) -> FloatArray:
+        """Centre of friction in the footprint frame: where the object frame O sits."""
+        return np.zeros(2) if self.pressure is None else self.pressure.centre
+
+    @property
+    def extent_O(self) -> tuple[Any, Any]:
+        """``(depth, width)`` in O, as :func:`~motioncone.compute_curvature_bounds` takes them.
+
+        ``depth`` is twice the distance from the centre of friction to the pushed
+        face, ``width`` twice the farthest face end from the centre line of O
+        (both the footprint's for a centred load).
+        """
+        dep, wid = self.footprint
+        cx, cy = (float(c) for c in self.centre)
+        return dep + 2.0 * cx, wid + 2.0 * abs(cy)
+
+    @property
+    def face_O(self) -> tuple[Any, Any]:
+        """The pushed face's ends ``(y_lo, y_hi)`` in O, metres."""
+        _, wid = self.footprint
+        cy = float(self.centre[1])
+        return -0.5 * wid - cy, 0.5 * wid - cy
+
+    @property
+    def mean_radius(self) -> Any:
+        """Mean distance of the support from the centre of friction, ``1 / gamma``, metres."""
+        if self.pressure is None:
+            return mean_radius_of_half_sides(0.5 * self.depth, 0.5 * self.width)
+        return self.pressure.mean_radius
+
+    @property
+    def gamma(self) -> Any:
         """The paper's ``gamma`` of the distribution (its ellipsoid), 1/m."""
-        return self.pressure.gamma
+        return 1.0 / self.mean_radius
+
+    def unit_wrench(self, t_O: FloatArray, half_sides: tuple[Any, Any] | None = None) -> FloatArray:
+        """Wrench with ``mu_g N = 1``: the batched kernel (no validation).
+
+        Parameters
+        ----------
+        t_O : numpy.ndarray, shape (..., 3)
+            Non-zero twists.
+        half_sides : tuple of numpy.ndarray, optional
+            For a batched rectangle, its half-sides already shaped to broadcast
+            with ``t_O[..., 0]`` (default: ``depth/2``, ``width/2`` as stored).
+
+        Returns
+        -------
+        numpy.ndarray, shape (..., 3)
+            The wrench.
+        """
+        if self.pressure is None:
+            a, b = half_sides if half_sides is not None else (0.5 * self.depth, 0.5 * self.width)
+            return _rectangle_wrench(t_O, a, b)
+        p = self.pressure
+        if p.uniform_rectangle:
+            return _rectangle_wrench(t_O, np.asarray(p.depth / 2), np.asarray(p.width / 2))
+        return _points_wrench(t_O, p.points_O, p.weights)
 
     def wrench_from_twist(self, t_O: ArrayLike) -> FloatArray:
         """The wrench on the exact limit surface whose normal is the twist ``t``.
@@ -235,11 +359,42 @@ class ExactLimitSurface:
         numpy.ndarray, shape (..., 3)
             The balancing pusher wrench, newtons and newton-metres.
         """
-        t = as_float_array("t_O", t_O)
-        if t.ndim == 0 or t.shape[-1] != 3:
-            raise ValueError(f"t_O must have shape (..., 3), got shape {t.shape}")
+        t = _vec3("t_O", t_O)
         scale = self.mu_g * self.normal_force
-        return scale * _unit_wrench(self, t)
+        return scale * self.unit_wrench(t)
+
+    def twist_from_wrench(self, w_O: ArrayLike) -> FloatArray:
+        """The twist normal to the surface where it meets the direction of ``w``.
+
+        The surface's support function is the dissipation ``D(t) = w(t) . t``,
+        convex and homogeneous, with gradient ``w(t)``; the twist of a wrench
+        direction ``w`` minimises ``D`` on the plane ``w . t = 1`` (then ``w(t) =
+        lambda w``). Solved by Newton's method in the plane, batched, from the
+        paper's ellipsoid's twist.
+
+        Parameters
+        ----------
+        w_O : array_like, shape (..., 3)
+            Non-zero wrench directions in O.
+
+        Returns
+        -------
+        numpy.ndarray, shape (..., 3)
+            Twists (up to a positive factor: here ``w . t = 1``).
+
+        Raises
+        ------
+        ValueError
+            For a zero wrench.
+        """
+        w = _vec3("w_O", w_O)
+        norm = np.linalg.norm(w, axis=-1)
+        if np.any(norm == 0):
+            raise ValueError("w_O must be a non-zero wrench, got (0, 0, 0)")
+        flat = (w / norm[..., None]).reshape(-1, 3)
+        g2 = np.broadcast_to(self.gamma**2, w.shape[:-1]).reshape(-1)
+        t = twist_from_wrench_direction(lambda tt: self.unit_wrench(tt), flat, g2)
+        return (t / norm.reshape(-1)[:, None]).reshape(w.shape)
 
     def fit_ellipsoid(
         self, samples: int = 2000, seed: int = 0
@@ -262,7 +417,7 @@ class ExactLimitSurface:
         """
         rng = np.random.default_rng(seed)
         t = rng.normal(size=(samples, 3))
-        t[:, 2] /= self.pressure.mean_radius  # spread the rotation centres over the object
+        t[:, 2] /= float(self.mean_radius)  # spread the rotation centres over the object
         w = self.wrench_from_twist(t)
         scale = self.mu_g * self.normal_force
         # least squares in (h_f, h_tau): h_f (fx^2 + fy^2) + h_tau tau^2 = 1
@@ -282,159 +437,66 @@ class ExactLimitSurface:
         return paper, fitted
 
 
-def _unit_wrench(ls: Any, t: FloatArray, half_sides: tuple[Any, Any] | None = None) -> FloatArray:
-    """Wrench with ``mu_g N = 1`` for a surface object or a batch of rectangles."""
-    if half_sides is not None:
-        return _rectangle_wrench(t, *half_sides)
-    p = ls.pressure
-    if p.uniform_rectangle:
-        return _rectangle_wrench(t, np.asarray(p.depth / 2), np.asarray(p.width / 2))
-    return _points_wrench(t, p.points_O, p.weights)
+def _vec3(name: str, value: ArrayLike) -> FloatArray:
+    arr = as_float_array(name, value)
+    if arr.ndim == 0 or arr.shape[-1] != 3:
+        raise ValueError(f"{name} must have shape (..., 3), got shape {arr.shape}")
+    return arr
 
 
-# ----------------------------------------------------------------------------- bounds
+def twist_from_wrench_direction(
+    unit_wrench: Any, w_dir: FloatArray, gamma2: FloatArray, *, iterations: int = 30
+) -> FloatArray:
+    """Twists ``t`` with ``w(t)`` along unit wrench directions: the batched kernel.
 
-_GRID = 65
-_TOL = 1e-12
-
-
-def _constraints(
-    w: FloatArray, mu: FloatArray, a: FloatArray, y1: FloatArray, y2: FloatArray, rho: FloatArray,
-    point: FloatArray,
-) -> tuple[FloatArray, FloatArray]:
-    """Normalised wrench-cone constraints: (min over the facets, which facet is the min).
-
-    Facets as in :func:`motioncone.face_wrench_cone_facets`, each scaled to newtons;
-    for a point contact the two contact ends are one equality and count as ``-|m|``.
-    """
-    fx, fy, tau = w[..., 0], w[..., 1], w[..., 2]
-    m1 = -(tau + a * fy + y1 * fx) / rho
-    m2 = (tau + a * fy + y2 * fx) / rho
-    m1 = np.where(point, -np.abs(m2), m1)
-    m2 = np.where(point, -np.abs(m2), m2)
-    g = np.stack([mu * fx - fy, mu * fx + fy, m1, m2, fx], axis=-1)
-    return g.min(axis=-1), g.argmin(axis=-1)
-
-
-def exact_curvature_bounds(
-    mu: FloatArray,
-    d_ro: FloatArray,
-    y_o: FloatArray,
-    depth: FloatArray,
-    y_1: FloatArray,
-    y_2: FloatArray,
-    limit_surface: ExactLimitSurface | None = None,
-    width: FloatArray | None = None,
-) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
-    """Curvature interval of stable pushing under an exact limit surface (batched).
+    Minimises the dissipation ``D(t) = w(t) . t`` on the plane ``w_dir . t = 1`` by
+    Newton's method in the plane's coordinates (finite-difference Hessian of ``D``,
+    whose gradient is ``w(t)``), from the ellipsoid's twist ``diag(1, 1, gamma^2)
+    w_dir``; steps are limited to the size of ``t``.
 
     Parameters
     ----------
-    mu, d_ro, y_o, depth, y_1, y_2 : numpy.ndarray, shape (M,)
-        Validated configurations, flattened (as in
-        :func:`motioncone.compute_curvature_bounds`).
-    limit_surface : ExactLimitSurface, optional
-        One surface for every configuration; ``None`` means a uniform
-        ``depth x width`` rectangle per configuration (closed form).
-    width : numpy.ndarray, shape (M,), optional
-        Needed when ``limit_surface`` is ``None``.
+    unit_wrench : callable
+        ``unit_wrench(t)`` for twists of shape (k, 3): the surface's wrench.
+    w_dir : numpy.ndarray, shape (k, 3)
+        Unit wrench directions.
+    gamma2 : numpy.ndarray, shape (k,)
+        ``gamma^2`` of the starting ellipsoid.
+    iterations : int, optional
+        Newton iterations at most (default 30; quadratic convergence needs few).
 
     Returns
     -------
-    k_min, k_max : numpy.ndarray
-        Bounds (NaN where infeasible, +-inf where unbounded).
-    feasible : numpy.ndarray of bool
-        Whether some motion sticks.
-    lim_min, lim_max : numpy.ndarray of int
-        0 friction edge, 1 contact end, 2 none.
+    numpy.ndarray, shape (k, 3)
+        The twists, scaled so that ``w_dir . t = 1``; rows that did not converge
+        to ``|grad| <= 1e-11`` are NaN.
     """
-    m_cfg = mu.shape[0]
-
-    def col(x: Any) -> FloatArray:
-        return np.asarray(x, float)[:, None]
-
-    mu_c, d_c, y_c, a_c = col(mu), col(d_ro), col(y_o), col(0.5 * depth)
-    y1_c, y2_c = col(y_1), col(y_2)
-    point = y1_c == y2_c
-    if limit_surface is None:
-        half = (a_c, col(0.5 * np.asarray(width)))
-        rho = col(_mean_radius_half_sides(0.5 * depth, 0.5 * np.asarray(width)))
-    else:
-        half = None
-        rho = np.full((m_cfg, 1), limit_surface.pressure.mean_radius)
-
-    def h_of(psi: FloatArray) -> tuple[FloatArray, FloatArray]:
-        v, om = np.cos(psi), np.sin(psi)
-        t = np.stack(np.broadcast_arrays(v - y_c * om, d_c * om, om), axis=-1)
-        w = _unit_wrench(limit_surface, t, half)
-        return _constraints(w, mu_c, a_c, y1_c, y2_c, rho, point)
-
-    psi_grid = np.linspace(-np.pi / 2, np.pi / 2, _GRID)[None, :]
-    h_grid, _ = h_of(psi_grid)
-    j = np.argmax(h_grid, axis=1)
-    step = psi_grid[0, 1] - psi_grid[0, 0]
-    # golden-section search for the most stable command around the best grid point
-    lo = psi_grid[0, 0] + np.maximum(j - 1, 0)[:, None] * step
-    hi = psi_grid[0, 0] + np.minimum(j + 1, _GRID - 1)[:, None] * step
-    r = (np.sqrt(5) - 1) / 2
-    x1, x2 = hi - r * (hi - lo), lo + r * (hi - lo)
-    f1, f2 = h_of(x1)[0], h_of(x2)[0]
-    # refine only where no grid command is clearly stable (narrow intervals, point contacts)
-    needs = (h_grid.max(axis=1) <= 1e3 * _TOL) | point[:, 0]
-    for _ in range(80 if needs.any() else 0):
-        left = f1 > f2  # the maximum lies in [lo, x2]
-        hi = np.where(left, x2, hi)
-        lo = np.where(left, lo, x1)
-        xn = np.where(left, hi - r * (hi - lo), lo + r * (hi - lo))
-        fn = h_of(xn)[0]
-        x1, x2 = np.where(left, xn, x2), np.where(left, x1, xn)
-        f1, f2 = np.where(left, fn, f2), np.where(left, f1, fn)
-        if np.all(hi - lo < 1e-14):
+    k = w_dir.shape[0]
+    e = np.where(np.abs(w_dir[:, :1]) < 0.9, np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0]))
+    u1 = np.cross(w_dir, e)
+    u1 /= np.linalg.norm(u1, axis=1, keepdims=True)
+    u2 = np.cross(w_dir, u1)
+    basis = np.stack([u1, u2], axis=-1)  # (k, 3, 2): the plane's directions
+    guess = np.stack([w_dir[:, 0], w_dir[:, 1], gamma2 * w_dir[:, 2]], axis=-1)
+    guess /= np.einsum("ki,ki->k", guess, w_dir)[:, None]
+    z = np.einsum("kij,ki->kj", basis, guess - w_dir)
+    converged = np.zeros(k, dtype=bool)
+    for _ in range(iterations):
+        t = w_dir + np.einsum("kij,kj->ki", basis, z)
+        grad = np.einsum("kij,ki->kj", basis, unit_wrench(t))
+        converged = np.linalg.norm(grad, axis=1) <= 1e-11
+        if converged.all():
             break
-    best = 0.5 * (lo + hi)
-    h_best, _ = h_of(best)
-    feasible = (h_best[:, 0] >= -_TOL) | (h_grid.max(axis=1) >= -_TOL)
-    best = np.where(h_grid.max(axis=1, keepdims=True) >= h_best, psi_grid[0, j][:, None], best)
-
-    # bisect from the most stable command to the edge of stability, both sides at once
-    idx = np.arange(_GRID)[None, :]
-    offset = idx * step + psi_grid[0, 0] - best
-    below = (offset < 0) & (h_grid < -_TOL)
-    above = (offset > 0) & (h_grid < -_TOL)
-    k_lo = np.where(below.any(axis=1), _GRID - 1 - np.argmax(below[:, ::-1], axis=1), -1)
-    k_hi = np.where(above.any(axis=1), np.argmax(above, axis=1), -1)
-    bounded = np.stack([k_lo >= 0, k_hi >= 0], axis=1)
-    ends = np.array([[-np.pi / 2, np.pi / 2]])
-    grid_pt = psi_grid[0, np.maximum(np.stack([k_lo, k_hi], axis=1), 0)]
-    outer = np.where(bounded, grid_pt, ends)
-    inner = np.repeat(best, 2, axis=1)
-    for _ in range(46):  # from a grid step (0.05 rad) to below 1e-15 rad
-        mid = 0.5 * (inner + outer)
-        ok = h_of(mid)[0] >= -_TOL
-        inner = np.where(ok, mid, inner)
-        outer = np.where(ok, outer, mid)
-    which = h_of(outer)[1]
-    edge = np.where(bounded, inner, ends)
-    psi_lo, psi_hi = edge[:, 0], edge[:, 1]
-    arg_lo = np.where(bounded[:, 0], which[:, 0], -1)
-    arg_hi = np.where(bounded[:, 1], which[:, 1], -1)
-    # a point contact: the equality pins one curvature
-    pt = point[:, 0]
-    psi_lo = np.where(pt, best[:, 0], psi_lo)
-    psi_hi = np.where(pt, best[:, 0], psi_hi)
-
-    def k_of(psi: FloatArray) -> FloatArray:
-        k = np.tan(psi)
-        k = np.where(psi >= np.pi / 2 - 1e-15, np.inf, k)
-        return np.where(psi <= -np.pi / 2 + 1e-15, -np.inf, k)
-
-    k_min = np.where(feasible, k_of(psi_lo), np.nan)
-    k_max = np.where(feasible, k_of(psi_hi), np.nan)
-    code = np.array([0, 0, 1, 1, 0])  # facet -> friction edge / contact end
-    lim_min = np.where(arg_lo >= 0, code[np.maximum(arg_lo, 0)], 2)
-    lim_max = np.where(arg_hi >= 0, code[np.maximum(arg_hi, 0)], 2)
-    lim_min = np.where(pt, 1, lim_min)
-    lim_max = np.where(pt, 1, lim_max)
-    lim_min = np.where(feasible, lim_min, 2)
-    lim_max = np.where(feasible, lim_max, 2)
-    return k_min, k_max, feasible, lim_min, lim_max
+        h = 1e-6 * np.linalg.norm(t, axis=1)
+        hess = np.empty((k, 2, 2))
+        for j in range(2):
+            dp = unit_wrench(t + h[:, None] * basis[..., j])
+            dm = unit_wrench(t - h[:, None] * basis[..., j])
+            hess[:, :, j] = np.einsum("kij,ki->kj", basis, dp - dm) / (2 * h[:, None])
+        hess = 0.5 * (hess + hess.transpose(0, 2, 1)) + 1e-12 * np.eye(2)
+        step = np.linalg.solve(hess, grad[..., None])[..., 0]
+        limit = np.linalg.norm(t, axis=1, keepdims=True)
+        size = np.linalg.norm(step, axis=1, keepdims=True)
+        z = z - np.where(size > limit, step * limit / np.maximum(size, 1e-300), step)
+    t = w_dir + np.einsum("kij,kj->ki", basis, z)
+    return np.where(converged[:, None], t, np.nan)

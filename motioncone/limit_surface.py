@@ -23,6 +23,7 @@ polygon, and a weighted sum for sampled pressure distributions.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -31,12 +32,88 @@ from ._checks import FloatArray, as_float_array, broadcast_named
 
 __all__ = [
     "EllipsoidalLimitSurface",
+    "LimitSurface",
     "gamma_disc",
     "gamma_from_points",
     "gamma_polygon",
     "gamma_rectangle",
     "mean_radius_rectangle",
 ]
+
+
+@runtime_checkable
+class LimitSurface(Protocol):
+    """What a limit surface answers; the ellipsoid and the exact surface implement it.
+
+    A new limit-surface model plugs in by providing these members (see
+    ``docs/architecture.md``); :func:`motioncone.push.resolve_limit_surface` is the
+    one place that turns a user's choice into such an object.
+
+    Attributes
+    ----------
+    gamma : array_like
+        The ellipsoid's ``gamma`` (1/m), or the paper's ``gamma`` of the same
+        pressure for a surface that is no ellipsoid.
+    matrix : numpy.ndarray or None
+        ``H`` of ``w^T H w = 1`` where the surface is an ellipsoid, else ``None``.
+    footprint : tuple or None
+        ``(depth, width)`` of the footprint the surface belongs to, or ``None``
+        where it is not tied to one (an ellipsoid given by ``gamma``).
+    centre : numpy.ndarray
+        The centre of friction in the footprint frame: the origin of O.
+    """
+
+    @property
+    def gamma(self) -> Any:
+        """``gamma`` in 1/m."""
+
+    @property
+    def matrix(self) -> FloatArray | None:
+        """``H``, or ``None``."""
+
+    @property
+    def footprint(self) -> tuple[Any, Any] | None:
+        """``(depth, width)`` or ``None``."""
+
+    @property
+    def centre(self) -> FloatArray:
+        """Centre of friction in the footprint frame."""
+
+    def wrench_from_twist(self, t_O: ArrayLike) -> FloatArray:
+        """The wrench on the surface whose normal is the twist ``t_O``."""
+
+    def twist_from_wrench(self, w_O: ArrayLike) -> FloatArray:
+        """The twist normal to the surface at the wrench direction ``w_O``."""
+
+
+def ellipsoid_matrix(gamma: Any, force_scale: Any = 1.0) -> FloatArray:
+    """``H = diag(1, 1, gamma^2) / force_scale^2``: the batched kernel (no validation).
+
+    The one home of the ellipsoid's matrix.
+
+    Parameters
+    ----------
+    gamma : numpy.ndarray
+        ``gamma``, 1/m.
+    force_scale : numpy.ndarray, optional
+        ``mu_g N`` (default 1).
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 3, 3)
+        ``H``.
+
+    Examples
+    --------
+    >>> ellipsoid_matrix(2.0).diagonal().tolist()
+    [1.0, 1.0, 4.0]
+    """
+    g, fs2 = np.broadcast_arrays(np.asarray(gamma, dtype=float), np.square(force_scale))
+    h = np.zeros((*g.shape, 3, 3))
+    h[..., 0, 0] = 1.0 / fs2
+    h[..., 1, 1] = 1.0 / fs2
+    h[..., 2, 2] = g * g / fs2
+    return h
 
 
 def _positive(name: str, value: ArrayLike) -> FloatArray:
@@ -72,11 +149,30 @@ def mean_radius_rectangle(depth: ArrayLike, width: ArrayLike) -> FloatArray:
     a = 0.5 * _positive("depth", depth)
     b = 0.5 * _positive("width", width)
     broadcast_named(depth=a, width=b)
-    return _mean_radius_half_sides(a, b)
+    return mean_radius_of_half_sides(a, b)
 
 
-def _mean_radius_half_sides(a: FloatArray, b: FloatArray) -> FloatArray:
-    """Mean radius from validated half-sides (the batched hot path: few temporaries)."""
+def mean_radius_of_half_sides(a: FloatArray, b: FloatArray) -> FloatArray:
+    """Mean radius of a rectangle from its half-sides: the batched kernel (no validation).
+
+    The one home of the formula of :func:`mean_radius_rectangle`, written with few
+    temporaries for the batched hot path.
+
+    Parameters
+    ----------
+    a, b : numpy.ndarray
+        Half-depth and half-width, metres, > 0.
+
+    Returns
+    -------
+    numpy.ndarray
+        The mean distance from the centre, metres.
+
+    Examples
+    --------
+    >>> round(float(mean_radius_of_half_sides(np.array(0.5), np.array(0.5))), 6)
+    0.382598
+    """
     a2, b2 = a * a, b * b
     d = np.sqrt(a2 + b2)
     ab = a * b
@@ -138,7 +234,24 @@ def gamma_disc(radius: ArrayLike) -> FloatArray:
 
 
 def _polygon_integral(vertices: FloatArray) -> tuple[float, float]:
-    """Area and ``∫|r| dA`` of a simple polygon about the origin (signed sums)."""
+    r"""Signed area and ``∫|r| dA`` of a simple polygon about the origin.
+
+    Edge ``p -> q`` (unit direction ``u``) contributes the signed integral over the
+    triangle (origin, ``p``, ``q``): with ``h = p x u`` the signed distance of the
+    edge's line from the origin and ``t`` the arc length along it from the origin's
+    foot, the triangle's ``∫|r| dA`` is ``F(t_q) - F(t_p)``,
+
+    .. math::
+
+        F(t) = \frac{|h|\, t \sqrt{t^2 + h^2} + |h|^3 \operatorname{asinh}(t / |h|)}{6},
+
+    signed by ``sign(h)``, the sign of the triangle's area. The signed triangles of
+    all edges add up to the integral of ``|r|`` times the winding number of the
+    boundary about ``r``, which is ``+1`` (counter-clockwise) or ``-1`` (clockwise)
+    inside a simple polygon and 0 outside it: the sum is exact for every simple
+    polygon, convex or not, wherever the origin lies. Both results carry the sign of
+    the orientation.
+    """
     p = vertices
     q = np.roll(vertices, -1, axis=0)
     edge = q - p
@@ -163,6 +276,7 @@ def _polygon_integral(vertices: FloatArray) -> tuple[float, float]:
 
 
 def _polygon_centroid(vertices: FloatArray) -> FloatArray:
+    """Centroid of a simple polygon of non-zero area (shoelace sums; either orientation)."""
     p = vertices
     q = np.roll(vertices, -1, axis=0)
     cross = p[:, 0] * q[:, 1] - q[:, 0] * p[:, 1]
@@ -170,16 +284,126 @@ def _polygon_centroid(vertices: FloatArray) -> FloatArray:
     return ((p + q) * cross[:, None]).sum(axis=0) / (6.0 * area)
 
 
-def gamma_polygon(vertices: ArrayLike) -> float:
-    """``gamma`` of a uniform pressure over a convex polygon.
+_POLYGON_RTOL = 1e-12  # repeated, collinear or touching: within this fraction of the size
 
-    The centre of friction is the polygon's centroid; ``∫|r| dA`` is summed
-    exactly over the triangles (centroid, edge), each in closed form.
+
+def _simple_polygon(vertices: ArrayLike) -> FloatArray:
+    """Validate a simple polygon; return it counter-clockwise, without redundant vertices.
+
+    Repeated consecutive vertices (a closing copy of the first among them) and
+    vertices on the straight segment between their neighbours are dropped: they
+    change neither the region nor any integral over it. Lengths are compared with
+    ``_POLYGON_RTOL`` times the polygon's size (the larger side of its bounding box).
 
     Parameters
     ----------
     vertices : array_like, shape (n, 2)
-        Polygon vertices in order (either orientation), metres.
+        Vertices in order, either orientation, metres.
+
+    Returns
+    -------
+    numpy.ndarray, shape (m, 2)
+        The polygon, counter-clockwise, no two consecutive edges collinear.
+
+    Raises
+    ------
+    ValueError
+        Naming ``vertices``: a wrong shape or a non-finite value, a zero area, or
+        a boundary that meets itself (crossing, touching or doubling back).
+    """
+    v = as_float_array("vertices", vertices, meaning="polygon vertices, metres")
+    if v.ndim != 2 or v.shape[1] != 2 or len(v) < 3:
+        raise ValueError(f"vertices must have shape (n, 2) with n >= 3, got shape {v.shape}")
+    size = float(np.ptp(v, axis=0).max())
+    tol = _POLYGON_RTOL * size
+    v = v[np.linalg.norm(v - np.roll(v, 1, axis=0), axis=1) > tol]
+    q = np.roll(v, -1, axis=0)
+    area = 0.5 * float(np.sum(v[:, 0] * q[:, 1] - q[:, 0] * v[:, 1]))
+    if abs(area) <= tol * size:
+        raise ValueError(
+            f"vertices must enclose a non-zero area, got a polygon of signed area {area:.3g} "
+            "m^2 (vertices on one line, or a self-intersecting boundary whose loops cancel)"
+        )
+    if area < 0:
+        v = v[::-1]
+    e_in = v - np.roll(v, 1, axis=0)
+    e_out = np.roll(v, -1, axis=0) - v
+    turn = e_in[:, 0] * e_out[:, 1] - e_in[:, 1] * e_out[:, 0]
+    straight = np.abs(turn) <= _POLYGON_RTOL * np.linalg.norm(e_in, axis=1) * np.linalg.norm(
+        e_out, axis=1
+    )
+    back = straight & (np.einsum("ij,ij->i", e_in, e_out) < 0)
+    if back.any():
+        raise ValueError(
+            "vertices must describe a simple polygon, got a boundary that doubles back on "
+            f"itself at vertex {_xy(v[np.argmax(back)])}"
+        )
+    v = v[~straight]
+    _check_edges_do_not_meet(v, tol)
+    return v
+
+
+def _check_edges_do_not_meet(v: FloatArray, tol: float) -> None:
+    """Raise unless no two non-adjacent edges of the closed polygon ``v`` meet."""
+    m = len(v)
+    a, b = v, np.roll(v, -1, axis=0)  # edge i runs from a[i] to b[i]
+    length = np.linalg.norm(b - a, axis=1)
+
+    def side(p: FloatArray, q: FloatArray, lpq: FloatArray, r: FloatArray) -> FloatArray:
+        """Side of the line p -> q on which r lies: +-1, or 0 within ``tol`` of it."""
+        c = (q[..., 0] - p[..., 0]) * (r[..., 1] - p[..., 1])
+        c = c - (q[..., 1] - p[..., 1]) * (r[..., 0] - p[..., 0])
+        return np.where(np.abs(c) <= tol * lpq, 0.0, np.sign(c))
+
+    j = np.arange(m)[None, :]
+    block = max(1, 2**20 // m)
+    for start in range(0, m, block):
+        i = np.arange(start, min(start + block, m))[:, None]
+        pairs = (j >= i + 2) & ~((i == 0) & (j == m - 1))  # neither equal nor adjacent
+        if not pairs.any():
+            continue
+        ai, bi, li = a[i[:, 0]][:, None], b[i[:, 0]][:, None], length[i[:, 0]][:, None]
+        aj, bj, lj = a[None], b[None], length[None]
+        s1, s2 = side(aj, bj, lj, ai), side(aj, bj, lj, bi)
+        s3, s4 = side(ai, bi, li, aj), side(ai, bi, li, bj)
+        meet = pairs & (s1 * s2 <= 0) & (s3 * s4 <= 0)
+        # four zeros: both on one line, where they meet only if their extents overlap
+        on_line = (s1 == 0) & (s2 == 0) & (s3 == 0) & (s4 == 0)
+        u = (bi - ai) / li[..., None]
+        ta, tb = np.zeros_like(li), li
+        tc = np.einsum("...k,...k->...", aj - ai, u)
+        td = np.einsum("...k,...k->...", bj - ai, u)
+        overlap = (np.maximum(tc, td) >= ta - tol) & (np.minimum(tc, td) <= tb + tol)
+        meet &= ~on_line | overlap
+        if meet.any():
+            r, k = np.argwhere(meet)[0]
+            raise ValueError(
+                "vertices must describe a simple polygon (a boundary that does not meet "
+                f"itself), got edges {_xy(a[start + r])} -> {_xy(b[start + r])} and "
+                f"{_xy(a[k])} -> {_xy(b[k])} that meet"
+            )
+
+
+def _xy(p: FloatArray) -> str:
+    """A point as ``(x, y)`` with Python floats' shortest round-trip digits."""
+    return f"({float(p[0])!r}, {float(p[1])!r})"
+
+
+def gamma_polygon(vertices: ArrayLike) -> float:
+    """``gamma`` of a uniform pressure over a simple polygon, convex or not.
+
+    The centre of friction is the polygon's centroid; ``∫|r| dA`` about it is the
+    sum over the edges of the signed integrals over the triangles (centroid, edge),
+    each in closed form. The signed triangles cancel outside the polygon, so the sum
+    is exact for any simple polygon (an L-shaped or notched footprint as well as a
+    convex one), even where the centroid lies outside it.
+
+    Parameters
+    ----------
+    vertices : array_like, shape (n, 2)
+        Vertices of a simple polygon in order (either orientation, any starting
+        vertex), metres. Repeated and collinear consecutive vertices are allowed
+        (within ``1e-12`` of the polygon's size).
 
     Returns
     -------
@@ -189,29 +413,23 @@ def gamma_polygon(vertices: ArrayLike) -> float:
     Raises
     ------
     ValueError
-        If fewer than 3 vertices are given, the polygon has zero area, or it is
-        not convex.
+        If ``vertices`` is not of shape (n, 2) with n >= 3, the polygon has zero
+        area, or its boundary crosses, touches or doubles back on itself (a
+        self-intersecting polygon). The message names ``vertices``.
 
     Examples
     --------
     >>> sq = [(0, 0), (0.32, 0), (0.32, 0.48), (0, 0.48)]
     >>> bool(np.isclose(gamma_polygon(sq), gamma_rectangle(0.32, 0.48)))
     True
+
+    An L-shaped footprint, from any vertex, in either orientation:
+
+    >>> ell = np.array([(0, 0), (0.4, 0), (0.4, 0.2), (0.2, 0.2), (0.2, 0.4), (0, 0.4)])
+    >>> round(gamma_polygon(ell), 4), round(gamma_polygon(np.roll(ell, 3, axis=0)[::-1]), 4)
+    (7.5478, 7.5478)
     """
-    v = as_float_array("vertices", vertices, meaning="polygon vertices, metres")
-    if v.ndim != 2 or v.shape[1] != 2 or len(v) < 3:
-        raise ValueError(f"vertices must have shape (n, 2) with n >= 3, got shape {v.shape}")
-    q = np.roll(v, -1, axis=0)
-    cross = v[:, 0] * q[:, 1] - q[:, 0] * v[:, 1]
-    if abs(cross.sum()) <= 1e-15 * max(np.abs(v).max(), 1.0) ** 2:
-        raise ValueError("vertices must enclose a non-zero area, got a degenerate polygon")
-    if cross.sum() < 0:
-        v = v[::-1]
-    e1 = np.roll(v, -1, axis=0) - v
-    e2 = np.roll(e1, -1, axis=0)
-    turn = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
-    if (turn < -1e-12 * np.abs(e1).max() ** 2).any():
-        raise ValueError("vertices must describe a convex polygon, got a non-convex one")
+    v = _simple_polygon(vertices)
     centred = v - _polygon_centroid(v)
     area, integral = _polygon_integral(centred)
     return area / integral
@@ -339,14 +557,18 @@ class EllipsoidalLimitSurface:
 
     @property
     def matrix(self) -> FloatArray:
-        """``H``, shape ``(..., 3, 3)``."""
-        fs2 = np.asarray(self.force_scale) ** 2
-        g, fs2 = np.broadcast_arrays(self.gamma, fs2)
-        h = np.zeros((*g.shape, 3, 3))
-        h[..., 0, 0] = 1.0 / fs2
-        h[..., 1, 1] = 1.0 / fs2
-        h[..., 2, 2] = g**2 / fs2
-        return h
+        """``H``, shape ``(..., 3, 3)`` (:func:`ellipsoid_matrix`)."""
+        return ellipsoid_matrix(self.gamma, self.force_scale)
+
+    @property
+    def footprint(self) -> None:
+        """``None``: an ellipsoid given by ``gamma`` is not tied to a footprint."""
+        return None
+
+    @property
+    def centre(self) -> FloatArray:
+        """The origin of O is the centre of friction: ``(0, 0)``."""
+        return np.zeros(2)
 
     def twist_from_wrench(self, w_O: ArrayLike) -> FloatArray:
         """Twist direction ``H w`` for a pusher wrench (normality), unnormalised.

@@ -35,11 +35,56 @@ __all__ = [
     "FACE_FACET_NAMES",
     "face_wrench_cone_facets",
     "face_wrench_cone_rays",
+    "face_facets",
     "wrench_cone_from_contacts",
 ]
 
 #: Names of the rows of :func:`face_wrench_cone_facets`, in order.
 FACE_FACET_NAMES = ("friction_left", "friction_right", "contact_end_1", "contact_end_2")
+
+
+def face_facets(
+    mu: FloatArray, half_depth: FloatArray, y_1: FloatArray, y_2: FloatArray
+) -> FloatArray:
+    """The four inward facet normals of a face contact's wrench cone: the batched kernel.
+
+    The one home of these facets (:func:`face_wrench_cone_facets` validates and calls
+    it). No validation: validated float arrays that broadcast together.
+
+    Parameters
+    ----------
+    mu : numpy.ndarray
+        Friction coefficient.
+    half_depth : numpy.ndarray
+        ``a = depth/2``: the face is ``x = -a``.
+    y_1, y_2 : numpy.ndarray
+        Contact segment ends.
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 4, 3)
+        Rows ``(mu, -1, 0)``, ``(mu, 1, 0)``, ``-(y_1, a, 1)``, ``(y_2, a, 1)``, in
+        the order of :data:`FACE_FACET_NAMES`.
+
+    Examples
+    --------
+    >>> face_facets(np.array(0.5), np.array(0.16), np.array(-0.24), np.array(0.24))[2]
+    array([ 0.24, -0.16, -1.  ])
+    """
+    mu_, a, y1, y2 = np.broadcast_arrays(mu, half_depth, y_1, y_2)
+    out = np.empty((*mu_.shape, 4, 3))
+    out[..., 0, 0] = mu_
+    out[..., 0, 1] = -1.0
+    out[..., 1, 0] = mu_
+    out[..., 1, 1] = 1.0
+    out[..., :2, 2] = 0.0
+    out[..., 2, 0] = -y1
+    out[..., 2, 1] = -a
+    out[..., 2, 2] = -1.0
+    out[..., 3, 0] = y2
+    out[..., 3, 1] = a
+    out[..., 3, 2] = 1.0
+    return out
 
 
 def _face_args(
@@ -80,15 +125,7 @@ def face_wrench_cone_facets(mu: ArrayLike, depth: ArrayLike, contact: ArrayLike)
            [ 0.24, -0.16, -1.  ],
            [ 0.24,  0.16,  1.  ]])
     """
-    mu_, a, y1, y2 = _face_args(mu, depth, contact)
-    one, zero = np.ones_like(mu_), np.zeros_like(mu_)
-    rows = [
-        np.stack([mu_, -one, zero], axis=-1),
-        np.stack([mu_, one, zero], axis=-1),
-        -np.stack([y1, a, one], axis=-1),
-        np.stack([y2, a, one], axis=-1),
-    ]
-    return np.stack(rows, axis=-2)
+    return face_facets(*_face_args(mu, depth, contact))
 
 
 def face_wrench_cone_rays(mu: ArrayLike, depth: ArrayLike, contact: ArrayLike) -> FloatArray:

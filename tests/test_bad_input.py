@@ -32,9 +32,9 @@ GEOM = dict(depth=0.32, width=0.48)
         (dict(mu=0.2, d_ro=0.66, contact=(np.nan, 0.1), **GEOM), r"contact must be finite"),
         (dict(mu=[0.1, 0.2, 0.3], d_ro=[0.5, 0.6]),
          r"do not broadcast.*mu with shape \(3,\), d_ro with shape \(2,\)"),
-        (dict(mu=0.2, d_ro=0.66, limit_surface="ellipsoid", **GEOM),
-         r"limit_surface must be None .*'exact', an EllipsoidalLimitSurface or an "
-         r"ExactLimitSurface, got 'ellipsoid'"),
+        (dict(mu=0.2, d_ro=0.66, limit_surface="ellipse", **GEOM),
+         r"limit_surface must be None .*'exact' .*an EllipsoidalLimitSurface or an "
+         r"ExactLimitSurface, got 'ellipse'"),
         (dict(mu=0.2, d_ro=0.66, limit_surface=3.0, **GEOM), r"limit_surface must be None"),
     ],
 )

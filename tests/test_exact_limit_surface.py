@@ -6,10 +6,11 @@ import pytest
 from motioncone import (
     ExactLimitSurface,
     PressureDistribution,
+    PushConfiguration,
     compute_curvature_bounds,
     gamma_rectangle,
-    rectangle_wrench_from_twist,
 )
+from motioncone.exact_limit_surface import rectangle_wrench_from_twist
 
 RNG = np.random.default_rng(0)
 
@@ -204,19 +205,32 @@ def test_off_centre_load_conversion():
         depth=0.32, width=0.48)
     cx, cy = legs.centre
     assert cx > 0 and cy > 0
-    cfg = legs.configuration(0.66, 0.01)
-    assert cfg["d_ro"] == pytest.approx(0.66 + cx) and cfg["y_o"] == pytest.approx(0.01 + cy)
-    assert cfg["depth"] == pytest.approx(0.32 + 2 * cx)
-    np.testing.assert_allclose(cfg["contact"], [-0.24 - cy, 0.24 - cy])
-    b = compute_curvature_bounds(0.3, **cfg)
+    push = PushConfiguration.from_pressure(legs, 0.3, 0.66, 0.01)
+    assert push.d_ro == pytest.approx(0.66 + cx) and push.y_o == pytest.approx(0.01 + cy)
+    assert push.depth == pytest.approx(0.32 + 2 * cx)
+    np.testing.assert_allclose(push.contact, [-0.24 - cy, 0.24 - cy])
+    b = compute_curvature_bounds(push)
     assert b.feasible
-    # the same physics, written in O by hand: face at -(0.16 + cx), points about the CoF
+    # the same physics, written in O by hand: face at -(0.16 + cx), points about the CoF,
+    # a footprint box of the O-frame extent centred on the CoF
     by_hand = ExactLimitSurface(PressureDistribution.point_supports(
-        legs.points_O, legs.weights, depth=0.32, width=0.48))
+        legs.points_O, legs.weights, depth=0.32 + 2 * cx, width=0.48 + 2 * cy))
     h = compute_curvature_bounds(0.3, 0.66 + cx, y_o=0.01 + cy, depth=0.32 + 2 * cx,
                                  width=0.48 + 2 * cy, contact=(-0.24 - cy, 0.24 - cy),
                                  limit_surface=by_hand)
     assert float(h.k_max) == pytest.approx(float(b.k_max), rel=1e-12)
+    assert float(h.k_min) == pytest.approx(float(b.k_min), rel=1e-12)
+
+
+def test_a_surface_that_does_not_fit_the_footprint_is_rejected():
+    legs = ExactLimitSurface(PressureDistribution.point_supports(
+        [(-0.12, -0.2), (-0.12, 0.2), (0.12, -0.2), (0.12, 0.2)], [1, 1, 1, 3],
+        depth=0.32, width=0.48))
+    with pytest.raises(ValueError, match=r"depth = 0.4.* m in O .*but depth = 0.32 was given"):
+        compute_curvature_bounds(0.3, 0.66, depth=0.32, width=0.48, limit_surface=legs)
+    big = ExactLimitSurface(PressureDistribution.uniform_rectangle_of(1.0, 1.0))
+    with pytest.raises(ValueError, match="limit_surface belongs to an object with depth"):
+        compute_curvature_bounds(0.3, 0.66, depth=0.32, width=0.48, limit_surface=big)
 
 
 def test_ellipsoid_fits():
@@ -241,22 +255,23 @@ def test_bad_inputs():
 
 
 def test_exact_bounds_of_a_sampled_surface_are_located_to_1e6_relative():
-    legs = ExactLimitSurface(PressureDistribution.point_supports(
+    legs = PressureDistribution.point_supports(
         [(-0.14, -0.22), (-0.14, 0.22), (0.14, -0.22), (0.14, 0.22)], [1, 2, 3, 1],
-        depth=0.32, width=0.48))
-    cfg = dict(d_ro=0.7, y_o=0.03, depth=0.32, width=0.48, contact=(-0.2, 0.05))
+        depth=0.32, width=0.48)
     mu = 0.35
-    b = compute_curvature_bounds(mu, **cfg, limit_surface=legs)
+    push = PushConfiguration.from_pressure(legs, mu, 0.7, 0.03, contact=(-0.2, 0.05))
+    b = compute_curvature_bounds(push)
     assert b.feasible and np.isfinite(b.k_min) and np.isfinite(b.k_max)
+    surface = push.limit_surface
+    d, y_o, a = float(push.d_ro), float(push.y_o), float(push.depth) / 2
+    y1, y2 = push.contact.tolist()
 
     def sticks(k):
-        t = np.array([1.0 - cfg["y_o"] * k, cfg["d_ro"] * k, k])
-        fx, fy, tau = legs.wrench_from_twist(t)
-        a = cfg["depth"] / 2
-        y1, y2 = cfg["contact"]
+        t = np.array([1.0 - y_o * k, d * k, k])
+        fx, fy, tau = surface.wrench_from_twist(t)
         return (mu * fx - fy >= 0 and mu * fx + fy >= 0 and tau + a * fy + y1 * fx <= 0
                 and tau + a * fy + y2 * fx >= 0)
 
     for k, outward in ((float(b.k_max), 1.0), (float(b.k_min), -1.0)):
         step = 1e-6 * abs(k)
-        assert sticks(k - outward * step) and not sticks(k + outward * step)
+        assert sticks(k) and sticks(k - outward * step) and not sticks(k + outward * step)

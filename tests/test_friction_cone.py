@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from motioncone import friction_cone_edges, friction_cone_facets, friction_half_angle
+from motioncone.friction_cone import friction_cone_edges, friction_cone_facets, friction_half_angle
 
 
 def test_half_angle_is_arctan():
