@@ -44,6 +44,20 @@ def test_polygon_equals_rectangle_and_is_translation_invariant():
     assert gamma_polygon(rect[::-1]) == pytest.approx(gamma_polygon(rect), rel=1e-14)
 
 
+def test_notched_polygon_against_sampling():
+    # non-convex: the 2 x 2 square with a notch to (1, 0.2); an independent midpoint grid,
+    # masked by matplotlib's point-in-polygon test
+    from matplotlib.path import Path
+
+    notched = np.array([(0, 0), (2, 0), (1, 0.2), (2, 2), (0, 2)], float)
+    n = 1500
+    g = (np.arange(n) + 0.5) / n * 2
+    pts = np.stack(np.meshgrid(g, g), -1).reshape(-1, 2)
+    pts = pts[Path(notched).contains_points(pts)]
+    assert gamma_polygon(notched) == pytest.approx(float(gamma_from_points(pts)), rel=1e-4)
+    assert gamma_polygon(notched[::-1]) == pytest.approx(gamma_polygon(notched), rel=1e-13)
+
+
 def test_polygon_triangle_against_sampling():
     tri = np.array([(0.0, 0.0), (0.5, 0.0), (0.1, 0.3)])
     # midpoint rule on a fine grid, masked to the triangle
@@ -97,8 +111,8 @@ def test_limit_surface_normality_round_trip():
 def test_bad_limit_surface_inputs():
     with pytest.raises(ValueError, match="gamma must be finite and > 0"):
         EllipsoidalLimitSurface(gamma=0.0)
-    with pytest.raises(ValueError, match="convex"):
-        gamma_polygon([(0, 0), (2, 0), (1, 0.2), (2, 2), (0, 2)])
+    with pytest.raises(ValueError, match="vertices must describe a simple polygon"):
+        gamma_polygon([(0, 0), (2, 0), (0, 2), (1, 2)])  # a lopsided bow tie
     with pytest.raises(ValueError, match="non-zero area"):
         gamma_polygon([(0, 0), (1, 1), (2, 2)])
     with pytest.raises(ValueError, match="weights must be"):
