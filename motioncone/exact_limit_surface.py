@@ -86,6 +86,13 @@ def rectangle_wrench_from_twist(
     numpy.ndarray, shape (..., 3)
         ``w(t)`` with ``mu_g N = 1``: ``|f| <= 1``, ``|tau| <= mean radius``.
 
+    Raises
+    ------
+    ValueError
+        ``"t_O must be a non-zero twist, got (0, 0, 0)"`` if a twist is zero:
+        every wrench of the set the surface bounds dissipates the same power
+        (none) under it, so no wrench is singled out.
+
     Examples
     --------
     Pure rotation about the centre gives the torque ``mu_g N / gamma``:
@@ -148,13 +155,21 @@ def _rectangle_wrench(t: FloatArray, a: FloatArray, b: FloatArray) -> FloatArray
 
 
 def _points_wrench(t: FloatArray, pts: FloatArray, wts: FloatArray) -> FloatArray:
-    """Quadrature of the limit-surface wrench over weighted points (in O)."""
+    """Quadrature of the limit-surface wrench over weighted points (in O): the hot path.
+
+    A point that does not move under ``t`` (the centre of rotation sits on it)
+    contributes nothing. Its friction force may be any force of at most its
+    load: all of them dissipate the same power (none), so the wrenches of maximal
+    dissipation ``w . t`` form a disc, and the zero force picks its centre (the
+    choice that keeps ``w(-t) = -w(t)``). No division is done at such a point, so
+    none warns.
+    """
     vx = t[..., 0, None] - t[..., 2, None] * pts[:, 1]
     vy = t[..., 1, None] + t[..., 2, None] * pts[:, 0]
     speed = np.hypot(vx, vy)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        ux = np.where(speed > 0, vx / speed, 0.0)
-        uy = np.where(speed > 0, vy / speed, 0.0)
+    inv = np.divide(1.0, speed, out=np.zeros_like(speed), where=speed > 0)
+    ux = vx * inv
+    uy = vy * inv
     fx = ux @ wts
     fy = uy @ wts
     tau = (pts[:, 0] * uy - pts[:, 1] * ux) @ wts
@@ -358,8 +373,25 @@ class ExactLimitSurface:
         -------
         numpy.ndarray, shape (..., 3)
             The balancing pusher wrench, newtons and newton-metres.
+
+        Raises
+        ------
+        ValueError
+            ``"t_O must be a non-zero twist, got (0, 0, 0)"`` if a twist is zero,
+            for every distribution: the subdifferential of the dissipation at 0 is
+            the whole convex set the surface bounds, so no wrench is singled out.
+
+        Notes
+        -----
+        Where the centre of rotation sits on a support point (a point support,
+        or a sample of a quadrature rule) that point contributes no force (see
+        ``_points_wrench``). For a single support at the centre of friction the
+        surface is the flat disc ``|f| <= mu_g N``, ``tau = 0``: a translation
+        gets the full force along it, a pure rotation the disc's centre, 0.
         """
         t = _vec3("t_O", t_O)
+        if np.any((t[..., 0] == 0) & (t[..., 1] == 0) & (t[..., 2] == 0)):
+            raise ValueError("t_O must be a non-zero twist, got (0, 0, 0)")
         scale = self.mu_g * self.normal_force
         return scale * self.unit_wrench(t)
 
