@@ -14,8 +14,8 @@ Every distribution is carried as weighted sample points (a quadrature rule):
 * uniform rectangle: additionally flagged, so the exact limit surface uses its
   closed form (no quadrature error); the samples are a midpoint grid;
 * uniform disc: polar midpoint rule with exact cell areas;
-* uniform convex polygon: centroid rule on a uniform subdivision of a fan of
-  triangles (exact areas);
+* uniform simple polygon (convex or not): centroid rule on a uniform
+  subdivision of each triangle of an ear-clipping triangulation (exact areas);
 * point supports (legs, casters): the points and their loads, exactly;
 * a density function on the rectangular footprint: midpoint rule;
 * any weighted sample points.
@@ -36,13 +36,17 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ._checks import FloatArray, as_float_array, check_contact
-from .limit_surface import mean_radius_rectangle
+from .limit_surface import _POLYGON_RTOL, _simple_polygon, mean_radius_rectangle
 
 __all__ = ["PressureDistribution"]
 
 
 def _grid(n: int, lo: float, hi: float) -> FloatArray:
     return lo + (np.arange(n) + 0.5) * (hi - lo) / n
+
+
+FOOTPRINT_RTOL = 1e-12
+"""Relative slack of the footprint check: a point may lie ``1e-12 * depth/2`` past a side."""
 
 
 def _resolution(n: int) -> int:
@@ -58,14 +62,26 @@ class PressureDistribution:
     Parameters
     ----------
     points : numpy.ndarray, shape (n, 2)
-        Sample points (metres) in the footprint frame.
+        Sample points (metres) in the footprint frame, inside the footprint:
+        ``|x| <= depth/2`` and ``|y| <= width/2`` (with a relative slack of
+        :data:`FOOTPRINT_RTOL`).
     weights : numpy.ndarray, shape (n,)
-        Non-negative weights summing to 1 (fractions of the weight ``N``).
+        Non-negative weights, not all zero; stored normalised to sum to 1
+        (fractions of the weight ``N``).
     depth, width : float
-        The footprint's bounding rectangle (the pushed face is ``x = -depth/2``).
+        The footprint's bounding rectangle, centred at the origin (the pushed
+        face is ``x = -depth/2``).
     uniform_rectangle : bool
         True if this is a uniform pressure over the whole ``depth x width``
         rectangle (the exact limit surface then uses its closed form).
+
+    Raises
+    ------
+    ValueError
+        If ``points`` is not of shape (n, 2) with n >= 1 or a point lies outside
+        the footprint, ``weights`` has the wrong shape, a negative value or a
+        zero total, or ``depth`` or ``width`` is not a positive scalar. The
+        message names the parameter and the value.
 
     Examples
     --------
@@ -92,8 +108,23 @@ class PressureDistribution:
         total = w.sum()
         if total <= 0:
             raise ValueError("weights must not all be zero, got a total weight of 0.0")
-        for name in ("depth", "width"):
-            as_float_array(name, getattr(self, name), lower=0.0, strict=True, meaning="metres")
+        half = np.empty(2)
+        for k, name in enumerate(("depth", "width")):
+            side = as_float_array(name, getattr(self, name), lower=0.0, strict=True,
+                                  meaning="metres")
+            if side.ndim != 0:
+                raise ValueError(f"{name} must be a scalar, got shape {side.shape}")
+            half[k] = 0.5 * float(side)
+        outside = (np.abs(p) > half * (1.0 + FOOTPRINT_RTOL)).any(axis=1)
+        if outside.any():
+            i = int(np.argmax(outside))
+            a, b = float(half[0]), float(half[1])
+            raise ValueError(
+                f"points must lie in the footprint |x| <= depth/2 = {a!r}, |y| <= width/2 = "
+                f"{b!r} (the depth x width = {2 * a!r} x {2 * b!r} m rectangle centred at the "
+                f"origin of the footprint frame), got point {i} at "
+                f"({float(p[i, 0])!r}, {float(p[i, 1])!r})"
+            )
         object.__setattr__(self, "points", p)
         object.__setattr__(self, "weights", w / total)
 
@@ -153,41 +184,67 @@ class PressureDistribution:
 
     @classmethod
     def uniform_polygon(cls, vertices: ArrayLike, resolution: int = 48) -> PressureDistribution:
-        """Uniform pressure over a convex polygon, given in the footprint frame.
+        """Uniform pressure over a simple polygon (convex or not), in the footprint frame.
+
+        The polygon is triangulated by ear clipping (which respects a
+        non-convex boundary) and each triangle carries the centroid rule of a
+        uniform subdivision: the samples integrate linear functions exactly, so
+        the centre of friction is the polygon's centroid to rounding, and
+        ``gamma`` converges to :func:`~motioncone.gamma_polygon` as ``O(h^2)``.
 
         Parameters
         ----------
         vertices : array_like, shape (m, 2)
-            Convex polygon (either orientation), metres, in the footprint frame
-            (its bounding box defines ``depth`` and ``width``; the pushed face is
-            the side at ``x = -depth/2``).
+            A simple polygon in order (either orientation), metres, in the
+            footprint frame. Repeated and collinear consecutive vertices are
+            allowed. The footprint is the smallest rectangle centred at the
+            origin that holds the polygon: ``depth = 2 max|x|``, ``width = 2
+            max|y|`` (so for the pushed face ``x = -depth/2`` to touch the
+            polygon, centre its bounding box on the origin, as for a box).
         resolution : int, optional
             Subdivisions per triangle side (default 48).
 
         Returns
         -------
         PressureDistribution
-            Centroid rule on ``resolution^2`` sub-triangles of each fan triangle.
+            Centroid rule on ``resolution^2`` sub-triangles of each of the
+            ``m - 2`` triangles (fewer if collinear vertices were dropped).
+
+        Raises
+        ------
+        ValueError
+            If ``vertices`` is not of shape (m, 2) with m >= 3, has zero area or
+            is self-intersecting (see :func:`~motioncone.gamma_polygon`), or
+            ``resolution`` is not a positive integer.
+
+        Examples
+        --------
+        An L-shaped footprint: the 0.4 m square without its top-right quarter
+        (area 0.04 m^2, centroid (0.1, 0.1)), so its centroid is
+        ``-0.04 * 0.1 / 0.12 = -1/30`` m in x and in y:
+
+        >>> ell = [(-0.2, -0.2), (0.2, -0.2), (0.2, 0.0), (0.0, 0.0), (0.0, 0.2), (-0.2, 0.2)]
+        >>> p = PressureDistribution.uniform_polygon(ell)
+        >>> p.centre.round(12).tolist(), p.depth, p.width
+        ([-0.033333333333, -0.033333333333], 0.4, 0.4)
         """
-        v = as_float_array("vertices", vertices, meaning="polygon vertices, metres")
-        if v.ndim != 2 or v.shape[1] != 2 or len(v) < 3:
-            raise ValueError(f"vertices must have shape (m, 2) with m >= 3, got shape {v.shape}")
+        v = _simple_polygon(vertices)
         n = _resolution(resolution)
+        tri = _ear_clip(v)  # (k, 3, 2), counter-clockwise
         # barycentric centroids of a uniform subdivision of the unit triangle
         i, j = np.meshgrid(np.arange(n), np.arange(n), indexing="ij")
         keep = i + j < n
         up = np.c_[(i[keep] + 1 / 3) / n, (j[keep] + 1 / 3) / n]
         keep2 = i + j < n - 1
         down = np.c_[(i[keep2] + 2 / 3) / n, (j[keep2] + 2 / 3) / n]
-        bary = np.vstack([up, down])
-        pts, wts = [], []
-        for k in range(1, len(v) - 1):
-            a, b, c = v[0], v[k], v[k + 1]
-            area = 0.5 * abs((b - a)[0] * (c - a)[1] - (b - a)[1] * (c - a)[0])
-            pts.append(a + bary[:, :1] * (b - a) + bary[:, 1:] * (c - a))
-            wts.append(np.full(len(bary), area / len(bary)))
-        span = v.max(axis=0) - v.min(axis=0)
-        return cls(np.vstack(pts), np.concatenate(wts), float(span[0]), float(span[1]))
+        bary = np.vstack([up, down])  # n^2 cells of equal area
+        a = tri[:, None, 0]
+        ab, ac = (tri[:, 1] - tri[:, 0])[:, None], (tri[:, 2] - tri[:, 0])[:, None]
+        pts = a + bary[None, :, :1] * ab + bary[None, :, 1:] * ac
+        area = 0.5 * (ab[:, 0, 0] * ac[:, 0, 1] - ab[:, 0, 1] * ac[:, 0, 0])
+        wts = np.repeat(area / len(bary), len(bary))
+        half = np.abs(v).max(axis=0)
+        return cls(pts.reshape(-1, 2), wts, float(2 * half[0]), float(2 * half[1]))
 
     @classmethod
     def point_supports(
@@ -264,8 +321,13 @@ class PressureDistribution:
 
     @property
     def gamma(self) -> float:
-        """The paper's ``gamma`` (footnote) of this distribution, 1/m."""
-        return 1.0 / self.mean_radius
+        """The paper's ``gamma`` (footnote) of this distribution, 1/m.
+
+        ``inf`` for a load concentrated at the centre of friction (a single
+        support point): its mean radius is 0, it resists no torque about it.
+        """
+        rho = self.mean_radius
+        return 1.0 / rho if rho > 0 else float("inf")
 
     def configuration(
         self,
@@ -316,3 +378,49 @@ class PressureDistribution:
             "contact": np.array([y1 - cy, y2 - cy]),
             "limit_surface": ExactLimitSurface(self),
         }
+
+
+def _ear_clip(v: FloatArray) -> FloatArray:
+    """Triangles ``(m - 2, 3, 2)`` of a simple counter-clockwise polygon, by ear clipping.
+
+    ``v`` comes from :func:`motioncone.limit_surface._simple_polygon` (simple, no
+    repeated or collinear consecutive vertices). A vertex is an ear if it turns left
+    and no other remaining vertex lies in or on its triangle; the diagonal that cuts
+    the ear off then lies inside the polygon, and every simple polygon with more than
+    three vertices has an ear (Meisters' two-ears theorem). A vertex left straight by
+    a cut (its triangle would be flat) is dropped without a triangle. ``O(m^3)`` at
+    worst, for the few dozen vertices of a footprint.
+    """
+    size = float(np.ptp(v, axis=0).max())
+    tol = _POLYGON_RTOL * size
+    idx = list(range(len(v)))
+    out: list[FloatArray] = []
+    k = 0
+    while len(idx) > 3:
+        m = len(idx)
+        for step in range(m):
+            k_ = (k + step) % m
+            a, b, c = v[idx[k_ - 1]], v[idx[k_]], v[idx[(k_ + 1) % m]]
+            ab, bc = b - a, c - b
+            turn = ab[0] * bc[1] - ab[1] * bc[0]
+            if abs(turn) <= tol * np.hypot(*ab) and ab @ bc > 0:  # straight: drop it
+                break
+            if turn <= 0:  # reflex
+                continue
+            others = v[[idx[(k_ + d) % m] for d in range(2, m - 1)]]
+            inside = np.ones(len(others), dtype=bool)
+            for p, q in ((a, b), (b, c), (c, a)):
+                e, s_ = q - p, others - p
+                inside &= e[0] * s_[:, 1] - e[1] * s_[:, 0] >= -tol * np.hypot(*e)
+            if not inside.any():
+                out.append(np.stack([a, b, c]))
+                break
+        else:  # pragma: no cover - a simple polygon always has an ear
+            raise ValueError(
+                "vertices could not be triangulated (no ear found): the polygon is too "
+                "close to self-intersecting"
+            )
+        del idx[k_]
+        k = k_ % len(idx)
+    out.append(v[idx])
+    return np.stack(out)
