@@ -15,9 +15,9 @@ import time
 import tracemalloc
 
 import numpy as np
-from scipy.optimize import linprog
 
-from motioncone import compute_curvature_bounds, face_wrench_cone_rays, gamma_rectangle
+from motioncone import compute_curvature_bounds, gamma_rectangle
+from motioncone.reference import lp_curvature_bounds
 from motioncone.symbolic import derive_curvature_bounds, numeric_piecewise_bounds
 
 
@@ -48,18 +48,6 @@ def general(c: dict[str, np.ndarray]):
     """(b) compute_curvature_bounds with geometry: exact under the ellipsoid."""
     return compute_curvature_bounds(c["mu"], c["d_ro"], y_o=c["y_o"], depth=c["depth"],
                                     width=c["width"], contact=c["contact"])
-
-
-def lp_one(mu, d_ro, y_o, depth, contact, gamma) -> tuple[float, float]:
-    """(c) one configuration by two linear programs (max and min of omega at v = 1)."""
-    u = np.diag([1.0, 1.0, gamma**2]) @ face_wrench_cone_rays(mu, depth, contact).T
-    a_eq = np.hstack([u, -np.array([[-y_o], [d_ro], [1.0]])])
-    out = []
-    for sign in (1.0, -1.0):
-        res = linprog([0, 0, 0, 0, sign], A_eq=a_eq, b_eq=[1.0, 0, 0],
-                      bounds=[(0, None)] * 4 + [(None, None)], method="highs")
-        out.append(res.x[-1] if res.status == 0 else np.nan)
-    return out[0], out[1]
 
 
 def timed(fn, *args, repeat: int = 3):
@@ -94,7 +82,7 @@ def main() -> None:
 
     m = min(args.lp_sample, n)
     t0 = time.perf_counter()
-    lp = [lp_one(c["mu"][i], c["d_ro"][i], c["y_o"][i], c["depth"][i], c["contact"][i],
+    lp = [lp_curvature_bounds(c["mu"][i], c["d_ro"][i], c["y_o"][i], c["depth"][i], c["contact"][i],
                  gamma[i]) for i in range(m)]
     t_c_per = (time.perf_counter() - t0) / m
     lp = np.array(lp)

@@ -146,14 +146,31 @@ class CurvatureBounds:
         w_ = as_float_array("omega", omega, meaning="rad/s")
         k_lo, k_hi = np.asarray(self.k_min), np.asarray(self.k_max)
         tol = rtol * (np.abs(v_) + np.abs(w_))
-        with np.errstate(invalid="ignore"):
-            hi = np.where(np.isposinf(k_hi), True, w_ <= k_hi * v_ + tol)
-            lo = np.where(np.isneginf(k_lo), True, w_ >= k_lo * v_ - tol)
-        ok = (v_ >= -tol) & hi & lo & np.asarray(self.feasible)
-        # v == 0 needs the matching infinite bound (or omega == 0)
-        spin = (np.abs(v_) <= tol) & (np.abs(w_) > tol)
-        ok &= ~spin | np.where(w_ > 0, np.isposinf(k_hi), np.isneginf(k_lo))
+        v_ = np.where((v_ < 0) & (v_ >= -tol), 0.0, v_)  # a hair backwards is at rest
+        moving = v_ > 0
+        with np.errstate(invalid="ignore", over="ignore"):
+            # v > 0: k_min v <= omega <= k_max v (an infinite bound is no bound on its side,
+            # and the other infinity admits nothing); never inf * 0
+            lim_hi = np.where(np.isfinite(k_hi), k_hi * v_, np.where(k_hi > 0, np.inf, -np.inf))
+            lim_lo = np.where(np.isfinite(k_lo), k_lo * v_, np.where(k_lo > 0, np.inf, -np.inf))
+            slack_hi = rtol * (np.abs(w_) + np.abs(np.where(np.isfinite(lim_hi), lim_hi, 0.0)))
+            slack_lo = rtol * (np.abs(w_) + np.abs(np.where(np.isfinite(lim_lo), lim_lo, 0.0)))
+            forward = (w_ <= lim_hi + slack_hi) & (w_ >= lim_lo - slack_lo)
+        # v == 0: a turn in place needs the infinite bound on its side; rest always sticks
+        spin = np.where(w_ > 0, np.isposinf(k_hi), np.where(w_ < 0, np.isneginf(k_lo), True))
+        ok = np.where(moving, forward, (v_ == 0) & spin) & np.asarray(self.feasible)
         return np.asarray(ok)
+
+
+#: Regime of each pair (limit of ``k_min``, limit of ``k_max``), indexed by
+#: ``3 * k_min_limit_code + k_max_limit_code``: both friction edges -> closed form; a
+#: contact end on either side -> contact limited; no limit on a side -> unbounded.
+_REGIME_OF_LIMITS = np.array(
+    [_CLOSED, _CONTACT, _UNBOUNDED,  # k_min: friction edge; k_max: friction, end, none
+     _CONTACT, _CONTACT, _UNBOUNDED,  # k_min: contact end
+     _UNBOUNDED, _UNBOUNDED, _UNBOUNDED],  # k_min: none
+    dtype=np.int8,
+)
 
 
 def _regime_codes(
@@ -161,9 +178,9 @@ def _regime_codes(
     k_max: FloatArray, feasible: NDArray[np.bool_],
 ) -> NDArray[np.int8]:
     """Regime code of each configuration, from what sets each bound (see :data:`REGIMES`)."""
-    regime = np.full(np.shape(lim_min), _CLOSED, dtype=np.int8)
-    regime[(lim_min == _END) | (lim_max == _END)] = _CONTACT
-    regime[(lim_min == _NONE) | (lim_max == _NONE)] = _UNBOUNDED
+    pair = lim_min * np.int8(3)
+    pair += lim_max
+    regime = _REGIME_OF_LIMITS[pair]
     regime[k_min == k_max] = _SINGLE
     regime[~feasible] = _INFEASIBLE
     return regime
@@ -183,30 +200,44 @@ def _fit(x: Any, shape: tuple[int, ...]) -> Any:
     return x if getattr(x, "shape", None) == shape else np.broadcast_to(x, shape)
 
 
-def _curvature_from_fractions(
-    num_lo: FloatArray, den_lo: FloatArray, num_hi: FloatArray, den_hi: FloatArray,
-    y: FloatArray, feasible: NDArray[np.bool_],
-) -> tuple[FloatArray, FloatArray, NDArray[np.bool_], Any, Any]:
-    """Map the interval ``[num_lo/den_lo, num_hi/den_hi]`` of ``q = omega/v_x`` to ``k``.
+#: ``|1 + y_o q|`` below which an end of the cut is re-evaluated as an exact fraction
+#: (near the pole the two roundings of ``1 + y_o (num / den)`` could put it on the wrong
+#: side; ``den + y_o num`` has one).
+POLE_BAND = 1e-6
 
-    ``v = v_x (1 + y_o q)``, so an end ``q = num/den`` (``den > 0``) is the curvature
-    ``k = num / (den + y_o num)``: the pole ``den + y_o num == 0`` is computed from one
-    sum (``d_ro + mu y_o`` at a friction edge), so ``k``, the regime and
+
+def _curvature_from_q(
+    q_lo: FloatArray, q_hi: FloatArray, y: FloatArray, feasible: Any, ends: Any,
+) -> tuple[FloatArray, FloatArray, NDArray[np.bool_], Any, Any]:
+    """Map the interval ``[q_lo, q_hi]`` of ``q = omega / v_x`` to curvatures ``k``.
+
+    ``v = v_x h(q)`` with ``h = 1 + y_o q``, so ``k = q / h``. Near the pole (``|h| <
+    POLE_BAND``) an end ``q = num / den`` (``den > 0``; ``ends(mask)`` gives them) is
+    recomputed as ``k = num / (den + y_o num)``: the pole is decided by one rounded sum
+    (``d_ro + mu y_o`` at a friction edge), so ``k``, the regime and
     :meth:`CurvatureBounds.admits` agree to the last bit. Only the part of the interval
-    with ``1 + y_o q >= 0`` keeps ``v >= 0`` (non-empty iff that holds at an end, and
-    ``k`` increases with ``q`` there); an end beyond is clipped to the turn in place,
-    ``k = -sign(y_o) inf``. Returns the clipped ends as masks, or ``None`` twice.
+    with ``h >= 0`` keeps ``v >= 0`` (non-empty iff that holds at an end; ``k`` increases
+    with ``q`` there); an end beyond is clipped to the turn in place, ``k = -sign(y_o)
+    inf``. Returns the clipped ends as masks, or ``None`` twice.
     """
-    if not y.any():  # y_o == 0 everywhere
-        with np.errstate(divide="ignore", invalid="ignore"):
-            return num_lo / den_lo, num_hi / den_hi, feasible, None, None
-    h_lo = y * num_lo
-    h_lo += den_lo
-    h_hi = y * num_hi
-    h_hi += den_hi
+    if not y.any():  # y_o == 0 everywhere: k == q
+        return q_lo, q_hi, feasible, None, None
+    h_lo = y * q_lo
+    h_lo += 1.0
+    h_hi = y * q_hi
+    h_hi += 1.0
     with np.errstate(divide="ignore", invalid="ignore"):
-        k_lo = num_lo / h_lo
-        k_hi = num_hi / h_hi
+        k_lo = q_lo / h_lo
+        k_hi = q_hi / h_hi
+    near_lo, near_hi = np.abs(h_lo) < POLE_BAND, np.abs(h_hi) < POLE_BAND
+    for near, h, k, side in ((near_lo, h_lo, k_lo, 0), (near_hi, h_hi, k_hi, 1)):
+        if near.any():  # rare
+            num, den = ends(near, side)
+            y_near = np.broadcast_to(y, near.shape)[near]
+            exact = den + y_near * num
+            with np.errstate(divide="ignore", invalid="ignore"):
+                k[near] = num / exact
+            h[near] = exact
     clip_lo, clip_hi = h_lo <= 0, h_hi <= 0
     if not (clip_lo.any() or clip_hi.any()):
         return k_lo, k_hi, feasible, None, None
@@ -225,25 +256,33 @@ def _bounds_core(
 ) -> tuple[Any, ...]:
     """Bounds and codes under the ellipsoid for validated, broadcastable arrays (one chunk)."""
     if depth is None:  # friction edges only: the paper's closed form
-        neg_mu = -mu
-        num_lo, den_lo, num_hi, den_hi = neg_mu, d, mu, d
+        q_hi = mu / d
+        q_lo = -q_hi
         lo_friction: Any = np.True_
         hi_friction: Any = np.True_
         half_span: Any = np.nan
         feasible: Any = np.True_
+        c: Any = None
     else:
         if rho is None:
             rho = mean_radius_of_half_sides(0.5 * depth, 0.5 * cast(FloatArray, width))
         y1_, y2_ = cast(FloatArray, y1), cast(FloatArray, y2)
         cut = face_motion_cone_cut(mu, d, depth, rho, y1_, y2_)
-        lo_friction, hi_friction, half_span = cut.lo_friction, cut.hi_friction, cut.half_span
-        num_lo = np.where(lo_friction, -mu, -y2_)
-        num_hi = np.where(hi_friction, mu, -y1_)
-        den_lo = np.where(lo_friction, d, cut.end_scale)
-        den_hi = np.where(hi_friction, d, cut.end_scale)
-        feasible = cut.q_lo <= cut.q_hi
-    k_min, k_max, feasible, clip_lo, clip_hi = _curvature_from_fractions(
-        num_lo, den_lo, num_hi, den_hi, y, feasible)
+        q_lo, q_hi, lo_friction, hi_friction, half_span, c = cut
+        feasible = q_lo <= q_hi
+
+    def ends(mask: NDArray[np.bool_], side: int) -> tuple[FloatArray, FloatArray]:
+        """The ends ``num / den`` under ``mask``: ``+-mu / d_ro`` or ``-y / c``."""
+        friction = np.broadcast_to(lo_friction if side == 0 else hi_friction, mask.shape)[mask]
+        pick = (lambda x: np.broadcast_to(x, mask.shape)[mask])  # noqa: E731
+        sign = -1.0 if side == 0 else 1.0
+        if c is None:
+            return sign * pick(mu), pick(d)
+        end = pick(y2_ if side == 0 else y1_)
+        return (np.where(friction, sign * pick(mu), -end),
+                np.where(friction, pick(d), pick(c)))
+
+    k_min, k_max, feasible, clip_lo, clip_hi = _curvature_from_q(q_lo, q_hi, y, feasible, ends)
     # an interval narrower than the rounding of its ends: one curvature
     k_min = np.where(k_min > k_max, k_max, k_min)
     shapes = tuple(getattr(x, "shape", ()) for x in (k_min, k_max, half_span))
@@ -254,8 +293,9 @@ def _bounds_core(
     k_max += 0.0
     feasible = np.array(_fit(feasible, shape))
     infeasible = ~feasible
-    lim_min = np.where(_fit(lo_friction, shape), _FRICTION, _END).astype(np.int8)
-    lim_max = np.where(_fit(hi_friction, shape), _FRICTION, _END).astype(np.int8)
+    # _FRICTION == 0 and _END == 1: the limit code is "not set by a friction edge"
+    lim_min = np.array(_fit(~lo_friction, shape), dtype=np.int8)
+    lim_max = np.array(_fit(~hi_friction, shape), dtype=np.int8)
     if clip_lo is not None:
         lim_min[_fit(clip_lo, shape)] = _NONE
         lim_max[_fit(clip_hi, shape)] = _NONE
@@ -269,6 +309,72 @@ def _bounds_core(
     else:
         regime = np.full(shape, _UNCHECKED, dtype=np.int8)
     return k_min, k_max, feasible, regime, lim_min, lim_max, half_span
+
+
+def _bounds_scalar(
+    mu: float, d: float, y: float, depth: float | None, width: float | None,
+    y1: float | None, y2: float | None, rho: float | None,
+) -> tuple[Any, ...]:
+    """:func:`_bounds_core` for one configuration, in Python floats (the scalar fast path).
+
+    The same kernels and the same floating-point operations in the same order as the
+    batched path (``tests/properties`` checks batch == loop), without NumPy's per-call
+    overhead on 0-d arrays.
+    """
+    if depth is None:
+        q_hi = mu / d
+        q_lo = -q_hi
+        num_lo, den_lo, num_hi, den_hi = -mu, d, mu, d
+        lo_friction = hi_friction = True
+        half_span, feasible = np.nan, True
+    else:
+        if rho is None:
+            rho = float(mean_radius_of_half_sides(np.float64(0.5 * depth),
+                                                  np.float64(0.5 * cast(float, width))))
+        cut = face_motion_cone_cut(mu, d, depth, rho, cast(float, y1), cast(float, y2))
+        q_lo, q_hi = float(cut.q_lo), float(cut.q_hi)
+        lo_friction, hi_friction = bool(cut.lo_friction), bool(cut.hi_friction)
+        half_span, c = float(cut.half_span), float(cut.end_scale)
+        feasible = q_lo <= q_hi
+        num_lo, den_lo = (-mu, d) if lo_friction else (-cast(float, y2), c)
+        num_hi, den_hi = (mu, d) if hi_friction else (-cast(float, y1), c)
+    if y == 0:
+        h_lo = h_hi = 1.0
+        k_min, k_max = q_lo, q_hi
+    else:
+        h_lo, h_hi = y * q_lo + 1.0, y * q_hi + 1.0
+        k_min = q_lo / h_lo if h_lo else np.inf
+        k_max = q_hi / h_hi if h_hi else np.inf
+        if abs(h_lo) < POLE_BAND:
+            h_lo = den_lo + y * num_lo
+            k_min = num_lo / h_lo if h_lo else np.inf
+        if abs(h_hi) < POLE_BAND:
+            h_hi = den_hi + y * num_hi
+            k_max = num_hi / h_hi if h_hi else np.inf
+    turn = -np.inf if y > 0 else np.inf
+    if h_lo <= 0:
+        k_min = turn
+    if h_hi <= 0:
+        k_max = turn
+    feasible = feasible and max(h_lo, h_hi) >= 0
+    lim_min = _NONE if h_lo <= 0 else (_FRICTION if lo_friction else _END)
+    lim_max = _NONE if h_hi <= 0 else (_FRICTION if hi_friction else _END)
+    k_min = min(k_min, k_max) + 0.0  # -0.0 reads as 0.0
+    k_max += 0.0
+    if not feasible:
+        k_min = k_max = np.nan
+        lim_min = lim_max = _NONE
+        regime = _INFEASIBLE
+    elif depth is None:
+        regime = _UNCHECKED
+    elif k_min == k_max:
+        regime = _SINGLE
+    elif _NONE in (lim_min, lim_max):
+        regime = _UNBOUNDED
+    else:
+        regime = _CONTACT if _END in (lim_min, lim_max) else _CLOSED
+    return (np.float64(k_min), np.float64(k_max), np.bool_(feasible), np.int8(regime),
+            np.int8(lim_min), np.int8(lim_max), np.float64(half_span))
 
 
 #: Configurations evaluated per chunk: temporaries stay in cache, and no array of the
@@ -472,8 +578,14 @@ def _rescaled(fields: dict[str, Any]) -> tuple[dict[str, Any], Any]:
     lo, hi = LENGTH_RANGE
 
     def outside(sizes: list[Any], offsets: list[Any]) -> bool:
-        small = any(np.any(x < lo) for x in sizes)
-        return small or any(np.any(np.abs(x) > hi) for x in sizes + offsets)
+        for x in sizes:
+            if (float(x) < lo or float(x) > hi) if x.ndim == 0 else (x.min() < lo or
+                                                                    x.max() > hi):
+                return True
+        for x in offsets:
+            if (abs(float(x)) > hi) if x.ndim == 0 else (x.max() > hi or x.min() < -hi):
+                return True
+        return False
 
     if not outside(sizes, offsets):
         return fields, None
@@ -634,6 +746,13 @@ def compute_curvature_bounds(
         if rho is not None:
             shape = tuple(np.broadcast_shapes(shape, rho.shape))
         inputs[3:] = [fields["depth"], fields["width"], seg[..., 0], seg[..., 1], rho]
+    if shape == () and all(x is None or x.ndim == 0 for x in inputs):
+        scalars = [None if x is None else float(x) for x in inputs]
+        k_min, k_max, feasible, regime, lim_min, lim_max, half_span = _bounds_scalar(*scalars)
+        checked = np.bool_(fields["depth"] is not None)
+        b = CurvatureBounds(k_min, k_max, feasible, regime, lim_min, lim_max, checked,
+                            half_span)
+        return _scaled(b, factor)
     k_min, k_max, feasible, regime, lim_min, lim_max, half_span = _chunked(inputs, shape)
     b = _result(k_min, k_max, feasible, regime, lim_min, lim_max,
                 _fit(np.asarray(fields["depth"] is not None), shape), half_span)

@@ -29,7 +29,6 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ._checks import FloatArray, as_float_array, broadcast_named
-from .closed_form import reach
 
 __all__ = [
     "FaceMotionConeCut",
@@ -272,6 +271,6 @@ def face_motion_cone_cut(
         q_hi=np.minimum(m, e_hi),
         lo_friction=neg_m >= e_lo,
         hi_friction=m <= e_hi,
-        half_span=reach(mu, d_ro, 0.5 * depth, mean_radius),
+        half_span=m * c,  # == closed_form.reach(...), fewer operations (tested equal)
         end_scale=c,
     )

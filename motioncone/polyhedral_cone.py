@@ -37,7 +37,12 @@ __all__ = [
     "intersect_cone_with_plane",
 ]
 
-DEFAULT_TOL = 1e-12
+#: Default ``tol`` of every function here: the relative size (of a unit generator, a
+#: singular value relative to the largest, an angle in radians) below which a geometric
+#: decision -- parallel, in the plane, rank deficient, not pointed -- is taken.
+DEFAULT_TOL = 1e-9
+#: Relative length below which a generator is a zero vector and dropped.
+ZERO_TOL = 1e-12
 
 
 def _empty() -> FloatArray:
@@ -114,14 +119,14 @@ class PolyhedralCone:
 def _normalise(rays: FloatArray, tol: float) -> FloatArray:
     norms = np.linalg.norm(rays, axis=-1)
     big = norms.max(initial=0.0)
-    keep = norms > tol * max(big, 1.0)
+    keep = norms > ZERO_TOL * max(big, 1.0)
     return rays[keep] / norms[keep, None]
 
 
 def _dedupe(units: FloatArray, tol: float) -> FloatArray:
     out: list[FloatArray] = []
     for u in units:
-        if not any(np.linalg.norm(u - o) <= 1e3 * tol + 1e-12 for o in out):
+        if not any(np.linalg.norm(u - o) <= tol + ZERO_TOL for o in out):
             out.append(u)
     return np.array(out).reshape(-1, 3)
 
@@ -131,7 +136,7 @@ def _span(units: FloatArray, tol: float) -> tuple[FloatArray, FloatArray]:
     if len(units) == 0:
         return _empty(), np.eye(3)
     _, s, vt = np.linalg.svd(units)
-    rank = int(np.sum(s > tol * max(s[0], 1.0) * 1e3))
+    rank = int(np.sum(s > tol * max(s[0], 1.0)))
     return vt[:rank], vt[rank:]
 
 
@@ -163,14 +168,14 @@ def _cone_in_plane(units: FloatArray, basis: FloatArray, tol: float) -> Polyhedr
     gaps = np.diff(np.concatenate([ang, [ang[0] + 2 * np.pi]]))
     g = int(np.argmax(gaps))
     eq = normal[None, :]
-    if gaps[g] > np.pi + 1e3 * tol:
+    if gaps[g] > np.pi + tol:
         # pointed fan: from units[g+1] (start) counter-clockwise to units[g] (end)
         start, end = units[(g + 1) % len(units)], units[g]
         facets = np.array([np.cross(normal, start), np.cross(end, normal)])
         facets /= np.linalg.norm(facets, axis=1, keepdims=True)
         rays = _dedupe(np.array([start, end]), tol)
         return PolyhedralCone(rays=rays, facets=facets, equalities=eq)
-    if gaps[g] >= np.pi - 1e3 * tol:
+    if gaps[g] >= np.pi - tol:
         # half-plane bounded by the line through the gap's end rays
         line = units[g]
         inward = np.cross(normal, line)
@@ -190,13 +195,13 @@ def _facets_by_pairs(units: FloatArray, tol: float) -> FloatArray:
         for j in range(i + 1, len(units)):
             n = np.cross(units[i], units[j])
             norm = np.linalg.norm(n)
-            if norm <= 1e3 * tol:
+            if norm <= tol:
                 continue
             n /= norm
             side = units @ n
-            if np.all(side >= -1e3 * tol):
+            if np.all(side >= -tol):
                 cand.append(n)
-            elif np.all(side <= 1e3 * tol):
+            elif np.all(side <= tol):
                 cand.append(-n)
     return _dedupe(np.array(cand).reshape(-1, 3), tol)
 
@@ -210,8 +215,9 @@ def cone_from_rays(rays: ArrayLike, *, tol: float = DEFAULT_TOL) -> PolyhedralCo
         Generators; zero rows are ignored, duplicates and interior rays are
         removed.
     tol : float, optional
-        Relative tolerance for rank, coplanarity and pointedness decisions,
-        default 1e-12.
+        Relative tolerance of the rank, coplanarity, parallelism and pointedness
+        decisions (:data:`DEFAULT_TOL`, 1e-9); generators shorter than
+        :data:`ZERO_TOL` times the longest are dropped.
 
     Returns
     -------
@@ -245,7 +251,7 @@ def cone_from_rays(rays: ArrayLike, *, tol: float = DEFAULT_TOL) -> PolyhedralCo
     if rank == 2:
         return _cone_in_plane(units, basis, tol)
     c, s = _pointed_direction(units)
-    if s > 1e3 * tol:
+    if s > tol:
         c = c / np.linalg.norm(c)
         proj = units / (units @ c)[:, None]
         u_axis = np.cross(c, [1.0, 0.0, 0.0] if abs(c[0]) < 0.9 else [0.0, 1.0, 0.0])
@@ -276,7 +282,7 @@ def dual_cone(cone: PolyhedralCone, *, tol: float = DEFAULT_TOL) -> PolyhedralCo
     cone : PolyhedralCone
         The cone ``C``.
     tol : float, optional
-        Tolerance passed to :func:`cone_from_rays`, default 1e-12.
+        Tolerance passed to :func:`cone_from_rays`, default :data:`DEFAULT_TOL` (1e-9).
 
     Returns
     -------
@@ -307,7 +313,7 @@ def cone_from_facets(
     equalities : array_like, shape (e, 3), optional
         Rows ``E`` of equality constraints.
     tol : float, optional
-        Tolerance passed to :func:`cone_from_rays`, default 1e-12.
+        Tolerance passed to :func:`cone_from_rays`, default :data:`DEFAULT_TOL` (1e-9).
 
     Returns
     -------
@@ -345,7 +351,7 @@ def intersect_cone_with_plane(
     normal : array_like, shape (3,)
         Plane normal, non-zero.
     tol : float, optional
-        Relative tolerance for "in the plane", default 1e-12.
+        Relative tolerance for "in the plane", default :data:`DEFAULT_TOL` (1e-9).
 
     Returns
     -------
@@ -365,7 +371,7 @@ def intersect_cone_with_plane(
     n = n / np.linalg.norm(n)
     gens = np.vstack([cone.rays, cone.lines, -cone.lines])
     s = gens @ n
-    zero = np.abs(s) <= 1e3 * tol
+    zero = np.abs(s) <= tol
     pos = np.where((s > 0) & ~zero)[0]
     neg = np.where((s < 0) & ~zero)[0]
     new = [gens[zero]]

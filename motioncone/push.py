@@ -415,8 +415,9 @@ def validate_push(
         seg = reach if bumper is not None else np.stack(
             np.broadcast_arrays(-0.5 * wid, 0.5 * wid), axis=-1)
     else:
-        y1, y2 = check_contact(contact, wid)
-        seg = np.stack(np.broadcast_arrays(y1, y2), axis=-1)
+        seg = as_float_array("contact", contact,
+                             meaning="contact endpoints (y_1, y_2) in metres")
+        y1, y2 = check_contact(seg, wid)  # views of seg: no copy of a large batch
         if bumper is not None and (np.any(y1 < reach[..., 0] - EXTENT_RTOL * wid)
                                    or np.any(y2 > reach[..., 1] + EXTENT_RTOL * wid)):
             raise ValueError(

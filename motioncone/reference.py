@@ -74,7 +74,7 @@ def object_motion_cone(
     limit_surface : EllipsoidalLimitSurface
         With a scalar ``gamma``.
     tol : float, optional
-        Hull tolerance, default 1e-12.
+        Hull tolerance (:data:`~motioncone.polyhedral_cone.DEFAULT_TOL`).
 
     Returns
     -------
@@ -115,7 +115,7 @@ def robot_motion_cone_rays(
     d_ro, y_o : float
         Object centre in R, metres.
     tol : float, optional
-        Plane-cut tolerance, default 1e-12.
+        Plane-cut tolerance (:data:`~motioncone.polyhedral_cone.DEFAULT_TOL`).
 
     Returns
     -------

@@ -161,6 +161,39 @@ class SymbolicBounds:
         return sp.lambdify(args, expr, modules="numpy")
 
 
+def _point_contact_bounds(
+    u: dict[Any, Any], n_plane: Any, fan_left: Any, steps: dict[str, Any]
+) -> SymbolicBounds:
+    """Steps 4-6 for a point contact: the plane meets the contact's fan in one edge."""
+    edge = fan_left.cross(n_plane)
+    k_point = _curvature(edge)
+    s_cut = _cut_parameter(u[(1, "L")], u[(1, "R")], n_plane)
+    # the plane leaves the fan at its L edge (s = 0) and at its R edge (s = 1)
+    lo_hi = [sp.solve(sp.Eq(s_cut, end), y_c)[0] for end in (0, 1)]
+    half_span = sp.simplify(sp.factor((lo_hi[1] - lo_hi[0]) / 2))
+    probe = {theta_mu: 0.3, d_ro: 0.7, depth: 0.3, gamma: 5.0}
+    if half_span.subs(probe) < 0:
+        half_span = -half_span
+    # the robot must not reverse: v has the sign of the object's v_x along the edge
+    forward_ratio = sp.simplify((edge[0] + y_o * edge[2]) / edge[0])
+    validity = sp.And(sp.Abs(y_c) <= half_span, forward_ratio >= 0)
+    steps["fan_normal"] = fan_left
+    return SymbolicBounds(
+        contact="point",
+        k_max=k_point,
+        k_min=k_point,
+        v_prime=edge,
+        v_double_prime=edge,
+        validity=validity,
+        half_span=half_span,
+        k_max_piecewise=sp.Piecewise((k_point, validity), (sp.nan, True)),
+        k_min_piecewise=sp.Piecewise((k_point, validity), (sp.nan, True)),
+        feasible=validity,
+        contact_end_k=(k_point,),
+        steps=steps,
+    )
+
+
 def derive_curvature_bounds(contact: Literal["line", "point"] = "line") -> SymbolicBounds:
     """Derive ``k'`` and ``k''`` (and what lies beyond them) symbolically.
 
@@ -211,33 +244,7 @@ def derive_curvature_bounds(contact: Literal["line", "point"] = "line") -> Symbo
     # the reach l* from where the plane meets a point contact's fan at a friction edge
     fan_left = u[(1, "L")].cross(u[(1, "R")])
     if contact == "point":
-        edge = fan_left.cross(n_plane)
-        k_point = _curvature(edge)
-        s_cut = _cut_parameter(u[(1, "L")], u[(1, "R")], n_plane)
-        # the plane leaves the fan at its L edge (s = 0) and at its R edge (s = 1)
-        lo_hi = [sp.solve(sp.Eq(s_cut, end), y_c)[0] for end in (0, 1)]
-        half_span = sp.simplify(sp.factor((lo_hi[1] - lo_hi[0]) / 2))
-        probe = {theta_mu: 0.3, d_ro: 0.7, depth: 0.3, gamma: 5.0}
-        if half_span.subs(probe) < 0:
-            half_span = -half_span
-        # the robot must not reverse: v has the sign of the object's v_x along the edge
-        forward_ratio = sp.simplify((edge[0] + y_o * edge[2]) / edge[0])
-        validity = sp.And(sp.Abs(y_c) <= half_span, forward_ratio >= 0)
-        steps["fan_normal"] = fan_left
-        return SymbolicBounds(
-            contact="point",
-            k_max=k_point,
-            k_min=k_point,
-            v_prime=edge,
-            v_double_prime=edge,
-            validity=validity,
-            half_span=half_span,
-            k_max_piecewise=sp.Piecewise((k_point, validity), (sp.nan, True)),
-            k_min_piecewise=sp.Piecewise((k_point, validity), (sp.nan, True)),
-            feasible=validity,
-            contact_end_k=(k_point,),
-            steps=steps,
-        )
+        return _point_contact_bounds(u, n_plane, fan_left, steps)
 
     # 4. motion-cone facets (cross products of the rays spanning them)
     facet_left = u[(1, "L")].cross(u[(2, "L")])

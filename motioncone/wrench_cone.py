@@ -178,7 +178,7 @@ def wrench_cone_from_contacts(
     normals_O : array_like, shape (n, 2) or (2,), optional
         Inward normals in O, default ``(1, 0)`` for all.
     tol : float, optional
-        Geometric tolerance of the hull, default 1e-12.
+        Geometric tolerance of the hull (:data:`~motioncone.polyhedral_cone.DEFAULT_TOL`).
 
     Returns
     -------
