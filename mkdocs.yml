@@ -47,6 +47,7 @@ nav:
   - Beyond the ellipsoid: limit_surfaces.md
   - Simulator: simulator.md
   - Performance: performance.md
+  - Architecture: architecture.md
   - Notebooks:
       - Point versus line contact: notebooks/01_point_vs_line_contact.ipynb
       - Symbolic derivation: notebooks/02_symbolic_derivation.ipynb
