@@ -42,8 +42,9 @@ def main() -> None:
                                                                width=0.48)).figure,
         "curvature_map": plot_curvature_map(np.linspace(0.05, 1.0, 60), np.linspace(0.2, 2.0, 50),
                                             depth=0.32, width=0.48, contact=(-0.1, 0.24)).figure,
-        "stable_arcs": plot_stable_arcs([0.2, 0.32, 0.6, 1.2], (2.5, 1.5), mu=1.0, d_ro=0.66,
-                                        depth=0.32, width=0.48, duration=40.0).figure,
+        "stable_arcs": plot_stable_arcs(1.0, 0.66, k_limits=[0.2, 0.32, 0.6, 1.2],
+                                        goal=(2.5, 1.5), depth=0.32, width=0.48,
+                                        duration=40.0).figure,
     }
     for name, fig in figs.items():
         path = out / f"{name}.png"

@@ -2,6 +2,14 @@
 
 Every function draws on matplotlib axes (created if not given) and returns the
 figure or axes; none calls ``show()``. Lengths are drawn to scale in metres.
+A function that draws a configuration takes it as
+:func:`~motioncone.compute_curvature_bounds` does, a
+:class:`~motioncone.PushConfiguration` or ``(mu, d_ro, *, y_o, depth, width,
+...)``, and validates it the same way (:func:`motioncone.push.as_push`): bad
+input is the same ``ValueError``. The mechanics drawn is the library's own
+(the kernels :func:`~motioncone.limit_surface.ellipsoid_matrix`,
+:func:`~motioncone.motion_cone.twist_curvature`,
+:func:`~motioncone.wrench_cone.face_wrench_cone_rays`), never a copy of it.
 
 * :func:`plot_scene` -- top view of robot, bumper, box and the friction cones at
   the contact;
@@ -29,10 +37,18 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Polygon, Rectangle
 from numpy.typing import ArrayLike
 
+from ._checks import FloatArray, as_float_array
 from .bounds import CurvatureBounds, compute_curvature_bounds
-from .limit_surface import EllipsoidalLimitSurface, gamma_rectangle
-from .motion_cone import nonholonomic_plane_normal
+from .limit_surface import ellipsoid_matrix
+from .motion_cone import nonholonomic_plane_normal, twist_curvature
 from .polyhedral_cone import cone_from_rays, intersect_cone_with_plane
+from .push import (
+    LimitSurfaceLike,
+    PushConfiguration,
+    as_push,
+    push_fields_shape,
+    resolve_limit_surface,
+)
 from .sim import pursuit_controller, simulate_push
 from .wrench_cone import face_wrench_cone_rays
 
@@ -44,22 +60,44 @@ __all__ = [
     "plot_stable_arcs",
 ]
 
+_GEOMETRY = ("y_o", "depth", "width", "contact", "limit_surface", "bumper")
 
-def _contact(width: float, contact: ArrayLike | None) -> tuple[float, float]:
-    if contact is None:
-        return -width / 2, width / 2
-    c = np.asarray(contact, dtype=float)
-    return float(c[0]), float(c[1])
+
+def _one_push(caller: str, mu_or_push: Any, d_ro: Any, **geometry: Any) -> dict[str, Any]:
+    """Validated fields of one configuration with a footprint (scalars as floats)."""
+    fields, _ = as_push(mu_or_push, d_ro, **geometry)
+    shape = push_fields_shape(fields)
+    if shape != ():
+        raise ValueError(f"{caller} draws one configuration: its parameters must be numbers, "
+                         f"got a batch of shape {shape}")
+    if fields["depth"] is None:
+        raise ValueError(f"{caller} needs the object's footprint: depth and width must be given "
+                         "(metres, > 0), got None")
+    out = dict(fields)
+    for name in ("mu", "d_ro", "y_o", "depth", "width"):
+        out[name] = float(fields[name])
+    out["contact"] = tuple(float(y) for y in fields["contact"])
+    return out
+
+
+def _bounds(f: dict[str, Any]) -> CurvatureBounds:
+    """The bounds of validated fields."""
+    return compute_curvature_bounds(f["mu"], f["d_ro"], **{k: f[k] for k in _GEOMETRY})
+
+
+def _positive(name: str, value: Any) -> float:
+    return float(as_float_array(name, value, lower=0.0, strict=True, meaning="metres"))
 
 
 def plot_scene(
-    mu: float,
-    d_ro: float,
+    mu_or_push: ArrayLike | PushConfiguration,
+    d_ro: ArrayLike | None = None,
     *,
-    y_o: float = 0.0,
-    depth: float,
-    width: float,
+    y_o: ArrayLike = 0.0,
+    depth: ArrayLike | None = None,
+    width: ArrayLike | None = None,
     contact: ArrayLike | None = None,
+    bumper: ArrayLike | None = None,
     robot_length: float = 0.97,
     robot_width: float = 0.67,
     cone_length: float | None = None,
@@ -69,13 +107,18 @@ def plot_scene(
 
     Parameters
     ----------
-    mu, d_ro, y_o, depth, width, contact
-        As in :func:`motioncone.compute_curvature_bounds`.
+    mu_or_push : float or PushConfiguration
+        The friction coefficient, or a whole configuration (then no geometry
+        keyword is given).
+    d_ro, y_o, depth, width, contact, bumper
+        As in :func:`motioncone.compute_curvature_bounds` (``depth`` and
+        ``width`` are required). Without ``bumper`` the bumper is drawn across
+        the robot's front.
     robot_length, robot_width : float, optional
-        The robot's body (default: the paper's Husky, 0.97 x 0.67 m); its
-        front is the bumper at ``x = d_ro - depth/2``.
+        The robot's body, metres, > 0 (default: the paper's Husky, 0.97 x
+        0.67 m); its front is the bumper at ``x = d_ro - depth/2``.
     cone_length : float, optional
-        Length of the drawn friction cones (default: a third of ``depth``).
+        Length of the drawn friction cones, metres (default: a third of ``depth``).
     ax : matplotlib.axes.Axes, optional
         Axes to draw on.
 
@@ -84,38 +127,48 @@ def plot_scene(
     matplotlib.axes.Axes
         With patches ``robot``, ``box``, ``bumper`` and one ``friction cone``
         polygon per contact end (labelled through ``get_label()``).
+
+    Raises
+    ------
+    ValueError
+        For a configuration :func:`motioncone.compute_curvature_bounds` rejects,
+        a batch, a missing footprint or a non-positive length.
     """
+    f = _one_push("plot_scene", mu_or_push, d_ro, y_o=y_o, depth=depth, width=width,
+                  contact=contact, bumper=bumper)
+    length, body = _positive("robot_length", robot_length), _positive("robot_width", robot_width)
+    cone = f["depth"] / 3 if cone_length is None else _positive("cone_length", cone_length)
     ax = ax if ax is not None else plt.subplots(figsize=(6, 4))[1]
-    y1, y2 = _contact(width, contact)
-    bumper_x = d_ro - depth / 2
-    ax.add_patch(Rectangle((bumper_x - robot_length, -robot_width / 2), robot_length, robot_width,
-                           fc="0.85", ec="0.3", label="robot"))
+    d, y_c, dep, wid = f["d_ro"], f["y_o"], f["depth"], f["width"]
+    (y1, y2), bumper_x = f["contact"], d - dep / 2
+    ax.add_patch(Rectangle((bumper_x - length, -body / 2), length, body, fc="0.85", ec="0.3",
+                           label="robot"))
     for side in (-1, 1):  # wheels on the axis through the origin of R
-        ax.add_patch(Rectangle((-0.15, side * robot_width / 2 - 0.05), 0.3, 0.1, fc="0.2",
+        ax.add_patch(Rectangle((-0.15, side * body / 2 - 0.05), 0.3, 0.1, fc="0.2",
                                ec="0.2", label="wheel"))
-    ax.add_patch(Rectangle((bumper_x - 0.02, -robot_width / 2), 0.02, robot_width, fc="C1",
-                           ec="C1", label="bumper"))
-    ax.add_patch(Rectangle((d_ro - depth / 2, y_o - width / 2), depth, width, fc="C0",
-                           alpha=0.25, ec="C0", label="box"))
-    ax.plot([bumper_x, bumper_x], [y_o + y1, y_o + y2], color="C3", lw=4, label="contact")
-    length = cone_length if cone_length is not None else depth / 3
-    theta = np.arctan(mu)
+    b_lo, b_hi = (-body / 2, body / 2) if f["bumper"] is None else f["bumper"].tolist()
+    ax.add_patch(Rectangle((bumper_x - 0.02, b_lo), 0.02, b_hi - b_lo, fc="C1", ec="C1",
+                           label="bumper"))
+    ax.add_patch(Rectangle((bumper_x, y_c - wid / 2), dep, wid, fc="C0", alpha=0.25, ec="C0",
+                           label="box"))
+    ax.plot([bumper_x, bumper_x], [y_c + y1, y_c + y2], color="C3", lw=4, label="contact")
+    theta = np.arctan(f["mu"])
     for y in sorted({y1, y2}):
-        tip = np.array([bumper_x, y_o + y])
-        left = tip + length * np.array([np.cos(theta), np.sin(theta)])
-        right = tip + length * np.array([np.cos(theta), -np.sin(theta)])
+        tip = np.array([bumper_x, y_c + y])
+        left = tip + cone * np.array([np.cos(theta), np.sin(theta)])
+        right = tip + cone * np.array([np.cos(theta), -np.sin(theta)])
         ax.add_patch(Polygon([tip, left, right], closed=True, fc="C2", alpha=0.4, ec="C2",
                              label="friction cone"))
     ax.plot([0], [0], "k+", ms=10, label="R origin")
-    ax.plot([d_ro], [y_o], "kx", ms=8, label="centre of friction")
+    ax.plot([d], [y_c], "kx", ms=8, label="centre of friction")
     ax.annotate("", (0.25, 0), (0, 0), arrowprops=dict(arrowstyle="->"))
     ax.set_aspect("equal")
-    ax.set_xlim(bumper_x - robot_length - 0.1, d_ro + depth / 2 + 0.2)
-    lim = max(robot_width, width + 2 * abs(y_o)) / 2 + 0.15
+    ax.set_xlim(bumper_x - length - 0.1, d + dep / 2 + 0.2)
+    lim = max(body, wid + 2 * abs(y_c), 2 * abs(b_lo), 2 * abs(b_hi)) / 2 + 0.15
     ax.set_ylim(-lim, lim)
     ax.set_xlabel("x in R [m]")
     ax.set_ylabel("y in R [m]")
-    ax.set_title(f"theta_mu = {np.degrees(theta):.3g} deg, d_ro = {d_ro:.3g} m")
+    ax.set_title(f"theta_mu = {np.degrees(theta):.3g} deg, d_ro = {d:.3g} m")
     return ax
 
 
@@ -128,25 +181,88 @@ def _cone_surface(ax: Any, origin_rays: np.ndarray, scale: float, **kw: Any) -> 
     ax.add_collection3d(Poly3DCollection(faces, **kw))
 
 
+#: Order of the four wrench-cone rays of a face contact around the cone: 1L, 2L, 2R, 1R.
+_AROUND = [0, 2, 3, 1]
+
+
+def _panel_contact_cones(ax: Any, rays: FloatArray) -> None:
+    """(b) each contact's generalized friction cone."""
+    for i, color in ((0, "C0"), (1, "C1")):
+        pair = rays[2 * i: 2 * i + 2]
+        _cone_surface(ax, pair, 1.0, alpha=0.35, fc=color)
+        for r in pair:
+            ax.plot(*np.c_[np.zeros(3), r], color=color, label=f"contact {i + 1}")
+    ax.set_title("(b) contact wrench cones")
+
+
+def _panel_hull(ax: Any, rays: FloatArray, gamma: float) -> None:
+    """(c) the hull of the contact cones and the limit-surface ellipsoid ``w^T H w = 1``."""
+    _cone_surface(ax, rays[_AROUND], 1.0, alpha=0.3, fc="C0")
+    u, v = np.meshgrid(np.linspace(0, 2 * np.pi, 24), np.linspace(0, np.pi, 12))
+    ax.plot_wireframe(np.cos(u) * np.sin(v), np.sin(u) * np.sin(v), np.cos(v) / gamma,
+                      color="C4", lw=0.3, alpha=0.6)
+    ax.set_title("(c) hull and limit surface")
+
+
+def _panel_force_motion(ax: Any, rays: FloatArray, h: FloatArray) -> None:
+    """(d) the edge wrenches on the surface and their normals ``H w`` (the twists)."""
+    on_surface = rays / np.sqrt(np.einsum("ij,jk,ik->i", rays, h, rays))[:, None]
+    twists = on_surface @ h.T
+    _cone_surface(ax, rays[_AROUND], 1.0, alpha=0.15, fc="C2")
+    normals = twists / np.linalg.norm(twists, axis=1, keepdims=True) * 0.5
+    ax.quiver(*on_surface.T, *normals.T, color="C1", label="twist directions")
+    ax.scatter(*on_surface.T, color="C2")
+    ax.set_title("(d) force-motion map")
+
+
+def _panel_motion_cone(ax: Any, twist_rays: FloatArray, f: dict[str, Any]) -> None:
+    """(e) the motion cone, the nonholonomic plane and the edges of their intersection."""
+    d = f["d_ro"]
+    _cone_surface(ax, twist_rays[_AROUND], 1.0, alpha=0.25, fc="C3")
+    s = np.linspace(-1, 1, 2)
+    pv, pw = np.meshgrid(s, s)  # plane points (v_x, omega) with v_y = d_ro omega
+    ax.plot_surface(pv, d * pw, pw, alpha=0.2, color="C7")
+    # the edges of the cut (the paper's v' and v'' when the closed form holds), by the
+    # double-description plane cut of polyhedral_cone
+    cut = intersect_cone_with_plane(cone_from_rays(twist_rays), nonholonomic_plane_normal(d))
+    edges = [ax.plot(*np.c_[np.zeros(3), e], color="k", lw=3,
+                     label=f"edge, k = {float(twist_curvature(e, f['y_o'])) + 0.0:.3g}")[0]
+             for e in cut.rays]
+    b = _bounds(f)
+    ax.set_xlabel("v_x")
+    ax.set_ylabel("v_y")
+    ax.set_zlabel("omega")
+    ax.set_title(f"(e) motion cone: k in [{float(b.k_min):.3g}, {float(b.k_max):.3g}]")
+    if edges:
+        ax.legend(handles=edges, fontsize=7)
+
+
 def plot_construction(
-    mu: float,
-    d_ro: float,
+    mu_or_push: ArrayLike | PushConfiguration,
+    d_ro: ArrayLike | None = None,
     *,
-    y_o: float = 0.0,
-    depth: float,
-    width: float,
+    y_o: ArrayLike = 0.0,
+    depth: ArrayLike | None = None,
+    width: ArrayLike | None = None,
     contact: ArrayLike | None = None,
-    limit_surface: EllipsoidalLimitSurface | None = None,
+    limit_surface: LimitSurfaceLike = None,
+    bumper: ArrayLike | None = None,
     fig: Figure | None = None,
 ) -> Figure:
     """The motion-cone construction, the paper's panels a-e.
 
     Parameters
     ----------
-    mu, d_ro, y_o, depth, width, contact
-        As in :func:`motioncone.compute_curvature_bounds`.
-    limit_surface : EllipsoidalLimitSurface, optional
-        Default: uniform pressure over the footprint.
+    mu_or_push : float or PushConfiguration
+        The friction coefficient, or a whole configuration (then no geometry
+        keyword is given).
+    d_ro, y_o, depth, width, contact, bumper
+        As in :func:`motioncone.compute_curvature_bounds` (``depth`` and
+        ``width`` are required).
+    limit_surface : None, "ellipsoid" or EllipsoidalLimitSurface, optional
+        Default: the ellipsoid of a uniform pressure over the footprint. The
+        construction is the ellipsoid's (panels c-e draw ``H``): an exact
+        surface is a ``ValueError``.
     fig : matplotlib.figure.Figure, optional
         Figure to draw on (cleared).
 
@@ -156,72 +272,41 @@ def plot_construction(
         Five axes: (a) a 2-D scene, (b)-(e) 3-D. Panel (e) holds the edges of
         the motion cone's cut by the nonholonomic plane (the paper's ``v'`` and
         ``v''``) as thick lines labelled ``"edge, k = ..."``.
+
+    Raises
+    ------
+    ValueError
+        For a configuration :func:`motioncone.compute_curvature_bounds` rejects,
+        a batch, a missing footprint, or a limit surface that is no ellipsoid.
     """
+    f = _one_push("plot_construction", mu_or_push, d_ro, y_o=y_o, depth=depth, width=width,
+                  contact=contact, limit_surface=limit_surface, bumper=bumper)
+    surface = resolve_limit_surface(f["limit_surface"], f["depth"], f["width"])
+    if surface.matrix is None:
+        raise ValueError(
+            "plot_construction draws the ellipsoid's construction (panels c-e show its matrix "
+            f"H): limit_surface must be an ellipsoid, got {type(surface).__name__}, which has "
+            "none; use plot_scene and plot_robot_cone for an exact surface"
+        )
+    gamma = float(surface.gamma)
+    h = ellipsoid_matrix(gamma)
+    rays = face_wrench_cone_rays(f["mu"], f["depth"], f["contact"])  # 1L, 1R, 2L, 2R
     fig = fig if fig is not None else plt.figure(figsize=(16, 3.8))
     fig.clear()
-    y1, y2 = _contact(width, contact)
-    gamma = (float(gamma_rectangle(depth, width)) if limit_surface is None
-             else float(limit_surface.gamma))
-    rays = face_wrench_cone_rays(mu, depth, (y1, y2))  # 1L, 1R, 2L, 2R
-    h = np.diag([1.0, 1.0, gamma**2])
-    twist_rays = rays @ h.T
-    order = [0, 2, 3, 1]  # around the cone: 1L, 2L, 2R, 1R
     ax_a = fig.add_subplot(1, 5, 1)
-    plot_scene(mu, d_ro, y_o=y_o, depth=depth, width=width, contact=(y1, y2), ax=ax_a)
-    ax_a.set_xlim(d_ro - depth / 2 - 0.15, d_ro + depth / 2 + 0.05)
+    plot_scene(f["mu"], f["d_ro"], y_o=f["y_o"], depth=f["depth"], width=f["width"],
+               contact=f["contact"], bumper=f["bumper"], ax=ax_a)
+    ax_a.set_xlim(f["d_ro"] - f["depth"] / 2 - 0.15, f["d_ro"] + f["depth"] / 2 + 0.05)
     ax_a.set_title("(a) friction cones")
     axes = [fig.add_subplot(1, 5, i, projection="3d") for i in range(2, 6)]
-    labels = ("f_x", "f_y", "tau")
     for ax in axes[:3]:
-        ax.set_xlabel(labels[0])
-        ax.set_ylabel(labels[1])
-        ax.set_zlabel(labels[2])
-    # (b) each contact's generalized friction cone
-    ax = axes[0]
-    for i, color in ((0, "C0"), (1, "C1")):
-        pair = rays[2 * i: 2 * i + 2]
-        _cone_surface(ax, pair, 1.0, alpha=0.35, fc=color)
-        for r in pair:
-            ax.plot(*np.c_[np.zeros(3), r], color=color, label=f"contact {i + 1}")
-    ax.set_title("(b) contact wrench cones")
-    # (c) their convex hull and the limit-surface ellipsoid
-    ax = axes[1]
-    _cone_surface(ax, rays[order], 1.0, alpha=0.3, fc="C0")
-    u, v = np.meshgrid(np.linspace(0, 2 * np.pi, 24), np.linspace(0, np.pi, 12))
-    ax.plot_wireframe(np.cos(u) * np.sin(v), np.sin(u) * np.sin(v), np.cos(v) / gamma,
-                      color="C4", lw=0.3, alpha=0.6)
-    ax.set_title("(c) hull and limit surface")
-    # (d) wrenches on the surface and their normals (the twists)
-    ax = axes[2]
-    on_surface = rays / np.sqrt(np.einsum("ij,jk,ik->i", rays, h, rays))[:, None]
-    _cone_surface(ax, rays[order], 1.0, alpha=0.15, fc="C2")
-    normals = twist_rays / np.linalg.norm(twist_rays, axis=1, keepdims=True) * 0.5
-    ax.quiver(*on_surface.T, *normals.T, color="C1", label="twist directions")
-    ax.scatter(*on_surface.T, color="C2")
-    ax.set_title("(d) force-motion map")
-    # (e) motion cone, nonholonomic plane and the edges of their intersection
-    ax = axes[3]
-    _cone_surface(ax, twist_rays[order], 1.0, alpha=0.25, fc="C3")
-    n = nonholonomic_plane_normal(d_ro)
-    s = np.linspace(-1, 1, 2)
-    pv, pw = np.meshgrid(s, s)  # plane points (v_x, omega) with v_y = d_ro omega
-    ax.plot_surface(pv, d_ro * pw, pw, alpha=0.2, color="C7")
-    # the edges of the cut (the paper's v' and v'' when the closed form holds), by the
-    # double-description plane cut of polyhedral_cone
-    cut = intersect_cone_with_plane(cone_from_rays(twist_rays), n)
-    edges = []
-    for e in cut.rays:
-        k_e = e[2] / (e[0] + y_o * e[2])
-        edges.append(ax.plot(*np.c_[np.zeros(3), e], color="k", lw=3,
-                             label=f"edge, k = {k_e:.3g}")[0])
-    b = compute_curvature_bounds(mu, d_ro, y_o=y_o, depth=depth, width=width, contact=(y1, y2),
-                                 limit_surface=limit_surface)
-    ax.set_xlabel("v_x")
-    ax.set_ylabel("v_y")
-    ax.set_zlabel("omega")
-    ax.set_title(f"(e) motion cone: k in [{float(b.k_min):.3g}, {float(b.k_max):.3g}]")
-    if edges:
-        ax.legend(handles=edges, fontsize=7)
+        ax.set_xlabel("f_x")
+        ax.set_ylabel("f_y")
+        ax.set_zlabel("tau")
+    _panel_contact_cones(axes[0], rays)
+    _panel_hull(axes[1], rays, gamma)
+    _panel_force_motion(axes[2], rays, h)
+    _panel_motion_cone(axes[3], rays @ h.T, f)
     fig.tight_layout()
     return fig
 
@@ -234,9 +319,10 @@ def plot_robot_cone(
     Parameters
     ----------
     bounds : CurvatureBounds
-        A scalar result of :func:`motioncone.compute_curvature_bounds`.
+        A scalar result of :func:`motioncone.compute_curvature_bounds` (or of
+        :func:`motioncone.compute_robust_curvature_bounds`).
     v_max : float, optional
-        Largest speed drawn, m/s (default 0.5).
+        Largest speed drawn, m/s, > 0 (default 0.5).
     ax : matplotlib.axes.Axes, optional
         Axes to draw on.
 
@@ -245,22 +331,31 @@ def plot_robot_cone(
     matplotlib.axes.Axes
         With one polygon labelled ``"stable"`` (none if infeasible) whose edges
         have slopes ``k_min`` and ``k_max``.
-    """
-    ax = ax if ax is not None else plt.subplots(figsize=(4, 4))[1]
-    w_max = v_max * 2.0
-    if bool(bounds.feasible):
-        k_lo, k_hi = float(bounds.k_min), float(bounds.k_max)
 
+    Raises
+    ------
+    ValueError
+        If ``bounds`` is not one scalar :class:`~motioncone.CurvatureBounds`,
+        or ``v_max`` is not positive.
+    """
+    if not isinstance(bounds, CurvatureBounds) or bounds.shape != ():
+        shape = np.shape(getattr(bounds, "k_min", 0))
+        raise ValueError("bounds must be one CurvatureBounds of a single configuration, got "
+                         f"{type(bounds).__name__} of shape {shape}")
+    v_top = float(as_float_array("v_max", v_max, lower=0.0, strict=True, meaning="m/s"))
+    ax = ax if ax is not None else plt.subplots(figsize=(4, 4))[1]
+    w_max = v_top * 2.0
+    if bool(bounds.feasible):
         def end(k: float) -> tuple[float, float]:
             if np.isinf(k):
                 return (0.0, np.sign(k) * w_max)
-            return (v_max, k * v_max)
+            return (v_top, k * v_top)
 
-        ax.add_patch(Polygon([(0.0, 0.0), end(k_lo), end(k_hi)], closed=True, fc="C2",
-                             alpha=0.4, ec="C2", label="stable"))
+        ax.add_patch(Polygon([(0.0, 0.0), end(float(bounds.k_min)), end(float(bounds.k_max))],
+                             closed=True, fc="C2", alpha=0.4, ec="C2", label="stable"))
     ax.axhline(0, color="0.5", lw=0.5)
     ax.axvline(0, color="0.5", lw=0.5)
-    ax.set_xlim(-0.05 * v_max, 1.05 * v_max)
+    ax.set_xlim(-0.05 * v_top, 1.05 * v_top)
     ax.set_ylim(-w_max, w_max)
     ax.set_xlabel("v [m/s]")
     ax.set_ylabel("omega [rad/s]")
@@ -268,12 +363,19 @@ def plot_robot_cone(
     return ax
 
 
+def _grid(name: str, value: ArrayLike, **bounds: Any) -> FloatArray:
+    arr = as_float_array(name, value, **bounds)
+    if arr.ndim != 1 or arr.size < 2:
+        raise ValueError(f"{name} must be a 1-D grid of at least 2 values, got shape {arr.shape}")
+    return arr
+
+
 def plot_curvature_map(
     mu: ArrayLike,
     d_ro: ArrayLike,
     *,
-    depth: float,
-    width: float,
+    depth: ArrayLike,
+    width: ArrayLike,
     contact: ArrayLike | None = None,
     ax: Axes | None = None,
 ) -> Axes:
@@ -282,7 +384,8 @@ def plot_curvature_map(
     Parameters
     ----------
     mu, d_ro : array_like, 1-D
-        Grid values.
+        Grid values (at least 2 each), validated as
+        :func:`motioncone.compute_curvature_bounds` validates them.
     depth, width, contact
         As in :func:`motioncone.compute_curvature_bounds`.
     ax : matplotlib.axes.Axes, optional
@@ -295,16 +398,24 @@ def plot_curvature_map(
         the grid has both regimes, the contour ``l*(mu, d_ro) = min(-y_1, y_2)``
         (the closed form holds on its low-friction side), labelled
         ``"closed form valid"``.
+
+    Raises
+    ------
+    ValueError
+        For a grid that is not 1-D or a value the bounds reject.
     """
+    m = _grid("mu", mu, lower=0.0, meaning="a Coulomb friction coefficient")
+    d = _grid("d_ro", d_ro, lower=0.0, strict=True, meaning="x of the object centre in R, metres")
+    fields, _ = as_push(m[None, :], d[:, None], depth=depth, width=width, contact=contact)
+    if np.shape(fields["depth"]) != () or fields["contact"].shape != (2,):
+        raise ValueError("plot_curvature_map draws one object: depth, width and contact must "
+                         "be one value each")
     ax = ax if ax is not None else plt.subplots(figsize=(5, 4))[1]
-    m = np.asarray(mu, dtype=float)
-    d = np.asarray(d_ro, dtype=float)
-    b = compute_curvature_bounds(m[None, :], d[:, None], depth=depth, width=width,
-                                 contact=contact)
+    b = _bounds(fields)
     mesh = ax.pcolormesh(m, d, b.k_max, shading="auto", cmap="viridis")
     plt.colorbar(mesh, ax=ax, label="k' [1/m]")
     # the boundary is where the reach l* of the friction edges meets the nearer contact end
-    y1, y2 = _contact(width, contact)
+    y1, y2 = fields["contact"].tolist()
     margin = min(-y1, y2) - np.asarray(b.closed_form_half_span)
     if margin.min() < 0 < margin.max():
         cs = ax.contour(m, d, margin, levels=[0.0], colors="w", linewidths=2)
@@ -316,13 +427,17 @@ def plot_curvature_map(
 
 
 def plot_stable_arcs(
+    mu_or_push: ArrayLike | PushConfiguration,
+    d_ro: ArrayLike | None = None,
+    *,
     k_limits: ArrayLike,
     goal: ArrayLike,
-    *,
-    mu: float,
-    d_ro: float,
-    depth: float,
-    width: float,
+    y_o: ArrayLike = 0.0,
+    depth: ArrayLike | None = None,
+    width: ArrayLike | None = None,
+    contact: ArrayLike | None = None,
+    limit_surface: LimitSurfaceLike = None,
+    bumper: ArrayLike | None = None,
     duration: float = 60.0,
     ax: Axes | None = None,
 ) -> Axes:
@@ -334,14 +449,18 @@ def plot_stable_arcs(
 
     Parameters
     ----------
+    mu_or_push : float or PushConfiguration
+        The friction coefficient, or a whole configuration (then no geometry
+        keyword is given).
+    d_ro, y_o, depth, width, contact, limit_surface, bumper
+        As in :func:`motioncone.compute_curvature_bounds` (``depth`` and
+        ``width`` are required).
     k_limits : array_like, 1-D
-        Curvature limits, 1/m.
+        Curvature limits, 1/m, >= 0.
     goal : array_like, shape (2,)
         Goal of the box, metres.
-    mu, d_ro, depth, width
-        The pushing configuration.
     duration : float, optional
-        Simulated seconds (default 60).
+        Simulated seconds, > 0 (default 60).
     ax : matplotlib.axes.Axes, optional
         Axes to draw on.
 
@@ -349,13 +468,25 @@ def plot_stable_arcs(
     -------
     matplotlib.axes.Axes
         Two lines per limit (robot dashed, box solid), labelled with the limit.
+
+    Raises
+    ------
+    ValueError
+        For a configuration :func:`motioncone.compute_curvature_bounds` rejects,
+        a batch, a missing footprint, or bad limits, goal or duration.
     """
+    f = _one_push("plot_stable_arcs", mu_or_push, d_ro, y_o=y_o, depth=depth, width=width,
+                  contact=contact, limit_surface=limit_surface, bumper=bumper)
+    lim = as_float_array("k_limits", k_limits, lower=0.0, meaning="curvature limits, 1/m")
+    if lim.ndim != 1:
+        raise ValueError(f"k_limits must be 1-D, got shape {lim.shape}")
+    g = as_float_array("goal", goal, meaning="metres in the world frame")
+    if g.shape != (2,):
+        raise ValueError(f"goal must have shape (2,), got shape {g.shape}")
+    seconds = float(as_float_array("duration", duration, lower=0.0, strict=True,
+                                   meaning="seconds"))
     ax = ax if ax is not None else plt.subplots(figsize=(5, 4))[1]
-    lim = np.asarray(k_limits, dtype=float)
-    g = np.asarray(goal, dtype=float)
-    controller = pursuit_controller(np.tile(g, (len(lim), 1)), d_ro=d_ro, k_min=-lim, k_max=lim)
-    tr = simulate_push(np.zeros(len(lim)), np.zeros(len(lim)), mu=mu, d_ro=d_ro, depth=depth,
-                       width=width, duration=duration, dt=0.05, controller=controller)
+    tr = _pursue(f, lim, g, seconds)
     for i, k in enumerate(lim):
         color = f"C{i}"
         ax.plot(*tr.robot_W[i, :, :2].T, "--", color=color, label=f"robot, |k| <= {k:.2f}")
@@ -367,3 +498,11 @@ def plot_stable_arcs(
     ax.set_ylabel("y [m]")
     ax.legend(fontsize=7)
     return ax
+
+
+def _pursue(f: dict[str, Any], lim: FloatArray, goal: FloatArray, duration: float) -> Any:
+    """Simulate one pursuit per curvature limit (a batch) from the start pose."""
+    n = len(lim)
+    controller = pursuit_controller(np.tile(goal, (n, 1)), d_ro=f["d_ro"], k_min=-lim, k_max=lim)
+    return simulate_push(f["mu"], f["d_ro"], **{k: f[k] for k in _GEOMETRY}, v=np.zeros(n),
+                         omega=np.zeros(n), duration=duration, dt=0.05, controller=controller)

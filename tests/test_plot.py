@@ -10,11 +10,11 @@ import pytest  # noqa: E402
 from matplotlib.collections import QuadMesh  # noqa: E402
 
 from motioncone import (  # noqa: E402
+    EllipsoidalLimitSurface,
+    PushConfiguration,
     compute_curvature_bounds,
-    cone_from_rays,
     face_wrench_cone_rays,
     gamma_rectangle,
-    intersect_cone_with_plane,
 )
 from motioncone.plot import (  # noqa: E402
     plot_construction,
@@ -23,6 +23,7 @@ from motioncone.plot import (  # noqa: E402
     plot_scene,
     plot_stable_arcs,
 )
+from motioncone.polyhedral_cone import cone_from_rays, intersect_cone_with_plane  # noqa: E402
 
 MU = float(np.tan(np.radians(12.0)))
 
@@ -109,11 +110,94 @@ def test_curvature_map_shows_the_bounds_and_the_boundary():
 
 
 def test_stable_arcs_one_pair_of_paths_per_limit():
-    ax = plot_stable_arcs([0.2, 0.5], (2.5, 1.0), mu=0.8, d_ro=0.66, depth=0.32, width=0.48,
-                          duration=40.0)
+    ax = plot_stable_arcs(0.8, 0.66, k_limits=[0.2, 0.5], goal=(2.5, 1.0), depth=0.32,
+                          width=0.48, duration=40.0)
     labels = [ln.get_label() for ln in ax.lines]
     assert labels.count("robot, |k| <= 0.20") == 1 and labels.count("box, |k| <= 0.50") == 1
     box = [ln for ln in ax.lines if ln.get_label() == "box, |k| <= 0.50"][0]
     x, y = box.get_data()
     assert (x[0], y[0]) == pytest.approx((0.66, 0.0))
     assert np.hypot(x[-1] - 2.5, y[-1] - 1.0) < 0.06  # reached the goal
+
+
+def test_scene_draws_a_configuration_and_its_bumper():
+    push = PushConfiguration.from_bumper(MU, 0.66, depth=0.32, width=0.48, bumper_width=0.3,
+                                         bumper_offset=0.1)
+    ax = plot_scene(push)
+    (bumper,) = _patches(ax, "bumper")
+    assert (bumper.get_y(), bumper.get_y() + bumper.get_height()) == pytest.approx((-0.05, 0.25))
+    (contact,) = [ln for ln in ax.lines if ln.get_label() == "contact"]
+    assert contact.get_ydata() == pytest.approx([-0.05, 0.24])
+
+
+def test_construction_of_a_configuration_equals_the_keyword_form():
+    gamma = EllipsoidalLimitSurface(9.0)
+    kw = dict(y_o=0.03, depth=0.32, width=0.48, contact=(-0.2, 0.1), limit_surface=gamma)
+    a = plot_construction(MU, 0.66, **kw)
+    b = plot_construction(PushConfiguration(MU, 0.66, **kw))
+    labels = [[ln.get_label() for ln in f.axes[4].lines] for f in (a, b)]
+    assert labels[0] == labels[1] and len(labels[0]) == 2
+    # the edges carry the stiffer ellipsoid's bounds, not the footprint's
+    want = compute_curvature_bounds(MU, 0.66, **kw)
+    ks = sorted(float(lab.split("=")[1]) for lab in labels[0])
+    assert ks == pytest.approx([float(want.k_min), float(want.k_max)], rel=5e-3)
+
+
+def test_construction_needs_an_ellipsoid():
+    with pytest.raises(ValueError, match="limit_surface must be an ellipsoid"):
+        plot_construction(MU, 0.66, depth=0.32, width=0.48, limit_surface="exact")
+
+
+BAD = [  # (keywords changed from the Husky case, what the message names)
+    (dict(mu=-0.2), r"mu must be finite and >= 0"),
+    (dict(mu=np.nan), r"mu must be finite"),
+    (dict(d_ro=0.0), r"d_ro must be finite and > 0"),
+    (dict(width=-0.48), r"width must be finite and > 0"),
+    (dict(width=None), r"depth and width must be given together"),
+    (dict(depth=None, width=None), r"needs the object's footprint"),
+    (dict(contact=(0.3, 0.4)), r"contact must lie on the pushed face"),
+    (dict(contact=(0.2, -0.1)), r"contact must have y_1 <= y_2"),
+    (dict(mu=[0.1, 0.2]), r"draws one configuration"),
+]
+
+
+def _husky(**changes):
+    kw = dict(mu=MU, d_ro=0.66, depth=0.32, width=0.48)
+    kw.update(changes)
+    return kw.pop("mu"), kw.pop("d_ro"), kw
+
+
+@pytest.mark.parametrize("changes, match", BAD)
+@pytest.mark.parametrize("draw", [plot_scene, plot_construction])
+def test_bad_configuration_raises_the_bounds_value_error(draw, changes, match):
+    mu, d_ro, kw = _husky(**changes)
+    with pytest.raises(ValueError, match=match):
+        draw(mu, d_ro, **kw)
+    if "draws one" not in match and "footprint" not in match:  # the bounds say the same
+        with pytest.raises(ValueError, match=match):
+            compute_curvature_bounds(mu, d_ro, **kw)
+
+
+@pytest.mark.parametrize("changes, match", BAD[:4] + [(dict(goal=(1.0, 2.0, 3.0)), "goal"),
+                                                      (dict(k_limits=[-0.1]), "k_limits"),
+                                                      (dict(duration=0.0), "duration")])
+def test_stable_arcs_validate(changes, match):
+    mu, d_ro, kw = _husky(**changes)
+    kw = dict(dict(k_limits=[0.2], goal=(1.0, 0.0), duration=1.0), **kw)
+    with pytest.raises(ValueError, match=match):
+        plot_stable_arcs(mu, d_ro, **kw)
+
+
+def test_other_plots_validate():
+    with pytest.raises(ValueError, match="mu must be finite and >= 0"):
+        plot_curvature_map([-0.1, 0.2], [0.5, 0.6], depth=0.32, width=0.48)
+    with pytest.raises(ValueError, match="d_ro must be a 1-D grid"):
+        plot_curvature_map([0.1, 0.2], 0.6, depth=0.32, width=0.48)
+    with pytest.raises(ValueError, match="width must be finite and > 0"):
+        plot_curvature_map([0.1, 0.2], [0.5, 0.6], depth=0.32, width=0.0)
+    with pytest.raises(ValueError, match="bounds must be one CurvatureBounds"):
+        plot_robot_cone(compute_curvature_bounds([0.1, 0.2], 0.66))
+    with pytest.raises(ValueError, match="v_max must be finite and > 0"):
+        plot_robot_cone(compute_curvature_bounds(0.1, 0.66), v_max=-1.0)
+    with pytest.raises(ValueError, match="pass either a PushConfiguration or the keyword form"):
+        plot_scene(PushConfiguration(MU, 0.66, depth=0.32, width=0.48), depth=0.32)
