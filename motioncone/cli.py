@@ -1,7 +1,9 @@
 """Command-line interface: ``motioncone bounds`` and friends.
 
 Exit codes: 0 success (an infeasible configuration is an answer, not an
-error); 2 bad options or bad parameter values (one line on stderr).
+error); 1 the output pipe closed early (``motioncone bounds | head -1``; quietly);
+2 bad options, bad parameter values, a result floating point cannot represent,
+or a bare ``motioncone`` (one line on stderr, printed before any result).
 """
 
 from __future__ import annotations
@@ -9,21 +11,43 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import sys
+import warnings
 from collections.abc import Sequence
 from typing import Any, NoReturn
 
 import numpy as np
 
 from . import __version__
-from .bounds import compute_curvature_bounds
+from .bounds import CurvatureBounds, compute_curvature_bounds
 from .closed_form import paper_curvature_bounds
 from .limit_surface import EllipsoidalLimitSurface
+from .push import PushConfiguration
 
 __all__ = ["build_parser", "main"]
 
 #: The paper's Husky setup: theta_mu = 12 deg, d_ro = 0.66 m, box 0.32 x 0.48 m.
 HUSKY = {"friction_angle": 12.0, "d_ro": 0.66, "y_o": 0.0, "depth": 0.32, "width": 0.48}
+
+
+def _real(text: str) -> float:
+    """An option's number; a finite-looking value too large for a float is an error."""
+    value = float(text)  # argparse turns a ValueError into "invalid _real value"
+    if math.isinf(value) and "inf" not in text.lower():
+        raise argparse.ArgumentTypeError(f"{text[:20]}{'...' if len(text) > 20 else ''} is too "
+                                         "large for a floating-point number")
+    return value
+
+
+_real.__name__ = "float"  # argparse names the type in "invalid float value: 'abc'"
+
+#: What ``null`` means in ``--json`` output (RFC 8259 JSON has no infinity or NaN).
+JSON_NULL = (
+    "In --json output null stands for a number JSON cannot hold: an infinite bound (no limit "
+    "on that side: k_min = -inf, k_max = +inf, a turning radius at k = 0) or an undefined one "
+    "(NaN: no motion sticks, see 'feasible')."
+)
 
 
 class _Parser(argparse.ArgumentParser):
@@ -47,7 +71,8 @@ def build_parser() -> argparse.ArgumentParser:
             "Stable-pushing curvature bounds for a differential-drive robot with a flat "
             "bumper. SI units (metres, 1/m) except --friction-angle, in degrees."
         ),
-        epilog="Exit codes: 0 success, 2 bad options or values.",
+        epilog="Exit codes: 0 success, 1 output pipe closed early, 2 bad options or "
+               "values (also a bare 'motioncone').",
     )
     parser.add_argument("--version", action="version", version=f"motioncone {__version__}")
     sub = parser.add_subparsers(dest="command", parser_class=_Parser)
@@ -59,36 +84,37 @@ def build_parser() -> argparse.ArgumentParser:
             "Husky case (theta_mu = 12 deg, d_ro = 0.66 m, box 0.32 x 0.48 m, full-face "
             "contact)."
         ),
-        epilog="Exit codes: 0 success (also when no motion sticks), 2 bad options or values "
-               "(or a --plot file that cannot be written).",
+        epilog=JSON_NULL + " Exit codes: 0 success (also when no motion sticks), 1 output "
+               "pipe closed early, 2 bad options or values (or a result floating point cannot "
+               "represent, or a --plot file that cannot be written).",
     )
     fr = b.add_mutually_exclusive_group()
-    fr.add_argument("--mu", type=float, help="pusher-object friction coefficient tan(theta_mu)")
+    fr.add_argument("--mu", type=_real, help="pusher-object friction coefficient tan(theta_mu)")
     fr.add_argument(
         "--friction-angle",
-        type=float,
+        type=_real,
         metavar="DEG",
         help=f"friction cone half-angle in degrees (default {HUSKY['friction_angle']})",
     )
-    b.add_argument("--d-ro", type=float, default=HUSKY["d_ro"], metavar="M",
+    b.add_argument("--d-ro", type=_real, default=HUSKY["d_ro"], metavar="M",
                    help="x of the object centre in the robot frame (default %(default)s)")
-    b.add_argument("--y-o", type=float, default=HUSKY["y_o"], metavar="M",
+    b.add_argument("--y-o", type=_real, default=HUSKY["y_o"], metavar="M",
                    help="y of the object centre in the robot frame (default %(default)s)")
-    b.add_argument("--depth", type=float, default=HUSKY["depth"], metavar="M",
+    b.add_argument("--depth", type=_real, default=HUSKY["depth"], metavar="M",
                    help="object extent along the push (default %(default)s)")
-    b.add_argument("--width", type=float, default=HUSKY["width"], metavar="M",
+    b.add_argument("--width", type=_real, default=HUSKY["width"], metavar="M",
                    help="extent of the pushed face (default %(default)s)")
-    b.add_argument("--contact", type=float, nargs=2, metavar=("Y1", "Y2"),
+    b.add_argument("--contact", type=_real, nargs=2, metavar=("Y1", "Y2"),
                    help="contact segment on the face in the object frame (default: whole face)")
     ls = b.add_mutually_exclusive_group()
     ls.add_argument("--limit-surface", choices=("ellipsoid", "exact"), default="ellipsoid",
                     help="the box's limit surface for uniform pressure on the footprint "
                          "(default: the paper's ellipsoid)")
-    ls.add_argument("--gamma", type=float, metavar="1/M",
+    ls.add_argument("--gamma", type=_real, metavar="1/M",
                     help="ellipsoid with this gamma instead of the footprint's")
     b.add_argument("--closed-form-only", action="store_true",
                    help="ignore depth/width/contact: the paper's closed form only")
-    b.add_argument("--json", action="store_true", help="print the result as JSON")
+    b.add_argument("--json", action="store_true", help="print the result as JSON (null: see below)")
     b.add_argument("--plot", metavar="FILE",
                    help="also write the motion-cone construction figure (panels a-e) to FILE "
                         "(format from the extension: .png, .pdf, .svg); the construction "
@@ -96,53 +122,66 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _finite(x: float) -> float | str:
-    """JSON-friendly number: +-inf and NaN as strings."""
-    if math.isnan(x):
-        return "nan"
-    if math.isinf(x):
-        return "inf" if x > 0 else "-inf"
-    return x
+def _json_number(x: float) -> float | None:
+    """A number for RFC 8259 JSON: +-inf and NaN as ``null`` (see :data:`JSON_NULL`)."""
+    return None if not math.isfinite(x) else x + 0.0  # + 0.0: no -0
+
+
+def _friction(args: argparse.Namespace) -> float:
+    if args.mu is not None:
+        return float(args.mu)
+    angle = HUSKY["friction_angle"] if args.friction_angle is None else args.friction_angle
+    if not (0.0 <= angle < 90.0):
+        raise ValueError(f"--friction-angle must be in [0, 90) degrees, got {angle!r}")
+    return float(np.tan(np.radians(angle)))
+
+
+def _push(args: argparse.Namespace, mu: float) -> PushConfiguration:
+    """The push the options describe (validated: a bad value is a ValueError)."""
+    if args.closed_form_only:
+        return PushConfiguration(mu, args.d_ro, args.y_o)
+    surface: Any = None
+    if args.gamma is not None:
+        surface = EllipsoidalLimitSurface(args.gamma)
+    elif args.limit_surface == "exact":
+        surface = "exact"
+    contact = None if args.contact is None else tuple(args.contact)
+    return PushConfiguration(mu, args.d_ro, args.y_o, args.depth, args.width, contact, surface)
+
+
+def _represented(compute: Any, *values: Any) -> Any:
+    """``compute(*values)`` with numpy's RuntimeWarnings turned into a clear ValueError."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RuntimeWarning)
+        try:
+            return compute(*values)
+        except RuntimeWarning as exc:
+            raise ValueError(
+                f"the result cannot be represented in floating point at these scales ({exc}); "
+                "give lengths in metres of ordinary size"
+            ) from None
 
 
 def _bounds_report(args: argparse.Namespace) -> dict[str, Any]:
-    if args.mu is not None:
-        mu = args.mu
-    else:
-        angle = HUSKY["friction_angle"] if args.friction_angle is None else args.friction_angle
-        if not (0.0 <= angle < 90.0):
-            raise ValueError(f"--friction-angle must be in [0, 90) degrees, got {angle!r}")
-        mu = float(np.tan(np.radians(angle)))
-    if args.closed_form_only:
-        b = compute_curvature_bounds(mu, args.d_ro, y_o=args.y_o)
-    else:
-        surface: Any = None
-        if args.gamma is not None:
-            surface = EllipsoidalLimitSurface(args.gamma)
-        elif args.limit_surface == "exact":
-            surface = "exact"
-        b = compute_curvature_bounds(
-            mu, args.d_ro, y_o=args.y_o, depth=args.depth, width=args.width,
-            contact=None if args.contact is None else tuple(args.contact),
-            limit_surface=surface,
-        )
-    k_min, k_max = float(b.k_min), float(b.k_max)
-    paper_min, paper_max = (float(x) for x in paper_curvature_bounds(mu, args.d_ro, args.y_o))
-    half = float(b.closed_form_half_span)
+    mu = _friction(args)
+    push: PushConfiguration = _represented(_push, args, mu)
+    b: CurvatureBounds = _represented(compute_curvature_bounds, push)
+    paper = _represented(paper_curvature_bounds, mu, args.d_ro, args.y_o)
+    k_min, k_max = float(b.k_min) + 0.0, float(b.k_max) + 0.0
     with np.errstate(divide="ignore", invalid="ignore"):
         r_max, r_min = (float(np.divide(1.0, k)) for k in (k_max, k_min))
+    half = float(b.closed_form_half_span)
+    checked = not args.closed_form_only
     return {
         "mu": mu,
         "friction_angle_deg": float(np.degrees(np.arctan(mu))),
         "d_ro": args.d_ro,
         "y_o": args.y_o,
-        "depth": None if args.closed_form_only else args.depth,
-        "width": None if args.closed_form_only else args.width,
-        "contact": None if args.closed_form_only else (
-            list(args.contact) if args.contact else [-args.width / 2, args.width / 2]
-        ),
-        "limit_surface": None if args.closed_form_only else (
-            f"ellipsoid, gamma = {args.gamma}" if args.gamma is not None else args.limit_surface),
+        "depth": args.depth if checked else None,
+        "width": args.width if checked else None,
+        "contact": [float(y) for y in push.contact] if checked else None,
+        "limit_surface": (f"ellipsoid, gamma = {args.gamma}" if args.gamma is not None
+                          else args.limit_surface) if checked else None,
         "k_min": k_min,
         "k_max": k_max,
         "feasible": bool(b.feasible),
@@ -151,50 +190,59 @@ def _bounds_report(args: argparse.Namespace) -> dict[str, Any]:
         "k_max_limit": str(b.k_max_limit),
         "turning_radius_at_k_max": r_max,
         "turning_radius_at_k_min": r_min,
-        "paper_k_min": paper_min,
-        "paper_k_max": paper_max,
+        "paper_k_min": float(paper[0]) + 0.0,
+        "paper_k_max": float(paper[1]) + 0.0,
         "closed_form_half_span": half,
         "closed_form_contact_length": 2 * half,
     }
 
 
-def _print_table(r: dict[str, Any]) -> None:
-    def num(x: float | None, unit: str = "") -> str:
-        if x is None:
-            return "-"
-        if isinstance(x, float) and math.isnan(x):
-            return "n/a"
-        return f"{x:.5g}{unit}"
+def _num(x: float | None, unit: str = "", digits: int = 5) -> str:
+    """A number for the table: ``n/a`` for NaN, never ``-0``."""
+    if x is None:
+        return "-"
+    if math.isnan(x):
+        return "n/a"
+    return f"{x + 0.0:.{digits}g}{unit}"
 
+
+def _table(r: dict[str, Any]) -> str:
     rows = [
-        ("friction", f"mu = {r['mu']:.5g} (theta_mu = {r['friction_angle_deg']:.4g} deg)"),
-        ("object centre in R", f"d_ro = {r['d_ro']:.5g} m, y_o = {r['y_o']:.5g} m"),
+        ("friction", f"mu = {_num(r['mu'])} (theta_mu = {_num(r['friction_angle_deg'], '', 4)} "
+                     "deg)"),
+        ("object centre in R", f"d_ro = {_num(r['d_ro'], ' m')}, y_o = {_num(r['y_o'], ' m')}"),
     ]
     if r["depth"] is not None:
         y1, y2 = r["contact"]
         rows += [
-            ("object", f"depth = {r['depth']:.5g} m, width = {r['width']:.5g} m"),
-            ("contact", f"y in [{y1:.5g}, {y2:.5g}] m (length {y2 - y1:.5g} m)"),
+            ("object", f"depth = {_num(r['depth'], ' m')}, width = {_num(r['width'], ' m')}"),
+            ("contact", f"y in [{_num(y1)}, {_num(y2)}] m (length {_num(y2 - y1)} m)"),
             ("limit surface", str(r["limit_surface"])),
         ]
     rows += [
-        ("k' (k_max)", num(r["k_max"], " 1/m") + f"   [{r['k_max_limit']}]"),
-        ("k'' (k_min)", num(r["k_min"], " 1/m") + f"   [{r['k_min_limit']}]"),
-        ("turning radius 1/k', 1/k''",
-         num(r["turning_radius_at_k_max"], " m") + ", " + num(r["turning_radius_at_k_min"], " m")),
+        ("k' (k_max)", _num(r["k_max"], " 1/m") + f"   [{r['k_max_limit']}]"),
+        ("k'' (k_min)", _num(r["k_min"], " 1/m") + f"   [{r['k_min_limit']}]"),
+        ("turning radius 1/k', 1/k''", _num(r["turning_radius_at_k_max"], " m") + ", "
+         + _num(r["turning_radius_at_k_min"], " m")),
         ("feasible", "yes" if r["feasible"] else "no: no motion keeps the contact stuck"),
         ("regime", r["regime"]),
-        ("paper's closed form", f"k' = {r['paper_k_max']:.5g}, k'' = {r['paper_k_min']:.5g} 1/m"),
+        ("paper's closed form", f"k' = {_num(r['paper_k_max'])}, k'' = {_num(r['paper_k_min'])} "
+                                "1/m"),
     ]
-    if r["depth"] is not None and not math.isnan(r["closed_form_half_span"]):
-        rows.append((
-            "contact the closed form needs",
-            f"y in [-{r['closed_form_half_span']:.4g}, {r['closed_form_half_span']:.4g}] m "
-            f"(length {r['closed_form_contact_length']:.4g} m)",
-        ))
+    half = r["closed_form_half_span"]
+    if r["depth"] is not None and not math.isnan(half):
+        rows.append(("contact the closed form needs",
+                     f"y in [{_num(-half, '', 4)}, {_num(half, '', 4)}] m "
+                     f"(length {_num(r['closed_form_contact_length'], '', 4)} m)"))
     width = max(len(k) for k, _ in rows)
-    for k, v in rows:
-        print(f"{k:<{width}}  {v}")
+    return "\n".join(f"{k:<{width}}  {v}" for k, v in rows)
+
+
+def _render(args: argparse.Namespace, report: dict[str, Any]) -> str:
+    if args.json:
+        return json.dumps({k: _json_number(v) if isinstance(v, float) else v
+                           for k, v in report.items()}, indent=2)
+    return _table(report) + (f"\nwrote {args.plot}" if args.plot else "")
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -213,26 +261,26 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     if args.command is None:
-        parser.print_help()
-        return 0
+        parser.print_usage(sys.stderr)
+        print("motioncone: error: a command is required (try 'motioncone bounds')",
+              file=sys.stderr)
+        return 2
     try:
         report = _bounds_report(args)
     except ValueError as exc:
         print(f"motioncone: error: {exc}", file=sys.stderr)
         return 2
-    if args.json:
-        print(json.dumps({k: _finite(v) if isinstance(v, float) else v
-                          for k, v in report.items()}, indent=2))
-    else:
-        _print_table(report)
-    if args.plot:
+    if args.plot:  # before anything is printed: an error leaves stdout empty
         try:
             _write_plot(args, report)
         except (OSError, ValueError) as exc:
             print(f"motioncone: error: cannot write --plot {args.plot}: {exc}", file=sys.stderr)
             return 2
-        if not args.json:
-            print(f"wrote {args.plot}")
+    try:
+        print(_render(args, report), flush=True)
+    except BrokenPipeError:  # the reader went away (| head): end quietly
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 1
     return 0
 
 
@@ -243,10 +291,9 @@ def _write_plot(args: argparse.Namespace, report: dict[str, Any]) -> None:
     from .plot import plot_construction
 
     surface = None if args.gamma is None else EllipsoidalLimitSurface(args.gamma)
-    fig = plot_construction(report["mu"], args.d_ro, y_o=args.y_o, depth=args.depth,
-                            width=args.width,
-                            contact=None if args.contact is None else tuple(args.contact),
-                            limit_surface=surface)
+    push = PushConfiguration(report["mu"], args.d_ro, args.y_o, args.depth, args.width,
+                             None if args.contact is None else tuple(args.contact), surface)
+    fig = plot_construction(push)
     fig.savefig(args.plot, dpi=110)
 
 

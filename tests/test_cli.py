@@ -38,7 +38,7 @@ def test_short_contact_and_infeasible(capsys):
     assert d["regime"] == "contact_limited" and d["k_max"] < 0.32
     main(["bounds", "--json", "--contact", "0.2", "0.2"])
     d = json.loads(capsys.readouterr().out)
-    assert d["feasible"] is False and d["k_max"] == "nan"
+    assert d["feasible"] is False and d["k_max"] is None  # JSON has no NaN: null
 
 
 def test_closed_form_only(capsys):
@@ -108,7 +108,7 @@ def test_limit_surface_options(capsys):
     exact = json.loads(capsys.readouterr().out)
     assert exact["limit_surface"] == "exact"
     assert exact["k_max"] == pytest.approx(0.3217164781, rel=1e-8)  # the exact surface
-    assert exact["closed_form_half_span"] == "nan"
+    assert exact["closed_form_half_span"] is None
     main(["bounds", "--json", "--gamma", "20", "--contact", "-0.24", "0.02"])
     stiff = json.loads(capsys.readouterr().out)
     main(["bounds", "--json", "--contact", "-0.24", "0.02"])
@@ -122,3 +122,72 @@ def test_python_dash_m():
     out = subprocess.run([sys.executable, "-m", "motioncone", "bounds", "--json"],
                          capture_output=True, text=True, check=True).stdout
     assert json.loads(out)["k_max"] == pytest.approx(0.3220553965, rel=1e-9)
+
+
+def test_json_is_rfc_8259_with_null_for_infinities_and_nan(capsys):
+    assert main(["bounds", "--json", "--y-o", "-4", "--d-ro", "0.66"]) == 0  # mu |y_o| > d_ro
+    text = capsys.readouterr().out
+    d = json.loads(text, parse_constant=lambda c: pytest.fail(f"{c} is not JSON"))
+    assert d["regime"] == "unbounded" and d["feasible"] is True
+    assert None in (d["k_min"], d["k_max"])
+    with pytest.raises(SystemExit) as exc:
+        main(["bounds", "--help"])
+    assert exc.value.code == 0
+    assert "null stands for" in " ".join(capsys.readouterr().out.split())
+
+
+def test_no_negative_zero(capsys):
+    assert main(["bounds", "--mu", "0"]) == 0
+    out = capsys.readouterr().out
+    assert "-0 " not in out and "-0]" not in out and "[-0," not in out
+    assert main(["bounds", "--mu", "0", "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert all(str(v) != "-0.0" for v in d.values())
+
+
+def test_bare_command_prints_usage_and_exits_2(capsys):
+    assert main([]) == 2
+    captured = capsys.readouterr()
+    assert captured.out == "" and "usage:" in captured.err and "bounds" in captured.err
+
+
+@pytest.mark.parametrize(
+    "argv, match",
+    [
+        (["bounds", "--d-ro", "1e308"], "cannot be represented"),
+        (["bounds", "--d-ro", "1e-300"], "cannot be represented"),
+        (["bounds", "--d-ro", "1e200", "--depth", "1e-200", "--width", "1e-200"],
+         "cannot be represented"),
+        (["bounds", "--y-o", "1e308"], "cannot be represented"),
+        (["bounds", "--d-ro", "1" + "0" * 400], "too large for a floating-point number"),
+        (["bounds", "--mu", "9" * 5000], "too large for a floating-point number"),
+    ],
+)
+def test_extreme_scales_exit_2_with_a_message_and_no_warning(argv, match):
+    run = subprocess.run([sys.executable, "-W", "error::RuntimeWarning", "-m", "motioncone",
+                          *argv], capture_output=True, text=True)
+    assert run.returncode == 2 and run.stdout == ""
+    assert len(run.stderr.strip().splitlines()) == 1 and match in run.stderr
+    assert "Warning" not in run.stderr and "Traceback" not in run.stderr
+
+
+def test_extreme_but_representable_scales_still_answer(capsys):
+    assert main(["bounds", "--json", "--d-ro", "6.6e-201", "--depth", "3.2e-201",
+                 "--width", "4.8e-201"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["regime"] == "closed_form" and d["k_max"] == pytest.approx(0.3220553965e200)
+
+
+def test_a_closed_pipe_ends_quietly():
+    proc = subprocess.Popen([sys.executable, "-m", "motioncone", "bounds", "--json"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    proc.stdout.close()  # the reader is gone before the first write (like | head -0)
+    err = proc.stderr.read().decode()
+    assert proc.wait(timeout=60) == 1
+    assert err == ""
+
+
+def test_plot_error_comes_before_any_output(tmp_path, capsys):
+    assert main(["bounds", "--plot", str(tmp_path / "missing" / "x.png")]) == 2
+    captured = capsys.readouterr()
+    assert captured.out == "" and "cannot write --plot" in captured.err
