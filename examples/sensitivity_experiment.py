@@ -14,7 +14,7 @@ import argparse
 
 import numpy as np
 
-from motioncone import PressureDistribution, compute_curvature_bounds
+from motioncone import PushConfiguration, PressureDistribution, compute_curvature_bounds
 from motioncone.sim import slid_distance
 
 MU = float(np.tan(np.radians(12.0)))
@@ -42,7 +42,7 @@ def main() -> None:
     legs = PressureDistribution.point_supports(
         [(-0.13, -0.22), (-0.13, 0.22), (0.13, -0.22), (0.13, 0.22)], [1, 1, 3, 3],
         depth=0.32, width=0.48)
-    cfg = legs.configuration(0.66)
+    cfg = PushConfiguration.from_pressure(legs, MU, 0.66).geometry
     cx = legs.centre[0]
     heavy = slid_distance(k, mu=MU, d_ro=cfg["d_ro"], depth=cfg["depth"], width=0.48,
                           limit_surface=None)
