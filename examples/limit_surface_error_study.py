@@ -21,6 +21,7 @@ import numpy as np
 from motioncone import (
     EllipsoidalLimitSurface,
     PressureDistribution,
+    PushConfiguration,
     compute_curvature_bounds,
     paper_curvature_bounds,
 )
@@ -54,7 +55,7 @@ def study_rows() -> list[dict]:
     for depth, width in ASPECTS:
         for name, dist in loads(depth, width).items():
             for d_centre in (depth / 2 + GAP, 0.66, 2.0):
-                cfg = dist.configuration(d_centre)
+                cfg = PushConfiguration.from_pressure(dist, 0.0, d_centre).geometry
                 ell_cfg = {**cfg, "limit_surface": EllipsoidalLimitSurface(dist.gamma)}
                 mu = np.tan(np.radians(ANGLES_DEG))
                 exact = compute_curvature_bounds(mu, **cfg)

@@ -180,7 +180,7 @@ def _regime_codes(
     """Regime code of each configuration, from what sets each bound (see :data:`REGIMES`)."""
     pair = lim_min * np.int8(3)
     pair += lim_max
-    regime = _REGIME_OF_LIMITS[pair]
+    regime = np.array(_REGIME_OF_LIMITS[pair])  # a fresh array, also for 0-d input
     regime[k_min == k_max] = _SINGLE
     regime[~feasible] = _INFEASIBLE
     return regime

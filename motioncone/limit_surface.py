@@ -284,16 +284,16 @@ def _polygon_centroid(vertices: FloatArray) -> FloatArray:
     return ((p + q) * cross[:, None]).sum(axis=0) / (6.0 * area)
 
 
-_POLYGON_RTOL = 1e-12  # repeated, collinear or touching: within this fraction of the size
+POLYGON_RTOL = 1e-12  # repeated, collinear or touching: within this fraction of the size
 
 
-def _simple_polygon(vertices: ArrayLike) -> FloatArray:
+def simple_polygon(vertices: ArrayLike) -> FloatArray:
     """Validate a simple polygon; return it counter-clockwise, without redundant vertices.
 
     Repeated consecutive vertices (a closing copy of the first among them) and
     vertices on the straight segment between their neighbours are dropped: they
     change neither the region nor any integral over it. Lengths are compared with
-    ``_POLYGON_RTOL`` times the polygon's size (the larger side of its bounding box).
+    ``POLYGON_RTOL`` times the polygon's size (the larger side of its bounding box).
 
     Parameters
     ----------
@@ -315,7 +315,7 @@ def _simple_polygon(vertices: ArrayLike) -> FloatArray:
     if v.ndim != 2 or v.shape[1] != 2 or len(v) < 3:
         raise ValueError(f"vertices must have shape (n, 2) with n >= 3, got shape {v.shape}")
     size = float(np.ptp(v, axis=0).max())
-    tol = _POLYGON_RTOL * size
+    tol = POLYGON_RTOL * size
     v = v[np.linalg.norm(v - np.roll(v, 1, axis=0), axis=1) > tol]
     q = np.roll(v, -1, axis=0)
     area = 0.5 * float(np.sum(v[:, 0] * q[:, 1] - q[:, 0] * v[:, 1]))
@@ -329,7 +329,7 @@ def _simple_polygon(vertices: ArrayLike) -> FloatArray:
     e_in = v - np.roll(v, 1, axis=0)
     e_out = np.roll(v, -1, axis=0) - v
     turn = e_in[:, 0] * e_out[:, 1] - e_in[:, 1] * e_out[:, 0]
-    straight = np.abs(turn) <= _POLYGON_RTOL * np.linalg.norm(e_in, axis=1) * np.linalg.norm(
+    straight = np.abs(turn) <= POLYGON_RTOL * np.linalg.norm(e_in, axis=1) * np.linalg.norm(
         e_out, axis=1
     )
     back = straight & (np.einsum("ij,ij->i", e_in, e_out) < 0)
@@ -431,7 +431,7 @@ def gamma_polygon(vertices: ArrayLike) -> float:
     >>> round(gamma_polygon(ell), 4), round(gamma_polygon(np.roll(ell, 3, axis=0)[::-1]), 4)
     (6.9063, 6.9063)
     """
-    v = _simple_polygon(vertices)
+    v = simple_polygon(vertices)
     centred = v - _polygon_centroid(v)
     area, integral = _polygon_integral(centred)
     return area / integral

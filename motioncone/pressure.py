@@ -4,7 +4,7 @@ A :class:`PressureDistribution` is described in the *footprint frame*: origin at
 the geometric centre of the object's ``depth x width`` footprint, x along the
 push, y across it (axes parallel to O). Its centre of friction (the pressure
 centroid) is where the object frame O sits (``docs/conventions.md``);
-:meth:`PressureDistribution.configuration` converts a geometric description of a
+:meth:`motioncone.PushConfiguration.from_pressure` converts a geometric description of a
 push (where the box centre is, which part of the face touches) into the
 parameters of :func:`motioncone.compute_curvature_bounds` in O, so that the user
 does not have to.
@@ -30,13 +30,12 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ._checks import FloatArray, as_float_array, check_contact
-from .limit_surface import _POLYGON_RTOL, _simple_polygon, mean_radius_rectangle
+from ._checks import FloatArray, as_float_array
+from .limit_surface import POLYGON_RTOL, simple_polygon, mean_radius_rectangle
 
 __all__ = ["PressureDistribution"]
 
@@ -228,7 +227,7 @@ class PressureDistribution:
         >>> p.centre.round(12).tolist(), p.depth, p.width
         ([-0.033333333333, -0.033333333333], 0.4, 0.4)
         """
-        v = _simple_polygon(vertices)
+        v = simple_polygon(vertices)
         n = _resolution(resolution)
         tri = _ear_clip(v)  # (k, 3, 2), counter-clockwise
         # barycentric centroids of a uniform subdivision of the unit triangle
@@ -329,61 +328,12 @@ class PressureDistribution:
         rho = self.mean_radius
         return 1.0 / rho if rho > 0 else float("inf")
 
-    def configuration(
-        self,
-        d_centre: float,
-        y_centre: float = 0.0,
-        contact: ArrayLike | None = None,
-    ) -> dict[str, Any]:
-        """Parameters in O for :func:`~motioncone.compute_curvature_bounds`.
-
-        Parameters
-        ----------
-        d_centre, y_centre : float
-            The footprint's geometric centre in the robot frame R, metres.
-        contact : array_like, shape (2,), optional
-            Contact segment on the face in the footprint frame (default: the
-            whole face).
-
-        Returns
-        -------
-        dict
-            ``d_ro``, ``y_o`` (the centre of friction in R), ``depth`` (twice
-            the distance from the centre of friction to the pushed face),
-            ``width`` (twice the farthest face end from the centre line of O),
-            ``contact`` (in O) and ``limit_surface`` (the exact limit surface
-            of this distribution, in O).
-
-        Examples
-        --------
-        >>> p = PressureDistribution.point_supports(
-        ...     [(-0.1, 0.0), (0.1, 0.0)], [1, 3], depth=0.32, width=0.48)
-        >>> cfg = p.configuration(0.66)
-        >>> round(cfg["d_ro"], 3), round(cfg["depth"], 3), cfg["contact"].tolist()
-        (0.71, 0.42, [-0.24, 0.24])
-        """
-        from .exact_limit_surface import ExactLimitSurface
-
-        cx, cy = (float(c) for c in self.centre)
-        if contact is None:
-            y1, y2 = -self.width / 2, self.width / 2
-        else:
-            a, b = check_contact(contact, np.asarray(self.width))
-            y1, y2 = float(a), float(b)
-        return {
-            "d_ro": float(d_centre) + cx,
-            "y_o": float(y_centre) + cy,
-            "depth": self.depth + 2.0 * cx,
-            "width": self.width + 2.0 * abs(cy),
-            "contact": np.array([y1 - cy, y2 - cy]),
-            "limit_surface": ExactLimitSurface(self),
-        }
 
 
 def _ear_clip(v: FloatArray) -> FloatArray:
     """Triangles ``(m - 2, 3, 2)`` of a simple counter-clockwise polygon, by ear clipping.
 
-    ``v`` comes from :func:`motioncone.limit_surface._simple_polygon` (simple, no
+    ``v`` comes from :func:`motioncone.limit_surface.simple_polygon` (simple, no
     repeated or collinear consecutive vertices). A vertex is an ear if it turns left
     and no other remaining vertex lies in or on its triangle; the diagonal that cuts
     the ear off then lies inside the polygon, and every simple polygon with more than
@@ -392,7 +342,7 @@ def _ear_clip(v: FloatArray) -> FloatArray:
     worst, for the few dozen vertices of a footprint.
     """
     size = float(np.ptp(v, axis=0).max())
-    tol = _POLYGON_RTOL * size
+    tol = POLYGON_RTOL * size
     idx = list(range(len(v)))
     out: list[FloatArray] = []
     k = 0

@@ -346,6 +346,13 @@ class PushConfiguration:
         return cls(mu, d + cx, y + cy, depth_o, width_o, seg, surface, bumper)
 
     @property
+    def geometry(self) -> dict[str, Any]:
+        """Everything but ``mu``, as the keyword form takes it (``f(mu, **push.geometry)``)."""
+        return dict(d_ro=self.d_ro, y_o=self.y_o, depth=self.depth, width=self.width,
+                    contact=self.contact, limit_surface=self.limit_surface,
+                    bumper=self.bumper)
+
+    @property
     def has_geometry(self) -> bool:
         """Whether the footprint is known (else only the paper's closed form applies)."""
         return self.depth is not None

@@ -1,7 +1,8 @@
 import numpy as np
 import pytest
 
-from motioncone import contact_jacobian, edge_wrenches, face_contact_points, wrench_from_force
+from motioncone import contact_jacobian
+from motioncone.contact import edge_wrenches, face_contact_points, wrench_from_force
 
 
 def test_torque_convention_against_cross_product():

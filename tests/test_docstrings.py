@@ -17,7 +17,7 @@ PUBLIC = sorted(
     {(m.__name__, name): getattr(m, name) for m in MODULES for name in m.__all__
      if callable(getattr(m, name)) and not inspect.ismodule(getattr(m, name))}.items()
 )
-ENTRY_POINTS = {"compute_curvature_bounds", "compute_robust_curvature_bounds", "slid_distance",
+ENTRY_POINTS = {"compute_curvature_bounds", "compute_robust_curvature_bounds", "slide_after_arc",
                 "simulate_push", "derive_curvature_bounds", "paper_curvature_bounds"}
 
 
@@ -42,20 +42,23 @@ def test_parameters_are_documented(key, obj):
     target = obj.__init__ if inspect.isclass(obj) and "Parameters" not in doc else obj
     try:
         sig = inspect.signature(target)
-    except (TypeError, ValueError):
-        return
-    params = [p for p in sig.parameters.values()
-              if p.name not in ("self", "cls") and p.kind not in (p.VAR_POSITIONAL,)]
+    except (TypeError, ValueError) as err:  # nothing to check the docstring against
+        pytest.fail(f"{key}: no signature to check its Parameters against ({err})")
+    params = [p for p in sig.parameters.values()  # (*args, **kwargs: nothing to document)
+              if p.name not in ("self", "cls") and p.kind not in (p.VAR_POSITIONAL,
+                                                                   p.VAR_KEYWORD)]
     if not params:
         return
     if inspect.isclass(obj) and "Parameters" not in doc:
         pytest.fail(f"class {key} lacks a Parameters section")
     documented = documented_parameters(doc)
-    missing = [p.name for p in params if p.name not in documented and p.kind != p.VAR_KEYWORD]
+    missing = [p.name for p in params if p.name not in documented]
     assert not missing, f"{key}: undocumented parameters {missing}"
 
 
 @pytest.mark.parametrize("name", sorted(ENTRY_POINTS))
 def test_entry_points_have_examples(name):
-    obj = next(o for (m, n), o in PUBLIC if n == name)
+    found = [o for (m, n), o in PUBLIC if n == name]
+    assert found, f"entry point {name} is not in any checked module's __all__"
+    obj = found[0]
     assert "Examples\n--------" in inspect.getdoc(obj)

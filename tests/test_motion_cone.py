@@ -6,17 +6,19 @@ import pytest
 from motioncone import (
     EllipsoidalLimitSurface,
     compute_curvature_bounds,
-    curvature_interval_from_half_planes,
-    curvature_interval_from_robot_rays,
     face_wrench_cone_facets,
     gamma_rectangle,
-    object_motion_cone,
     robot_command_from_twist,
+    twist_from_robot_command,
+)
+from motioncone.reference import (
+    curvature_interval_from_half_planes,
+    curvature_interval_from_robot_rays,
+    object_motion_cone,
     robot_half_planes,
     robot_motion_cone_rays,
-    twist_from_robot_command,
-    wrench_cone_from_contacts,
 )
+from motioncone.wrench_cone import wrench_cone_from_contacts
 
 
 def v_route(mu, d_ro, y_o, depth, contact, gamma):
@@ -75,8 +77,8 @@ def test_twist_round_trip_and_plane():
 
 def test_curvature_interval_edge_cases():
     assert curvature_interval_from_robot_rays([[0.0, 1.0], [1.0, 0.0]]) == (0.0, np.inf)
-    assert curvature_interval_from_robot_rays([[-1.0, 0.0]]) == (np.nan, np.nan) or np.isnan(
-        curvature_interval_from_robot_rays([[-1.0, 0.0]])[0])
+    # a cone of reversing motions only: no curvature (NaN never equals NaN: test each)
+    assert np.all(np.isnan(curvature_interval_from_robot_rays([[-1.0, 0.0]])))
     lo, hi = curvature_interval_from_robot_rays([[1, 0], [0, 1], [-1, 0], [0, -1]])
     assert lo == -np.inf and hi == np.inf
     k_min, k_max, *_ = curvature_interval_from_half_planes([[-1.0, 1.0]], [[0.0, 1.0]])

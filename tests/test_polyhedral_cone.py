@@ -4,12 +4,13 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.optimize import linprog
 
-from motioncone import (
+from motioncone.polyhedral_cone import (
     cone_from_facets,
     cone_from_rays,
     dual_cone,
     intersect_cone_with_plane,
 )
+from tests.properties.strategies import examples
 
 
 def in_cone_lp(rays, x):
@@ -29,7 +30,7 @@ def random_pointed_rays(seed, m):
 
 
 @given(st.integers(0, 10_000), st.integers(3, 12))
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=examples(60), deadline=None)
 def test_rays_facets_round_trip_and_membership(seed, m):
     rays = random_pointed_rays(seed, m)
     cone = cone_from_rays(rays)
@@ -94,7 +95,7 @@ def test_dual_of_dual_is_the_cone():
 
 
 @given(st.integers(0, 10_000))
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=examples(40), deadline=None)
 def test_plane_cut_matches_lp(seed):
     rays = random_pointed_rays(seed, 6)
     rng = np.random.default_rng(seed)
@@ -136,7 +137,7 @@ def test_bad_inputs():
 
 
 @given(st.floats(1e-9, 1e-3), st.integers(0, 1000))
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=examples(60), deadline=None)
 def test_nearly_parallel_rays(angle, seed):
     """A thin cone (rays within `angle` of each other) keeps its rays inside its facets."""
     rng = np.random.default_rng(seed)
@@ -144,8 +145,8 @@ def test_nearly_parallel_rays(angle, seed):
     rays = base + angle * rng.normal(size=(5, 3))
     cone = cone_from_rays(rays)
     units = rays / np.linalg.norm(rays, axis=1, keepdims=True)
-    if len(cone.facets):
-        assert np.all(units @ cone.facets.T >= -1e-7)
+    assert len(cone.facets)  # a 3-d thin cone, a fan or a ray: each has facets
+    assert np.all(units @ cone.facets.T >= -1e-7)
     assert bool(cone.contains(units.mean(axis=0), tol=1e-6))
     # a facet of a cone this thin is within ~angle of containing -base: membership can only
     # tell them apart with a tolerance below the cone's own size

@@ -22,7 +22,7 @@ from motioncone import (
     gamma_rectangle,
 )
 from motioncone.exact_limit_surface import rectangle_wrench_from_twist
-from motioncone.limit_surface import _simple_polygon
+from motioncone.limit_surface import simple_polygon
 from motioncone.pressure import _ear_clip
 
 FAST = settings(max_examples=60, deadline=None)
@@ -137,7 +137,7 @@ def test_collinear_and_repeated_vertices_change_nothing():
     p = PressureDistribution.uniform_polygon(sq, 16)
     assert (p.depth, p.width) == (0.32, 0.48)
     assert p.gamma == pytest.approx(float(gamma_rectangle(0.32, 0.48)), rel=2e-3)
-    assert len(_simple_polygon(sq)) == 4
+    assert len(simple_polygon(sq)) == 4
 
 
 @pytest.mark.parametrize("vertices, match", [
@@ -165,8 +165,8 @@ def test_star_polygons_against_matplotlib_point_in_polygon(radii, phase, size):
     area = 0.5 * abs(np.sum(poly[:, 0] * np.roll(poly[:, 1], -1)
                             - np.roll(poly[:, 0], -1) * poly[:, 1]))
     assume(area > 1e-3 * size**2)
-    tri = _ear_clip(_simple_polygon(poly))
-    assert tri.shape == (len(_simple_polygon(poly)) - 2, 3, 2)
+    tri = _ear_clip(simple_polygon(poly))
+    assert tri.shape == (len(simple_polygon(poly)) - 2, 3, 2)
     e1, e2 = tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]
     t_area = 0.5 * (e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0])
     assert np.all(t_area > 0) and t_area.sum() == pytest.approx(area, rel=1e-9)

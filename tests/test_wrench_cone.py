@@ -3,12 +3,9 @@
 import numpy as np
 import pytest
 
-from motioncone import (
-    face_wrench_cone_facets,
-    face_wrench_cone_rays,
-    wrench_cone_from_contacts,
-    wrench_from_force,
-)
+from motioncone import face_wrench_cone_facets, face_wrench_cone_rays
+from motioncone.contact import wrench_from_force
+from motioncone.wrench_cone import wrench_cone_from_contacts
 
 
 def test_face_facets_describe_the_hull_of_the_face_rays():

@@ -16,7 +16,6 @@ the robot's, as far as rel resolves it).
 from __future__ import annotations
 
 import numpy as np
-import pytest
 from hypothesis import assume, example, given, settings
 from hypothesis import strategies as st
 from scipy.optimize import linprog, nnls
@@ -154,9 +153,15 @@ def test_agrees_with_linear_program(cfg):
         turn = max(float(b.k_min), float(b.k_max), key=abs)
         assert _lp_turn_in_place(cfg, np.sign(turn)), turn
         return
+    near = _near_a_boundary(cfg, 1e-6, abs_=1e-6 * cfg["width"])
     for got, want in ((lo, b.k_min), (hi, b.k_max)):
-        # HiGHS' feasibility tolerance: 1e-6 relative, amplified near the pole (docstring)
-        assert _same_k(got, want, cfg["y_o"], rel=1e-6, abs_=1e-6), (got, float(want))
+        if np.isinf(got) or np.isinf(want):
+            # unbounded (LP status 3) is exact, but within the LP's tolerance of a turn in
+            # place, where its finite answers reach 1 + |y_o k| >= 1e6
+            assert got == want or (near and _same_k(got, want, cfg["y_o"], rel=1e-6)), (
+                got, float(want))
+        else:  # HiGHS' feasibility tolerance: 1e-6 relative, amplified near the pole
+            assert _same_k(got, want, cfg["y_o"], rel=1e-6, abs_=1e-6), (got, float(want))
 
 
 @given(configurations())
@@ -277,9 +282,10 @@ def _assert_admits_its_bounds(b, max_k=np.inf):
             assert not b.admits(1.0, k + outward * 1e-9 * (1 + abs(k))), k
 
 
-# found by the strategies' pole kind: mu |y_o| / d_ro - 1 = -5.9e-17 (half an ulp), and a
-# point contact at -l* exactly at the pole (a lone turn in place, k_min = k_max = +inf), and
-# mu |y_o| < d_ro by an ulp where the library's k_min = -4e14 and the paper's k'' = +inf
+# issue #11 defect 2 (fixed in 0002ab4), found by the strategies' pole kind:
+# mu |y_o| / d_ro - 1 = -5.9e-17 (half an ulp); a point contact at -l* exactly at the pole
+# (a lone turn in place, k_min = k_max = +inf); mu |y_o| < d_ro by an ulp where the
+# library's k_min was -4e14 and the paper's k'' = +inf
 @example(cfg={"mu": 0.68186298417444, "d_ro": 1.0, "y_o": -1.4665702981527025, "depth": 1.0,
               "width": 1.0, "contact": (-0.5, 0.5)})
 @example(cfg={"mu": 0.5, "d_ro": 1.0, "y_o": -2.0, "depth": 1.0, "width": 1.0,
@@ -288,13 +294,10 @@ def _assert_admits_its_bounds(b, max_k=np.inf):
               "depth": 1.0, "width": 1.0, "contact": (-0.5, 0.5)})
 @given(configurations(y_o_kinds=["pole"]))
 @settings(max_examples=examples(100), deadline=None)
-@pytest.mark.xfail(strict=True, reason=(
-    "issue #11 defect 2: bounds, admits() and the paper disagree at the pole "
-    "mu |y_o| = d_ro: a finite k_max = 6.1e15 (closed_form) with admits(1, k_max) False "
-    "(|omega/v| > 1/rtol reads as a turn in place); k_min = k_max = +inf with "
-    "admits(0, 1) False (inf * 0 is NaN); paper k'' = +inf an ulp inside the pole where "
-    "k_min = -4e14"))
 def test_bounds_admits_and_paper_agree_at_the_pole(cfg):
+    """Within ulps of the pole, bounds, admits() and the paper's closed form agree (they did
+    not: a finite k_max = 6.1e15 with admits(1, k_max) False; k_min = k_max = +inf with
+    admits(0, 1) False; paper k'' = +inf an ulp inside the pole where k_min = -4e14)."""
     b = _bounds(cfg)
     if b.feasible:
         _assert_admits_its_bounds(b)
