@@ -13,7 +13,7 @@ import time
 
 import numpy as np
 
-from motioncone import ExactLimitSurface, PressureDistribution, compute_curvature_bounds
+from motioncone import PressureDistribution, PushConfiguration, compute_curvature_bounds
 
 
 def best_of(fn, repeat=5):
@@ -40,11 +40,10 @@ def main() -> None:
             mu, 0.66, depth=0.32, width=0.48, contact=c, limit_surface="exact"))
         print(f"one configuration, {name:14s} {t * 1e3:7.2f} ms   target < 50 ms   "
               f"{'met' if t < 0.05 else 'MISSED'}")
-    legs = ExactLimitSurface(PressureDistribution.point_supports(
+    legs = PushConfiguration.from_pressure(PressureDistribution.point_supports(
         [(-0.14, -0.22), (-0.14, 0.22), (0.14, -0.22), (0.14, 0.22)], [1, 1, 3, 3],
-        depth=0.32, width=0.48))
-    t = best_of(lambda: compute_curvature_bounds(mu, 0.66, depth=0.32, width=0.48,
-                                                 limit_surface=legs))
+        depth=0.32, width=0.48), mu, 0.66)
+    t = best_of(lambda: compute_curvature_bounds(legs))
     print(f"one configuration, four legs     {t * 1e3:7.2f} ms")
     rng = np.random.default_rng(0)
     y1 = rng.uniform(-0.24, 0.0, n)

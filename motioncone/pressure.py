@@ -35,7 +35,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ._checks import FloatArray, as_float_array
-from .limit_surface import POLYGON_RTOL, simple_polygon, mean_radius_rectangle
+from .limit_surface import POLYGON_RTOL, mean_radius_rectangle, simple_polygon
 
 __all__ = ["PressureDistribution"]
 
