@@ -429,7 +429,7 @@ def _exact_margin(
     """
     facets = face_facets(mu, a, y1, y2)  # (M, 1, 4, 3) against w (M, G, 3)
     g = np.einsum("...fi,...i->...f", facets, w)
-    g[..., 2:] /= rho[..., None]
+    g[..., 2:] /= rho[..., None]  # N m -> N (rho > 0: see _exact_chunk)
     point, frictionless = pinned
     g[..., 2] = np.where(point, -np.abs(g[..., 3]), g[..., 2])
     g[..., 3] = np.where(point, g[..., 2], g[..., 3])
@@ -510,13 +510,16 @@ def _angle_to_curvature(psi: FloatArray, toward: FloatArray) -> FloatArray:
 
 def _exact_chunk(
     cfg: list[FloatArray], surface: ExactLimitSurface
-) -> tuple[FloatArray, ...]:
+) -> tuple[NDArray[Any], ...]:
     """Bounds and limit codes of flattened configurations under an exact surface."""
     mu, d, y, dep, y1, y2, *sides = (np.asarray(x, float)[:, None] for x in cfg)
     a = 0.5 * dep
     half_sides = (sides[0], sides[1]) if surface.pressure is None else None
     rho = np.broadcast_to(np.asarray(surface.mean_radius if half_sides is None else
                                      mean_radius_of_half_sides(*half_sides)), a.shape)
+    # the length that turns the contact-end rows (N m) into newtons; a load concentrated
+    # at the centre of friction has mean radius 0, and then the half-depth serves
+    rho = np.where(rho > 0, rho, a)
     pinned = np.stack([y1 == y2, mu == 0])  # (2, M, 1)
 
     def margin(psi: FloatArray) -> tuple[FloatArray, NDArray[np.intp]]:
@@ -748,7 +751,8 @@ def compute_curvature_bounds(
         inputs[3:] = [fields["depth"], fields["width"], seg[..., 0], seg[..., 1], rho]
     if shape == () and all(x is None or x.ndim == 0 for x in inputs):
         scalars = [None if x is None else float(x) for x in inputs]
-        k_min, k_max, feasible, regime, lim_min, lim_max, half_span = _bounds_scalar(*scalars)
+        k_min, k_max, feasible, regime, lim_min, lim_max, half_span = _bounds_scalar(
+            *cast(list[Any], scalars))
         checked = np.bool_(fields["depth"] is not None)
         b = CurvatureBounds(k_min, k_max, feasible, regime, lim_min, lim_max, checked,
                             half_span)

@@ -334,7 +334,12 @@ class ExactLimitSurface:
 
     @property
     def gamma(self) -> Any:
-        """The paper's ``gamma`` of the distribution (its ellipsoid), 1/m."""
+        """The paper's ``gamma`` of the distribution (its ellipsoid), 1/m.
+
+        ``inf`` for a load concentrated at the centre of friction.
+        """
+        if self.pressure is not None:
+            return self.pressure.gamma
         return 1.0 / self.mean_radius
 
     def unit_wrench(self, t_O: FloatArray, half_sides: tuple[Any, Any] | None = None) -> FloatArray:
@@ -425,6 +430,7 @@ class ExactLimitSurface:
             raise ValueError("w_O must be a non-zero wrench, got (0, 0, 0)")
         flat = (w / norm[..., None]).reshape(-1, 3)
         g2 = np.broadcast_to(self.gamma**2, w.shape[:-1]).reshape(-1)
+        g2 = np.where(np.isfinite(g2), g2, 1e12)  # the start only: a point load has inf
         t = twist_from_wrench_direction(lambda tt: self.unit_wrench(tt), flat, g2)
         return (t / norm.reshape(-1)[:, None]).reshape(w.shape)
 
@@ -446,10 +452,22 @@ class ExactLimitSurface:
             The paper's ellipsoid (force scale ``mu_g N``, ``gamma`` of the
             footnote) and the least-squares fit of ``diag(h_f, h_f, h_tau)``
             to ``w^T H w = 1``, each with its error.
+
+        Raises
+        ------
+        ValueError
+            For a load concentrated at the centre of friction (``gamma = inf``).
         """
+        if not np.isfinite(self.gamma):
+            raise ValueError(
+                "a load concentrated at the centre of friction has no ellipsoid to fit "
+                "(gamma = inf: its limit surface is the flat disc |f| <= mu_g N, tau = 0)"
+            )
         rng = np.random.default_rng(seed)
         t = rng.normal(size=(samples, 3))
-        t[:, 2] /= float(self.mean_radius)  # spread the rotation centres over the object
+        size = max(float(np.max(self.footprint)), 1e-300)
+        # spread the rotation centres over the object
+        t[:, 2] /= max(float(self.mean_radius), 1e-3 * size)
         w = self.wrench_from_twist(t)
         scale = self.mu_g * self.normal_force
         # least squares in (h_f, h_tau): h_f (fx^2 + fy^2) + h_tau tau^2 = 1

@@ -213,12 +213,12 @@ class FaceMotionConeCut(NamedTuple):
 
 
 def face_motion_cone_cut(
-    mu: FloatArray,
-    d_ro: FloatArray,
-    depth: FloatArray,
-    mean_radius: FloatArray,
-    y_1: FloatArray,
-    y_2: FloatArray,
+    mu: Any,
+    d_ro: Any,
+    depth: Any,
+    mean_radius: Any,
+    y_1: Any,
+    y_2: Any,
 ) -> FaceMotionConeCut:
     r"""Cut of a face contact's motion cone by the nonholonomic plane (batched, exact).
 
@@ -233,8 +233,8 @@ def face_motion_cone_cut(
 
     independent of ``y_o``; so the cut is the interval
     ``max(-mu/d_ro, -y_2/c) <= omega/v_x <= min(mu/d_ro, -y_1/c)`` of
-    directions with ``v_x > 0``. Arguments must already be validated float
-    arrays that broadcast together.
+    directions with ``v_x > 0``. A batched kernel: arguments must already be
+    validated floats or float arrays that broadcast together.
 
     Parameters
     ----------
