@@ -144,6 +144,13 @@ def test_agrees_with_linear_program(cfg):
             assert _near_a_boundary(cfg, 1e-6, abs_=1e-6 * cfg["width"]), (lo, hi)
             assert _same_k(lo, hi, cfg["y_o"], rel=1e-6, abs_=1e-6), (lo, hi)
         return
+    near = _near_a_boundary(cfg, 1e-6, abs_=1e-6 * cfg["width"])
+    if np.isnan(lo) and near:
+        # a cone slice thinner than the LP's tolerance: check the bounds' twists by NNLS
+        for k in (float(b.k_min), float(b.k_max)):
+            if np.isfinite(k):
+                assert _in_motion_cone(cfg, 1.0, k), k
+        return
     if np.isnan(lo):
         # the LP (v = 1) cannot see a lone turn in place, nor curvatures whose condition
         # number 1 + |y_o k| exceeds 1 / its tolerance (within its tolerance of a turn in
@@ -153,7 +160,6 @@ def test_agrees_with_linear_program(cfg):
         turn = max(float(b.k_min), float(b.k_max), key=abs)
         assert _lp_turn_in_place(cfg, np.sign(turn)), turn
         return
-    near = _near_a_boundary(cfg, 1e-6, abs_=1e-6 * cfg["width"])
     for got, want in ((lo, b.k_min), (hi, b.k_max)):
         if np.isinf(got) or np.isinf(want):
             # unbounded (LP status 3) is exact, but within the LP's tolerance of a turn in
