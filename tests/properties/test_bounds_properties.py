@@ -204,7 +204,12 @@ def test_more_friction_never_shrinks_the_interval(cfg, factor):
     b = _bounds(cfg)
     more = _bounds(cfg, mu=max(cfg["mu"], 1e-3) * factor)
     if b.feasible:
-        assert more.feasible
+        # (within rounding of a boundary either answer is right: a point contact at exactly
+        # -l* with mu |y_o| / d_ro - 1 = 9e-17 is a lone turn in place, and with 2 mu it
+        # needs reversing, as exact arithmetic says)
+        assert more.feasible or _near_a_boundary(cfg, 1e-13)
+        if not more.feasible:
+            return
         assert _at_least(more.k_max, b.k_max, cfg["y_o"])
         assert _at_least(-more.k_min, -b.k_min, cfg["y_o"])
 
@@ -217,7 +222,10 @@ def test_longer_contact_never_shrinks_the_interval(cfg, grow_lo, grow_hi):
     half = cfg["width"] / 2
     longer = _bounds(cfg, contact=(y1 - grow_lo * (y1 + half), y2 + grow_hi * (half - y2)))
     if b.feasible:
-        assert longer.feasible
+        # (within rounding of a boundary either answer is right, as in the previous test)
+        assert longer.feasible or _near_a_boundary(cfg, 1e-13)
+        if not longer.feasible:
+            return
         assert _at_least(longer.k_max, b.k_max, cfg["y_o"])
         assert _at_least(-longer.k_min, -b.k_min, cfg["y_o"])
 
