@@ -173,11 +173,31 @@ _REGIME_OF_LIMITS = np.array(
 )
 
 
-def _regime_codes(
+def regime_codes(
     lim_min: NDArray[np.int8], lim_max: NDArray[np.int8], k_min: FloatArray,
     k_max: FloatArray, feasible: NDArray[np.bool_],
 ) -> NDArray[np.int8]:
-    """Regime code of each configuration, from what sets each bound (see :data:`REGIMES`)."""
+    """Regime code of each configuration, from what sets each bound: the kernel.
+
+    The one home of the rule (the robust bounds use it too): infeasible where no motion
+    sticks; a single curvature where ``k_min == k_max``; else unbounded where a side has
+    no limit, contact limited where a contact end sets a side, the closed form where
+    friction edges set both (:data:`_REGIME_OF_LIMITS`).
+
+    Parameters
+    ----------
+    lim_min, lim_max : numpy.ndarray of int8
+        Codes into :data:`LIMITS` of what sets each bound.
+    k_min, k_max : numpy.ndarray
+        The bounds.
+    feasible : numpy.ndarray of bool
+        Whether some motion sticks.
+
+    Returns
+    -------
+    numpy.ndarray of int8
+        Codes into :data:`REGIMES`.
+    """
     pair = lim_min * np.int8(3)
     pair += lim_max
     regime = np.array(_REGIME_OF_LIMITS[pair])  # a fresh array, also for 0-d input
@@ -305,7 +325,7 @@ def _bounds_core(
         lim_min[infeasible] = _NONE
         lim_max[infeasible] = _NONE
     if depth is not None:
-        regime = _regime_codes(lim_min, lim_max, k_min, k_max, feasible)
+        regime = regime_codes(lim_min, lim_max, k_min, k_max, feasible)
     else:
         regime = np.full(shape, _UNCHECKED, dtype=np.int8)
     return k_min, k_max, feasible, regime, lim_min, lim_max, half_span
@@ -562,7 +582,7 @@ def _exact_bounds(
         for o, r in zip(out, _exact_chunk([x[sl] for x in flat], surface), strict=True):
             o[sl] = r
     k_min, k_max, feasible, lim_min, lim_max = (o.reshape(shape) for o in out)
-    regime = _regime_codes(lim_min, lim_max, k_min, k_max, feasible)
+    regime = regime_codes(lim_min, lim_max, k_min, k_max, feasible)
     return _result(k_min, k_max, feasible, regime, lim_min, lim_max, np.ones(shape, dtype=bool),
                    np.full(shape, np.nan))
 

@@ -38,7 +38,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ._checks import FloatArray, as_float_array, scalar_or_array
-from .bounds import LIMITS, REGIMES, CurvatureBounds, compute_curvature_bounds
+from .bounds import LIMITS, CurvatureBounds, compute_curvature_bounds, regime_codes
 from .push import LimitSurfaceLike, PushConfiguration, as_push, contact_from_bumper
 
 __all__ = ["RobustCurvatureBounds", "compute_robust_curvature_bounds"]
@@ -205,20 +205,6 @@ def _points(box: dict[str, tuple[float, float]], samples: int, seed: int) -> Flo
     return pts[pts[:, 2] <= pts[:, 3]]
 
 
-def _robust_regime(k_min: float, k_max: float, lim_min: str, lim_max: str,
-                   feasible: bool) -> str:
-    """The regime of the robust interval from what sets its bounds (as :data:`REGIMES`)."""
-    if not feasible:
-        return "infeasible"
-    if k_min == k_max:
-        return "single_curvature"
-    if "none" in (lim_min, lim_max):
-        return "unbounded"
-    if "contact_end" in (lim_min, lim_max):
-        return "contact_limited"
-    return "closed_form"
-
-
 def compute_robust_curvature_bounds(
     mu_range: ArrayLike | PushConfiguration,
     d_ro: ArrayLike | None = None,
@@ -323,8 +309,10 @@ def _result(b: CurvatureBounds, pts: FloatArray, proven: bool) -> RobustCurvatur
     lim_max = str(b.k_max_limit[i_max]) if ok else "none"
     if not ok:
         k_min = k_max = np.nan
-    regime = _robust_regime(k_min, k_max, lim_min, lim_max, ok)
-    fields = dict(k_min=k_min, k_max=k_max, feasible=ok, regime_code=REGIMES.index(regime),
+    regime = regime_codes(np.array(LIMITS.index(lim_min), np.int8),
+                          np.array(LIMITS.index(lim_max), np.int8), np.array(k_min),
+                          np.array(k_max), np.array(ok))
+    fields = dict(k_min=k_min, k_max=k_max, feasible=ok, regime_code=int(regime),
                   k_min_limit_code=LIMITS.index(lim_min), k_max_limit_code=LIMITS.index(lim_max),
                   contact_checked=True, closed_form_half_span=np.nan)
     codes = ("regime_code", "k_min_limit_code", "k_max_limit_code")
