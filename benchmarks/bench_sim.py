@@ -13,7 +13,7 @@ import time
 
 import numpy as np
 
-from motioncone.sim import slid_distance
+from motioncone.sim import slide_after_arc
 
 MU = float(np.tan(np.radians(12.0)))
 
@@ -25,11 +25,11 @@ def main() -> None:
     k = np.linspace(-0.6, 0.6, n)
     contact = np.c_[np.full(n, -0.24), np.linspace(-0.05, 0.24, n)]
     t0 = time.perf_counter()
-    batched = slid_distance(k, mu=MU, d_ro=0.66, depth=0.32, width=0.48, contact=contact)
+    batched = slide_after_arc(MU, 0.66, depth=0.32, width=0.48, contact=contact, k=k)
     t_batch = time.perf_counter() - t0
     m = min(20, n)
     t0 = time.perf_counter()
-    loop = [slid_distance(k[i], mu=MU, d_ro=0.66, depth=0.32, width=0.48, contact=contact[i])
+    loop = [slide_after_arc(MU, 0.66, depth=0.32, width=0.48, contact=contact[i], k=k[i])
             for i in range(m)]
     t_loop = (time.perf_counter() - t0) / m * n
     same = np.allclose(loop, batched[:m], rtol=1e-12, atol=1e-15)

@@ -33,8 +33,8 @@ def main() -> None:
     n = len(GOALS)
     results = {}
     for constrained in (False, True):
-        tr = simulate_push(np.zeros(n), np.zeros(n), duration=40.0, dt=0.02,
-                           controller=controller(GOALS, constrained), **BOX)
+        tr = simulate_push(**BOX, v=np.zeros(n), omega=np.zeros(n), duration=40.0, dt=0.02,
+                           controller=controller(GOALS, constrained))
         results[constrained] = tr
         label = "with" if constrained else "without"
         for i, g in enumerate(GOALS):

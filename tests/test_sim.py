@@ -6,7 +6,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from motioncone import compute_curvature_bounds
-from motioncone.sim import MODES, simulate_push, slid_distance
+from motioncone.sim import MODES, simulate_push, slide_after_arc
 
 MU = float(np.tan(np.radians(12.0)))
 HUSKY = dict(mu=MU, d_ro=0.66, depth=0.32, width=0.48)
@@ -45,7 +45,7 @@ def test_inside_the_bounds_the_object_sticks(cfg, u):
     if not b.feasible or not np.isfinite(b.k_min) or not np.isfinite(b.k_max):
         return
     k = float(b.k_min) + u * (float(b.k_max) - float(b.k_min))
-    tr = simulate_push(0.1, 0.1 * k, duration=2.0, **cfg)
+    tr = simulate_push(**cfg, v=0.1, omega=0.1 * k, duration=2.0)
     assert tr.slid_distance < 1e-9
     assert np.abs(tr.object_R[..., 2]).max() < 1e-9
     assert set(tr.mode_names.tolist()) == {"stick"}
@@ -65,7 +65,7 @@ def test_outside_the_bounds_it_slides_the_way_the_mechanics_says(cfg, excess, ab
         if not np.isfinite(b.k_min):
             return
         k = float(b.k_min) - excess * (1 + abs(float(b.k_min)))
-    tr = simulate_push(0.1, 0.1 * k, duration=1.0, **cfg)
+    tr = simulate_push(**cfg, v=0.1, omega=0.1 * k, duration=1.0)
     first = MODES[tr.mode[0]]
     assert first != "stick"
     assert tr.slid_distance > 1e-6 or np.abs(tr.object_R[-1, 2]) > 1e-6
@@ -89,7 +89,7 @@ def test_outside_the_bounds_it_slides_the_way_the_mechanics_says(cfg, excess, ab
 def test_step_size_convergence():
     out = []
     for dt in (0.02, 0.01, 0.005):
-        out.append(slid_distance([0.4, -0.2, 0.0], dt=dt, contact=(0.0, 0.0), **HUSKY))
+        out.append(slide_after_arc(**HUSKY, k=[0.4, -0.2, 0.0], dt=dt, contact=(0.0, 0.0)))
     out = np.array(out)
     d1, d2 = np.abs(out[0] - out[1]), np.abs(out[1] - out[2])
     assert np.all(d2 < 1e-3)  # dt = 0.01 is converged to a millimetre
@@ -98,14 +98,14 @@ def test_step_size_convergence():
 
 def test_sensitivity_claim_of_the_paper():
     k_prime = float(compute_curvature_bounds(MU, 0.66, depth=0.32, width=0.48).k_max)
-    s = slid_distance(np.array([0.8, 1.0, 1.2]) * k_prime, **HUSKY)
+    s = slide_after_arc(**HUSKY, k=np.array([0.8, 1.0, 1.2]) * k_prime)
     assert s[0] < 1e-12 and s[1] < 1e-12
     assert 0.0 < s[2] < 0.05  # the paper: within 0.05 m at +20 %
 
 
 def test_robot_follows_its_arc_and_a_stuck_object_rides_along():
     v, w, T = 0.1, 0.02, 4.0  # k = 0.2, inside the Husky bounds
-    tr = simulate_push(v, w, duration=T, **HUSKY)
+    tr = simulate_push(**HUSKY, v=v, omega=w, duration=T)
     x, y, th = tr.robot_W[-1]
     np.testing.assert_allclose([x, y, th], [v / w * np.sin(w * T), v / w * (1 - np.cos(w * T)),
                                             w * T], atol=1e-12)
@@ -117,10 +117,10 @@ def test_robot_follows_its_arc_and_a_stuck_object_rides_along():
 
 def test_batch_equals_loop():
     k = np.array([[-0.5, 0.1], [0.35, 0.0]])
-    s = slid_distance(k, contact=(-0.2, 0.05), duration=1.0, **HUSKY)
+    s = slide_after_arc(**HUSKY, k=k, contact=(-0.2, 0.05), duration=1.0)
     assert s.shape == (2, 2)
     for i in np.ndindex(2, 2):
-        one = slid_distance(k[i], contact=(-0.2, 0.05), duration=1.0, **HUSKY)
+        one = slide_after_arc(**HUSKY, k=k[i], contact=(-0.2, 0.05), duration=1.0)
         assert float(one) == pytest.approx(float(s[i]), rel=1e-12, abs=1e-15)
 
 
@@ -132,7 +132,8 @@ def test_controller_is_called_with_poses():
         assert robot.shape == (3, 3) and obj.shape == (3, 3)
         return np.full(3, 0.1), np.array([0.0, 0.01, -0.01])
 
-    tr = simulate_push(np.zeros(3), np.zeros(3), duration=0.5, controller=ctrl, **HUSKY)
+    tr = simulate_push(**HUSKY, v=np.zeros(3), omega=np.zeros(3), duration=0.5,
+                       controller=ctrl)
     assert len(calls) == 50 and tr.slid_distance.max() < 1e-12
     assert tr.robot_W[1, -1, 2] > 0 > tr.robot_W[2, -1, 2]
 
@@ -144,20 +145,22 @@ def test_controller_is_called_with_poses():
         (dict(duration=np.inf), "duration must be finite"),
         (dict(duration=1.0, dt=0.0), "dt must be finite and > 0.0"),
         (dict(duration=1.0, dt=2.0), "dt must not exceed duration"),
-        (dict(duration=1.0, gap=0.01), "gap must be 0: the object has to touch the bumper"),
+        (dict(duration=1.0, gap=-0.01), "gap must be finite and >= 0.0"),
+        (dict(duration=[1.0, 2.0]), "duration must be a single number of seconds"),
+        (dict(duration=1.0, dt=np.array([0.1, 0.2])), "dt must be a single number of seconds"),
         (dict(duration=1.0, contact=(0.1, 0.3)), "contact must lie on the pushed face"),
     ],
 )
 def test_bad_input(kwargs, match):
     with pytest.raises(ValueError, match=match):
-        simulate_push(0.1, 0.0, **HUSKY, **kwargs)
+        simulate_push(**HUSKY, v=0.1, **kwargs)
 
 
 def test_bad_speed():
     with pytest.raises(ValueError, match="speed must be finite"):
-        slid_distance(0.1, speed=np.nan, **HUSKY)
+        slide_after_arc(**HUSKY, k=0.1, speed=np.nan)
     with pytest.raises(ValueError, match="v must be finite"):
-        simulate_push(np.inf, 0.0, duration=1.0, **HUSKY)
+        simulate_push(**HUSKY, v=np.inf, duration=1.0)
 
 
 @given(pushes(), st.floats(0.05, 0.95, **finite), st.floats(0.05, 0.4, **finite))
@@ -171,8 +174,8 @@ def test_exact_limit_surface_sim_agrees_with_the_exact_bounds(cfg, u, excess):
     lo, hi = float(b.k_min), float(b.k_max)
     inside = lo + u * (hi - lo)
     outside = hi + excess * (1 + abs(hi))
-    tr = simulate_push(0.1, 0.1 * np.array([inside, outside]), duration=0.5, dt=0.02,
-                       limit_surface="exact", **cfg)
+    tr = simulate_push(**cfg, v=0.1, omega=0.1 * np.array([inside, outside]), duration=0.5,
+                       dt=0.02, limit_surface="exact")
     if hi > lo:  # a point contact's single curvature is not hit by a random u
         assert tr.slid_distance[0] < 1e-9 and set(tr.mode_names[0].tolist()) == {"stick"}
     assert MODES[tr.mode[1, 0]] != "stick"
@@ -183,9 +186,10 @@ def test_exact_sim_keyword_equals_the_rectangle_surface_object():
 
     ls = ExactLimitSurface(PressureDistribution.uniform_rectangle_of(0.32, 0.48))
     k = np.array([0.4, -0.25])
-    a = slid_distance(k, duration=1.0, dt=0.02, contact=(-0.24, 0.0), limit_surface="exact",
-                      **HUSKY)
-    b = slid_distance(k, duration=1.0, dt=0.02, contact=(-0.24, 0.0), limit_surface=ls, **HUSKY)
+    a = slide_after_arc(**HUSKY, k=k, duration=1.0, dt=0.02, contact=(-0.24, 0.0),
+                        limit_surface="exact")
+    b = slide_after_arc(**HUSKY, k=k, duration=1.0, dt=0.02, contact=(-0.24, 0.0),
+                        limit_surface=ls)
     np.testing.assert_allclose(a, b, rtol=1e-9, atol=1e-12)
     assert np.all(a > 1e-4)
 
@@ -216,7 +220,7 @@ def test_full_face_slide_matches_the_analytic_solution(k):
     y_exact = c / a * (1 - np.exp(-a * T))
     errors = []
     for dt in (0.01, 0.001):
-        tr = simulate_push(v, w, duration=T, dt=dt, **HUSKY)
+        tr = simulate_push(**HUSKY, v=v, omega=w, duration=T, dt=dt)
         assert set(tr.mode_names.tolist()) == {"slide_right" if k > 0 else "slide_left"}
         np.testing.assert_allclose(tr.object_R[:, 0], 0.66, atol=1e-12)  # stays flush
         errors.append(abs(tr.object_R[-1, 1] / y_exact - 1))
