@@ -60,8 +60,7 @@ def test_point_contact_off_centre_single_curvature_then_none(mu, d_ro):
     ell = float(closed_form_half_span(mu, d_ro, depth, G))
     for frac in (0.3, 0.999):
         for y_c in (frac * ell, -frac * ell):
-            if abs(y_c) > width / 2:
-                continue
+            assert abs(y_c) <= width / 2  # every case fits the face: none is skipped
             b = compute_curvature_bounds(mu, d_ro, depth=depth, width=width, contact=(y_c, y_c))
             lp = lp_curvature_bounds(mu, d_ro, 0.0, depth, (y_c, y_c), G)
             assert b.feasible and b.k_min == b.k_max and b.regime == "single_curvature"
@@ -69,11 +68,11 @@ def test_point_contact_off_centre_single_curvature_then_none(mu, d_ro):
             assert float(b.k_max) == pytest.approx(lp[1], rel=1e-7, abs=1e-12)
             assert np.sign(float(b.k_max)) == -np.sign(y_c)  # pushed left of centre -> turn right
     y_far = 1.001 * ell
-    if y_far <= width / 2:
-        b = compute_curvature_bounds(mu, d_ro, depth=depth, width=width, contact=(y_far, y_far))
-        assert not b.feasible and b.regime == "infeasible"
-        assert np.isnan(b.k_min) and np.isnan(b.k_max)
-        assert np.isnan(lp_curvature_bounds(mu, d_ro, 0.0, depth, (y_far, y_far), G)[0])
+    assert y_far <= width / 2
+    b = compute_curvature_bounds(mu, d_ro, depth=depth, width=width, contact=(y_far, y_far))
+    assert not b.feasible and b.regime == "infeasible"
+    assert np.isnan(b.k_min) and np.isnan(b.k_max)
+    assert np.all(np.isnan(lp_curvature_bounds(mu, d_ro, 0.0, depth, (y_far, y_far), G)))
 
 
 def test_point_contact_helper_matches_bounds():
