@@ -529,6 +529,8 @@ def _fuzzed_params(name: str) -> list[str]:
 CARVED = {
     # test_gamma_from_points_weights_of_more_dimensions
     "gamma_from_points": lambda kw: np.ndim(kw.get("weights")) > 1,
+    # test_twist_from_wrench_of_point_supports (tests/properties/test_exact_properties.py)
+    "ExactLimitSurface.twist_from_wrench": lambda kw: kw.get("pressure") is LEGS,
 }
 
 
