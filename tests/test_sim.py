@@ -7,6 +7,7 @@ from hypothesis import strategies as st
 
 from motioncone import compute_curvature_bounds
 from motioncone.sim import MODES, simulate_push, slide_after_arc
+from motioncone.sim.contact_geometry import POINT_SEGMENT
 
 MU = float(np.tan(np.radians(12.0)))
 HUSKY = dict(mu=MU, d_ro=0.66, depth=0.32, width=0.48)
@@ -177,7 +178,14 @@ def test_exact_limit_surface_sim_agrees_with_the_exact_bounds(cfg, u, excess):
     tr = simulate_push(**cfg, v=0.1, omega=0.1 * np.array([inside, outside]), duration=0.5,
                        dt=0.02, limit_surface="exact")
     if hi > lo:  # a point contact's single curvature is not hit by a random u
-        assert tr.slid_distance[0] < 1e-9 and set(tr.mode_names[0].tolist()) == {"stick"}
+        assert tr.slid_distance[0] < 1e-9
+        c = cfg["contact"]
+        if c is not None and c[1] - c[0] <= POINT_SEGMENT * cfg["width"]:
+            # the simulator takes so short a segment for a point: it may pivot, by rounding
+            assert set(tr.mode_names[0].tolist()) <= {"stick", "pivot"}
+            assert np.abs(tr.object_R[0, :, 2]).max() < 1e-8
+        else:
+            assert set(tr.mode_names[0].tolist()) == {"stick"}
     assert MODES[tr.mode[1, 0]] != "stick"
 
 
