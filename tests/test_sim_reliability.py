@@ -10,23 +10,23 @@ from motioncone import (
     PushConfiguration,
     compute_curvature_bounds,
 )
-from motioncone.push import bumper_from_contact, validate_push
+from motioncone.push import bumper_from_contact
 from motioncone.sim import MODES, pursuit_controller, simulate_push, slide_after_arc
-from motioncone.sim.contact_geometry import TOUCH_GAP, contact_of
-from motioncone.sim.integrator import _plant
+from motioncone.sim.contact_geometry import TOUCH_GAP, PushGeometry, contact_of
 from motioncone.sim.modes import MODE_TOL
 
 MU = float(np.tan(np.radians(12.0)))
 BOX = dict(d_ro=0.66, depth=0.32, width=0.48)
 
 
-def gaps(tr, **geometry):
-    """Gap of the nearest face feature at every recorded state (metres; < 0: inside)."""
-    cfg = {**BOX, **geometry}
-    fields = validate_push(MU, cfg["d_ro"], 0.0, cfg["depth"], cfg["width"])
-    plant = _plant(fields, np.asarray(0.0), dict(v=np.asarray(0.0), omega=np.asarray(0.0)))
+def gaps(tr):
+    """Gap of the nearest face feature of the BOX at every recorded state (metres; < 0:
+    inside the bumper), for the default unbounded bumper."""
     poses = tr.object_R.reshape(-1, 3)
-    geo = plant.geometry.take(np.zeros(len(poses), dtype=int))
+    n = len(poses)
+    a, half_w, d_ro = BOX["depth"] / 2, BOX["width"] / 2, BOX["d_ro"]
+    geo = PushGeometry(*(np.full(n, value) for value in (
+        a, -half_w, half_w, d_ro - a, -np.inf, np.inf, 2 * a, np.hypot(a, half_w))))
     return contact_of(poses, geo).gap.reshape(tr.object_R.shape[:-1])
 
 
@@ -175,3 +175,10 @@ def test_an_off_centre_load_is_simulated_with_its_own_face():
     with pytest.raises(ValueError, match="depth"):
         simulate_push(MU, 0.66, depth=0.32, width=0.48, v=0.1, duration=1.0,
                       limit_surface=ExactLimitSurface(legs))
+
+
+def test_a_step_beyond_the_substep_limit_warns():
+    """1e5 rad/s for 0.01 s needs 1e4 substeps of 0.1 rad: more than MAX_SUBSTEPS, so the
+    step is not resolved, and the simulator says so instead of passing silently."""
+    with pytest.warns(RuntimeWarning, match="needed more than MAX_SUBSTEPS"):
+        simulate_push(MU, **BOX, omega=1e5, duration=0.01, dt=0.01)

@@ -33,7 +33,7 @@ __all__ = [
 FLUSH_YAW = 1e-9
 #: A shared segment shorter than this fraction of the face is a point contact (its two
 #: ends would make the mode systems singular).
-POINT_SEGMENT = 1e-6
+POINT_SEGMENT = 1e-9
 #: Gap, metres, at or below which a contact feature touches the bumper.
 TOUCH_GAP = 1e-9
 #: Rotation angle, radians, below which the SE(2) exponential uses its Taylor series.

@@ -16,6 +16,7 @@ mode switches.
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, NamedTuple
@@ -211,13 +212,18 @@ def _move_object(obj_R: FloatArray, rel: FloatArray, h: FloatArray, mode: NDArra
 
 
 def _substep(rel: FloatArray, remaining: FloatArray, shortest: FloatArray,
-             geo: PushGeometry) -> FloatArray:
-    """The longest substep within :data:`MAX_STEP_YAW` and :data:`MAX_STEP_TRAVEL`."""
+             geo: PushGeometry) -> tuple[FloatArray, bool]:
+    """The longest substep within :data:`MAX_STEP_YAW` and :data:`MAX_STEP_TRAVEL`.
+
+    Never shorter than ``shortest`` (the step over :data:`MAX_SUBSTEPS`); the flag says
+    whether that floor cut a limit.
+    """
     turn = np.abs(rel[:, 2])
     travel = np.hypot(rel[:, 0], rel[:, 1]) + turn * geo.reach
     with np.errstate(divide="ignore"):
         limit = np.minimum(MAX_STEP_YAW / turn, MAX_STEP_TRAVEL * geo.size / travel)
-    return np.minimum(remaining, np.maximum(limit, shortest))
+    floored = bool(np.any((limit < shortest) & (shortest < remaining)))
+    return np.minimum(remaining, np.maximum(limit, shortest)), floored
 
 
 def _step(plant: _Plant, obj_R: FloatArray, rob_W: FloatArray, v: FloatArray,
@@ -247,7 +253,13 @@ def _step(plant: _Plant, obj_R: FloatArray, rob_W: FloatArray, v: FloatArray,
         if first:
             mode, violation = mode_now, viol
         violation[rows] = np.maximum(violation[rows], viol)
-        dt_sub = _substep(rel, remaining[rows], shortest[rows], geo)
+        dt_sub, floored = _substep(rel, remaining[rows], shortest[rows], geo)
+        if floored:
+            warnings.warn(
+                f"simulate_push: a step of {h!r} s needed more than MAX_SUBSTEPS = "
+                f"{MAX_SUBSTEPS} substeps (relative yaw rate {np.abs(rel[:, 2]).max():.3g} "
+                "rad/s); the motion within it is not resolved: reduce dt or the commands",
+                RuntimeWarning, stacklevel=4)
         obj_R[rows] = _move_object(pose, rel, dt_sub, mode_now, geo)
         rob_W[rows] = _move_robot(rob_W[rows], v[rows], omega[rows], dt_sub)
         remaining[rows] -= dt_sub

@@ -79,6 +79,8 @@ class LinearModeSolver:
             Whether the system was regular.
         """
         m = cols.shape[2]
+        if m == 3:  # all of rel constrained: rel = 0 and w = H^-1 t_rob (conditioned as cols)
+            return self._all_constrained(cols, t_rob, rows)
         twist_cols = cols.copy()
         twist_cols[:, 2, :] *= self.gamma2[rows, None]  # H cols, up to the scale of H
         a = cons @ twist_cols  # (k, m, m)
@@ -91,6 +93,18 @@ class LinearModeSolver:
         x = x[..., 0]
         x[~solved] = np.nan
         return x, rel, solved
+
+
+    def _all_constrained(self, cols: FloatArray, t_rob: FloatArray, rows: np.ndarray) -> Solved:
+        """Decompose the wrench ``H^-1 t_rob`` of the robot's twist in the three columns."""
+        w = t_rob.copy()
+        w[:, 2] /= self.gamma2[rows]
+        size = np.maximum(1.0, np.abs(cols).max(axis=(1, 2))) ** 3
+        solved = np.abs(np.linalg.det(cols)) > SINGULAR_RTOL * size
+        regular = np.where(solved[:, None, None], cols, np.eye(3))
+        x = np.linalg.solve(regular, w[..., None])[..., 0]
+        x[~solved] = np.nan
+        return x, np.zeros_like(t_rob), solved
 
 
 class ExactModeSolver:
