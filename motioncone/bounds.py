@@ -519,9 +519,9 @@ def _exact_edges(
     return np.where(bounded, inner, ends), bounded, which
 
 
-def _angle_to_curvature(psi: FloatArray, toward: FloatArray) -> FloatArray:
-    """``k = tan(psi)``, +-inf at +-pi/2, rounded one step towards ``toward`` (inwards)."""
-    k = np.tan(psi)
+def _angle_to_curvature(psi: FloatArray, toward: FloatArray, d: FloatArray) -> FloatArray:
+    """``k = tan(psi) / d_ro``, +-inf at +-pi/2, rounded one step towards ``toward``."""
+    k = np.tan(psi) / d
     k = np.where(psi >= np.pi / 2 - 1e-15, np.inf, k)
     k = np.where(psi <= -np.pi / 2 + 1e-15, -np.inf, k)
     inward = np.isfinite(k) & (k != toward)
@@ -543,7 +543,9 @@ def _exact_chunk(
     pinned = np.stack([y1 == y2, mu == 0])  # (2, M, 1)
 
     def margin(psi: FloatArray) -> tuple[FloatArray, NDArray[np.intp]]:
-        t = robot_twist(np.cos(psi), np.sin(psi), d, y)
+        # psi = atan(k d_ro): the search is uniform in the dimensionless curvature, so it
+        # resolves the same bounds at every length scale
+        t = robot_twist(np.cos(psi), np.sin(psi) / d, d, y)
         w = surface.unit_wrench(t, half_sides and (half_sides[0], half_sides[1]))
         return _exact_margin(w, mu, a, y1, y2, rho, pinned)
 
@@ -552,8 +554,9 @@ def _exact_chunk(
     feasible = h_best[:, 0] >= -EXACT_SLACK
     edges, bounded, which = _exact_edges(margin, best, ~thin & (h_best > 1e3 * EXACT_SLACK))
     edges = np.where(thin, best, edges)  # an equality pins one curvature
-    k_lo = _angle_to_curvature(edges[:, 0], np.tan(best[:, 0]))
-    k_hi = _angle_to_curvature(edges[:, 1], np.tan(best[:, 0]))
+    toward = np.tan(best[:, 0]) / d[:, 0]
+    k_lo = _angle_to_curvature(edges[:, 0], toward, d[:, 0])
+    k_hi = _angle_to_curvature(edges[:, 1], toward, d[:, 0])
     code = np.array([_FRICTION, _FRICTION, _END, _END, _FRICTION], dtype=np.int8)
     lims = np.where(bounded, code[which], _NONE).astype(np.int8)
     lims = np.where(thin, np.where(y1 == y2, _END, _FRICTION), lims)

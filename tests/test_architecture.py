@@ -40,7 +40,7 @@ _PACKAGES = {"motioncone", "motioncone.sim"}
 #: The simulator is being split into a package (issue #10 item 5, not landed yet): its
 #: long functions and its private import of the exact surface's rectangle kernel are the
 #: known remaining violations, listed here so that nothing else can join them.
-_SIM_PENDING = {"motioncone.sim"}
+_SIM_PENDING: set[str] = set()
 
 
 def test_no_module_imports_another_modules_private_names():
