@@ -120,6 +120,94 @@ class CurvatureBounds:
         """Broadcast shape of the configurations."""
         return tuple(np.shape(self.k_min))
 
+    def shrunk(self, margin: float) -> tuple[FloatArray, FloatArray]:
+        """The bounds moved inwards by ``margin``, a fraction of the interval's half-width.
+
+        Parameters
+        ----------
+        margin : float
+            In ``[0, 1)``: 0 keeps the bounds, 0.1 gives up a tenth of the
+            half-width on each side. A side next to an infinite bound has no
+            half-width: there the finite bound moves by ``margin |k|``.
+
+        Returns
+        -------
+        k_min, k_max : numpy.ndarray
+            The shrunk bounds (NaN where infeasible, infinite bounds kept).
+
+        Raises
+        ------
+        ValueError
+            For a margin outside ``[0, 1)``.
+
+        Examples
+        --------
+        >>> b = compute_curvature_bounds(0.2, 0.66)
+        >>> [round(float(k), 4) for k in b.shrunk(0.1)]
+        [-0.2727, 0.2727]
+        """
+        m = float(as_float_array("margin", margin, lower=0.0, meaning="a fraction in [0, 1)"))
+        if m >= 1.0:
+            raise ValueError(f"margin must be a fraction in [0, 1), got {margin!r}")
+        lo, hi = np.asarray(self.k_min, dtype=float), np.asarray(self.k_max, dtype=float)
+        finite = np.isfinite(lo) & np.isfinite(hi)
+        with np.errstate(invalid="ignore"):
+            half = np.where(finite, 0.5 * (hi - lo), 0.0)
+            lo_s = np.where(finite, lo + m * half,
+                            np.where(np.isfinite(lo), lo + m * np.abs(lo), lo))
+            hi_s = np.where(finite, hi - m * half,
+                            np.where(np.isfinite(hi), hi - m * np.abs(hi), hi))
+        return lo_s, hi_s
+
+    def project(
+        self, v: ArrayLike, omega: ArrayLike, *, margin: float = 0.0
+    ) -> tuple[FloatArray, FloatArray]:
+        """The nearest stable commands at the same forward speed: clip the curvature.
+
+        ``v' = max(v, 0)`` and ``omega' = clip(omega, k_min' v', k_max' v')`` with the
+        bounds shrunk by ``margin`` (:meth:`shrunk`); at ``v' = 0`` a turn in place is
+        kept only on a side whose bound is infinite (else ``omega' = 0``); where no
+        motion sticks the command is ``(0, 0)``. For a planner whose solver holds the
+        constraint active: the projected command is admitted (:meth:`admits`).
+
+        Parameters
+        ----------
+        v, omega : array_like
+            Commands (m/s, rad/s); broadcast with the bounds.
+        margin : float, optional
+            Fraction of the half-width given up on each side (default 0).
+
+        Returns
+        -------
+        v, omega : numpy.ndarray
+            The projected commands.
+
+        Examples
+        --------
+        >>> b = compute_curvature_bounds(0.2, 0.66)
+        >>> [round(float(x), 4) for x in b.project(0.1, 0.05)]
+        [0.1, 0.0303]
+        """
+        v_ = as_float_array("v", v, meaning="m/s")
+        w_ = as_float_array("omega", omega, meaning="rad/s")
+        lo, hi = self.shrunk(margin)
+        feasible = np.asarray(self.feasible)
+        # only turns in place stick where both bounds are the same infinity
+        spin_only = np.isposinf(lo) | np.isneginf(hi)
+        v_out = np.where(spin_only, 0.0, np.maximum(v_, 0.0))
+        with np.errstate(invalid="ignore"):
+            w_hi = np.where(np.isposinf(hi), np.inf, np.where(np.isneginf(hi), -np.inf, hi * v_out))
+            w_lo = np.where(np.isneginf(lo), -np.inf, np.where(np.isposinf(lo), np.inf, lo * v_out))
+            w_out = np.minimum(np.maximum(w_, w_lo), w_hi)
+        at_rest = v_out == 0
+        spin_ok = np.where(w_out > 0, np.isposinf(hi), np.where(w_out < 0, np.isneginf(lo), True))
+        w_out = np.where(at_rest & ~spin_ok, 0.0, w_out)
+        w_out = np.where(np.isfinite(w_out), w_out, 0.0)  # an empty side at rest: stand still
+        v_out = np.where(feasible, v_out, 0.0)
+        w_out = np.where(feasible, w_out, 0.0)
+        v_out, w_out = np.broadcast_arrays(v_out, w_out)
+        return np.array(v_out), np.array(w_out)
+
     def admits(self, v: ArrayLike, omega: ArrayLike, *, rtol: float = 1e-12) -> NDArray[np.bool_]:
         """Whether robot commands ``(v, omega)`` keep the contact stuck.
 

@@ -2,6 +2,8 @@
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from motioncone import (
     EllipsoidalLimitSurface,
@@ -12,6 +14,7 @@ from motioncone import (
     point_contact_curvature,
 )
 from tests.helpers import HUSKY, lp_curvature_bounds
+from tests.properties.strategies import configurations, examples
 
 G = float(gamma_rectangle(HUSKY["depth"], HUSKY["width"]))
 
@@ -205,3 +208,18 @@ def test_admits():
     v = np.array([0.1, 0.1, 0.1, 0.0, -0.1])
     w = np.array([0.0, 0.99 * k * 0.1, 1.01 * k * 0.1, 0.0, 0.0])
     assert b.admits(v, w).tolist() == [True, True, False, True, False]
+
+
+@given(configurations(), st.floats(-1.0, 1.0), st.floats(-5.0, 5.0), st.sampled_from([0.0, 0.1]))
+@settings(max_examples=examples(300), deadline=None)
+def test_projected_commands_stick_and_stable_ones_are_kept(cfg, v, omega, margin):
+    b = compute_curvature_bounds(cfg["mu"], cfg["d_ro"], y_o=cfg["y_o"], depth=cfg["depth"],
+                                 width=cfg["width"], contact=cfg["contact"])
+    pv, pw = b.project(v, omega, margin=margin)
+    assert np.isfinite(pv) and np.isfinite(pw) and pv >= 0
+    assert bool(b.admits(pv, pw)) or (pv == 0 and pw == 0)
+    assert b.project(pv, pw, margin=margin) == (pv, pw) or margin > 0  # idempotent
+    if margin == 0 and b.admits(v, omega) and v > 0:
+        assert (pv, pw) == (v, omega)
+    if not b.feasible:
+        assert (pv, pw) == (0.0, 0.0)
