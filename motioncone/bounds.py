@@ -250,15 +250,11 @@ class CurvatureBounds:
         return np.asarray(ok)
 
 
-#: Regime of each pair (limit of ``k_min``, limit of ``k_max``), indexed by
-#: ``3 * k_min_limit_code + k_max_limit_code``: both friction edges -> closed form; a
-#: contact end on either side -> contact limited; no limit on a side -> unbounded.
-_REGIME_OF_LIMITS = np.array(
-    [_CLOSED, _CONTACT, _UNBOUNDED,  # k_min: friction edge; k_max: friction, end, none
-     _CONTACT, _CONTACT, _UNBOUNDED,  # k_min: contact end
-     _UNBOUNDED, _UNBOUNDED, _UNBOUNDED],  # k_min: none
-    dtype=np.int8,
-)
+#: Regime set by the more restrictive of the two limits, indexed by that limit's code:
+#: :data:`LIMITS` is ordered from the most to the least restrictive, so the worse of two
+#: limits is the larger code -- both friction edges: the closed form; a contact end on
+#: either side: contact limited; no limit on a side: unbounded.
+_REGIME_OF_WORST_LIMIT = np.array([_CLOSED, _CONTACT, _UNBOUNDED], dtype=np.int8)
 
 
 def regime_codes(
@@ -270,7 +266,7 @@ def regime_codes(
     The one home of the rule (the robust bounds use it too): infeasible where no motion
     sticks; a single curvature where ``k_min == k_max``; else unbounded where a side has
     no limit, contact limited where a contact end sets a side, the closed form where
-    friction edges set both (:data:`_REGIME_OF_LIMITS`).
+    friction edges set both (:data:`_REGIME_OF_WORST_LIMIT`).
 
     Parameters
     ----------
@@ -286,9 +282,8 @@ def regime_codes(
     numpy.ndarray of int8
         Codes into :data:`REGIMES`.
     """
-    pair = lim_min * np.int8(3)
-    pair += lim_max
-    regime = np.array(_REGIME_OF_LIMITS[pair])  # a fresh array, also for 0-d input
+    worst = np.maximum(lim_min, lim_max)
+    regime = np.array(np.take(_REGIME_OF_WORST_LIMIT, worst))  # fresh, also for 0-d input
     regime[k_min == k_max] = _SINGLE
     regime[~feasible] = _INFEASIBLE
     return regime
