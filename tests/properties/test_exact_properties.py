@@ -124,7 +124,8 @@ def off_centre_pushes(draw):
         lo, hi = sorted(draw(st.floats(0.0, half, **finite)) for _ in range(2))
         contact = (lo, hi) if draw(st.booleans()) else (-hi, -lo)
     push = PushConfiguration.from_pressure(pressure, mu, d_centre, y_centre, contact=contact)
-    return push, pressure
+    return push, dict(points=pts, loads=loads, depth=depth, width=width, d_centre=d_centre,
+                      y_centre=y_centre, contact=contact)
 
 
 # --------------------------------------------------------------------------- helpers
@@ -192,9 +193,8 @@ def _check_regime(b):
     assert np.array_equal(regime[f] == "single_curvature", k_lo[f] == k_hi[f])
     assert np.array_equal(regime[f] == "unbounded",
                           (np.isinf(k_lo[f]) | np.isinf(k_hi[f])) & (k_lo[f] != k_hi[f]))
-    # an infinite bound is unbounded (a lone turn in place would be single_curvature)
-    assert not (np.isinf(k_lo[f]) & (regime[f] != "unbounded")
-                & (regime[f] != "single_curvature")).any()
+    # (a lone turn in place, k_min == k_max == +-inf, is single_curvature, as under the
+    # ellipsoid: the docstring's "single" and "unbounded" both describe it)
     lims = np.atleast_1d(b.k_min_limit), np.atleast_1d(b.k_max_limit)
     closed = (lims[0] == "friction_edge") & (lims[1] == "friction_edge")
     finite_pair = np.isfinite(k_lo) & np.isfinite(k_hi) & (k_lo != k_hi)
@@ -294,10 +294,8 @@ def test_longer_contact_never_shrinks_the_interval(cfgs, grow_lo, grow_hi):
 # --------------------------------------------------------------------------- (d) scale
 
 #: Scale factors of (d): 1e-3..1e3, and past LENGTH_RANGE both ways (computed in units of
-#: d_ro). Thin stable sets (point contacts, mu = 0) only within THIN_SCALES: beyond, the
-#: search loses them (test_point_contact_of_a_large_or_small_object).
+#: d_ro).
 SCALES = st.one_of(st.floats(1e-3, 1e3, **finite), st.sampled_from([1e-80, 1e80]))
-THIN_SCALES = (0.1, 10.0)
 
 
 @given(st.lists(rectangle_configs(), min_size=1, max_size=8), SCALES)
@@ -305,9 +303,6 @@ THIN_SCALES = (0.1, 10.0)
 def test_lengths_scale_curvature_inversely(cfgs, s):
     """(d) Scaling every length by s scales every curvature by 1/s (also past
     LENGTH_RANGE, where the computation is done in units of d_ro)."""
-    if not THIN_SCALES[0] <= s <= THIN_SCALES[1] and s not in (1e-80, 1e80):
-        cfgs = [c for c in cfgs if c["mu"] > 0 and c["contact"][0] < c["contact"][1]]
-        assume(cfgs)
     b = batch(cfgs)
     got = exact_bounds(b)
     scaled = exact_bounds(b, d_ro=s * b["d_ro"], y_o=s * b["y_o"], depth=s * b["depth"],
@@ -318,19 +313,20 @@ def test_lengths_scale_curvature_inversely(cfgs, s):
         assert _same_k(s * scaled.k_min, got.k_min).all(), (s * scaled.k_min, got.k_min)
 
 
-@given(off_centre_pushes(), st.floats(0.05, 20.0, **finite))
+@given(off_centre_pushes(), st.floats(0.01, 100.0, **finite))
 @settings(SLOW, max_examples=examples(10))
 def test_off_centre_load_lengths_scale_curvature_inversely(drawn, s):
     """(d) for a load distribution: scale its supports, footprint, placement and contact."""
-    push, p = drawn
-    scaled_p = PressureDistribution.point_supports(s * p.points, p.weights, depth=s * p.depth,
-                                                   width=s * p.width)
-    cy = float(push.limit_surface.centre[1])
-    contact = s * (np.asarray(push.contact) + cy)  # back to the footprint frame, scaled
-    centre = push.limit_surface.centre
-    scaled = PushConfiguration.from_pressure(
-        scaled_p, push.mu, s * (float(push.d_ro) - float(centre[0])),
-        s * (float(push.y_o) - float(centre[1])), contact=contact)
+    push, how = drawn
+    # a load concentrated at its centre of friction resists no torque: its stable set
+    # changes discontinuously with an offset of an ulp (both answers are right there)
+    assume(np.isfinite(push.limit_surface.gamma))
+    scaled_p = PressureDistribution.point_supports(
+        s * np.asarray(how["points"]), how["loads"], depth=s * how["depth"],
+        width=s * how["width"])
+    scaled = PushConfiguration.from_pressure(scaled_p, push.mu, s * how["d_centre"],
+                                             s * how["y_centre"],
+                                             contact=s * np.asarray(how["contact"]))
     got, sb = compute_curvature_bounds(push), compute_curvature_bounds(scaled)
     assert bool(got.feasible) == bool(sb.feasible)
     assert _same_k(s * sb.k_max, got.k_max) and _same_k(s * sb.k_min, got.k_min)
@@ -447,20 +443,6 @@ def test_twist_from_wrench_of_point_supports():
     assert np.isfinite(back).all(), back
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "a point contact of a large or a small object is reported infeasible under the exact "
-    "surface (the mechanics is scale-free): "
-    "compute_curvature_bounds(1.0, 357.0, y_o=-5.578125, depth=119.0, width=59.5, "
-    "contact=(-14.875, -14.875), limit_surface='exact') is 'infeasible', while the same "
-    "push at 1/119 the size (d_ro=3, y_o=-0.046875, depth=1, width=0.5, contact=-0.125) "
-    "gives single_curvature k = 0.0794363 (x 1/119 expected). The Husky box scaled by "
-    "~1000 (mu=0.5, point contact at 0.05 s) flips too; and small: compute_curvature_bounds("
-    "1.0, 0.0005, y_o=-0.00025, depth=0.00025, width=0.001, contact=(-0.000125, -0.000125), "
-    "limit_surface='exact') is 'infeasible' while x1000 (and x1e-80, rescaled) gives "
-    "single_curvature k = 1.78588. Likely: the golden-section search "
-    "for the thin set stops at an absolute 1e-14 rad bracket, while the end facet's slope "
-    "in psi grows like the length scale, so the pinned facet is only met to ~s * 1e-14 > "
-    "EXACT_SLACK"))
 @pytest.mark.parametrize("cfg, s", [
     (dict(mu=1.0, d_ro=3.0, y_o=-0.046875, depth=1.0, width=0.5, contact=(-0.125, -0.125)),
      119.0),
@@ -468,7 +450,9 @@ def test_twist_from_wrench_of_point_supports():
      1e-3),
 ])
 def test_point_contact_of_a_large_or_small_object(cfg, s):
-    """(d) for a point contact, beyond THIN_SCALES."""
+    """(d) for point contacts of a large and a small object: regressions (f39e9c5 searches
+    in psi = atan(k d_ro); before, both were 'infeasible' while the push at scale 1 sticks
+    at one curvature)."""
     b = batch([cfg])
     ref = exact_bounds(b)
     scaled = exact_bounds(b, d_ro=s * b["d_ro"], y_o=s * b["y_o"], depth=s * b["depth"],
