@@ -214,11 +214,6 @@ def check_bool(x: Any) -> None:
     assert np.asarray(x).dtype == bool
 
 
-def check_pair_finite(pair: Any) -> None:
-    for x in pair:
-        check_float(x)
-
-
 def check_pressure(p: Any) -> None:
     assert isinstance(p, PressureDistribution)
     _finite(p.points, "points")
@@ -525,10 +520,17 @@ def _fuzzed_params(name: str) -> list[str]:
     return [p for p in _params(API[name].call) if (name, p) not in UNVALIDATED and p not in skip]
 
 
+def _ndim(value: Any) -> int:
+    try:
+        return np.ndim(value)
+    except ValueError:  # ragged
+        return 1
+
+
 #: Argument combinations carved out of the main fuzz (defects with an xfail test below).
 CARVED = {
     # test_gamma_from_points_weights_of_more_dimensions
-    "gamma_from_points": lambda kw: np.ndim(kw.get("weights")) > 1,
+    "gamma_from_points": lambda kw: _ndim(kw.get("weights")) > 1,
     # test_twist_from_wrench_of_point_supports (tests/properties/test_exact_properties.py)
     "ExactLimitSurface.twist_from_wrench": lambda kw: kw.get("pressure") is LEGS,
 }
