@@ -1,0 +1,525 @@
+r"""The paper's stable-pushing NMPC (its Sec. IV), built with CasADi.
+
+The robot state is ``x = (x, y, theta, v, omega)`` in the world frame W, the input the
+accelerations ``u = (a, alpha)``; the model is the unicycle with integrators,
+discretised by one RK4 step of ``dt`` per stage (multiple shooting: every stage's state
+is a decision variable, tied to the last by an equality). The problem is
+
+.. math::
+
+    \min \sum_{t=0}^{N-1} q_v v_t^2 + q_\omega \omega_t^2
+    + q_{goal} \sqrt{\lVert p_o^N - p_{goal} \rVert^2 + \varepsilon^2}
+
+subject to ``v >= 0``, ``k_min v <= omega <= k_max v`` (the sticking constraint of a
+:class:`~motioncone.CurvatureBounds`, optionally shrunk by ``margin``), speed and
+acceleration limits (:class:`RobotLimits`) and, for every elliptical obstacle, the
+robot's disc and the object's disc outside the obstacle's ellipse grown by the disc's
+radius. ``p_o = p_r + R(theta) (d_ro, y_o)`` is the object's centre while the contact
+sticks. The smoothed norm (``eps = smoothing``) replaces the paper's Euclidean norm,
+whose gradient is undefined at the goal.
+
+CasADi is imported on first use (the ``plan`` extra):
+``pip install "motioncone[plan]"``.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .._checks import FloatArray, as_float_array
+from ..bounds import CurvatureBounds, compute_curvature_bounds
+from ..push import PushConfiguration
+
+__all__ = [
+    "EllipticalObstacle",
+    "MPCSolution",
+    "RobotLimits",
+    "StablePushingMPC",
+    "import_casadi",
+    "planning_bounds",
+]
+
+#: Number of state and input components.
+NX, NU = 5, 2
+#: Solvers the MPC can use: fatrop (structure-exploiting interior point) and IPOPT.
+SOLVERS = ("fatrop", "ipopt")
+
+
+def import_casadi() -> Any:
+    """CasADi, or one clear error naming the extra that installs it.
+
+    Returns
+    -------
+    module
+        The ``casadi`` module.
+
+    Raises
+    ------
+    ImportError
+        When CasADi is not installed.
+
+    Examples
+    --------
+    >>> ca = import_casadi()  # doctest: +SKIP
+    """
+    try:
+        import casadi
+    except ImportError as err:  # pragma: no cover - exercised where the extra is absent
+        raise ImportError(
+            "motioncone.planning's MPC needs CasADi: pip install \"motioncone[plan]\""
+        ) from err
+    return casadi
+
+
+@dataclass(frozen=True)
+class RobotLimits:
+    """Speed and acceleration limits of the robot (a Husky-sized base).
+
+    Parameters
+    ----------
+    v_max : float
+        Largest forward speed, m/s (default 0.5; ``v >= 0`` always).
+    omega_max : float
+        Largest yaw rate magnitude, rad/s (default 1.0).
+    a_max : float
+        Largest linear acceleration magnitude, m/s^2 (default 0.5).
+    alpha_max : float
+        Largest angular acceleration magnitude, rad/s^2 (default 1.0).
+
+    Examples
+    --------
+    >>> RobotLimits(v_max=0.3).v_max
+    0.3
+    """
+
+    v_max: float = 0.5
+    omega_max: float = 1.0
+    a_max: float = 0.5
+    alpha_max: float = 1.0
+
+    def __post_init__(self) -> None:
+        for name in ("v_max", "omega_max", "a_max", "alpha_max"):
+            value = as_float_array(name, getattr(self, name), lower=0.0, strict=True)
+            if value.ndim:
+                raise ValueError(f"{name} must be one number, got {getattr(self, name)!r}")
+            object.__setattr__(self, name, float(value))
+
+
+@dataclass(frozen=True)
+class EllipticalObstacle:
+    """An obstacle in W: an ellipse at ``(x, y)`` with semi-axes ``(a, b)``, turned by ``theta``.
+
+    Parameters
+    ----------
+    x, y : float
+        Centre in W, metres.
+    a, b : float
+        Semi-axes along the ellipse's own x and y, metres, > 0.
+    theta : float, optional
+        Orientation of the ellipse's x axis in W, radians (default 0).
+
+    Examples
+    --------
+    >>> bool(EllipticalObstacle(0.0, 1.0, 0.3, 0.2).contains(0.0, 1.1))
+    True
+    """
+
+    x: float
+    y: float
+    a: float
+    b: float
+    theta: float = 0.0
+
+    def __post_init__(self) -> None:
+        for name in ("x", "y", "a", "b", "theta"):
+            strict = name in ("a", "b")
+            value = as_float_array(name, getattr(self, name), lower=0.0 if strict else None,
+                                   strict=strict, meaning="metres" if name != "theta" else
+                                   "radians")
+            if value.ndim:
+                raise ValueError(f"{name} must be one number, got {getattr(self, name)!r}")
+            object.__setattr__(self, name, float(value))
+
+    def level(self, px: Any, py: Any, radius: float = 0.0) -> Any:
+        """``d^T R diag(1/(a+r)^2, 1/(b+r)^2) R^T d``: >= 1 outside the grown ellipse.
+
+        Works on floats, NumPy arrays and CasADi expressions alike.
+        """
+        c, s = np.cos(self.theta), np.sin(self.theta)
+        dx, dy = px - self.x, py - self.y
+        ex, ey = c * dx + s * dy, -s * dx + c * dy
+        return (ex / (self.a + radius)) ** 2 + (ey / (self.b + radius)) ** 2
+
+    def contains(self, px: ArrayLike, py: ArrayLike, radius: float = 0.0) -> Any:
+        """Whether points (or discs of ``radius``) overlap the ellipse."""
+        return np.asarray(self.level(np.asarray(px, float), np.asarray(py, float), radius)) < 1
+
+
+def planning_bounds(push: PushConfiguration) -> CurvatureBounds:
+    """The bounds a planner holds: under the exact limit surface when the contact is short.
+
+    With the default limit surface (``None``, the paper's ellipsoid) and a contact too
+    short for the closed form (regime ``"contact_limited"`` or ``"single_curvature"``),
+    the bounds are recomputed under the exact surface of the same uniform footprint
+    (``limit_surface="exact"``), which is where the ellipsoid errs; otherwise they are
+    the push's own bounds.
+
+    Parameters
+    ----------
+    push : PushConfiguration
+        One push (shape ``()``), with its footprint.
+
+    Returns
+    -------
+    CurvatureBounds
+        Scalar bounds.
+
+    Raises
+    ------
+    ValueError
+        For a batch, a push without footprint, or bounds where nothing sticks.
+
+    Examples
+    --------
+    >>> p = PushConfiguration(np.tan(np.radians(12)), 0.66, depth=0.32, width=0.48)
+    >>> round(float(planning_bounds(p).k_max), 4)
+    0.3221
+    """
+    if not isinstance(push, PushConfiguration):
+        raise ValueError(f"push must be a PushConfiguration, got {type(push).__name__}")
+    if push.shape != ():
+        raise ValueError(f"push must describe one configuration, got shape {push.shape}")
+    if not push.has_geometry:
+        raise ValueError("push needs its footprint (depth and width) for planning bounds")
+    b = compute_curvature_bounds(push)
+    if push.limit_surface is None and str(b.regime) in ("contact_limited", "single_curvature"):
+        b = compute_curvature_bounds(push.mu, **dict(push.geometry, limit_surface="exact"))
+    if not bool(b.feasible):
+        raise ValueError(f"push admits no sticking motion (bounds {b.k_min}, {b.k_max})")
+    return b
+
+
+@dataclass
+class MPCSolution:
+    """One solve of the MPC: the plan, what the solver said, and its warm start.
+
+    Parameters
+    ----------
+    states : numpy.ndarray, shape (N + 1, 5)
+        Planned ``(x, y, theta, v, omega)`` at every stage (W frame).
+    inputs : numpy.ndarray, shape (N, 2)
+        Planned ``(a, alpha)``.
+    success : bool
+        Whether the solver converged.
+    status : str
+        The solver's return status.
+    solve_time : float
+        Wall time of the solve, seconds.
+    warm : dict
+        Primal and dual values (``x``, ``lam_x``, ``lam_g``) for the next warm start.
+    """
+
+    states: FloatArray
+    inputs: FloatArray
+    success: bool
+    status: str
+    solve_time: float
+    warm: dict[str, FloatArray] = field(repr=False)
+
+    def shifted(self, by: float, dt: float) -> MPCSolution:
+        """The plan ``by`` seconds later: stages interpolated, the last one held."""
+        n = len(self.inputs)
+        t = np.arange(n + 1) * dt + by
+        grid = np.arange(n + 1) * dt
+        states = np.stack([np.interp(t, grid, s) for s in self.states.T], axis=1)
+        u_grid = np.arange(n) * dt
+        inputs = np.stack([np.interp(t[:-1], u_grid, u) for u in self.inputs.T], axis=1)
+        warm = dict(self.warm, x=_pack(states, inputs))
+        return MPCSolution(states, inputs, self.success, self.status, 0.0, warm)
+
+
+def _pack(states: FloatArray, inputs: FloatArray) -> FloatArray:
+    """The decision vector in stage order ``x0, u0, x1, u1, ..., xN``."""
+    parts = [np.r_[states[k], inputs[k]] for k in range(len(inputs))] + [states[-1]]
+    return np.concatenate(parts)
+
+
+def _unpack(w: FloatArray, n: int) -> tuple[FloatArray, FloatArray]:
+    """States (N + 1, 5) and inputs (N, 2) from the decision vector."""
+    stage = NX + NU
+    body = w[: n * stage].reshape(n, stage)
+    states = np.vstack([body[:, :NX], w[n * stage:][None, :]])
+    return states, body[:, NX:].copy()
+
+
+def _rk4(ca: Any, dt: float) -> Any:
+    """One RK4 step of the unicycle with integrators, as a CasADi function."""
+    x, u = ca.SX.sym("x", NX), ca.SX.sym("u", NU)
+
+    def f(s: Any) -> Any:
+        return ca.vertcat(s[3] * ca.cos(s[2]), s[3] * ca.sin(s[2]), s[4], u[0], u[1])
+
+    k1 = f(x)
+    k2 = f(x + 0.5 * dt * k1)
+    k3 = f(x + 0.5 * dt * k2)
+    k4 = f(x + dt * k3)
+    return ca.Function("step", [x, u], [x + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)])
+
+
+@dataclass(frozen=True)
+class _Problem:
+    """What the NLP is made of (the fields :class:`StablePushingMPC` validated)."""
+
+    horizon: int
+    dt: float
+    weights: tuple[float, float, float]  # q_goal, q_v, q_omega
+    k_range: tuple[float, float]  # the (shrunk) bounds the plan holds, +-inf for none
+    offset: tuple[float, float]  # (d_ro, y_o): the object's centre in R
+    obstacles: tuple[EllipticalObstacle, ...]
+    radii: tuple[float, float]  # robot disc, object disc
+    smoothing: float
+
+
+def _path(ca: Any, s: Any, prob: _Problem) -> tuple[list[Any], list[float]]:
+    """Path constraints ``g <= 0`` of one state: sticking, then obstacles."""
+    g: list[Any] = []
+    k_lo, k_hi = prob.k_range
+    if np.isfinite(k_lo):
+        g.append(k_lo * s[3] - s[4])
+    if np.isfinite(k_hi):
+        g.append(s[4] - k_hi * s[3])
+    po = _object_position(ca, s, prob.offset)
+    for obs in prob.obstacles:
+        g.append(1.0 - obs.level(s[0], s[1], prob.radii[0]))
+        g.append(1.0 - obs.level(po[0], po[1], prob.radii[1]))
+    return g, [0.0] * len(g)
+
+
+def _object_position(ca: Any, s: Any, offset: tuple[float, float]) -> Any:
+    """``p_r + R(theta) (d_ro, y_o)``."""
+    d, y = offset
+    c, sn = ca.cos(s[2]), ca.sin(s[2])
+    return ca.vertcat(s[0] + c * d - sn * y, s[1] + sn * d + c * y)
+
+
+def _build_nlp(ca: Any, prob: _Problem) -> tuple[dict[str, Any], dict[str, Any]]:
+    """The NLP in fatrop's stage order: per stage, dynamics, then (stage 0) x0, then path.
+
+    Returns the problem (``x``, ``p``, ``f``, ``g``) and its constraint data
+    (``lbg``, ``ubg``, ``equality``). The parameter is ``(x0, goal)``.
+    """
+    n = prob.horizon
+    step = _rk4(ca, prob.dt)
+    p = ca.SX.sym("p", NX + 2)
+    xs = [ca.SX.sym(f"x{k}", NX) for k in range(n + 1)]
+    us = [ca.SX.sym(f"u{k}", NU) for k in range(n)]
+    g: list[Any] = []
+    lbg: list[float] = []
+    ubg: list[float] = []
+    eq: list[bool] = []
+
+    def add(rows: list[Any], lo: list[float], hi: list[float], is_eq: bool) -> None:
+        g.extend(rows)
+        lbg.extend(lo)
+        ubg.extend(hi)
+        eq.extend([is_eq] * len(rows))
+
+    q_goal, q_v, q_w = prob.weights
+    cost = 0
+    for k in range(n + 1):
+        if k < n:
+            gap = xs[k + 1] - step(xs[k], us[k])
+            add([gap[i] for i in range(NX)], [0.0] * NX, [0.0] * NX, True)
+            cost += q_v * xs[k][3] ** 2 + q_w * xs[k][4] ** 2
+        if k == 0:
+            init = xs[0] - p[:NX]
+            add([init[i] for i in range(NX)], [0.0] * NX, [0.0] * NX, True)
+        else:  # the first state is measured: no path constraint on it
+            rows, hi = _path(ca, xs[k], prob)
+            add(rows, [-np.inf] * len(rows), hi, False)
+    err = _object_position(ca, xs[n], prob.offset) - p[NX:]
+    cost += q_goal * ca.sqrt(ca.sumsqr(err) + prob.smoothing**2)
+    w = ca.vertcat(*[v for k in range(n) for v in (xs[k], us[k])], xs[n])
+    return (dict(x=w, p=p, f=cost, g=ca.vertcat(*g)),
+            dict(lbg=np.array(lbg), ubg=np.array(ubg), equality=eq))
+
+
+class StablePushingMPC:
+    """The paper's stable-pushing NMPC: push the object's centre to a goal, sticking.
+
+    Parameters
+    ----------
+    push : PushConfiguration
+        One push (shape ``()``) with its footprint: ``d_ro`` and ``y_o`` place the
+        object, and, unless ``bounds`` is given, :func:`planning_bounds` gives the
+        sticking constraint.
+    bounds : CurvatureBounds, optional
+        Scalar bounds to hold instead (e.g. robust bounds' ``k_min``/``k_max``).
+    horizon : int, optional
+        Number of stages ``N`` (default 20, the paper's).
+    dt : float, optional
+        Stage length, seconds (default 0.1, the paper's).
+    q_goal, q_v, q_omega : float, optional
+        Terminal and stage weights (default 1, 0.1, 0.1, the paper's).
+    limits : RobotLimits, optional
+        Speed and acceleration limits (default :class:`RobotLimits`).
+    obstacles : sequence of EllipticalObstacle, optional
+        Known obstacles in W.
+    robot_radius, object_radius : float, optional
+        Radii of the discs bounding robot and object, metres (default 0.59, half the
+        Husky's 0.97 x 0.67 diagonal, and half the footprint's diagonal).
+    margin : float, optional
+        Fraction of the bounds' half-width given up on each side
+        (:meth:`CurvatureBounds.shrunk`), in ``[0, 1)``; default 0.
+    sticking : bool, optional
+        Hold the sticking constraint (default True; False is the paper's ablation).
+    smoothing : float, optional
+        ``eps`` of the terminal cost ``sqrt(|e|^2 + eps^2)``, metres, > 0 (default 0.01).
+    solver : {"fatrop", "ipopt"}, optional
+        The NLP solver (default ``"fatrop"``).
+
+    Raises
+    ------
+    ValueError
+        For a parameter out of range (the message names it).
+    ImportError
+        When CasADi (the ``plan`` extra) is missing.
+
+    Examples
+    --------
+    >>> mpc = StablePushingMPC(PushConfiguration(0.2126, 0.66, depth=0.32, width=0.48))
+    >>> sol = mpc.solve([0, 0, 0, 0, 0], goal=[3.0, 0.0])  # doctest: +SKIP
+    >>> bool(sol.success), bool(sol.states[-1, 3] > 0)  # doctest: +SKIP
+    (True, True)
+    """
+
+    def __init__(
+        self, push: PushConfiguration, *, bounds: CurvatureBounds | None = None,
+        horizon: int = 20, dt: float = 0.1, q_goal: float = 1.0, q_v: float = 0.1,
+        q_omega: float = 0.1, limits: RobotLimits | None = None,
+        obstacles: tuple[EllipticalObstacle, ...] | list[EllipticalObstacle] = (),
+        robot_radius: float = 0.59, object_radius: float | None = None,
+        margin: float = 0.0, sticking: bool = True, smoothing: float = 0.01,
+        solver: str = "fatrop",
+    ) -> None:
+        self.bounds = planning_bounds(push) if bounds is None else bounds
+        if not isinstance(self.bounds, CurvatureBounds) or self.bounds.shape != ():
+            raise ValueError(f"bounds must be scalar CurvatureBounds, got {bounds!r}")
+        if not isinstance(horizon, int | np.integer) or horizon < 1:
+            raise ValueError(f"horizon must be a positive integer, got {horizon!r}")
+        if solver not in SOLVERS:
+            raise ValueError(f"solver must be one of {SOLVERS}, got {solver!r}")
+        nums = {name: _positive(name, value, strict) for name, value, strict in (
+            ("dt", dt, True), ("q_goal", q_goal, False), ("q_v", q_v, False),
+            ("q_omega", q_omega, False), ("robot_radius", robot_radius, False),
+            ("smoothing", smoothing, True))}
+        if object_radius is None:
+            object_radius = 0.5 * float(np.hypot(push.depth, push.width))
+        obj_r = _positive("object_radius", object_radius, False)
+        obstacles = tuple(obstacles)
+        for obs in obstacles:
+            if not isinstance(obs, EllipticalObstacle):
+                raise ValueError(f"obstacles must be EllipticalObstacle, got {obs!r}")
+        k_lo, k_hi = (float(k) for k in self.bounds.shrunk(margin))
+        self.margin, self.sticking, self.solver_name = float(margin), bool(sticking), solver
+        self.limits = RobotLimits() if limits is None else limits
+        self.problem = _Problem(
+            int(horizon), nums["dt"], (nums["q_goal"], nums["q_v"], nums["q_omega"]),
+            (k_lo, k_hi) if sticking else (-np.inf, np.inf),
+            (float(push.d_ro), float(push.y_o)), obstacles, (nums["robot_radius"], obj_r),
+            nums["smoothing"])
+        self._solver, self._data = _make_solver(self.problem, solver)
+        self._lbx, self._ubx = _box(self.problem.horizon, self.limits)
+
+    def object_position(self, state: ArrayLike) -> FloatArray:
+        """The object's centre in W of robot states ``(..., >= 3)`` while it sticks."""
+        s = np.asarray(state, dtype=float)
+        d, y = self.problem.offset
+        c, sn = np.cos(s[..., 2]), np.sin(s[..., 2])
+        return np.stack([s[..., 0] + c * d - sn * y, s[..., 1] + sn * d + c * y], -1)
+
+    def solve(self, state: ArrayLike, goal: ArrayLike,
+              warm: MPCSolution | None = None) -> MPCSolution:
+        """Plan from a robot state towards an object goal.
+
+        Parameters
+        ----------
+        state : array_like, shape (5,)
+            ``(x, y, theta, v, omega)`` now, in W.
+        goal : array_like, shape (2,)
+            The object's goal in W, metres.
+        warm : MPCSolution, optional
+            A previous solution (shifted, :meth:`MPCSolution.shifted`) to start from;
+            default: rest at the current state.
+
+        Returns
+        -------
+        MPCSolution
+            The plan; ``success`` False when the solver did not converge.
+        """
+        x0 = as_float_array("state", state, meaning="(x, y, theta, v, omega)")
+        g = as_float_array("goal", goal, meaning="object goal in W, metres")
+        if x0.shape != (NX,) or g.shape != (2,):
+            raise ValueError(f"state must have shape (5,) and goal (2,), got {x0.shape}, "
+                             f"{g.shape}")
+        n = self.problem.horizon
+        args = dict(p=np.r_[x0, g], lbx=self._lbx, ubx=self._ubx, lbg=self._data["lbg"],
+                    ubg=self._data["ubg"])
+        if warm is None:
+            rest = np.tile(np.r_[x0[:3], 0.0, 0.0], (n + 1, 1))
+            args["x0"] = _pack(rest, np.zeros((n, NU)))
+        else:
+            args.update(x0=warm.warm["x"], lam_x0=warm.warm["lam_x"],
+                        lam_g0=warm.warm["lam_g"])
+        start = time.perf_counter()
+        out = self._solver(**args)
+        elapsed = time.perf_counter() - start
+        stats = self._solver.stats()
+        w = np.asarray(out["x"], dtype=float).ravel()
+        states, inputs = _unpack(w, n)
+        ok = bool(stats.get("success", False)) and bool(np.all(np.isfinite(w)))
+        warm_out = {k: np.asarray(out[k], dtype=float).ravel() for k in ("lam_x", "lam_g")}
+        return MPCSolution(states, inputs, ok, str(stats.get("return_status", "")), elapsed,
+                           dict(warm_out, x=w))
+
+
+def _positive(name: str, value: Any, strict: bool) -> float:
+    """One finite number >= 0 (> 0 when ``strict``)."""
+    arr = as_float_array(name, value, lower=0.0, strict=strict)
+    if arr.ndim:
+        raise ValueError(f"{name} must be one number, got {value!r}")
+    return float(arr)
+
+
+def _make_solver(prob: _Problem, solver: str) -> tuple[Any, dict[str, Any]]:
+    """The CasADi solver of the problem and its constraint data."""
+    ca = import_casadi()
+    nlp, data = _build_nlp(ca, prob)
+    if solver == "fatrop":
+        opts: dict[str, Any] = dict(structure_detection="auto", equality=data["equality"],
+                                    expand=True, print_time=False,
+                                    fatrop=dict(print_level=0, max_iter=200))
+    else:
+        opts = dict(expand=True, print_time=False,
+                    ipopt=dict(print_level=0, sb="yes", max_iter=200))
+    return ca.nlpsol("stable_pushing_mpc", solver, nlp, opts), data
+
+
+def _box(n: int, limits: RobotLimits) -> tuple[FloatArray, FloatArray]:
+    """Simple bounds on the decision vector: ``0 <= v <= v_max``, rates and accelerations."""
+    stage = NX + NU
+    lo = np.full(n * stage + NX, -np.inf)
+    hi = np.full(n * stage + NX, np.inf)
+    for k in range(n + 1):
+        o = k * stage
+        lo[o + 3], hi[o + 3] = 0.0, limits.v_max
+        lo[o + 4], hi[o + 4] = -limits.omega_max, limits.omega_max
+        if k < n:
+            lo[o + 5], hi[o + 5] = -limits.a_max, limits.a_max
+            lo[o + 6], hi[o + 6] = -limits.alpha_max, limits.alpha_max
+    return lo, hi
