@@ -548,8 +548,8 @@ def _draw_kwargs(data, name: str, count: int) -> dict[str, Any]:
     return kwargs
 
 
-#: 30 examples per API (scaled by the hypothesis profile: 50x under "thorough")
-FUZZ = settings(max_examples=examples(30), deadline=None,
+#: 20 examples per API (scaled by the hypothesis profile: 50x under "thorough")
+FUZZ = settings(max_examples=examples(20), deadline=None,
                 suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 
 

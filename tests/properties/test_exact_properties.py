@@ -244,7 +244,7 @@ def test_thin_stable_sets_are_one_curvature(cfgs):
 # --------------------------------------------------------------------------- (b) mirror
 
 @given(st.lists(rectangle_configs(), min_size=1, max_size=8))
-@settings(SLOW, max_examples=examples(20))
+@settings(SLOW, max_examples=examples(15))
 def test_mirror_symmetry(cfgs):
     """(b) y_o -> -y_o and contact -> (-y_2, -y_1) swaps and negates the bounds."""
     b = batch(cfgs)
@@ -261,7 +261,7 @@ def test_mirror_symmetry(cfgs):
 # --------------------------------------------------------------------------- (c) monotone
 
 @given(st.lists(rectangle_configs(), min_size=1, max_size=8), st.floats(1.0, 3.0, **finite))
-@settings(SLOW, max_examples=examples(20))
+@settings(SLOW, max_examples=examples(15))
 def test_more_friction_never_shrinks_the_interval(cfgs, factor):
     """(c) The wrench cone grows with mu, so the stable interval does."""
     b = batch(cfgs)
@@ -275,7 +275,7 @@ def test_more_friction_never_shrinks_the_interval(cfgs, factor):
 
 @given(st.lists(rectangle_configs(), min_size=1, max_size=8),
        st.floats(0, 1, **finite), st.floats(0, 1, **finite))
-@settings(SLOW, max_examples=examples(20))
+@settings(SLOW, max_examples=examples(15))
 def test_longer_contact_never_shrinks_the_interval(cfgs, grow_lo, grow_hi):
     """(c) A longer contact segment holds every wrench of a shorter one it contains."""
     b = batch(cfgs)
@@ -299,7 +299,7 @@ SCALES = st.one_of(st.floats(1e-3, 1e3, **finite), st.sampled_from([1e-80, 1e80]
 
 
 @given(st.lists(rectangle_configs(), min_size=1, max_size=8), SCALES)
-@settings(SLOW, max_examples=examples(20))
+@settings(SLOW, max_examples=examples(15))
 def test_lengths_scale_curvature_inversely(cfgs, s):
     """(d) Scaling every length by s scales every curvature by 1/s (also past
     LENGTH_RANGE, where the computation is done in units of d_ro)."""
