@@ -127,3 +127,38 @@ def test_closed_loop_delivers_a_reachable_goal_without_sliding(mpc):
     assert row["success"] and row["time"] < 8.0
     assert row["max_slide"] < 1e-9 and row["max_k_ratio"] <= 1.0 + 1e-6
     assert row["failures"] == 0
+
+
+def test_reactive_baseline_pushes_straight_and_repositions_when_the_box_is_lost():
+    from motioncone.planning import ReactivePushController, push_metrics
+    goals = np.array([[0.0, 1.0]])
+    ctrl = ReactivePushController(goals, d_ro=0.66, bumper_half_width=0.335,
+                                  start=(-2.0, 1.0, 0.0))
+    tr = simulate_push(PUSH, v=np.zeros(1), duration=8.0, dt=0.05, controller=ctrl)
+    (row,) = push_metrics(tr, goals, start=(-2.0, 1.0, 0.0), records=ctrl.records)
+    assert row["success"] and ctrl.contacts_lost == [0]
+    # a box off the bumper's end starts a reposition: back off first
+    lost = ReactivePushController([2.0, 0.0], d_ro=0.66, bumper_half_width=0.335)
+    v, _ = lost(0.0, np.zeros((1, 3)), np.array([[0.66, 0.5, 0.0]]))
+    assert lost.contacts_lost == [1]
+    v, _ = lost(0.05, np.zeros((1, 3)), np.array([[0.66, 0.5, 0.0]]))
+    assert v[0] < 0
+
+
+def test_task_frame_round_trip():
+    from motioncone.planning import to_task_frame
+    start = np.array([1.0, -2.0, 0.7])
+    p = to_task_frame(start, np.array([[0.3, 0.4, 0.1], [0.0, 0.0, 0.0]]))
+    np.testing.assert_allclose(p[1], start)
+    np.testing.assert_allclose(np.hypot(*(p[0, :2] - start[:2])), 0.5)
+
+
+def test_bench_plan_runs(casadi):
+    import subprocess
+    import sys
+    from pathlib import Path
+    script = Path(__file__).resolve().parents[1] / "benchmarks" / "bench_plan.py"
+    res = subprocess.run([sys.executable, str(script), "--steps", "3"], capture_output=True,
+                         text=True, timeout=300)
+    assert res.returncode == 0, res.stderr
+    assert "fatrop, smoothed norm, warm" in res.stdout

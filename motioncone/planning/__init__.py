@@ -11,6 +11,8 @@
 
 from __future__ import annotations
 
+from motioncone.planning.baseline import ReactivePushController
+from motioncone.planning.closed_loop import MPCController, PlanRecord, push_metrics, to_task_frame
 from motioncone.planning.mpc import (
     EllipticalObstacle,
     MPCSolution,
@@ -22,9 +24,14 @@ from motioncone.planning.mpc import (
 
 __all__ = [
     "EllipticalObstacle",
+    "MPCController",
     "MPCSolution",
+    "PlanRecord",
+    "ReactivePushController",
     "RobotLimits",
     "StablePushingMPC",
     "import_casadi",
     "planning_bounds",
+    "push_metrics",
+    "to_task_frame",
 ]

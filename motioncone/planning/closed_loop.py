@@ -196,7 +196,8 @@ def push_metrics(traj: PushTrajectory, goals: ArrayLike, *, start: ArrayLike = (
         Where the simulator's robot started, in the task frame.
     bounds : CurvatureBounds, optional
         The true bounds: the sticking violation and ``|k| / bound`` of the commands
-        the robot actually drove are measured against them.
+        the robot actually drove while the box touched the bumper are measured
+        against them.
     tolerance : float, optional
         Delivery distance, metres (default 0.1).
     records : list, optional
@@ -231,7 +232,8 @@ def push_metrics(traj: PushTrajectory, goals: ArrayLike, *, start: ArrayLike = (
             failures=int(rec.failures) if rec is not None else 0,
             solve_time_median=float(np.median(rec.solve_times))
             if rec is not None and rec.solve_times else float("nan"))
-        row.update(_sticking_violation(v[i], w[i], bounds))
+        touching = traj.mode[i] != MODES.index("separated")
+        row.update(_sticking_violation(v[i][touching], w[i][touching], bounds))
         out.append(row)
     return out
 
@@ -260,5 +262,5 @@ def _sticking_violation(v: FloatArray, w: FloatArray,
         k = np.where(moving, w / np.where(moving, v, 1.0), 0.0)
         ratio = np.where(k > 0, k / hi if hi > 0 else np.inf,
                          np.where(k < 0, k / lo if lo < 0 else np.inf, 0.0))
-    return dict(max_violation=float(np.nan_to_num(viol).max(initial=0.0)),
+    return dict(max_violation=max(0.0, float(np.nan_to_num(viol).max(initial=0.0))),
                 max_k_ratio=float(ratio.max(initial=0.0)))

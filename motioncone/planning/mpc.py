@@ -379,7 +379,8 @@ class StablePushingMPC:
     sticking : bool, optional
         Hold the sticking constraint (default True; False is the paper's ablation).
     smoothing : float, optional
-        ``eps`` of the terminal cost ``sqrt(|e|^2 + eps^2)``, metres, > 0 (default 0.01).
+        ``eps`` of the terminal cost ``sqrt(|e|^2 + eps^2)``, metres, >= 0 (default
+        0.01; 0 is the paper's plain norm, whose gradient is undefined at the goal).
     solver : {"fatrop", "ipopt"}, optional
         The NLP solver (default ``"fatrop"``).
 
@@ -417,7 +418,7 @@ class StablePushingMPC:
         nums = {name: _positive(name, value, strict) for name, value, strict in (
             ("dt", dt, True), ("q_goal", q_goal, False), ("q_v", q_v, False),
             ("q_omega", q_omega, False), ("robot_radius", robot_radius, False),
-            ("smoothing", smoothing, True))}
+            ("smoothing", smoothing, False))}
         if object_radius is None:
             object_radius = 0.5 * float(np.hypot(push.depth, push.width))
         obj_r = _positive("object_radius", object_radius, False)
