@@ -50,7 +50,7 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy.optimize import brentq
+from scipy.optimize import brentq, linprog
 
 from ._checks import FloatArray, as_float_array, scalar_or_array
 from .bounds import LIMITS, CurvatureBounds, regime_codes
@@ -198,9 +198,12 @@ def _simplex(
         if not rising.any():  # pragma: no cover - the loads form a bounded set
             raise RuntimeError("the worst-load linear program is unbounded")
         ratio = np.where(rising, np.maximum(x_b, 0.0) / np.where(rising, u, 1.0), np.inf)
-        basis[int(np.argmin(ratio))] = j
-    else:  # pragma: no cover
-        raise RuntimeError("the worst-load simplex did not converge")
+        ties = np.nonzero(ratio <= ratio.min() * (1 + 1e-12) + 1e-300)[0]
+        # Bland: of the tied rows, the one whose basic variable has the smallest index
+        basis[int(ties[np.argmin(np.asarray(basis)[ties])])] = j
+    else:  # pragma: no cover - Bland's rule does not cycle; rounding might
+        res = linprog(cost, A_eq=a, b_eq=b, bounds=(0, None), method="highs")
+        return float(res.fun), np.asarray(res.x)
     x = np.zeros(len(cost))
     x[basis] = np.maximum(x_b, 0.0)
     return float(cost @ x), x
@@ -273,17 +276,25 @@ def _zoomed(cfg: _Config, s: FloatArray, load: FloatArray, spacing: float) -> Fl
 
 
 def _root(h: Any, inner: float, outer: float, side: float) -> tuple[float, float]:
-    """A bracket ``(inner, outer)`` about :data:`PSI_XTOL` wide: ``h(inner) >= 0 > h(outer)``."""
+    """A bracket ``(inner, outer)`` about :data:`PSI_XTOL` wide: ``h(inner) >= 0 > h(outer)``.
+
+    ``h(inner) >= 0`` on entry. Margins within rounding of 0 may have either sign, so the
+    outer end first steps outwards (doubling steps) until it slides.
+    """
+    step = side * 4 * PSI_XTOL
+    while h(outer) >= 0:
+        outer = float(np.clip(outer + step, -np.pi / 2, np.pi / 2))
+        step *= 2.0
     root = brentq(h, inner, outer, xtol=PSI_XTOL, rtol=4 * np.finfo(float).eps)
     step = side * 4 * PSI_XTOL
     if h(root) >= 0:
         inner, outer = root, root + step
-        while h(outer) >= 0:  # pragma: no cover - brentq stops within PSI_XTOL
+        while h(outer) >= 0:
             outer += step
             step *= 2.0
     else:
         inner, outer = root - step, root
-        while h(inner) < 0:  # pragma: no cover
+        while h(inner) < 0:
             inner -= step
             step *= 2.0
     return inner, outer
