@@ -509,14 +509,32 @@ def _chunked(
 
 # --------------------------------------------------------------- the exact limit surface
 
-#: Command angles ``psi = atan(k)`` of the first scan of the exact-surface search.
+#: Command angles ``psi = atan(k d_ro)`` of the scan of the fallback search (used where
+#: the ellipsoid gives no bracket: see :func:`_exact_chunk`).
 EXACT_GRID = 65
 #: Slack, relative to the force scale ``mu_g N``, within which a wrench-cone facet counts
 #: as satisfied when the stable set has no interior (point contacts, ``mu == 0``).
 EXACT_SLACK = 1e-12
-#: Configurations per chunk on the exact-limit-surface path (each is evaluated at a few
-#: hundred command angles).
-EXACT_CHUNK = 512
+#: Configurations per chunk on the exact-limit-surface path (each is evaluated at about
+#: twenty command angles, a few hundred where the fallback search runs).
+EXACT_CHUNK = 4096
+#: Width, in ``psi = atan(k d_ro)`` (radians), of the final bracket of each bound; the
+#: bound returned is the bracket's stable end (and one ulp inwards).
+EXACT_PSI_TOL = 1e-13
+#: The same for the one curvature of a thin stable set (a root of the pinned facet, which
+#: must vanish there to within :data:`EXACT_SLACK`: a bracket this narrow leaves it about
+#: 1e-15 times its slope in ``psi``).
+EXACT_PIN_TOL = 1e-15
+#: The search for an exact bound starts from the ellipsoid's, this fraction of the
+#: ellipsoid's half-interval (in ``psi``) inside and outside it: the two surfaces' bounds
+#: differ by about 10 % (``docs/limit_surfaces.md``); a miss only widens the bracket.
+EXACT_BRACKET = 0.15
+#: Smallest half-interval, in ``psi`` (radians), that :data:`EXACT_BRACKET` scales (the
+#: ellipsoid's interval may be a single curvature where the exact one is not).
+EXACT_MIN_SPAN = 0.02
+#: Steps of the bracketing root search at most (it needs about eight from the
+#: ellipsoid's bracket; a step that fails to halve the bracket is followed by a bisection).
+EXACT_ROOT_STEPS = 100
 
 
 def _exact_margin(
@@ -611,10 +629,190 @@ def _angle_to_curvature(psi: FloatArray, toward: FloatArray, d: FloatArray) -> F
     return np.where(inward, np.nextafter(k, toward), k)
 
 
-def _exact_chunk(
+class _ExactCase:
+    """Flattened configurations of one chunk and the exact surface: the facet margin.
+
+    ``facets`` are :func:`~motioncone.wrench_cone.face_facets` with the contact-end rows
+    divided by ``rho`` (N m -> N), so every facet value is relative to ``mu_g N``.
+    """
+
+    def __init__(self, cols: list[FloatArray], surface: ExactLimitSurface) -> None:
+        mu, d, y, dep, y1, y2, *sides = cols
+        self.mu, self.d, self.y, self.dep, self.y1, self.y2 = mu, d, y, dep, y1, y2
+        self.surface = surface
+        self.sides = (sides[0], sides[1]) if surface.pressure is None else None
+        rho = np.broadcast_to(np.asarray(surface.mean_radius if self.sides is None else
+                                         mean_radius_of_half_sides(*self.sides)), d.shape)
+        # a load concentrated at the centre of friction has mean radius 0: the half-depth
+        # then turns the contact-end rows into newtons
+        self.rho = np.where(rho > 0, rho, 0.5 * dep)
+        facets = face_facets(mu, 0.5 * dep, y1, y2)
+        facets[:, 2:] /= self.rho[:, None, None]
+        self.facets = facets
+
+    def values(self, psi: FloatArray, rows: NDArray[np.intp]) -> FloatArray:
+        """Facet values (k, 5) -- the four facets and ``f_x`` -- at angles ``psi`` (k,)."""
+        d = self.d[rows]
+        t = robot_twist(np.cos(psi), np.sin(psi) / d, d, self.y[rows])
+        sides = None if self.sides is None else (self.sides[0][rows], self.sides[1][rows])
+        w = self.surface.unit_wrench(t, sides)
+        g = np.einsum("kfi,ki->kf", self.facets[rows], w)
+        return np.concatenate([g, w[:, :1]], axis=1)
+
+    def margin(self, psi: FloatArray, rows: NDArray[np.intp]) -> FloatArray:
+        """Smallest facet value: >= 0 iff the contact sticks at ``psi``."""
+        return self.values(psi, rows).min(axis=1)
+
+
+def _ellipsoid_guess(case: _ExactCase) -> tuple[FloatArray, FloatArray, NDArray[np.bool_],
+                                                  FloatArray]:
+    """The ellipsoid's bounds in ``psi``, whether it has any, and its point-contact angle.
+
+    The ellipsoid of the same ``rho``; the last is the angle of its contact-end plane
+    ``q = -y_1 / c`` (a point contact's one curvature).
+    """
+    cut = face_motion_cone_cut(case.mu, case.d, case.dep, case.rho, case.y1, case.y2)
+
+    def psi(q: FloatArray) -> FloatArray:  # k d_ro = q d_ro / (1 + y_o q), v >= 0
+        return np.clip(np.arctan2(q * case.d, 1.0 + case.y * q), -np.pi / 2, np.pi / 2)
+
+    return psi(cut.q_lo), psi(cut.q_hi), cut.q_lo <= cut.q_hi, psi(-case.y1 / cut.end_scale)
+
+
+def _bracket_root(fun: Any, inner: FloatArray, outer: FloatArray, f_in: FloatArray,
+                  f_out: FloatArray, tol: float = EXACT_PSI_TOL) -> tuple[FloatArray, FloatArray]:
+    """Roots of ``fun(x, idx)`` (elements ``idx``) in brackets ``f(inner) >= 0 > f(outer)``.
+
+    Chandrupatla's method (inverse quadratic interpolation where the three points allow
+    it, else bisection; steps no smaller than a tenth of the target), vectorised over
+    the elements whose bracket is still wider than ``tol`` (only those are evaluated).
+    Returns the final ``(inner, outer)``: ``inner`` keeps ``f >= 0``.
+    """
+    a, b, fa, fb = inner.copy(), outer.copy(), f_in.copy(), f_out.copy()  # a: the latest
+    c, fc = b.copy(), fb.copy()
+    t = np.full(a.shape, 0.5)
+    live = np.flatnonzero(np.abs(b - a) > tol)
+    for _ in range(EXACT_ROOT_STEPS if live.size else 0):
+        a_, b_, c_, fa_, fb_, fc_ = a[live], b[live], c[live], fa[live], fb[live], fc[live]
+        x = a_ + t[live] * (b_ - a_)
+        fx = fun(x, live)
+        same = (fx >= 0) == (fa_ >= 0)
+        c_, fc_ = np.where(same, a_, b_), np.where(same, fa_, fb_)
+        b_, fb_ = np.where(same, b_, a_), np.where(same, fb_, fa_)
+        a_, fa_ = x, fx
+        a[live], b[live], c[live], fa[live], fb[live], fc[live] = a_, b_, c_, fa_, fb_, fc_
+        width = np.abs(b_ - a_)
+        keep = width > tol
+        live, a_, b_, c_, fa_, fb_, fc_, width = (v[keep] for v in (live, a_, b_, c_, fa_, fb_,
+                                                                   fc_, width))
+        if not live.size:
+            break
+        with np.errstate(invalid="ignore", divide="ignore"):
+            xi = (a_ - b_) / (c_ - b_)
+            phi = (fa_ - fb_) / (fc_ - fb_)
+            iqi = (phi * phi < xi) & ((1.0 - phi) ** 2 < 1.0 - xi)
+            step = (fa_ / (fb_ - fa_) * fc_ / (fb_ - fc_)
+                    + (c_ - a_) / (b_ - a_) * fa_ / (fc_ - fa_) * fb_ / (fc_ - fb_))
+        lim = np.minimum(0.1 * tol / width, 0.5)
+        t[live] = np.clip(np.where(iqi, step, 0.5), lim, 1.0 - lim)
+    a_stable = fa >= 0
+    return np.where(a_stable, a, b), np.where(a_stable, b, a)
+
+
+def _exact_fast(case: _ExactCase, rows: NDArray[np.intp], lo_e: FloatArray,
+                hi_e: FloatArray) -> tuple[Any, ...]:
+    """Bounds of configurations ``rows`` (with an interior), from the ellipsoid's bounds.
+
+    The margin at the middle ``c`` of the ellipsoid's interval, and on each side at its
+    bound -+ :data:`EXACT_BRACKET` of its half-width and at the turn in place, in one
+    evaluation; the first unstable one of ``c``, inside, outside, the end and the point
+    before it bracket the edge, which :func:`_bracket_root` locates. Returns the edges in
+    ``psi``, whether each side is bounded, the facet that bounds it, ``c``, and which
+    rows had a stable middle (the others need the fallback search).
+    """
+    lo_e, hi_e = lo_e[rows], hi_e[rows]
+    c = 0.5 * (lo_e + hi_e)
+    half = np.maximum(0.5 * (hi_e - lo_e), EXACT_MIN_SPAN)
+    end = np.pi / 2
+    hi_pts = [np.clip(hi_e + s * EXACT_BRACKET * half, c, end) for s in (-1.0, 1.0)]
+    lo_pts = [np.clip(lo_e - s * EXACT_BRACKET * half, -end, c) for s in (-1.0, 1.0)]
+    pts = np.stack([c, *hi_pts, np.full_like(c, end), *lo_pts, np.full_like(c, -end)], axis=1)
+    h = case.margin(pts.ravel(), np.repeat(rows, 7)).reshape(-1, 7)
+    ok = h[:, 0] > 1e3 * EXACT_SLACK  # a stable middle with room: else the fallback
+    seq = np.stack([pts[:, [0, 1, 2, 3]], pts[:, [0, 4, 5, 6]]], axis=1)  # (k, side, 4)
+    h_seq = np.stack([h[:, [0, 1, 2, 3]], h[:, [0, 4, 5, 6]]], axis=1)
+    unstable = h_seq < 0
+    bounded = unstable.any(axis=2)
+    j = np.where(bounded, np.argmax(unstable, axis=2), 3)
+    take = np.take_along_axis
+    outer = take(seq, j[..., None], axis=2)[..., 0]
+    inner = take(seq, np.maximum(j - 1, 0)[..., None], axis=2)[..., 0]
+    f_out = take(h_seq, j[..., None], axis=2)[..., 0]
+    f_in = take(h_seq, np.maximum(j - 1, 0)[..., None], axis=2)[..., 0]
+    run = bounded & ok[:, None]
+    side_rows = np.broadcast_to(rows[:, None], run.shape)[run]
+    edges = outer.copy()  # an unbounded side: the turn in place
+    which = np.zeros(run.shape, dtype=np.intp)
+    if side_rows.size:
+        root_in, root_out = _bracket_root(lambda x, i: case.margin(x, side_rows[i]),
+                                          inner[run], outer[run], f_in[run], f_out[run])
+        edges[run] = root_in
+        which[run] = np.argmin(case.values(root_out, side_rows), axis=1)
+    return edges, bounded, which, c, ok
+
+
+def _exact_thin(case: _ExactCase, rows: NDArray[np.intp],
+                psi_end: FloatArray) -> tuple[FloatArray, NDArray[np.bool_], NDArray[np.bool_]]:
+    """The one curvature of point contacts and ``mu == 0`` (rows), pinned by an equality.
+
+    ``mu == 0``: ``f_y = 0``, which a pure push (``psi = 0``) meets exactly. A point
+    contact: the root of its contact-end facet, bracketed around the ellipsoid's angle
+    ``psi_end`` (or towards the turns in place). Returns the angle, whether the other
+    facets hold there within :data:`EXACT_SLACK`, and which rows found a bracket.
+    """
+    psi = np.zeros(rows.size)
+    found = np.ones(rows.size, dtype=bool)
+    point = np.flatnonzero(case.mu[rows] != 0)  # mu == 0 rows keep psi = 0
+    if point.size:
+        pr = rows[point]
+        p = psi_end[pr]
+        step = EXACT_BRACKET * np.maximum(np.abs(p), 10 * EXACT_MIN_SPAN)
+        pts = np.stack([np.full_like(p, -np.pi / 2), np.clip(p - step, -np.pi / 2, np.pi / 2),
+                        np.clip(p + step, -np.pi / 2, np.pi / 2), np.full_like(p, np.pi / 2)],
+                       axis=1)
+        g = case.values(pts.ravel(), np.repeat(pr, 4))[:, 3].reshape(-1, 4)
+        change = np.signbit(g[:, :-1]) != np.signbit(g[:, 1:])
+        pair = np.argmax(change[:, [1, 0, 2]], axis=1)  # around p first
+        j = np.array([1, 0, 2])[pair]
+        found[point] = change.any(axis=1)
+        i = np.arange(p.size)
+        orient = np.where(g[i, j] >= 0, 1.0, -1.0)  # the pinned facet, positive at pts[j]
+
+        def pinned(x: FloatArray, idx: NDArray[np.intp]) -> FloatArray:
+            return orient[idx] * case.values(x, pr[idx])[:, 3]
+
+        ends = _bracket_root(pinned, pts[i, j], pts[i, j + 1], np.abs(g[i, j]),
+                             -np.abs(g[i, j + 1]), EXACT_PIN_TOL)
+        g_ends = [np.abs(pinned(x, i)) for x in ends]
+        root_in = np.where(g_ends[0] <= g_ends[1], ends[0], ends[1])
+        psi[point] = root_in
+    g = case.values(psi, rows)
+    pin_end, pin_fric = case.y1[rows] == case.y2[rows], case.mu[rows] == 0
+    g[:, 2] = np.where(pin_end, -np.abs(g[:, 3]), g[:, 2])
+    g[:, 3] = np.where(pin_end, g[:, 2], g[:, 3])
+    g[:, 0] = np.where(pin_fric, -np.abs(g[:, 1]), g[:, 0])
+    g[:, 1] = np.where(pin_fric, g[:, 0], g[:, 1])
+    return psi, g.min(axis=1) >= -EXACT_SLACK, found
+
+
+def _exact_scan(
     cfg: list[FloatArray], surface: ExactLimitSurface
 ) -> tuple[NDArray[Any], ...]:
-    """Bounds and limit codes of flattened configurations under an exact surface."""
+    """The fallback search: a scan of :data:`EXACT_GRID` angles, golden section, bisection.
+
+    Bounds and limit codes of flattened configurations, for those the ellipsoid gives no
+    bracket (it has no interval, or the exact surface is unstable at its middle).
+    """
     mu, d, y, dep, y1, y2, *sides = (np.asarray(x, float)[:, None] for x in cfg)
     a = 0.5 * dep
     half_sides = (sides[0], sides[1]) if surface.pressure is None else None
@@ -648,6 +846,52 @@ def _exact_chunk(
     nan = np.full_like(k_lo, np.nan)
     return (np.where(feasible, k_lo, nan), np.where(feasible, k_hi, nan), feasible,
             lims[:, 0], lims[:, 1])
+
+
+def _exact_chunk(
+    cfg: list[FloatArray], surface: ExactLimitSurface
+) -> tuple[NDArray[Any], ...]:
+    """Bounds and limit codes of flattened configurations under an exact surface.
+
+    Root finding from the ellipsoid's bounds (:func:`_exact_fast`), a root of the pinned
+    facet where the stable set is thin (:func:`_exact_thin`), and the scan
+    (:func:`_exact_scan`) for the rows neither brackets.
+    """
+    cols = [np.asarray(x, float) for x in cfg]
+    case = _ExactCase(cols, surface)
+    m = case.d.size
+    lo_e, hi_e, has_e, psi_end = _ellipsoid_guess(case)
+    thin = (case.y1 == case.y2) | (case.mu == 0)
+    psi_lo, psi_hi, toward = np.full(m, np.nan), np.full(m, np.nan), np.zeros(m)
+    feasible, done = np.zeros(m, dtype=bool), np.zeros(m, dtype=bool)
+    lims = np.full((m, 2), _NONE, dtype=np.int8)
+    rows = np.flatnonzero(~thin & has_e)
+    if rows.size:
+        edges, bounded, which, c, ok = _exact_fast(case, rows, lo_e, hi_e)
+        code = np.array([_FRICTION, _FRICTION, _END, _END, _FRICTION], dtype=np.int8)
+        r = rows[ok]
+        psi_lo[r], psi_hi[r], toward[r] = edges[ok, 1], edges[ok, 0], c[ok]
+        lims[r] = np.where(bounded[ok], code[which[ok]], _NONE)[:, ::-1]
+        feasible[r] = done[r] = True
+    rows = np.flatnonzero(thin)
+    if rows.size:
+        psi, stick, found = _exact_thin(case, rows, psi_end)
+        r = rows[found]
+        psi_lo[r] = psi_hi[r] = toward[r] = psi[found]
+        feasible[r], done[r] = stick[found], True
+        lims[r] = np.where(case.y1[r] == case.y2[r], _END, _FRICTION)[:, None]
+    d = case.d
+    k_lo = _angle_to_curvature(psi_lo, np.tan(toward) / d, d)
+    k_hi = _angle_to_curvature(psi_hi, np.tan(toward) / d, d)
+    lims[~feasible] = _NONE
+    nan = np.full(m, np.nan)
+    out = [np.where(feasible, k_lo, nan), np.where(feasible, k_hi, nan), feasible,
+           lims[:, 0], lims[:, 1]]
+    rest = np.flatnonzero(~done)
+    if rest.size:
+        for o, v in zip(out, _exact_scan([x[rest] for x in cfg], surface), strict=True):
+            o[rest] = v
+    return tuple(out)
 
 
 def _exact_bounds(

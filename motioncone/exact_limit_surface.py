@@ -46,27 +46,37 @@ __all__ = [
     "rectangle_wrench_from_twist",
 ]
 
-def _asinh_ratio(p: FloatArray, q: FloatArray) -> FloatArray:
-    """``p^2 asinh(q/|p|)`` with its limit 0 at ``p == 0``."""
-    with np.errstate(divide="ignore", invalid="ignore"):
-        out = p * p * np.arcsinh(q / np.abs(p))
-    return np.where(p == 0, 0.0, out)
+#: Signs of the four corners ``(x_0, x_1) x (y_0, y_1)`` in a rectangle's integral of an
+#: antiderivative: ``F(x1, y1) - F(x0, y1) - F(x1, y0) + F(x0, y0)``.
+_CORNER_SIGNS = np.array([[1.0, -1.0], [-1.0, 1.0]])
 
 
 def _rect_integrals(
     x0: FloatArray, x1: FloatArray, y0: FloatArray, y1: FloatArray
 ) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """``∫ s_x/|s|``, ``∫ s_y/|s|`` and ``∫ |s|`` over the rectangle [x0,x1] x [y0,y1]."""
+    """``∫ s_x/|s|``, ``∫ s_y/|s|`` and ``∫ |s|`` over the rectangle [x0,x1] x [y0,y1].
 
-    def corner(x: FloatArray, y: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
-        r = np.sqrt(x * x + y * y)
-        hx = 0.5 * (y * r + _asinh_ratio(x, y))
-        hy = 0.5 * (x * r + _asinh_ratio(y, x))
-        g = (2.0 * x * y * r + x * _asinh_ratio(x, y) + y * _asinh_ratio(y, x)) / 6.0
-        return hx, hy, g
-
-    c11, c01, c10, c00 = corner(x1, y1), corner(x0, y1), corner(x1, y0), corner(x0, y0)
-    return tuple(c11[i] - c01[i] - c10[i] + c00[i] for i in range(3))  # type: ignore[return-value]
+    The antiderivatives at the four corners at once (arrays of shape (..., 2, 2), one
+    transcendental call per kind): with ``A(p, q) = p^2 asinh(q/|p|)`` (0 at ``p == 0``),
+    ``h_x = (y r + A(x, y)) / 2``, ``h_y = (x r + A(y, x)) / 2`` and
+    ``g = (2 x y r + x A(x, y) + y A(y, x)) / 6``.
+    """
+    x = np.stack(np.broadcast_arrays(x0, x1), axis=-1)[..., :, None]  # (..., 2, 1)
+    y = np.stack(np.broadcast_arrays(y0, y1), axis=-1)[..., None, :]  # (..., 1, 2)
+    x2, y2 = x * x, y * y
+    r = np.sqrt(x2 + y2)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        axy = x2 * np.arcsinh(y / np.abs(x))
+        ayx = y2 * np.arcsinh(x / np.abs(y))
+    axy = np.where(x == 0, 0.0, axy)
+    ayx = np.where(y == 0, 0.0, ayx)
+    yr = y * r
+    hx = yr + axy
+    hy = x * r + ayx
+    g = 2.0 * x * yr + x * axy + y * ayx
+    total = np.stack([hx, hy, g], axis=-3)  # (..., 3, 2, 2)
+    ix, iy, i1 = np.einsum("...kij,ij->k...", total, _CORNER_SIGNS)
+    return 0.5 * ix, 0.5 * iy, i1 / 6.0
 
 
 def rectangle_wrench_from_twist(
@@ -113,9 +123,13 @@ def rectangle_wrench_from_twist(
 
 
 _NEAR = 4.0  # rotation centres within this many (a + b) of the centre use the closed form
-_GL_X, _GL_W = np.polynomial.legendre.leggauss(12)
-_GL_UNIT = np.stack(np.meshgrid(_GL_X, _GL_X, indexing="ij"), -1).reshape(-1, 2)
-_GL_WEIGHT = (np.outer(_GL_W, _GL_W) / 4.0).ravel()
+#: Gauss-Legendre points per side of the far-field rule: beyond ``_NEAR (a + b)`` the
+#: integrand's nearest complex singularity leaves a Bernstein ellipse of parameter >= 8,
+#: and 10 points reach rounding (measured: 1e-15 against 30 points at the switch, for
+#: boxes up to 20:1; 12 points changed nothing, 8 left 4e-15).
+_GL_POINTS = 10
+_GL_X, _GL_W = np.polynomial.legendre.leggauss(_GL_POINTS)
+_GL_W2 = _GL_W / 2.0  # weights of the mean over [-1, 1]
 
 
 def _rectangle_wrench(t: FloatArray, a: FloatArray, b: FloatArray) -> FloatArray:
@@ -123,35 +137,54 @@ def _rectangle_wrench(t: FloatArray, a: FloatArray, b: FloatArray) -> FloatArray
 
     Closed form about a near rotation centre (where the integrand is singular on or
     close to the rectangle); for a far one the closed form cancels catastrophically, but
-    the integrand is analytic on the rectangle and a 12 x 12 Gauss-Legendre rule is
-    exact to rounding (its error decays like ``(2 _NEAR)^-24``).
+    the integrand is analytic on the rectangle and a tensor Gauss-Legendre rule is exact
+    to rounding (:data:`_GL_POINTS`). Each branch is evaluated on its own twists only.
     """
-    vx, vy, om = t[..., 0], t[..., 1], t[..., 2]
-    size = a + b
-    near = np.abs(om) * _NEAR * size > np.hypot(vx, vy)
-    out = np.empty(np.broadcast_shapes(vx.shape, np.shape(size)) + (3,))
-    if np.any(near):
-        with np.errstate(divide="ignore", invalid="ignore"):
-            cx = np.where(near, -vy / om, 0.0)
-            cy = np.where(near, vx / om, 0.0)
-            sigma = np.sign(om)
-            ix, iy, i1 = _rect_integrals(-a - cx, a - cx, -b - cy, b - cy)
-        area = 4.0 * a * b
-        out[..., 0] = -sigma * iy / area
-        out[..., 1] = sigma * ix / area
-        out[..., 2] = sigma * (i1 + cx * ix + cy * iy) / area
-    if not np.all(near):
-        a_, b_ = np.asarray(a)[..., None], np.asarray(b)[..., None]
-        pts_x, pts_y = a_ * _GL_UNIT[:, 0], b_ * _GL_UNIT[:, 1]
-        ux = vx[..., None] - om[..., None] * pts_y
-        uy = vy[..., None] + om[..., None] * pts_x
-        speed = np.hypot(ux, uy)
-        ux, uy = ux / speed, uy / speed
-        far = np.stack(
-            [ux @ _GL_WEIGHT, uy @ _GL_WEIGHT, (pts_x * uy - pts_y * ux) @ _GL_WEIGHT], axis=-1
-        )
-        out = np.where(near[..., None], out, far) if np.any(near) else far
-    return out
+    shape = np.broadcast_shapes(t.shape[:-1], np.shape(a), np.shape(b))
+    t = np.broadcast_to(t, (*shape, 3)).reshape(-1, 3)
+    a_ = np.broadcast_to(a, shape).reshape(-1)
+    b_ = np.broadcast_to(b, shape).reshape(-1)
+    vx, vy, om = t[:, 0], t[:, 1], t[:, 2]
+    near = np.abs(om) * _NEAR * (a_ + b_) > np.hypot(vx, vy)
+    out = np.empty((len(near), 3))
+    if near.all():
+        out[:] = _near_wrench(vx, vy, om, a_, b_)
+    elif not near.any():
+        out[:] = _far_wrench(vx, vy, om, a_, b_)
+    else:
+        i, j = np.flatnonzero(near), np.flatnonzero(~near)
+        out[i] = _near_wrench(vx[i], vy[i], om[i], a_[i], b_[i])
+        out[j] = _far_wrench(vx[j], vy[j], om[j], a_[j], b_[j])
+    return out.reshape(*shape, 3)
+
+
+def _near_wrench(vx: FloatArray, vy: FloatArray, om: FloatArray, a: FloatArray,
+                 b: FloatArray) -> FloatArray:
+    """The closed form about the rotation centre ``c = (-v_y, v_x) / omega`` (flat arrays)."""
+    cx, cy = -vy / om, vx / om
+    ix, iy, i1 = _rect_integrals(-a - cx, a - cx, -b - cy, b - cy)
+    scale = np.sign(om) / (4.0 * a * b)
+    return np.stack([-iy * scale, ix * scale, (i1 + cx * ix + cy * iy) * scale], axis=-1)
+
+
+def _far_wrench(vx: FloatArray, vy: FloatArray, om: FloatArray, a: FloatArray,
+                b: FloatArray) -> FloatArray:
+    """The tensor Gauss-Legendre rule (flat arrays).
+
+    At the nodes ``(x_i, y_j)`` the velocity is ``(A_j, B_i) = (v_x - omega y_j, v_y +
+    omega x_i)``: one inverse speed per node, then weighted sums along each axis.
+    """
+    px, py = a[:, None] * _GL_X, b[:, None] * _GL_X  # (k, n)
+    va = vx[:, None] - om[:, None] * py  # A_j
+    vb = vy[:, None] + om[:, None] * px  # B_i
+    inv = 1.0 / np.sqrt(vb[:, :, None] ** 2 + va[:, None, :] ** 2)  # (k, i, j)
+    along_i = inv @ _GL_W2  # sum over j: (k, i)
+    along_j = _GL_W2 @ inv  # sum over i: (k, j)
+    wb, wa = vb * along_i, va * along_j
+    fx = wa @ _GL_W2
+    fy = wb @ _GL_W2
+    tau = (px * wb) @ _GL_W2 - (py * wa) @ _GL_W2
+    return np.stack([fx, fy, tau], axis=-1)
 
 
 def _points_wrench(t: FloatArray, pts: FloatArray, wts: FloatArray) -> FloatArray:
