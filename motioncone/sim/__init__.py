@@ -14,7 +14,14 @@ The package reads in three layers:
   function per mode family (stick, slide, pivot, pivot-slide, separation) and the total
   choice among them;
 * :mod:`~motioncone.sim.integrator`: :func:`simulate_push`, :class:`PushTrajectory`,
-  :func:`slide_after_arc` and :func:`pursuit_controller`.
+  :func:`slide_after_arc` and :func:`pursuit_controller`;
+* :mod:`~motioncone.sim.state`: :class:`SimState`, what a simulation starts from and
+  ends in (world poses, the pushed face, contact, mode, time), and
+  :class:`SimulationError`;
+* :mod:`~motioncone.sim.controller`: the closed-loop protocol (a control period with
+  a zero-order hold, the state given, a stop), :class:`Command`;
+* :mod:`~motioncone.sim.body`: :class:`RobotBody`, the robot's footprint behind the
+  bumper, which the box does not pass through.
 
 Everything is batched: a batch of configurations advances in lockstep, with no Python
 loop over configurations (one loop over time steps).
@@ -22,7 +29,20 @@ loop over configurations (one loop over time steps).
 
 from __future__ import annotations
 
+from .body import RobotBody
+from .controller import Command
 from .integrator import PushTrajectory, pursuit_controller, simulate_push, slide_after_arc
 from .modes import MODES
+from .state import SimState, SimulationError
 
-__all__ = ["MODES", "PushTrajectory", "pursuit_controller", "simulate_push", "slide_after_arc"]
+__all__ = [
+    "MODES",
+    "Command",
+    "PushTrajectory",
+    "RobotBody",
+    "SimState",
+    "SimulationError",
+    "pursuit_controller",
+    "simulate_push",
+    "slide_after_arc",
+]

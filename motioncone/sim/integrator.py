@@ -17,9 +17,8 @@ mode switches.
 from __future__ import annotations
 
 import warnings
-from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, NamedTuple
+from typing import Any, NamedTuple, cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -29,9 +28,35 @@ from ..exact_limit_surface import ExactLimitSurface
 from ..limit_surface import gamma_rectangle
 from ..motion_cone import robot_twist
 from ..push import LimitSurfaceLike, PushConfiguration, as_push, resolve_limit_surface
-from .contact_geometry import FLUSH_YAW, PushGeometry, contact_of, rotate, se2_displacement
+from .body import BoxExtent, RobotBody, overlaps
+from .contact_geometry import (
+    FLUSH_YAW,
+    Contact,
+    PushGeometry,
+    contact_of,
+    rotate,
+    se2_displacement,
+)
+from .controller import (
+    AnyController,
+    Controller,
+    LegacyController,
+    control_instants,
+    is_legacy,
+    parse_command,
+    steps_per_call,
+)
 from .mode_solvers import ExactModeSolver, LinearModeSolver
-from .modes import MODES, SEPARATED, select_mode
+from .modes import MODES, SEPARATED, STICK, select_mode
+from .state import (
+    QUARTER_TURN,
+    UNKNOWN,
+    SimState,
+    SimulationError,
+    check_face,
+    compose,
+    relative_pose,
+)
 
 __all__ = [
     "MAX_STEP_TRAVEL",
@@ -39,6 +64,8 @@ __all__ = [
     "MAX_SUBSTEPS",
     "STEP_ROUNDING",
     "PushTrajectory",
+    "SimState",
+    "SimulationError",
     "pursuit_controller",
     "simulate_push",
     "slide_after_arc",
@@ -55,8 +82,6 @@ MAX_SUBSTEPS = 1000
 #: of steps (the rounding of ``duration / dt``); otherwise the last step is shortened.
 STEP_ROUNDING = 1e-9
 
-Controller = Callable[[float, FloatArray, FloatArray], tuple[ArrayLike, ArrayLike]]
-
 
 @dataclass(frozen=True)
 class PushTrajectory:
@@ -65,7 +90,8 @@ class PushTrajectory:
     Parameters
     ----------
     t : numpy.ndarray, shape (T,)
-        Times, seconds; ``t[-1]`` is the duration.
+        Times, seconds, from the start's time; ``t[-1]`` is where the simulation
+        ended (the start's time plus ``duration``, or the controller's stop).
     object_R : numpy.ndarray, shape (..., T, 3)
         Object pose relative to the robot: centre of friction ``(x, y)`` in R
         and relative yaw.
@@ -79,6 +105,24 @@ class PushTrajectory:
         How far the chosen mode is from consistent (largest over the step's
         substeps; at most :data:`~motioncone.sim.modes.MODE_TOL` unless no mode
         was consistent, see :func:`~motioncone.sim.modes.select_mode`).
+    contact : numpy.ndarray of int, shape (..., T)
+        Touching points of the face on the bumper at each state (2, 1 or 0):
+        where it drops to 0 contact is lost, where it rises again re-made.
+    command : numpy.ndarray, shape (..., T - 1, 2)
+        The command ``(v, omega)`` held over each step.
+    blocked : numpy.ndarray of bool, shape (..., T - 1)
+        Steps undone because they would have carried the box into the robot's
+        body (``simulate_push(body=...)``).
+    final_state : SimState
+        The state at ``t[-1]``: the start of the next piece.
+    stopped : bool
+        Whether the controller stopped the simulation (before ``duration``).
+
+    Notes
+    -----
+    ``object_W`` is the pose of the box frame B (:mod:`motioncone.sim.state`),
+    ``object_R`` that of the pushed face's frame O in R: the two agree for
+    face 0.
     """
 
     t: FloatArray
@@ -87,6 +131,11 @@ class PushTrajectory:
     object_W: FloatArray
     mode: NDArray[np.int8]
     violation: FloatArray
+    contact: NDArray[np.intp]
+    command: FloatArray
+    blocked: NDArray[np.bool_]
+    final_state: SimState
+    stopped: bool
 
     @property
     def slid_distance(self) -> FloatArray:
@@ -110,13 +159,17 @@ class _Plant(NamedTuple):
     v: FloatArray  # (B,) the constant commands (or the batch shape for a controller)
     omega: FloatArray
     shape: tuple[int, ...]  # the broadcast shape of the batch
+    box: BoxExtent  # the box rectangle in O, for the robot's body
 
     def take(self, rows: NDArray[np.intp]) -> tuple[PushGeometry, FloatArray, Any]:
         return self.geometry.take(rows), self.mu[rows], self.solver.take(rows)
 
 
-def _time_grid(duration: Any, dt: Any) -> FloatArray:
-    """Times of the recorded states: steps of ``dt``, the last shortened to end on ``duration``."""
+def _time_grid(duration: Any, dt: Any, t0: float) -> tuple[FloatArray, float]:
+    """Times of the recorded states from ``t0``, and the step.
+
+    Steps of ``dt``, the last shortened to end on ``t0 + duration``.
+    """
     values = []
     for name, value in (("duration", duration), ("dt", dt)):
         arr = as_float_array(name, value, lower=0.0, strict=True, meaning="seconds")
@@ -127,9 +180,9 @@ def _time_grid(duration: Any, dt: Any) -> FloatArray:
     if step > dur:
         raise ValueError(f"dt must not exceed duration = {dur!r}, got {step!r}")
     n_steps = max(1, int(np.ceil(dur / step - STEP_ROUNDING)))
-    t = np.arange(n_steps + 1, dtype=np.float64) * step
-    t[-1] = dur
-    return t
+    t = t0 + np.arange(n_steps + 1, dtype=np.float64) * step
+    t[-1] = t0 + dur
+    return t, step
 
 
 def _bumper_R(fields: dict[str, Any], face: tuple[FloatArray, FloatArray]) -> FloatArray:
@@ -147,7 +200,8 @@ def _bumper_R(fields: dict[str, Any], face: tuple[FloatArray, FloatArray]) -> Fl
     return np.stack(np.broadcast_arrays(lo, hi), axis=-1)
 
 
-def _plant(fields: dict[str, Any], gap: FloatArray, commands: dict[str, FloatArray]) -> _Plant:
+def _plant(fields: dict[str, Any], gap: FloatArray, commands: dict[str, FloatArray],
+           start_shape: tuple[int, ...]) -> _Plant:
     """Broadcast and flatten a validated push into the arrays the integrator steps."""
     dep, wid = fields["depth"], fields["width"]
     if dep is None:
@@ -157,14 +211,17 @@ def _plant(fields: dict[str, Any], gap: FloatArray, commands: dict[str, FloatArr
         face_lo, face_hi = surface.face_O
         face = (np.asarray(face_lo, dtype=float), np.asarray(face_hi, dtype=float))
         gam = np.asarray(surface.gamma, dtype=float)
+        box_depth = np.asarray(surface.footprint[0], dtype=float)
     else:
         face = (-0.5 * wid, 0.5 * wid)
+        box_depth = dep
         gam = (gamma_rectangle(dep, wid) if isinstance(surface, ExactLimitSurface)
                else np.asarray(surface.gamma, dtype=float))
     bumper = _bumper_R(fields, face)
     named = dict(mu=fields["mu"], d_ro=fields["d_ro"], y_o=fields["y_o"], depth=dep,
                  width=wid, contact=fields["contact"][..., 0], bumper=bumper[..., 0],
-                 limit_surface=gam, gap=gap, **commands)
+                 limit_surface=gam, gap=gap, box_depth=box_depth,
+                 start=np.zeros(start_shape), **commands)
     shape = broadcast_named(**named)
     flat = {k: np.broadcast_to(v, shape).ravel().astype(float) for k, v in named.items()}
     half_depth = 0.5 * flat["depth"]
@@ -183,7 +240,9 @@ def _plant(fields: dict[str, Any], gap: FloatArray, commands: dict[str, FloatArr
     else:
         solver = LinearModeSolver(gamma2)
     start = np.stack([flat["d_ro"] + flat["gap"], flat["y_o"], np.zeros_like(half_depth)], -1)
-    return _Plant(geometry, flat["mu"], solver, start, flat["v"], flat["omega"], shape)
+    box = BoxExtent(-half_depth, flat["box_depth"] - half_depth, face_lo, face_hi,
+                    geometry.bumper_x)
+    return _Plant(geometry, flat["mu"], solver, start, flat["v"], flat["omega"], shape, box)
 
 
 def _move_robot(rob_W: FloatArray, v: FloatArray, omega: FloatArray, h: FloatArray) -> FloatArray:
@@ -227,9 +286,11 @@ def _substep(rel: FloatArray, remaining: FloatArray, shortest: FloatArray,
 
 
 def _step(plant: _Plant, obj_R: FloatArray, rob_W: FloatArray, v: FloatArray,
-          omega: FloatArray, h: float) -> tuple[FloatArray, FloatArray, NDArray[np.int8],
-                                                FloatArray]:
+          omega: FloatArray, h: float, contact: Contact) -> tuple[
+              FloatArray, FloatArray, NDArray[np.int8], FloatArray]:
     """Advance every configuration by ``h``, in substeps where the motion is fast.
+
+    ``contact`` is the contact at the start (the first substep's).
 
     Returns the new relative and robot poses, the mode at the start of the step and
     the largest violation of the chosen modes over its substeps.
@@ -249,7 +310,8 @@ def _step(plant: _Plant, obj_R: FloatArray, rob_W: FloatArray, v: FloatArray,
         t_R = robot_twist(v[rows], omega[rows], pose[:, 0], pose[:, 1])  # at O, R axes
         tx, ty = rotate(-pose[:, 2], t_R[:, 0], t_R[:, 1])
         t_rob = np.stack([tx, ty, t_R[:, 2]], -1)
-        mode_now, rel, viol = select_mode(solver, t_rob, contact_of(pose, geo), mu)
+        con = contact if first else contact_of(pose, geo)
+        mode_now, rel, viol = select_mode(solver, t_rob, con, mu)
         if first:
             mode, violation = mode_now, viol
         violation[rows] = np.maximum(violation[rows], viol)
@@ -259,7 +321,7 @@ def _step(plant: _Plant, obj_R: FloatArray, rob_W: FloatArray, v: FloatArray,
                 f"simulate_push: a step of {h!r} s needed more than MAX_SUBSTEPS = "
                 f"{MAX_SUBSTEPS} substeps (relative yaw rate {np.abs(rel[:, 2]).max():.3g} "
                 "rad/s); the motion within it is not resolved: reduce dt or the commands",
-                RuntimeWarning, stacklevel=4)
+                RuntimeWarning, stacklevel=6)
         obj_R[rows] = _move_object(pose, rel, dt_sub, mode_now, geo)
         rob_W[rows] = _move_robot(rob_W[rows], v[rows], omega[rows], dt_sub)
         remaining[rows] -= dt_sub
@@ -283,7 +345,10 @@ def simulate_push(
     duration: float,
     dt: float = 0.01,
     gap: ArrayLike = 0.0,
-    controller: Controller | None = None,
+    controller: AnyController | None = None,
+    start: SimState | None = None,
+    control_period: float | None = None,
+    body: RobotBody | None = None,
 ) -> PushTrajectory:
     """Simulate a robot pushing a box with commands ``(v, omega)``.
 
@@ -309,35 +374,56 @@ def simulate_push(
         ``depth x width``, its pushed face is ``face_O``). Exact surfaces solve each
         mode by root finding (much slower: see ``docs/simulator.md``).
     bumper : array_like, shape (..., 2), optional
-        The bumper's extent ``(y_lo, y_hi)`` in R, metres.
+        The bumper's extent ``(y_lo, y_hi)`` in R, metres (a push description's
+        ``bumper``, e.g. from :meth:`~motioncone.PushConfiguration.from_bumper`).
     v, omega : array_like, optional
         Robot forward speed (m/s) and yaw rate (rad/s), held for the push
         (default 0); with a ``controller`` they only set the batch shape.
     duration : float
-        Seconds, > 0; the last step is shortened to end on it.
+        Seconds to simulate, > 0, from the start's time; the last step is
+        shortened to end on it.
     dt : float, optional
         Step, seconds (default 0.01); split into substeps where the relative
         motion is fast (:data:`MAX_STEP_YAW`, :data:`MAX_STEP_TRAVEL`).
     gap : array_like, optional
-        Initial gap between the face and the bumper, metres, >= 0 (default 0):
-        the object starts ``gap`` ahead of where it would touch, and the robot
-        drives into it.
+        Initial gap between the face and the bumper, metres, >= 0 (default 0),
+        of the default start: the object starts ``gap`` ahead of where it would
+        touch, and the robot drives into it.
     controller : callable, optional
-        Closed-loop commands: ``controller(t, robot_W, object_W) -> (v, omega)``
-        called every step with the batch's poses (arrays of shape (B, 3)) and
-        returning arrays of shape (B,) (held over the step).
+        Closed-loop commands, ``controller(state) -> (v, omega)`` or ``(v, omega,
+        stop)`` with ``state`` a :class:`SimState` of the batch's shape, called at
+        the control instants (:mod:`motioncone.sim.controller`); the old form
+        ``controller(t, robot_W, object_W)`` (flat (B, 3) poses) is accepted.
+    start : SimState, optional
+        Where to start (default: the robot at the origin facing +x, the box on
+        its bumper, ``gap`` ahead; :meth:`SimState.flush`,
+        :meth:`SimState.against`, or a trajectory's ``final_state``). Its shape
+        broadcasts with the push's.
+    control_period : float, optional
+        Seconds between controller calls, a whole number of steps (default: every
+        step); the command is held in between.
+    body : RobotBody, optional
+        The robot's body behind the bumper (default none): a step that would carry
+        the box into it is undone and the state says ``blocked``.
 
     Returns
     -------
     PushTrajectory
-        Poses and modes at every step, batched over the broadcast parameters.
+        Poses, modes and contact at every step, batched over the broadcast
+        parameters, up to ``duration`` or the controller's stop; its
+        ``final_state`` starts the next piece.
 
     Raises
     ------
     ValueError
-        For a ``duration`` or ``dt`` that is not one positive finite number,
-        ``dt > duration``, non-finite commands, a negative ``gap``, a missing
-        footprint, any invalid geometry, or a limit surface that does not fit it.
+        For a ``duration``, ``dt`` or ``control_period`` that is not one positive
+        finite number, ``dt > duration``, a period that is not a whole number of
+        steps, non-finite commands, a negative ``gap`` or one given with
+        ``start``, a missing footprint, any invalid geometry, or a limit surface
+        that does not fit it.
+    SimulationError
+        When the controller or a step fails: it says at which time, and holds
+        the trajectory up to there and the state it failed in.
 
     Examples
     --------
@@ -345,52 +431,214 @@ def simulate_push(
     ...                    v=0.1, omega=0.1 * 0.3, duration=4.0)
     >>> bool(tr.slid_distance < 1e-12), str(tr.mode_names[0])
     (True, 'stick')
+
+    Two pieces give the trajectory of one call:
+
+    >>> one = simulate_push(0.2, 0.66, depth=0.32, width=0.48, v=0.1, omega=0.05,
+    ...                     duration=2.0)
+    >>> first = simulate_push(0.2, 0.66, depth=0.32, width=0.48, v=0.1, omega=0.05,
+    ...                       duration=1.0)
+    >>> second = simulate_push(0.2, 0.66, depth=0.32, width=0.48, v=0.1, omega=0.05,
+    ...                        duration=1.0, start=first.final_state)
+    >>> bool(np.allclose(second.object_W[-1], one.object_W[-1], atol=1e-12))
+    True
     """
-    t = _time_grid(duration, dt)
+    t0 = 0.0 if start is None else _check_start(start, gap)
+    t, step = _time_grid(duration, dt, t0)
     commands = dict(v=as_float_array("v", v, meaning="forward speed, m/s"),
                     omega=as_float_array("omega", omega, meaning="yaw rate, rad/s"))
     gap_ = as_float_array("gap", gap, lower=0.0, meaning="metres")
     if controller is not None and not callable(controller):
         raise ValueError(f"controller must be callable, got {controller!r}")
+    if body is not None and not isinstance(body, RobotBody):
+        raise ValueError(f"body must be a RobotBody, got {body!r}")
     fields, _ = as_push(mu, d_ro, y_o=y_o, depth=depth, width=width, contact=contact,
                         limit_surface=limit_surface, bumper=bumper)
-    plant = _plant(fields, gap_, commands)
-    n_cfg, n_steps = len(plant.mu), len(t) - 1
-    obj = np.zeros((n_cfg, n_steps + 1, 3))
-    rob = np.zeros((n_cfg, n_steps + 1, 3))
-    modes = np.zeros((n_cfg, n_steps), dtype=np.int8)
-    violation = np.zeros((n_cfg, n_steps))
-    obj_R, rob_W = plant.start_R.copy(), np.zeros((n_cfg, 3))
-    obj[:, 0] = obj_R
-    v_, w_ = plant.v, plant.omega
-    for k in range(n_steps):
-        if controller is not None:
-            v_, w_ = _command(controller, t[k], rob_W, obj_R, n_cfg)
-        obj_R, rob_W, modes[:, k], violation[:, k] = _step(plant, obj_R, rob_W, v_, w_,
-                                                           t[k + 1] - t[k])
-        obj[:, k + 1], rob[:, k + 1] = obj_R, rob_W
-    ox, oy = rotate(rob[..., 2], obj[..., 0], obj[..., 1])
-    obj_w = np.stack([rob[..., 0] + ox, rob[..., 1] + oy, rob[..., 2] + obj[..., 2]], -1)
+    plant = _plant(fields, gap_, commands, () if start is None else start.shape)
+    run = _Run(plant, t, step, start, controller, body, steps_per_call(control_period, step))
+    run.advance()
+    return run.trajectory()
+
+
+def _check_start(start: Any, gap: ArrayLike) -> float:
+    """The start's time; a start must be a SimState, and ``gap`` belongs to it."""
+    if not isinstance(start, SimState):
+        raise ValueError(f"start must be a SimState, got {type(start).__name__}")
+    if np.any(np.asarray(gap) != 0.0):
+        raise ValueError(f"gap must be 0 with a start state (give it to SimState.flush or "
+                         f"SimState.against), got gap={gap!r}")
+    check_face(start.face)
+    for name in ("robot_W", "object_W"):
+        pose = as_float_array(f"start.{name}", getattr(start, name), meaning="pose")
+        if pose.shape[-1:] != (3,):
+            raise ValueError(f"start.{name} must have shape (..., 3), got {pose.shape}")
+    return float(as_float_array("start.t", start.t, meaning="seconds"))
+
+
+class _Run:
+    """One simulation: the loop over steps, the record, the controller's schedule."""
+
+    def __init__(self, plant: _Plant, t: FloatArray, dt: float, start: SimState | None,
+                 controller: AnyController | None, body: RobotBody | None, every: int) -> None:
+        self.plant, self.t, self.dt, self.body, self.controller = plant, t, dt, body, controller
+        n, n_steps = len(plant.mu), len(t) - 1
+        self.obj = np.zeros((n, n_steps + 1, 3))
+        self.rob = np.zeros((n, n_steps + 1, 3))
+        self.mode = np.zeros((n, n_steps), dtype=np.int8)
+        self.violation = np.zeros((n, n_steps))
+        self.contact = np.full((n, n_steps + 1), UNKNOWN, dtype=np.intp)
+        self.command = np.zeros((n, n_steps, 2))
+        self.blocked = np.zeros((n, n_steps), dtype=bool)
+        self.obj[:, 0], self.rob[:, 0], self.face, cmd, self.start_mode = _initial(plant, start)
+        self.legacy = controller is not None and is_legacy(controller)
+        self.calls: np.ndarray | None = None
+        if controller is None:
+            cmd = np.stack([plant.v, plant.omega], -1)
+        else:
+            first = bool(np.isnan(cmd).any())
+            self.calls = control_instants(float(t[0]), dt, n_steps, every, first)
+        self.cmd = np.where(np.isnan(cmd), 0.0, cmd)
+        self.steps, self.stopped = 0, False
+        self.touching: np.ndarray | None = None
+        self.lost, self.made, self.was_blocked = (np.zeros(n, dtype=bool) for _ in range(3))
+
+    def advance(self) -> None:
+        """Step until the duration or the controller's stop; a failure says when."""
+        for k in range(len(self.t) - 1):
+            try:
+                if not self._one_step(k):
+                    return
+            except Exception as err:
+                self.steps = k
+                state = self.state_at(k)
+                raise SimulationError(
+                    f"simulate_push failed at t = {float(self.t[k])!r} s (step {k} of "
+                    f"{len(self.t) - 1}), in the state {_describe(state)}: "
+                    f"{type(err).__name__}: {err}", self.trajectory(), state) from err
+
+    def _see_contact(self, k: int) -> Contact:
+        """The contact at state ``k``, recorded, and the events it makes."""
+        con = contact_of(self.obj[:, k], self.plant.geometry)
+        touching = con.n_points > 0
+        self.contact[:, k] = con.n_points
+        if self.touching is not None:
+            self.lost |= self.touching & ~touching
+            self.made |= ~self.touching & touching
+        self.touching = touching
+        return con
+
+    def _one_step(self, k: int) -> bool:
+        """Step ``k`` (calling the controller first at a control instant); False to stop."""
+        con = self._see_contact(k)
+        if self.calls is not None and self.calls[k] and not self._control(k):
+            return False
+        obj_R, rob_W = self.obj[:, k].copy(), self.rob[:, k].copy()
+        h = float(self.t[k + 1] - self.t[k]) if k == len(self.t) - 2 else self.dt
+        v, w = self.cmd[:, 0], self.cmd[:, 1]
+        obj_R, rob_W, mode, viol = _step(self.plant, obj_R, rob_W, v, w, h, con)
+        if self.body is not None:
+            hit = overlaps(self.body, self.plant.box, obj_R)
+            if hit.any():  # undo the step: the box may not enter the robot's body
+                obj_R[hit], rob_W[hit] = self.obj[hit, k], self.rob[hit, k]
+                mode[hit] = np.where(con.n_points[hit] > 0, STICK, SEPARATED)
+                viol[hit] = 0.0
+                self.blocked[:, k] = hit
+                self.was_blocked |= hit
+        self.obj[:, k + 1], self.rob[:, k + 1] = obj_R, rob_W
+        self.mode[:, k], self.violation[:, k], self.command[:, k] = mode, viol, self.cmd
+        self.steps = k + 1
+        return True
+
+    def _control(self, k: int) -> bool:
+        """Call the controller at state ``k``; False when every configuration stops."""
+        state = self.state_at(k)
+        if self.legacy:
+            legacy = cast(LegacyController, self.controller)
+            out = legacy(float(self.t[k]), state.robot_W.reshape(-1, 3),
+                         state.object_W.reshape(-1, 3))
+            shape: tuple[int, ...] = (len(self.cmd),)
+        else:
+            out = cast(Controller, self.controller)(state)
+            shape = self.plant.shape
+        v, w, stop = parse_command(out, shape)
+        if stop.all():
+            self.stopped = True
+            self.cmd = np.zeros_like(self.cmd)
+            return False
+        self.cmd = np.stack([np.where(stop, 0.0, v), np.where(stop, 0.0, w)], -1)
+        self.lost[:], self.made[:], self.was_blocked[:] = False, False, False
+        return True
+
+    def state_at(self, k: int) -> SimState:
+        """The state at the recorded time ``t[k]`` (the events since the last call)."""
+        if self.contact[0, k] == UNKNOWN:
+            self._see_contact(k)
+        shape = self.plant.shape
+        rob = self.rob[:, k]
+        box = _box_W(rob, self.obj[:, k], self.face)
+        mode = self.start_mode if k == 0 else self.mode[:, k - 1]
+
+        def batch(a: np.ndarray, *tail: int) -> Any:
+            return np.array(a).reshape((*shape, *tail))
+
+        return SimState(float(self.t[k]), batch(rob, 3), batch(box, 3), batch(self.face),
+                        batch(mode), batch(self.contact[:, k]), batch(self.cmd, 2),
+                        batch(self.lost), batch(self.made), batch(self.was_blocked))
+
+    def trajectory(self) -> PushTrajectory:
+        """The record up to the last step taken."""
+        n = self.steps
+        final = self.state_at(n)
+        shape = self.plant.shape
+        rob, obj = self.rob[:, : n + 1], self.obj[:, : n + 1]
+        obj_w = _box_W(rob, obj, self.face[:, None])
+
+        def batch(a: np.ndarray, *tail: int) -> Any:
+            return a.reshape((*shape, *a.shape[1:]))
+
+        return PushTrajectory(
+            t=self.t[: n + 1], object_R=batch(obj), robot_W=batch(rob), object_W=batch(obj_w),
+            mode=batch(self.mode[:, :n]), violation=batch(self.violation[:, :n]),
+            contact=batch(self.contact[:, : n + 1]), command=batch(self.command[:, :n]),
+            blocked=batch(self.blocked[:, :n]), final_state=final, stopped=self.stopped)
+
+
+def _describe(state: SimState) -> str:
+    """The poses of a state's first configuration, for an error message."""
+    def show(a: FloatArray) -> str:
+        return np.array2string(np.asarray(a).reshape(-1, 3)[0], precision=4)
+
+    more = f" (first of {int(np.prod(state.shape))})" if state.shape else ""
+    return (f"robot_W {show(state.robot_W)}, object_W {show(state.object_W)}, object_R "
+            f"{show(state.object_R)}{more}")
+
+
+def _box_W(rob_W: FloatArray, obj_R: FloatArray, face: NDArray[np.intp]) -> FloatArray:
+    """World pose of the box frame B from the robot's pose and O's pose in R."""
+    ox, oy = rotate(rob_W[..., 2], obj_R[..., 0], obj_R[..., 1])
+    yaw = rob_W[..., 2] + obj_R[..., 2] - face * QUARTER_TURN
+    return np.stack([rob_W[..., 0] + ox, rob_W[..., 1] + oy, yaw], -1)
+
+
+def _initial(plant: _Plant, start: SimState | None) -> tuple[
+        FloatArray, FloatArray, NDArray[np.intp], FloatArray, NDArray[np.int8]]:
+    """Relative pose, robot pose, face, held command and mode of the start, flat."""
+    n = len(plant.mu)
+    if start is None:
+        return (plant.start_R.copy(), np.zeros((n, 3)), np.zeros(n, dtype=np.intp),
+                np.full((n, 2), np.nan), np.full(n, UNKNOWN, dtype=np.int8))
     shape = plant.shape
-    return PushTrajectory(
-        t=t,
-        object_R=obj.reshape(*shape, n_steps + 1, 3),
-        robot_W=rob.reshape(*shape, n_steps + 1, 3),
-        object_W=obj_w.reshape(*shape, n_steps + 1, 3),
-        mode=modes.reshape(*shape, n_steps),
-        violation=violation.reshape(*shape, n_steps),
-    )
 
+    def flat(a: Any, *tail: int) -> Any:
+        return np.broadcast_to(a, (*shape, *tail)).reshape(n, *tail).copy()
 
-def _command(controller: Controller, t: float, rob_W: FloatArray, obj_R: FloatArray,
-             n_cfg: int) -> tuple[FloatArray, FloatArray]:
-    """The controller's commands for the batch's current poses, validated."""
-    ox, oy = rotate(rob_W[:, 2], obj_R[:, 0], obj_R[:, 1])
-    obj_W = np.stack([rob_W[:, 0] + ox, rob_W[:, 1] + oy, rob_W[:, 2] + obj_R[:, 2]], -1)
-    cmd_v, cmd_w = controller(float(t), rob_W.copy(), obj_W)
-    v = np.broadcast_to(as_float_array("v", cmd_v, meaning="forward speed, m/s"), (n_cfg,))
-    w = np.broadcast_to(as_float_array("omega", cmd_w, meaning="yaw rate, rad/s"), (n_cfg,))
-    return v.astype(float), w.astype(float)
+    rob, box = flat(start.robot_W, 3).astype(float), flat(start.object_W, 3).astype(float)
+    face = flat(start.face).astype(np.intp)
+    turn = np.zeros((n, 3))
+    turn[:, 2] = face * QUARTER_TURN
+    obj_R = relative_pose(rob, compose(box, turn))
+    cmd = flat(np.asarray(start.command, dtype=float), 2)
+    return obj_R, rob, face, cmd, flat(start.mode).astype(np.int8)
 
 
 def slide_after_arc(
@@ -459,7 +707,7 @@ def pursuit_controller(
     k_max: ArrayLike = np.inf,
     speed: float = 0.1,
     tolerance: float = 0.05,
-) -> Controller:
+) -> LegacyController:
     """A pure-pursuit controller that carries the box to a goal, within curvature limits.
 
     At every step it takes the arc whose circle carries the box (a point ``d_ro`` ahead of
