@@ -85,7 +85,7 @@ _FRICTION, _END, _NONE = (LIMITS.index(n) for n in ("friction_edge", "contact_en
 _FACET_LIMIT = np.array([_FRICTION, _FRICTION, _END, _END, _FRICTION], dtype=np.int8)
 #: The worst-load simplex: reduced costs below ``-SIMPLEX_TOL`` (of the largest cost)
 #: improve; Dantzig's rule for the first pivots, Bland's after; a limit on pivots.
-SIMPLEX_TOL = 1e-13
+SIMPLEX_TOL = 1e-12
 SIMPLEX_DANTZIG = 50
 SIMPLEX_MAX = 2000
 
@@ -202,7 +202,9 @@ def _simplex(
         # Bland: of the tied rows, the one whose basic variable has the smallest index
         basis[int(ties[np.argmin(np.asarray(basis)[ties])])] = j
     else:  # pragma: no cover - Bland's rule does not cycle; rounding might
-        res = linprog(cost, A_eq=a, b_eq=b, bounds=(0, None), method="highs")
+        res = linprog(cost, A_eq=a, b_eq=b, bounds=(0, None), method="highs",
+                      options={"primal_feasibility_tolerance": 1e-10,
+                               "dual_feasibility_tolerance": 1e-10})
         return float(res.fun), np.asarray(res.x)
     x = np.zeros(len(cost))
     x[basis] = np.maximum(x_b, 0.0)
