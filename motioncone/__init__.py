@@ -24,37 +24,61 @@ Examples
 from __future__ import annotations
 
 import importlib
-from typing import Any
-
-from .bounds import LIMITS, REGIMES, CurvatureBounds, compute_curvature_bounds
-from .closed_form import (
-    closed_form_half_span,
-    closed_form_is_valid,
-    paper_curvature_bounds,
-    point_contact_curvature,
-)
-from .contact import contact_jacobian
-from .exact_limit_surface import ExactLimitSurface
-from .limit_surface import (
-    EllipsoidalLimitSurface,
-    LimitSurface,
-    gamma_disc,
-    gamma_from_points,
-    gamma_polygon,
-    gamma_rectangle,
-)
-from .motion_cone import robot_command_from_twist, twist_from_robot_command
-from .pressure import PressureDistribution
-from .push import PushConfiguration, bumper_from_contact, contact_from_bumper
-from .robust import RobustCurvatureBounds, compute_robust_curvature_bounds
-from .wrench_cone import face_wrench_cone_facets, face_wrench_cone_rays
+from typing import TYPE_CHECKING, Any
 
 __version__ = "0.1.0"
 
-#: Names imported on first use (the simulator and its dependencies stay unloaded
-#: until then): name -> module.
-_LAZY = {"simulate_push": "motioncone.sim", "PushTrajectory": "motioncone.sim"}
+#: Where each top-level name lives: name -> module. ``import motioncone`` imports
+#: none of them (nor scipy.optimize, nor the simulator): each module is imported when
+#: one of its names is first used (PEP 562).
+_LAZY = {
+    **dict.fromkeys(("LIMITS", "REGIMES", "CurvatureBounds", "compute_curvature_bounds"),
+                    "motioncone.bounds"),
+    **dict.fromkeys(("closed_form_half_span", "closed_form_is_valid",
+                     "paper_curvature_bounds", "point_contact_curvature"),
+                    "motioncone.closed_form"),
+    "contact_jacobian": "motioncone.contact",
+    "ExactLimitSurface": "motioncone.exact_limit_surface",
+    **dict.fromkeys(("EllipsoidalLimitSurface", "LimitSurface", "gamma_disc",
+                     "gamma_from_points", "gamma_polygon", "gamma_rectangle"),
+                    "motioncone.limit_surface"),
+    **dict.fromkeys(("robot_command_from_twist", "twist_from_robot_command"),
+                    "motioncone.motion_cone"),
+    "PressureDistribution": "motioncone.pressure",
+    **dict.fromkeys(("PushConfiguration", "bumper_from_contact", "contact_from_bumper"),
+                    "motioncone.push"),
+    **dict.fromkeys(("RobustCurvatureBounds", "compute_robust_curvature_bounds"),
+                    "motioncone.robust"),
+    **dict.fromkeys(("face_wrench_cone_facets", "face_wrench_cone_rays"),
+                    "motioncone.wrench_cone"),
+    **dict.fromkeys(("simulate_push", "PushTrajectory"), "motioncone.sim"),
+}
 _SUBMODULES = ("sim", "plot", "symbolic", "reference")
+
+if TYPE_CHECKING:  # the same names, for type checkers and editors
+    from .bounds import LIMITS, REGIMES, CurvatureBounds, compute_curvature_bounds
+    from .closed_form import (
+        closed_form_half_span,
+        closed_form_is_valid,
+        paper_curvature_bounds,
+        point_contact_curvature,
+    )
+    from .contact import contact_jacobian
+    from .exact_limit_surface import ExactLimitSurface
+    from .limit_surface import (
+        EllipsoidalLimitSurface,
+        LimitSurface,
+        gamma_disc,
+        gamma_from_points,
+        gamma_polygon,
+        gamma_rectangle,
+    )
+    from .motion_cone import robot_command_from_twist, twist_from_robot_command
+    from .pressure import PressureDistribution
+    from .push import PushConfiguration, bumper_from_contact, contact_from_bumper
+    from .robust import RobustCurvatureBounds, compute_robust_curvature_bounds
+    from .sim import PushTrajectory, simulate_push
+    from .wrench_cone import face_wrench_cone_facets, face_wrench_cone_rays
 
 __all__ = [
     "LIMITS",
@@ -90,9 +114,11 @@ __all__ = [
 
 
 def __getattr__(name: str) -> Any:
-    """Load the simulator (and the optional subpackages) on first use."""
+    """Import a top-level name's module (or a subpackage) on first use."""
     if name in _LAZY:
-        return getattr(importlib.import_module(_LAZY[name]), name)
+        value = getattr(importlib.import_module(_LAZY[name]), name)
+        globals()[name] = value  # later uses are plain attribute look-ups
+        return value
     if name in _SUBMODULES:
         return importlib.import_module(f"motioncone.{name}")
     raise AttributeError(f"module 'motioncone' has no attribute {name!r}")

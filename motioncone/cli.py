@@ -273,7 +273,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.plot:  # before anything is printed: an error leaves stdout empty
         try:
             _write_plot(args, report)
-        except (OSError, ValueError) as exc:
+        except (OSError, ValueError, ImportError) as exc:  # ImportError: no plot extra
             print(f"motioncone: error: cannot write --plot {args.plot}: {exc}", file=sys.stderr)
             return 2
     try:
@@ -285,10 +285,9 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 def _write_plot(args: argparse.Namespace, report: dict[str, Any]) -> None:
-    import matplotlib
+    from .plot import plot_construction, plt  # without matplotlib: one clear message
 
-    matplotlib.use("Agg")
-    from .plot import plot_construction
+    plt.switch_backend("Agg")
 
     surface = None if args.gamma is None else EllipsoidalLimitSurface(args.gamma)
     push = PushConfiguration(report["mu"], args.d_ro, args.y_o, args.depth, args.width,

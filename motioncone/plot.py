@@ -30,12 +30,18 @@ from __future__ import annotations
 
 from typing import Any
 
-import matplotlib.pyplot as plt
 import numpy as np
-from matplotlib.axes import Axes
-from matplotlib.figure import Figure
-from matplotlib.patches import Polygon, Rectangle
 from numpy.typing import ArrayLike
+
+try:
+    import matplotlib.pyplot as plt
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+    from matplotlib.patches import Polygon, Rectangle
+except ModuleNotFoundError as exc:  # pragma: no cover - the core install has no matplotlib
+    raise ModuleNotFoundError(
+        'motioncone.plot needs matplotlib, which the "plot" extra installs: '
+        'pip install "motioncone[plot]"', name=exc.name) from exc
 
 from ._checks import FloatArray, as_float_array
 from .bounds import CurvatureBounds, compute_curvature_bounds

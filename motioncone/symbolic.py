@@ -33,7 +33,13 @@ from dataclasses import dataclass, field
 from typing import Any, Literal
 
 import numpy as np
-import sympy as sp
+
+try:
+    import sympy as sp
+except ModuleNotFoundError as exc:  # pragma: no cover - the core install has no sympy
+    raise ModuleNotFoundError(
+        'motioncone.symbolic needs sympy, which the "symbolic" extra installs: '
+        'pip install "motioncone[symbolic]"', name=exc.name) from exc
 
 __all__ = [
     "SYMBOLS",

@@ -191,3 +191,21 @@ def test_plot_error_comes_before_any_output(tmp_path, capsys):
     assert main(["bounds", "--plot", str(tmp_path / "missing" / "x.png")]) == 2
     captured = capsys.readouterr()
     assert captured.out == "" and "cannot write --plot" in captured.err
+
+
+def test_version(capsys):
+    from motioncone import __version__
+
+    with pytest.raises(SystemExit) as exit_:
+        main(["--version"])
+    assert exit_.value.code == 0
+    assert capsys.readouterr().out.strip() == f"motioncone {__version__}"
+
+
+def test_plot_without_matplotlib_names_the_extra(tmp_path, capsys, monkeypatch):
+    monkeypatch.delitem(sys.modules, "motioncone.plot", raising=False)
+    monkeypatch.setitem(sys.modules, "matplotlib.pyplot", None)  # as if not installed
+    assert main(["bounds", "--plot", str(tmp_path / "x.png")]) == 2
+    captured = capsys.readouterr()
+    assert captured.out == ""
+    assert 'pip install "motioncone[plot]"' in captured.err
