@@ -664,24 +664,63 @@ class _ExactCase:
         return self.values(psi, rows).min(axis=1)
 
 
-def _ellipsoid_guess(case: _ExactCase) -> tuple[FloatArray, FloatArray, NDArray[np.bool_],
-                                                  FloatArray]:
-    """The ellipsoid's bounds in ``psi``, whether it has any, and its point-contact angle.
+def _ellipsoid_guess(case: _ExactCase) -> tuple[Any, ...]:
+    """The ellipsoid's bounds in ``psi``, whether it has any, its point-contact angle.
 
-    The ellipsoid of the same ``rho``; the last is the angle of its contact-end plane
-    ``q = -y_1 / c`` (a point contact's one curvature).
+    The ellipsoid of the same ``rho``; the point-contact angle is that of its
+    contact-end plane ``q = -y_1 / c``. Last, the facet that sets each of its bounds
+    (indices into the rows of :func:`~motioncone.wrench_cone.face_facets`: a friction
+    edge or a contact end), as (k_max's, k_min's).
     """
     cut = face_motion_cone_cut(case.mu, case.d, case.dep, case.rho, case.y1, case.y2)
 
     def psi(q: FloatArray) -> FloatArray:  # k d_ro = q d_ro / (1 + y_o q), v >= 0
         return np.clip(np.arctan2(q * case.d, 1.0 + case.y * q), -np.pi / 2, np.pi / 2)
 
-    return psi(cut.q_lo), psi(cut.q_hi), cut.q_lo <= cut.q_hi, psi(-case.y1 / cut.end_scale)
+    facets = np.stack([np.where(cut.hi_friction, 0, 2), np.where(cut.lo_friction, 1, 3)])
+    return (psi(cut.q_lo), psi(cut.q_hi), cut.q_lo <= cut.q_hi, psi(-case.y1 / cut.end_scale),
+            facets)
 
 
-def _bracket_root(fun: Any, inner: FloatArray, outer: FloatArray, f_in: FloatArray,
+def _exact_crossing(case: _ExactCase, rows: NDArray[np.intp], lo_e: FloatArray,
+                    hi_e: FloatArray, facets: NDArray[np.intp]) -> tuple[Any, ...]:
+    """The most stable angle where the ellipsoid has no interval: two facets crossing.
+
+    The facet that bounds ``k_max`` falls with ``psi``, the one that bounds ``k_min``
+    rises; the smaller of the two is largest where they are equal, a root of their
+    difference, bracketed around the ellipsoid's two angles. Returns that angle, the
+    margin there, and whether it is trustworthy: a bracket was found and one of the two
+    facets is the smallest there (else the scan decides).
+    """
+    lo, hi = np.minimum(lo_e[rows], hi_e[rows]), np.maximum(lo_e[rows], hi_e[rows])
+    step = np.maximum(EXACT_BRACKET * (hi - lo), EXACT_MIN_SPAN)
+    end = np.pi / 2
+    pts = np.stack([np.full_like(lo, -end), np.clip(lo - step, -end, end),
+                    np.clip(hi + step, -end, end), np.full_like(lo, end)], axis=1)
+    f_hi, f_lo = facets[0][rows], facets[1][rows]
+
+    def diff(x: FloatArray, idx: NDArray[np.intp]) -> FloatArray:
+        g = case.values(x, rows[idx])
+        i = np.arange(len(idx))
+        return g[i, f_hi[idx]] - g[i, f_lo[idx]]
+
+    n = rows.size
+    d = diff(pts.ravel(), np.repeat(np.arange(n), 4)).reshape(-1, 4)
+    change = (d[:, :-1] >= 0) & (d[:, 1:] < 0)
+    j = np.array([1, 0, 2])[np.argmax(change[:, [1, 0, 2]], axis=1)]
+    i = np.arange(n)
+    best, _ = bracket_root(diff, pts[i, j], pts[i, j + 1], d[i, j], d[i, j + 1])
+    g = case.values(best, rows)
+    lowest = np.argmin(g, axis=1)
+    trusted = change.any(axis=1) & ((lowest == f_hi) | (lowest == f_lo))
+    return best, g.min(axis=1), trusted
+
+
+def bracket_root(fun: Any, inner: FloatArray, outer: FloatArray, f_in: FloatArray,
                   f_out: FloatArray, tol: float = EXACT_PSI_TOL) -> tuple[FloatArray, FloatArray]:
     """Roots of ``fun(x, idx)`` (elements ``idx``) in brackets ``f(inner) >= 0 > f(outer)``.
+
+    A batched kernel (the exact-surface bounds and the simulator's exact modes use it).
 
     Chandrupatla's method (inverse quadratic interpolation where the three points allow
     it, else bisection; steps no smaller than a tenth of the target), vectorised over
@@ -726,7 +765,7 @@ def _exact_fast(case: _ExactCase, rows: NDArray[np.intp], lo_e: FloatArray,
     The margin at the middle ``c`` of the ellipsoid's interval, and on each side at its
     bound -+ :data:`EXACT_BRACKET` of its half-width and at the turn in place, in one
     evaluation; the first unstable one of ``c``, inside, outside, the end and the point
-    before it bracket the edge, which :func:`_bracket_root` locates. Returns the edges in
+    before it bracket the edge, which :func:`bracket_root` locates. Returns the edges in
     ``psi``, whether each side is bounded, the facet that bounds it, ``c``, and which
     rows had a stable middle (the others need the fallback search).
     """
@@ -754,7 +793,7 @@ def _exact_fast(case: _ExactCase, rows: NDArray[np.intp], lo_e: FloatArray,
     edges = outer.copy()  # an unbounded side: the turn in place
     which = np.zeros(run.shape, dtype=np.intp)
     if side_rows.size:
-        root_in, root_out = _bracket_root(lambda x, i: case.margin(x, side_rows[i]),
+        root_in, root_out = bracket_root(lambda x, i: case.margin(x, side_rows[i]),
                                           inner[run], outer[run], f_in[run], f_out[run])
         edges[run] = root_in
         which[run] = np.argmin(case.values(root_out, side_rows), axis=1)
@@ -791,7 +830,7 @@ def _exact_thin(case: _ExactCase, rows: NDArray[np.intp],
         def pinned(x: FloatArray, idx: NDArray[np.intp]) -> FloatArray:
             return orient[idx] * case.values(x, pr[idx])[:, 3]
 
-        ends = _bracket_root(pinned, pts[i, j], pts[i, j + 1], np.abs(g[i, j]),
+        ends = bracket_root(pinned, pts[i, j], pts[i, j + 1], np.abs(g[i, j]),
                              -np.abs(g[i, j + 1]), EXACT_PIN_TOL)
         g_ends = [np.abs(pinned(x, i)) for x in ends]
         root_in = np.where(g_ends[0] <= g_ends[1], ends[0], ends[1])
@@ -860,19 +899,28 @@ def _exact_chunk(
     cols = [np.asarray(x, float) for x in cfg]
     case = _ExactCase(cols, surface)
     m = case.d.size
-    lo_e, hi_e, has_e, psi_end = _ellipsoid_guess(case)
+    lo_e, hi_e, has_e, psi_end, facets = _ellipsoid_guess(case)
     thin = (case.y1 == case.y2) | (case.mu == 0)
     psi_lo, psi_hi, toward = np.full(m, np.nan), np.full(m, np.nan), np.zeros(m)
     feasible, done = np.zeros(m, dtype=bool), np.zeros(m, dtype=bool)
     lims = np.full((m, 2), _NONE, dtype=np.int8)
+    code = np.array([_FRICTION, _FRICTION, _END, _END, _FRICTION], dtype=np.int8)
     rows = np.flatnonzero(~thin & has_e)
-    if rows.size:
+    for attempt in range(2):  # from the ellipsoid's interval, then from the crossing
+        if not rows.size:
+            break
         edges, bounded, which, c, ok = _exact_fast(case, rows, lo_e, hi_e)
-        code = np.array([_FRICTION, _FRICTION, _END, _END, _FRICTION], dtype=np.int8)
         r = rows[ok]
         psi_lo[r], psi_hi[r], toward[r] = edges[ok, 1], edges[ok, 0], c[ok]
         lims[r] = np.where(bounded[ok], code[which[ok]], _NONE)[:, ::-1]
         feasible[r] = done[r] = True
+        rows = np.flatnonzero(~thin & ~done) if attempt == 0 else rows[:0]
+        if rows.size:
+            best, h_best, trusted = _exact_crossing(case, rows, lo_e, hi_e, facets)
+            done[rows[trusted & (h_best < -EXACT_SLACK)]] = True  # infeasible
+            rows = rows[trusted & (h_best > 1e3 * EXACT_SLACK)]
+            lo_e, hi_e = lo_e.copy(), hi_e.copy()
+            lo_e[rows] = hi_e[rows] = best[trusted & (h_best > 1e3 * EXACT_SLACK)]
     rows = np.flatnonzero(thin)
     if rows.size:
         psi, stick, found = _exact_thin(case, rows, psi_end)

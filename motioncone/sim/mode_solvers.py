@@ -22,6 +22,7 @@ from __future__ import annotations
 import numpy as np
 
 from .._checks import FloatArray
+from ..bounds import bracket_root
 from ..exact_limit_surface import ExactLimitSurface, twist_from_wrench_direction
 
 __all__ = ["PIVOT_SCAN_SPAN", "SINGULAR_RTOL", "ExactModeSolver", "LinearModeSolver"]
@@ -33,7 +34,10 @@ SINGULAR_RTOL = 1e-14
 #: many robot-twist sizes (a pivot about a near corner can need a fast relative rotation).
 PIVOT_SCAN_SPAN = 1e4
 _SCAN_POINTS = 41  # samples of the scan, uniform in asinh(z / |t_rob|)
-_BISECTIONS = 52  # halvings of the bracketing interval: to the resolution of a double
+#: Width, in ``u = asinh(z / |t_rob|)``, of the final bracket of a one-unknown mode's root:
+#: a few ulps of ``|u| <= asinh(PIVOT_SCAN_SPAN) ~ 9.9`` (the bisection it replaces ran to
+#: the resolution of a double too).
+ROOT_TOL = 8e-15
 
 Solved = tuple[FloatArray, FloatArray, np.ndarray]
 
@@ -162,8 +166,8 @@ class ExactModeSolver:
 
         ``rel = z b`` with ``b = cons_0 x cons_1``; ``z`` is the root of
         ``n . W(t_rob + z b)`` with ``n = cols_0 x cols_1``, found by a scan in
-        ``asinh(z)`` over ``|z| <= PIVOT_SCAN_SPAN |t_rob|`` and bisection of the
-        first bracket.
+        ``asinh(z)`` over ``|z| <= PIVOT_SCAN_SPAN |t_rob|`` and Chandrupatla's method
+        in the first bracket (:func:`~motioncone.bounds.bracket_root`).
         """
         k = len(rows)
         line = np.cross(cons[:, 0], cons[:, 1])
@@ -181,13 +185,16 @@ class ExactModeSolver:
         change = np.signbit(r[:, :-1]) != np.signbit(r[:, 1:])
         solved = change.any(axis=1)
         j = np.argmax(change, axis=1)
-        lo, hi, r_lo = u[j], u[j + 1], r[np.arange(k), j]
-        for _ in range(_BISECTIONS):
-            mid = 0.5 * (lo + hi)
-            r_mid = residual(mid[:, None])[:, 0]
-            same = np.signbit(r_mid) == np.signbit(r_lo)
-            lo, r_lo = np.where(same, mid, lo), np.where(same, r_mid, r_lo)
-            hi = np.where(same, hi, mid)
+        i = np.arange(k)
+        orient = np.where(np.signbit(r[i, j]), -1.0, 1.0)  # the residual, >= 0 at u[j]
+
+        def oriented(x: FloatArray, idx: np.ndarray) -> FloatArray:
+            z = scale[idx] * np.sinh(x)
+            w = self.wrench(t_rob[idx] + z[:, None] * line[idx], rows[idx])
+            return orient[idx] * np.einsum("ki,ki->k", span_normal[idx], w)
+
+        lo, hi = bracket_root(oriented, u[j], u[j + 1], orient * r[i, j],
+                              orient * r[i, j + 1], ROOT_TOL)
         rel = (scale * np.sinh(0.5 * (lo + hi)))[:, None] * line
         w = self.wrench(t_rob + rel, rows)
         # the coefficients of w in the two columns (normal equations)
