@@ -91,6 +91,24 @@ def _bounds(f: dict[str, Any]) -> CurvatureBounds:
     return compute_curvature_bounds(f["mu"], f["d_ro"], **{k: f[k] for k in _GEOMETRY})
 
 
+#: Readable names of the regimes, for titles (the codes are in :data:`motioncone.bounds.REGIMES`).
+_REGIME_TEXT = {
+    "closed_form": "set by friction: the paper's closed form",
+    "contact_limited": "limited by the contact's length",
+    "single_curvature": "a single curvature",
+    "unbounded": "unbounded on one side",
+    "infeasible": "no motion sticks",
+    "unchecked": "friction cone only (geometry unchecked)",
+}
+
+
+def _legend(ax: Any, **kw: Any) -> Any:
+    """A legend with one entry per label (a label drawn twice is listed once)."""
+    handles, labels = ax.get_legend_handles_labels()
+    unique = dict(zip(labels, handles, strict=True))
+    return ax.legend(unique.values(), unique.keys(), **kw)
+
+
 def _positive(name: str, value: Any) -> float:
     return float(as_float_array(name, value, lower=0.0, strict=True, meaning="metres"))
 
@@ -144,7 +162,7 @@ def plot_scene(
                   contact=contact, bumper=bumper)
     length, body = _positive("robot_length", robot_length), _positive("robot_width", robot_width)
     cone = f["depth"] / 3 if cone_length is None else _positive("cone_length", cone_length)
-    ax = ax if ax is not None else plt.subplots(figsize=(6, 4))[1]
+    ax = ax if ax is not None else plt.subplots(figsize=(6.4, 4), layout="constrained")[1]
     d, y_c, dep, wid = f["d_ro"], f["y_o"], f["depth"], f["width"]
     (y1, y2), bumper_x = f["contact"], d - dep / 2
     ax.add_patch(Rectangle((bumper_x - length, -body / 2), length, body, fc="0.85", ec="0.3",
@@ -165,16 +183,17 @@ def plot_scene(
         right = tip + cone * np.array([np.cos(theta), -np.sin(theta)])
         ax.add_patch(Polygon([tip, left, right], closed=True, fc="C2", alpha=0.4, ec="C2",
                              label="friction cone"))
-    ax.plot([0], [0], "k+", ms=10, label="R origin")
+    ax.plot([0], [0], "k+", ms=10, label="origin of R")
     ax.plot([d], [y_c], "kx", ms=8, label="centre of friction")
     ax.annotate("", (0.25, 0), (0, 0), arrowprops=dict(arrowstyle="->"))
     ax.set_aspect("equal")
     ax.set_xlim(bumper_x - length - 0.1, d + dep / 2 + 0.2)
     lim = max(body, wid + 2 * abs(y_c), 2 * abs(b_lo), 2 * abs(b_hi)) / 2 + 0.15
     ax.set_ylim(-lim, lim)
-    ax.set_xlabel("x in R [m]")
-    ax.set_ylabel("y in R [m]")
-    ax.set_title(f"theta_mu = {np.degrees(theta):.3g} deg, d_ro = {d:.3g} m")
+    ax.set_xlabel(r"$x$ in R [m]")
+    ax.set_ylabel(r"$y$ in R [m]")
+    ax.set_title(rf"$\theta_\mu = {np.degrees(theta):.3g}^\circ$, $d_{{ro}} = {d:.3g}$ m")
+    _legend(ax, loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8, borderaxespad=0.0)
     return ax
 
 
@@ -197,8 +216,9 @@ def _panel_contact_cones(ax: Any, rays: FloatArray) -> None:
         pair = rays[2 * i: 2 * i + 2]
         _cone_surface(ax, pair, 1.0, alpha=0.35, fc=color)
         for r in pair:
-            ax.plot(*np.c_[np.zeros(3), r], color=color, label=f"contact {i + 1}")
+            ax.plot(*np.c_[np.zeros(3), r], color=color, label=f"contact end {i + 1}")
     ax.set_title("(b) contact wrench cones")
+    _legend(ax, loc="upper left", fontsize=7)
 
 
 def _panel_hull(ax: Any, rays: FloatArray, gamma: float) -> None:
@@ -215,7 +235,7 @@ def _panel_force_motion(ax: Any, rays: FloatArray, h: FloatArray) -> None:
     on_surface = rays / np.sqrt(np.einsum("ij,jk,ik->i", rays, h, rays))[:, None]
     twists = on_surface @ h.T
     _cone_surface(ax, rays[_AROUND], 1.0, alpha=0.15, fc="C2")
-    normals = twists / np.linalg.norm(twists, axis=1, keepdims=True) * 0.5
+    normals = twists / np.linalg.norm(twists, axis=1, keepdims=True) * 0.3
     ax.quiver(*on_surface.T, *normals.T, color="C1", label="twist directions")
     ax.scatter(*on_surface.T, color="C2")
     ax.set_title("(d) force-motion map")
@@ -231,16 +251,18 @@ def _panel_motion_cone(ax: Any, twist_rays: FloatArray, f: dict[str, Any]) -> No
     # the edges of the cut (the paper's v' and v'' when the closed form holds), by the
     # double-description plane cut of polyhedral_cone
     cut = intersect_cone_with_plane(cone_from_rays(twist_rays), nonholonomic_plane_normal(d))
-    edges = [ax.plot(*np.c_[np.zeros(3), e], color="k", lw=3,
-                     label=f"edge, k = {float(twist_curvature(e, f['y_o'])) + 0.0:.3g}")[0]
-             for e in cut.rays]
+    ks = [float(twist_curvature(e, f["y_o"])) + 0.0 for e in cut.rays]
+    edges = [ax.plot(*np.c_[np.zeros(3), e], color=color, lw=3, label=f"edge, k = {k:.3g}")[0]
+             for e, k, color in zip(cut.rays, ks, ("k", "C9"), strict=False)]
     b = _bounds(f)
-    ax.set_xlabel("v_x")
-    ax.set_ylabel("v_y")
-    ax.set_zlabel("omega")
-    ax.set_title(f"(e) motion cone: k in [{float(b.k_min):.3g}, {float(b.k_max):.3g}]")
-    if edges:
-        ax.legend(handles=edges, fontsize=7)
+    ax.set_xlabel(r"$v_x$ [m/s]")
+    ax.set_ylabel(r"$v_y$ [m/s]")
+    ax.set_zlabel(r"$\omega$ [rad/s]")
+    ax.set_title("(e) motion cone and nonholonomic plane\n"
+                 rf"$k \in [{float(b.k_min):.3g}, {float(b.k_max):.3g}]$ 1/m")
+    if edges:  # below the panel, clear of its tick labels
+        ax.legend(handles=edges, fontsize=7, loc="upper center", bbox_to_anchor=(0.5, 0.0),
+                  ncol=2)
 
 
 def plot_construction(
@@ -297,23 +319,31 @@ def plot_construction(
     gamma = float(surface.gamma)
     h = ellipsoid_matrix(gamma)
     rays = face_wrench_cone_rays(f["mu"], f["depth"], f["contact"])  # 1L, 1R, 2L, 2R
-    fig = fig if fig is not None else plt.figure(figsize=(16, 3.8))
+    fig = fig if fig is not None else plt.figure(figsize=(13, 8.6))
     fig.clear()
-    ax_a = fig.add_subplot(1, 5, 1)
+    ax_a = fig.add_subplot(2, 3, 1)
     plot_scene(f["mu"], f["d_ro"], y_o=f["y_o"], depth=f["depth"], width=f["width"],
                contact=f["contact"], bumper=f["bumper"], ax=ax_a)
     ax_a.set_xlim(f["d_ro"] - f["depth"] / 2 - 0.15, f["d_ro"] + f["depth"] / 2 + 0.05)
     ax_a.set_title("(a) friction cones")
-    axes = [fig.add_subplot(1, 5, i, projection="3d") for i in range(2, 6)]
+    ax_a.get_legend().remove()  # the scene's legend goes to the free sixth cell
+    handles, labels = ax_a.get_legend_handles_labels()
+    unique = dict(zip(labels, handles, strict=True))
+    fig.legend(unique.values(), unique.keys(), loc="center", bbox_to_anchor=(0.83, 0.28),
+               fontsize=9, title="panel (a)")
+    axes = [fig.add_subplot(2, 3, i, projection="3d") for i in range(2, 6)]
+    for ax in axes:
+        ax.set_box_aspect(None, zoom=0.85)  # room for the axis labels inside the panel
+        ax.tick_params(labelsize=7)
     for ax in axes[:3]:
-        ax.set_xlabel("f_x")
-        ax.set_ylabel("f_y")
-        ax.set_zlabel("tau")
+        ax.set_xlabel(r"$f_x$ [N]")
+        ax.set_ylabel(r"$f_y$ [N]")
+        ax.set_zlabel(r"$\tau$ [N m]")
     _panel_contact_cones(axes[0], rays)
     _panel_hull(axes[1], rays, gamma)
     _panel_force_motion(axes[2], rays, h)
     _panel_motion_cone(axes[3], rays @ h.T, f)
-    fig.tight_layout()
+    fig.subplots_adjust(left=0.06, right=0.97, bottom=0.06, top=0.95, wspace=0.2, hspace=0.25)
     return fig
 
 
@@ -349,7 +379,7 @@ def plot_robot_cone(
         raise ValueError("bounds must be one CurvatureBounds of a single configuration, got "
                          f"{type(bounds).__name__} of shape {shape}")
     v_top = float(as_float_array("v_max", v_max, lower=0.0, strict=True, meaning="m/s"))
-    ax = ax if ax is not None else plt.subplots(figsize=(4, 4))[1]
+    ax = ax if ax is not None else plt.subplots(figsize=(4.6, 4), layout="constrained")[1]
     w_max = v_top * 2.0
     if bool(bounds.feasible):
         def end(k: float) -> tuple[float, float]:
@@ -363,9 +393,12 @@ def plot_robot_cone(
     ax.axvline(0, color="0.5", lw=0.5)
     ax.set_xlim(-0.05 * v_top, 1.05 * v_top)
     ax.set_ylim(-w_max, w_max)
-    ax.set_xlabel("v [m/s]")
-    ax.set_ylabel("omega [rad/s]")
-    ax.set_title(f"regime: {bounds.regime}")
+    ax.set_xlabel(r"forward speed $v$ [m/s]")
+    ax.set_ylabel(r"yaw rate $\omega$ [rad/s]")
+    ax.set_title(rf"stable: $k \in [{float(bounds.k_min):.3g}, {float(bounds.k_max):.3g}]$ 1/m"
+                 f"\n{_REGIME_TEXT.get(str(bounds.regime), str(bounds.regime))}", fontsize=10)
+    if ax.patches:
+        _legend(ax, loc="lower left", fontsize=8)
     return ax
 
 
@@ -416,19 +449,22 @@ def plot_curvature_map(
     if np.shape(fields["depth"]) != () or fields["contact"].shape != (2,):
         raise ValueError("plot_curvature_map draws one object: depth, width and contact must "
                          "be one value each")
-    ax = ax if ax is not None else plt.subplots(figsize=(5, 4))[1]
+    ax = ax if ax is not None else plt.subplots(figsize=(5.4, 4), layout="constrained")[1]
     b = _bounds(fields)
     mesh = ax.pcolormesh(m, d, b.k_max, shading="auto", cmap="viridis")
-    plt.colorbar(mesh, ax=ax, label="k' [1/m]")
+    plt.colorbar(mesh, ax=ax, label=r"$k'$ [1/m]")
     # the boundary is where the reach l* of the friction edges meets the nearer contact end
     y1, y2 = fields["contact"].tolist()
     margin = min(-y1, y2) - np.asarray(b.closed_form_half_span)
     if margin.min() < 0 < margin.max():
         cs = ax.contour(m, d, margin, levels=[0.0], colors="w", linewidths=2)
         cs.set_label("closed form valid")
-    ax.set_xlabel("mu")
-    ax.set_ylabel("d_ro [m]")
-    ax.set_title("k' (exact, ellipsoid); white: closed-form boundary")
+        (proxy,) = ax.plot([], [], color="w", lw=2, label="closed-form boundary")
+        ax.legend(handles=[proxy], loc="upper right", fontsize=8, facecolor="0.45",
+                  labelcolor="w")
+    ax.set_xlabel(r"friction coefficient $\mu$ (no unit)")
+    ax.set_ylabel(r"$d_{ro}$ [m]")
+    ax.set_title(r"$k'$, exact under the ellipsoid")
     return ax
 
 
@@ -491,18 +527,20 @@ def plot_stable_arcs(
         raise ValueError(f"goal must have shape (2,), got shape {g.shape}")
     seconds = float(as_float_array("duration", duration, lower=0.0, strict=True,
                                    meaning="seconds"))
-    ax = ax if ax is not None else plt.subplots(figsize=(5, 4))[1]
+    ax = ax if ax is not None else plt.subplots(figsize=(6.4, 4), layout="constrained")[1]
     tr = _pursue(f, lim, g, seconds)
-    for i, k in enumerate(lim):
-        color = f"C{i}"
-        ax.plot(*tr.robot_W[i, :, :2].T, "--", color=color, label=f"robot, |k| <= {k:.2f}")
-        ax.plot(*tr.object_W[i, :, :2].T, "-", color=color, label=f"box, |k| <= {k:.2f}")
+    for i, k in enumerate(lim):  # wider first: a path that coincides with a later one shows
+        color, lw = f"C{i}", 1.0 + 3.0 * (len(lim) - 1 - i) / max(len(lim) - 1, 1)
+        ax.plot(*tr.robot_W[i, :, :2].T, "--", color=color, lw=lw, alpha=0.7,
+                label=rf"robot, $|k| \leq {k:.2f}$ 1/m")
+        ax.plot(*tr.object_W[i, :, :2].T, "-", color=color, lw=lw,
+                label=rf"box, $|k| \leq {k:.2f}$ 1/m")
     ax.plot(*g, "rD", label="goal")
     ax.plot(0, 0, "bs", label="start")
     ax.set_aspect("equal")
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
-    ax.legend(fontsize=7)
+    ax.set_xlabel(r"$x$ in W [m]")
+    ax.set_ylabel(r"$y$ in W [m]")
+    _legend(ax, loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8, borderaxespad=0.0)
     return ax
 
 

@@ -1,10 +1,14 @@
 """Figures are rendered with Agg and checked for what they draw."""
 
+import re
+
 import matplotlib
 
 matplotlib.use("Agg")
 
+import matplotlib.colors  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.text  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 from matplotlib.collections import QuadMesh  # noqa: E402
@@ -113,8 +117,9 @@ def test_stable_arcs_one_pair_of_paths_per_limit():
     ax = plot_stable_arcs(0.8, 0.66, k_limits=[0.2, 0.5], goal=(2.5, 1.0), depth=0.32,
                           width=0.48, duration=40.0)
     labels = [ln.get_label() for ln in ax.lines]
-    assert labels.count("robot, |k| <= 0.20") == 1 and labels.count("box, |k| <= 0.50") == 1
-    box = [ln for ln in ax.lines if ln.get_label() == "box, |k| <= 0.50"][0]
+    assert labels.count(r"robot, $|k| \leq 0.20$ 1/m") == 1
+    assert labels.count(r"box, $|k| \leq 0.50$ 1/m") == 1
+    box = [ln for ln in ax.lines if ln.get_label() == r"box, $|k| \leq 0.50$ 1/m"][0]
     x, y = box.get_data()
     assert (x[0], y[0]) == pytest.approx((0.66, 0.0))
     assert np.hypot(x[-1] - 2.5, y[-1] - 1.0) < 0.06  # reached the goal
@@ -201,3 +206,98 @@ def test_other_plots_validate():
         plot_robot_cone(compute_curvature_bounds(0.1, 0.66), v_max=-1.0)
     with pytest.raises(ValueError, match="pass either a PushConfiguration or the keyword form"):
         plot_scene(PushConfiguration(MU, 0.66, depth=0.32, width=0.48), depth=0.32)
+
+
+# -- figures fit for a paper: nothing clipped, legends, symbols, units, no internal names
+
+FIGURES = {  # the pictures of examples/pictures.py, at the size they are saved
+    "scene": lambda: plot_scene(MU, 0.66, depth=0.32, width=0.48, contact=(-0.2, 0.24)).figure,
+    "construction": lambda: plot_construction(MU, 0.66, depth=0.32, width=0.48),
+    "construction, short contact": lambda: plot_construction(MU, 0.66, depth=0.32, width=0.48,
+                                                             contact=(-0.24, 0.02)),
+    "robot cone": lambda: plot_robot_cone(compute_curvature_bounds(MU, 0.66, depth=0.32,
+                                                                   width=0.48)).figure,
+    "curvature map": lambda: plot_curvature_map(np.linspace(0.05, 1.0, 12),
+                                                np.linspace(0.2, 2, 10), depth=0.32,
+                                                width=0.48, contact=(-0.1, 0.24)).figure,
+    "stable arcs": lambda: plot_stable_arcs(1.0, 0.66, k_limits=[0.2, 0.6], goal=(2.5, 1.5),
+                                            depth=0.32, width=0.48, duration=10.0).figure,
+}
+
+
+def _texts(fig):
+    out = [t for t in fig.findobj(matplotlib.text.Text) if t.get_visible() and t.get_text()]
+    return out
+
+
+class _Figures(dict):
+    def __missing__(self, name):
+        self[name] = FIGURES[name]()
+        return self[name]
+
+
+@pytest.fixture
+def figures():
+    return _Figures()
+
+
+@pytest.mark.parametrize("name", list(FIGURES))
+def test_every_artist_lies_inside_the_canvas(figures, name, tmp_path):
+    fig = figures[name]
+    fig.savefig(tmp_path / "f.png", dpi=100)  # as saved, not as tightened by bbox_inches
+    renderer = fig.canvas.get_renderer()
+    canvas = fig.bbox
+    outside = []
+    for artist in list(fig.axes) + list(fig.legends) + list(fig.texts):
+        box = artist.get_tightbbox(renderer)  # what is drawn: labels, ticks, titles, legends
+        if box is None:
+            continue
+        if box.x0 < canvas.x0 - 1 or box.y0 < canvas.y0 - 1 or box.x1 > canvas.x1 + 1 \
+                or box.y1 > canvas.y1 + 1:
+            title = artist.get_title() if hasattr(artist, "get_title") else ""
+            outside.append((type(artist).__name__, title, box.bounds, canvas.bounds))
+    assert not outside, outside
+
+
+@pytest.mark.parametrize("name", ["scene", "construction", "robot cone", "curvature map",
+                                  "stable arcs"])
+def test_labels_are_symbols_with_units_and_no_internal_names(figures, name):
+    fig = figures[name]
+    words = re.sub(r"\$[^$]*\$", " ", " ".join(t.get_text() for t in _texts(fig)))
+    for ascii_name in (r"\bmu\b", r"\bomega\b", r"\btau\b", r"\btheta", r"\bd_ro\b",
+                       r"\bv_x\b", r"regime:", r"closed_form", r"contact_limited", "<="):
+        assert not re.search(ascii_name, words), (name, ascii_name, words)
+    for ax in fig.axes:
+        if ax.name == "3d":
+            labels = [ax.get_xlabel(), ax.get_ylabel(), ax.get_zlabel()]
+        else:
+            labels = [ax.get_xlabel(), ax.get_ylabel()]
+        for label in filter(None, labels):
+            assert "[" in label or "no unit" in label, (name, label)
+
+
+def test_the_scene_legend_explains_every_colour(figures):
+    (ax,) = figures["scene"].axes
+    entries = [t.get_text() for t in ax.get_legend().get_texts()]
+    for needed in ("robot", "bumper", "box", "contact", "friction cone", "centre of friction"):
+        assert needed in entries
+    assert len(entries) == len(set(entries))  # one entry per label
+
+
+def test_construction_legends_are_distinct_and_clear_of_the_ticks(figures):
+    fig = figures["construction"]
+    renderer = fig.canvas.get_renderer()
+    legend = fig.axes[4].get_legend()
+    entries = [t.get_text() for t in legend.get_texts()]
+    assert len(entries) == 2 and len(set(entries)) == 2
+    colours = {matplotlib.colors.to_hex(h.get_color()) for h in legend.legend_handles}
+    assert len(colours) == 2
+    box = legend.get_window_extent(renderer)
+    assert box.y1 <= fig.axes[4].get_window_extent(renderer).y0 + 1  # below the panel
+    assert [t.get_text() for t in fig.legends[0].get_texts()][:3] == ["robot", "wheel",
+                                                                       "bumper"]
+
+
+def test_robot_cone_title_names_the_regime_in_words(figures):
+    (ax,) = figures["robot cone"].axes
+    assert "closed form" in ax.get_title() and "closed_form" not in ax.get_title()
