@@ -194,7 +194,48 @@ def _bounds_report(args: argparse.Namespace) -> dict[str, Any]:
         "paper_k_max": float(paper[1]) + 0.0,
         "closed_form_half_span": half,
         "closed_form_contact_length": 2 * half,
+        "models": _both_models(push, b, args) if checked else None,
     }
+
+
+#: Relative to the exact interval's size (``|k_max| + |k_min|``): below this a bound is
+#: read as 0 for the per-cent difference, and the ellipsoid's excess over the exact
+#: bounds as none (the inward rounding of the bounds is an ulp or so).
+MODEL_RTOL = 1e-9
+
+
+def _model_bounds(b: CurvatureBounds) -> dict[str, Any]:
+    return {"k_min": float(b.k_min) + 0.0, "k_max": float(b.k_max) + 0.0,
+            "feasible": bool(b.feasible), "regime": str(b.regime)}
+
+
+def _both_models(push: PushConfiguration, b: CurvatureBounds,
+                 args: argparse.Namespace) -> dict[str, Any]:
+    """The bounds under the ellipsoid and under the exact surface of the footprint.
+
+    ``ellipsoid_vs_exact``: ``ellipsoid / exact - 1`` of each bound, in per cent (None
+    where either is infinite, zero or NaN); ``ellipsoid_unsafe``: whether the ellipsoid
+    admits a curvature at which, under the exact surface, the contact slides.
+    """
+    fields = dict(mu=push.mu, d_ro=push.d_ro, y_o=push.y_o, depth=push.depth,
+                  width=push.width, contact=push.contact)
+    if args.limit_surface == "exact":
+        exact, ell = b, _represented(lambda: compute_curvature_bounds(
+            **fields, limit_surface=None if args.gamma is None else push.limit_surface))
+    else:
+        ell = b
+        exact = _represented(lambda: compute_curvature_bounds(**fields, limit_surface="exact"))
+    e, x = _model_bounds(ell), _model_bounds(exact)
+    size = abs(x["k_max"]) + abs(x["k_min"])
+    tol = MODEL_RTOL * size if math.isfinite(size) else 0.0
+    diff = {}
+    for k in ("k_min", "k_max"):
+        ok = math.isfinite(e[k]) and math.isfinite(x[k]) and abs(x[k]) > tol
+        diff[k] = 100.0 * (e[k] / x[k] - 1.0) if ok else None
+    unsafe = e["feasible"] and (not x["feasible"] or e["k_max"] > x["k_max"] + tol
+                                or e["k_min"] < x["k_min"] - tol)
+    return {"ellipsoid": e, "exact": x, "ellipsoid_vs_exact_percent": diff,
+            "ellipsoid_unsafe": bool(unsafe)}
 
 
 def _num(x: float | None, unit: str = "", digits: int = 5) -> str:
@@ -229,6 +270,9 @@ def _table(r: dict[str, Any]) -> str:
         ("paper's closed form", f"k' = {_num(r['paper_k_max'])}, k'' = {_num(r['paper_k_min'])} "
                                 "1/m"),
     ]
+    models = r.get("models")
+    if models is not None:
+        rows += _model_rows(models)
     half = r["closed_form_half_span"]
     if r["depth"] is not None and not math.isnan(half):
         rows.append(("contact the closed form needs",
@@ -238,10 +282,34 @@ def _table(r: dict[str, Any]) -> str:
     return "\n".join(f"{k:<{width}}  {v}" for k, v in rows)
 
 
+def _model_rows(models: dict[str, Any]) -> list[tuple[str, str]]:
+    """The two models side by side, and how far apart they are."""
+    rows = []
+    for name in ("exact", "ellipsoid"):
+        m = models[name]
+        rows.append((f"{name} surface", f"k' = {_num(m['k_max'])}, k'' = {_num(m['k_min'])} "
+                                        f"1/m   [{m['regime']}]"))
+    diff = models["ellipsoid_vs_exact_percent"]
+    pct = [("n/a" if diff[k] is None else f"{diff[k]:+.2f} %") for k in ("k_max", "k_min")]
+    rows.append(("ellipsoid vs exact", f"k' {pct[0]}, k'' {pct[1]}"))
+    if models["ellipsoid_unsafe"]:
+        rows.append(("warning", "the ellipsoid admits curvatures beyond the exact bounds, "
+                                "where the exact surface slides: rely on the exact bounds"))
+    return rows
+
+
+def _jsonable(v: Any) -> Any:
+    """Floats as RFC 8259 numbers (:func:`_json_number`), also inside nested results."""
+    if isinstance(v, float):
+        return _json_number(v)
+    if isinstance(v, dict):
+        return {k: _jsonable(x) for k, x in v.items()}
+    return v
+
+
 def _render(args: argparse.Namespace, report: dict[str, Any]) -> str:
     if args.json:
-        return json.dumps({k: _json_number(v) if isinstance(v, float) else v
-                           for k, v in report.items()}, indent=2)
+        return json.dumps(_jsonable(report), indent=2)
     return _table(report) + (f"\nwrote {args.plot}" if args.plot else "")
 
 

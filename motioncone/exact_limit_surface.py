@@ -140,10 +140,13 @@ def _rectangle_wrench(t: FloatArray, a: FloatArray, b: FloatArray) -> FloatArray
     the integrand is analytic on the rectangle and a tensor Gauss-Legendre rule is exact
     to rounding (:data:`_GL_POINTS`). Each branch is evaluated on its own twists only.
     """
-    shape = np.broadcast_shapes(t.shape[:-1], np.shape(a), np.shape(b))
-    t = np.broadcast_to(t, (*shape, 3)).reshape(-1, 3)
-    a_ = np.broadcast_to(a, shape).reshape(-1)
-    b_ = np.broadcast_to(b, shape).reshape(-1)
+    shape = t.shape[:-1]
+    if not shape == np.shape(a) == np.shape(b):  # (broadcast_to costs more than the work
+        shape = np.broadcast_shapes(shape, np.shape(a), np.shape(b))  # for a few twists)
+        t, a, b = (np.broadcast_to(t, (*shape, 3)), np.broadcast_to(a, shape),
+                   np.broadcast_to(b, shape))
+    t = t.reshape(-1, 3)
+    a_, b_ = np.reshape(a, -1), np.reshape(b, -1)
     vx, vy, om = t[:, 0], t[:, 1], t[:, 2]
     near = np.abs(om) * _NEAR * (a_ + b_) > np.hypot(vx, vy)
     out = np.empty((len(near), 3))

@@ -2,8 +2,10 @@ import json
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
+from motioncone import compute_curvature_bounds
 from motioncone.cli import main
 
 
@@ -209,3 +211,27 @@ def test_plot_without_matplotlib_names_the_extra(tmp_path, capsys, monkeypatch):
     captured = capsys.readouterr()
     assert captured.out == ""
     assert 'pip install "motioncone[plot]"' in captured.err
+
+
+def test_both_models_side_by_side(capsys):
+    """Whenever a footprint is known the table and the JSON carry both limit surfaces."""
+    assert main(["bounds", "--contact", "-0.24", "0.02", "--json"]) == 0
+    models = json.loads(capsys.readouterr().out)["models"]
+    ell = compute_curvature_bounds(np.tan(np.radians(12)), 0.66, depth=0.32, width=0.48,
+                                   contact=(-0.24, 0.02))
+    exact = compute_curvature_bounds(np.tan(np.radians(12)), 0.66, depth=0.32, width=0.48,
+                                     contact=(-0.24, 0.02), limit_surface="exact")
+    assert models["ellipsoid"]["k_min"] == float(ell.k_min)
+    assert models["exact"]["k_min"] == float(exact.k_min)
+    assert models["exact"]["regime"] == "contact_limited"
+    # the ellipsoid's k'' is conservative here (12 % inside the exact one), but its k' is
+    # 0.1 % beyond: the unsafe side, and said so
+    assert float(ell.k_min) > float(exact.k_min) and float(ell.k_max) > float(exact.k_max)
+    assert models["ellipsoid_unsafe"]
+    pct = models["ellipsoid_vs_exact_percent"]["k_min"]
+    assert pct == pytest.approx(100 * (float(ell.k_min) / float(exact.k_min) - 1))
+    assert main(["bounds", "--contact", "-0.24", "0.02", "--limit-surface", "exact"]) == 0
+    out = capsys.readouterr().out
+    assert "exact surface" in out and "ellipsoid surface" in out and "warning" in out
+    assert main(["bounds", "--closed-form-only", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["models"] is None
