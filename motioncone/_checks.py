@@ -17,6 +17,12 @@ from numpy.typing import ArrayLike, NDArray
 
 FloatArray = NDArray[np.float64]
 
+#: The magnitudes a finite parameter may have, and a positive scale (``lower=0``,
+#: ``strict``: a length, a ``gamma``) at least: the formulas square and cube lengths, and
+#: IEEE doubles span 1e-308..1e308, so beyond these a result would overflow or underflow
+#: into garbage. Zero stays allowed wherever the parameter allows it.
+MAGNITUDE_RANGE = (1e-100, 1e100)
+
 __all__ = [
     "FloatArray",
     "as_float_array",
@@ -43,6 +49,7 @@ def as_float_array(
     strict: bool = False,
     upper: float | None = None,
     meaning: str = "",
+    allow_empty: bool = False,
 ) -> FloatArray:
     """Convert ``value`` to a float64 array and check its range.
 
@@ -62,6 +69,9 @@ def as_float_array(
         Inclusive upper bound.
     meaning : str, optional
         What the parameter is, appended to error messages.
+    allow_empty : bool, optional
+        Accept an array with no elements (default False: a ValueError naming the
+        parameter, since an empty batch is almost always a mistake).
 
     Returns
     -------
@@ -83,10 +93,18 @@ def as_float_array(
     ValueError: mu must be finite and >= 0.0, got -1.0
     """
     if isinstance(value, float) or type(value) is int:  # fast path for scalars
-        x = float(value)
-        ok = x == x and (not finite or abs(x) != math.inf)
+        try:
+            x = float(value)
+        except OverflowError:
+            raise ValueError(
+                f"{name} must be a real number within the float range (magnitude below "
+                f"1.8e308), got an integer of {len(str(abs(value)))} digits"
+            ) from None
+        ok = x == x and (not finite or abs(x) <= MAGNITUDE_RANGE[1])
         if ok and lower is not None:
             ok = x > lower if strict else x >= lower
+            if ok and strict and lower == 0.0:
+                ok = x >= MAGNITUDE_RANGE[0]
         if ok and upper is not None:
             ok = x <= upper
         if ok:
@@ -99,9 +117,14 @@ def as_float_array(
         raise ValueError(f"{name} must be a real number, not a boolean, got {value!r}")
     if raw.dtype.kind not in "iuf":
         raise ValueError(f"{name} must be a real number or array of them, got {value!r}")
-    arr = raw.astype(np.float64, copy=False)
-    if arr.size == 0:
+    try:
+        arr = raw.astype(np.float64, copy=False)
+    except OverflowError:  # pragma: no cover - numpy makes huge ints object arrays first
+        raise ValueError(f"{name} must lie within the float range, got {value!r}") from None
+    if arr.size == 0 and allow_empty:
         return arr
+    if arr.size == 0:
+        raise ValueError(f"{name} must not be empty (an array of no values), got {value!r}")
     # fast check: NaN propagates through min and max (Python's for tiny arrays)
     if arr.size <= 8:
         vals = arr.ravel().tolist()
@@ -111,9 +134,11 @@ def as_float_array(
         lo, hi = arr.min(), arr.max()
     ok = lo == lo and hi == hi
     if ok and finite:
-        ok = lo != -math.inf and hi != math.inf
+        ok = -MAGNITUDE_RANGE[1] <= lo and hi <= MAGNITUDE_RANGE[1]
     if ok and lower is not None:
         ok = bool(lo > lower) if strict else bool(lo >= lower)
+        if ok and strict and lower == 0.0:
+            ok = bool(lo >= MAGNITUDE_RANGE[0])
     if ok and upper is not None:
         ok = bool(hi <= upper)
     if ok:
@@ -125,7 +150,6 @@ def as_float_array(
         parts.append(f"{'>' if strict else '>='} {lower}")
     if upper is not None:
         parts.append(f"<= {upper}")
-    expected = " and ".join(parts)
     suffix = f" ({meaning})" if meaning else ""
     bad = np.isnan(arr)
     if finite:
@@ -134,6 +158,13 @@ def as_float_array(
         bad = bad | ((arr <= lower) if strict else (arr < lower))
     if upper is not None:
         bad = bad | (arr > upper)
+    if not bad.any():  # only the magnitude is out of range
+        scale = strict and lower == 0.0
+        parts.append(f"within {MAGNITUDE_RANGE[0]:g}..{MAGNITUDE_RANGE[1]:g}" if scale
+                     else f"at most {MAGNITUDE_RANGE[1]:g} in magnitude")
+        big = np.abs(arr) > MAGNITUDE_RANGE[1]
+        bad = big | ((arr < MAGNITUDE_RANGE[0]) if scale else big)
+    expected = " and ".join(parts)
     raise ValueError(f"{name} must be {expected}{suffix}, got {_describe(arr, bad)}")
 
 

@@ -192,12 +192,14 @@ class CurvatureBounds:
         w_ = as_float_array("omega", omega, meaning="rad/s")
         lo, hi = self.shrunk(margin)
         feasible = np.asarray(self.feasible)
-        # only turns in place stick where both bounds are the same infinity
-        spin_only = np.isposinf(lo) | np.isneginf(hi)
-        v_out = np.where(spin_only, 0.0, np.maximum(v_, 0.0))
+        # only turns in place stick where both bounds are the same infinity: keep the
+        # command's turn on that side
+        ccw_only, cw_only = np.isposinf(lo), np.isneginf(hi)
+        v_out = np.where(ccw_only | cw_only, 0.0, np.maximum(v_, 0.0))
+        w_ = np.where(ccw_only, np.maximum(w_, 0.0), np.where(cw_only, np.minimum(w_, 0.0), w_))
         with np.errstate(invalid="ignore"):
-            w_hi = np.where(np.isposinf(hi), np.inf, np.where(np.isneginf(hi), -np.inf, hi * v_out))
-            w_lo = np.where(np.isneginf(lo), -np.inf, np.where(np.isposinf(lo), np.inf, lo * v_out))
+            w_hi = np.where(np.isinf(hi), np.inf, hi * v_out)  # +inf, or -inf with v' = 0
+            w_lo = np.where(np.isinf(lo), -np.inf, lo * v_out)
             w_out = np.minimum(np.maximum(w_, w_lo), w_hi)
         at_rest = v_out == 0
         spin_ok = np.where(w_out > 0, np.isposinf(hi), np.where(w_out < 0, np.isneginf(lo), True))
@@ -232,6 +234,10 @@ class CurvatureBounds:
         """
         v_ = as_float_array("v", v, meaning="m/s")
         w_ = as_float_array("omega", omega, meaning="rad/s")
+        rtol_ = as_float_array("rtol", rtol, lower=0.0, upper=1.0, meaning="a relative slack")
+        if rtol_.ndim != 0:
+            raise ValueError(f"rtol must be a single number, got shape {rtol_.shape}")
+        rtol = float(rtol_)
         k_lo, k_hi = np.asarray(self.k_min), np.asarray(self.k_max)
         tol = rtol * (np.abs(v_) + np.abs(w_))
         v_ = np.where((v_ < 0) & (v_ >= -tol), 0.0, v_)  # a hair backwards is at rest

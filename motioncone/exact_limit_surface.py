@@ -301,8 +301,12 @@ class ExactLimitSurface:
                     "ExactLimitSurface takes a pressure distribution or depth and width, "
                     f"not both: got depth={self.depth!r}, width={self.width!r}"
                 )
-        as_float_array("mu_g", self.mu_g, lower=0.0, strict=True)
-        as_float_array("normal_force", self.normal_force, lower=0.0, strict=True)
+        for name in ("mu_g", "normal_force"):
+            value = as_float_array(name, getattr(self, name), lower=0.0, strict=True,
+                                   meaning="a scale of the surface")
+            if value.ndim != 0:
+                raise ValueError(f"{name} must be a single number, got shape {value.shape}")
+            object.__setattr__(self, name, float(value))
 
     @classmethod
     def uniform_rectangle(
@@ -554,8 +558,9 @@ def twist_from_wrench_direction(
     Returns
     -------
     numpy.ndarray, shape (k, 3)
-        The twists, scaled so that ``w_dir . t = 1``; rows that did not converge
-        to ``|grad| <= 1e-11`` are NaN.
+        The twists, scaled so that ``w_dir . t = 1``. Rows where Newton's method
+        does not reach ``|grad| <= 1e-11`` (kinks and flat pieces of the surface) are
+        solved by a derivative-free minimisation of the convex dissipation.
     """
     k = w_dir.shape[0]
     e = np.where(np.abs(w_dir[:, :1]) < 0.9, np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0]))
@@ -584,5 +589,34 @@ def twist_from_wrench_direction(
         limit = np.linalg.norm(t, axis=1, keepdims=True)
         size = np.linalg.norm(step, axis=1, keepdims=True)
         z = z - np.where(size > limit, step * limit / np.maximum(size, 1e-300), step)
-    t = w_dir + np.einsum("kij,kj->ki", basis, z)
-    return np.where(converged[:, None], t, np.nan)
+    for i in np.flatnonzero(~converged):  # rare: a kink or a flat piece of the surface
+        z[i] = _minimise_dissipation(unit_wrench, w_dir[i], basis[i], z[i])
+    return w_dir + np.einsum("kij,kj->ki", basis, z)
+
+
+#: Relative accuracy, in the plane's coordinates, of the derivative-free fallback of
+#: :func:`twist_from_wrench_direction` where Newton's method does not converge.
+FALLBACK_XATOL = 1e-12
+
+
+def _minimise_dissipation(
+    unit_wrench: Any, w_dir: FloatArray, basis: FloatArray, z0: FloatArray
+) -> FloatArray:
+    """Minimise ``D(t) = w(t) . t`` on ``w_dir . t = 1`` without derivatives (one row).
+
+    Where the surface has a kink (a twist that rotates about a support point: its force
+    is set-valued) or a flat piece (point supports), Newton's finite-difference Hessian
+    is singular; ``D`` is still convex, and any minimiser is a twist normal to the
+    surface at ``w_dir`` (an element of the normal cone).
+    """
+    from scipy.optimize import minimize
+
+    def dissipation(z: FloatArray) -> float:
+        t = w_dir + basis @ z
+        return float(unit_wrench(t[None, :])[0] @ t)
+
+    start = np.where(np.isfinite(z0), z0, 0.0)
+    size = 1.0 + float(np.abs(start).max())
+    res = minimize(dissipation, start, method="Nelder-Mead",
+                   options=dict(xatol=FALLBACK_XATOL * size, fatol=1e-15, maxiter=4000))
+    return np.asarray(res.x, dtype=float)

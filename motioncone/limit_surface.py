@@ -478,6 +478,11 @@ def gamma_from_points(points: ArrayLike, weights: ArrayLike | None = None) -> Fl
         w = np.ones(p.shape[:-1])
     else:
         w = as_float_array("weights", weights, lower=0.0, meaning="non-negative loads")
+        if w.ndim > p.ndim - 1:
+            raise ValueError(
+                f"weights must have shape (..., n) matching points of shape {p.shape}, got "
+                f"shape {w.shape}"
+            )
         broadcast_named(points=p[..., 0], weights=w)
         w = np.broadcast_to(w, p.shape[:-1])
     total = w.sum(axis=-1)

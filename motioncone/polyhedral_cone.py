@@ -233,7 +233,7 @@ def cone_from_rays(rays: ArrayLike, *, tol: float = DEFAULT_TOL) -> PolyhedralCo
     >>> c.dim, len(c.equalities), len(c.facets)
     (2, 1, 2)
     """
-    r = as_float_array("rays", rays)
+    r = as_float_array("rays", rays, allow_empty=True)
     if r.ndim != 2 or r.shape[1] != 3:
         raise ValueError(f"rays must have shape (m, 3), got shape {r.shape}")
     units = _dedupe(_normalise(r, tol), tol)
@@ -326,11 +326,11 @@ def cone_from_facets(
     >>> len(c.rays)
     3
     """
-    f = as_float_array("facets", facets).reshape(-1, 3)
+    f = as_float_array("facets", facets, allow_empty=True).reshape(-1, 3)
     e = (
         _empty()
         if equalities is None
-        else as_float_array("equalities", equalities).reshape(-1, 3)
+        else as_float_array("equalities", equalities, allow_empty=True).reshape(-1, 3)
     )
     return dual_cone(cone_from_rays(np.vstack([f, e, -e]), tol=tol), tol=tol)
 

@@ -30,6 +30,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -48,10 +49,27 @@ FOOTPRINT_RTOL = 1e-12
 """Relative slack of the footprint check: a point may lie ``1e-12 * depth/2`` past a side."""
 
 
+#: The largest ``resolution`` of a constructor: a rule of ``resolution^2`` samples (or
+#: about ``2 resolution^2`` for a disc) beyond it does not fit in memory usefully, and
+#: the quadrature error (O(h^2)) is already far below any physical uncertainty.
+MAX_RESOLUTION = 2048
+
+
 def _resolution(n: int) -> int:
-    if not isinstance(n, (int, np.integer)) or n < 1:
-        raise ValueError(f"resolution must be a positive integer, got {n!r}")
+    if (not isinstance(n, (int, np.integer)) or isinstance(n, bool) or n < 1
+            or n > MAX_RESOLUTION):
+        raise ValueError(
+            f"resolution must be a positive integer <= {MAX_RESOLUTION}, got {n!r}"
+        )
     return int(n)
+
+
+def _side(name: str, value: Any) -> float:
+    """A footprint side: one positive finite number of metres."""
+    arr = as_float_array(name, value, lower=0.0, strict=True, meaning="metres")
+    if arr.ndim != 0:
+        raise ValueError(f"{name} must be a single number of metres, got shape {arr.shape}")
+    return float(arr)
 
 
 @dataclass(frozen=True)
@@ -147,6 +165,7 @@ class PressureDistribution:
         PressureDistribution
             With ``uniform_rectangle=True``.
         """
+        depth, width = _side("depth", depth), _side("width", width)
         n = _resolution(resolution)
         x = _grid(n, -depth / 2, depth / 2)
         y = _grid(n, -width / 2, width / 2)
@@ -169,7 +188,7 @@ class PressureDistribution:
         PressureDistribution
             Polar midpoint rule with exact cell areas.
         """
-        r_ = float(as_float_array("radius", radius, lower=0.0, strict=True, meaning="metres"))
+        r_ = _side("radius", radius)
         n = _resolution(resolution)
         pts, wts = [], []
         edges = np.linspace(0.0, r_, n + 1)
@@ -265,7 +284,14 @@ class PressureDistribution:
         PressureDistribution
             Exactly the supports.
         """
-        return cls(np.asarray(points, float), np.asarray(loads, float), depth, width)
+        pts = as_float_array("points", points, meaning="support positions, metres")
+        w = as_float_array("loads", loads, lower=0.0, meaning="non-negative loads")
+        if w.shape != pts.shape[:1] or pts.ndim != 2:
+            raise ValueError(
+                f"loads must have one value per support point: points of shape {pts.shape}, "
+                f"loads of shape {w.shape}"
+            )
+        return cls(pts, w, _side("depth", depth), _side("width", width))
 
     @classmethod
     def from_density(
@@ -291,11 +317,24 @@ class PressureDistribution:
         PressureDistribution
             Midpoint rule.
         """
+        if not callable(density):
+            raise ValueError(f"density must be a callable density(x, y), got {density!r}")
+        depth, width = _side("depth", depth), _side("width", width)
         n = _resolution(resolution)
         x = _grid(n, -depth / 2, depth / 2)
         y = _grid(n, -width / 2, width / 2)
         xx, yy = np.meshgrid(x, y, indexing="ij")
-        p = as_float_array("density", np.broadcast_to(density(xx, yy), xx.shape), lower=0.0)
+        # any scale: normalised by the largest value before the magnitude checks
+        p = as_float_array("density", np.broadcast_to(density(xx, yy), xx.shape), lower=0.0,
+                           finite=False)
+        if not np.isfinite(p).all():
+            raise ValueError("density must be finite on the footprint, got "
+                             f"{p[~np.isfinite(p)].flat[0]!r}")
+        if p.any():
+            p = p / p.max()
+        if not p.any():
+            raise ValueError("density must be positive somewhere on the footprint, got zero "
+                             f"at every one of the {p.size} cells")
         return cls(np.c_[xx.ravel(), yy.ravel()], p.ravel(), depth, width)
 
     # -- derived quantities -------------------------------------------------------

@@ -170,7 +170,7 @@ def contact_from_bumper(bumper: ArrayLike, y_o: ArrayLike, width: ArrayLike) -> 
     y2 = np.minimum(b[..., 1] - y, 0.5 * w)
     if np.any(y1 > y2):
         raise ValueError(
-            f"bumper {bumper!r} (in R) does not reach the pushed face, which spans "
+            f"bumper {_show(b)} (in R) does not reach the pushed face, which spans "
             f"y_o -+ width/2 = {np.asarray(y - 0.5 * w).tolist()!r} .. "
             f"{np.asarray(y + 0.5 * w).tolist()!r}: no contact, no push"
         )
@@ -285,7 +285,15 @@ class PushConfiguration:
         off = as_float_array("bumper_offset", bumper_offset, meaning="metres")
         broadcast_named(bumper_width=bw, bumper_offset=off)
         bumper = np.stack(np.broadcast_arrays(off - 0.5 * bw, off + 0.5 * bw), axis=-1)
-        return cls(mu, d_ro, y_o, depth, width, None, limit_surface, bumper)
+        try:
+            return cls(mu, d_ro, y_o, depth, width, None, limit_surface, bumper)
+        except ValueError as exc:
+            if "does not reach the pushed face" not in str(exc):
+                raise
+            raise ValueError(
+                f"bumper_offset = {_show(off)} and bumper_width = {_show(bw)} put the bumper "
+                f"beside the box: {exc}"
+            ) from None
 
     @classmethod
     def from_pressure(
@@ -336,6 +344,12 @@ class PushConfiguration:
         depth_o, width_o = surface.extent_O
         d = as_float_array("d_centre", d_centre, meaning="metres")
         y = as_float_array("y_centre", y_centre, meaning="metres")
+        if np.any(d + cx <= 0):
+            raise ValueError(
+                "d_centre must put the centre of friction ahead of the wheel axis, d_centre + "
+                f"{cx!r} > 0 (the centre of friction is {cx!r} m ahead of the footprint's "
+                f"centre), got d_centre = {_show(d)}"
+            )
         if contact is None:
             face = np.array(surface.face_O)
             seg = face if bumper is None else contact_from_bumper(bumper, y + cy, width_o)

@@ -135,6 +135,8 @@ def robot_motion_cone_rays(
     y = float(_y_o(y_o))
     cut = intersect_cone_with_plane(object_cone, [0.0, 1.0, -d], tol=tol)
     gens = np.vstack([cut.rays, cut.lines, -cut.lines])
+    if len(gens) == 0:  # the cut is the origin alone
+        return np.zeros((0, 2))
     vw = robot_command_from_twist(gens, y).reshape(-1, 2)
     norms = np.linalg.norm(vw, axis=1)
     return vw[norms > 0] / norms[norms > 0, None]
@@ -162,7 +164,7 @@ def curvature_interval_from_robot_rays(rays_vw: ArrayLike) -> tuple[float, float
     >>> curvature_interval_from_robot_rays([[-1.0, 0.1], [1.0, 0.3]])
     (0.3, inf)
     """
-    r = as_float_array("rays_vw", rays_vw).reshape(-1, 2)
+    r = as_float_array("rays_vw", rays_vw, allow_empty=True).reshape(-1, 2)
     r = r[np.linalg.norm(r, axis=1) > 0]
     if len(r) == 0:
         return (np.nan, np.nan)

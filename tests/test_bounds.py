@@ -6,6 +6,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from motioncone import (
+    CurvatureBounds,
     EllipsoidalLimitSurface,
     closed_form_half_span,
     compute_curvature_bounds,
@@ -223,3 +224,12 @@ def test_projected_commands_stick_and_stable_ones_are_kept(cfg, v, omega, margin
         assert (pv, pw) == (v, omega)
     if not b.feasible:
         assert (pv, pw) == (0.0, 0.0)
+
+
+def test_projection_keeps_turns_in_place_where_only_they_stick():
+    # k_min = k_max = +inf: the one stable motion is a counter-clockwise turn in place
+    b = CurvatureBounds(np.inf, np.inf, np.True_, np.int8(2), np.int8(2), np.int8(2), np.True_,
+                        np.nan)
+    v, w = b.project([0.1, 0.0, 0.1], [0.05, 0.3, -0.2])
+    assert v.tolist() == [0.0, 0.0, 0.0] and w.tolist() == [0.05, 0.3, 0.0]
+    assert b.admits(v, w).all()

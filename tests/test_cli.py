@@ -156,11 +156,13 @@ def test_bare_command_prints_usage_and_exits_2(capsys):
 @pytest.mark.parametrize(
     "argv, match",
     [
-        (["bounds", "--d-ro", "1e308"], "cannot be represented"),
-        (["bounds", "--d-ro", "1e-300"], "cannot be represented"),
+        (["bounds", "--d-ro", "1e308"], "d_ro must be finite and > 0.0 and within 1e-100..1e+100"),
+        (["bounds", "--d-ro", "1e-300"], "d_ro must be finite and > 0.0 and within"),
         (["bounds", "--d-ro", "1e200", "--depth", "1e-200", "--width", "1e-200"],
+         "d_ro must be finite and > 0.0 and within"),
+        (["bounds", "--d-ro", "1e90", "--depth", "1e-90", "--width", "1e-90"],
          "cannot be represented"),
-        (["bounds", "--y-o", "1e308"], "cannot be represented"),
+        (["bounds", "--y-o", "1e308"], "y_o must be finite and at most 1e+100 in magnitude"),
         (["bounds", "--d-ro", "1" + "0" * 400], "too large for a floating-point number"),
         (["bounds", "--mu", "9" * 5000], "too large for a floating-point number"),
     ],
@@ -174,10 +176,11 @@ def test_extreme_scales_exit_2_with_a_message_and_no_warning(argv, match):
 
 
 def test_extreme_but_representable_scales_still_answer(capsys):
-    assert main(["bounds", "--json", "--d-ro", "6.6e-201", "--depth", "3.2e-201",
-                 "--width", "4.8e-201"]) == 0
+    # beyond 1e-60 m the bounds are computed in units of d_ro (k scales as 1/length)
+    assert main(["bounds", "--json", "--d-ro", "6.6e-81", "--depth", "3.2e-81",
+                 "--width", "4.8e-81"]) == 0
     d = json.loads(capsys.readouterr().out)
-    assert d["regime"] == "closed_form" and d["k_max"] == pytest.approx(0.3220553965e200)
+    assert d["regime"] == "closed_form" and d["k_max"] == pytest.approx(0.3220553965e80)
 
 
 def test_a_closed_pipe_ends_quietly():

@@ -14,9 +14,9 @@ with no warning escaping (every call runs under ``warnings.simplefilter("error")
 NumPy warning raised anywhere counts) and never a ``TypeError``, ``OverflowError``,
 ``ZeroDivisionError``, ``IndexError`` or an error from deep inside NumPy.
 
-Known defects (issue #11) are carved out of the main fuzz by :func:`known_defect`, and
-each has its own ``xfail(strict=True)`` test below with a minimal reproducer: when one is
-fixed, its xfail test passes (strict: the suite fails), and then the carve-out goes too.
+The defects this suite found (issue #11: huge ints, extreme magnitudes, empty arrays,
+unvalidated and misnamed parameters) are fixed; their minimal reproducers stay below as
+regression tests. A new defect gets a strict xfail with its reproducer until it is fixed.
 """
 
 from __future__ import annotations
@@ -39,68 +39,12 @@ from motioncone import (
     PressureDistribution,
     PushConfiguration,
 )
-from motioncone.bounds import LENGTH_RANGE
 from tests.properties.strategies import examples
 
 # --------------------------------------------------------------------------- values
 
 #: Python ints beyond the float range: ``float(x)`` overflows.
 HUGE_INT = 2**1024
-
-
-def _in_length_range(x: float) -> bool:
-    """Zero, non-finite, or a magnitude inside :data:`~motioncone.bounds.LENGTH_RANGE`."""
-    return x == 0 or not math.isfinite(x) or LENGTH_RANGE[0] <= abs(x) <= LENGTH_RANGE[1]
-
-
-def _leaves(value: Any):
-    """The scalar leaves of nested lists, tuples and arrays (for the carve-outs)."""
-    if isinstance(value, (list, tuple)):
-        for v in value:
-            yield from _leaves(v)
-    elif isinstance(value, np.ndarray):
-        if value.dtype.kind in "iuf":
-            yield from value.ravel().tolist()
-        elif value.dtype == object:
-            yield from _leaves(value.ravel().tolist())
-    else:
-        yield value
-
-
-def _is_empty(value: Any) -> bool:
-    try:
-        return np.asarray(value, dtype=object).size == 0
-    except ValueError:  # ragged
-        return False
-
-
-def known_defect(value: Any) -> str | None:
-    """Which known defect (issue #11) a value would hit, or None.
-
-    * ``"huge_int"``: a bare Python int beyond the float range raises ``OverflowError``
-      from ``as_float_array`` (``test_huge_python_int_is_a_value_error``);
-    * ``"extreme"``: a finite non-zero magnitude outside ``LENGTH_RANGE`` (1e-60..1e60 m,
-      the range the library documents as free of overflow and underflow) leaks
-      RuntimeWarnings from most functions (``test_extreme_magnitudes``);
-    * ``"empty"``: an empty array passes validation and then fails deep inside (a
-      ValueError "zero-size array to reduction operation", a TypeError) instead of
-      being rejected by name or giving an empty result (``test_empty_arrays``).
-    """
-    if type(value) is int and abs(value) >= HUGE_INT:
-        return "huge_int"
-    if isinstance(value, (list, tuple, np.ndarray)) and _is_empty(value):
-        return "empty"
-    for leaf in _leaves(value):
-        if isinstance(leaf, (bool, np.bool_)):
-            continue
-        if isinstance(leaf, (int, float, np.integer, np.floating)):
-            try:
-                x = float(leaf)
-            except OverflowError:
-                continue  # an int inside a list: numpy makes it an object array (rejected)
-            if not _in_length_range(x):
-                return "extreme"
-    return None
 
 
 SPECIAL_FLOATS = [0.0, -0.0, 5e-324, 2.2250738585072014e-308, 1e-300, 1e-60, 1e60, 1e300,
@@ -453,10 +397,7 @@ CHECKS = {"paper_curvature_bounds": check_paper,
 
 #: ValueError messages that name another parameter than the one given (defects, see
 #: ``test_message_names_the_parameter``): (api, parameter) -> the name used instead.
-MISNAMED = {
-    ("PushConfiguration.from_pressure", "d_centre"): "d_ro",
-    ("PushConfiguration.from_bumper", "bumper_offset"): "bumper",
-}
+MISNAMED: dict[tuple[str, str], str] = {}
 
 #: Parameters that must agree (shapes, footprints): a mismatch may be reported under
 #: the name of either.
@@ -468,22 +409,24 @@ RELATED = {
 
 #: (api, parameter) pairs carved out of the main fuzz: they fail for most hostile values
 #: today (defects, each with an xfail test below).
-UNVALIDATED = {
-    ("CurvatureBounds.admits", "rtol"),  # test_admits_validates_rtol
-    ("PressureDistribution.uniform_rectangle_of", "depth"),  # test_rectangle_of_validates
-    ("PressureDistribution.uniform_rectangle_of", "width"),
-    ("PressureDistribution.point_supports", "points"),  # test_point_supports_validates
-    ("PressureDistribution.point_supports", "loads"),
-    ("PressureDistribution.from_density", "density"),  # test_from_density_validates
-    ("PressureDistribution.from_density", "depth"),
-    ("PressureDistribution.from_density", "width"),
-    ("PressureDistribution.uniform_disc", "radius"),  # test_uniform_disc_validates_radius
-    # test_exact_surface_validates_its_scale: mu_g and normal_force are checked but stored raw
-    ("ExactLimitSurface", "mu_g"),
-    ("ExactLimitSurface", "normal_force"),
-    ("ExactLimitSurface.uniform_rectangle", "mu_g"),
-    ("ExactLimitSurface.uniform_rectangle", "normal_force"),
-}
+UNVALIDATED: set[tuple[str, str]] = set()
+
+#: (api, parameter) pairs that went unvalidated before issue #11 was fixed: regressions.
+ONCE_UNVALIDATED = [
+    ('CurvatureBounds.admits', 'rtol'),
+    ('ExactLimitSurface', 'mu_g'),
+    ('ExactLimitSurface', 'normal_force'),
+    ('ExactLimitSurface.uniform_rectangle', 'mu_g'),
+    ('ExactLimitSurface.uniform_rectangle', 'normal_force'),
+    ('PressureDistribution.from_density', 'density'),
+    ('PressureDistribution.from_density', 'depth'),
+    ('PressureDistribution.from_density', 'width'),
+    ('PressureDistribution.point_supports', 'loads'),
+    ('PressureDistribution.point_supports', 'points'),
+    ('PressureDistribution.uniform_disc', 'radius'),
+    ('PressureDistribution.uniform_rectangle_of', 'depth'),
+    ('PressureDistribution.uniform_rectangle_of', 'width'),
+]
 
 
 def call_quietly(call, kwargs):
@@ -529,10 +472,6 @@ def _ndim(value: Any) -> int:
 
 #: Argument combinations carved out of the main fuzz (defects with an xfail test below).
 CARVED = {
-    # test_gamma_from_points_weights_of_more_dimensions
-    "gamma_from_points": lambda kw: _ndim(kw.get("weights")) > 1,
-    # test_twist_from_wrench_of_point_supports (tests/properties/test_exact_properties.py)
-    "ExactLimitSurface.twist_from_wrench": lambda kw: kw.get("pressure") is LEGS,
 }
 
 
@@ -544,7 +483,7 @@ def _draw_kwargs(data, name: str, count: int) -> dict[str, Any]:
     kwargs = {}
     for p in chosen:
         strategy = api.extra.get(p, anything())
-        kwargs[p] = data.draw(strategy.filter(lambda v: known_defect(v) is None), label=p)
+        kwargs[p] = data.draw(strategy, label=p)
     return kwargs
 
 
@@ -588,61 +527,19 @@ def _cases(failing: dict[str, str]):
     return [pytest.param(n, marks=_xfail(failing[n])) if n in failing else n for n in sorted(API)]
 
 
-HUGE_REASON = ("#11 defect 6: as_float_array's scalar fast path does float(value) on a bare "
-               "Python int, so compute_curvature_bounds(10**400, 0.66) raises OverflowError "
-               "'int too large to convert to float' instead of a ValueError naming mu")
-
-
-@pytest.mark.parametrize("name", _cases({n: HUGE_REASON for n in API}))
+@pytest.mark.parametrize("name", sorted(API))
 def test_huge_python_int_is_a_value_error(name):
+    """Fixed (#11 defect 6): a ValueError naming the parameter."""
     for p in _fuzzed_params(name):
         for v in (10**400, -10**400):
             run(name, {p: v})
 
 
 #: What each API does today with a finite magnitude outside 1e-60..1e60 (the first failure).
-EXTREME_FAILURES = {
-    "EllipsoidalLimitSurface": "EllipsoidalLimitSurface(5e-324).wrench_from_twist((1, 0, 0.2)) "
-    "raises numpy.linalg.LinAlgError 'Singular matrix' (inverts H; gamma=1e300 and "
-    "mu_g=1e-300 warn 'overflow'/'divide by zero' in ellipsoid_matrix)",
-    "EllipsoidalLimitSurface.from_rectangle": "EllipsoidalLimitSurface.from_rectangle(5e-324, "
-    "0.48) warns 'divide by zero' (gamma_rectangle)",
-    "ExactLimitSurface.uniform_rectangle": "ExactLimitSurface.uniform_rectangle(5e-324, 0.48)"
-    ".wrench_from_twist((1, 0.1, 2)) warns 'invalid value encountered in scalar divide'",
-    "PushConfiguration": "compute_curvature_bounds(PushConfiguration(1.7976931348623157e308, "
-    "0.66, depth=0.32, width=0.48)): closed_form_half_span = inf (l* = mu (...) overflows)",
-    "PushConfiguration.from_bumper": "as PushConfiguration: mu=1.7976931348623157e308 gives "
-    "closed_form_half_span = inf",
-    "PushConfiguration.from_pressure": "from_pressure(legs, 0.2, d_centre=1e300) says 'lengths "
-    "outside (1e-60, 1e+60) m cannot be used with an ExactLimitSurface...': does not name "
-    "d_centre",
-    "closed_form_half_span": "closed_form_half_span(0.2, 5e-324, 0.32, 6.9) warns 'overflow "
-    "encountered in divide'; gamma=1e-300 warns 'overflow in scalar multiply'",
-    "closed_form_is_valid": "closed_form_is_valid(0.2, 5e-324, 0, 0.32, (-0.24, 0.24), 6.9) "
-    "warns 'overflow encountered in divide'",
-    "compute_curvature_bounds": "compute_curvature_bounds(1.7976931348623157e308, 0.66, "
-    "depth=0.32, width=0.48) has closed_form_half_span = inf; d_ro=5e-324 and "
-    "y_o=1.7976931348623157e308 warn 'overflow encountered in divide' (the rescaling to "
-    "units of d_ro misses them)",
-    "compute_curvature_bounds/closed_form": "compute_curvature_bounds(1.7976931348623157e308, "
-    "0.66) gives k_min = -inf with k_min_limit 'friction_edge' and regime 'unchecked'; "
-    "d_ro=5e-324 warns 'overflow encountered in divide'",
-    "compute_robust_curvature_bounds": "compute_robust_curvature_bounds(1.7976931348623157e308,"
-    " 0.66, depth=0.32, width=0.48) warns 'overflow encountered in divide'",
-    "gamma_disc": "gamma_disc(5e-324) warns 'overflow encountered in divide'",
-    "gamma_from_points": "gamma_from_points([(0, 0), (0.3, 0), (0.3, 0.2)], "
-    "weights=1.7976931348623157e308) warns 'overflow encountered in reduce'",
-    "gamma_rectangle": "gamma_rectangle(5e-324, 0.48) warns 'divide by zero'; "
-    "gamma_rectangle(1e300, 0.48) warns 'overflow in scalar multiply'",
-    "paper_curvature_bounds": "paper_curvature_bounds(1.7976931348623157e308, 0.66) warns "
-    "'overflow encountered in divide'; d_ro=5e-324 too",
-    "point_contact_curvature": "point_contact_curvature(0.2, 5e-324, 0, 0.32, 0.01, 6.9) warns "
-    "'overflow encountered in divide'; gamma=1e-300 'overflow in scalar multiply'",
-}
 EXTREMES = (5e-324, 1e-300, 1e300, 1.7976931348623157e308, -1e300)
 
 
-@pytest.mark.parametrize("name", _cases(EXTREME_FAILURES))
+@pytest.mark.parametrize("name", sorted(API))
 def test_extreme_magnitudes(name):
     """#11 defect 6 ("silent garbage at extreme scales"): a clear ValueError or a result."""
     for p in _fuzzed_params(name):
@@ -650,26 +547,11 @@ def test_extreme_magnitudes(name):
             run(name, {p: v})
 
 
-EMPTY_FAILURES = {
-    "PushConfiguration": "compute_curvature_bounds(PushConfiguration(0.2, [], depth=0.32, "
-    "width=0.48)) raises ValueError 'zero-size array to reduction operation minimum which "
-    "has no identity' (the empty d_ro passed validation)",
-    "PushConfiguration.from_bumper": "as PushConfiguration (d_ro=[])",
-    "PushConfiguration.from_pressure": "from_pressure(legs, 0.2, d_centre=[]) raises 'zero-size "
-    "array to reduction operation minimum which has no identity'",
-    "compute_curvature_bounds": "compute_curvature_bounds(0.2, [], depth=0.32, width=0.48) "
-    "raises ValueError 'zero-size array to reduction operation minimum which has no "
-    "identity' (names no parameter)",
-    "compute_curvature_bounds/closed_form": "compute_curvature_bounds(0.2, []) raises "
-    "'zero-size array to reduction operation minimum which has no identity'",
-    "compute_robust_curvature_bounds": "compute_robust_curvature_bounds((0.1, 0.2), 0.66, "
-    "depth=0.32, width=0.48, bumper=np.zeros((0, 2))) raises IndexError",
-}
 
 
-@pytest.mark.parametrize("name", _cases(EMPTY_FAILURES))
+@pytest.mark.parametrize("name", sorted(API))
 def test_empty_arrays(name):
-    """An empty array is an empty batch (empty result) or a ValueError naming it."""
+    """Fixed: an empty array is a ValueError naming the parameter."""
     for p in _fuzzed_params(name):
         for v in ([], np.zeros((0,)), np.zeros((0, 2))):
             run(name, {p: v})
@@ -678,48 +560,11 @@ def test_empty_arrays(name):
 HOSTILE = (None, "0.2", 1j, object(), [0.1, "a"], np.array([0.2, 0.3]), math.nan, -math.inf,
            10**400, [], 5e-324, 1e300)
 
-UNVALIDATED_REASONS = {
-    ("CurvatureBounds.admits", "rtol"): "rtol is not validated: b.admits(0.1, 0.01, rtol=None) "
-    "raises TypeError; rtol=nan silently admits nothing",
-    ("ExactLimitSurface", "mu_g"): "mu_g is checked but stored raw: ExactLimitSurface(legs, "
-    "mu_g=np.array([0.2, 0.3])).wrench_from_twist((1, 0.1, 2)) raises 'operands could not "
-    "be broadcast' (mu_g=[0.2, 0.3]: TypeError); a float is documented",
-    ("ExactLimitSurface", "normal_force"): "as mu_g: normal_force=[0.2, 0.3] raises TypeError",
-    ("ExactLimitSurface.uniform_rectangle", "mu_g"): "as ExactLimitSurface: mu_g=[0.2, 0.3] "
-    "raises TypeError in wrench_from_twist",
-    ("ExactLimitSurface.uniform_rectangle", "normal_force"): "as mu_g",
-    ("PressureDistribution.from_density", "density"): "density is not checked to be callable: "
-    "from_density(None, 0.32, 0.48) raises TypeError 'NoneType' object is not callable",
-    ("PressureDistribution.from_density", "depth"): "depth is used before it is validated: "
-    "from_density(f, None, 0.48) raises TypeError 'bad operand type for unary -'",
-    ("PressureDistribution.from_density", "width"): "as depth: width=None raises TypeError",
-    ("PressureDistribution.point_supports", "loads"): "loads go through np.asarray(loads, "
-    "float) unchecked: point_supports([(0, 0)], 1j, depth=1, width=1) raises TypeError; a "
-    "bad loads is reported as 'weights ...'",
-    ("PressureDistribution.point_supports", "points"): "point_supports(1j, [1], depth=1, "
-    "width=1) raises TypeError; points='' raises 'could not convert string to float' "
-    "(unnamed); [[10**400, 0]] raises OverflowError",
-    ("PressureDistribution.uniform_disc", "radius"): "uniform_disc([0.2, 0.3]) raises TypeError"
-    " 'only 0-dimensional arrays can be converted to Python scalars'; uniform_disc(1e300) "
-    "warns 'overflow encountered in scalar power'",
-    ("PressureDistribution.uniform_rectangle_of", "depth"): "depth is used before it is "
-    "validated: uniform_rectangle_of(None, 0.48) raises TypeError; depth=-inf warns "
-    "'invalid value encountered in add'; depth=nan says 'points must be finite'; "
-    "depth=5e-324 warns 'divide by zero' in .gamma",
-    ("PressureDistribution.uniform_rectangle_of", "width"): "as depth: width=None raises "
-    "TypeError",
-}
-
-
-@pytest.mark.parametrize("name, param", [pytest.param(n, p, marks=_xfail(r))
-                                         for (n, p), r in sorted(UNVALIDATED_REASONS.items())])
-def test_unvalidated_parameters(name, param):
+@pytest.mark.parametrize("name, param", ONCE_UNVALIDATED)
+def test_once_unvalidated_parameters(name, param):
+    """Fixed: hostile values of these parameters are ValueErrors that name them."""
     for v in HOSTILE:
         run(name, {param: v})
-
-
-def test_unvalidated_reasons_cover_the_carve_out():
-    assert set(UNVALIDATED_REASONS) == UNVALIDATED
 
 
 MISNAMED_CASES = [
@@ -732,28 +577,24 @@ MISNAMED_CASES = [
 ]
 
 
-@pytest.mark.parametrize("name, kwargs", [pytest.param(n, kw, marks=_xfail(r))
-                                          for n, kw, r in MISNAMED_CASES])
+@pytest.mark.parametrize("name, kwargs", [pytest.param(n, kw, id=f"{n}-{sorted(kw)[0]}")
+                                          for n, kw, _ in MISNAMED_CASES])
 def test_message_names_the_parameter(name, kwargs):
+    """Fixed: these messages name the parameter the caller gave."""
     api = API[name]
     _, exc = call_quietly(api.call, kwargs)
     assert exc is not None and all(p in str(exc) for p in kwargs), exc
 
 
-def test_misnamed_cases_cover_the_allowance():
-    assert {(n, p) for n, kw, _ in MISNAMED_CASES for p in kw} == set(MISNAMED)
+def test_no_message_names_another_parameter():
+    assert not MISNAMED
 
 
-@_xfail("gamma_from_points([(0, 0), (1, 0), (0, 1)], weights=[[1.0], [1.0]]): the shapes "
-        "(3,) and (2, 1) pass broadcast_named, then np.broadcast_to(w, (3,)) raises 'input "
-        "operand has more dimensions than allowed by the axis remapping' (names nothing)")
 def test_gamma_from_points_weights_of_more_dimensions():
+    """Fixed: weights of more dimensions than the points are a ValueError naming them."""
     run("gamma_from_points", dict(weights=[[1.0], [1.0]]))
 
 
-@_xfail("uniform_rectangle_of(0.32, 0.48, resolution=2**64) raises ValueError 'Maximum "
-        "allowed size exceeded' from numpy (names nothing); so do uniform_disc, "
-        "uniform_polygon and from_density")
 @pytest.mark.parametrize("name", ["PressureDistribution.uniform_rectangle_of",
                                   "PressureDistribution.uniform_disc",
                                   "PressureDistribution.uniform_polygon",

@@ -442,23 +442,29 @@ def test_twist_from_wrench_of_a_thin_rectangle():
     assert np.linalg.norm(u - v) <= 1e-8
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "twist_from_wrench returns NaN, silently, for a wrench on a flat facet of a point-"
-    "support surface (a rotation about a leg): two equal legs at (+-0.1, 0) on a 0.32 x "
-    "0.48 footprint, ExactLimitSurface(p).twist_from_wrench([0.1, 0.2, 0.05]) -> [nan, nan, "
-    "nan]; also the round trip of t = rotation about a leg. The Newton iteration needs a "
-    "smooth surface; its NaN for 'did not converge' is not in the public docstring"))
 def test_twist_from_wrench_of_point_supports():
-    """(f) for a faceted surface: every wrench direction has a twist (the facet's normal)."""
+    """(f) for a faceted surface: every wrench direction has a twist normal to it.
+
+    The certificate is the gauge duality of convex sets: the normal ``t`` at the boundary
+    point in the direction of ``w`` maximises ``w . t / h(t)`` over all twists, with the
+    support function ``h(t) = w(t) . t`` (the dissipation); so no sampled twist may do
+    better. Formerly NaN (Newton's Hessian is singular on a flat piece or at a kink).
+    """
     two = PressureDistribution.point_supports([(-0.1, 0.0), (0.1, 0.0)], [1, 1], depth=0.32,
                                               width=0.48)
     ls = ExactLimitSurface(two)
-    t = ls.twist_from_wrench([0.1, 0.2, 0.05])
-    assert np.isfinite(t).all(), t
+    samples = np.random.default_rng(1).normal(size=(4000, 3)) * [1.0, 1.0, 10.0]
+
+    def ratio(w, t):
+        t = np.atleast_2d(t)
+        return (t @ w) / np.einsum("ij,ij->i", ls.wrench_from_twist(t), t)
+
     leg = two.points_O[1]
     about_leg = np.array([leg[1], -leg[0], 1.0])  # rotation about the leg at (0.1, 0)
-    back = ls.twist_from_wrench(ls.wrench_from_twist(about_leg))
-    assert np.isfinite(back).all(), back
+    for w in (np.array([0.1, 0.2, 0.05]), ls.wrench_from_twist(about_leg)):
+        t = ls.twist_from_wrench(w)
+        assert np.isfinite(t).all(), t
+        assert ratio(w, t)[0] >= ratio(w, samples).max() * (1 - 1e-9)
 
 
 @pytest.mark.parametrize("cfg, s", [
