@@ -25,7 +25,9 @@ MAGNITUDE_RANGE = (1e-100, 1e100)
 
 __all__ = [
     "FloatArray",
+    "as_d_ro",
     "as_float_array",
+    "as_y_o",
     "broadcast_named",
     "check_contact",
     "scalar_or_array",
@@ -295,3 +297,46 @@ def scalar_or_array(value: NDArray[Any]) -> Any:
     if isinstance(value, np.generic):
         return value
     return value[()] if value.ndim == 0 else value
+
+
+def as_d_ro(d_ro: ArrayLike) -> FloatArray:
+    """``d_ro``, x of the object centre in R (metres, > 0), validated: one message everywhere.
+
+    Parameters
+    ----------
+    d_ro : array_like
+        The value to check.
+
+    Returns
+    -------
+    numpy.ndarray
+        As :func:`as_float_array`.
+
+    Examples
+    --------
+    >>> as_d_ro(0.66)
+    array(0.66)
+    """
+    return as_float_array("d_ro", d_ro, lower=0.0, strict=True,
+                          meaning="x of the object centre in R, metres")
+
+
+def as_y_o(y_o: ArrayLike) -> FloatArray:
+    """``y_o``, y of the object centre in R (metres), validated: one message everywhere.
+
+    Parameters
+    ----------
+    y_o : array_like
+        The value to check.
+
+    Returns
+    -------
+    numpy.ndarray
+        As :func:`as_float_array`.
+
+    Examples
+    --------
+    >>> as_y_o(-0.05)
+    array(-0.05)
+    """
+    return as_float_array("y_o", y_o, meaning="y of the object centre in R, metres")

@@ -28,7 +28,7 @@ from typing import Any, NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ._checks import FloatArray, as_float_array, broadcast_named
+from ._checks import FloatArray, as_d_ro, as_float_array, as_y_o, broadcast_named
 
 __all__ = [
     "FaceMotionConeCut",
@@ -36,16 +36,6 @@ __all__ = [
     "robot_command_from_twist",
     "twist_from_robot_command",
 ]
-
-
-def _d_ro(d_ro: ArrayLike) -> FloatArray:
-    return as_float_array(
-        "d_ro", d_ro, lower=0.0, strict=True, meaning="x of the object centre in R, metres"
-    )
-
-
-def _y_o(y_o: ArrayLike) -> FloatArray:
-    return as_float_array("y_o", y_o, meaning="y of the object centre in R, metres")
 
 
 def robot_twist(v: Any, omega: Any, d_ro: Any, y_o: Any) -> FloatArray:
@@ -130,7 +120,7 @@ def twist_from_robot_command(
     """
     v_ = as_float_array("v", v, meaning="m/s")
     w_ = as_float_array("omega", omega, meaning="rad/s")
-    d, y = _d_ro(d_ro), _y_o(y_o)
+    d, y = as_d_ro(d_ro), as_y_o(y_o)
     broadcast_named(v=v_, omega=w_, d_ro=d, y_o=y)
     return robot_twist(v_, w_, d, y)
 
@@ -158,7 +148,7 @@ def robot_command_from_twist(t_O: ArrayLike, y_o: ArrayLike = 0.0) -> FloatArray
     t = as_float_array("t_O", t_O)
     if t.ndim == 0 or t.shape[-1] != 3:
         raise ValueError(f"t_O must have shape (..., 3), got shape {t.shape}")
-    y = _y_o(y_o)
+    y = as_y_o(y_o)
     broadcast_named(t_O=t[..., 0], y_o=y)
     v = t[..., 0] + y * t[..., 2]
     v, w = np.broadcast_arrays(v, t[..., 2])
@@ -183,7 +173,7 @@ def nonholonomic_plane_normal(d_ro: ArrayLike) -> FloatArray:
     >>> nonholonomic_plane_normal(0.66)
     array([ 0.  ,  1.  , -0.66])
     """
-    d = _d_ro(d_ro)
+    d = as_d_ro(d_ro)
     return np.stack([np.zeros_like(d), np.ones_like(d), -d], axis=-1)
 
 

@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ._checks import FloatArray, as_float_array, broadcast_named, check_contact
+from ._checks import FloatArray, as_d_ro, as_float_array, as_y_o, broadcast_named, check_contact
 from .exact_limit_surface import ExactLimitSurface
 from .limit_surface import EllipsoidalLimitSurface, gamma_rectangle
 from .pressure import PressureDistribution
@@ -408,9 +408,8 @@ def validate_push(
         As :class:`PushConfiguration`.
     """
     mu_ = as_float_array("mu", mu, lower=0.0, meaning="a Coulomb friction coefficient")
-    d = as_float_array("d_ro", d_ro, lower=0.0, strict=True,
-                       meaning="x of the object centre in R, metres")
-    y = as_float_array("y_o", y_o, meaning="y of the object centre in R, metres")
+    d = as_d_ro(d_ro)
+    y = as_y_o(y_o)
     out: dict[str, Any] = dict(mu=mu_, d_ro=d, y_o=y, depth=None, width=None, contact=None,
                                limit_surface=None, bumper=None)
     if (depth is None) != (width is None):

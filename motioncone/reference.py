@@ -27,7 +27,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ._checks import FloatArray, as_float_array, broadcast_named
+from ._checks import FloatArray, as_d_ro, as_float_array, as_y_o, broadcast_named
 from .limit_surface import EllipsoidalLimitSurface, ellipsoid_matrix
 from .motion_cone import robot_command_from_twist
 from .polyhedral_cone import (
@@ -46,16 +46,6 @@ __all__ = [
     "robot_half_planes",
     "robot_motion_cone_rays",
 ]
-
-
-def _d_ro(d_ro: ArrayLike) -> FloatArray:
-    return as_float_array(
-        "d_ro", d_ro, lower=0.0, strict=True, meaning="x of the object centre in R, metres"
-    )
-
-
-def _y_o(y_o: ArrayLike) -> FloatArray:
-    return as_float_array("y_o", y_o, meaning="y of the object centre in R, metres")
 
 
 def object_motion_cone(
@@ -131,8 +121,8 @@ def robot_motion_cone_rays(
     >>> robot_motion_cone_rays(half, 0.5).shape
     (3, 2)
     """
-    d = float(_d_ro(d_ro))
-    y = float(_y_o(y_o))
+    d = float(as_d_ro(d_ro))
+    y = float(as_y_o(y_o))
     cut = intersect_cone_with_plane(object_cone, [0.0, 1.0, -d], tol=tol)
     gens = np.vstack([cut.rays, cut.lines, -cut.lines])
     if len(gens) == 0:  # the cut is the origin alone
@@ -234,7 +224,7 @@ def robot_half_planes(
     if n.ndim < 2 or n.shape[-1] != 3:
         raise ValueError(f"wrench_facets must have shape (..., F, 3), got shape {n.shape}")
     g = as_float_array("gamma", gamma, lower=0.0, strict=True, meaning="1/m")
-    d, y = _d_ro(d_ro), _y_o(y_o)
+    d, y = as_d_ro(d_ro), as_y_o(y_o)
     broadcast_named(wrench_facets=n[..., 0, 0], gamma=g, d_ro=d, y_o=y)
     inv_g2 = (1.0 / g**2)[..., None]
     alpha = n[..., 0] + np.zeros_like(inv_g2)
