@@ -32,7 +32,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ._checks import FloatArray, as_float_array, broadcast_named, check_contact
+from ._checks import FloatArray, as_d_ro, as_float_array, as_y_o, broadcast_named, check_contact
 
 __all__ = [
     "closed_form_half_span",
@@ -72,9 +72,7 @@ def reach(mu: Any, d_ro: Any, half_depth: Any, mean_radius: Any) -> FloatArray:
 
 def _common(mu: ArrayLike, d_ro: ArrayLike) -> tuple[FloatArray, FloatArray]:
     mu_ = as_float_array("mu", mu, lower=0.0, meaning="a Coulomb friction coefficient")
-    d = as_float_array(
-        "d_ro", d_ro, lower=0.0, strict=True, meaning="x of the object centre in R, metres"
-    )
+    d = as_d_ro(d_ro)
     return mu_, d
 
 
@@ -105,7 +103,7 @@ def paper_curvature_bounds(
     (-0.32206, 0.32206)
     """
     mu_, d = _common(mu, d_ro)
-    y = as_float_array("y_o", y_o, meaning="y of the object centre in R, metres")
+    y = as_y_o(y_o)
     broadcast_named(mu=mu_, d_ro=d, y_o=y)
     # sin / (y sin -+ d cos) divided through by cos: mu / (mu y -+ d). One rounded
     # product mu y decides the sign of both denominators, so the pole falls exactly
@@ -182,7 +180,7 @@ def closed_form_is_valid(
     ell = closed_form_half_span(mu, d_ro, depth, gamma)
     y1, y2 = check_contact(contact, None)
     mu_, d = _common(mu, d_ro)
-    y = as_float_array("y_o", y_o, meaning="y of the object centre in R, metres")
+    y = as_y_o(y_o)
     broadcast_named(half_span=ell, contact=y1, y_o=y)
     return (y1 <= -ell) & (y2 >= ell) & (mu_ * np.abs(y) < d)
 
@@ -230,7 +228,7 @@ def point_contact_curvature(
     """
     ell = closed_form_half_span(mu, d_ro, depth, gamma)
     mu_, d = _common(mu, d_ro)
-    y = as_float_array("y_o", y_o, meaning="y of the object centre in R, metres")
+    y = as_y_o(y_o)
     yc = as_float_array("y_c", y_c, meaning="contact point on the face, metres")
     a = 0.5 * np.asarray(depth, dtype=float)
     g = np.asarray(gamma, dtype=float)

@@ -163,7 +163,7 @@ def contact_from_bumper(bumper: ArrayLike, y_o: ArrayLike, width: ArrayLike) -> 
         raise ValueError(f"bumper must have shape (..., 2) holding (y_lo, y_hi), got {bumper!r}")
     if np.any(b[..., 0] > b[..., 1]):
         raise ValueError(f"bumper must have y_lo <= y_hi, got {bumper!r}")
-    y = as_float_array("y_o", y_o, meaning="y of the object centre in R, metres")
+    y = as_y_o(y_o)
     w = as_float_array("width", width, lower=0.0, strict=True, meaning="metres")
     broadcast_named(bumper=b[..., 0], y_o=y, width=w)
     y1 = np.maximum(b[..., 0] - y, -0.5 * w)
@@ -198,7 +198,7 @@ def bumper_from_contact(contact: ArrayLike, y_o: ArrayLike) -> FloatArray:
     [-0.19, 0.1]
     """
     y1, y2 = check_contact(contact, None)
-    y = as_float_array("y_o", y_o, meaning="y of the object centre in R, metres")
+    y = as_y_o(y_o)
     broadcast_named(contact=y1, y_o=y)
     return np.stack(np.broadcast_arrays(y + y1, y + y2), axis=-1)
 
