@@ -112,6 +112,14 @@ def build_parser() -> argparse.ArgumentParser:
                          "(default: the paper's ellipsoid)")
     ls.add_argument("--gamma", type=_real, metavar="1/M",
                     help="ellipsoid with this gamma instead of the footprint's")
+    b.add_argument("--load", choices=("known", "unknown"), default="known",
+                   help="known: the pressure is uniform on the footprint (default); unknown: "
+                        "bounds that hold for every load distribution with its centre of "
+                        "friction at the object centre (or in --centre-region)")
+    b.add_argument("--centre-region", nargs="+", metavar="X,Y",
+                   help="with --load unknown: the vertices x,y (footprint frame, metres) of "
+                        "the region the centre of friction lies in, or 'footprint' (nothing "
+                        "known)")
     b.add_argument("--closed-form-only", action="store_true",
                    help="ignore depth/width/contact: the paper's closed form only")
     b.add_argument("--json", action="store_true", help="print the result as JSON (null: see below)")
@@ -162,10 +170,32 @@ def _represented(compute: Any, *values: Any) -> Any:
             ) from None
 
 
+def _unknown_load_bounds(push: PushConfiguration, args: argparse.Namespace) -> CurvatureBounds:
+    """``--load unknown``: bounds for every load distribution (:mod:`motioncone.loads`)."""
+    from .loads import compute_unknown_load_bounds
+
+    if args.closed_form_only or args.gamma is not None or args.limit_surface != "ellipsoid":
+        raise ValueError("--load unknown needs the footprint and sets the limit surface "
+                         "itself: drop --closed-form-only, --gamma and --limit-surface")
+    region: Any = None
+    if args.centre_region == ["footprint"]:
+        region = "footprint"
+    elif args.centre_region is not None:
+        try:
+            region = [tuple(float(v) for v in t.split(",")) for t in args.centre_region]
+        except ValueError:
+            raise ValueError("--centre-region takes vertices x,y (or 'footprint'), got "
+                             f"{' '.join(args.centre_region)!r}") from None
+    return compute_unknown_load_bounds(push, centre_region=region)
+
+
 def _bounds_report(args: argparse.Namespace) -> dict[str, Any]:
     mu = _friction(args)
     push: PushConfiguration = _represented(_push, args, mu)
-    b: CurvatureBounds = _represented(compute_curvature_bounds, push)
+    if args.load == "unknown":
+        b: CurvatureBounds = _represented(_unknown_load_bounds, push, args)
+    else:
+        b = _represented(compute_curvature_bounds, push)
     paper = _represented(paper_curvature_bounds, mu, args.d_ro, args.y_o)
     k_min, k_max = float(b.k_min) + 0.0, float(b.k_max) + 0.0
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -180,7 +210,11 @@ def _bounds_report(args: argparse.Namespace) -> dict[str, Any]:
         "depth": args.depth if checked else None,
         "width": args.width if checked else None,
         "contact": [float(y) for y in push.contact] if checked else None,
-        "limit_surface": (f"ellipsoid, gamma = {args.gamma}" if args.gamma is not None
+        "limit_surface": (("any load distribution" + (" (centre of friction in a region)"
+                                                       if args.centre_region else
+                                                       " (centre of friction at O)"))
+                          if args.load == "unknown" else
+                          f"ellipsoid, gamma = {args.gamma}" if args.gamma is not None
                           else args.limit_surface) if checked else None,
         "k_min": k_min,
         "k_max": k_max,
@@ -194,7 +228,8 @@ def _bounds_report(args: argparse.Namespace) -> dict[str, Any]:
         "paper_k_max": float(paper[1]) + 0.0,
         "closed_form_half_span": half,
         "closed_form_contact_length": 2 * half,
-        "models": _both_models(push, b, args) if checked else None,
+        "load": args.load,
+        "models": _both_models(push, b, args) if checked and args.load == "known" else None,
     }
 
 

@@ -238,3 +238,23 @@ def test_both_models_side_by_side(capsys):
     assert "exact surface" in out and "ellipsoid surface" in out and "warning" in out
     assert main(["bounds", "--closed-form-only", "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["models"] is None
+
+
+def test_unknown_load_bounds_lie_inside_the_uniform_boxs(capsys):
+    assert main(["bounds", "--json", "--load", "unknown"]) == 0
+    unknown = json.loads(capsys.readouterr().out)
+    assert main(["bounds", "--json", "--limit-surface", "exact"]) == 0
+    uniform = json.loads(capsys.readouterr().out)
+    # every load includes the uniform one: the any-load interval lies inside its bounds
+    assert uniform["k_min"] <= unknown["k_min"] < 0 < unknown["k_max"] <= uniform["k_max"]
+    assert unknown["load"] == "unknown" and unknown["regime"] == "closed_form"
+    assert main(["bounds", "--json", "--load", "unknown", "--centre-region", "footprint"]) == 0
+    nothing = json.loads(capsys.readouterr().out)
+    assert nothing["k_min"] == nothing["k_max"] == 0.0  # only the straight push is left
+
+
+def test_unknown_load_rejects_options_it_cannot_honour(capsys):
+    assert main(["bounds", "--load", "unknown", "--gamma", "6"]) == 2
+    assert "--load unknown" in capsys.readouterr().err
+    assert main(["bounds", "--load", "unknown", "--centre-region", "0.1"]) == 2
+    assert "centre_region" in capsys.readouterr().err
