@@ -1,0 +1,543 @@
+r"""Shortest forward stable-pushing paths: Dubins paths with asymmetric turn radii.
+
+While the contact sticks, the robot's curvature ``k = omega / v`` stays in
+``[k_min, k_max]`` with ``v >= 0`` (a :class:`~motioncone.CurvatureBounds`): the robot is a
+Dubins car whose left turns have radius ``r_L = 1 / k_max`` and right turns radius
+``r_R = 1 / |k_min|``; the two differ when ``y_o != 0`` or the contact is off-centre.
+The object rides rigidly at ``(d_ro, y_o)`` in R, so its pose is
+
+.. math::
+
+    p_o = p_r + R(\theta) (d_{ro}, y_o)^T, \qquad \theta_o = \theta,
+
+and a goal of the object fixes the robot's: a goal pose of the object gives one robot
+pose; a goal position of the object gives a circle of robot poses (one per final
+heading).
+
+Paths are measured by the robot's path length. The candidates are Dubins' families with
+the two radii: ``CSC`` (LSL, RSR, LSR, RSL) and ``CCC`` (LRL, RLR, both middle circles)
+for a goal pose; ``CS`` and ``CC`` (of which ``C`` is the degenerate case) for a goal
+point of the robot. The heading-free goal of the *object* is solved by a fine search over
+the robot's final heading (``heading_samples`` values, every word of every sample at
+once) refined by a bounded scalar search around the best sample: exact to the
+refinement's tolerance whenever the sampling brackets the minimiser, which 720 samples
+(0.5 degree) do for every scene tested.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike
+from scipy.optimize import minimize_scalar
+
+from .._checks import FloatArray, as_float_array
+from ..bounds import CurvatureBounds
+
+__all__ = [
+    "PathSegment",
+    "PushPath",
+    "curvature_limits",
+    "shortest_path_to_point",
+    "shortest_path_to_pose",
+    "shortest_push_path",
+]
+
+TWO_PI = 2.0 * np.pi
+#: An arc turning this close to 0 or a full turn (radians) is taken as no turn at all.
+ANGLE_TOL = 1e-9
+#: Segments shorter than this (metres) are dropped from a path (the end moves by at most as
+#: much): the heading refinement leaves arcs of about HEADING_XTOL * radius.
+LENGTH_TOL = 1e-8
+#: Turns (radians) below this are integrated as chords (error of order turn^2 * s).
+SMALL_TURN = 1e-9
+#: Final headings tried for a heading-free object goal (default of ``heading_samples``).
+HEADING_SAMPLES = 720
+#: Tolerance of the refinement of the final heading, radians.
+HEADING_XTOL = 1e-10
+#: The refined heading replaces the best sample only if it shortens the path by more (m).
+REFINE_GAIN = 1e-9
+
+# A word: the turn direction of each segment (+1 left, -1 right, 0 straight).
+_CSC = ((1, 0, 1), (-1, 0, -1), (1, 0, -1), (-1, 0, 1))
+_CCC = ((1, -1, 1), (-1, 1, -1))
+_KIND = {1: "L", 0: "S", -1: "R"}
+
+
+@dataclass(frozen=True)
+class PathSegment:
+    """One piece of a path: a left arc, a straight or a right arc of the robot.
+
+    Parameters
+    ----------
+    kind : str
+        ``"L"`` (curvature ``k_max > 0``), ``"S"`` (0) or ``"R"`` (``k_min < 0``).
+    curvature : float
+        The robot's curvature on the segment, 1/m.
+    length : float
+        The robot's path length on the segment, metres, >= 0.
+
+    Examples
+    --------
+    >>> PathSegment("S", 0.0, 1.5).length
+    1.5
+    """
+
+    kind: str
+    curvature: float
+    length: float
+
+    def __post_init__(self) -> None:
+        if self.kind not in ("L", "S", "R"):
+            raise ValueError(f"kind must be 'L', 'S' or 'R', got {self.kind!r}")
+        sign = {"L": 1.0, "S": 0.0, "R": -1.0}[self.kind]
+        if not np.isfinite(self.curvature) or np.sign(self.curvature) != sign:
+            raise ValueError(f"curvature {self.curvature!r} does not match kind {self.kind!r}")
+        if not np.isfinite(self.length) or self.length < 0:
+            raise ValueError(f"length must be finite and >= 0, got {self.length!r}")
+        object.__setattr__(self, "curvature", float(self.curvature))
+        object.__setattr__(self, "length", float(self.length))
+
+
+def advance(pose: FloatArray, k: Any, s: Any) -> FloatArray:
+    """Poses ``(..., 3)`` after driving ``s`` at curvature ``k`` from ``pose`` (kernel)."""
+    x, y, th = pose[..., 0], pose[..., 1], pose[..., 2]
+    k, s = np.asarray(k, float), np.asarray(s, float)
+    turn = k * s
+    small = np.abs(turn) < SMALL_TURN
+    safe_k = np.where(small, 1.0, k)
+    dx = np.where(small, s * np.cos(th + 0.5 * turn),
+                  (np.sin(th + turn) - np.sin(th)) / safe_k)
+    dy = np.where(small, s * np.sin(th + 0.5 * turn),
+                  -(np.cos(th + turn) - np.cos(th)) / safe_k)
+    return np.stack(np.broadcast_arrays(x + dx, y + dy, th + turn), axis=-1)
+
+
+@dataclass(frozen=True)
+class PushPath:
+    """A forward path of the robot (arcs and straights) and of the object it pushes.
+
+    Parameters
+    ----------
+    start : tuple of float
+        The robot's start pose ``(x, y, theta)`` in W.
+    segments : tuple of PathSegment
+        The pieces, in order.
+    offset : tuple of float, optional
+        ``(d_ro, y_o)``: the object's centre in R (default ``(0, 0)``: the robot alone).
+
+    Examples
+    --------
+    >>> p = PushPath((0.0, 0.0, 0.0), (PathSegment("S", 0.0, 2.0),), offset=(0.5, 0.0))
+    >>> p.length, p.word
+    (2.0, 'S')
+    >>> p.sample(1.0)[:, 0].tolist(), p.object_poses(1.0)[-1].tolist()
+    ([0.0, 1.0, 2.0], [2.5, 0.0, 0.0])
+    """
+
+    start: tuple[float, float, float]
+    segments: tuple[PathSegment, ...]
+    offset: tuple[float, float] = (0.0, 0.0)
+
+    def __post_init__(self) -> None:
+        s = as_float_array("start", self.start, meaning="robot pose (x, y, theta)")
+        if s.shape != (3,):
+            raise ValueError(f"start must have shape (3,), got shape {s.shape}")
+        o = as_float_array("offset", self.offset, meaning="(d_ro, y_o), metres")
+        if o.shape != (2,):
+            raise ValueError(f"offset must have shape (2,), got shape {o.shape}")
+        if not all(isinstance(g, PathSegment) for g in self.segments):
+            raise ValueError("segments must be PathSegment instances")
+        object.__setattr__(self, "start", tuple(float(v) for v in s))
+        object.__setattr__(self, "offset", tuple(float(v) for v in o))
+        object.__setattr__(self, "segments", tuple(self.segments))
+
+    @property
+    def length(self) -> float:
+        """Total path length of the robot, metres."""
+        return float(sum(g.length for g in self.segments))
+
+    @property
+    def word(self) -> str:
+        """The kinds of the segments, e.g. ``"LSR"`` (``""`` for no motion)."""
+        return "".join(g.kind for g in self.segments)
+
+    @property
+    def end(self) -> FloatArray:
+        """The robot's final pose ``(x, y, theta)``, shape (3,)."""
+        pose = np.array(self.start)
+        for g in self.segments:
+            pose = advance(pose, g.curvature, g.length)
+        return pose
+
+    def sample(self, step: float) -> FloatArray:
+        """Robot poses ``(n, 3)`` along the path, at most ``step`` apart, both ends included.
+
+        Parameters
+        ----------
+        step : float
+            Largest distance between samples along the path, metres, > 0.
+
+        Returns
+        -------
+        numpy.ndarray, shape (n, 3)
+            Poses in W; the heading is unwrapped (continuous).
+        """
+        h = float(as_float_array("step", step, lower=0.0, strict=True, meaning="metres"))
+        pose, out = np.array(self.start), [np.array(self.start)[None]]
+        for g in self.segments:
+            n = max(1, int(np.ceil(g.length / h)))
+            s = np.linspace(0.0, g.length, n + 1)[1:]
+            out.append(advance(pose, g.curvature, s))
+            pose = out[-1][-1]
+        return np.concatenate(out)
+
+    def object_poses(self, step: float) -> FloatArray:
+        """The object's poses ``(n, 3)`` at the samples of :meth:`sample`.
+
+        Parameters
+        ----------
+        step : float
+            Largest distance between samples of the robot's path, metres, > 0.
+
+        Returns
+        -------
+        numpy.ndarray, shape (n, 3)
+            ``p_o = p_r + R(theta) (d_ro, y_o)`` and the robot's heading.
+        """
+        return object_from_robot(self.sample(step), self.offset)
+
+
+def object_from_robot(poses: FloatArray, offset: tuple[float, float]) -> FloatArray:
+    """Object poses ``(..., 3)`` of robot poses ``(..., 3)`` (kernel)."""
+    d, y = offset
+    c, s = np.cos(poses[..., 2]), np.sin(poses[..., 2])
+    return np.stack([poses[..., 0] + c * d - s * y, poses[..., 1] + s * d + c * y,
+                     poses[..., 2]], axis=-1)
+
+
+def curvature_limits(bounds: CurvatureBounds | ArrayLike) -> tuple[float, float]:
+    """``(k_min, k_max)`` of a :class:`~motioncone.CurvatureBounds` or of a pair, checked.
+
+    Parameters
+    ----------
+    bounds : CurvatureBounds or array_like, shape (2,)
+        Scalar bounds with ``k_min < 0 < k_max``, both finite (a path planner needs a
+        minimum turn radius on each side).
+
+    Returns
+    -------
+    tuple of float
+        ``(k_min, k_max)`` in 1/m.
+
+    Raises
+    ------
+    ValueError
+        For a batch, a bound that is infinite or NaN, or ``k_min >= 0`` or ``k_max <= 0``.
+
+    Examples
+    --------
+    >>> curvature_limits((-0.5, 0.25))
+    (-0.5, 0.25)
+    """
+    if isinstance(bounds, CurvatureBounds):
+        pair = np.array([np.asarray(bounds.k_min, float), np.asarray(bounds.k_max, float)])
+        if pair.ndim != 1:
+            raise ValueError(f"bounds must be scalar bounds, got shape {pair.shape[1:]}")
+    else:
+        pair = as_float_array("bounds", bounds, finite=False, meaning="(k_min, k_max), 1/m")
+    if pair.shape != (2,):
+        raise ValueError(f"bounds must be (k_min, k_max), got shape {pair.shape}")
+    k_min, k_max = (float(v) for v in pair)
+    if not (np.isfinite(k_min) and np.isfinite(k_max)):
+        raise ValueError(f"bounds must be finite for a path (turn radii > 0), got "
+                         f"({k_min}, {k_max})")
+    if not k_min < 0.0 < k_max:
+        raise ValueError(f"bounds must have k_min < 0 < k_max, got ({k_min}, {k_max})")
+    return k_min, k_max
+
+
+def _turn(delta: FloatArray) -> FloatArray:
+    """``delta`` mod 2 pi in ``[0, 2 pi)``, with near-full turns taken as none."""
+    a = np.mod(delta, TWO_PI)
+    return np.where(a > TWO_PI - ANGLE_TOL, 0.0, a)
+
+
+def _centre(pose: FloatArray, side: int, radius: float) -> FloatArray:
+    """Centre ``(..., 2)`` of the turning circle on ``side`` (+1 left, -1 right)."""
+    th = pose[..., 2]
+    return np.stack([pose[..., 0] - side * radius * np.sin(th),
+                     pose[..., 1] + side * radius * np.cos(th)], axis=-1)
+
+
+def _heading_on(normal: FloatArray, side: int) -> FloatArray:
+    """Heading on a circle of ``side`` at the point whose outward radial is ``normal``."""
+    return np.arctan2(side * normal[..., 0], -side * normal[..., 1])
+
+
+def _csc(start: FloatArray, goals: FloatArray, word: tuple[int, ...],
+         radius: dict[int, float]) -> FloatArray:
+    """Segment lengths ``(M, 3)`` of one CSC word (NaN where it does not exist)."""
+    s1, _, s3 = word
+    r1, r3 = radius[s1], radius[s3]
+    c1, c3 = _centre(start, s1, r1), _centre(goals, s3, r3)
+    dvec = c3 - c1
+    a = s3 * r3 - s1 * r1
+    dd = np.einsum("...i,...i", dvec, dvec) - a * a
+    straight = np.sqrt(np.where(dd >= 0, dd, np.nan))
+    phi = np.arctan2(dvec[..., 1], dvec[..., 0]) - np.arctan2(a, straight)
+    a1 = _turn(s1 * (phi - start[2]))
+    a3 = _turn(s3 * (goals[..., 2] - phi))
+    return np.stack([r1 * a1, straight, r3 * a3], axis=-1)
+
+
+def _ccc(start: FloatArray, goals: FloatArray, word: tuple[int, ...],
+         radius: dict[int, float], branch: int) -> FloatArray:
+    """Segment lengths ``(M, 3)`` of one CCC word on one ``branch`` (+-1) of its middle."""
+    s1, s2, _ = word
+    r1, r2 = radius[s1], radius[s2]
+    c1, c3 = _centre(start, s1, r1), _centre(goals, s1, r1)
+    dvec = c3 - c1
+    d = np.hypot(dvec[..., 0], dvec[..., 1])
+    big = r1 + r2
+    hh = big * big - 0.25 * d * d
+    h = np.sqrt(np.where((hh >= 0) & (d > 0), hh, np.nan))
+    u = dvec / np.where(d > 0, d, 1.0)[..., None]
+    perp = np.stack([-u[..., 1], u[..., 0]], axis=-1)
+    c2 = c1 + 0.5 * dvec + branch * h[..., None] * perp
+    h1 = _heading_on((c2 - c1) / big, s1)
+    h2 = _heading_on((c3 - c2) / big, s2)
+    a1 = _turn(s1 * (h1 - start[2]))
+    a2 = _turn(s2 * (h2 - h1))
+    a3 = _turn(s1 * (goals[..., 2] - h2))
+    return np.stack([r1 * a1, r2 * a2, r1 * a3], axis=-1)
+
+
+def pose_word_lengths(start: FloatArray, goals: FloatArray, k_min: float,
+                      k_max: float) -> tuple[list[tuple[int, ...]], FloatArray]:
+    """Every CSC and CCC word to every goal pose (kernel).
+
+    Returns the words and their segment lengths, shape ``(W, M, 3)`` for goals ``(M, 3)``,
+    NaN where a word does not exist.
+    """
+    radius = {1: 1.0 / k_max, -1: -1.0 / k_min, 0: 0.0}
+    words: list[tuple[int, ...]] = []
+    lengths = []
+    for w in _CSC:
+        words.append(w)
+        lengths.append(_csc(start, goals, w, radius))
+    for w in _CCC:
+        for branch in (1, -1):
+            words.append(w)
+            lengths.append(_ccc(start, goals, w, radius, branch))
+    return words, np.stack(lengths)
+
+
+def point_word_lengths(start: FloatArray, goals: FloatArray, k_min: float,
+                       k_max: float) -> tuple[list[tuple[int, ...]], FloatArray]:
+    """Every CS and CC word to every goal point ``(M, 2)`` (kernel): lengths ``(W, M, 2)``."""
+    radius = {1: 1.0 / k_max, -1: -1.0 / k_min}
+    words: list[tuple[int, ...]] = []
+    lengths = []
+    for s1 in (1, -1):
+        r1 = radius[s1]
+        c1 = _centre(start, s1, r1)
+        dvec = goals - c1
+        a = -s1 * r1
+        dd = np.einsum("...i,...i", dvec, dvec) - a * a
+        straight = np.sqrt(np.where(dd >= 0, dd, np.nan))
+        phi = np.arctan2(dvec[..., 1], dvec[..., 0]) - np.arctan2(a, straight)
+        words.append((s1, 0))
+        lengths.append(np.stack([r1 * _turn(s1 * (phi - start[2])), straight], axis=-1))
+        r2 = radius[-s1]
+        d = np.hypot(dvec[..., 0], dvec[..., 1])
+        big = r1 + r2
+        along = (big * big - r2 * r2 + d * d) / (2 * np.where(d > 0, d, 1.0))
+        hh = big * big - along * along
+        for branch in (1, -1):
+            h = np.sqrt(np.where((hh >= 0) & (d > 0), hh, np.nan))
+            u = dvec / np.where(d > 0, d, 1.0)[..., None]
+            perp = np.stack([-u[..., 1], u[..., 0]], axis=-1)
+            c2 = c1 + along[..., None] * u + branch * h[..., None] * perp
+            h1 = _heading_on((c2 - c1) / big, s1)
+            hg = _heading_on((goals - c2) / r2, -s1)
+            words.append((s1, -s1))
+            lengths.append(np.stack([r1 * _turn(s1 * (h1 - start[2])),
+                                     r2 * _turn(-s1 * (hg - h1))], axis=-1))
+    return words, np.stack(lengths)
+
+
+def _path(start: FloatArray, word: tuple[int, ...], lengths: FloatArray, k_min: float,
+          k_max: float, offset: tuple[float, float]) -> PushPath:
+    """The :class:`PushPath` of a word and its segment lengths (zero-length pieces dropped)."""
+    curv = {1: k_max, 0: 0.0, -1: k_min}
+    segs = tuple(PathSegment(_KIND[s], curv[s], float(n))
+                 for s, n in zip(word, lengths, strict=True) if n > LENGTH_TOL)
+    return PushPath((float(start[0]), float(start[1]), float(start[2])), segs, offset)
+
+
+def _best(words: list[tuple[int, ...]], lengths: FloatArray) -> tuple[int, int]:
+    """Indices (word, goal) of the shortest existing candidate."""
+    total = np.where(np.isnan(lengths).any(-1), np.inf, lengths.sum(-1))
+    w, m = np.unravel_index(int(np.argmin(total)), total.shape)
+    return int(w), int(m)
+
+
+def _as_pose(name: str, value: ArrayLike, size: int) -> FloatArray:
+    """A pose (3,) or a point (2,), checked."""
+    p = as_float_array(name, value, meaning="(x, y, theta)" if size == 3 else "(x, y)")
+    if p.shape != (size,):
+        raise ValueError(f"{name} must have shape ({size},), got shape {p.shape}")
+    return p
+
+
+def shortest_path_to_pose(start: ArrayLike, goal: ArrayLike,
+                          bounds: CurvatureBounds | ArrayLike) -> PushPath:
+    """Shortest forward path of the robot from a pose to a pose under curvature bounds.
+
+    The best of Dubins' CSC and CCC words with left radius ``1/k_max`` and right radius
+    ``1/|k_min|``.
+
+    Parameters
+    ----------
+    start, goal : array_like, shape (3,)
+        The robot's poses ``(x, y, theta)`` in W.
+    bounds : CurvatureBounds or array_like, shape (2,)
+        ``(k_min, k_max)``, ``k_min < 0 < k_max`` (see :func:`curvature_limits`).
+
+    Returns
+    -------
+    PushPath
+        The path of the robot alone (offset ``(0, 0)``).
+
+    Examples
+    --------
+    >>> p = shortest_path_to_pose((0, 0, 0), (0, 2, np.pi), (-1.0, 1.0))
+    >>> p.word, round(p.length, 6)
+    ('L', 3.141593)
+    """
+    k_min, k_max = curvature_limits(bounds)
+    s, g = _as_pose("start", start, 3), _as_pose("goal", goal, 3)
+    words, lengths = pose_word_lengths(s, g[None], k_min, k_max)
+    w, _ = _best(words, lengths)
+    return _path(s, words[w], lengths[w, 0], k_min, k_max, (0.0, 0.0))
+
+
+def shortest_path_to_point(start: ArrayLike, goal: ArrayLike,
+                           bounds: CurvatureBounds | ArrayLike) -> PushPath:
+    """Shortest forward path of the robot from a pose to a point (heading free).
+
+    The best of the CS and CC words (Bui, Boissonnat, Soueres and Laumond, 1994) with
+    left radius ``1/k_max`` and right radius ``1/|k_min|``.
+
+    Parameters
+    ----------
+    start : array_like, shape (3,)
+        The robot's pose ``(x, y, theta)`` in W.
+    goal : array_like, shape (2,)
+        The robot's goal position in W.
+    bounds : CurvatureBounds or array_like, shape (2,)
+        ``(k_min, k_max)``, ``k_min < 0 < k_max``.
+
+    Returns
+    -------
+    PushPath
+        The path of the robot alone.
+
+    Examples
+    --------
+    >>> p = shortest_path_to_point((0, 0, 0), (3, 0), (-1.0, 1.0))
+    >>> p.word, p.length
+    ('S', 3.0)
+    """
+    k_min, k_max = curvature_limits(bounds)
+    s, g = _as_pose("start", start, 3), _as_pose("goal", goal, 2)
+    words, lengths = point_word_lengths(s, g[None], k_min, k_max)
+    w, _ = _best(words, lengths)
+    return _path(s, words[w], lengths[w, 0], k_min, k_max, (0.0, 0.0))
+
+
+def robot_goals(goal_O: FloatArray, headings: FloatArray,
+                offset: tuple[float, float]) -> FloatArray:
+    """Robot poses ``(M, 3)`` that put the object's centre at ``goal_O`` (kernel)."""
+    d, y = offset
+    c, s = np.cos(headings), np.sin(headings)
+    return np.stack([goal_O[0] - c * d + s * y, goal_O[1] - s * d - c * y, headings], axis=-1)
+
+
+def _heading_free(s: FloatArray, g: FloatArray, k_min: float, k_max: float,
+                  offset: tuple[float, float], samples: int) -> tuple[int, FloatArray, float]:
+    """Best word, its lengths and the final heading for an object goal position."""
+    def shortest(th: FloatArray) -> tuple[FloatArray, FloatArray]:
+        words, lengths = pose_word_lengths(s, robot_goals(g, th, offset), k_min, k_max)
+        return np.where(np.isnan(lengths).any(-1), np.inf, lengths.sum(-1)), lengths
+
+    grid = np.linspace(-np.pi, np.pi, samples, endpoint=False)
+    total, _ = shortest(grid)
+    best = int(np.argmin(np.min(total, axis=0)))
+    width = TWO_PI / samples
+    res = minimize_scalar(lambda t: float(np.min(shortest(np.array([t]))[0])),
+                          bounds=(grid[best] - width, grid[best] + width), method="bounded",
+                          options={"xatol": HEADING_XTOL})
+    gain = float(np.min(total[:, best])) - float(res.fun)
+    th = float(res.x) if gain > REFINE_GAIN else float(grid[best])
+    total1, lengths1 = shortest(np.array([th]))
+    w = int(np.argmin(total1[:, 0]))
+    return w, lengths1[w, 0], th
+
+
+def shortest_push_path(start: ArrayLike, goal: ArrayLike, bounds: CurvatureBounds | ArrayLike,
+                       *, d_ro: float = 0.0, y_o: float = 0.0,
+                       heading_samples: int = HEADING_SAMPLES) -> PushPath:
+    """Shortest forward stable-pushing path that brings the *object* to a goal.
+
+    Parameters
+    ----------
+    start : array_like, shape (3,)
+        The robot's start pose ``(x, y, theta)`` in W.
+    goal : array_like, shape (3,) or (2,)
+        The object's goal pose ``(x, y, theta)`` (exact: one robot goal pose) or goal
+        position ``(x, y)`` (heading free: the robot's final heading is searched on
+        ``heading_samples`` values and refined, see the module docstring).
+    bounds : CurvatureBounds or array_like, shape (2,)
+        ``(k_min, k_max)`` of the push, ``k_min < 0 < k_max``.
+    d_ro, y_o : float, optional
+        The object's centre in R, metres (default 0: the robot's own goal).
+    heading_samples : int, optional
+        Final headings tried for a goal position (default 720), >= 8.
+
+    Returns
+    -------
+    PushPath
+        The robot's path, with the offset, so that :meth:`PushPath.object_poses` gives
+        the object's.
+
+    Raises
+    ------
+    ValueError
+        Naming the parameter that is malformed.
+
+    Examples
+    --------
+    >>> p = shortest_push_path((-2, 1, 0), (2, 1), (-0.322, 0.322), d_ro=0.66)
+    >>> p.word, round(p.length, 6), np.round(p.object_poses(0.1)[-1, :2], 6).tolist()
+    ('S', 3.34, [2.0, 1.0])
+    """
+    k_min, k_max = curvature_limits(bounds)
+    s = _as_pose("start", start, 3)
+    g = as_float_array("goal", goal, meaning="object goal (x, y[, theta])")
+    if g.shape not in ((2,), (3,)):
+        raise ValueError(f"goal must have shape (2,) or (3,), got shape {g.shape}")
+    off = (float(as_float_array("d_ro", d_ro, meaning="metres")),
+           float(as_float_array("y_o", y_o, meaning="metres")))
+    if int(heading_samples) != heading_samples or heading_samples < 8:
+        raise ValueError(f"heading_samples must be an integer >= 8, got {heading_samples!r}")
+    if g.shape == (3,):
+        rg = robot_goals(g[:2], g[2:], off)
+        words, lengths = pose_word_lengths(s, rg, k_min, k_max)
+        w, _ = _best(words, lengths)
+        return _path(s, words[w], lengths[w, 0], k_min, k_max, off)
+    w, seg, _ = _heading_free(s, g, k_min, k_max, off, int(heading_samples))
+    return _path(s, pose_word_lengths(s, s[None], k_min, k_max)[0][w], seg, k_min, k_max, off)

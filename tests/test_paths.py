@@ -1,0 +1,234 @@
+"""Shortest forward stable-pushing paths (issue #16, items 1 and 2)."""
+
+import itertools
+
+import numpy as np
+import pytest
+from scipy.optimize import least_squares
+
+from motioncone import compute_curvature_bounds
+from motioncone.planning.paths import (
+    PathSegment,
+    PushPath,
+    advance,
+    curvature_limits,
+    point_word_lengths,
+    pose_word_lengths,
+    shortest_path_to_point,
+    shortest_path_to_pose,
+    shortest_push_path,
+)
+
+ASYM = (-1.0 / 0.7, 1.0 / 1.3)  # right radius 0.7, left radius 1.3
+
+
+def wrap(a):
+    return (np.asarray(a) + np.pi) % (2 * np.pi) - np.pi
+
+
+def random_problems(n, seed):
+    rng = np.random.default_rng(seed)
+    for _ in range(n):
+        yield rng.uniform([-1, -1, -np.pi], [1, 1, np.pi]), rng.uniform([-3, -3, -np.pi],
+                                                                          [3, 3, np.pi])
+
+
+# --- brute force over arc sequences ---------------------------------------------------
+
+def end_of(start, word, lengths, bounds):
+    k = {1: bounds[1], 0: 0.0, -1: bounds[0]}
+    pose = np.broadcast_to(np.asarray(start, float), lengths.shape[:-1] + (3,))
+    for i, s in enumerate(word):
+        pose = advance(pose, k[s], lengths[..., i])
+    return pose
+
+
+def brute_force(start, goal, bounds, n=21, point=False):
+    """Shortest path over every word of 2 or 3 segments: a grid of lengths, then polish."""
+    radii = {1: 1 / bounds[1], -1: -1 / bounds[0], 0: 0.0}
+    reach = np.hypot(*(np.asarray(goal[:2]) - start[:2])) + 4 * max(radii.values())
+    size = 2 if point else 3
+    best = np.inf
+    for word in itertools.product((1, 0, -1), repeat=size):
+        tops = [2 * np.pi * radii[s] if s else reach for s in word]
+        grids = np.meshgrid(*[np.linspace(0, t, n) for t in tops], indexing="ij")
+        lengths = np.stack([g.ravel() for g in grids], axis=-1)
+        end = end_of(start, word, lengths, bounds)
+        err = np.hypot(*(end[:, :2] - goal[:2]).T)
+        if not point:
+            err = err + np.abs(wrap(end[:, 2] - goal[2]))
+        for i in np.argsort(err)[:3]:
+
+            def residual(x, word=word):
+                e = end_of(start, word, x[None], bounds)[0]
+                r = e[:2] - goal[:2]
+                return r if point else np.r_[r, wrap(e[2] - goal[2])]
+
+            sol = least_squares(residual, lengths[i], bounds=(0, np.inf), xtol=1e-14,
+                                ftol=1e-14, gtol=1e-14)
+            if np.max(np.abs(sol.fun)) < 1e-9:
+                best = min(best, sol.x.sum())
+    return best
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_pose_paths_match_a_brute_force_search_over_arc_sequences(seed):
+    for start, goal in random_problems(1, seed):
+        path = shortest_path_to_pose(start, goal, ASYM)
+        assert np.allclose(path.end[:2], goal[:2], atol=1e-7)
+        assert abs(wrap(path.end[2] - goal[2])) < 1e-7
+        brute = brute_force(start, goal, ASYM)
+        assert path.length <= brute + 1e-6  # no arc sequence is shorter
+        assert path.length == pytest.approx(brute, abs=1e-6)  # ... and the search finds it
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_point_paths_match_a_brute_force_search(seed):
+    for start, goal in random_problems(2, 10 + seed):
+        path = shortest_path_to_point(start, goal[:2], ASYM)
+        assert np.allclose(path.end[:2], goal[:2], atol=1e-7)
+        brute = brute_force(start, goal[:2], ASYM, n=60, point=True)
+        assert path.length == pytest.approx(brute, abs=1e-6)
+
+
+def test_every_candidate_word_reaches_the_goal():
+    for start, goal in random_problems(20, 99):
+        words, lengths = pose_word_lengths(start, goal[None], *ASYM)
+        for w, seg in zip(words, lengths[:, 0], strict=True):
+            if not np.isnan(seg).any():
+                end = end_of(start, w, seg[None], ASYM)[0]
+                assert np.allclose(end[:2], goal[:2], atol=1e-9), w
+                assert abs(wrap(end[2] - goal[2])) < 1e-9, w
+        words, lengths = point_word_lengths(start, goal[None, :2], *ASYM)
+        for w, seg in zip(words, lengths[:, 0], strict=True):
+            if not np.isnan(seg).any():
+                assert np.allclose(end_of(start, w, seg[None], ASYM)[0, :2], goal[:2],
+                                   atol=1e-9), w
+
+
+# --- known Dubins results (symmetric) ------------------------------------------------
+
+@pytest.mark.parametrize("r", [0.5, 1.0, 3.1])
+def test_known_dubins_paths(r):
+    b = (-1 / r, 1 / r)
+    straight = shortest_path_to_pose((0, 0, 0), (5, 0, 0), b)
+    assert straight.word == "S" and straight.length == pytest.approx(5)
+    quarter = shortest_path_to_pose((0, 0, 0), (r, r, np.pi / 2), b)
+    assert quarter.word == "L" and quarter.length == pytest.approx(np.pi * r / 2)
+    right = shortest_path_to_pose((0, 0, 0), (r, -r, -np.pi / 2), b)
+    assert right.word == "R" and right.length == pytest.approx(np.pi * r / 2)
+    # turning back on the spot: the CCC word of length 7 pi r / 3 beats every CSC word
+    back = shortest_path_to_pose((0, 0, 0), (0, 0, np.pi), b)
+    assert back.word in ("LRL", "RLR") and back.length == pytest.approx(7 * np.pi * r / 3)
+    # the goal close ahead, turned back: LRL through the middle circle (closed form)
+    ahead = shortest_path_to_pose((0, 0, 0), (r, 0, np.pi), b)
+    assert ahead.word in ("LRL", "RLR")
+    if r == 1.0:
+        assert ahead.length == pytest.approx(brute_force((0, 0, 0), (r, 0, np.pi), b, n=17))
+
+
+def test_known_point_paths():
+    b = (-1.0, 1.0)
+    assert shortest_path_to_point((0, 0, 0), (0, 2), b).word == "L"  # on the turning circle
+    assert shortest_path_to_point((0, 0, 0), (0, 2), b).length == pytest.approx(np.pi)
+    inside = shortest_path_to_point((0, 0, 0), (0, 1), b)  # inside the left circle: CC
+    assert inside.word == "RL" and np.allclose(inside.end[:2], (0, 1))
+    assert shortest_path_to_point((0, 0, 0), (1, 1), b).length == pytest.approx(np.pi / 2)
+
+
+# --- symmetries ------------------------------------------------------------------------
+
+def mirror(p):
+    p = np.array(p, float)
+    p[1] = -p[1]
+    if len(p) == 3:
+        p[2] = -p[2]
+    return p
+
+
+def test_mirroring_the_problem_and_swapping_the_bounds_mirrors_the_path():
+    swapped = (-ASYM[1], -ASYM[0])
+    swap = str.maketrans("LR", "RL")
+    for start, goal in random_problems(10, 5):
+        a = shortest_path_to_pose(start, goal, ASYM)
+        b = shortest_path_to_pose(mirror(start), mirror(goal), swapped)
+        assert b.length == pytest.approx(a.length, abs=1e-9)
+        assert b.word == a.word.translate(swap)
+        assert np.allclose(b.sample(0.05), np.array([mirror(q) for q in a.sample(0.05)]))
+        c = shortest_push_path(start, goal[:2], ASYM, d_ro=0.4, y_o=0.1)
+        d = shortest_push_path(mirror(start), mirror(goal[:2]), swapped, d_ro=0.4, y_o=-0.1)
+        assert d.length == pytest.approx(c.length, abs=1e-7)
+
+
+def test_scaling_space_and_curvature_scales_the_length():
+    for start, goal in random_problems(5, 6):
+        a = shortest_path_to_pose(start, goal, ASYM)
+        s2, g2 = start * [2, 2, 1], goal * [2, 2, 1]
+        b = shortest_path_to_pose(s2, g2, (ASYM[0] / 2, ASYM[1] / 2))
+        assert b.length == pytest.approx(2 * a.length)
+
+
+def test_the_path_respects_the_curvature_bounds():
+    for start, goal in random_problems(10, 7):
+        path = shortest_path_to_pose(start, goal, ASYM)
+        assert all(ASYM[0] <= s.curvature <= ASYM[1] for s in path.segments)
+        pts = path.sample(0.01)
+        assert np.all(np.diff(pts[:, 2]) <= ASYM[1] * 0.01 + 1e-12)
+        assert np.all(np.diff(pts[:, 2]) >= ASYM[0] * 0.01 - 1e-12)
+        assert np.all(np.hypot(*np.diff(pts[:, :2], axis=0).T) <= 0.01 + 1e-12)
+
+
+# --- object goals ----------------------------------------------------------------------
+
+HUSKY = compute_curvature_bounds(np.tan(np.radians(12)), 0.66, depth=0.32, width=0.48)
+PAPER_GOALS = [(2, 1), (2, 0), (2, -1), (0, 1), (0, 0), (0, -1)]
+
+
+@pytest.mark.parametrize("goal", PAPER_GOALS)
+def test_paper_goals_put_the_object_on_its_goal(goal):
+    path = shortest_push_path((-2, 1, 0), goal, HUSKY, d_ro=0.66)
+    assert np.allclose(path.object_poses(0.05)[-1, :2], goal, atol=1e-7)
+    # the heading search is the minimum over a much finer brute grid of final headings
+    heads = np.linspace(-np.pi, np.pi, 7201)
+    lengths = [shortest_push_path((-2, 1, 0), (*goal, h), HUSKY, d_ro=0.66).length
+               for h in heads[::20]]
+    assert path.length <= min(lengths) + 1e-9
+
+
+def test_object_goal_pose_fixes_the_robot_pose():
+    goal = np.array([1.0, -0.5, 0.7])
+    path = shortest_push_path((0, 0, 0), goal, ASYM, d_ro=0.5, y_o=-0.1)
+    end = path.object_poses(0.1)[-1]
+    assert np.allclose(end[:2], goal[:2], atol=1e-8) and abs(wrap(end[2] - goal[2])) < 1e-8
+
+
+def test_heading_free_object_goal_with_no_offset_is_the_point_problem():
+    for start, goal in random_problems(6, 8):
+        a = shortest_push_path(start, goal[:2], ASYM)
+        b = shortest_path_to_point(start, goal[:2], ASYM)
+        assert a.length == pytest.approx(b.length, abs=1e-7)
+
+
+# --- validation ------------------------------------------------------------------------
+
+def test_bad_input_names_the_parameter():
+    with pytest.raises(ValueError, match="bounds"):
+        curvature_limits((0.1, 0.5))
+    with pytest.raises(ValueError, match="bounds"):
+        curvature_limits((-np.inf, 0.5))
+    with pytest.raises(ValueError, match="bounds"):
+        curvature_limits(compute_curvature_bounds([0.2, 0.3], 0.66))
+    with pytest.raises(ValueError, match="start"):
+        shortest_path_to_pose((0, 0), (1, 1, 0), ASYM)
+    with pytest.raises(ValueError, match="goal"):
+        shortest_push_path((0, 0, 0), (1, 1, 0, 0), ASYM)
+    with pytest.raises(ValueError, match="heading_samples"):
+        shortest_push_path((0, 0, 0), (1, 1), ASYM, heading_samples=3)
+    with pytest.raises(ValueError, match="step"):
+        shortest_path_to_pose((0, 0, 0), (1, 0, 0), ASYM).sample(0.0)
+    with pytest.raises(ValueError, match="kind"):
+        PathSegment("X", 0.0, 1.0)
+    with pytest.raises(ValueError, match="length"):
+        PathSegment("S", 0.0, -1.0)
+    with pytest.raises(ValueError, match="offset"):
+        PushPath((0, 0, 0), (), offset=(1.0,))
