@@ -1,0 +1,365 @@
+r"""Stable-pushing paths around obstacles: a hybrid A* over forward arcs (NumPy only).
+
+The search state is the robot's pose ``(x, y, theta)``; a move drives the robot ``step``
+metres forward at one of the three curvatures ``k_max``, ``0`` and ``k_min`` (so every
+path holds the sticking constraint ``k_min <= omega / v <= k_max`` with ``v >= 0``); its
+cost is the robot's path length. Poses are binned on a grid of ``xy_resolution`` metres
+and ``heading_bins`` headings, and a cell is expanded once (the hybrid A* of Dolgov,
+Thrun, Montemerlo and Diebel, 2008). A pose is free when the robot's disc (radius
+``robot_radius``, at ``p_r``) and the object's disc (``object_radius``, at
+``p_o = p_r + R(theta) (d_ro, y_o)``) lie outside every
+:class:`~motioncone.planning.EllipticalObstacle` grown by the disc's radius (as in
+:class:`~motioncone.planning.StablePushingMPC`) and inside the rectangular workspace;
+moves and paths are checked every ``collision_step`` metres.
+
+The goal is reached only by an *analytic shot*: from an expanded pose, the shortest
+obstacle-free paths of :mod:`~motioncone.planning.paths` to the object's goal (for a goal
+position, the best word at each of ``shot_headings`` final headings, local minima first)
+are checked, and the first free one ends the search, so the object ends exactly on its
+goal. The first shot is from the start: without obstacles in the way the answer is the
+analytic shortest path. When every reachable cell has been expanded without a free shot
+the result says that no path exists at this resolution.
+"""
+
+from __future__ import annotations
+
+import heapq
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .._checks import FloatArray, as_float_array
+from ..bounds import CurvatureBounds
+from .mpc import EllipticalObstacle
+from .paths import (
+    PathSegment,
+    PushPath,
+    advance,
+    curvature_limits,
+    object_from_robot,
+    pose_word_lengths,
+    robot_goals,
+    shortest_push_path,
+)
+
+__all__ = ["PathSearchResult", "plan_push_path"]
+
+#: What :attr:`PathSearchResult.status` may say.
+STATUSES = ("found", "no_path_at_resolution", "expansion_limit", "start_in_collision",
+            "goal_in_collision")
+#: A move's cost must beat a cell's best by this much (metres) to reopen it.
+COST_TOL = 1e-9
+
+
+@dataclass(frozen=True)
+class PathSearchResult:
+    """What :func:`plan_push_path` found, or why it found nothing.
+
+    Parameters
+    ----------
+    status : str
+        ``"found"``; ``"no_path_at_resolution"`` (every reachable cell expanded, no free
+        shot: no path at this resolution); ``"expansion_limit"`` (undecided: the search
+        stopped at ``max_expansions``); ``"start_in_collision"``; ``"goal_in_collision"``
+        (no free placement of the robot and object at the goal).
+    path : PushPath or None
+        The collision-free path when found.
+    expansions : int
+        Poses expanded.
+    planning_time : float
+        Wall time, seconds.
+
+    Examples
+    --------
+    >>> PathSearchResult("expansion_limit", None, 10, 0.1).found
+    False
+    """
+
+    status: str
+    path: PushPath | None
+    expansions: int
+    planning_time: float
+
+    def __post_init__(self) -> None:
+        if self.status not in STATUSES:
+            raise ValueError(f"status must be one of {STATUSES}, got {self.status!r}")
+
+    @property
+    def found(self) -> bool:
+        """Whether a path was found."""
+        return self.status == "found"
+
+
+@dataclass(frozen=True)
+class _Scene:
+    """Obstacles, workspace, discs and offset: which robot poses are free."""
+
+    obstacles: tuple[EllipticalObstacle, ...]
+    box: tuple[float, float, float, float]
+    radii: tuple[float, float]
+    offset: tuple[float, float]
+
+    def free(self, poses: FloatArray) -> bool:
+        """Whether every robot pose ``(n, 3)`` is free (both discs)."""
+        obj = object_from_robot(poses, self.offset)
+        x0, x1, y0, y1 = self.box
+        for pts, r in ((poses, self.radii[0]), (obj, self.radii[1])):
+            if (pts[:, 0].min() < x0 + r or pts[:, 0].max() > x1 - r
+                    or pts[:, 1].min() < y0 + r or pts[:, 1].max() > y1 - r):
+                return False
+            for o in self.obstacles:
+                if np.min(o.level(pts[:, 0], pts[:, 1], r)) < 1.0:
+                    return False
+        return True
+
+
+@dataclass(frozen=True)
+class _Goal:
+    """The object's goal, the bounds and how shots are tried."""
+
+    goal: FloatArray
+    k_range: tuple[float, float]
+    headings: FloatArray  # final headings tried (goal position), or the goal's own
+    candidates: int
+    collision_step: float
+
+
+def _shot(pose: FloatArray, goal: _Goal, scene: _Scene) -> PushPath | None:
+    """The first collision-free analytic path from ``pose`` to the goal, if any."""
+    rg = robot_goals(goal.goal[:2], goal.headings, scene.offset)
+    words, lengths = pose_word_lengths(pose, rg, *goal.k_range)
+    total = np.where(np.isnan(lengths).any(-1), np.inf, lengths.sum(-1))
+    best_word = np.argmin(total, axis=0)
+    best = total[best_word, np.arange(len(rg))]
+    if len(rg) > 2:  # local minima over the final heading first, then the rest
+        is_min = (best <= np.roll(best, 1)) & (best <= np.roll(best, -1))
+        order = np.lexsort((best, ~is_min))
+    else:
+        order = np.argsort(best)
+    for m in order[: goal.candidates]:
+        if not np.isfinite(best[m]):
+            break
+        k = {1: goal.k_range[1], 0: 0.0, -1: goal.k_range[0]}
+        segs = tuple(PathSegment("LSR"[1 - s], k[s], float(n)) for s, n in
+                     zip(words[best_word[m]], lengths[best_word[m], m], strict=True) if n > 0)
+        path = PushPath((float(pose[0]), float(pose[1]), float(pose[2])), segs, scene.offset)
+        if scene.free(path.sample(goal.collision_step)):
+            return path
+    return None
+
+
+def _join(start: FloatArray, moves: list[PathSegment], tail: PushPath,
+          offset: tuple[float, float]) -> PushPath:
+    """The search's moves then the shot, neighbouring pieces of one kind merged."""
+    merged: list[PathSegment] = []
+    for seg in [*moves, *tail.segments]:
+        if merged and merged[-1].kind == seg.kind:
+            merged[-1] = PathSegment(seg.kind, seg.curvature, merged[-1].length + seg.length)
+        else:
+            merged.append(seg)
+    return PushPath((float(start[0]), float(start[1]), float(start[2])), tuple(merged),
+                    offset)
+
+
+@dataclass(frozen=True)
+class _Grid:
+    """Moves and the binning of poses."""
+
+    step: float
+    resolution: float
+    bins: int
+    moves: tuple[PathSegment, ...]
+
+    def cell(self, pose: FloatArray) -> tuple[int, int, int]:
+        """The cell of a pose."""
+        th = int(np.floor(np.mod(pose[2], 2 * np.pi) / (2 * np.pi) * self.bins)) % self.bins
+        return (int(np.floor(pose[0] / self.resolution)),
+                int(np.floor(pose[1] / self.resolution)), th)
+
+
+def _search(start: FloatArray, goal: _Goal, scene: _Scene, grid: _Grid,
+            limits: tuple[int, int, float]) -> tuple[str, PushPath | None, int]:
+    """The hybrid A* loop: status, path and expansions."""
+    max_expansions, shot_every, weight = limits
+    goal_xy = goal.goal[:2]
+    nodes: list[tuple[FloatArray, int, PathSegment | None]] = [(start, -1, None)]
+    best = {grid.cell(start): 0.0}
+    closed: set[tuple[int, int, int]] = set()
+    heap = [(0.0, 0.0, 0)]
+    expansions = 0
+    n_sub = max(1, int(np.ceil(grid.step / goal.collision_step)))
+    sub = np.linspace(0.0, grid.step, n_sub + 1)[1:]
+    while heap:
+        _, g, i = heapq.heappop(heap)
+        pose = nodes[i][0]
+        cell = grid.cell(pose)
+        if cell in closed:
+            continue
+        closed.add(cell)
+        if expansions % shot_every == 0:
+            tail = _shot(pose, goal, scene)
+            if tail is not None:
+                moves: list[PathSegment] = []
+                while (last := nodes[i][2]) is not None:
+                    moves.append(last)
+                    i = nodes[i][1]
+                return "found", _join(start, moves[::-1], tail, scene.offset), expansions
+        expansions += 1
+        if expansions > max_expansions:
+            return "expansion_limit", None, expansions - 1
+        for move in grid.moves:
+            poses = advance(pose, move.curvature, sub)
+            child, c = poses[-1], grid.cell(poses[-1])
+            g_new = g + grid.step
+            if c in closed or g_new >= best.get(c, np.inf) - COST_TOL or not scene.free(poses):
+                continue
+            best[c] = g_new
+            nodes.append((child, i, move))
+            h = np.hypot(*(object_from_robot(child, scene.offset)[:2] - goal_xy))
+            heapq.heappush(heap, (g_new + weight * h, g_new, len(nodes) - 1))
+    return "no_path_at_resolution", None, expansions
+
+
+def _scene(obstacles: Sequence[EllipticalObstacle], workspace: ArrayLike,
+           radii: tuple[float, float], offset: tuple[float, float]) -> _Scene:
+    """The checked scene."""
+    obs = tuple(obstacles)
+    if not all(isinstance(o, EllipticalObstacle) for o in obs):
+        raise ValueError("obstacles must be EllipticalObstacle instances")
+    box = as_float_array("workspace", workspace, meaning="(x_min, x_max, y_min, y_max), m")
+    if box.shape != (4,) or box[0] >= box[1] or box[2] >= box[3]:
+        raise ValueError(f"workspace must be (x_min, x_max, y_min, y_max) with min < max, "
+                         f"got {workspace!r}")
+    x0, x1, y0, y1 = (float(v) for v in box)
+    return _Scene(obs, (x0, x1, y0, y1), radii, offset)
+
+
+def _positive(name: str, value: float, integer: bool = False) -> float:
+    """One number > 0 (an integer >= 1 if ``integer``), checked."""
+    v = as_float_array(name, value, lower=0.0, strict=True)
+    if v.ndim or (integer and (float(v) != int(v) or v < 1)):
+        raise ValueError(f"{name} must be one {'integer >= 1' if integer else 'number > 0'}"
+                         f", got {value!r}")
+    return float(v)
+
+
+def plan_push_path(
+    start: ArrayLike, goal: ArrayLike, bounds: CurvatureBounds | ArrayLike, *,
+    workspace: ArrayLike, d_ro: float = 0.0, y_o: float = 0.0,
+    obstacles: Sequence[EllipticalObstacle] = (), robot_radius: float = 0.59,
+    object_radius: float = 0.29, step: float = 0.4, xy_resolution: float = 0.2,
+    heading_bins: int = 48, shot_headings: int = 72, shot_candidates: int = 4,
+    shot_every: int = 1, heuristic_weight: float = 1.0, collision_step: float = 0.05,
+    max_expansions: int = 50_000,
+) -> PathSearchResult:
+    """A collision-free forward stable-pushing path to the object's goal (hybrid A*).
+
+    Parameters
+    ----------
+    start : array_like, shape (3,)
+        The robot's start pose ``(x, y, theta)`` in W.
+    goal : array_like, shape (2,) or (3,)
+        The object's goal position (heading free) or pose in W.
+    bounds : CurvatureBounds or array_like, shape (2,)
+        ``(k_min, k_max)``, ``k_min < 0 < k_max``.
+    workspace : array_like, shape (4,)
+        ``(x_min, x_max, y_min, y_max)``: both discs stay inside, metres.
+    d_ro, y_o : float, optional
+        The object's centre in R, metres.
+    obstacles : sequence of EllipticalObstacle, optional
+        Ellipses both discs avoid (grown by each disc's radius).
+    robot_radius, object_radius : float, optional
+        Radii of the discs bounding the robot and the object, metres (defaults: a Husky,
+        0.59, and the paper's 0.32 x 0.48 box, 0.29).
+    step : float, optional
+        Length of one move, metres (default 0.4).
+    xy_resolution : float, optional
+        Cell size of the pose grid, metres (default 0.2).
+    heading_bins : int, optional
+        Heading cells (default 48).
+    shot_headings : int, optional
+        Final headings an analytic shot tries for a goal position (default 72).
+    shot_candidates : int, optional
+        Analytic paths checked per shot, shortest first (default 4).
+    shot_every : int, optional
+        Shoot from every this many expanded poses (default 1: every one).
+    heuristic_weight : float, optional
+        Weight of the heuristic (the object's straight-line distance to its goal; 1 by
+        default, > 1 trades length for speed).
+    collision_step : float, optional
+        Spacing of the collision checks along moves and shots, metres (default 0.05).
+    max_expansions : int, optional
+        Give up (status ``"expansion_limit"``) after this many expansions.
+
+    Returns
+    -------
+    PathSearchResult
+        The status, the path (with the offset: ``path.object_poses`` is the object's)
+        and the effort.
+
+    Examples
+    --------
+    >>> r = plan_push_path((-2, 1, 0), (2, 1), (-0.322, 0.322), d_ro=0.66,
+    ...                    workspace=(-8, 8, -8, 8))
+    >>> r.status, r.path.word, round(r.path.length, 3)
+    ('found', 'S', 3.34)
+    """
+    t0 = time.perf_counter()
+    k_range = curvature_limits(bounds)
+    s = as_float_array("start", start, meaning="robot pose (x, y, theta)")
+    g = as_float_array("goal", goal, meaning="object goal (x, y[, theta])")
+    if s.shape != (3,):
+        raise ValueError(f"start must have shape (3,), got shape {s.shape}")
+    if g.shape not in ((2,), (3,)):
+        raise ValueError(f"goal must have shape (2,) or (3,), got shape {g.shape}")
+    offset = (float(as_float_array("d_ro", d_ro)), float(as_float_array("y_o", y_o)))
+    radii = (_positive("robot_radius", robot_radius), _positive("object_radius", object_radius))
+    scene = _scene(obstacles, workspace, radii, offset)
+    ints = {n: int(_positive(n, v, True)) for n, v in (
+        ("heading_bins", heading_bins), ("shot_headings", shot_headings),
+        ("shot_candidates", shot_candidates), ("shot_every", shot_every),
+        ("max_expansions", max_expansions))}
+    h_step = _positive("collision_step", collision_step)
+    heads = g[2:] if g.shape == (3,) else np.linspace(-np.pi, np.pi, ints["shot_headings"],
+                                                      endpoint=False)
+    target = _Goal(g, k_range, heads, ints["shot_candidates"], h_step)
+    status, path, n = _first_checks(s, target, scene)
+    if status is None:
+        path = _free_shortest(s, g, k_range, scene, h_step)
+        if path is not None:
+            status = "found"
+        else:
+            grid = _grid(_positive("step", step), _positive("xy_resolution", xy_resolution),
+                         ints["heading_bins"], k_range)
+            limits = (ints["max_expansions"], ints["shot_every"],
+                      float(as_float_array("heuristic_weight", heuristic_weight, lower=0.0)))
+            status, path, n = _search(s, target, scene, grid, limits)
+    return PathSearchResult(status, path, n, time.perf_counter() - t0)
+
+
+def _grid(step: float, resolution: float, bins: int, k_range: tuple[float, float]) -> _Grid:
+    """The moves at ``k_max``, ``0`` and ``k_min``."""
+    moves = (PathSegment("L", k_range[1], step), PathSegment("S", 0.0, step),
+             PathSegment("R", k_range[0], step))
+    return _Grid(step, resolution, bins, moves)
+
+
+def _first_checks(start: FloatArray, goal: _Goal,
+                  scene: _Scene) -> tuple[str | None, PushPath | None, int]:
+    """``start_in_collision`` or ``goal_in_collision``, else no status yet."""
+    if not scene.free(start[None]):
+        return "start_in_collision", None, 0
+    rg = robot_goals(goal.goal[:2], goal.headings, scene.offset)
+    if not any(scene.free(p[None]) for p in rg):
+        return "goal_in_collision", None, 0
+    return None, None, 0
+
+
+def _free_shortest(start: FloatArray, goal: FloatArray, k_range: tuple[float, float],
+                   scene: _Scene, h_step: float) -> PushPath | None:
+    """The analytic shortest path when it is collision-free."""
+    path = shortest_push_path(start, goal, k_range, d_ro=scene.offset[0], y_o=scene.offset[1])
+    return path if scene.free(path.sample(h_step)) else None
