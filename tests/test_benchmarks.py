@@ -12,7 +12,8 @@ BENCH = Path(__file__).resolve().parents[1] / "benchmarks"
 @pytest.mark.parametrize(
     "args",
     [["bench_bounds.py", "--n", "3000", "--lp-sample", "5"], ["bench_symbolic.py"],
-     ["bench_exact.py", "--n", "50"], ["bench_sim.py", "--arcs", "20"]],
+     ["bench_exact.py", "--n", "50", "--arcs", "20", "--repeat", "1"],
+     ["bench_sim.py", "--arcs", "20", "--seconds", "5"]],
     ids=lambda a: a[0],
 )
 def test_benchmark_runs_and_agrees(args):
@@ -24,6 +25,8 @@ def test_benchmark_runs_and_agrees(args):
     elif args[0] == "bench_symbolic.py":
         assert "(equal: True)" in res.stdout
     elif args[0] == "bench_exact.py":
-        assert "batch of 50 configurations" in res.stdout
+        for ratio in ("(1) exact batched per configuration", "(2) exact one configuration",
+                      "(3) exact simulator / ellipsoidal simulator"):
+            assert ratio in res.stdout
     else:
         assert "batch equals loop: True" in res.stdout
