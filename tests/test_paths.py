@@ -232,3 +232,88 @@ def test_bad_input_names_the_parameter():
         PathSegment("S", 0.0, -1.0)
     with pytest.raises(ValueError, match="offset"):
         PushPath((0, 0, 0), (), offset=(1.0,))
+
+
+# --- hybrid A* around obstacles -----------------------------------------------------------
+
+from motioncone.planning import EllipticalObstacle  # noqa: E402
+from motioncone.planning.search import PathSearchResult, plan_push_path  # noqa: E402
+
+UNIT = (-1.0, 1.0)
+SMALL = dict(d_ro=0.4, robot_radius=0.3, object_radius=0.2)
+
+
+def assert_valid(result, goal, bounds, obstacles, workspace, radii=(0.3, 0.2), offset=0.4):
+    assert result.found and result.path is not None
+    path = result.path
+    assert all(bounds[0] <= s.curvature <= bounds[1] for s in path.segments)
+    robot, box = path.sample(0.01), path.object_poses(0.01)
+    assert np.allclose(box[-1, :2], goal[:2], atol=1e-7)
+    for pts, r in ((robot, radii[0]), (box, radii[1])):
+        for o in obstacles:
+            assert o.level(pts[:, 0], pts[:, 1], r).min() >= 1 - 1e-3
+        assert pts[:, 0].min() >= workspace[0] + r - 1e-9
+        assert pts[:, 0].max() <= workspace[1] - r + 1e-9
+        assert pts[:, 1].min() >= workspace[2] + r - 1e-9
+        assert pts[:, 1].max() <= workspace[3] - r + 1e-9
+    assert path.start == (0.0, 0.0, 0.0) and path.offset == (offset, 0.0)
+
+
+def test_without_obstacles_the_search_returns_the_analytic_shortest_path():
+    r = plan_push_path((0, 0, 0), (3, 2), UNIT, workspace=(-5, 8, -5, 8), **SMALL)
+    assert r.found and r.expansions == 0
+    best = shortest_push_path((0, 0, 0), (3, 2), UNIT, d_ro=0.4)
+    assert r.path.length == pytest.approx(best.length)
+
+
+@pytest.mark.parametrize("goal", [(5.0, 0.0), (5.0, 0.0, 0.0), (4.0, 1.5)])
+def test_the_search_goes_around_an_obstacle(goal):
+    ws, obs = (-1.5, 7, -2.5, 2.5), [EllipticalObstacle(2.5, 0.0, 0.4, 0.6)]
+    r = plan_push_path((0, 0, 0), goal, UNIT, workspace=ws, obstacles=obs, **SMALL)
+    assert_valid(r, np.array(goal), UNIT, obs, ws)
+    assert r.path.length > shortest_push_path((0, 0, 0), goal, UNIT, d_ro=0.4).length
+
+
+def test_a_blocked_corridor_has_no_path_at_this_resolution():
+    # the goal lies behind the robot in a corridor too narrow to turn round in
+    r = plan_push_path((0, 0, 0), (-2, 0), UNIT, workspace=(-3, 6, -1, 1), **SMALL)
+    assert r.status == "no_path_at_resolution" and r.path is None and r.expansions > 0
+
+
+def test_the_nmpc_obstacle_blocks_every_forward_path_of_the_paper_scene():
+    # both sharpest turns (radius 3.1 m) already hit the ellipse grown by the discs
+    obs = [EllipticalObstacle(0.2, 1.1, 0.3, 0.2)]
+    r = plan_push_path((-2, 1, 0), (2, 1), HUSKY, d_ro=0.66, workspace=(-8, 8, -8, 8),
+                       obstacles=obs)
+    assert r.status == "no_path_at_resolution"
+    for k in (float(HUSKY.k_min), float(HUSKY.k_max)):
+        arc = PushPath((-2.0, 1.0, 0.0), (PathSegment("L" if k > 0 else "R", k, 3.0),))
+        pts = arc.sample(0.01)
+        assert obs[0].level(pts[:, 0], pts[:, 1], 0.59).min() < 1
+
+
+def test_collisions_at_the_ends_and_the_expansion_limit():
+    ws, obs = (-1.5, 7, -2.5, 2.5), [EllipticalObstacle(2.5, 0.0, 0.4, 0.6)]
+    r = plan_push_path((2.5, 0, 0), (5, 0), UNIT, workspace=ws, obstacles=obs, **SMALL)
+    assert r.status == "start_in_collision"
+    r = plan_push_path((0, 0, 0), (2.5, 0), UNIT, workspace=ws, obstacles=obs, **SMALL)
+    assert r.status == "goal_in_collision"
+    r = plan_push_path((0, 0, 0), (5, 0), UNIT, workspace=ws, obstacles=obs,
+                       max_expansions=1, **SMALL)
+    assert r.status == "expansion_limit" and not r.found
+
+
+def test_search_bad_input_names_the_parameter():
+    kw = dict(workspace=(-5, 5, -5, 5), **SMALL)
+    with pytest.raises(ValueError, match="workspace"):
+        plan_push_path((0, 0, 0), (1, 1), UNIT, **dict(kw, workspace=(1, 0, 0, 1)))
+    with pytest.raises(ValueError, match="obstacles"):
+        plan_push_path((0, 0, 0), (1, 1), UNIT, obstacles=[(0, 0, 1, 1)], **kw)
+    with pytest.raises(ValueError, match="heading_bins"):
+        plan_push_path((0, 0, 0), (1, 1), UNIT, heading_bins=2.5, **kw)
+    with pytest.raises(ValueError, match="robot_radius"):
+        plan_push_path((0, 0, 0), (1, 1), UNIT, **dict(kw, robot_radius=0.0))
+    with pytest.raises(ValueError, match="goal"):
+        plan_push_path((0, 0, 0), (1, 1, 1, 1), UNIT, **kw)
+    with pytest.raises(ValueError, match="status"):
+        PathSearchResult("maybe", None, 0, 0.0)

@@ -26,6 +26,7 @@ refinement's tolerance whenever the sampling brackets the minimiser, which 720 s
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -115,6 +116,18 @@ def advance(pose: FloatArray, k: Any, s: Any) -> FloatArray:
     return np.stack(np.broadcast_arrays(x + dx, y + dy, th + turn), axis=-1)
 
 
+def _advance_one(pose: tuple[float, float, float], k: float,
+                 s: float) -> tuple[float, float, float]:
+    """One pose after driving ``s`` at curvature ``k`` (scalar :func:`advance`)."""
+    x, y, th = pose
+    turn = k * s
+    if abs(turn) < SMALL_TURN:
+        mid = th + 0.5 * turn
+        return x + s * math.cos(mid), y + s * math.sin(mid), th + turn
+    return (x + (math.sin(th + turn) - math.sin(th)) / k,
+            y - (math.cos(th + turn) - math.cos(th)) / k, th + turn)
+
+
 @dataclass(frozen=True)
 class PushPath:
     """A forward path of the robot (arcs and straights) and of the object it pushes.
@@ -167,10 +180,10 @@ class PushPath:
     @property
     def end(self) -> FloatArray:
         """The robot's final pose ``(x, y, theta)``, shape (3,)."""
-        pose = np.array(self.start)
+        pose = self.start
         for g in self.segments:
-            pose = advance(pose, g.curvature, g.length)
-        return pose
+            pose = _advance_one(pose, g.curvature, g.length)
+        return np.array(pose)
 
     def sample(self, step: float) -> FloatArray:
         """Robot poses ``(n, 3)`` along the path, at most ``step`` apart, both ends included.
@@ -186,13 +199,19 @@ class PushPath:
             Poses in W; the heading is unwrapped (continuous).
         """
         h = float(as_float_array("step", step, lower=0.0, strict=True, meaning="metres"))
-        pose, out = np.array(self.start), [np.array(self.start)[None]]
+        poses, ks, counts, hs = [self.start], [0.0], [1], [0.0]
         for g in self.segments:
             n = max(1, int(np.ceil(g.length / h)))
-            s = np.linspace(0.0, g.length, n + 1)[1:]
-            out.append(advance(pose, g.curvature, s))
-            pose = out[-1][-1]
-        return np.concatenate(out)
+            ks.append(g.curvature)
+            counts.append(n)
+            hs.append(g.length / n)
+            poses.append(_advance_one(poses[-1], g.curvature, g.length))
+        counts_a = np.array(counts)
+        first = np.repeat(np.cumsum(counts_a) - counts_a, counts_a)
+        s = (np.arange(first.size) - first + 1) * np.repeat(hs, counts_a)
+        s[0] = 0.0
+        starts = np.array([self.start, *poses[:-1]])  # the first sample is the start itself
+        return advance(np.repeat(starts, counts_a, axis=0), np.repeat(ks, counts_a), s)
 
     def object_poses(self, step: float) -> FloatArray:
         """The object's poses ``(n, 3)`` at the samples of :meth:`sample`.

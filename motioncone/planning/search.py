@@ -172,6 +172,14 @@ class _Grid:
     resolution: float
     bins: int
     moves: tuple[PathSegment, ...]
+    local: tuple[FloatArray, ...]  # each move's checked poses from (0, 0, 0)
+
+    def after(self, pose: FloatArray, m: int) -> FloatArray:
+        """The checked poses ``(n, 3)`` of move ``m`` from ``pose``."""
+        loc = self.local[m]
+        c, s = np.cos(pose[2]), np.sin(pose[2])
+        return np.stack([pose[0] + c * loc[:, 0] - s * loc[:, 1],
+                         pose[1] + s * loc[:, 0] + c * loc[:, 1], pose[2] + loc[:, 2]], axis=-1)
 
     def cell(self, pose: FloatArray) -> tuple[int, int, int]:
         """The cell of a pose."""
@@ -190,8 +198,6 @@ def _search(start: FloatArray, goal: _Goal, scene: _Scene, grid: _Grid,
     closed: set[tuple[int, int, int]] = set()
     heap = [(0.0, 0.0, 0)]
     expansions = 0
-    n_sub = max(1, int(np.ceil(grid.step / goal.collision_step)))
-    sub = np.linspace(0.0, grid.step, n_sub + 1)[1:]
     while heap:
         _, g, i = heapq.heappop(heap)
         pose = nodes[i][0]
@@ -210,8 +216,8 @@ def _search(start: FloatArray, goal: _Goal, scene: _Scene, grid: _Grid,
         expansions += 1
         if expansions > max_expansions:
             return "expansion_limit", None, expansions - 1
-        for move in grid.moves:
-            poses = advance(pose, move.curvature, sub)
+        for m, move in enumerate(grid.moves):
+            poses = grid.after(pose, m)
             child, c = poses[-1], grid.cell(poses[-1])
             g_new = g + grid.step
             if c in closed or g_new >= best.get(c, np.inf) - COST_TOL or not scene.free(poses):
@@ -333,18 +339,22 @@ def plan_push_path(
             status = "found"
         else:
             grid = _grid(_positive("step", step), _positive("xy_resolution", xy_resolution),
-                         ints["heading_bins"], k_range)
+                         ints["heading_bins"], k_range, h_step)
             limits = (ints["max_expansions"], ints["shot_every"],
                       float(as_float_array("heuristic_weight", heuristic_weight, lower=0.0)))
             status, path, n = _search(s, target, scene, grid, limits)
     return PathSearchResult(status, path, n, time.perf_counter() - t0)
 
 
-def _grid(step: float, resolution: float, bins: int, k_range: tuple[float, float]) -> _Grid:
-    """The moves at ``k_max``, ``0`` and ``k_min``."""
+def _grid(step: float, resolution: float, bins: int, k_range: tuple[float, float],
+          collision_step: float) -> _Grid:
+    """The moves at ``k_max``, ``0`` and ``k_min``, checked every ``collision_step``."""
     moves = (PathSegment("L", k_range[1], step), PathSegment("S", 0.0, step),
              PathSegment("R", k_range[0], step))
-    return _Grid(step, resolution, bins, moves)
+    n_sub = max(1, int(np.ceil(step / collision_step)))
+    sub = np.linspace(0.0, step, n_sub + 1)[1:]
+    local = tuple(advance(np.zeros(3), m.curvature, sub) for m in moves)
+    return _Grid(step, resolution, bins, moves, local)
 
 
 def _first_checks(start: FloatArray, goal: _Goal,

@@ -1,0 +1,77 @@
+"""Planning time of the global stable-pushing planner on the paper's scene (issue #16, item 7).
+
+Run: python benchmarks/bench_paths.py [--repeats 5]
+
+The paper's scene: the robot starts at (-2, 1) facing +x and pushes the 0.32 x 0.48 box
+(d_ro = 0.66, mu = tan 12 deg: k_max = -k_min = 0.322 1/m, a 3.1 m turn radius) to each of
+the six goals. Targets: under 50 ms per goal without obstacles, under 1 s with the
+obstacle. The paper does not give its obstacle's position; this uses the ellipse the NMPC
+developer used (centre (0.2, 1.1), semi-axes 0.3 x 0.2, examples/paper_experiments.py).
+Robot disc 0.59 m and box disc 0.29 m as in the NMPC. The workspace is 16 m x 16 m
+around the scene (x, y in [-8, 8]): the turning loops these bounds need to reach the goals
+beside the start are 6.2 m across plus the discs, more than the paper's motion-capture area
+holds (the answer to that is repositioning, a later item of the issue). A second obstacle
+row moves the same ellipse to (0.8, 1.1), where a detour exists, so the search itself is
+timed as well (not a target scene). Times are the median over the repeats, on the shared
+2-core machine.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+
+from motioncone import compute_curvature_bounds
+from motioncone.planning import EllipticalObstacle
+from motioncone.planning.search import plan_push_path
+
+BOUNDS = compute_curvature_bounds(np.tan(np.radians(12.0)), 0.66, depth=0.32, width=0.48)
+START = (-2.0, 1.0, 0.0)
+GOALS = [(2, 1), (2, 0), (2, -1), (0, 1), (0, 0), (0, -1)]
+WORKSPACE = (-8.0, 8.0, -8.0, 8.0)
+PAPER_OBSTACLE = EllipticalObstacle(0.2, 1.1, 0.3, 0.2)
+MOVED_OBSTACLE = EllipticalObstacle(0.8, 1.1, 0.3, 0.2)
+
+
+def run(goal, obstacles, repeats):
+    times, result = [], None
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        result = plan_push_path(START, goal, BOUNDS, d_ro=0.66, workspace=WORKSPACE,
+                                obstacles=obstacles)
+        times.append(time.perf_counter() - t0)
+    return float(np.median(times)), result
+
+
+def scene(name, obstacles, target, repeats):
+    print(f"\n{name} (target < {target * 1e3:.0f} ms per goal)")
+    print(f"{'goal':>10} {'status':>22} {'word':>8} {'length m':>9} {'expanded':>8} "
+          f"{'time ms':>8}  target")
+    worst = 0.0
+    for goal in GOALS:
+        t, r = run(goal, obstacles, repeats)
+        worst = max(worst, t)
+        word = r.path.word if r.path else "-"
+        length = f"{r.path.length:9.3f}" if r.path else f"{'-':>9}"
+        print(f"{str(goal):>10} {r.status:>22} {word:>8} {length} {r.expansions:8d} "
+              f"{t * 1e3:8.1f}  {'met' if t < target else 'MISSED'}")
+    print(f"worst {worst * 1e3:.1f} ms: target {'met' if worst < target else 'MISSED'}")
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--repeats", type=int, default=5, help="runs per goal (median)")
+    repeats = p.parse_args().repeats
+    print(f"k_min {float(BOUNDS.k_min):.4f}, k_max {float(BOUNDS.k_max):.4f} 1/m; "
+          f"start {START}; workspace {WORKSPACE}")
+    scene("no obstacle", [], 0.05, repeats)
+    scene("the NMPC's obstacle, ellipse at (0.2, 1.1), 0.3 x 0.2", [PAPER_OBSTACLE], 1.0,
+          repeats)
+    scene("the same ellipse moved to (0.8, 1.1) (a detour exists)", [MOVED_OBSTACLE], 1.0,
+          repeats)
+
+
+if __name__ == "__main__":
+    main()
