@@ -4,7 +4,11 @@
   first use: ``pip install "motioncone[plan]"``), its obstacles and limits;
 * :mod:`~motioncone.planning.baseline`: the reactive pushing baseline (NumPy only);
 * :mod:`~motioncone.planning.closed_loop`: controllers for
-  :func:`motioncone.sim.simulate_push` and the metrics of a run.
+  :func:`motioncone.sim.simulate_push` and the metrics of a run;
+* :mod:`~motioncone.planning.paths`: shortest forward stable-pushing paths (Dubins paths
+  with the two turn radii of the bounds), :class:`PushPath` (NumPy and SciPy only);
+* :mod:`~motioncone.planning.search`: :func:`plan_push_path`, a hybrid A* around
+  elliptical obstacles in a rectangular workspace (NumPy and SciPy only).
 
 ``import motioncone.planning`` needs only NumPy: CasADi is imported when an MPC is built.
 """
@@ -21,17 +25,34 @@ from motioncone.planning.mpc import (
     import_casadi,
     planning_bounds,
 )
+from motioncone.planning.paths import (
+    PathSegment,
+    PushPath,
+    curvature_limits,
+    shortest_path_to_point,
+    shortest_path_to_pose,
+    shortest_push_path,
+)
+from motioncone.planning.search import PathSearchResult, plan_push_path
 
 __all__ = [
     "EllipticalObstacle",
     "MPCController",
     "MPCSolution",
+    "PathSearchResult",
+    "PathSegment",
     "PlanRecord",
+    "PushPath",
     "ReactivePushController",
     "RobotLimits",
     "StablePushingMPC",
+    "curvature_limits",
     "import_casadi",
+    "plan_push_path",
     "planning_bounds",
     "push_metrics",
+    "shortest_path_to_point",
+    "shortest_path_to_pose",
+    "shortest_push_path",
     "to_task_frame",
 ]
