@@ -338,6 +338,8 @@ def _curvature_from_q(
     with np.errstate(divide="ignore", invalid="ignore"):
         k_lo = q_lo / h_lo
         k_hi = q_hi / h_hi
+    if h_lo.min() > POLE_BAND and h_hi.min() > POLE_BAND:  # the common case: far from it
+        return k_lo, k_hi, feasible, None, None
     near_lo, near_hi = np.abs(h_lo) < POLE_BAND, np.abs(h_hi) < POLE_BAND
     for near, h, k, side in ((near_lo, h_lo, k_lo, 0), (near_hi, h_hi, k_hi, 1)):
         if near.any():  # rare
@@ -977,11 +979,11 @@ def _rescaled(fields: dict[str, Any]) -> tuple[dict[str, Any], Any]:
     Returns the fields to compute with and the factor ``1/d_ro`` that turns their
     curvatures back into 1/m (``None`` when no rescaling was needed).
     """
-    # the positive lengths set the scale; offsets (y_o, the contact) may be as small as
-    # they like (they only add to those), but not huge
+    # the positive lengths set the scale. Offsets need no check of their own here: the
+    # contact lies on the face (so within the width), and y_o (<= 1e100 by validation)
+    # only enters 1 + y_o q and its products with in-range quantities, which stay finite
     sizes = [fields["d_ro"]] + ([fields["depth"], fields["width"]]
                                 if fields["depth"] is not None else [])
-    offsets = [fields["y_o"]] + ([fields["contact"]] if fields["depth"] is not None else [])
     lo, hi = LENGTH_RANGE
 
     def outside(sizes: list[Any], offsets: list[Any]) -> bool:
@@ -994,7 +996,7 @@ def _rescaled(fields: dict[str, Any]) -> tuple[dict[str, Any], Any]:
                 return True
         return False
 
-    if not outside(sizes, offsets):
+    if not outside(sizes, []):
         return fields, None
     surface = fields["limit_surface"]
     if isinstance(surface, ExactLimitSurface) and surface.pressure is not None:
