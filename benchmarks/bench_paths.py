@@ -12,8 +12,10 @@ around the scene (x, y in [-8, 8]): the turning loops these bounds need to reach
 beside the start are 6.2 m across plus the discs, more than the paper's motion-capture area
 holds (the answer to that is repositioning, a later item of the issue). A second obstacle
 row moves the same ellipse to (0.8, 1.1), where a detour exists, so the search itself is
-timed as well (not a target scene). Times are the median over the repeats, on the shared
-2-core machine.
+timed as well, and then once more in a tight 8 m x 7 m workspace (x in [-4, 4], y in
+[-3, 4]) where the loops do not fit, so that the search must expand every reachable cell
+before it can say that no path exists (neither is a target scene). Times are the median
+over the repeats, on the shared 2-core machine.
 """
 
 from __future__ import annotations
@@ -35,23 +37,23 @@ PAPER_OBSTACLE = EllipticalObstacle(0.2, 1.1, 0.3, 0.2)
 MOVED_OBSTACLE = EllipticalObstacle(0.8, 1.1, 0.3, 0.2)
 
 
-def run(goal, obstacles, repeats):
+def run(goal, obstacles, repeats, workspace):
     times, result = [], None
     for _ in range(repeats):
         t0 = time.perf_counter()
-        result = plan_push_path(START, goal, BOUNDS, d_ro=0.66, workspace=WORKSPACE,
+        result = plan_push_path(START, goal, BOUNDS, d_ro=0.66, workspace=workspace,
                                 obstacles=obstacles)
         times.append(time.perf_counter() - t0)
     return float(np.median(times)), result
 
 
-def scene(name, obstacles, target, repeats):
+def scene(name, obstacles, target, repeats, workspace=WORKSPACE):
     print(f"\n{name} (target < {target * 1e3:.0f} ms per goal)")
     print(f"{'goal':>10} {'status':>22} {'word':>8} {'length m':>9} {'expanded':>8} "
           f"{'time ms':>8}  target")
     worst = 0.0
     for goal in GOALS:
-        t, r = run(goal, obstacles, repeats)
+        t, r = run(goal, obstacles, repeats, workspace)
         worst = max(worst, t)
         word = r.path.word if r.path else "-"
         length = f"{r.path.length:9.3f}" if r.path else f"{'-':>9}"
@@ -71,6 +73,8 @@ def main():
           repeats)
     scene("the same ellipse moved to (0.8, 1.1) (a detour exists)", [MOVED_OBSTACLE], 1.0,
           repeats)
+    scene("moved ellipse, tight workspace [-4, 4] x [-3, 4]", [MOVED_OBSTACLE], 1.0,
+          repeats, (-4.0, 4.0, -3.0, 4.0))
 
 
 if __name__ == "__main__":

@@ -296,12 +296,15 @@ def _heading_on(normal: FloatArray, side: int) -> FloatArray:
     return np.arctan2(side * normal[..., 0], -side * normal[..., 1])
 
 
+_Centres = tuple[dict[int, FloatArray], dict[int, FloatArray]]
+
+
 def _csc(start: FloatArray, goals: FloatArray, word: tuple[int, ...],
-         radius: dict[int, float]) -> FloatArray:
+         radius: dict[int, float], centres: _Centres) -> FloatArray:
     """Segment lengths ``(M, 3)`` of one CSC word (NaN where it does not exist)."""
     s1, _, s3 = word
     r1, r3 = radius[s1], radius[s3]
-    c1, c3 = _centre(start, s1, r1), _centre(goals, s3, r3)
+    c1, c3 = centres[0][s1], centres[1][s3]
     dvec = c3 - c1
     a = s3 * r3 - s1 * r1
     dd = np.einsum("...i,...i", dvec, dvec) - a * a
@@ -313,11 +316,11 @@ def _csc(start: FloatArray, goals: FloatArray, word: tuple[int, ...],
 
 
 def _ccc(start: FloatArray, goals: FloatArray, word: tuple[int, ...],
-         radius: dict[int, float], branch: int) -> FloatArray:
+         radius: dict[int, float], centres: _Centres, branch: int) -> FloatArray:
     """Segment lengths ``(M, 3)`` of one CCC word on one ``branch`` (+-1) of its middle."""
     s1, s2, _ = word
     r1, r2 = radius[s1], radius[s2]
-    c1, c3 = _centre(start, s1, r1), _centre(goals, s1, r1)
+    c1, c3 = centres[0][s1], centres[1][s1]
     dvec = c3 - c1
     d = np.hypot(dvec[..., 0], dvec[..., 1])
     big = r1 + r2
@@ -342,15 +345,17 @@ def pose_word_lengths(start: FloatArray, goals: FloatArray, k_min: float,
     NaN where a word does not exist.
     """
     radius = {1: 1.0 / k_max, -1: -1.0 / k_min, 0: 0.0}
+    centres = ({s: _centre(start, s, radius[s]) for s in (1, -1)},
+               {s: _centre(goals, s, radius[s]) for s in (1, -1)})
     words: list[tuple[int, ...]] = []
     lengths = []
     for w in _CSC:
         words.append(w)
-        lengths.append(_csc(start, goals, w, radius))
+        lengths.append(_csc(start, goals, w, radius, centres))
     for w in _CCC:
         for branch in (1, -1):
             words.append(w)
-            lengths.append(_ccc(start, goals, w, radius, branch))
+            lengths.append(_ccc(start, goals, w, radius, centres, branch))
     return words, np.stack(lengths)
 
 

@@ -64,7 +64,8 @@ class PathSearchResult:
         ``"found"``; ``"no_path_at_resolution"`` (every reachable cell expanded, no free
         shot: no path at this resolution); ``"expansion_limit"`` (undecided: the search
         stopped at ``max_expansions``); ``"start_in_collision"``; ``"goal_in_collision"``
-        (no free placement of the robot and object at the goal).
+        (no free placement of the robot and object at the goal; for a goal position,
+        at none of the ``shot_headings`` final headings).
     path : PushPath or None
         The collision-free path when found.
     expansions : int
@@ -257,7 +258,7 @@ def plan_push_path(
     workspace: ArrayLike, d_ro: float = 0.0, y_o: float = 0.0,
     obstacles: Sequence[EllipticalObstacle] = (), robot_radius: float = 0.59,
     object_radius: float = 0.29, step: float = 0.4, xy_resolution: float = 0.2,
-    heading_bins: int = 48, shot_headings: int = 72, shot_candidates: int = 4,
+    heading_bins: int = 48, shot_headings: int = 36, shot_candidates: int = 4,
     shot_every: int = 1, heuristic_weight: float = 1.0, collision_step: float = 0.05,
     max_expansions: int = 50_000,
 ) -> PathSearchResult:
@@ -287,7 +288,7 @@ def plan_push_path(
     heading_bins : int, optional
         Heading cells (default 48).
     shot_headings : int, optional
-        Final headings an analytic shot tries for a goal position (default 72).
+        Final headings an analytic shot tries for a goal position (default 36).
     shot_candidates : int, optional
         Analytic paths checked per shot, shortest first (default 4).
     shot_every : int, optional
