@@ -26,7 +26,7 @@ from __future__ import annotations
 import heapq
 import time
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -333,7 +333,8 @@ def plan_push_path(
     heads = g[2:] if g.shape == (3,) else np.linspace(-np.pi, np.pi, ints["shot_headings"],
                                                       endpoint=False)
     target = _Goal(g, k_range, heads, ints["shot_candidates"], h_step)
-    status, path, n = _first_checks(s, target, scene)
+    status, target = _first_checks(s, target, scene)
+    path, n = None, 0
     if status is None:
         path = _free_shortest(s, g, k_range, scene, h_step)
         if path is not None:
@@ -359,14 +360,18 @@ def _grid(step: float, resolution: float, bins: int, k_range: tuple[float, float
 
 
 def _first_checks(start: FloatArray, goal: _Goal,
-                  scene: _Scene) -> tuple[str | None, PushPath | None, int]:
-    """``start_in_collision`` or ``goal_in_collision``, else no status yet."""
+                  scene: _Scene) -> tuple[str | None, _Goal]:
+    """A collision at either end (else None), and the goal with its free headings only.
+
+    Shots to a final heading whose placement collides cannot succeed.
+    """
     if not scene.free(start[None]):
-        return "start_in_collision", None, 0
+        return "start_in_collision", goal
     rg = robot_goals(goal.goal[:2], goal.headings, scene.offset)
-    if not any(scene.free(p[None]) for p in rg):
-        return "goal_in_collision", None, 0
-    return None, None, 0
+    free = np.array([scene.free(p[None]) for p in rg])
+    if not free.any():
+        return "goal_in_collision", goal
+    return None, replace(goal, headings=goal.headings[free])
 
 
 def _free_shortest(start: FloatArray, goal: FloatArray, k_range: tuple[float, float],
