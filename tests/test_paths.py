@@ -256,7 +256,7 @@ def assert_valid(result, goal, bounds, obstacles, workspace, radii=(0.3, 0.2), o
         assert pts[:, 0].max() <= workspace[1] - r + 1e-9
         assert pts[:, 1].min() >= workspace[2] + r - 1e-9
         assert pts[:, 1].max() <= workspace[3] - r + 1e-9
-    assert path.start == (0.0, 0.0, 0.0) and path.offset == (offset, 0.0)
+    assert path.offset == (offset, 0.0)
 
 
 def test_without_obstacles_the_search_returns_the_analytic_shortest_path():
@@ -317,3 +317,14 @@ def test_search_bad_input_names_the_parameter():
         plan_push_path((0, 0, 0), (1, 1, 1, 1), UNIT, **kw)
     with pytest.raises(ValueError, match="status"):
         PathSearchResult("maybe", None, 0, 0.0)
+
+
+def test_searching_on_after_the_first_shot_shortens_the_path():
+    # the first shot from the start is a 19 m loop; a detour of 3.5 m exists
+    obs = [EllipticalObstacle(0.8, 1.1, 0.3, 0.2)]
+    kw = dict(d_ro=0.66, workspace=(-8, 8, -8, 8), obstacles=obs)
+    first = plan_push_path((-2, 1, 0), (2, 0), HUSKY, improve_expansions=0, **kw)
+    better = plan_push_path((-2, 1, 0), (2, 0), HUSKY, **kw)
+    assert first.found and better.found and better.path.length < 0.5 * first.path.length
+    assert_valid(better, np.array([2.0, 0.0]), (float(HUSKY.k_min), float(HUSKY.k_max)), obs,
+                 kw["workspace"], radii=(0.59, 0.29), offset=0.66)

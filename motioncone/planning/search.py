@@ -189,18 +189,32 @@ class _Grid:
                 int(np.floor(pose[1] / self.resolution)), th)
 
 
+def _moves(nodes: list[tuple[FloatArray, int, PathSegment | None]], i: int) -> list[PathSegment]:
+    """The moves from the start to node ``i``."""
+    moves: list[PathSegment] = []
+    while (last := nodes[i][2]) is not None:
+        moves.append(last)
+        i = nodes[i][1]
+    return moves[::-1]
+
+
 def _search(start: FloatArray, goal: _Goal, scene: _Scene, grid: _Grid,
-            limits: tuple[int, int, float]) -> tuple[str, PushPath | None, int]:
-    """The hybrid A* loop: status, path and expansions."""
-    max_expansions, shot_every, weight = limits
-    goal_xy = goal.goal[:2]
+            limits: tuple[int, int, float, int]) -> tuple[str, PushPath | None, int]:
+    """The hybrid A* loop: status, path and expansions.
+
+    After the first free shot the search goes on for at most ``improve`` expansions, while
+    some open pose could still lead to a shorter path, and keeps the shortest.
+    """
+    max_expansions, shot_every, weight, improve = limits
     nodes: list[tuple[FloatArray, int, PathSegment | None]] = [(start, -1, None)]
     best = {grid.cell(start): 0.0}
     closed: set[tuple[int, int, int]] = set()
     heap = [(0.0, 0.0, 0)]
-    expansions = 0
+    expansions, found_at, path, cost = 0, -1, None, np.inf
     while heap:
-        _, g, i = heapq.heappop(heap)
+        f, g, i = heapq.heappop(heap)
+        if path is not None and (f >= cost - COST_TOL or expansions - found_at >= improve):
+            break
         pose = nodes[i][0]
         cell = grid.cell(pose)
         if cell in closed:
@@ -208,15 +222,12 @@ def _search(start: FloatArray, goal: _Goal, scene: _Scene, grid: _Grid,
         closed.add(cell)
         if expansions % shot_every == 0:
             tail = _shot(pose, goal, scene)
-            if tail is not None:
-                moves: list[PathSegment] = []
-                while (last := nodes[i][2]) is not None:
-                    moves.append(last)
-                    i = nodes[i][1]
-                return "found", _join(start, moves[::-1], tail, scene.offset), expansions
+            if tail is not None and g + tail.length < cost - COST_TOL:
+                path, cost = _join(start, _moves(nodes, i), tail, scene.offset), g + tail.length
+                found_at = expansions if found_at < 0 else found_at
+        if expansions >= max_expansions:
+            return ("found", path, expansions) if path else ("expansion_limit", None, expansions)
         expansions += 1
-        if expansions > max_expansions:
-            return "expansion_limit", None, expansions - 1
         for m, move in enumerate(grid.moves):
             poses = grid.after(pose, m)
             child, c = poses[-1], grid.cell(poses[-1])
@@ -225,9 +236,9 @@ def _search(start: FloatArray, goal: _Goal, scene: _Scene, grid: _Grid,
                 continue
             best[c] = g_new
             nodes.append((child, i, move))
-            h = np.hypot(*(object_from_robot(child, scene.offset)[:2] - goal_xy))
+            h = np.hypot(*(object_from_robot(child, scene.offset)[:2] - goal.goal[:2]))
             heapq.heappush(heap, (g_new + weight * h, g_new, len(nodes) - 1))
-    return "no_path_at_resolution", None, expansions
+    return ("found", path, expansions) if path else ("no_path_at_resolution", None, expansions)
 
 
 def _scene(obstacles: Sequence[EllipticalObstacle], workspace: ArrayLike,
@@ -260,7 +271,7 @@ def plan_push_path(
     object_radius: float = 0.29, step: float = 0.4, xy_resolution: float = 0.2,
     heading_bins: int = 48, shot_headings: int = 36, shot_candidates: int = 4,
     shot_every: int = 1, heuristic_weight: float = 1.0, collision_step: float = 0.05,
-    max_expansions: int = 50_000,
+    max_expansions: int = 50_000, improve_expansions: int = 300,
 ) -> PathSearchResult:
     """A collision-free forward stable-pushing path to the object's goal (hybrid A*).
 
@@ -300,6 +311,10 @@ def plan_push_path(
         Spacing of the collision checks along moves and shots, metres (default 0.05).
     max_expansions : int, optional
         Give up (status ``"expansion_limit"``) after this many expansions.
+    improve_expansions : int, optional
+        After the first free path, expand at most this many more poses looking for a
+        shorter one (default 300; 0 returns the first). The search stops earlier when no
+        open pose can beat the best path under the heuristic.
 
     Returns
     -------
@@ -329,6 +344,7 @@ def plan_push_path(
         ("heading_bins", heading_bins), ("shot_headings", shot_headings),
         ("shot_candidates", shot_candidates), ("shot_every", shot_every),
         ("max_expansions", max_expansions))}
+    improve = int(as_float_array("improve_expansions", improve_expansions, lower=0.0))
     h_step = _positive("collision_step", collision_step)
     heads = g[2:] if g.shape == (3,) else np.linspace(-np.pi, np.pi, ints["shot_headings"],
                                                       endpoint=False)
@@ -343,7 +359,8 @@ def plan_push_path(
             grid = _grid(_positive("step", step), _positive("xy_resolution", xy_resolution),
                          ints["heading_bins"], k_range, h_step)
             limits = (ints["max_expansions"], ints["shot_every"],
-                      float(as_float_array("heuristic_weight", heuristic_weight, lower=0.0)))
+                      float(as_float_array("heuristic_weight", heuristic_weight, lower=0.0)),
+                      improve)
             status, path, n = _search(s, target, scene, grid, limits)
     return PathSearchResult(status, path, n, time.perf_counter() - t0)
 
