@@ -326,7 +326,9 @@ def plot_construction(
                contact=f["contact"], bumper=f["bumper"], ax=ax_a)
     ax_a.set_xlim(f["d_ro"] - f["depth"] / 2 - 0.15, f["d_ro"] + f["depth"] / 2 + 0.05)
     ax_a.set_title("(a) friction cones")
-    ax_a.get_legend().remove()  # the scene's legend goes to the free sixth cell
+    legend = ax_a.get_legend()
+    if legend is not None:  # the scene's legend goes to the free sixth cell
+        legend.remove()
     handles, labels = ax_a.get_legend_handles_labels()
     unique = dict(zip(labels, handles, strict=True))
     fig.legend(unique.values(), unique.keys(), loc="center", bbox_to_anchor=(0.83, 0.28),

@@ -35,7 +35,7 @@ def _imports(name: str, tree: ast.Module) -> list[tuple[str, list[str]]]:
     return found
 
 
-_PACKAGES = {"motioncone", "motioncone.sim"}
+_PACKAGES = {"motioncone", "motioncone.sim", "motioncone.planning"}
 
 #: The simulator is being split into a package (issue #10 item 5, not landed yet): its
 #: long functions and its private import of the exact surface's rectangle kernel are the
