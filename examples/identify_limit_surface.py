@@ -9,7 +9,11 @@ and the curvature bounds of the fitted surface are printed beside the true ones.
 import numpy as np
 
 from motioncone import ExactLimitSurface, compute_curvature_bounds, gamma_rectangle
-from motioncone.identification import fit_ellipsoidal_limit_surface, fit_pressure_distribution
+from motioncone.identification import (
+    fit_ellipsoidal_limit_surface,
+    fit_pressure_distribution,
+    shift_to_point,
+)
 from motioncone.pressure import PressureDistribution
 from motioncone.push import PushConfiguration
 
@@ -42,10 +46,7 @@ for name, pressure in boxes.items():
     t[:, 2] /= ls.mean_radius
     w = ls.wrench_from_twist(t) * (1 + NOISE * rng.normal(size=(SAMPLES, 3)))
     # the sensor's frame: the footprint centre (the fit finds the centre of friction)
-    t_f, w_f = t.copy(), w.copy()
-    t_f[:, 0] += t[:, 2] * ls.centre[1]
-    t_f[:, 1] -= t[:, 2] * ls.centre[0]
-    w_f[:, 2] += ls.centre[0] * w[:, 1] - ls.centre[1] * w[:, 0]
+    t_f, w_f = shift_to_point(t, w, -ls.centre)
     fitted, fit = fit_pressure_distribution(t_f, w_f, depth=DEPTH, width=WIDTH)
     truth, got = bounds(pressure), bounds(fitted)
     print(f"{name:18s} [{truth[0]:+.4f}, {truth[1]:+.4f}]   [{got[0]:+.4f}, {got[1]:+.4f}]"

@@ -11,8 +11,10 @@ point's wrench to first order in the offset), so what is left is second order: t
 relative error of a wrench, hence of a bound, is of order ``(h / (2 rho))^2`` with ``h`` the
 larger cell side and ``rho`` the mean distance of the support from its centre of friction.
 The bounds are asserted within ``|k| (h / (2 rho))^2``; measured (16 cells per side on the
-0.32 x 0.48 m box, mu = 0.2, d = 0.66 m): uniform 1e-5, legs 4e-4, off-centre density
-2e-5, against tolerances 2.8e-3, 1.3e-3 and 1.8e-3.
+0.32 x 0.48 m box, mu = 0.2, d = 0.66 m, 200 twists): uniform 3.0e-5, legs 1.3e-4,
+off-centre density 1.8e-5, against tolerances 2.8e-3, 1.3e-3 and 3.6e-3. With 1 % noise the
+bounds move by 1.3e-4, 1.2e-4 and 2.4e-4 from the noise-free fit (2.6e-4 at most from the
+truth), and the rms radial error reads 0.008, the noise's size.
 """
 
 from __future__ import annotations
@@ -41,7 +43,8 @@ GRID = 16
 SAMPLES = 200
 NOISE = 0.01  # 1 % multiplicative noise on every wrench component
 #: The ellipsoid fitted to a uniform rectangle's exact surface is no closed form: it
-#: measured gamma 6.61 against gamma_rectangle 6.456 (+2.5 %); asserted within 5 %.
+#: measured gamma 6.536 against gamma_rectangle 6.456 (+1.2 %; rms radial error 0.022,
+#: rms normality angle 0.16 rad); asserted within 5 %.
 ELLIPSOID_GAMMA_RTOL = 0.05
 #: Exact recovery (data from the model itself): least squares to rounding.
 EXACT_RTOL = 1e-9
@@ -92,7 +95,7 @@ def test_fitted_pressure_recovers_the_known_bounds(name):
 
 @pytest.mark.parametrize("name", list(DISTRIBUTIONS))
 def test_one_percent_noise_moves_the_bounds_by_a_bounded_amount(name):
-    """Measured shifts (noisy fit - noise-free fit): below 1.3e-4 for all three."""
+    """Measured shifts (noisy fit - noise-free fit): at most 2.4e-4 (module docstring)."""
     pressure = DISTRIBUTIONS[name]()
     ls, t, w = _data(pressure)
     noisy = w * (1 + NOISE * np.random.default_rng(2).normal(size=w.shape))
