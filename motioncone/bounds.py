@@ -8,6 +8,7 @@ for which the contact sticks, for arrays of configurations at once.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any, cast
 
@@ -15,7 +16,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ._checks import FloatArray, as_float_array, scalar_or_array
-from .exact_limit_surface import ExactLimitSurface
+from .exact_limit_surface import ExactLimitSurface, rectangle_wrench_scalar
 from .limit_surface import EllipsoidalLimitSurface, mean_radius_of_half_sides
 from .motion_cone import face_motion_cone_cut, robot_twist
 from .push import LimitSurfaceLike, PushConfiguration, as_push, push_fields_shape
@@ -950,6 +951,166 @@ def _exact_chunk(
     return tuple(out)
 
 
+class _ExactScalar:
+    """One configuration under the uniform-rectangle exact surface, in Python floats.
+
+    The scalar counterpart of :class:`_ExactCase` (the same facets, divided by ``rho``).
+    """
+
+    def __init__(self, mu: float, d: float, y: float, dep: float, y1: float, y2: float,
+                 a: float, b: float, rho: float) -> None:
+        self.mu, self.d, self.y, self.dep, self.y1, self.y2 = mu, d, y, dep, y1, y2
+        self.a, self.b = a, b
+        self.rho = rho if rho > 0 else 0.5 * dep
+        h = 0.5 * dep
+        self.facets = ((mu, -1.0, 0.0), (mu, 1.0, 0.0),
+                       (-y1 / self.rho, -h / self.rho, -1.0 / self.rho),
+                       (y2 / self.rho, h / self.rho, 1.0 / self.rho))
+
+    def values(self, psi: float) -> list[float]:
+        """The four facet values and ``f_x`` at the command angle ``psi``."""
+        om = math.sin(psi) / self.d
+        w = rectangle_wrench_scalar(math.cos(psi) - om * self.y, om * self.d, om, self.a, self.b)
+        return [f[0] * w[0] + f[1] * w[1] + f[2] * w[2] for f in self.facets] + [w[0]]
+
+    def margin(self, psi: float) -> float:
+        """Smallest facet value: >= 0 iff the contact sticks at ``psi``."""
+        return min(self.values(psi))
+
+    def guess(self) -> tuple[float, float, bool, float]:
+        """:func:`_ellipsoid_guess` without the facets: ``psi`` of k_min, k_max, end."""
+        cut = face_motion_cone_cut(self.mu, self.d, self.dep, self.rho, self.y1, self.y2)
+        q_lo, q_hi = float(cut.q_lo), float(cut.q_hi)
+        half = math.pi / 2
+
+        def psi(q: float) -> float:
+            return min(max(math.atan2(q * self.d, 1.0 + self.y * q), -half), half)
+
+        return psi(q_lo), psi(q_hi), q_lo <= q_hi, psi(-self.y1 / float(cut.end_scale))
+
+
+def _bracket_root_scalar(fun: Any, a: float, b: float, fa: float, fb: float,
+                         tol: float = EXACT_PSI_TOL) -> tuple[float, float]:
+    """:func:`bracket_root` of one element, in Python floats: ``(inner, outer)``."""
+    c, fc, t = b, fb, 0.5
+    for _ in range(EXACT_ROOT_STEPS if abs(b - a) > tol else 0):
+        x = a + t * (b - a)
+        fx = fun(x)
+        if (fx >= 0) == (fa >= 0):
+            c, fc = a, fa
+        else:
+            c, fc, b, fb = b, fb, a, fa
+        a, fa = x, fx
+        width = abs(b - a)
+        if not width > tol:
+            break
+        try:
+            xi, phi = (a - b) / (c - b), (fa - fb) / (fc - fb)
+            iqi = phi * phi < xi and (1.0 - phi) ** 2 < 1.0 - xi
+            step = (fa / (fb - fa) * fc / (fb - fc)
+                    + (c - a) / (b - a) * fa / (fc - fa) * fb / (fc - fb)) if iqi else 0.5
+        except ZeroDivisionError:  # the batched kernel's inf/nan: no interpolation
+            step = 0.5
+        lim = min(0.1 * tol / width, 0.5)
+        t = min(max(step, lim), 1.0 - lim)
+    return (a, b) if fa >= 0 else (b, a)
+
+
+def _exact_fast_scalar(case: _ExactScalar, lo_e: float,
+                       hi_e: float) -> tuple[list[float], list[int]] | None:
+    """:func:`_exact_fast` of one configuration: edges (k_min's, k_max's) and codes.
+
+    ``None`` where the middle is not stable with room (the batched fallback decides).
+    """
+    c = 0.5 * (lo_e + hi_e)
+    half = max(0.5 * (hi_e - lo_e), EXACT_MIN_SPAN)
+    end = math.pi / 2
+    hi_pts = [min(max(hi_e + s * EXACT_BRACKET * half, c), end) for s in (-1.0, 1.0)]
+    lo_pts = [min(max(lo_e - s * EXACT_BRACKET * half, -end), c) for s in (-1.0, 1.0)]
+    h_c = case.margin(c)
+    if not h_c > 1e3 * EXACT_SLACK:
+        return None
+    code = (_FRICTION, _FRICTION, _END, _END, _FRICTION)
+    edges, lims = [0.0, 0.0], [_NONE, _NONE]
+    for side, seq in ((1, [c, *hi_pts, end]), (0, [c, *lo_pts, -end])):
+        h = [h_c, *(case.margin(x) for x in seq[1:])]
+        j = next((i for i, v in enumerate(h) if v < 0), None)
+        if j is None:  # unbounded: the turn in place
+            edges[side] = seq[3]
+            continue
+        inner, outer = _bracket_root_scalar(case.margin, seq[j - 1], seq[j], h[j - 1], h[j])
+        g = case.values(outer)
+        edges[side], lims[side] = inner, code[g.index(min(g))]
+    return edges, lims
+
+
+def _exact_thin_scalar(case: _ExactScalar, psi_end: float) -> tuple[float, bool] | None:
+    """:func:`_exact_thin` of one configuration: the angle and whether it sticks."""
+    psi = 0.0  # mu == 0: a pure push
+    if case.mu != 0:
+        end = math.pi / 2
+        step = EXACT_BRACKET * max(abs(psi_end), 10 * EXACT_MIN_SPAN)
+        pts = [-end, min(max(psi_end - step, -end), end), min(max(psi_end + step, -end), end),
+               end]
+        g = [case.values(x)[3] for x in pts]
+        change = [math.copysign(1, g[i]) != math.copysign(1, g[i + 1]) for i in range(3)]
+        j = next((i for i in (1, 0, 2) if change[i]), None)
+        if j is None:
+            return None
+        orient = 1.0 if g[j] >= 0 else -1.0
+
+        def pinned(x: float) -> float:
+            return orient * case.values(x)[3]
+
+        ends = _bracket_root_scalar(pinned, pts[j], pts[j + 1], abs(g[j]), -abs(g[j + 1]),
+                                    EXACT_PIN_TOL)
+        psi = ends[0] if abs(pinned(ends[0])) <= abs(pinned(ends[1])) else ends[1]
+    g = case.values(psi)
+    if case.y1 == case.y2:
+        g[2] = g[3] = -abs(g[3])
+    if case.mu == 0:
+        g[0] = g[1] = -abs(g[1])
+    return psi, min(g) >= -EXACT_SLACK
+
+
+def _exact_scalar(cfg: list[float]) -> tuple[Any, ...] | None:
+    """Bounds of one configuration under the uniform-rectangle surface, in floats.
+
+    The steps of :func:`_exact_chunk` for the rows it settles without the fallback
+    search: ``(k_min, k_max, feasible, lim_min, lim_max)``, or ``None`` where the
+    fallback is needed (the batched path then decides).
+    """
+    case = _ExactScalar(*cfg)
+    lo_e, hi_e, has_e, psi_end = case.guess()
+    if case.y1 == case.y2 or case.mu == 0:
+        thin = _exact_thin_scalar(case, psi_end)
+        if thin is None:
+            return None
+        psi, feasible = thin
+        edges, toward = [psi, psi], psi
+        lims = [_END if case.y1 == case.y2 else _FRICTION] * 2
+    else:
+        fast = _exact_fast_scalar(case, lo_e, hi_e) if has_e else None
+        if fast is None:
+            return None
+        (edges, lims), toward, feasible = fast, 0.5 * (lo_e + hi_e), True
+    if not feasible:
+        return math.nan, math.nan, False, _NONE, _NONE
+    to = math.tan(toward) / case.d
+    k_lo, k_hi = (_angle_to_curvature_scalar(x, to, case.d) for x in edges)
+    return k_lo, k_hi, True, lims[0], lims[1]
+
+
+def _angle_to_curvature_scalar(psi: float, toward: float, d: float) -> float:
+    """:func:`_angle_to_curvature` of one angle, in floats."""
+    if psi >= math.pi / 2 - 1e-15:
+        return math.inf
+    if psi <= -math.pi / 2 + 1e-15:
+        return -math.inf
+    k = math.tan(psi) / d
+    return math.nextafter(k, toward) if k != toward else k
+
+
 def _exact_bounds(
     shape: tuple[int, ...], fields: dict[str, Any], surface: ExactLimitSurface
 ) -> CurvatureBounds:
@@ -971,6 +1132,41 @@ def _exact_bounds(
     regime = regime_codes(lim_min, lim_max, k_min, k_max, feasible)
     return _result(k_min, k_max, feasible, regime, lim_min, lim_max, np.ones(shape, dtype=bool),
                    np.full(shape, np.nan))
+
+
+def _exact_dispatch(
+    shape: tuple[int, ...], fields: dict[str, Any], surface: ExactLimitSurface
+) -> CurvatureBounds:
+    """:func:`_exact_bounds`, or :func:`_exact_scalar` for one uniform-rectangle case.
+
+    The scalar path takes the surfaces that :meth:`ExactLimitSurface.unit_wrench`
+    evaluates in closed form: ``"exact"`` and a pressure flagged as a uniform rectangle.
+    """
+    cols = [fields["mu"], fields["d_ro"], fields["y_o"], fields["depth"],
+            fields["contact"][..., 0], fields["contact"][..., 1]]
+    p = surface.pressure
+    if shape == () and (p is None or p.uniform_rectangle):
+        half = ((surface.depth, surface.width) if p is None else (p.depth, p.width))
+        cols += [0.5 * np.asarray(half[0]), 0.5 * np.asarray(half[1]), surface.mean_radius]
+        if all(np.ndim(x) == 0 for x in cols):
+            out = _exact_scalar([float(x) for x in cols])
+            if out is not None:
+                k_min, k_max, feasible, lim_min, lim_max = out
+                regime = _scalar_regime(k_min, k_max, feasible, lim_min, lim_max)
+                return CurvatureBounds(np.float64(k_min), np.float64(k_max),
+                                       np.bool_(feasible), np.int8(regime), np.int8(lim_min),
+                                       np.int8(lim_max), np.bool_(True), np.float64(np.nan))
+    return _exact_bounds(shape, fields, surface)
+
+
+def _scalar_regime(k_min: float, k_max: float, feasible: bool, lim_min: int,
+                   lim_max: int) -> int:
+    """:func:`regime_codes` of one configuration, in Python scalars."""
+    if not feasible:
+        return _INFEASIBLE
+    if k_min == k_max:
+        return _SINGLE
+    return int(_REGIME_OF_WORST_LIMIT[max(lim_min, lim_max)])
 
 
 def _rescaled(fields: dict[str, Any]) -> tuple[dict[str, Any], Any]:
@@ -1146,7 +1342,7 @@ def compute_curvature_bounds(
         if surface.pressure is None:
             shape = tuple(np.broadcast_shapes(shape, np.shape(surface.depth),
                                               np.shape(surface.width)))
-        return _scaled(_exact_bounds(shape, fields, surface), factor)
+        return _scaled(_exact_dispatch(shape, fields, surface), factor)
     seg = fields["contact"]
     inputs: list[FloatArray | None] = [fields["mu"], fields["d_ro"], fields["y_o"], None, None,
                                        None, None, None]

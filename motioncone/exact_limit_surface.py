@@ -30,6 +30,7 @@ does (``limit_surface="exact"`` or an :class:`ExactLimitSurface`).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -188,6 +189,58 @@ def _far_wrench(vx: FloatArray, vy: FloatArray, om: FloatArray, a: FloatArray,
     fy = wb @ _GL_W2
     tau = (px * wb) @ _GL_W2 - (py * wa) @ _GL_W2
     return np.stack([fx, fy, tau], axis=-1)
+
+
+def _corner_terms(x: float, y: float) -> tuple[float, float, float]:
+    """The antiderivatives ``h_x``, ``h_y``, ``g`` of :func:`_rect_integrals` at one corner."""
+    x2, y2 = x * x, y * y
+    r = math.sqrt(x2 + y2)
+    axy = 0.0 if x == 0 else x2 * math.asinh(y / abs(x))
+    ayx = 0.0 if y == 0 else y2 * math.asinh(x / abs(y))
+    yr = y * r
+    return yr + axy, x * r + ayx, 2.0 * x * yr + x * axy + y * ayx
+
+
+def rectangle_wrench_scalar(vx: float, vy: float, om: float, a: float,
+                            b: float) -> tuple[float, float, float]:
+    """:func:`_rectangle_wrench` of one twist, in Python floats (the scalar hot path).
+
+    Parameters
+    ----------
+    vx, vy, om : float
+        A non-zero twist in O.
+    a, b : float
+        Half-depth and half-width of the rectangle, metres.
+
+    Returns
+    -------
+    tuple of float
+        ``(f_x, f_y, tau)`` with ``mu_g N = 1``: the same branches and the same
+        floating-point operations as the batched kernel, but its sums may be
+        accumulated in another order (as the batched kernel's own differ with the
+        batch size): the two agree to about 1e-13 relative.
+    """
+    if not abs(om) * _NEAR * (a + b) > math.hypot(vx, vy):
+        return _far_wrench_scalar(vx, vy, om, a, b)
+    cx, cy = -vy / om, vx / om
+    x0, x1, y0, y1 = -a - cx, a - cx, -b - cy, b - cy
+    t00, t01, t10, t11 = (_corner_terms(x0, y0), _corner_terms(x0, y1),
+                          _corner_terms(x1, y0), _corner_terms(x1, y1))
+    ix, iy, i1 = (t00[k] - t01[k] - t10[k] + t11[k] for k in range(3))
+    ix, iy, i1 = 0.5 * ix, 0.5 * iy, i1 / 6.0
+    scale = math.copysign(1.0, om) / (4.0 * a * b)
+    return -iy * scale, ix * scale, (i1 + cx * ix + cy * iy) * scale
+
+
+def _far_wrench_scalar(vx: float, vy: float, om: float, a: float,
+                       b: float) -> tuple[float, float, float]:
+    """:func:`_far_wrench` of one twist, on arrays of the :data:`_GL_POINTS` nodes."""
+    px, py = a * _GL_X, b * _GL_X
+    va, vb = vx - om * py, vy + om * px
+    inv = 1.0 / np.sqrt(np.add.outer(vb * vb, va * va))  # (i, j)
+    wb, wa = vb * (inv @ _GL_W2), va * (_GL_W2 @ inv)
+    fx, fy = float(wa @ _GL_W2), float(wb @ _GL_W2)
+    return fx, fy, float((px * wb) @ _GL_W2) - float((py * wa) @ _GL_W2)
 
 
 def _points_wrench(t: FloatArray, pts: FloatArray, wts: FloatArray) -> FloatArray:

@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
 
 from motioncone import (
     ExactLimitSurface,
@@ -11,6 +12,7 @@ from motioncone import (
     gamma_rectangle,
 )
 from motioncone.exact_limit_surface import rectangle_wrench_from_twist
+from tests.properties.strategies import configurations, examples
 
 RNG = np.random.default_rng(0)
 
@@ -275,3 +277,33 @@ def test_exact_bounds_of_a_sampled_surface_are_located_to_1e6_relative():
     for k, outward in ((float(b.k_max), 1.0), (float(b.k_min), -1.0)):
         step = 1e-6 * abs(k)
         assert sticks(k) and sticks(k - outward * step) and not sticks(k + outward * step)
+
+
+# ------------------------------------------- one configuration: the scalar path vs the batch
+
+#: Relative agreement of the scalar path's bounds with the batched path's.
+SCALAR_RTOL = 1e-12
+#: ... or agreement in psi = atan(k d_ro), for bounds near k = 0: both paths stop their
+#: root searches within EXACT_PSI_TOL (1e-13) in psi, and their wrench sums are
+#: accumulated in different orders (as the batched path's own are for different batch
+#: sizes), so a facet value within ~1e-18 of zero can fall on either side and move the
+#: final bracket by up to its width (measured: 1e-14 in psi at k = -0.0078 1/m).
+SCALAR_PSI_TOL = 1e-12
+
+
+@settings(max_examples=examples(400), deadline=None)
+@given(configurations())
+def test_exact_scalar_path_matches_batched(cfg):
+    """One configuration (the plain-float path) gives the batched path's bounds and codes."""
+    one = compute_curvature_bounds(**cfg, limit_surface="exact")
+    batch = compute_curvature_bounds(**{**cfg, "mu": [cfg["mu"]]}, limit_surface="exact")
+    assert one.regime == batch.regime[0]
+    assert bool(one.feasible) == bool(batch.feasible[0])
+    assert one.k_min_limit == batch.k_min_limit[0]
+    assert one.k_max_limit == batch.k_max_limit[0]
+    for s, b in ((one.k_min, batch.k_min[0]), (one.k_max, batch.k_max[0])):
+        assert np.isnan(s) == np.isnan(b)
+        if not np.isnan(b):
+            d = cfg["d_ro"]
+            assert (s == b or abs(s - b) <= SCALAR_RTOL * abs(b)
+                    or abs(np.arctan(s * d) - np.arctan(b * d)) <= SCALAR_PSI_TOL), (s, b)
