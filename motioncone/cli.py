@@ -88,6 +88,7 @@ def build_parser() -> argparse.ArgumentParser:
                "pipe closed early, 2 bad options or values (or a result floating point cannot "
                "represent, or a --plot file that cannot be written).",
     )
+    _add_push_parser(sub)
     fr = b.add_mutually_exclusive_group()
     fr.add_argument("--mu", type=_real, help="pusher-object friction coefficient tan(theta_mu)")
     fr.add_argument(
@@ -128,6 +129,34 @@ def build_parser() -> argparse.ArgumentParser:
                         "(format from the extension: .png, .pdf, .svg); the construction "
                         "is the ellipsoid's, whatever --limit-surface says")
     return parser
+
+
+def _add_push_parser(sub: Any) -> None:
+    """``motioncone push``: the paper's NMPC in closed loop with the simulator."""
+    p = sub.add_parser(
+        "push",
+        help="push the paper's box to a goal with the stable-pushing NMPC (extra 'plan')",
+        description=(
+            "Push the paper's box (theta_mu = 12 deg, d_ro = 0.66 m, 0.32 x 0.48 m, a "
+            "0.67 m bumper) from --start to --goal with the paper's local NMPC (the "
+            "sticking constraint from the curvature bounds), in closed loop at 20 Hz "
+            "with the quasi-static simulator, and report what the simulator measured."
+        ),
+        epilog=JSON_NULL + " Exit codes: 0 the run finished (reached or not: see 'success'), "
+               "2 bad options or the 'plan' extra missing.",
+    )
+    p.add_argument("--start", type=_real, nargs=3, metavar=("X", "Y", "THETA"),
+                   default=(-2.0, 1.0, 0.0), help="robot start pose in W (default -2 1 0)")
+    p.add_argument("--goal", type=_real, nargs=2, metavar=("X", "Y"), default=(2.0, 1.0),
+                   help="the box's goal in W (default 2 1)")
+    p.add_argument("--obstacle", type=_real, nargs=5, action="append", default=[],
+                   metavar=("X", "Y", "A", "B", "THETA"),
+                   help="an elliptical obstacle (centre, semi-axes, orientation); repeatable")
+    p.add_argument("--local", action="store_true",
+                   help="the paper's local NMPC alone (the only planner so far)")
+    p.add_argument("--duration", type=_real, default=30.0, metavar="S",
+                   help="simulated seconds at most (default %(default)s)")
+    p.add_argument("--json", action="store_true", help="print the result as JSON")
 
 
 def _json_number(x: float) -> float | None:
@@ -368,6 +397,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         print("motioncone: error: a command is required (try 'motioncone bounds')",
               file=sys.stderr)
         return 2
+    if args.command == "push":
+        return _push_main(args)
     try:
         report = _bounds_report(args)
     except ValueError as exc:
@@ -401,3 +432,26 @@ def _write_plot(args: argparse.Namespace, report: dict[str, Any]) -> None:
 
 if __name__ == "__main__":  # pragma: no cover
     sys.exit(main())
+
+
+def _push_main(args: argparse.Namespace) -> int:
+    """Run ``motioncone push`` and print its report (text or JSON)."""
+    try:
+        from .planning.run import push_to_goal
+
+        report = push_to_goal(args.start, args.goal, obstacles=args.obstacle,
+                              duration=args.duration)
+    except (ValueError, ImportError) as exc:
+        print(f"motioncone: error: {exc}", file=sys.stderr)
+        return 2
+    if args.json:
+        text = json.dumps({k: (_json_number(v) if isinstance(v, float) else v)
+                           for k, v in report.items()}, indent=2)
+    else:
+        text = "\n".join(f"{k:26s} {v}" for k, v in report.items())
+    try:
+        print(text, flush=True)
+    except BrokenPipeError:
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 1
+    return 0

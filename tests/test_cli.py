@@ -258,3 +258,25 @@ def test_unknown_load_rejects_options_it_cannot_honour(capsys):
     assert "--load unknown" in capsys.readouterr().err
     assert main(["bounds", "--load", "unknown", "--centre-region", "0.1"]) == 2
     assert "centre_region" in capsys.readouterr().err
+
+
+def test_push_delivers_the_paper_goal_a_and_reports_what_the_simulator_measured(capsys):
+    pytest.importorskip("casadi")
+    assert main(["push", "--json", "--goal", "2", "1", "--duration", "15"]) == 0
+    r = json.loads(capsys.readouterr().out)
+    assert r["success"] and r["final_distance"] < 0.1 and 5 < r["time"] < 15
+    assert r["max_slide"] < 1e-9 and r["max_constraint_violation"] <= 1e-9
+    assert set(r) >= {"success", "time", "distance", "max_constraint_violation", "max_slide",
+                      "solve_time_median"}
+
+
+def test_push_reports_a_goal_inside_the_turning_circle_as_not_reached(capsys):
+    pytest.importorskip("casadi")
+    assert main(["push", "--json", "--goal", "0", "0", "--duration", "8"]) == 0
+    r = json.loads(capsys.readouterr().out)
+    assert not r["success"] and r["time"] is None and r["max_slide"] < 1e-9
+
+
+def test_push_rejects_bad_obstacles(capsys):
+    assert main(["push", "--obstacle", "0", "1", "-0.3", "0.2", "0"]) == 2
+    assert "a must be" in capsys.readouterr().err
