@@ -35,7 +35,7 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from numpy.typing import ArrayLike
+from numpy.typing import ArrayLike, NDArray
 
 from ._checks import FloatArray, as_float_array
 from .limit_surface import mean_radius_of_half_sides
@@ -131,6 +131,12 @@ _NEAR = 4.0  # rotation centres within this many (a + b) of the centre use the c
 _GL_POINTS = 10
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(_GL_POINTS)
 _GL_W2 = _GL_W / 2.0  # weights of the mean over [-1, 1]
+#: Farther rotation centres need fewer points: (distance in units of ``a + b``, points
+#: per side). Measured against a 40-point rule on boxes up to 20:1 and 2000 directions:
+#: 6 points reach 4e-16 from 16 (a + b) on, 4 points 4e-16 from 64 (a + b) on.
+_GL_TIERS = ((64.0, 4), (16.0, 6))
+_GL_RULES = {n: (x, w / 2.0) for n, (x, w) in
+             ((n, np.polynomial.legendre.leggauss(n)) for n in (4, 6, _GL_POINTS))}
 
 
 def _rectangle_wrench(t: FloatArray, a: FloatArray, b: FloatArray) -> FloatArray:
@@ -154,12 +160,28 @@ def _rectangle_wrench(t: FloatArray, a: FloatArray, b: FloatArray) -> FloatArray
     if near.all():
         out[:] = _near_wrench(vx, vy, om, a_, b_)
     elif not near.any():
-        out[:] = _far_wrench(vx, vy, om, a_, b_)
+        _far_tiers(out, ~near, vx, vy, om, a_, b_)
     else:
-        i, j = np.flatnonzero(near), np.flatnonzero(~near)
+        i = np.flatnonzero(near)
         out[i] = _near_wrench(vx[i], vy[i], om[i], a_[i], b_[i])
-        out[j] = _far_wrench(vx[j], vy[j], om[j], a_[j], b_[j])
+        _far_tiers(out, ~near, vx, vy, om, a_, b_)
     return out.reshape(*shape, 3)
+
+
+def _far_tiers(out: FloatArray, far: NDArray[np.bool_], vx: FloatArray, vy: FloatArray,
+               om: FloatArray, a: FloatArray, b: FloatArray) -> None:
+    """Fill ``out[far]`` with the Gauss-Legendre rule of each centre's tier (:data:`_GL_TIERS`)."""
+    speed = np.hypot(vx, vy)
+    left = far.copy()
+    for distance, points in _GL_TIERS:
+        tier = left & (speed >= distance * np.abs(om) * (a + b))
+        if tier.any():
+            j = np.flatnonzero(tier)
+            out[j] = _far_wrench(vx[j], vy[j], om[j], a[j], b[j], points)
+            left &= ~tier
+    if left.any():
+        j = np.flatnonzero(left)
+        out[j] = _far_wrench(vx[j], vy[j], om[j], a[j], b[j])
 
 
 def _near_wrench(vx: FloatArray, vy: FloatArray, om: FloatArray, a: FloatArray,
@@ -172,22 +194,23 @@ def _near_wrench(vx: FloatArray, vy: FloatArray, om: FloatArray, a: FloatArray,
 
 
 def _far_wrench(vx: FloatArray, vy: FloatArray, om: FloatArray, a: FloatArray,
-                b: FloatArray) -> FloatArray:
-    """The tensor Gauss-Legendre rule (flat arrays).
+                b: FloatArray, points: int = _GL_POINTS) -> FloatArray:
+    """The tensor Gauss-Legendre rule of ``points`` per side (flat arrays).
 
     At the nodes ``(x_i, y_j)`` the velocity is ``(A_j, B_i) = (v_x - omega y_j, v_y +
     omega x_i)``: one inverse speed per node, then weighted sums along each axis.
     """
-    px, py = a[:, None] * _GL_X, b[:, None] * _GL_X  # (k, n)
+    gl_x, gl_w2 = _GL_RULES[points]
+    px, py = a[:, None] * gl_x, b[:, None] * gl_x  # (k, n)
     va = vx[:, None] - om[:, None] * py  # A_j
     vb = vy[:, None] + om[:, None] * px  # B_i
     inv = 1.0 / np.sqrt(vb[:, :, None] ** 2 + va[:, None, :] ** 2)  # (k, i, j)
-    along_i = inv @ _GL_W2  # sum over j: (k, i)
-    along_j = _GL_W2 @ inv  # sum over i: (k, j)
+    along_i = inv @ gl_w2  # sum over j: (k, i)
+    along_j = gl_w2 @ inv  # sum over i: (k, j)
     wb, wa = vb * along_i, va * along_j
-    fx = wa @ _GL_W2
-    fy = wb @ _GL_W2
-    tau = (px * wb) @ _GL_W2 - (py * wa) @ _GL_W2
+    fx = wa @ gl_w2
+    fy = wb @ gl_w2
+    tau = (px * wb) @ gl_w2 - (py * wa) @ gl_w2
     return np.stack([fx, fy, tau], axis=-1)
 
 
