@@ -23,8 +23,8 @@ time it was not stuck are all measured by the simulator on the true push; ``|k|/
 is the largest curvature driven while touching, over the true push's bounds.
 
 ``--plot FILE`` also runs the six goals and the obstacle case on the nominal push and
-draws the robot's and the box's paths to scale (matplotlib). Without flags the script
-takes about 30 s; ``--quick`` shortens the runs.
+draws the robot's and the box's paths to scale (matplotlib; ~20 s more). Without flags
+the script takes about 15 s; ``--quick`` shortens the runs.
 """
 
 from __future__ import annotations
