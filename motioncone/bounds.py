@@ -9,7 +9,7 @@ for which the contact sticks, for arrays of configurations at once.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 from typing import Any, cast
 
 import numpy as np
@@ -90,6 +90,12 @@ class CurvatureBounds:
     closed_form_half_span : numpy.ndarray
         ``l*`` in metres: the paper's closed form is exact iff the contact
         covers ``[-l*, l*]`` (and ``mu |y_o| < d_ro``). NaN when unchecked.
+    limit_surface_model : str
+        Which model of the object's sliding produced the bounds (keyword-only):
+        ``"ellipsoid"`` (the paper's, default), ``"exact"`` (an exact limit
+        surface), ``"any_load"`` (every load distribution,
+        :mod:`motioncone.loads`), or ``"none"`` (no geometry: the friction cone
+        alone).
     """
 
     k_min: Any
@@ -100,6 +106,7 @@ class CurvatureBounds:
     k_max_limit_code: Any
     contact_checked: Any
     closed_form_half_span: Any
+    limit_surface_model: str = field(default="ellipsoid", kw_only=True)
 
     @property
     def regime(self) -> Any:
@@ -524,6 +531,10 @@ EXACT_GRID = 65
 #: Slack, relative to the force scale ``mu_g N``, within which a wrench-cone facet counts
 #: as satisfied when the stable set has no interior (point contacts, ``mu == 0``).
 EXACT_SLACK = 1e-12
+#: Facet margin of the most stable command (in units of ``mu_g N``) above which the
+#: fast bracketed search is trusted and the golden-section refinement is skipped: a
+#: stable set with this much room is not thin.
+EXACT_ROOM = 1e3 * EXACT_SLACK
 #: Configurations per chunk on the exact-limit-surface path (each is evaluated at about
 #: twenty command angles, a few hundred where the fallback search runs).
 EXACT_CHUNK = 4096
@@ -580,7 +591,7 @@ def _exact_most_stable(margin: Any, thin: NDArray[np.bool_]) -> tuple[FloatArray
     r = (np.sqrt(5) - 1) / 2
     x1, x2 = hi - r * (hi - lo), lo + r * (hi - lo)
     f1, f2 = margin(x1)[0], margin(x2)[0]
-    needs = (h_grid.max(axis=1) <= 1e3 * EXACT_SLACK) | thin[:, 0]
+    needs = (h_grid.max(axis=1) <= EXACT_ROOM) | thin[:, 0]
     for _ in range(80 if needs.any() else 0):
         left = f1 > f2  # the maximum lies in [lo, x2]
         hi = np.where(left, x2, hi)
@@ -786,7 +797,7 @@ def _exact_fast(case: _ExactCase, rows: NDArray[np.intp], lo_e: FloatArray,
     lo_pts = [np.clip(lo_e - s * EXACT_BRACKET * half, -end, c) for s in (-1.0, 1.0)]
     pts = np.stack([c, *hi_pts, np.full_like(c, end), *lo_pts, np.full_like(c, -end)], axis=1)
     h = case.margin(pts.ravel(), np.repeat(rows, 7)).reshape(-1, 7)
-    ok = h[:, 0] > 1e3 * EXACT_SLACK  # a stable middle with room: else the fallback
+    ok = h[:, 0] > EXACT_ROOM  # a stable middle with room: else the fallback
     seq = np.stack([pts[:, [0, 1, 2, 3]], pts[:, [0, 4, 5, 6]]], axis=1)  # (k, side, 4)
     h_seq = np.stack([h[:, [0, 1, 2, 3]], h[:, [0, 4, 5, 6]]], axis=1)
     unstable = h_seq < 0
@@ -881,7 +892,10 @@ def _exact_scan(
     thin = (y1 == y2) | (mu == 0)
     best, h_best = _exact_most_stable(margin, thin)
     feasible = h_best[:, 0] >= -EXACT_SLACK
-    edges, bounded, which = _exact_edges(margin, best, ~thin & (h_best > 1e3 * EXACT_SLACK))
+    # strict (a bound's facets >= 0, no slack) wherever the most stable command has a
+    # positive margin: only pinned sets (point contacts, mu == 0) need EXACT_SLACK, and a
+    # slack on a tiny but open set (mu -> 0+) would put the bounds outside it
+    edges, bounded, which = _exact_edges(margin, best, ~thin & (h_best > 0))
     edges = np.where(thin, best, edges)  # an equality pins one curvature
     toward = np.tan(best[:, 0]) / d[:, 0]
     k_lo = _angle_to_curvature(edges[:, 0], toward, d[:, 0])
@@ -927,9 +941,9 @@ def _exact_chunk(
         if rows.size:
             best, h_best, trusted = _exact_crossing(case, rows, lo_e, hi_e, facets)
             done[rows[trusted & (h_best < -EXACT_SLACK)]] = True  # infeasible
-            rows = rows[trusted & (h_best > 1e3 * EXACT_SLACK)]
+            rows = rows[trusted & (h_best > EXACT_ROOM)]
             lo_e, hi_e = lo_e.copy(), hi_e.copy()
-            lo_e[rows] = hi_e[rows] = best[trusted & (h_best > 1e3 * EXACT_SLACK)]
+            lo_e[rows] = hi_e[rows] = best[trusted & (h_best > EXACT_ROOM)]
     rows = np.flatnonzero(thin)
     if rows.size:
         psi, stick, found = _exact_thin(case, rows, psi_end)
@@ -1028,7 +1042,7 @@ def _exact_fast_scalar(case: _ExactScalar, lo_e: float,
     hi_pts = [min(max(hi_e + s * EXACT_BRACKET * half, c), end) for s in (-1.0, 1.0)]
     lo_pts = [min(max(lo_e - s * EXACT_BRACKET * half, -end), c) for s in (-1.0, 1.0)]
     h_c = case.margin(c)
-    if not h_c > 1e3 * EXACT_SLACK:
+    if not h_c > EXACT_ROOM:
         return None
     code = (_FRICTION, _FRICTION, _END, _END, _FRICTION)
     edges, lims = [0.0, 0.0], [_NONE, _NONE]
@@ -1220,15 +1234,16 @@ def _rescaled(fields: dict[str, Any]) -> tuple[dict[str, Any], Any]:
     return out, 1.0 / d
 
 
-def _scaled(b: CurvatureBounds, factor: Any) -> CurvatureBounds:
-    """Bounds computed in units of ``d_ro``, back in 1/m."""
+def _scaled(b: CurvatureBounds, factor: Any, model: str) -> CurvatureBounds:
+    """Bounds computed in units of ``d_ro``, back in 1/m, labelled with their model."""
     if factor is None:
-        return b
+        return b if b.limit_surface_model == model else replace(b, limit_surface_model=model)
     with np.errstate(over="ignore"):
         k_min, k_max = b.k_min * factor, b.k_max * factor
     half = b.closed_form_half_span / factor
-    return _result(k_min, k_max, b.feasible, b.regime_code, b.k_min_limit_code,
-                   b.k_max_limit_code, b.contact_checked, half)
+    return replace(_result(k_min, k_max, b.feasible, b.regime_code, b.k_min_limit_code,
+                           b.k_max_limit_code, b.contact_checked, half),
+                   limit_surface_model=model)
 
 
 def compute_curvature_bounds(
@@ -1342,7 +1357,8 @@ def compute_curvature_bounds(
         if surface.pressure is None:
             shape = tuple(np.broadcast_shapes(shape, np.shape(surface.depth),
                                               np.shape(surface.width)))
-        return _scaled(_exact_dispatch(shape, fields, surface), factor)
+        return _scaled(_exact_dispatch(shape, fields, surface), factor, "exact")
+    model = "none" if fields["depth"] is None else "ellipsoid"
     seg = fields["contact"]
     inputs: list[FloatArray | None] = [fields["mu"], fields["d_ro"], fields["y_o"], None, None,
                                        None, None, None]
@@ -1357,9 +1373,9 @@ def compute_curvature_bounds(
             *cast(list[Any], scalars))
         checked = np.bool_(fields["depth"] is not None)
         b = CurvatureBounds(k_min, k_max, feasible, regime, lim_min, lim_max, checked,
-                            half_span)
-        return _scaled(b, factor)
+                            half_span, limit_surface_model=model)
+        return _scaled(b, factor, model)
     k_min, k_max, feasible, regime, lim_min, lim_max, half_span = _chunked(inputs, shape)
     b = _result(k_min, k_max, feasible, regime, lim_min, lim_max,
                 _fit(np.asarray(fields["depth"] is not None), shape), half_span)
-    return _scaled(b, factor)
+    return _scaled(b, factor, model)

@@ -508,6 +508,11 @@ class EllipsoidalLimitSurface:
         Object-floor friction coefficient (scales ``H``; default 1).
     normal_force : float, optional
         Object weight ``N`` in newtons (scales ``H``; default 1).
+    footprint : tuple, optional
+        ``(depth, width)`` of the footprint the ellipsoid was built for
+        (:meth:`from_rectangle` sets it; then the resolver checks it against the
+        object's); ``None``: an ellipsoid given by ``gamma`` alone, not tied to a
+        footprint.
 
     Examples
     --------
@@ -523,6 +528,7 @@ class EllipsoidalLimitSurface:
     gamma: FloatArray
     mu_g: float = 1.0
     normal_force: float = 1.0
+    footprint: Any = None
 
     def __post_init__(self) -> None:
         g = as_float_array("gamma", self.gamma, lower=0.0, strict=True, meaning="1/m")
@@ -550,7 +556,9 @@ class EllipsoidalLimitSurface:
         EllipsoidalLimitSurface
             The limit surface.
         """
-        return cls(gamma_rectangle(depth, width), mu_g, normal_force)
+        footprint = (as_float_array("depth", depth, lower=0.0, strict=True, meaning="metres"),
+                     as_float_array("width", width, lower=0.0, strict=True, meaning="metres"))
+        return cls(gamma_rectangle(depth, width), mu_g, normal_force, footprint)
 
     @property
     def force_scale(self) -> FloatArray:
@@ -566,11 +574,6 @@ class EllipsoidalLimitSurface:
     def matrix(self) -> FloatArray:
         """``H``, shape ``(..., 3, 3)`` (:func:`ellipsoid_matrix`)."""
         return ellipsoid_matrix(self.gamma, self.force_scale)
-
-    @property
-    def footprint(self) -> None:
-        """``None``: an ellipsoid given by ``gamma`` is not tied to a footprint."""
-        return None
 
     @property
     def centre(self) -> FloatArray:

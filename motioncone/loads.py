@@ -112,6 +112,8 @@ class UnknownLoadBounds(CurvatureBounds):
         ``PushConfiguration.from_pressure(load, mu, *footprint_centre)`` places it.
     footprint_centre : numpy.ndarray, shape (..., 2)
         The footprint's geometric centre ``(x, y)`` in R, metres.
+    limit_surface_model : str
+        ``"any_load"`` (keyword-only; see :class:`~motioncone.CurvatureBounds`).
     """
 
     k_min_load: Any
@@ -538,4 +540,4 @@ def _assemble(results: list[tuple[Any, ...]], shape: tuple[int, ...],
         scalar_or_array(np.asarray(f)) for f in fields)
     return UnknownLoadBounds(k_min_, k_max_, feasible_, regime_, lim_min_, lim_max_, checked,
                              half, k_min_load=loads[0], k_max_load=loads[1],
-                             footprint_centre=centre)
+                             footprint_centre=centre, limit_surface_model="any_load")

@@ -90,6 +90,8 @@ def resolve_limit_surface(
     True
     """
     if isinstance(limit_surface, EllipsoidalLimitSurface):
+        if limit_surface.footprint is not None and depth is not None and width is not None:
+            _check_extent(limit_surface, depth, width)
         return limit_surface
     if limit_surface is None or isinstance(limit_surface, str):
         if limit_surface not in (None, "ellipsoid", "exact"):
@@ -109,8 +111,13 @@ def resolve_limit_surface(
     raise ValueError(f"{_CHOICES}, got {limit_surface!r}")
 
 
-def _check_extent(surface: ExactLimitSurface, depth: Any, width: Any) -> None:
-    own_depth, own_width = surface.extent_O
+def _check_extent(
+    surface: ExactLimitSurface | EllipsoidalLimitSurface, depth: Any, width: Any
+) -> None:
+    if isinstance(surface, EllipsoidalLimitSurface):  # built for a footprint in O
+        own_depth, own_width = surface.footprint
+    else:
+        own_depth, own_width = surface.extent_O
     for name, given, own in (("depth", depth, own_depth), ("width", width, own_width)):
         if not np.allclose(given, own, rtol=EXTENT_RTOL, atol=0.0):
             raise ValueError(
@@ -203,7 +210,7 @@ def bumper_from_contact(contact: ArrayLike, y_o: ArrayLike) -> FloatArray:
     return np.stack(np.broadcast_arrays(y + y1, y + y2), axis=-1)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # its fields are arrays: identity, like numpy arrays
 class PushConfiguration:
     """What a push is made of, validated once; every field broadcasts.
 

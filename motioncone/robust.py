@@ -84,6 +84,9 @@ class RobustCurvatureBounds(CurvatureBounds):
         curvature sticks).
     evaluated : int
         How many configurations were evaluated.
+    limit_surface_model : str
+        The model of the evaluated bounds (keyword-only; see
+        :class:`~motioncone.CurvatureBounds`).
     """
 
     proven: bool
@@ -319,4 +322,5 @@ def _result(b: CurvatureBounds, pts: FloatArray, proven: bool) -> RobustCurvatur
     return RobustCurvatureBounds(
         **{k: np.int8(v) if k in codes else scalar_or_array(np.asarray(v))
            for k, v in fields.items()},
-        proven=proven, k_min_at=at(i_min), k_max_at=at(i_max), evaluated=len(pts))
+        proven=proven, k_min_at=at(i_min), k_max_at=at(i_max), evaluated=len(pts),
+        limit_surface_model=b.limit_surface_model)

@@ -5,6 +5,7 @@ import pytest
 from hypothesis import given, settings
 
 from motioncone import (
+    EllipsoidalLimitSurface,
     ExactLimitSurface,
     PressureDistribution,
     PushConfiguration,
@@ -307,3 +308,24 @@ def test_exact_scalar_path_matches_batched(cfg):
             d = cfg["d_ro"]
             assert (s == b or abs(s - b) <= SCALAR_RTOL * abs(b)
                     or abs(np.arctan(s * d) - np.arctan(b * d)) <= SCALAR_PSI_TOL), (s, b)
+
+
+@pytest.mark.parametrize("mu", [1e-300, 1e-15, 1e-12, 1e-9, 1e-6])
+def test_small_friction_bounds_stick_under_the_exact_surface(mu):
+    """mu -> 0+: the bounds stay inside the (tiny) stable set (issue #11 defect 3)."""
+    from motioncone import face_wrench_cone_facets, twist_from_robot_command
+
+    b = compute_curvature_bounds(mu, 0.66, y_o=0.05, depth=0.32, width=0.48,
+                                 limit_surface="exact")
+    surface = ExactLimitSurface.uniform_rectangle(0.32, 0.48)
+    facets = face_wrench_cone_facets(mu, 0.32, (-0.24, 0.24))
+    for k in (float(b.k_min), float(b.k_max)):
+        w = surface.wrench_from_twist(twist_from_robot_command(1.0, k, 0.66, 0.05))
+        assert (facets @ w).min() >= -1e-15
+    assert abs(float(b.k_max)) <= 2 * mu / 0.66  # within the ellipsoid's order of size
+
+
+def test_an_ellipsoid_built_for_another_footprint_is_rejected():
+    with pytest.raises(ValueError, match="depth = 1.0 m in O .*but depth = 0.32"):
+        compute_curvature_bounds(0.2, 0.66, depth=0.32, width=0.48,
+                                 limit_surface=EllipsoidalLimitSurface.from_rectangle(1, 1))

@@ -1,9 +1,10 @@
 """One closed-loop push of the paper's box to a goal: what ``motioncone push`` runs.
 
 The paper's setup (theta_mu = 12 deg, the box 0.32 x 0.48 m with its centre 0.66 m ahead
-of the wheel axis, a 0.67 m bumper), its local NMPC (:class:`StablePushingMPC`) at 20 Hz
-in closed loop with :func:`motioncone.sim.simulate_push`, and the metrics the simulator
-measured (:func:`~motioncone.planning.closed_loop.push_metrics`).
+of the wheel axis, a 0.67 m bumper), its local NMPC
+(:class:`~motioncone.planning.mpc.StablePushingMPC`) at 20 Hz in closed loop with
+:func:`motioncone.sim.simulate_push`, and the metrics the simulator measured
+(:func:`~motioncone.planning.closed_loop.push_metrics`).
 """
 
 from __future__ import annotations

@@ -20,6 +20,8 @@ make one batched call.
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 from hypothesis import assume, given, settings
@@ -212,7 +214,8 @@ def test_rectangle_bounds_stick_and_slide_just_outside(cfgs):
     _check_regime(b)
     for i, c in enumerate(cfgs):
         surface = ExactLimitSurface.uniform_rectangle(c["depth"], c["width"])
-        one = type(b)(*(np.asarray(getattr(b, f))[i] for f in b.__dataclass_fields__))
+        one = type(b)(*(np.asarray(getattr(b, f.name))[i] for f in dataclasses.fields(b)
+                        if not f.kw_only), limit_surface_model=b.limit_surface_model)
         _check_bounds_stick(c["mu"], c["d_ro"], c["y_o"], c["depth"], c["width"], c["contact"],
                             surface, one)
 
