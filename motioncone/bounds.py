@@ -402,12 +402,12 @@ def _bounds_core(
                 np.where(friction, pick(d), pick(c)))
 
     k_min, k_max, feasible, clip_lo, clip_hi = _curvature_from_q(q_lo, q_hi, y, feasible, ends)
-    # an interval narrower than the rounding of its ends: one curvature
-    k_min = np.where(k_min > k_max, k_max, k_min)
     shapes = tuple(getattr(x, "shape", ()) for x in (k_min, k_max, half_span))
     shape = shapes[0] if shapes[0] == shapes[1] == shapes[2] else np.broadcast_shapes(*shapes)
-    k_min = np.array(_fit(k_min, shape))  # fresh arrays: edited in place below
+    # fresh arrays (edited in place below); an interval narrower than the rounding of its
+    # ends is one curvature (NaN, only where infeasible, is overwritten below)
     k_max = np.array(_fit(k_max, shape))
+    k_min = np.minimum(_fit(k_min, shape), k_max)
     k_min += 0.0  # -0.0 (from 0 / -c) reads as 0.0
     k_max += 0.0
     feasible = np.array(_fit(feasible, shape))
