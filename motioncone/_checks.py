@@ -52,6 +52,7 @@ def as_float_array(
     upper: float | None = None,
     meaning: str = "",
     allow_empty: bool = False,
+    extent: list[float] | None = None,
 ) -> FloatArray:
     """Convert ``value`` to a float64 array and check its range.
 
@@ -74,6 +75,9 @@ def as_float_array(
     allow_empty : bool, optional
         Accept an array with no elements (default False: a ValueError naming the
         parameter, since an empty batch is almost always a mistake).
+    extent : list, optional
+        If given, the smallest and largest element are appended to it (the check
+        computes them anyway: callers that need them save two passes).
 
     Returns
     -------
@@ -110,6 +114,8 @@ def as_float_array(
         if ok and upper is not None:
             ok = x <= upper
         if ok:
+            if extent is not None:
+                extent += (x, x)
             return np.asarray(x)
     try:
         raw = np.asarray(value)
@@ -144,6 +150,8 @@ def as_float_array(
     if ok and upper is not None:
         ok = bool(hi <= upper)
     if ok:
+        if extent is not None:
+            extent += (float(lo), float(hi))
         return arr
     parts = []
     if finite:
@@ -299,13 +307,15 @@ def scalar_or_array(value: NDArray[Any]) -> Any:
     return value[()] if value.ndim == 0 else value
 
 
-def as_d_ro(d_ro: ArrayLike) -> FloatArray:
+def as_d_ro(d_ro: ArrayLike, extent: list[float] | None = None) -> FloatArray:
     """``d_ro``, x of the object centre in R (metres, > 0), validated: one message everywhere.
 
     Parameters
     ----------
     d_ro : array_like
         The value to check.
+    extent : list, optional
+        As in :func:`as_float_array`.
 
     Returns
     -------
@@ -318,16 +328,18 @@ def as_d_ro(d_ro: ArrayLike) -> FloatArray:
     array(0.66)
     """
     return as_float_array("d_ro", d_ro, lower=0.0, strict=True,
-                          meaning="x of the object centre in R, metres")
+                          meaning="x of the object centre in R, metres", extent=extent)
 
 
-def as_y_o(y_o: ArrayLike) -> FloatArray:
+def as_y_o(y_o: ArrayLike, extent: list[float] | None = None) -> FloatArray:
     """``y_o``, y of the object centre in R (metres), validated: one message everywhere.
 
     Parameters
     ----------
     y_o : array_like
         The value to check.
+    extent : list, optional
+        As in :func:`as_float_array`.
 
     Returns
     -------
@@ -339,4 +351,5 @@ def as_y_o(y_o: ArrayLike) -> FloatArray:
     >>> as_y_o(-0.05)
     array(-0.05)
     """
-    return as_float_array("y_o", y_o, meaning="y of the object centre in R, metres")
+    return as_float_array("y_o", y_o, meaning="y of the object centre in R, metres",
+                          extent=extent)

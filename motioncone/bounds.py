@@ -325,6 +325,7 @@ POLE_BAND = 1e-6
 
 def _curvature_from_q(
     q_lo: FloatArray, q_hi: FloatArray, y: FloatArray, feasible: Any, ends: Any,
+    pole_free: bool = False,
 ) -> tuple[FloatArray, FloatArray, NDArray[np.bool_], Any, Any]:
     """Map the interval ``[q_lo, q_hi]`` of ``q = omega / v_x`` to curvatures ``k``.
 
@@ -335,7 +336,9 @@ def _curvature_from_q(
     :meth:`CurvatureBounds.admits` agree to the last bit. Only the part of the interval
     with ``h >= 0`` keeps ``v >= 0`` (non-empty iff that holds at an end; ``k`` increases
     with ``q`` there); an end beyond is clipped to the turn in place, ``k = -sign(y_o)
-    inf``. Returns the clipped ends as masks, or ``None`` twice.
+    inf``. Returns the clipped ends as masks, or ``None`` twice. ``pole_free``: the caller
+    knows ``|y_o| mu / d_ro < 1 - POLE_BAND`` everywhere (``|q| <= mu / d_ro``), so no end
+    is near the pole or beyond it.
     """
     if not y.any():  # y_o == 0 everywhere: k == q
         return q_lo, q_hi, feasible, None, None
@@ -346,7 +349,7 @@ def _curvature_from_q(
     with np.errstate(divide="ignore", invalid="ignore"):
         k_lo = q_lo / h_lo
         k_hi = q_hi / h_hi
-    if h_lo.min() > POLE_BAND and h_hi.min() > POLE_BAND:  # the common case: far from it
+    if pole_free or (h_lo.min() > POLE_BAND and h_hi.min() > POLE_BAND):  # the common case
         return k_lo, k_hi, feasible, None, None
     near_lo, near_hi = np.abs(h_lo) < POLE_BAND, np.abs(h_hi) < POLE_BAND
     for near, h, k, side in ((near_lo, h_lo, k_lo, 0), (near_hi, h_hi, k_hi, 1)):
@@ -371,7 +374,7 @@ def _curvature_from_q(
 def _bounds_core(
     mu: FloatArray, d: FloatArray, y: FloatArray, depth: FloatArray | None,
     width: FloatArray | None, y1: FloatArray | None, y2: FloatArray | None,
-    rho: FloatArray | None,
+    rho: FloatArray | None, pole_free: bool = False,
 ) -> tuple[Any, ...]:
     """Bounds and codes under the ellipsoid for validated, broadcastable arrays (one chunk)."""
     if depth is None:  # friction edges only: the paper's closed form
@@ -401,7 +404,8 @@ def _bounds_core(
         return (np.where(friction, sign * pick(mu), -end),
                 np.where(friction, pick(d), pick(c)))
 
-    k_min, k_max, feasible, clip_lo, clip_hi = _curvature_from_q(q_lo, q_hi, y, feasible, ends)
+    k_min, k_max, feasible, clip_lo, clip_hi = _curvature_from_q(q_lo, q_hi, y, feasible, ends,
+                                                                 pole_free)
     shapes = tuple(getattr(x, "shape", ()) for x in (k_min, k_max, half_span))
     shape = shapes[0] if shapes[0] == shapes[1] == shapes[2] else np.broadcast_shapes(*shapes)
     # fresh arrays (edited in place below); an interval narrower than the rounding of its
@@ -501,13 +505,26 @@ def _bounds_scalar(
 CHUNK = 1 << 14
 
 
+def _pole_free(fields: dict[str, Any]) -> bool:
+    """Whether ``max |y_o| max mu / min d_ro < 1 - POLE_BAND`` (from the validation's extremes).
+
+    ``|q| <= mu / d_ro`` at both ends of the cut, so then ``1 + y_o q > POLE_BAND``
+    everywhere and no end needs the exact fraction.
+    """
+    ext = fields.get("extents")
+    if ext is None or not (ext["mu"] and ext["d_ro"] and ext["y_o"]):
+        return False
+    y_max = max(abs(ext["y_o"][0]), abs(ext["y_o"][1]))
+    return y_max * ext["mu"][1] < (1.0 - POLE_BAND) * ext["d_ro"][0]
+
+
 def _chunked(
-    inputs: list[FloatArray | None], shape: tuple[int, ...]
+    inputs: list[FloatArray | None], shape: tuple[int, ...], pole_free: bool = False
 ) -> tuple[NDArray[Any], ...]:
     """Evaluate :func:`_bounds_core` over chunks of the flattened broadcast batch."""
     size = int(np.prod(shape))
     if size <= CHUNK:
-        *outs, half_span = _bounds_core(*inputs)  # type: ignore[arg-type]
+        *outs, half_span = _bounds_core(*inputs, pole_free=pole_free)  # type: ignore[arg-type, misc]
         return (*(_fit(o, shape) for o in outs), _fit(np.asarray(half_span), shape))
     flat = [
         None if x is None else (x.reshape(()) if x.size == 1 else np.broadcast_to(x, shape).ravel())
@@ -518,7 +535,8 @@ def _chunked(
     for start in range(0, size, CHUNK):
         sl = slice(start, start + CHUNK)
         part = [None if x is None else (x if x.ndim == 0 else x[sl]) for x in flat]
-        for out, value in zip(result, _bounds_core(*part), strict=True):  # type: ignore[arg-type]
+        core = _bounds_core(*part, pole_free=pole_free)  # type: ignore[arg-type, misc]
+        for out, value in zip(result, core, strict=True):
             out[sl] = value
     return tuple(r.reshape(shape) for r in result)
 
@@ -1196,6 +1214,13 @@ def _rescaled(fields: dict[str, Any]) -> tuple[dict[str, Any], Any]:
                                 if fields["depth"] is not None else [])
     lo, hi = LENGTH_RANGE
 
+    ext = fields.get("extents")
+    if ext is not None and all(ext[n] for n in ("d_ro", "depth", "width")
+                               if fields[n] is not None):
+        names = [n for n in ("d_ro", "depth", "width") if fields[n] is not None]
+        if all(lo <= ext[n][0] and ext[n][1] <= hi for n in names):
+            return fields, None  # the validation found the extremes: no pass over them
+
     def outside(sizes: list[Any], offsets: list[Any]) -> bool:
         for x in sizes:
             if (float(x) < lo or float(x) > hi) if x.ndim == 0 else (x.min() < lo or
@@ -1375,7 +1400,8 @@ def compute_curvature_bounds(
         b = CurvatureBounds(k_min, k_max, feasible, regime, lim_min, lim_max, checked,
                             half_span, limit_surface_model=model)
         return _scaled(b, factor, model)
-    k_min, k_max, feasible, regime, lim_min, lim_max, half_span = _chunked(inputs, shape)
+    k_min, k_max, feasible, regime, lim_min, lim_max, half_span = _chunked(
+        inputs, shape, _pole_free(fields) if factor is None else False)
     b = _result(k_min, k_max, feasible, regime, lim_min, lim_max,
                 _fit(np.asarray(fields["depth"] is not None), shape), half_span)
     return _scaled(b, factor, model)

@@ -263,7 +263,8 @@ class PushConfiguration:
         fields = validate_push(self.mu, self.d_ro, self.y_o, self.depth, self.width,
                                self.contact, self.limit_surface, self.bumper)
         for name, value in fields.items():
-            object.__setattr__(self, name, value)
+            if name != "extents":
+                object.__setattr__(self, name, value)
 
     @classmethod
     def from_bumper(
@@ -407,18 +408,22 @@ def validate_push(
     dict
         The validated fields: float arrays; ``contact`` resolved to an array of
         shape ``(..., 2)`` when the geometry is known (``None`` otherwise);
-        ``limit_surface`` ``None`` (the footprint's ellipsoid) or a surface object.
+        ``limit_surface`` ``None`` (the footprint's ellipsoid) or a surface object;
+        ``extents``: the (min, max) of ``mu``, ``d_ro``, ``y_o``, ``depth`` and
+        ``width``, found by the validation (the bounds use them to pick the scale).
 
     Raises
     ------
     ValueError
         As :class:`PushConfiguration`.
     """
-    mu_ = as_float_array("mu", mu, lower=0.0, meaning="a Coulomb friction coefficient")
-    d = as_d_ro(d_ro)
-    y = as_y_o(y_o)
+    ext: dict[str, list[float]] = {n: [] for n in ("mu", "d_ro", "y_o", "depth", "width")}
+    mu_ = as_float_array("mu", mu, lower=0.0, meaning="a Coulomb friction coefficient",
+                         extent=ext["mu"])
+    d = as_d_ro(d_ro, ext["d_ro"])
+    y = as_y_o(y_o, ext["y_o"])
     out: dict[str, Any] = dict(mu=mu_, d_ro=d, y_o=y, depth=None, width=None, contact=None,
-                               limit_surface=None, bumper=None)
+                               limit_surface=None, bumper=None, extents=ext)
     if (depth is None) != (width is None):
         given, missing = ("depth", "width") if width is None else ("width", "depth")
         raise ValueError(f"depth and width must be given together: got {given} but not {missing}")
@@ -432,8 +437,10 @@ def validate_push(
                 )
         broadcast_named(mu=mu_, d_ro=d, y_o=y)
         return out
-    dep = as_float_array("depth", depth, lower=0.0, strict=True, meaning="metres")
-    wid = as_float_array("width", width, lower=0.0, strict=True, meaning="metres")
+    dep = as_float_array("depth", depth, lower=0.0, strict=True, meaning="metres",
+                         extent=ext["depth"])
+    wid = as_float_array("width", width, lower=0.0, strict=True, meaning="metres",
+                         extent=ext["width"])
     broadcast_named(depth=dep, width=wid)
     if bumper is not None:
         reach = contact_from_bumper(bumper, y, wid)
