@@ -410,9 +410,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         except (OSError, ValueError, ImportError) as exc:  # ImportError: no plot extra
             print(f"motioncone: error: cannot write --plot {args.plot}: {exc}", file=sys.stderr)
             return 2
+    return _print(_render(args, report))
+
+
+def _print(text: str) -> int:
+    """Print the result; a closed pipe (``| head``) ends quietly with exit code 1."""
     try:
-        print(_render(args, report), flush=True)
-    except BrokenPipeError:  # the reader went away (| head): end quietly
+        print(text, flush=True)
+    except BrokenPipeError:  # the reader went away: end quietly
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 1
     return 0
@@ -449,9 +454,4 @@ def _push_main(args: argparse.Namespace) -> int:
                            for k, v in report.items()}, indent=2)
     else:
         text = "\n".join(f"{k:26s} {v}" for k, v in report.items())
-    try:
-        print(text, flush=True)
-    except BrokenPipeError:
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-        return 1
-    return 0
+    return _print(text)

@@ -382,10 +382,7 @@ class PushConfiguration:
     @property
     def shape(self) -> tuple[int, ...]:
         """Broadcast shape of the configurations it holds."""
-        arrays = [self.mu, self.d_ro, self.y_o]
-        if self.depth is not None:
-            arrays += [self.depth, self.width, self.contact[..., 0]]
-        return tuple(np.broadcast_shapes(*(np.shape(a) for a in arrays)))
+        return push_fields_shape(vars(self))
 
     def surface(self) -> EllipsoidalLimitSurface | ExactLimitSurface:
         """The limit-surface object (``None`` resolved to the footprint's ellipsoid)."""

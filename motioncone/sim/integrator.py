@@ -23,7 +23,7 @@ from typing import Any, NamedTuple, cast
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._checks import FloatArray, as_float_array, broadcast_named
+from .._checks import FloatArray, as_d_ro, as_float_array, broadcast_named
 from ..exact_limit_surface import ExactLimitSurface
 from ..limit_surface import gamma_rectangle
 from ..motion_cone import robot_twist
@@ -760,7 +760,7 @@ def pursuit_controller(
         raise ValueError(f"k_min must not exceed k_max, got k_min={k_min!r}, k_max={k_max!r}")
     sp_ = float(as_float_array("speed", speed, lower=0.0, meaning="m/s"))
     tol = float(as_float_array("tolerance", tolerance, lower=0.0, meaning="metres"))
-    d = float(as_float_array("d_ro", d_ro, lower=0.0, strict=True, meaning="metres"))
+    d = float(as_d_ro(d_ro))
 
     def controller(t: float, robot: FloatArray, obj: FloatArray) -> tuple[FloatArray, FloatArray]:
         dx, dy = g[:, 0] - robot[:, 0], g[:, 1] - robot[:, 1]
