@@ -24,7 +24,8 @@ def test_the_extras():
     assert _names(extras["plot"]) == {"matplotlib"}
     assert _names(extras["symbolic"]) == {"sympy"}
     # the README's test command installs what the whole suite needs
-    assert "motioncone[plot,symbolic,plan]" in extras["test"]
+    assert "motioncone[plot,symbolic,plan,mujoco]" in extras["test"]
+    assert _names(extras["mujoco"]) == {"mujoco"}
     assert {"pytest", "hypothesis", "nbmake"} <= _names(extras["test"])
     (everything,) = extras["all"]
     inside = set(everything.split("[")[1].rstrip("]").split(","))
