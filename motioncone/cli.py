@@ -156,6 +156,11 @@ def _add_push_parser(sub: Any) -> None:
                    help="the paper's local NMPC alone (the only planner so far)")
     p.add_argument("--duration", type=_real, default=30.0, metavar="S",
                    help="simulated seconds at most (default %(default)s)")
+    p.add_argument("--plot", metavar="FILE",
+                   help="draw the robot and box paths over time, the goal and the obstacles "
+                        "to scale (PNG, PDF, SVG: by the extension; needs the 'plot' extra)")
+    p.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
+                   help="a progress bar on stderr (default: when stderr is a terminal)")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
 
 
@@ -441,17 +446,57 @@ if __name__ == "__main__":  # pragma: no cover
 
 def _push_main(args: argparse.Namespace) -> int:
     """Run ``motioncone push`` and print its report (text or JSON)."""
+    show = sys.stderr.isatty() if args.progress is None else args.progress
+    bar = _ProgressBar(sys.stderr) if show else None
     try:
-        from .planning.run import push_to_goal
+        from .planning.run import run_push
 
-        report = push_to_goal(args.start, args.goal, obstacles=args.obstacle,
-                              duration=args.duration)
+        run = run_push(args.start, args.goal, obstacles=args.obstacle,
+                       duration=args.duration, progress=bar)
     except (ValueError, ImportError) as exc:
         print(f"motioncone: error: {exc}", file=sys.stderr)
         return 2
+    finally:
+        if bar is not None:
+            bar.close()
+    if args.plot:
+        try:
+            from .plot import plot_push_run, plt
+
+            plt.switch_backend("Agg")
+            fig = plot_push_run(run).get_figure(root=True)
+            assert fig is not None  # the axes were made with a figure
+            fig.savefig(args.plot, dpi=110)
+        except (OSError, ValueError, ImportError) as exc:
+            print(f"motioncone: error: cannot write --plot {args.plot}: {exc}", file=sys.stderr)
+            return 2
+    report = run.report
     if args.json:
         text = json.dumps({k: (_json_number(v) if isinstance(v, float) else v)
                            for k, v in report.items()}, indent=2)
     else:
         text = "\n".join(f"{k:26s} {v}" for k, v in report.items())
+        text += f"\nwrote {args.plot}" if args.plot else ""
     return _print(text)
+
+
+class _ProgressBar:
+    """A one-line progress bar on a stream, redrawn when the shown percentage changes."""
+
+    def __init__(self, stream: Any, width: int = 30) -> None:
+        self.stream, self.width, self.shown = stream, width, -1
+
+    def __call__(self, fraction: float) -> None:
+        percent = int(100 * min(max(fraction, 0.0), 1.0))
+        if percent == self.shown:
+            return
+        self.shown = percent
+        filled = self.width * percent // 100
+        self.stream.write(f"\rpushing [{'#' * filled}{'.' * (self.width - filled)}] "
+                          f"{percent:3d}%")
+        self.stream.flush()
+
+    def close(self) -> None:
+        if self.shown >= 0:
+            self.stream.write("\n")
+            self.stream.flush()

@@ -23,7 +23,9 @@ input is the same ``ValueError``. The mechanics drawn is the library's own
   form's validity boundary;
 * :func:`plot_stable_arcs` -- robot and object paths to a goal for several
   curvature limits (the paper's Fig. "trajectories for various limits of
-  curvature").
+  curvature");
+* :func:`plot_push_run` -- a closed-loop push (:func:`motioncone.planning.run_push`):
+  robot and box over time, the goal and the obstacles, to scale.
 """
 
 from __future__ import annotations
@@ -61,6 +63,7 @@ from .wrench_cone import face_wrench_cone_rays
 __all__ = [
     "plot_construction",
     "plot_curvature_map",
+    "plot_push_run",
     "plot_robot_cone",
     "plot_scene",
     "plot_stable_arcs",
@@ -552,3 +555,91 @@ def _pursue(f: dict[str, Any], lim: FloatArray, goal: FloatArray, duration: floa
     controller = pursuit_controller(np.tile(goal, (n, 1)), d_ro=f["d_ro"], k_min=-lim, k_max=lim)
     return simulate_push(f["mu"], f["d_ro"], **{k: f[k] for k in _GEOMETRY}, v=np.zeros(n),
                          omega=np.zeros(n), duration=duration, dt=0.05, controller=controller)
+
+
+def _box_outline(pose: FloatArray, depth: float, width: float) -> FloatArray:
+    """Corners in W of a ``depth`` x ``width`` rectangle centred on ``pose``, closed."""
+    hx, hy = depth / 2, width / 2
+    local = np.array([[-hx, -hy], [hx, -hy], [hx, hy], [-hx, hy], [-hx, -hy]])
+    c, s = np.cos(pose[2]), np.sin(pose[2])
+    return pose[:2] + local @ np.array([[c, s], [-s, c]])
+
+
+def _draw_obstacles(ax: Any, obstacles: Any) -> None:
+    """The elliptical obstacles, filled grey."""
+    from matplotlib.patches import Ellipse
+
+    for o in obstacles:
+        ax.add_patch(Ellipse((o.x, o.y), 2 * o.a, 2 * o.b, angle=np.degrees(o.theta),
+                             fc="0.6", ec="0.3", label="obstacle"))
+
+
+def plot_push_run(run: Any, *, snapshots: int = 6, robot_length: float = 0.97,
+                  robot_width: float = 0.67, ax: Axes | None = None) -> Axes:
+    """A closed-loop push to scale: robot and box paths, the box over time, the goal.
+
+    Parameters
+    ----------
+    run : PushRun
+        A run of :func:`motioncone.planning.run.run_push` (anything with its
+        attributes ``t``, ``robot_W``, ``object_W``, ``touching``, ``goal``,
+        ``obstacles``, ``push`` and ``report``).
+    snapshots : int, optional
+        Box outlines drawn, evenly spaced in time, start and end included (>= 2,
+        default 6); the box is drawn centred on the frame B the simulator moves
+        (the centre of friction: the geometric centre for a uniform load).
+    robot_length, robot_width : float, optional
+        The robot's body behind the bumper, drawn at the start and at the end, metres,
+        > 0 (default: the paper's Husky, 0.97 x 0.67 m).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        Lines ``robot (wheel axis)``, ``robot body``, ``box (pushed)``, ``box (not touching)`` (when
+        it happened), box outlines, the goal and the obstacles, equal aspect.
+
+    Raises
+    ------
+    ValueError
+        For ``snapshots`` that is not an integer >= 2.
+    """
+    if not isinstance(snapshots, int | np.integer) or snapshots < 2:
+        raise ValueError(f"snapshots must be an integer >= 2, got {snapshots!r}")
+    length, body = _positive("robot_length", robot_length), _positive("robot_width", robot_width)
+    ax = ax if ax is not None else plt.subplots(figsize=(7, 4.5), layout="constrained")[1]
+    _draw_obstacles(ax, run.obstacles)
+    rob, obj, touch = run.robot_W, run.object_W, np.asarray(run.touching, bool)
+    ax.plot(*rob[:, :2].T, "--", color="C0", lw=1.2, label="robot (wheel axis)")
+    pushed = np.where(touch, obj[:, 1], np.nan)
+    ax.plot(obj[:, 0], pushed, "-", color="C1", lw=2, label="box (pushed)")
+    if not touch.all():
+        ax.plot(obj[:, 0], np.where(touch, np.nan, obj[:, 1]), ":", color="C3", lw=2,
+                label="box (not touching)")
+    depth, width = float(run.push.depth), float(run.push.width)
+    for j, i in enumerate(np.linspace(0, len(run.t) - 1, snapshots).round().astype(int)):
+        alpha = 0.25 + 0.75 * j / (snapshots - 1)
+        ax.plot(*_box_outline(obj[i], depth, width).T, "-", color="C1", lw=0.8, alpha=alpha,
+                label="box outline")
+        ax.annotate(f"{run.t[i]:.0f} s", obj[i, :2], fontsize=7, xytext=(3, 3),
+                    textcoords="offset points")
+    bumper_x = float(run.push.d_ro) - depth / 2
+    for pose in (rob[0], rob[-1]):  # the body's middle is length/2 behind the bumper line
+        c, sn = np.cos(pose[2]), np.sin(pose[2])
+        mid = pose[:2] + (bumper_x - length / 2) * np.array([c, sn])
+        ax.plot(*_box_outline(np.r_[mid, pose[2]], length, body).T, "-", color="C0", lw=0.8,
+                label="robot body")
+    ax.plot(*rob[0, :2], "bs", label="robot start")
+    ax.plot(*run.goal, "r*", ms=14, label="goal")
+    ax.add_patch(plt.Circle(tuple(run.goal), 0.1, fc="none", ec="r", ls=":", label="0.1 m"))
+    r = run.report
+    status = f"reached in {r['time']:.1f} s" if r["success"] else (
+        f"not reached ({r['final_distance']:.2f} m left)")
+    ax.set_title(f"{status}, robot {r['distance']:.2f} m, largest slide "
+                 f"{r['max_slide'] * 1e3:.1f} mm", fontsize=10)
+    ax.set_aspect("equal")
+    ax.set_xlabel(r"$x$ in W [m]")
+    ax.set_ylabel(r"$y$ in W [m]")
+    _legend(ax, loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8, borderaxespad=0.0)
+    return ax

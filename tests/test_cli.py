@@ -280,3 +280,29 @@ def test_push_reports_a_goal_inside_the_turning_circle_as_not_reached(capsys):
 def test_push_rejects_bad_obstacles(capsys):
     assert main(["push", "--obstacle", "0", "1", "-0.3", "0.2", "0"]) == 2
     assert "a must be" in capsys.readouterr().err
+
+
+def test_push_plot_and_progress_bar(capsys, tmp_path):
+    pytest.importorskip("casadi")
+    pytest.importorskip("matplotlib")
+    out = tmp_path / "run.png"
+    assert main(["push", "--json", "--goal", "0", "1", "--duration", "10", "--plot", str(out),
+                 "--progress"]) == 0
+    cap = capsys.readouterr()
+    r = json.loads(cap.out)
+    # a straight push: the box's centre starts d_ro ahead of the robot at x = -2 and is
+    # delivered 0.1 m short of x = 0, so the robot drives 2 - 0.66 - 0.1 m
+    assert r["success"] and r["distance"] == pytest.approx(2 - 0.66 - 0.1, abs=0.01)
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert cap.err.rstrip().endswith("100%") and "pushing [" in cap.err
+    assert main(["push", "--goal", "0", "1", "--duration", "10", "--no-progress"]) == 0
+    cap = capsys.readouterr()
+    assert cap.err == "" and cap.out.startswith("success")
+
+
+def test_push_plot_to_an_unwritable_place_is_an_error(capsys, tmp_path):
+    pytest.importorskip("casadi")
+    pytest.importorskip("matplotlib")
+    bad = tmp_path / "no" / "such" / "dir" / "run.png"
+    assert main(["push", "--goal", "0", "1", "--duration", "2", "--plot", str(bad)]) == 2
+    assert "cannot write --plot" in capsys.readouterr().err

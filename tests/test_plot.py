@@ -301,3 +301,35 @@ def test_construction_legends_are_distinct_and_clear_of_the_ticks(figures):
 def test_robot_cone_title_names_the_regime_in_words(figures):
     (ax,) = figures["robot cone"].axes
     assert "closed form" in ax.get_title() and "closed_form" not in ax.get_title()
+
+
+def test_plot_push_run_draws_the_run_it_is_given():
+    from types import SimpleNamespace
+
+    from motioncone.planning.mpc import EllipticalObstacle
+    from motioncone.plot import plot_push_run
+
+    t = np.linspace(0.0, 5.0, 51)
+    robot = np.stack([-2 + 0.2 * t, np.ones_like(t), np.zeros_like(t)], -1)
+    box = robot + [0.66, 0.0, 0.0]
+    touching = t < 4.0
+    run = SimpleNamespace(
+        t=t, robot_W=robot, object_W=box, touching=touching, goal=np.array([0.0, 1.0]),
+        obstacles=(EllipticalObstacle(0.5, 0.0, 0.3, 0.2, 0.4),),
+        push=PushConfiguration(MU, 0.66, depth=0.32, width=0.48),
+        report=dict(success=False, time=float("nan"), distance=1.0, final_distance=0.34,
+                    max_slide=0.002))
+    ax = plot_push_run(run, snapshots=3)
+    lines = {ln.get_label(): ln for ln in ax.get_lines()}
+    np.testing.assert_array_equal(lines["robot (wheel axis)"].get_xydata(), robot[:, :2])
+    pushed = lines["box (pushed)"].get_xydata()
+    assert np.isnan(pushed[~touching, 1]).all() and np.allclose(pushed[touching], box[touching, :2])
+    outlines = [ln for ln in ax.get_lines() if ln.get_label() == "box outline"]
+    assert len(outlines) == 3  # start, middle, end
+    # each outline is the 0.32 x 0.48 rectangle around the box's pose
+    assert np.allclose(np.ptp(outlines[0].get_xydata(), axis=0), [0.32, 0.48])
+    assert [p.get_label() for p in ax.patches].count("obstacle") == 1
+    assert "not reached (0.34 m left)" in ax.get_title()
+    with pytest.raises(ValueError, match="snapshots"):
+        plot_push_run(run, snapshots=1)
+    plt.close("all")

@@ -8,7 +8,9 @@
 * :mod:`~motioncone.planning.paths`: shortest forward stable-pushing paths (Dubins paths
   with the two turn radii of the bounds), :class:`PushPath` (NumPy and SciPy only);
 * :mod:`~motioncone.planning.search`: :func:`plan_push_path`, a hybrid A* around
-  elliptical obstacles in a rectangular workspace (NumPy and SciPy only).
+  elliptical obstacles in a rectangular workspace (NumPy and SciPy only);
+* :mod:`~motioncone.planning.run`: :func:`run_push` / :func:`push_to_goal`, one
+  closed-loop push of the paper's box (what ``motioncone push`` runs).
 
 ``import motioncone.planning`` needs only NumPy: CasADi is imported when an MPC is built.
 """
@@ -33,16 +35,19 @@ from motioncone.planning.paths import (
     shortest_path_to_pose,
     shortest_push_path,
 )
+from motioncone.planning.run import PAPER_PUSH, PushRun, push_to_goal, run_push
 from motioncone.planning.search import PathSearchResult, plan_push_path
 
 __all__ = [
     "EllipticalObstacle",
     "MPCController",
     "MPCSolution",
+    "PAPER_PUSH",
     "PathSearchResult",
     "PathSegment",
     "PlanRecord",
     "PushPath",
+    "PushRun",
     "ReactivePushController",
     "RobotLimits",
     "StablePushingMPC",
@@ -51,6 +56,8 @@ __all__ = [
     "plan_push_path",
     "planning_bounds",
     "push_metrics",
+    "push_to_goal",
+    "run_push",
     "shortest_path_to_point",
     "shortest_path_to_pose",
     "shortest_push_path",
