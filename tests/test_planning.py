@@ -79,7 +79,9 @@ def test_fatrop_and_ipopt_agree(mpc, casadi):
     np.testing.assert_allclose(a.states, b.states, atol=1e-4)
 
 
-def test_warm_start_reproduces_the_solution(mpc):
+def test_warm_start_reproduces_the_solution(casadi):
+    from motioncone.planning import StablePushingMPC
+    mpc = StablePushingMPC(PUSH, tolerance=1e-8)  # tight: the default 1e-6 leaves ~1e-4
     sol = mpc.solve([0, 0, 0, 0, 0], [3.0, 0.5])
     again = mpc.solve([0, 0, 0, 0, 0], [3.0, 0.5], warm=sol)
     assert again.success
@@ -158,7 +160,7 @@ def test_bench_plan_runs(casadi):
     import sys
     from pathlib import Path
     script = Path(__file__).resolve().parents[1] / "benchmarks" / "bench_plan.py"
-    res = subprocess.run([sys.executable, str(script), "--steps", "3"], capture_output=True,
-                         text=True, timeout=300)
+    res = subprocess.run([sys.executable, str(script), "--steps", "3", "--quick", "--no-jit"],
+                         capture_output=True, text=True, timeout=300)
     assert res.returncode == 0, res.stderr
-    assert "fatrop, smoothed norm, warm" in res.stdout
+    assert "fatrop (default: tol 1e-6)" in res.stdout and "load average" in res.stdout

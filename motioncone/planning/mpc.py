@@ -9,6 +9,7 @@ is a decision variable, tied to the last by an equality). The problem is
 
     \min \sum_{t=0}^{N-1} q_v v_t^2 + q_\omega \omega_t^2
     + q_{goal} \sqrt{\lVert p_o^N - p_{goal} \rVert^2 + \varepsilon^2}
+    + q_{track} \sum_{k=1}^{N} \lVert p_o^k - r_k \rVert^2
 
 subject to ``v >= 0``, ``k_min v <= omega <= k_max v`` (the sticking constraint of a
 :class:`~motioncone.CurvatureBounds`, optionally shrunk by ``margin``), speed and
@@ -16,7 +17,9 @@ acceleration limits (:class:`RobotLimits`) and, for every elliptical obstacle, t
 robot's disc and the object's disc outside the obstacle's ellipse grown by the disc's
 radius. ``p_o = p_r + R(theta) (d_ro, y_o)`` is the object's centre while the contact
 sticks. The smoothed norm (``eps = smoothing``) replaces the paper's Euclidean norm,
-whose gradient is undefined at the goal.
+whose gradient is undefined at the goal. The tracking term is on only when a reference
+``r_1..r_N`` of object positions is passed to :meth:`StablePushingMPC.solve` (its weight
+is a parameter of the NLP: without a reference it is 0 and the problem is the paper's).
 
 CasADi is imported on first use (the ``plan`` extra):
 ``pip install "motioncone[plan]"``.
@@ -48,6 +51,14 @@ __all__ = [
 NX, NU = 5, 2
 #: Solvers the MPC can use: fatrop (structure-exploiting interior point) and IPOPT.
 SOLVERS = ("fatrop", "ipopt")
+#: fatrop's return flags (``stats()["fatrop"]["return_flag"]``), by index.
+FATROP_FLAGS = ("success", "max_iter_exceeded", "stop_at_acceptable_point",
+                "local_infeasibility", "line_search_failed", "error_in_step_computation",
+                "unknown")
+#: The fatrop flags taken as converged: optimal, or acceptable (the KKT error below
+#: fatrop's ``tol_acceptable``, 1e-6, for 15 iterations in a row: IPOPT's
+#: ``Solved_To_Acceptable_Level``, which CasADi counts as a success).
+FATROP_CONVERGED = (0, 2)
 
 
 def import_casadi() -> Any:
@@ -233,20 +244,29 @@ class MPCSolution:
 
     def shifted(self, by: float, dt: float) -> MPCSolution:
         """The plan ``by`` seconds later: stages interpolated, the last one held."""
-        n = len(self.inputs)
-        t = np.arange(n + 1) * dt + by
-        grid = np.arange(n + 1) * dt
-        states = np.stack([np.interp(t, grid, s) for s in self.states.T], axis=1)
-        u_grid = np.arange(n) * dt
-        inputs = np.stack([np.interp(t[:-1], u_grid, u) for u in self.inputs.T], axis=1)
+        states = _shift_rows(self.states, by / dt)
+        inputs = _shift_rows(self.inputs, by / dt)
         warm = dict(self.warm, x=_pack(states, inputs))
         return MPCSolution(states, inputs, self.success, self.status, 0.0, warm)
 
 
+def _shift_rows(rows: FloatArray, by: float) -> FloatArray:
+    """Rows of a uniform grid read ``by`` (>= 0) steps later, linearly, the last one held.
+
+    The same as ``np.interp`` column by column (the grid is uniform, so one index and one
+    fraction serve every row).
+    """
+    n = len(rows)
+    t = np.minimum(np.arange(n) + by, n - 1)
+    i = np.minimum(np.floor(t).astype(int), n - 1)
+    j = np.minimum(i + 1, n - 1)
+    f = (t - i)[:, None]
+    return (1.0 - f) * rows[i] + f * rows[j]
+
+
 def _pack(states: FloatArray, inputs: FloatArray) -> FloatArray:
     """The decision vector in stage order ``x0, u0, x1, u1, ..., xN``."""
-    parts = [np.r_[states[k], inputs[k]] for k in range(len(inputs))] + [states[-1]]
-    return np.concatenate(parts)
+    return np.concatenate([np.hstack([states[:-1], inputs]).ravel(), states[-1]])
 
 
 def _unpack(w: FloatArray, n: int) -> tuple[FloatArray, FloatArray]:
@@ -283,6 +303,7 @@ class _Problem:
     obstacles: tuple[EllipticalObstacle, ...]
     radii: tuple[float, float]  # robot disc, object disc
     smoothing: float
+    q_track: float = 0.0  # weight of the reference tracking term when a reference is given
 
 
 def _path(ca: Any, s: Any, prob: _Problem) -> tuple[list[Any], list[float]]:
@@ -311,11 +332,12 @@ def _build_nlp(ca: Any, prob: _Problem) -> tuple[dict[str, Any], dict[str, Any]]
     """The NLP in fatrop's stage order: per stage, dynamics, then (stage 0) x0, then path.
 
     Returns the problem (``x``, ``p``, ``f``, ``g``) and its constraint data
-    (``lbg``, ``ubg``, ``equality``). The parameter is ``(x0, goal)``.
+    (``lbg``, ``ubg``, ``equality``). The parameter is ``(x0, goal, w, r_1, ..., r_N)``:
+    ``w`` weighs the tracking of the reference object positions ``r_k`` (0: off).
     """
     n = prob.horizon
     step = _rk4(ca, prob.dt)
-    p = ca.SX.sym("p", NX + 2)
+    p = ca.SX.sym("p", NX + 3 + 2 * n)
     xs = [ca.SX.sym(f"x{k}", NX) for k in range(n + 1)]
     us = [ca.SX.sym(f"u{k}", NU) for k in range(n)]
     g: list[Any] = []
@@ -342,7 +364,9 @@ def _build_nlp(ca: Any, prob: _Problem) -> tuple[dict[str, Any], dict[str, Any]]
         else:  # the first state is measured: no path constraint on it
             rows, hi = _path(ca, xs[k], prob)
             add(rows, [-np.inf] * len(rows), hi, False)
-    err = _object_position(ca, xs[n], prob.offset) - p[NX:]
+            ref = p[NX + 3 + 2 * (k - 1): NX + 5 + 2 * (k - 1)]
+            cost += p[NX + 2] * ca.sumsqr(_object_position(ca, xs[k], prob.offset) - ref)
+    err = _object_position(ca, xs[n], prob.offset) - p[NX:NX + 2]
     cost += q_goal * ca.sqrt(ca.sumsqr(err) + prob.smoothing**2)
     w = ca.vertcat(*[v for k in range(n) for v in (xs[k], us[k])], xs[n])
     return (dict(x=w, p=p, f=cost, g=ca.vertcat(*g)),
@@ -382,7 +406,26 @@ class StablePushingMPC:
         ``eps`` of the terminal cost ``sqrt(|e|^2 + eps^2)``, metres, >= 0 (default
         0.01; 0 is the paper's plain norm, whose gradient is undefined at the goal).
     solver : {"fatrop", "ipopt"}, optional
-        The NLP solver (default ``"fatrop"``).
+        The NLP solver (default ``"fatrop"``: the fastest reliable one measured,
+        ``benchmarks/bench_plan.py``).
+    q_track : float, optional
+        Weight of the reference tracking term ``q_track sum_k |p_o^k - r_k|^2``, 1/m^2,
+        >= 0, used when :meth:`solve` is given a reference (default 10). The goal's pull
+        on the last stage has magnitude at most ``q_goal``; spread over the ``N``
+        tracked stages it moves them by about ``q_goal / (2 N q_track)``, 2.5 mm with the
+        defaults, well below the delivery tolerance, while the problem stays well scaled
+        (the tracking Hessian ``2 q_track`` against the stage weights ``2 q_v``).
+    tolerance : float, optional
+        The solver's convergence tolerance on the (scaled) KKT error, > 0 (default 1e-6:
+        fatrop's own 1e-8 spent its last iterations stalling at about 1e-8 on goals the
+        NMPC cannot reach, and is far below what a 20 Hz receding horizon uses).
+    jit : bool, optional
+        Compile the problem's functions with the C compiler (CasADi ``jit``, gcc, -O2):
+        about 30 % faster solves for about 3 s more construction (default False).
+    solver_options : dict, optional
+        Options for the solver itself, added to (and overriding) the defaults, e.g.
+        ``{"mu_init": 1e-3}`` for fatrop or ``{"warm_start_init_point": "yes"}`` for
+        IPOPT.
 
     Raises
     ------
@@ -406,7 +449,8 @@ class StablePushingMPC:
         obstacles: tuple[EllipticalObstacle, ...] | list[EllipticalObstacle] = (),
         robot_radius: float = 0.59, object_radius: float | None = None,
         margin: float = 0.0, sticking: bool = True, smoothing: float = 0.01,
-        solver: str = "fatrop",
+        solver: str = "fatrop", q_track: float = 10.0, tolerance: float = 1e-6,
+        jit: bool = False, solver_options: dict[str, Any] | None = None,
     ) -> None:
         self.bounds = planning_bounds(push) if bounds is None else bounds
         if not isinstance(self.bounds, CurvatureBounds) or self.bounds.shape != ():
@@ -418,7 +462,8 @@ class StablePushingMPC:
         nums = {name: _positive(name, value, strict) for name, value, strict in (
             ("dt", dt, True), ("q_goal", q_goal, False), ("q_v", q_v, False),
             ("q_omega", q_omega, False), ("robot_radius", robot_radius, False),
-            ("smoothing", smoothing, False))}
+            ("smoothing", smoothing, False), ("q_track", q_track, False),
+            ("tolerance", tolerance, True))}
         if object_radius is None:
             object_radius = 0.5 * float(np.hypot(push.depth, push.width))
         obj_r = _positive("object_radius", object_radius, False)
@@ -433,9 +478,14 @@ class StablePushingMPC:
             int(horizon), nums["dt"], (nums["q_goal"], nums["q_v"], nums["q_omega"]),
             (k_lo, k_hi) if sticking else (-np.inf, np.inf),
             (float(push.d_ro), float(push.y_o)), obstacles, (nums["robot_radius"], obj_r),
-            nums["smoothing"])
-        self._solver, self._data = _make_solver(self.problem, solver)
+            nums["smoothing"], nums["q_track"])
+        self.tolerance, self.jit = nums["tolerance"], bool(jit)
+        if solver_options is not None and not isinstance(solver_options, dict):
+            raise ValueError(f"solver_options must be a dict, got {solver_options!r}")
+        self._solver, self._data = _make_solver(self.problem, solver, self.tolerance,
+                                                self.jit, solver_options or {})
         self._lbx, self._ubx = _box(self.problem.horizon, self.limits)
+        self._p = np.zeros(NX + 3 + 2 * self.problem.horizon)
 
     def object_position(self, state: ArrayLike) -> FloatArray:
         """The object's centre in W of robot states ``(..., >= 3)`` while it sticks."""
@@ -444,9 +494,9 @@ class StablePushingMPC:
         c, sn = np.cos(s[..., 2]), np.sin(s[..., 2])
         return np.stack([s[..., 0] + c * d - sn * y, s[..., 1] + sn * d + c * y], -1)
 
-    def solve(self, state: ArrayLike, goal: ArrayLike,
-              warm: MPCSolution | None = None) -> MPCSolution:
-        """Plan from a robot state towards an object goal.
+    def solve(self, state: ArrayLike, goal: ArrayLike, warm: MPCSolution | None = None,
+              reference: ArrayLike | None = None) -> MPCSolution:
+        """Plan from a robot state towards an object goal, optionally tracking a reference.
 
         Parameters
         ----------
@@ -457,6 +507,9 @@ class StablePushingMPC:
         warm : MPCSolution, optional
             A previous solution (shifted, :meth:`MPCSolution.shifted`) to start from;
             default: rest at the current state.
+        reference : array_like, shape (N, 2), optional
+            Object positions in W to track at stages ``1..N`` (weight ``q_track``);
+            default None: no tracking term, the paper's problem.
 
         Returns
         -------
@@ -469,7 +522,15 @@ class StablePushingMPC:
             raise ValueError(f"state must have shape (5,) and goal (2,), got {x0.shape}, "
                              f"{g.shape}")
         n = self.problem.horizon
-        args = dict(p=np.r_[x0, g], lbx=self._lbx, ubx=self._ubx, lbg=self._data["lbg"],
+        p = self._p.copy()
+        p[:NX], p[NX:NX + 2] = x0, g
+        if reference is not None:
+            r = as_float_array("reference", reference, meaning="object positions, metres")
+            if r.shape != (n, 2):
+                raise ValueError(f"reference must have shape ({n}, 2) (one object position "
+                                 f"per stage 1..N), got shape {r.shape}")
+            p[NX + 2], p[NX + 3:] = self.problem.q_track, r.ravel()
+        args = dict(p=p, lbx=self._lbx, ubx=self._ubx, lbg=self._data["lbg"],
                     ubg=self._data["ubg"])
         if warm is None:
             rest = np.tile(np.r_[x0[:3], 0.0, 0.0], (n + 1, 1))
@@ -480,13 +541,21 @@ class StablePushingMPC:
         start = time.perf_counter()
         out = self._solver(**args)
         elapsed = time.perf_counter() - start
-        stats = self._solver.stats()
         w = np.asarray(out["x"], dtype=float).ravel()
         states, inputs = _unpack(w, n)
-        ok = bool(stats.get("success", False)) and bool(np.all(np.isfinite(w)))
+        ok, status = _converged(self._solver.stats(), self.solver_name)
         warm_out = {k: np.asarray(out[k], dtype=float).ravel() for k in ("lam_x", "lam_g")}
-        return MPCSolution(states, inputs, ok, str(stats.get("return_status", "")), elapsed,
-                           dict(warm_out, x=w))
+        return MPCSolution(states, inputs, ok and bool(np.all(np.isfinite(w))), status,
+                           elapsed, dict(warm_out, x=w))
+
+
+def _converged(stats: dict[str, Any], solver: str) -> tuple[bool, str]:
+    """Whether a solve converged (fatrop: optimal or acceptable), and its status."""
+    if solver == "fatrop" and "fatrop" in stats:
+        flag = int(stats["fatrop"].get("return_flag", len(FATROP_FLAGS) - 1))
+        name = FATROP_FLAGS[flag] if 0 <= flag < len(FATROP_FLAGS) else str(flag)
+        return flag in FATROP_CONVERGED, name
+    return bool(stats.get("success", False)), str(stats.get("return_status", ""))
 
 
 def _positive(name: str, value: Any, strict: bool) -> float:
@@ -497,17 +566,22 @@ def _positive(name: str, value: Any, strict: bool) -> float:
     return float(arr)
 
 
-def _make_solver(prob: _Problem, solver: str) -> tuple[Any, dict[str, Any]]:
+def _make_solver(prob: _Problem, solver: str, tolerance: float = 1e-6, jit: bool = False,
+                 extra: dict[str, Any] | None = None) -> tuple[Any, dict[str, Any]]:
     """The CasADi solver of the problem and its constraint data."""
     ca = import_casadi()
     nlp, data = _build_nlp(ca, prob)
+    opts: dict[str, Any] = dict(expand=True, print_time=False)
+    if jit:
+        opts.update(jit=True, compiler="shell", jit_cleanup=True,
+                    jit_options=dict(flags=["-O2"], verbose=False))
     if solver == "fatrop":
-        opts: dict[str, Any] = dict(structure_detection="auto", equality=data["equality"],
-                                    expand=True, print_time=False,
-                                    fatrop=dict(print_level=0, max_iter=200))
+        opts.update(structure_detection="auto", equality=data["equality"],
+                    fatrop={**dict(print_level=0, max_iter=200, tolerance=tolerance),
+                            **(extra or {})})
     else:
-        opts = dict(expand=True, print_time=False,
-                    ipopt=dict(print_level=0, sb="yes", max_iter=200))
+        opts.update(ipopt={**dict(print_level=0, sb="yes", max_iter=200, tol=tolerance),
+                           **(extra or {})})
     return ca.nlpsol("stable_pushing_mpc", solver, nlp, opts), data
 
 
