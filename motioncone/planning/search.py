@@ -95,7 +95,7 @@ class PathSearchResult:
 
 
 @dataclass(frozen=True)
-class _Scene:
+class Scene:
     """Obstacles, workspace, discs and offset: which robot poses are free."""
 
     obstacles: tuple[EllipticalObstacle, ...]
@@ -106,19 +106,22 @@ class _Scene:
     def free(self, poses: FloatArray) -> bool:
         """Whether every robot pose ``(n, 3)`` is free (both discs)."""
         obj = object_from_robot(poses, self.offset)
-        x0, x1, y0, y1 = self.box
-        for pts, r in ((poses, self.radii[0]), (obj, self.radii[1])):
-            if (pts[:, 0].min() < x0 + r or pts[:, 0].max() > x1 - r
-                    or pts[:, 1].min() < y0 + r or pts[:, 1].max() > y1 - r):
-                return False
-            for o in self.obstacles:
-                if np.min(o.level(pts[:, 0], pts[:, 1], r)) < 1.0:
-                    return False
-        return True
+        return (discs_free(poses, self.radii[0], self.obstacles, self.box)
+                and discs_free(obj, self.radii[1], self.obstacles, self.box))
+
+
+def discs_free(points: FloatArray, radius: float, obstacles: Sequence[EllipticalObstacle],
+               box: tuple[float, float, float, float]) -> bool:
+    """Whether discs at ``points`` ``(n, >=2)`` are inside ``box``, clear of obstacles (kernel)."""
+    x0, x1, y0, y1 = box
+    if (points[:, 0].min() < x0 + radius or points[:, 0].max() > x1 - radius
+            or points[:, 1].min() < y0 + radius or points[:, 1].max() > y1 - radius):
+        return False
+    return all(np.min(o.level(points[:, 0], points[:, 1], radius)) >= 1.0 for o in obstacles)
 
 
 @dataclass(frozen=True)
-class _Goal:
+class ShotGoal:
     """The object's goal, the bounds and how shots are tried."""
 
     goal: FloatArray
@@ -128,8 +131,11 @@ class _Goal:
     collision_step: float
 
 
-def _shot(pose: FloatArray, goal: _Goal, scene: _Scene) -> PushPath | None:
-    """The first collision-free analytic path from ``pose`` to the goal, if any."""
+def analytic_shot(pose: FloatArray, goal: ShotGoal, scene: Scene,
+                  budget: float = np.inf) -> PushPath | None:
+    """The first free analytic path from ``pose`` to the goal under ``budget`` m (kernel)."""
+    if goal.headings.size == 0:
+        return None
     rg = robot_goals(goal.goal[:2], goal.headings, scene.offset)
     words, lengths = pose_word_lengths(pose, rg, *goal.k_range)
     total = np.where(np.isnan(lengths).any(-1), np.inf, lengths.sum(-1))
@@ -141,8 +147,8 @@ def _shot(pose: FloatArray, goal: _Goal, scene: _Scene) -> PushPath | None:
     else:
         order = np.argsort(best)
     for m in order[: goal.candidates]:
-        if not np.isfinite(best[m]):
-            break
+        if not best[m] < budget:
+            continue
         k = {1: goal.k_range[1], 0: 0.0, -1: goal.k_range[0]}
         segs = tuple(PathSegment("LSR"[1 - s], k[s], float(n)) for s, n in
                      zip(words[best_word[m]], lengths[best_word[m], m], strict=True) if n > 0)
@@ -152,7 +158,7 @@ def _shot(pose: FloatArray, goal: _Goal, scene: _Scene) -> PushPath | None:
     return None
 
 
-def _join(start: FloatArray, moves: list[PathSegment], tail: PushPath,
+def join_path(start: FloatArray, moves: list[PathSegment], tail: PushPath,
           offset: tuple[float, float]) -> PushPath:
     """The search's moves then the shot, neighbouring pieces of one kind merged."""
     merged: list[PathSegment] = []
@@ -166,7 +172,7 @@ def _join(start: FloatArray, moves: list[PathSegment], tail: PushPath,
 
 
 @dataclass(frozen=True)
-class _Grid:
+class MoveGrid:
     """Moves and the binning of poses."""
 
     step: float
@@ -198,7 +204,7 @@ def _moves(nodes: list[tuple[FloatArray, int, PathSegment | None]], i: int) -> l
     return moves[::-1]
 
 
-def _search(start: FloatArray, goal: _Goal, scene: _Scene, grid: _Grid,
+def _search(start: FloatArray, goal: ShotGoal, scene: Scene, grid: MoveGrid,
             limits: tuple[int, int, float, int]) -> tuple[str, PushPath | None, int]:
     """The hybrid A* loop: status, path and expansions.
 
@@ -221,9 +227,9 @@ def _search(start: FloatArray, goal: _Goal, scene: _Scene, grid: _Grid,
             continue
         closed.add(cell)
         if expansions % shot_every == 0:
-            tail = _shot(pose, goal, scene)
+            tail = analytic_shot(pose, goal, scene)
             if tail is not None and g + tail.length < cost - COST_TOL:
-                path, cost = _join(start, _moves(nodes, i), tail, scene.offset), g + tail.length
+                path, cost = join_path(start, _moves(nodes, i), tail, scene.offset), g + tail.length
                 found_at = expansions if found_at < 0 else found_at
         if expansions >= max_expansions:
             return ("found", path, expansions) if path else ("expansion_limit", None, expansions)
@@ -241,8 +247,8 @@ def _search(start: FloatArray, goal: _Goal, scene: _Scene, grid: _Grid,
     return ("found", path, expansions) if path else ("no_path_at_resolution", None, expansions)
 
 
-def _scene(obstacles: Sequence[EllipticalObstacle], workspace: ArrayLike,
-           radii: tuple[float, float], offset: tuple[float, float]) -> _Scene:
+def make_scene(obstacles: Sequence[EllipticalObstacle], workspace: ArrayLike,
+           radii: tuple[float, float], offset: tuple[float, float]) -> Scene:
     """The checked scene."""
     obs = tuple(obstacles)
     if not all(isinstance(o, EllipticalObstacle) for o in obs):
@@ -252,10 +258,10 @@ def _scene(obstacles: Sequence[EllipticalObstacle], workspace: ArrayLike,
         raise ValueError(f"workspace must be (x_min, x_max, y_min, y_max) with min < max, "
                          f"got {workspace!r}")
     x0, x1, y0, y1 = (float(v) for v in box)
-    return _Scene(obs, (x0, x1, y0, y1), radii, offset)
+    return Scene(obs, (x0, x1, y0, y1), radii, offset)
 
 
-def _positive(name: str, value: float, integer: bool = False) -> float:
+def positive(name: str, value: float, integer: bool = False) -> float:
     """One number > 0 (an integer >= 1 if ``integer``), checked."""
     v = as_float_array(name, value, lower=0.0, strict=True)
     if v.ndim or (integer and (float(v) != int(v) or v < 1)):
@@ -338,25 +344,25 @@ def plan_push_path(
     if g.shape not in ((2,), (3,)):
         raise ValueError(f"goal must have shape (2,) or (3,), got shape {g.shape}")
     offset = (float(as_float_array("d_ro", d_ro)), float(as_float_array("y_o", y_o)))
-    radii = (_positive("robot_radius", robot_radius), _positive("object_radius", object_radius))
-    scene = _scene(obstacles, workspace, radii, offset)
-    ints = {n: int(_positive(n, v, True)) for n, v in (
+    radii = (positive("robot_radius", robot_radius), positive("object_radius", object_radius))
+    scene = make_scene(obstacles, workspace, radii, offset)
+    ints = {n: int(positive(n, v, True)) for n, v in (
         ("heading_bins", heading_bins), ("shot_headings", shot_headings),
         ("shot_candidates", shot_candidates), ("shot_every", shot_every),
         ("max_expansions", max_expansions))}
     improve = int(as_float_array("improve_expansions", improve_expansions, lower=0.0))
-    h_step = _positive("collision_step", collision_step)
+    h_step = positive("collision_step", collision_step)
     heads = g[2:] if g.shape == (3,) else np.linspace(-np.pi, np.pi, ints["shot_headings"],
                                                       endpoint=False)
-    target = _Goal(g, k_range, heads, ints["shot_candidates"], h_step)
-    status, target = _first_checks(s, target, scene)
+    target = ShotGoal(g, k_range, heads, ints["shot_candidates"], h_step)
+    status, target = first_checks(s, target, scene)
     path, n = None, 0
     if status is None:
-        path = _free_shortest(s, g, k_range, scene, h_step)
+        path = free_shortest(s, g, k_range, scene, h_step)
         if path is not None:
             status = "found"
         else:
-            grid = _grid(_positive("step", step), _positive("xy_resolution", xy_resolution),
+            grid = move_grid(positive("step", step), positive("xy_resolution", xy_resolution),
                          ints["heading_bins"], k_range, h_step)
             limits = (ints["max_expansions"], ints["shot_every"],
                       float(as_float_array("heuristic_weight", heuristic_weight, lower=0.0)),
@@ -365,19 +371,19 @@ def plan_push_path(
     return PathSearchResult(status, path, n, time.perf_counter() - t0)
 
 
-def _grid(step: float, resolution: float, bins: int, k_range: tuple[float, float],
-          collision_step: float) -> _Grid:
+def move_grid(step: float, resolution: float, bins: int, k_range: tuple[float, float],
+          collision_step: float) -> MoveGrid:
     """The moves at ``k_max``, ``0`` and ``k_min``, checked every ``collision_step``."""
     moves = (PathSegment("L", k_range[1], step), PathSegment("S", 0.0, step),
              PathSegment("R", k_range[0], step))
     n_sub = max(1, int(np.ceil(step / collision_step)))
     sub = np.linspace(0.0, step, n_sub + 1)[1:]
     local = tuple(advance(np.zeros(3), m.curvature, sub) for m in moves)
-    return _Grid(step, resolution, bins, moves, local)
+    return MoveGrid(step, resolution, bins, moves, local)
 
 
-def _first_checks(start: FloatArray, goal: _Goal,
-                  scene: _Scene) -> tuple[str | None, _Goal]:
+def first_checks(start: FloatArray, goal: ShotGoal,
+                  scene: Scene) -> tuple[str | None, ShotGoal]:
     """A collision at either end (else None), and the goal with its free headings only.
 
     Shots to a final heading whose placement collides cannot succeed.
@@ -391,8 +397,8 @@ def _first_checks(start: FloatArray, goal: _Goal,
     return None, replace(goal, headings=goal.headings[free])
 
 
-def _free_shortest(start: FloatArray, goal: FloatArray, k_range: tuple[float, float],
-                   scene: _Scene, h_step: float) -> PushPath | None:
+def free_shortest(start: FloatArray, goal: FloatArray, k_range: tuple[float, float],
+                   scene: Scene, h_step: float) -> PushPath | None:
     """The analytic shortest path when it is collision-free."""
     path = shortest_push_path(start, goal, k_range, d_ro=scene.offset[0], y_o=scene.offset[1])
     return path if scene.free(path.sample(h_step)) else None

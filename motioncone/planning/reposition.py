@@ -1,0 +1,854 @@
+r"""Push plans with repositionings: push the box from several faces (NumPy and SciPy only).
+
+A forward stable push on one face cannot turn the box tighter than that face's bounds
+allow, so a goal inside its turning circle needs a loop, which may not fit in the
+workspace. A **repositioning** breaks the loop: the robot backs off the box, drives round
+it (a differential-drive robot out of contact: any curvature, turns in place) and pushes
+again from another face, with that face's bounds.
+
+**Faces.** Face ``k`` (0 to 3) is the face of :class:`~motioncone.sim.SimState`: O is
+the box frame B turned by ``k pi / 2``, face 0 is B's ``-x`` face. Each face has its own
+push description (:func:`face_pushes`: for a box whose centre of friction is its middle,
+faces 1 and 3 see the box with depth and width swapped, and their ``d_ro`` is the bumper
+line's distance plus half the depth seen from that face) and its own bounds
+(:func:`~motioncone.planning.planning_bounds` of that push).
+
+**Search.** A hybrid A* (as :func:`~motioncone.planning.plan_push_path`) over the box
+pose and the face in contact: from an expanded node the moves are a ``step`` of pushing at
+``k_max``, 0 or ``k_min`` of the face in contact, and (not right after another) a switch
+to each other face, whose cost is the repositioning's length plus ``reposition_cost``.
+Every expanded node tries an analytic shot (the shortest forward paths of
+:mod:`~motioncone.planning.paths`) on its face to the goal. The cost of a plan is
+
+.. math::
+
+    J = \sum_{\text{pushes}} L_{robot} + \sum_{\text{repositionings}}
+        (L_{robot} + c_{rep}),
+
+the robot's distance in metres plus a fixed ``reposition_cost`` per repositioning (default
+1 m: stopping, backing off and turning in place cost time that no distance shows). The
+heuristic is the box's straight-line distance to the goal, which is within a factor
+``sqrt(1 + (k d_ro)^2)`` (about 1.03 here) of a lower bound on the robot's. Poses are
+binned as the box's position on ``xy_resolution`` and its heading on ``heading_bins``,
+per face; when every reachable cell has been expanded with no free shot there is no plan
+at this resolution.
+
+**Repositioning.** The robot reverses along its heading until its disc is
+``clearance`` clear of the box's disc (``standoff = robot_radius + object_radius +
+clearance`` from the box's centre), turns in place onto the standoff circle, drives round
+it (either way, the shorter free one), turns in place to face the new face and drives
+forward onto it. Its disc stays inside the workspace and outside every obstacle grown by
+its radius. When both ways round are blocked, a shortest path on a grid of
+``transit_resolution`` (8-connected, Dijkstra, then shortened by line of sight) over the
+disc-free cells outside the standoff circle is used instead, complete at that resolution.
+While backing off and approaching, the robot's bounding disc overlaps the box's disc (the
+robot's footprint does not: it moves straight away from the face it touched).
+
+**Time.** A plan's estimated time drives the pushes at ``push_speed`` and each
+repositioning's pieces at ``travel_speed`` or ``turn_rate``, whichever is slower per piece
+(defaults the NMPC's limits, 0.5 m/s and 1 rad/s); accelerations are neglected.
+"""
+
+from __future__ import annotations
+
+import heapq
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import dijkstra
+
+from .._checks import FloatArray, as_float_array
+from ..push import PushConfiguration
+from .mpc import EllipticalObstacle, planning_bounds
+from .paths import PathSegment, PushPath, curvature_limits, object_from_robot, robot_goals
+from .search import (
+    MoveGrid,
+    Scene,
+    ShotGoal,
+    analytic_shot,
+    discs_free,
+    join_path,
+    make_scene,
+    move_grid,
+    positive,
+)
+
+__all__ = [
+    "PushPhase",
+    "PushPlan",
+    "Repositioning",
+    "face_pushes",
+    "plan_repositioning_push",
+    "repositioning_path",
+]
+
+FACES = (0, 1, 2, 3)
+QUARTER = 0.5 * np.pi
+#: What :attr:`PushPlan.status` may say.
+STATUSES = ("found", "no_plan_at_resolution", "expansion_limit", "start_in_collision",
+            "goal_in_collision")
+#: A move's cost must beat a cell's best by this much (metres) to reopen it.
+COST_TOL = 1e-9
+#: A piece of a repositioning shorter than this (metres, radians) is no motion.
+MOTION_TOL = 1e-12
+
+
+@dataclass(frozen=True)
+class PushPhase:
+    """One push: the robot against face ``face`` along a forward path.
+
+    Parameters
+    ----------
+    face : int
+        The face pushed, 0 to 3 (:class:`~motioncone.sim.SimState`'s convention).
+    path : PushPath
+        The robot's path, with the offset ``(d_ro, y_o)`` of that face's push.
+    bounds : tuple of float
+        ``(k_min, k_max)`` of that face, 1/m; every segment's curvature lies in them.
+
+    Examples
+    --------
+    >>> p = PushPhase(0, PushPath((0.0, 0.0, 0.0), (PathSegment("S", 0.0, 1.0),),
+    ...                           offset=(0.66, 0.0)), (-0.3, 0.3))
+    >>> p.length, p.box_pose.tolist()
+    (1.0, [1.66, 0.0, 0.0])
+    """
+
+    face: int
+    path: PushPath
+    bounds: tuple[float, float]
+
+    @property
+    def length(self) -> float:
+        """The robot's path length, metres."""
+        return self.path.length
+
+    @property
+    def box_pose(self) -> FloatArray:
+        """The box frame B's final pose ``(x, y, theta)`` in W."""
+        return box_from_robot(self.path.end, self.face, self.path.offset)
+
+
+@dataclass(frozen=True)
+class Repositioning:
+    """The robot off the box: from contact on ``from_face`` to contact on ``to_face``.
+
+    Parameters
+    ----------
+    from_face, to_face : int
+        Faces, 0 to 3.
+    poses : numpy.ndarray, shape (n, 3)
+        The robot's poses in W, in order: between two neighbours the robot drives
+        (forward or backward, or along an arc whose chord is that step) or turns in
+        place (same position).
+    box : numpy.ndarray, shape (3,)
+        The box frame's pose in W (it does not move).
+
+    Examples
+    --------
+    >>> r = Repositioning(0, 0, np.array([[0, 0, 0], [-1, 0, 0], [-1, 0, np.pi]]),
+    ...                   np.array([0.66, 0.0, 0.0]))
+    >>> r.length, round(r.rotation, 6), round(r.duration(0.5, 1.0), 6)
+    (1.0, 3.141593, 5.141593)
+    """
+
+    from_face: int
+    to_face: int
+    poses: FloatArray = field(compare=False)
+    box: FloatArray = field(compare=False)
+
+    @property
+    def length(self) -> float:
+        """Distance the robot's centre drives, metres."""
+        return float(np.hypot(*np.diff(self.poses[:, :2], axis=0).T).sum())
+
+    @property
+    def rotation(self) -> float:
+        """Total turn of the robot, radians."""
+        return float(np.abs(np.diff(self.poses[:, 2])).sum())
+
+    def duration(self, speed: float, turn_rate: float) -> float:
+        """Seconds at ``speed`` (m/s) and ``turn_rate`` (rad/s), the slower per piece."""
+        d = np.diff(self.poses, axis=0)
+        return float(np.maximum(np.hypot(d[:, 0], d[:, 1]) / speed,
+                                np.abs(d[:, 2]) / turn_rate).sum())
+
+
+@dataclass(frozen=True)
+class PushPlan:
+    """A plan of pushes and repositionings, or why there is none.
+
+    Parameters
+    ----------
+    status : str
+        ``"found"``; ``"no_plan_at_resolution"`` (every reachable cell expanded, no
+        plan at this resolution); ``"expansion_limit"`` (undecided);
+        ``"start_in_collision"``; ``"goal_in_collision"`` (no free placement at the
+        goal on any face).
+    steps : tuple of PushPhase and Repositioning
+        In order (empty without a plan).
+    goal : tuple of float
+        The box's goal, ``(x, y)`` or ``(x, y, theta)`` of B.
+    cost : float
+        The plan's cost (module docs), metres; inf without a plan.
+    time : float
+        Estimated duration at the planner's speeds, seconds; inf without a plan.
+    expansions : int
+        Nodes expanded.
+    planning_time : float
+        Wall time, seconds.
+
+    Examples
+    --------
+    >>> PushPlan("no_plan_at_resolution", (), (0.0, 0.0), np.inf, np.inf, 12, 0.01).found
+    False
+    """
+
+    status: str
+    steps: tuple[PushPhase | Repositioning, ...]
+    goal: tuple[float, ...]
+    cost: float
+    time: float
+    expansions: int
+    planning_time: float
+
+    def __post_init__(self) -> None:
+        if self.status not in STATUSES:
+            raise ValueError(f"status must be one of {STATUSES}, got {self.status!r}")
+
+    @property
+    def found(self) -> bool:
+        """Whether a plan was found."""
+        return self.status == "found"
+
+    @property
+    def phases(self) -> tuple[PushPhase, ...]:
+        """The pushes, in order."""
+        return tuple(s for s in self.steps if isinstance(s, PushPhase))
+
+    @property
+    def repositionings(self) -> tuple[Repositioning, ...]:
+        """The repositionings, in order."""
+        return tuple(s for s in self.steps if isinstance(s, Repositioning))
+
+    @property
+    def push_distance(self) -> float:
+        """The robot's distance while pushing, metres."""
+        return float(sum(p.length for p in self.phases))
+
+    @property
+    def reposition_distance(self) -> float:
+        """The robot's distance while repositioning, metres."""
+        return float(sum(r.length for r in self.repositionings))
+
+    @property
+    def distance(self) -> float:
+        """The robot's total distance, metres."""
+        return self.push_distance + self.reposition_distance
+
+    def box_poses(self, step: float) -> FloatArray:
+        """The box frame's poses ``(n, 3)`` along the pushes, at most ``step`` apart.
+
+        Parameters
+        ----------
+        step : float
+            Largest distance between the robot's samples, metres, > 0.
+
+        Returns
+        -------
+        numpy.ndarray, shape (n, 3)
+        """
+        parts = [box_from_robot(p.path.sample(step), p.face, p.path.offset)
+                 for p in self.phases]
+        return np.concatenate(parts) if parts else np.zeros((0, 3))
+
+
+def box_from_robot(robot: FloatArray, face: int, offset: tuple[float, float]) -> FloatArray:
+    """The box frame's poses ``(..., 3)`` of robot poses pushing ``face`` (kernel)."""
+    obj = object_from_robot(np.asarray(robot, float), offset)
+    return np.concatenate([obj[..., :2], obj[..., 2:] - face * QUARTER], axis=-1)
+
+
+def robot_from_box(box: FloatArray, face: int, offset: tuple[float, float]) -> FloatArray:
+    """The robot's pose ``(3,)`` in contact with ``face`` of a box at ``box`` (kernel)."""
+    th = float(box[2]) + face * QUARTER
+    return robot_goals(np.asarray(box[:2], float), np.array([th]), offset)[0]
+
+
+def face_pushes(push: PushConfiguration) -> tuple[PushConfiguration, ...]:
+    """The push of each face 0..3 of a box whose face-0 push is ``push``.
+
+    The box's centre of friction is taken at its middle (a uniform footprint). Faces 0
+    and 2 are pushed as ``push``; faces 1 and 3 see the box turned a quarter: depth and
+    width swapped, ``d_ro`` the bumper line's distance ``d_ro - depth/2`` plus the new
+    half depth, the same ``y_o``, ``mu`` and bumper (the contact where it meets the face).
+
+    Parameters
+    ----------
+    push : PushConfiguration
+        One push (shape ``()``) with its footprint and the default limit surface.
+
+    Returns
+    -------
+    tuple of PushConfiguration
+        Four pushes, indexed by face.
+
+    Raises
+    ------
+    ValueError
+        For a batch, a push without footprint or one with its own limit surface (its
+        load need not be symmetric: give the four pushes yourself).
+
+    Examples
+    --------
+    >>> from motioncone.planning.run import PAPER_PUSH
+    >>> p = face_pushes(PAPER_PUSH)[1]
+    >>> float(p.d_ro), float(p.depth), float(p.width), p.contact.tolist()
+    (0.74, 0.48, 0.32, [-0.16, 0.16])
+    """
+    if not isinstance(push, PushConfiguration):
+        raise ValueError(f"push must be a PushConfiguration, got {type(push).__name__}")
+    if push.shape != () or not push.has_geometry:
+        raise ValueError(f"push must be one push with its footprint (depth, width), got "
+                         f"shape {push.shape}")
+    if push.limit_surface is not None:
+        raise ValueError("push has its own limit surface: face_pushes assumes a uniform "
+                         "box; give the four pushes (one per face) instead")
+    depth, width = float(push.depth), float(push.width)
+    line = float(push.d_ro) - 0.5 * depth
+    side = PushConfiguration(push.mu, line + 0.5 * width, y_o=push.y_o, depth=width,
+                             width=depth, bumper=push.bumper)
+    return push, side, push, side
+
+
+@dataclass(frozen=True)
+class _Transit:
+    """How repositionings are planned: the discs, the scene, the sampling."""
+
+    standoff: float
+    radius: float
+    obstacles: tuple[EllipticalObstacle, ...]
+    workspace: tuple[float, float, float, float]
+    step: float
+    resolution: float
+
+
+def _backoff(robot: FloatArray, centre: FloatArray, standoff: float) -> float:
+    """Distance to reverse along the heading to be ``standoff`` from ``centre``."""
+    w = robot[:2] - centre
+    wu = float(w[0] * np.cos(robot[2]) + w[1] * np.sin(robot[2]))
+    disc = wu * wu - float(w @ w) + standoff * standoff
+    return max(0.0, wu + float(np.sqrt(disc))) if disc >= 0 else 0.0
+
+
+def _straight(pose: FloatArray, s: float, step: float) -> FloatArray:
+    """Poses ``(n, 3)`` driving ``s`` (negative: reversing) straight from ``pose``."""
+    t = np.linspace(0.0, s, max(1, int(np.ceil(abs(s) / step))) + 1)
+    return np.stack([pose[0] + t * np.cos(pose[2]), pose[1] + t * np.sin(pose[2]),
+                     np.full_like(t, pose[2])], axis=-1)
+
+
+def _turned(from_heading: float, to_heading: float) -> float:
+    """``to_heading`` shifted by whole turns to within pi of ``from_heading``."""
+    return from_heading + float(np.remainder(to_heading - from_heading + np.pi, 2 * np.pi)
+                                - np.pi)
+
+
+def _round(a: FloatArray, b: FloatArray, centre: FloatArray, sense: int,
+           step: float) -> FloatArray:
+    """Poses ``(n, 3)`` from ``a`` to ``b`` round ``centre`` (``sense`` +1: CCW), tangent."""
+    pa, pb = a - centre, b - centre
+    phi_a, phi_b = np.arctan2(pa[1], pa[0]), np.arctan2(pb[1], pb[0])
+    sweep = float(np.remainder(sense * (phi_b - phi_a), 2 * np.pi))
+    ra, rb = float(np.hypot(*pa)), float(np.hypot(*pb))
+    n = max(1, int(np.ceil(sweep * max(ra, rb) / step)))
+    t = np.linspace(0.0, 1.0, n + 1)
+    phi, rho = phi_a + sense * sweep * t, ra + (rb - ra) * t
+    return np.stack([centre[0] + rho * np.cos(phi), centre[1] + rho * np.sin(phi),
+                     phi + sense * QUARTER], -1)
+
+
+def _onto(poses: FloatArray, start_heading: float, end_heading: float) -> FloatArray:
+    """Turn in place from ``start_heading`` onto ``poses``, drive them, turn to the end."""
+    out = poses + np.array([0.0, 0.0, _turned(start_heading, poses[0, 2]) - poses[0, 2]])
+    first = np.array([[out[0, 0], out[0, 1], start_heading]])
+    last = np.array([[out[-1, 0], out[-1, 1], _turned(out[-1, 2], end_heading)]])
+    return np.vstack([first, out, last])
+
+
+def _drive(points: FloatArray, start_heading: float, end_heading: float) -> FloatArray:
+    """Poses along a polyline: turn in place onto each piece, drive it, turn at the end."""
+    poses = [np.array([points[0, 0], points[0, 1], start_heading])]
+    for p, q in zip(points[:-1], points[1:], strict=True):
+        d = q - p
+        if np.hypot(*d) <= MOTION_TOL:
+            continue
+        h = _turned(poses[-1][2], float(np.arctan2(d[1], d[0])))
+        if abs(h - poses[-1][2]) > MOTION_TOL:
+            poses.append(np.array([p[0], p[1], h]))
+        poses.append(np.array([q[0], q[1], h]))
+    last = poses[-1]
+    poses.append(np.array([last[0], last[1], _turned(last[2], end_heading)]))
+    return np.array(poses)
+
+
+def _segment_free(a: FloatArray, b: FloatArray, tr: _Transit, centre: FloatArray) -> bool:
+    """Whether the robot's disc can drive straight from ``a`` to ``b``."""
+    n = max(1, int(np.ceil(np.hypot(*(b - a)) / tr.step)))
+    pts = a + np.linspace(0.0, 1.0, n + 1)[:, None] * (b - a)
+    return bool(discs_free(pts, tr.radius, tr.obstacles, tr.workspace)
+                and np.hypot(*(pts - centre).T).min() >= tr.standoff - 1e-9)
+
+
+def _grid_route(a: FloatArray, b: FloatArray, centre: FloatArray,
+                tr: _Transit) -> FloatArray | None:
+    """A shortest grid route ``(n, 2)`` for the disc from ``a`` to ``b``, or None."""
+    x0, x1, y0, y1 = tr.workspace
+    h = tr.resolution
+    xs, ys = np.arange(x0 + tr.radius, x1 - tr.radius + 1e-12, h), \
+        np.arange(y0 + tr.radius, y1 - tr.radius + 1e-12, h)
+    if xs.size == 0 or ys.size == 0:
+        return None
+    gx, gy = np.meshgrid(xs, ys, indexing="ij")
+    free = np.hypot(gx - centre[0], gy - centre[1]) >= tr.standoff
+    for o in tr.obstacles:
+        free &= o.level(gx, gy, tr.radius) >= 1.0
+    idx = np.arange(gx.size).reshape(gx.shape)
+    nx, ny = gx.shape
+    rows, cols, wts = [], [], []
+    for di, dj in ((1, 0), (0, 1), (1, 1), (1, -1)):
+        j0, j1 = max(0, -dj), ny - max(0, dj)
+        a_sl = (slice(0, nx - di), slice(j0, j1))
+        b_sl = (slice(di, nx), slice(j0 + dj, j1 + dj))
+        ok = free[a_sl] & free[b_sl]
+        rows.append(idx[a_sl][ok])
+        cols.append(idx[b_sl][ok])
+        wts.append(np.full(int(ok.sum()), h * np.hypot(di, dj)))
+    pts = np.stack([gx.ravel(), gy.ravel()], -1)
+    ends = []
+    for p in (a, b):  # each end joins its nearest free cell reachable in a straight line
+        order = np.argsort(np.hypot(*(pts - p).T))
+        near = [i for i in order[:16] if free.ravel()[i] and _segment_free(p, pts[i], tr,
+                                                                            centre)]
+        if not near:
+            return None
+        ends.append(int(near[0]))
+    n = gx.size
+    graph = coo_matrix((np.concatenate(wts), (np.concatenate(rows), np.concatenate(cols))),
+                       shape=(n, n)).tocsr()
+    dist, pred = dijkstra(graph, directed=False, indices=ends[0], return_predecessors=True)
+    if not np.isfinite(dist[ends[1]]):
+        return None
+    chain = [ends[1]]
+    while chain[-1] != ends[0]:
+        chain.append(int(pred[chain[-1]]))
+    return _shortcut(np.vstack([a, pts[chain[::-1]], b]), tr, centre)
+
+
+def _shortcut(route: FloatArray, tr: _Transit, centre: FloatArray) -> FloatArray:
+    """The route with every vertex dropped that a free straight line can skip."""
+    out, i = [route[0]], 0
+    while i < len(route) - 1:
+        j = len(route) - 1
+        while j > i + 1 and not _segment_free(route[i], route[j], tr, centre):
+            j -= 1
+        out.append(route[j])
+        i = j
+    return np.array(out)
+
+
+def _transit(box: FloatArray, robot_from: FloatArray, robot_to: FloatArray,
+             tr: _Transit) -> FloatArray | None:
+    """The robot's poses of a repositioning (module docs), or None if none is free."""
+    c = np.asarray(box[:2], float)
+    back = _straight(robot_from, -_backoff(robot_from, c, tr.standoff), tr.step)
+    ahead = _straight(robot_to, -_backoff(robot_to, c, tr.standoff), tr.step)[::-1]
+    for piece in (back, ahead):
+        if not discs_free(piece, tr.radius, tr.obstacles, tr.workspace):
+            return None
+    a, b = back[-1, :2], ahead[0, :2]
+    best: FloatArray | None = None
+    for sense in (1, -1):
+        route = _round(a, b, c, sense, tr.step)
+        if discs_free(route, tr.radius, tr.obstacles, tr.workspace) and (
+                best is None or _length(route[:, :2]) < _length(best[:, :2])):
+            best = route
+    if best is not None:
+        middle = _onto(best, float(robot_from[2]), float(robot_to[2]))
+    else:
+        grid = _grid_route(a, b, c, tr)
+        if grid is None:
+            return None
+        middle = _drive(grid, float(robot_from[2]), float(robot_to[2]))
+    shift = middle[-1, 2] - robot_to[2]
+    return np.vstack([back, middle[1:], ahead[1:] + np.array([0.0, 0.0, shift])])
+
+
+def _length(points: FloatArray) -> float:
+    return float(np.hypot(*np.diff(points, axis=0).T).sum())
+
+
+@dataclass(frozen=True)
+class _Face:
+    """One face's push: its offset, bounds, free poses, moves and goal placements."""
+
+    face: int
+    offset: tuple[float, float]
+    k_range: tuple[float, float]
+    scene: Scene
+    grid: MoveGrid
+    goal: ShotGoal
+
+
+@dataclass(frozen=True)
+class _Problem:
+    """The faces, how to reposition, the binning and the costs."""
+
+    faces: dict[int, _Face]
+    transit: _Transit
+    resolution: float
+    bins: int
+    reposition_cost: float
+    weight: float
+    goal_xy: FloatArray
+
+    def cell(self, robot: FloatArray, face: int) -> tuple[int, int, int, int]:
+        """The cell of a node: the box's position and heading, and the face."""
+        box = box_from_robot(robot, face, self.faces[face].offset)
+        th = int(np.floor(np.mod(box[2], 2 * np.pi) / (2 * np.pi) * self.bins)) % self.bins
+        return (int(np.floor(box[0] / self.resolution)),
+                int(np.floor(box[1] / self.resolution)), th, face)
+
+    def heuristic(self, robot: FloatArray, face: int) -> float:
+        """The box's straight-line distance to its goal, weighted."""
+        box = box_from_robot(robot, face, self.faces[face].offset)
+        return self.weight * float(np.hypot(*(box[:2] - self.goal_xy)))
+
+
+_Move = PathSegment | Repositioning | None
+_Node = tuple[FloatArray, int, int, _Move]
+
+
+def _steps(nodes: list[_Node], i: int, tail: PushPath,
+           prob: _Problem) -> tuple[PushPhase | Repositioning, ...]:
+    """The plan's steps from the start to node ``i`` and then ``tail``."""
+    chain: list[_Node] = []
+    while i >= 0:
+        chain.append(nodes[i])
+        i = nodes[i][2]
+    chain.reverse()
+    steps: list[PushPhase | Repositioning] = []
+    start, face = chain[0][0], chain[0][1]
+    segs: list[PathSegment] = []
+
+    def close(end_tail: PushPath) -> None:
+        f = prob.faces[face]
+        path = join_path(start, segs, end_tail, f.offset)
+        if path.length > 0:
+            steps.append(PushPhase(face, path, f.k_range))
+
+    for pose, f, _, move in chain[1:]:
+        if isinstance(move, Repositioning):
+            close(PushPath(tuple(start), (), prob.faces[face].offset))
+            steps.append(move)
+            start, face, segs = pose, f, []
+        elif move is not None:
+            segs.append(move)
+    close(tail)
+    return tuple(steps)
+
+
+def _children(pose: FloatArray, face: int, move: _Move,
+              prob: _Problem) -> list[tuple[FloatArray, int, _Move, float]]:
+    """The free children of a node: pushes on its face, then switches to the others."""
+    f = prob.faces[face]
+    out: list[tuple[FloatArray, int, _Move, float]] = []
+    for m, seg in enumerate(f.grid.moves):
+        arc = f.grid.after(pose, m)
+        if f.scene.free(arc):
+            out.append((arc[-1], face, seg, f.grid.step))
+    if isinstance(move, Repositioning):
+        return out  # two repositionings in a row are one
+    box = box_from_robot(pose, face, f.offset)
+    for j, other in prob.faces.items():
+        if j == face:
+            continue
+        target = robot_from_box(box, j, other.offset)
+        if not other.scene.free(target[None]):
+            continue
+        way = _transit(box, pose, target, prob.transit)
+        if way is not None:
+            rep = Repositioning(face, j, way, box)
+            out.append((target, j, rep, rep.length + prob.reposition_cost))
+    return out
+
+
+def _try_shot(nodes: list[_Node], i: int, g: float, prob: _Problem, steps: Any,
+              cost: float) -> tuple[Any, float]:
+    """The plan through node ``i`` and its analytic shot, if it beats ``cost``."""
+    pose, face = nodes[i][0], nodes[i][1]
+    f = prob.faces[face]
+    tail = analytic_shot(pose, f.goal, f.scene, cost - g - COST_TOL)
+    if tail is not None and g + tail.length < cost - COST_TOL:
+        return _steps(nodes, i, tail, prob), g + tail.length
+    return steps, cost
+
+
+def _search(start: FloatArray, start_face: int, prob: _Problem,
+            limits: tuple[int, int]) -> tuple[str, tuple[Any, ...], float, int]:
+    """The hybrid A* over box poses and faces: status, steps, cost and expansions."""
+    max_expansions, improve = limits
+    nodes: list[_Node] = [(start, start_face, -1, None)]
+    best = {prob.cell(start, start_face): 0.0}
+    closed: set[tuple[int, int, int, int]] = set()
+    heap = [(prob.heuristic(start, start_face), 0.0, 0)]
+    expansions, found_at, steps, cost = 0, -1, (), np.inf
+    shot: set[int] = set()
+    while heap:
+        f_val, g, i = heapq.heappop(heap)
+        if steps and (f_val >= cost - COST_TOL or expansions - found_at >= improve):
+            break
+        pose, face, _, move = nodes[i]
+        cell = prob.cell(pose, face)
+        if cell in closed:
+            continue
+        closed.add(cell)
+        if i not in shot:
+            steps, cost = _try_shot(nodes, i, g, prob, steps, cost)
+        found_at = expansions if found_at < 0 and steps else found_at
+        if expansions >= max_expansions:
+            return ("found" if steps else "expansion_limit"), steps, cost, expansions
+        expansions += 1
+        for child, j, m, c in _children(pose, face, move, prob):
+            cc, g_new = prob.cell(child, j), g + c
+            if cc in closed or g_new >= best.get(cc, np.inf) - COST_TOL:
+                continue
+            best[cc] = g_new
+            nodes.append((child, j, i, m))
+            heapq.heappush(heap, (g_new + prob.heuristic(child, j), g_new, len(nodes) - 1))
+            if isinstance(m, Repositioning):  # a new face: shoot now, not when expanded
+                shot.add(len(nodes) - 1)
+                steps, cost = _try_shot(nodes, len(nodes) - 1, g_new, prob, steps, cost)
+    return ("found" if steps else "no_plan_at_resolution"), steps, cost, expansions
+
+
+def _pushes(push: Any) -> tuple[PushConfiguration, ...]:
+    """Four pushes, one per face: :func:`face_pushes` of one push, or four given."""
+    if isinstance(push, PushConfiguration):
+        return face_pushes(push)
+    pushes = tuple(push) if isinstance(push, Sequence) else ()
+    if len(pushes) != 4 or not all(isinstance(p, PushConfiguration) and p.shape == ()
+                                   for p in pushes):
+        raise ValueError(f"push must be a PushConfiguration or four of them (one per face), "
+                         f"got {push!r}")
+    return pushes
+
+
+def _face_bounds(pushes: tuple[PushConfiguration, ...],
+                 bounds: Any) -> list[tuple[float, float]]:
+    """``(k_min, k_max)`` per face: :func:`planning_bounds` of its push, or given."""
+    if bounds is None:
+        return [curvature_limits(planning_bounds(p)) for p in pushes]
+    given = list(bounds) if isinstance(bounds, Sequence) else []
+    if len(given) != 4:
+        raise ValueError(f"bounds must be four (k_min, k_max) pairs or CurvatureBounds "
+                         f"(one per face), got {bounds!r}")
+    return [curvature_limits(b) for b in given]
+
+
+def _faces(faces: Any, start_face: Any) -> tuple[tuple[int, ...], int]:
+    """The faces that may be pushed and the one in contact at the start, checked."""
+    fs = tuple(faces)
+    if not fs or any(not isinstance(f, (int, np.integer)) or f not in FACES for f in fs):
+        raise ValueError(f"faces must be integers 0 to 3, got {faces!r}")
+    if start_face not in fs:
+        raise ValueError(f"start_face must be one of faces {fs}, got {start_face!r}")
+    return tuple(sorted({int(f) for f in fs})), int(start_face)
+
+
+def _shot_goal(goal: FloatArray, face: int, k_range: tuple[float, float], headings: int,
+               candidates: int, collision_step: float, scene: Scene) -> ShotGoal:
+    """The robot's free final headings on ``face`` for the box's goal."""
+    if goal.shape == (3,):
+        heads = np.array([goal[2] + face * QUARTER])
+    else:
+        heads = np.linspace(-np.pi, np.pi, headings, endpoint=False)
+    rg = robot_goals(goal[:2], heads, scene.offset)
+    free = np.array([scene.free(p[None]) for p in rg], dtype=bool)
+    return ShotGoal(goal, k_range, heads[free], candidates, collision_step)
+
+
+def plan_repositioning_push(
+    start: ArrayLike, goal: ArrayLike, push: PushConfiguration | Sequence[PushConfiguration],
+    *, workspace: ArrayLike, obstacles: Sequence[EllipticalObstacle] = (),
+    faces: Sequence[int] = FACES, start_face: int = 0, bounds: Any = None,
+    robot_radius: float = 0.59, object_radius: float = 0.29, clearance: float = 0.05,
+    reposition_cost: float = 1.0, push_speed: float = 0.5, travel_speed: float = 0.5,
+    turn_rate: float = 1.0, step: float = 0.4, xy_resolution: float = 0.2,
+    heading_bins: int = 48, shot_headings: int = 36, shot_candidates: int = 4,
+    heuristic_weight: float = 1.0, collision_step: float = 0.05,
+    transit_resolution: float = 0.1, max_expansions: int = 20_000,
+    improve_expansions: int = 300,
+) -> PushPlan:
+    """Pushes and repositionings that bring the box to its goal (module docs).
+
+    Parameters
+    ----------
+    start : array_like, shape (3,)
+        The robot's start pose ``(x, y, theta)`` in W, the box on its bumper on
+        ``start_face``.
+    goal : array_like, shape (2,) or (3,)
+        The box's goal position (heading free) or the pose of its frame B, in W.
+    push : PushConfiguration or sequence of four
+        Face 0's push (the others by :func:`face_pushes`) or one push per face.
+    workspace : array_like, shape (4,)
+        ``(x_min, x_max, y_min, y_max)``: both discs stay inside, metres.
+    obstacles : sequence of EllipticalObstacle, optional
+        Ellipses both discs avoid, pushing and repositioning.
+    faces : sequence of int, optional
+        The faces that may be pushed (default all four; ``(0,)``: forward pushes only).
+    start_face : int, optional
+        The face on the bumper at the start (default 0).
+    bounds : sequence of four, optional
+        ``(k_min, k_max)`` or :class:`~motioncone.CurvatureBounds` per face (default
+        :func:`~motioncone.planning.planning_bounds` of each face's push).
+    robot_radius, object_radius : float, optional
+        The discs bounding the robot and the box, metres (defaults 0.59 and 0.29).
+    clearance : float, optional
+        Gap between the two discs while the robot drives round the box, metres.
+    reposition_cost : float, optional
+        Fixed cost of a repositioning, metres (default 1), >= 0.
+    push_speed, travel_speed, turn_rate : float, optional
+        Speeds of the time estimate: m/s pushing, m/s and rad/s repositioning.
+    step, xy_resolution, heading_bins, shot_headings, shot_candidates, heuristic_weight
+        As in :func:`~motioncone.planning.plan_push_path`.
+    collision_step : float, optional
+        Spacing of the collision checks, metres (default 0.05).
+    transit_resolution : float, optional
+        Cell of the repositioning's fallback grid, metres (default 0.1).
+    max_expansions, improve_expansions : int, optional
+        As in :func:`~motioncone.planning.plan_push_path`.
+
+    Returns
+    -------
+    PushPlan
+
+    Raises
+    ------
+    ValueError
+        Naming the parameter that is malformed.
+
+    Examples
+    --------
+    >>> from motioncone.planning.run import PAPER_PUSH
+    >>> plan = plan_repositioning_push((-2, 1, 0), (0, 0), PAPER_PUSH,
+    ...                                workspace=(-3, 3, -3, 3))
+    >>> plan.status, [p.face for p in plan.phases], len(plan.repositionings)
+    ('found', [0, 3], 1)
+    """
+    t0 = time.perf_counter()
+    s = as_float_array("start", start, meaning="robot pose (x, y, theta)")
+    g = as_float_array("goal", goal, meaning="box goal (x, y[, theta])")
+    if s.shape != (3,):
+        raise ValueError(f"start must have shape (3,), got shape {s.shape}")
+    if g.shape not in ((2,), (3,)):
+        raise ValueError(f"goal must have shape (2,) or (3,), got shape {g.shape}")
+    pushes = _pushes(push)
+    ks = _face_bounds(pushes, bounds)
+    fs, f0 = _faces(faces, start_face)
+    radii = (positive("robot_radius", robot_radius), positive("object_radius", object_radius))
+    num = {n: positive(n, v) for n, v in (
+        ("step", step), ("xy_resolution", xy_resolution), ("collision_step", collision_step),
+        ("transit_resolution", transit_resolution), ("push_speed", push_speed),
+        ("travel_speed", travel_speed), ("turn_rate", turn_rate))}
+    ints = {n: int(positive(n, v, True)) for n, v in (
+        ("heading_bins", heading_bins), ("shot_headings", shot_headings),
+        ("shot_candidates", shot_candidates), ("max_expansions", max_expansions))}
+    extra = {n: float(as_float_array(n, v, lower=0.0)) for n, v in (
+        ("clearance", clearance), ("reposition_cost", reposition_cost),
+        ("heuristic_weight", heuristic_weight), ("improve_expansions", improve_expansions))}
+    table = {}
+    for k in fs:
+        off = (float(pushes[k].d_ro), float(pushes[k].y_o))
+        scene = make_scene(obstacles, workspace, radii, off)
+        table[k] = _Face(k, off, ks[k], scene, move_grid(num["step"], num["xy_resolution"],
+                         ints["heading_bins"], ks[k], num["collision_step"]),
+                         _shot_goal(g, k, ks[k], ints["shot_headings"],
+                                    ints["shot_candidates"], num["collision_step"], scene))
+    tr = _Transit(sum(radii) + extra["clearance"], radii[0], table[f0].scene.obstacles,
+                  table[f0].scene.box, num["collision_step"], num["transit_resolution"])
+    prob = _Problem(table, tr, num["xy_resolution"], ints["heading_bins"],
+                    extra["reposition_cost"], extra["heuristic_weight"], g[:2])
+    if not table[f0].scene.free(s[None]):
+        status, steps, cost, n = "start_in_collision", (), np.inf, 0
+    elif not any(f.goal.headings.size for f in table.values()):
+        status, steps, cost, n = "goal_in_collision", (), np.inf, 0
+    else:
+        status, steps, cost, n = _search(s, f0, prob, (ints["max_expansions"],
+                                                       int(extra["improve_expansions"])))
+    est = (sum(p.length for p in steps if isinstance(p, PushPhase)) / num["push_speed"]
+           + sum(r.duration(num["travel_speed"], num["turn_rate"]) for p in steps
+                 if isinstance(r := p, Repositioning))) if steps else np.inf
+    return PushPlan(status, steps, tuple(float(v) for v in g), float(cost), float(est), n,
+                    time.perf_counter() - t0)
+
+
+def repositioning_path(
+    box: ArrayLike, from_face: int, to_face: int,
+    push: PushConfiguration | Sequence[PushConfiguration], *, workspace: ArrayLike,
+    obstacles: Sequence[EllipticalObstacle] = (), robot_radius: float = 0.59,
+    object_radius: float = 0.29, clearance: float = 0.05, step: float = 0.05,
+    transit_resolution: float = 0.1,
+) -> Repositioning | None:
+    """The robot's way from contact on one face of a still box to contact on another.
+
+    Back off, round the box on the standoff circle or, when both ways are blocked, a
+    grid route; approach (module docs).
+
+    Parameters
+    ----------
+    box : array_like, shape (3,)
+        The box frame's pose in W.
+    from_face, to_face : int
+        Faces, 0 to 3.
+    push : PushConfiguration or sequence of four
+        As in :func:`plan_repositioning_push` (only each face's ``d_ro``, ``y_o`` matter).
+    workspace, obstacles, robot_radius, object_radius, clearance, transit_resolution
+        As in :func:`plan_repositioning_push`.
+    step : float, optional
+        Largest distance between the poses, metres (default 0.05).
+
+    Returns
+    -------
+    Repositioning or None
+        None when the robot cannot get there at this resolution (or cannot stand at
+        either end).
+
+    Examples
+    --------
+    >>> from motioncone.planning.run import PAPER_PUSH
+    >>> r = repositioning_path((0, 0, 0), 0, 2, PAPER_PUSH, workspace=(-3, 3, -3, 3))
+    >>> round(r.length, 3), round(float(r.poses[-1, 2] % (2 * np.pi)), 6)
+    (3.461, 3.141593)
+    """
+    b = as_float_array("box", box, meaning="box pose (x, y, theta)")
+    if b.shape != (3,):
+        raise ValueError(f"box must have shape (3,), got shape {b.shape}")
+    _faces((from_face, to_face), from_face)
+    pushes = _pushes(push)
+    radii = (positive("robot_radius", robot_radius), positive("object_radius", object_radius))
+    scene = make_scene(obstacles, workspace, radii, (0.0, 0.0))
+    tr = _Transit(sum(radii) + float(as_float_array("clearance", clearance, lower=0.0)),
+                  radii[0], scene.obstacles, scene.box, positive("step", step),
+                  positive("transit_resolution", transit_resolution))
+    ends = [robot_from_box(b, f, (float(pushes[f].d_ro), float(pushes[f].y_o)))
+            for f in (from_face, to_face)]
+    if not all(discs_free(e[None], tr.radius, tr.obstacles, tr.workspace) for e in ends):
+        return None
+    poses = _transit(b, ends[0], ends[1], tr)
+    return None if poses is None else Repositioning(int(from_face), int(to_face), poses, b)
