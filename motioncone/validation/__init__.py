@@ -1,0 +1,52 @@
+"""Independent validation of motioncone against the MuJoCo physics engine (extra ``mujoco``).
+
+A push described by a :class:`~motioncone.PushConfiguration` -- the same description
+:func:`~motioncone.compute_curvature_bounds` takes -- is built as a MuJoCo scene
+(:mod:`~motioncone.validation.scene`): a kinematically driven robot with a flat bumper,
+a box on a grid of support points with explicit Coulomb floor friction. The robot
+drives arcs (:mod:`~motioncone.validation.run`); the sweep
+(:mod:`~motioncone.validation.sweep`) bisects the curvature where the box starts to
+slide and compares it and the slides beyond it with the predictions and with
+:mod:`motioncone.sim`; :mod:`~motioncone.validation.report` writes the table and the
+figure, :mod:`~motioncone.validation.command` is ``motioncone validate``.
+
+``import motioncone.validation`` works without MuJoCo; building a scene raises an
+:class:`ImportError` that names the extra (``pip install "motioncone[mujoco]"``).
+The results are in ``docs/validation.md``.
+"""
+
+from __future__ import annotations
+
+from motioncone.validation._engine import INSTALL_HINT, load_mujoco
+from motioncone.validation.run import ArcResult, run_arc, sim_slide
+from motioncone.validation.scene import EngineSettings, Scene, build_scene, support_grid
+from motioncone.validation.sweep import (
+    Case,
+    CaseResult,
+    Threshold,
+    full_cases,
+    predictions,
+    quick_cases,
+    run_case,
+    sweep,
+)
+
+__all__ = [
+    "INSTALL_HINT",
+    "ArcResult",
+    "Case",
+    "CaseResult",
+    "EngineSettings",
+    "Scene",
+    "Threshold",
+    "build_scene",
+    "full_cases",
+    "load_mujoco",
+    "predictions",
+    "quick_cases",
+    "run_arc",
+    "run_case",
+    "sim_slide",
+    "support_grid",
+    "sweep",
+]

@@ -1,0 +1,320 @@
+"""One push along an arc in MuJoCo: the box's slide along the bumper and its yaw.
+
+:func:`run_arc` drives the robot of a :class:`~motioncone.validation.scene.Scene`
+along the exact arc of curvature ``k`` at ``speed``: every step its joint positions
+and velocities are overwritten with the arc's, the floor friction of every support
+point is applied as an explicit kinetic Coulomb force ``-mu_g n w_i N_i v_i / |v_i|``
+(``N_i`` the engine's normal force of that support from the previous step, ``w_i`` its
+share of the load, ``n`` the number of supports: for a uniform load ``n w_i = 1``),
+and the pose of O relative to the robot is recorded. The box starts flush on the
+bumper with the velocity it would have if stuck, after the box has settled on the
+floor (:data:`SETTLE_TIME`, robot and box at rest).
+
+The slide is measured from :data:`REFERENCE_TIME` after the start (the soft bumper
+contact takes a few of its time constants to take the push's load: that compression is
+no slide), in the robot frame, as :attr:`motioncone.sim.PushTrajectory.slid_distance`
+measures it: :func:`sim_slide` applies the same window to :mod:`motioncone.sim`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from motioncone.push import PushConfiguration
+from motioncone.sim import simulate_push
+
+from ._engine import load_mujoco
+from .scene import SUPPORT_RADIUS, EngineSettings, Scene, build_scene
+
+__all__ = ["REFERENCE_TIME", "SETTLE_TIME", "ArcResult", "arc_pose", "run_arc", "sim_slide"]
+
+#: Seconds the box settles on the floor (robot and box at rest) before the push.
+SETTLE_TIME = 0.2
+#: Seconds into the push from which the slide is measured (bumper compression first).
+REFERENCE_TIME = 0.1
+
+FloatArray = np.ndarray
+
+
+@dataclass(frozen=True)
+class ArcResult:
+    """What one engine run measured.
+
+    Parameters
+    ----------
+    t : numpy.ndarray, shape (T,)
+        Recorded times, seconds from the start of the push.
+    object_R : numpy.ndarray, shape (T, 3)
+        Pose of O (the centre of friction) relative to the robot: ``(x, y)`` in R
+        and the relative yaw, radians.
+    slid_distance : float
+        ``|object_R[-1, :2] - object_R(REFERENCE_TIME)[:2]|``, metres.
+    slide : float
+        The part of it along the bumper (y in R, signed), metres.
+    yaw : float
+        Relative yaw at the end minus at the reference time, radians.
+    stopped : bool
+        Whether the run stopped early because the slide passed ``stop_slide``.
+    """
+
+    t: FloatArray
+    object_R: FloatArray
+    slid_distance: float
+    slide: float
+    yaw: float
+    stopped: bool
+
+
+def arc_pose(k: float, speed: float, t: FloatArray | float) -> tuple[Any, Any, Any, Any, Any]:
+    """Pose and velocity of the robot after ``t`` seconds on an arc from the origin.
+
+    Parameters
+    ----------
+    k : float
+        Curvature, 1/m.
+    speed : float
+        Forward speed, m/s.
+    t : float or numpy.ndarray
+        Time(s), seconds.
+
+    Returns
+    -------
+    x, y, theta, vx, vy
+        World pose and world velocity of R's origin (the yaw rate is ``k speed``).
+
+    Examples
+    --------
+    >>> x, y, th, vx, vy = arc_pose(1.0, 1.0, np.pi / 2)
+    >>> [round(float(a), 12) for a in (x, y, th, vx, vy)]
+    [1.0, 1.0, 1.570796326795, 0.0, 1.0]
+    """
+    s = speed * np.asarray(t, dtype=float)
+    th = k * s
+    x = s * np.sinc(th / np.pi)
+    y = s * 0.5 * th * np.sinc(th / (2.0 * np.pi)) ** 2
+    return x, y, th, speed * np.cos(th), speed * np.sin(th)
+
+
+class _Box:
+    """Index bookkeeping of the box in a model: joints, support geoms."""
+
+    def __init__(self, scene: Scene, mujoco: Any) -> None:
+        m = scene.model
+        self.body = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "box")
+        self.first_sphere = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "s0")
+        self.n = len(scene.weights)
+        self.floor = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "floor")
+        self.load = scene.settings.mu_g * self.n * scene.weights  # mu_g n w_i
+        self.planar = scene.settings.planar
+        self.q0, self.v0 = 3, 3  # the robot's three joints come first
+        self.eps2 = scene.settings.regularisation ** 2
+
+    def normal_forces(self, data: Any) -> FloatArray:
+        """The engine's normal force on every support sphere (previous solve)."""
+        out = np.zeros(self.n)
+        ncon = data.ncon
+        if ncon == 0:
+            return out
+        con = data.contact
+        geom = con.geom[:ncon]
+        mask = (geom[:, 0] == self.floor) | (geom[:, 1] == self.floor)
+        sphere = np.where(geom[:, 0] == self.floor, geom[:, 1], geom[:, 0])[mask]
+        addr = con.efc_address[:ncon][mask]
+        np.add.at(out, sphere - self.first_sphere, data.efc_force[addr])
+        return out
+
+    def apply_floor_friction(self, data: Any) -> None:
+        """Set the explicit Coulomb force of the floor on the box (xfrc_applied)."""
+        b = self.body
+        pos = data.xpos[b]
+        p = data.geom_xpos[self.first_sphere:self.first_sphere + self.n].copy()
+        p[:, 2] -= SUPPORT_RADIUS  # where the sphere touches the floor
+        qv = data.qvel
+        if self.planar:
+            lin = np.array([qv[self.v0], qv[self.v0 + 1], qv[self.v0 + 2]])
+            ang = np.array([0.0, 0.0, qv[self.v0 + 3]])
+        else:
+            lin = qv[self.v0:self.v0 + 3].copy()
+            ang = data.xmat[b].reshape(3, 3) @ qv[self.v0 + 3:self.v0 + 6]
+        vel = lin + np.cross(ang, p - pos)
+        vel[:, 2] = 0.0
+        scale = self.load * self.normal_forces(data) / np.sqrt(
+            np.einsum("ij,ij->i", vel, vel) + self.eps2)
+        f = -scale[:, None] * vel
+        com = data.xipos[b]
+        data.xfrc_applied[b, :3] = f.sum(axis=0)
+        data.xfrc_applied[b, 3:] = np.cross(p - com, f).sum(axis=0)
+
+    def pose_O_W(self, data: Any, centre: FloatArray) -> tuple[float, float, float]:
+        """World pose of O: the centre of friction on the floor, and the box's yaw."""
+        rot = data.xmat[self.body].reshape(3, 3)
+        o = data.xpos[self.body] + rot @ np.array([centre[0], centre[1], 0.0])
+        return float(o[0]), float(o[1]), float(np.arctan2(rot[1, 0], rot[0, 0]))
+
+
+def _set_robot(data: Any, k: float, speed: float, t: float) -> tuple[float, float, float]:
+    x, y, th, vx, vy = arc_pose(k, speed, t)
+    data.qpos[:3] = (x, y, th)
+    data.qvel[:3] = (vx, vy, k * speed)
+    return float(x), float(y), float(th)
+
+
+def _start(scene: Scene, k: float, speed: float, mujoco: Any) -> tuple[Any, _Box]:
+    """A settled box on the floor, flush on the bumper, moving as if stuck."""
+    data = mujoco.MjData(scene.model)
+    box = _Box(scene, mujoco)
+    for _ in range(int(round(SETTLE_TIME / scene.settings.timestep))):
+        data.qpos[:3] = 0.0
+        data.qvel[:] = 0.0
+        mujoco.mj_step(scene.model, data)
+    # a rigid motion with the robot: (v - omega y, omega x) at the box body's origin
+    omega = k * speed
+    bx, by = (float(c) for c in data.xpos[box.body][:2])
+    lin = (speed - omega * by, omega * bx)
+    data.qvel[:] = 0.0
+    if scene.settings.planar:
+        data.qvel[3:5] = lin
+        data.qvel[6] = omega
+    else:
+        data.qvel[3:5] = lin
+        data.qvel[8] = omega  # the free joint's angular velocity is in the body frame
+    _set_robot(data, k, speed, 0.0)
+    mujoco.mj_forward(scene.model, data)
+    return data, box
+
+
+def _relative(robot: tuple[float, float, float], obj: tuple[float, float, float]) -> FloatArray:
+    c, s = np.cos(robot[2]), np.sin(robot[2])
+    dx, dy = obj[0] - robot[0], obj[1] - robot[1]
+    yaw = (obj[2] - robot[2] + np.pi) % (2.0 * np.pi) - np.pi
+    return np.array([c * dx + s * dy, -s * dx + c * dy, yaw])
+
+
+def _check_run(k: Any, speed: Any, duration: Any, stop_slide: Any) -> None:
+    for name, value, positive in (("k", k, False), ("speed", speed, True),
+                                  ("duration", duration, True)):
+        if not isinstance(value, (int, float, np.floating)) or not np.isfinite(value) or (
+                positive and value <= 0):
+            meaning = "a positive finite number" if positive else "a finite number"
+            raise ValueError(f"{name} must be {meaning}, got {value!r}")
+    if duration <= REFERENCE_TIME:
+        raise ValueError(f"duration must exceed REFERENCE_TIME = {REFERENCE_TIME} s, got "
+                         f"{duration!r}")
+    if stop_slide is not None and not (np.isfinite(stop_slide) and stop_slide > 0):
+        raise ValueError(f"stop_slide must be None or a positive number of metres, got "
+                         f"{stop_slide!r}")
+
+
+def run_arc(
+    push: PushConfiguration | Scene, k: float, *, speed: float = 0.05, duration: float = 4.0,
+    stop_slide: float | None = None, settings: EngineSettings | None = None,
+    record_every: int = 10,
+) -> ArcResult:
+    """Push along an arc of curvature ``k`` in MuJoCo and measure the box's slide.
+
+    Parameters
+    ----------
+    push : PushConfiguration or Scene
+        The push (one configuration), or a scene already built from one.
+    k : float
+        Curvature of the robot's arc, 1/m.
+    speed : float, optional
+        Forward speed, m/s (default 0.05: quasi-static; at 0.1 m/s the box's
+        inertia shows in the slides).
+    duration : float, optional
+        Seconds of the push (default 4).
+    stop_slide : float, optional
+        Stop as soon as the slide passes this many metres (a threshold search only
+        needs to know that it slid).
+    settings : EngineSettings, optional
+        Only with a push (a scene has its own).
+    record_every : int, optional
+        Record the pose every this many steps (default 10).
+
+    Returns
+    -------
+    ArcResult
+        The recorded relative poses and the slide.
+
+    Raises
+    ------
+    ValueError
+        For a non-finite ``k``, a non-positive ``speed`` or ``duration`` (or one
+        shorter than :data:`REFERENCE_TIME`), a bad ``stop_slide``, or a bad push.
+
+    Examples
+    --------
+    >>> from motioncone import PushConfiguration
+    >>> push = PushConfiguration(0.2, 0.66, depth=0.16, width=0.2)
+    >>> r = run_arc(push, 0.0, duration=0.5)  # doctest: +SKIP
+    >>> r.slid_distance < 1e-4  # doctest: +SKIP
+    True
+    """
+    _check_run(k, speed, duration, stop_slide)
+    scene = push if isinstance(push, Scene) else build_scene(push, settings)
+    mujoco = load_mujoco()
+    data, box = _start(scene, float(k), float(speed), mujoco)
+    dt = scene.settings.timestep
+    n_steps = int(round(duration / dt))
+    n_ref = int(round(REFERENCE_TIME / dt))
+    times, poses, ref, stopped = [], [], None, False
+    for i in range(n_steps + 1):
+        robot = _set_robot(data, float(k), float(speed), i * dt)
+        if i % record_every == 0 or i == n_ref or i == n_steps:
+            times.append(i * dt)
+            poses.append(_relative(robot, box.pose_O_W(data, scene.centre)))
+            if i == n_ref:
+                ref = poses[-1]
+            if stop_slide is not None and ref is not None and np.hypot(
+                    *(poses[-1][:2] - ref[:2])) > stop_slide:
+                stopped = True
+                break
+        if i == n_steps:
+            break
+        box.apply_floor_friction(data)
+        mujoco.mj_step(scene.model, data)
+    obj = np.array(poses)
+    ref = obj[-1] if ref is None else ref
+    d = obj[-1] - ref
+    return ArcResult(np.array(times), obj, float(np.hypot(d[0], d[1])), float(d[1]),
+                     float(d[2]), stopped)
+
+
+def sim_slide(push: PushConfiguration, k: Any, *, speed: float = 0.05,
+              duration: float = 4.0, dt: float = 0.01) -> tuple[FloatArray, FloatArray]:
+    """The slide :mod:`motioncone.sim` predicts, over the same window as :func:`run_arc`.
+
+    Parameters
+    ----------
+    push : PushConfiguration
+        The push (its limit surface is the simulator's).
+    k : array_like
+        Curvature(s), 1/m.
+    speed, duration : float, optional
+        As in :func:`run_arc`.
+    dt : float, optional
+        The simulator's step (default 0.01 s; :data:`REFERENCE_TIME` must be a
+        multiple of it).
+
+    Returns
+    -------
+    slid_distance, yaw : numpy.ndarray
+        Broadcast over ``k``: the displacement of O in R from :data:`REFERENCE_TIME`
+        to ``duration``, metres, and the relative yaw over the same window.
+
+    Examples
+    --------
+    >>> from motioncone import PushConfiguration
+    >>> push = PushConfiguration(np.tan(np.radians(12)), 0.66, depth=0.32, width=0.48)
+    >>> s, yaw = sim_slide(push, [0.3, 0.4])
+    >>> (s > 1e-3).tolist()
+    [False, True]
+    """
+    k_ = np.asarray(k, dtype=float)
+    tr = simulate_push(push, v=speed, omega=k_ * speed, duration=duration, dt=dt)
+    i_ref = int(round(REFERENCE_TIME / dt))
+    d = tr.object_R[..., -1, :] - tr.object_R[..., i_ref, :]
+    return np.hypot(d[..., 0], d[..., 1]), d[..., 2]
