@@ -12,6 +12,13 @@ used instead, and counted.
 The simulator's robot starts at the origin of its world facing +x; ``start`` places that
 origin in the task's frame (the paper's start is ``(-2, 1, 0)``), so goals, obstacles and
 results are in the task's frame. :func:`push_metrics` reads a trajectory back.
+
+With a reference path (:class:`ReferencePath`: a polyline of object positions, or a path
+object with ``object_poses(step)`` such as :class:`~motioncone.planning.PushPath`), the
+controller tracks it: each step it finds the object's progress along the polyline (the
+nearest point, never going back), hands the MPC the ``N`` points ``reference_speed * dt``
+apart ahead of it (clamped at the end) as the tracking reference, and the polyline's end
+as the goal.
 """
 
 from __future__ import annotations
@@ -28,7 +35,14 @@ from ..sim import PushTrajectory
 from ..sim.modes import MODES
 from .mpc import MPCSolution, StablePushingMPC
 
-__all__ = ["MPCController", "PlanRecord", "push_metrics", "to_task_frame"]
+__all__ = ["MPCController", "PlanRecord", "ReferencePath", "push_metrics", "to_task_frame"]
+
+#: Spacing (metres, along the robot's path) at which a path object is sampled.
+REFERENCE_STEP = 0.01
+#: The default ``reference_speed`` as a fraction of the robot's ``v_max``: on a turn of
+#: curvature ``k`` the object moves ``sqrt((1 - k y_o)^2 + (k d_ro)^2)`` times faster than
+#: the robot (1.02 at the paper's bounds), and the rest is room to catch up.
+REFERENCE_SPEED_FRACTION = 0.8
 
 
 def to_task_frame(start: ArrayLike, pose: ArrayLike) -> FloatArray:
@@ -61,6 +75,91 @@ def to_task_frame(start: ArrayLike, pose: ArrayLike) -> FloatArray:
     return np.stack([x, y, s[..., 2] + p[..., 2]], axis=-1)
 
 
+@dataclass(frozen=True)
+class ReferencePath:
+    """A polyline of object positions to track, with its arc length.
+
+    Parameters
+    ----------
+    points : array_like, shape (M, 2)
+        Object positions in the task frame, M >= 2, in the order to follow; repeated
+        consecutive points are dropped.
+
+    Raises
+    ------
+    ValueError
+        For a shape other than (M, 2), non-finite points, or fewer than two distinct ones.
+
+    Examples
+    --------
+    >>> ref = ReferencePath([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]])
+    >>> ref.length, ref.at([0.5, 1.5, 9.0]).tolist()
+    (2.0, [[0.5, 0.0], [1.0, 0.5], [1.0, 1.0]])
+    >>> ref.progress([0.9, 0.6], since=0.0, window=5.0)
+    1.6
+    """
+
+    points: FloatArray
+    arc: FloatArray = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        pts = as_float_array("reference", self.points, meaning="object positions, metres")
+        if pts.ndim != 2 or pts.shape[1] != 2:
+            raise ValueError(f"reference must have shape (M, 2) (object positions in the "
+                             f"task frame), got shape {pts.shape}")
+        keep = np.r_[True, np.any(np.diff(pts, axis=0) != 0.0, axis=1)]
+        pts = pts[keep]
+        if len(pts) < 2:
+            raise ValueError(f"reference must hold at least two distinct points, got "
+                             f"{len(pts)}")
+        object.__setattr__(self, "points", pts)
+        seg = np.hypot(*np.diff(pts, axis=0).T)
+        object.__setattr__(self, "arc", np.r_[0.0, np.cumsum(seg)])
+
+    @classmethod
+    def from_path(cls, path: Any, step: float = REFERENCE_STEP) -> ReferencePath:
+        """The reference of an array ``(M, 2)`` or of a path with ``object_poses(step)``."""
+        if isinstance(path, ReferencePath):
+            return path
+        if hasattr(path, "object_poses"):
+            return cls(np.asarray(path.object_poses(step), dtype=float)[:, :2])
+        return cls(path)
+
+    @property
+    def length(self) -> float:
+        """Arc length of the polyline, metres."""
+        return float(self.arc[-1])
+
+    @property
+    def end(self) -> FloatArray:
+        """The last point, shape (2,)."""
+        return self.points[-1].copy()
+
+    def at(self, s: ArrayLike) -> FloatArray:
+        """Points ``(..., 2)`` at arc lengths ``s``, clamped to ``[0, length]``."""
+        t = np.clip(np.asarray(s, dtype=float), 0.0, self.length)
+        return np.stack([np.interp(t, self.arc, c) for c in self.points.T], axis=-1)
+
+    def progress(self, point: ArrayLike, since: float, window: float) -> float:
+        """Arc length of the point of the polyline nearest ``point``, not before ``since``.
+
+        Only the stretch ``[since, since + window]`` is searched, so that a path passing
+        near itself is not short-cut; the result is never below ``since``.
+        """
+        q = np.asarray(point, dtype=float)
+        lo, hi = since, min(since + window, self.length)
+        i0 = max(int(np.searchsorted(self.arc, lo, side="right")) - 1, 0)
+        i1 = min(int(np.searchsorted(self.arc, hi, side="left")), len(self.arc) - 1)
+        a, b = self.points[i0:i1], self.points[i0 + 1:i1 + 1]
+        seg = self.arc[i0 + 1:i1 + 1] - self.arc[i0:i1]
+        if not len(seg):
+            return float(lo)
+        u = np.clip(np.einsum("ij,ij->i", q - a, b - a) / seg**2, 0.0, 1.0)
+        s = np.clip(self.arc[i0:i1] + u * seg, lo, hi)
+        d = np.hypot(*(self.at(s) - q).T)
+        return float(s[int(np.argmin(d))])
+
+
 @dataclass
 class PlanRecord:
     """What a controller did for one configuration of the batch.
@@ -75,12 +174,15 @@ class PlanRecord:
         ``(t, v, omega)`` sent to the simulator.
     reached : float or None
         Time the object first came within the tolerance of its goal, seconds.
+    progress : list of float
+        With a reference: the object's progress along it at every step, metres.
     """
 
     solve_times: list[float] = field(default_factory=list)
     failures: int = 0
     commands: list[tuple[float, float, float]] = field(default_factory=list)
     reached: float | None = None
+    progress: list[float] = field(default_factory=list)
 
 
 class MPCController:
@@ -90,17 +192,29 @@ class MPCController:
     ----------
     mpc : StablePushingMPC
         The planner (its bounds are the ones commands are projected into).
-    goals : array_like, shape (B, 2) or (2,)
-        The object's goal per configuration, in the task frame.
+    goals : array_like, shape (B, 2) or (2,), or None
+        The object's goal per configuration, in the task frame; None (only with a
+        ``reference``): the end of each reference.
     start : array_like, shape (B, 3) or (3,), optional
         Where the simulator's robot starts, in the task frame (default the origin).
     period : float, optional
         Control period, seconds: the simulator's ``dt`` (default 0.05, 20 Hz).
     tolerance : float, optional
         The object within this distance of its goal is delivered: the robot stops
-        (default 0.1 m).
+        (default 0.1 m). With a reference, the object must also have progressed to
+        within ``2 * tolerance`` of the reference's end.
     project : bool, optional
         Project commands into the bounds (default: when the MPC holds them).
+    reference : optional
+        Object paths to track, in the task frame: for B = 1 one polyline (array
+        ``(M, 2)``), a :class:`ReferencePath` or a path with ``object_poses(step)``
+        (:class:`~motioncone.planning.PushPath`, sampled every ``REFERENCE_STEP`` m);
+        for a batch a sequence of B of them (None entries: no tracking). One path with
+        B > 1 is tracked by every configuration. Default None: no tracking.
+    reference_speed : float, optional
+        Speed of the reference points ahead of the object's progress, m/s, > 0: the
+        stage ``k`` point is ``k * reference_speed * dt`` ahead along the polyline
+        (default ``REFERENCE_SPEED_FRACTION * v_max``, 0.4 m/s).
 
     Examples
     --------
@@ -111,29 +225,37 @@ class MPCController:
     ...                    controller=ctrl)  # doctest: +SKIP
     >>> len(ctrl.records[0].solve_times)  # doctest: +SKIP
     10
+    >>> line = MPCController(StablePushingMPC(push), None,
+    ...                      reference=[[0.66, 0.0], [3.0, 0.2]])  # doctest: +SKIP
     """
 
-    def __init__(self, mpc: StablePushingMPC, goals: ArrayLike, *, start: ArrayLike = (0, 0, 0),
-                 period: float = 0.05, tolerance: float = 0.1,
-                 project: bool | None = None) -> None:
+    def __init__(self, mpc: StablePushingMPC, goals: ArrayLike | None, *,
+                 start: ArrayLike = (0, 0, 0), period: float = 0.05,
+                 tolerance: float = 0.1, project: bool | None = None,
+                 reference: Any = None, reference_speed: float | None = None) -> None:
         if not isinstance(mpc, StablePushingMPC):
             raise ValueError(f"mpc must be a StablePushingMPC, got {type(mpc).__name__}")
-        g = as_float_array("goals", goals, meaning="object goals, metres")
-        if g.shape[-1:] != (2,):
-            raise ValueError(f"goals must have shape (B, 2) or (2,), got shape {g.shape}")
-        self.goals = g.reshape(-1, 2)
+        refs = _references(reference, None if goals is None else
+                           len(np.reshape(np.asarray(goals, dtype=float), (-1, 2))))
+        self.references = refs
+        self.goals = _goals(goals, refs)
         s = as_float_array("start", start, meaning="(x, y, theta) of the start")
         if s.shape[-1:] != (3,):
             raise ValueError(f"start must have shape (B, 3) or (3,), got shape {s.shape}")
         self.start = np.broadcast_to(s.reshape(-1, 3), (len(self.goals), 3)).copy()
         self.period = float(as_float_array("period", period, lower=0.0, strict=True))
         self.tolerance = float(as_float_array("tolerance", tolerance, lower=0.0))
+        speed = (REFERENCE_SPEED_FRACTION * mpc.limits.v_max if reference_speed is None
+                 else reference_speed)
+        self.reference_speed = float(as_float_array("reference_speed", speed, lower=0.0,
+                                                    strict=True, meaning="m/s"))
         self.mpc = mpc
         self.project = mpc.sticking if project is None else bool(project)
         n = len(self.goals)
         self.records = [PlanRecord() for _ in range(n)]
         self._plans: list[MPCSolution | None] = [None] * n
         self._velocity = np.zeros((n, 2))
+        self._progress = np.zeros(n)
 
     def __call__(self, t: float, robot_W: FloatArray,
                  object_W: FloatArray) -> tuple[FloatArray, FloatArray]:
@@ -145,20 +267,36 @@ class MPCController:
         obj = to_task_frame(self.start, object_W)
         for i in range(len(self.goals)):
             rec = self.records[i]
-            if rec.reached is None and np.hypot(*(obj[i, :2] - self.goals[i])) < self.tolerance:
+            ref, path = self._track(i, obj[i, :2]), self.references[i]
+            if (rec.reached is None and np.hypot(*(obj[i, :2] - self.goals[i])) < self.tolerance
+                    and (path is None or self._progress[i] >= path.length
+                         - 2 * self.tolerance)):
                 rec.reached = t
             if rec.reached is not None:
                 self._velocity[i] = 0.0
             else:
-                self._velocity[i] = self._command(i, robot[i])
+                self._velocity[i] = self._command(i, robot[i], ref)
             rec.commands.append((t, *self._velocity[i]))
         return self._velocity[:, 0].copy(), self._velocity[:, 1].copy()
 
-    def _command(self, i: int, pose: FloatArray) -> FloatArray:
+    def _track(self, i: int, obj: FloatArray) -> FloatArray | None:
+        """The stage 1..N reference of configuration ``i`` ahead of its progress (or None)."""
+        path = self.references[i]
+        if path is None:
+            return None
+        prob = self.mpc.problem
+        reach = self.mpc.limits.v_max * prob.horizon * prob.dt  # the horizon's reach
+        s = path.progress(obj, since=float(self._progress[i]), window=reach)
+        self._progress[i] = s
+        self.records[i].progress.append(s)
+        ahead = s + self.reference_speed * prob.dt * np.arange(1, prob.horizon + 1)
+        return path.at(ahead)
+
+    def _command(self, i: int, pose: FloatArray, ref: FloatArray | None = None) -> FloatArray:
         """One configuration's command: solve, fall back on failure, ramp, project."""
         prev = self._plans[i]
         warm = None if prev is None else prev.shifted(self.period, self.mpc.problem.dt)
-        fresh = self.mpc.solve(np.r_[pose, self._velocity[i]], self.goals[i], warm)
+        fresh = self.mpc.solve(np.r_[pose, self._velocity[i]], self.goals[i], warm, ref)
         rec = self.records[i]
         rec.solve_times.append(fresh.solve_time)
         sol: MPCSolution | None = fresh
@@ -179,6 +317,41 @@ class MPCController:
             v_p, w_p = self.mpc.bounds.project(v, w)
             v, w = float(v_p), float(w_p)
         return np.array([v, w])
+
+
+def _references(reference: Any, batch: int | None) -> list[ReferencePath | None]:
+    """One :class:`ReferencePath` (or None) per configuration."""
+    if reference is None:
+        return [None] * (batch or 0)
+    single = isinstance(reference, ReferencePath) or hasattr(reference, "object_poses")
+    if not single and not isinstance(reference, list | tuple):
+        single = True  # an array: one polyline
+    elif not single:
+        try:
+            arr = np.asarray(reference, dtype=float)
+            single = arr.ndim == 2 and arr.shape[1] == 2
+        except (TypeError, ValueError):  # ragged: one entry per configuration
+            single = False
+    if single:
+        return [ReferencePath.from_path(reference)] * (batch or 1)
+    refs = [None if r is None else ReferencePath.from_path(r) for r in reference]
+    if batch is not None and len(refs) != batch:
+        raise ValueError(f"reference must hold one path per configuration ({batch}), got "
+                         f"{len(refs)}")
+    return refs
+
+
+def _goals(goals: ArrayLike | None, refs: list[ReferencePath | None]) -> FloatArray:
+    """The goals ``(B, 2)``: as given, or the ends of the references."""
+    if goals is None:
+        if not refs or any(r is None for r in refs):
+            raise ValueError("goals must be given (shape (B, 2) or (2,)) unless every "
+                             "configuration has a reference, got goals=None")
+        return np.array([r.end for r in refs if r is not None])
+    g = as_float_array("goals", goals, meaning="object goals, metres")
+    if g.shape[-1:] != (2,):
+        raise ValueError(f"goals must have shape (B, 2) or (2,), got shape {g.shape}")
+    return g.reshape(-1, 2)
 
 
 def push_metrics(traj: PushTrajectory, goals: ArrayLike, *, start: ArrayLike = (0, 0, 0),
