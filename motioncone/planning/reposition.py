@@ -72,6 +72,7 @@ from .search import (
     ShotGoal,
     analytic_shot,
     discs_free,
+    free_shortest,
     join_path,
     make_scene,
     move_grid,
@@ -599,15 +600,28 @@ def _try_shot(nodes: list[_Node], i: int, g: float, prob: _Problem, steps: Any,
     return steps, cost
 
 
+def _exact_first(start: FloatArray, face: int, prob: _Problem) -> tuple[Any, float]:
+    """The exact shortest forward push on the start face when it is free, as a plan."""
+    f = prob.faces[face]
+    goal = f.goal.goal
+    if goal.shape == (3,):
+        goal = np.array([goal[0], goal[1], goal[2] + face * QUARTER])
+    path = free_shortest(start, goal, f.k_range, f.scene, f.goal.collision_step)
+    if path is None:
+        return (), np.inf
+    return (PushPhase(face, path, f.k_range),), path.length
+
+
 def _search(start: FloatArray, start_face: int, prob: _Problem,
             limits: tuple[int, int]) -> tuple[str, tuple[Any, ...], float, int]:
     """The hybrid A* over box poses and faces: status, steps, cost and expansions."""
     max_expansions, improve = limits
     nodes: list[_Node] = [(start, start_face, -1, None)]
+    steps, cost = _exact_first(start, start_face, prob)
     best = {prob.cell(start, start_face): 0.0}
     closed: set[tuple[int, int, int, int]] = set()
     heap = [(prob.heuristic(start, start_face), 0.0, 0)]
-    expansions, found_at, steps, cost = 0, -1, (), np.inf
+    expansions, found_at = 0, (0 if steps else -1)
     shot: set[int] = set()
     while heap:
         f_val, g, i = heapq.heappop(heap)

@@ -1,0 +1,297 @@
+"""Push plans with repositionings and their execution in the simulator (issue #16, item 3)."""
+
+import numpy as np
+import pytest
+
+from motioncone import compute_curvature_bounds
+from motioncone.planning import EllipticalObstacle
+from motioncone.planning.execute import execute_plan, path_tracking_controller
+from motioncone.planning.paths import PathSegment, PushPath, shortest_push_path
+from motioncone.planning.reposition import (
+    PushPhase,
+    PushPlan,
+    Repositioning,
+    face_pushes,
+    plan_repositioning_push,
+    repositioning_path,
+    robot_from_box,
+)
+from motioncone.planning.run import PAPER_PUSH
+from motioncone.planning.search import plan_push_path
+from motioncone.sim import SimState
+
+START = (-2.0, 1.0, 0.0)
+SQUARE = (-3.0, 3.0, -3.0, 3.0)  # the goals' and start's 4 m square plus 1 m
+OBSTACLE = EllipticalObstacle(0.2, 1.1, 0.3, 0.2)
+R_ROBOT, R_BOX = 0.59, 0.29
+BOUNDS = compute_curvature_bounds(PAPER_PUSH)
+
+
+def plan(goal, **kw):
+    kw.setdefault("workspace", SQUARE)
+    return plan_repositioning_push(START, goal, PAPER_PUSH, **kw)
+
+
+# --- independent geometric checks ------------------------------------------------------
+
+def footprint_points(pose, n=25):
+    """Points filling the Husky's footprint: 0.99 m behind the bumper line (x = 0.5)."""
+    u, v = np.meshgrid(np.linspace(0.5 - 0.99, 0.5, n), np.linspace(-0.335, 0.335, n))
+    c, s = np.cos(pose[2]), np.sin(pose[2])
+    return np.stack([pose[0] + c * u.ravel() - s * v.ravel(),
+                     pose[1] + s * u.ravel() + c * v.ravel()], -1)
+
+
+def inside_box(points, box, half=(0.16, 0.24)):
+    c, s = np.cos(box[2]), np.sin(box[2])
+    d = points - box[:2]
+    x, y = c * d[:, 0] + s * d[:, 1], -s * d[:, 0] + c * d[:, 1]
+    return (np.abs(x) < half[0] - 1e-9) & (np.abs(y) < half[1] - 1e-9)
+
+
+def disc_hits_ellipse(centres, radius, o, n=72):
+    """Whether a disc boundary point lies inside the ellipse (its implicit equation)."""
+    a = np.linspace(0, 2 * np.pi, n, endpoint=False)
+    pts = centres[:, None, :] + radius * np.stack([np.cos(a), np.sin(a)], -1)[None]
+    dx, dy = pts[..., 0] - o.x, pts[..., 1] - o.y
+    c, s = np.cos(o.theta), np.sin(o.theta)
+    ex, ey = c * dx + s * dy, -s * dx + c * dy
+    inside_centre = ((centres[:, 0] - o.x) / o.a) ** 2 + ((centres[:, 1] - o.y) / o.b) ** 2 < 1
+    return bool(((ex / o.a) ** 2 + (ey / o.b) ** 2 < 1).any() or inside_centre.any())
+
+
+def assert_repositioning_is_clear(rep, obstacles, workspace):
+    poses = rep.poses
+    box = rep.box
+    dist = np.hypot(*(poses[:, :2] - box[:2]).T)
+    # away from the box the robot's disc keeps clear of the box's disc ...
+    far = dist >= R_ROBOT + R_BOX
+    # ... and where it does not (backing off, approaching) it moves straight along its
+    # heading and its footprint never enters the box
+    for i in np.flatnonzero(~far):
+        assert not inside_box(footprint_points(poses[i]), box).any()
+    near = np.flatnonzero(~far)
+    if near.size:
+        assert np.allclose(np.diff(poses[near, 2])[np.diff(near) == 1], 0.0)
+    for i in range(1, len(poses) - 1):
+        assert not inside_box(footprint_points(poses[i]), box).any()
+    for o in obstacles:
+        assert not disc_hits_ellipse(poses[:, :2], R_ROBOT, o)
+    x0, x1, y0, y1 = workspace
+    assert poses[:, 0].min() >= x0 + R_ROBOT - 1e-9 and poses[:, 0].max() <= x1 - R_ROBOT + 1e-9
+    assert poses[:, 1].min() >= y0 + R_ROBOT - 1e-9 and poses[:, 1].max() <= y1 - R_ROBOT + 1e-9
+    # it leaves one face and arrives at the other, flush
+    for end, face in ((poses[0], rep.from_face), (poses[-1], rep.to_face)):
+        flush = SimState.against(face_pushes(PAPER_PUSH)[face], box, face=face).robot_W
+        assert np.allclose(end[:2], flush[:2], atol=1e-9)
+        assert np.isclose(np.remainder(end[2] - flush[2] + np.pi, 2 * np.pi) - np.pi, 0,
+                          atol=1e-9)
+
+
+def assert_pushes_valid(p, obstacles, workspace):
+    for ph in p.phases:
+        assert all(ph.bounds[0] - 1e-12 <= g.curvature <= ph.bounds[1] + 1e-12
+                   for g in ph.path.segments)
+        rob, box = ph.path.sample(0.01), ph.path.object_poses(0.01)
+        for pts, r in ((rob, R_ROBOT), (box, R_BOX)):
+            for o in obstacles:
+                assert not disc_hits_ellipse(pts[:, :2], r - 1e-3, o)
+            assert pts[:, 0].min() >= workspace[0] + r - 1e-9
+            assert pts[:, 1].max() <= workspace[3] + 1e-9 - r
+
+
+# --- faces -------------------------------------------------------------------------------
+
+def test_face_pushes_see_the_box_turned_and_match_the_simulators_placement():
+    pushes = face_pushes(PAPER_PUSH)
+    side = pushes[1]
+    assert (float(side.depth), float(side.width), float(side.d_ro)) == (0.48, 0.32, 0.74)
+    assert pushes[0] is PAPER_PUSH and pushes[2] is PAPER_PUSH and pushes[3] is side
+    # the bumper line is 0.5 m ahead of the wheel axis from every face
+    for p in pushes:
+        assert float(p.d_ro) - 0.5 * float(p.depth) == pytest.approx(0.5)
+    box = np.array([1.0, -0.5, 0.3])
+    for k, p in enumerate(pushes):
+        expected = SimState.against(p, box, face=k).robot_W
+        got = robot_from_box(box, k, (float(p.d_ro), float(p.y_o)))
+        assert np.allclose(got, expected)
+
+
+# --- plans -------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("goal", [(2, 1), (2, 0), (2, -1), (0, 1)])
+def test_forward_reachable_goals_are_one_shortest_push(goal):
+    p = plan(goal)
+    assert p.found and len(p.steps) == 1 and p.phases[0].face == 0
+    best = shortest_push_path(START, goal, BOUNDS, d_ro=0.66)
+    assert p.distance == pytest.approx(best.length, abs=1e-6)
+    assert np.allclose(p.box_poses(0.01)[-1, :2], goal, atol=1e-7)
+
+
+@pytest.mark.parametrize("goal", [(0, 0), (0, -1)])
+def test_a_goal_unreachable_forward_is_reached_with_a_repositioning(goal):
+    forward = plan_push_path(START, goal, BOUNDS, d_ro=0.66, workspace=SQUARE)
+    assert forward.status == "no_path_at_resolution"
+    assert plan(goal, faces=(0,)).status == "no_plan_at_resolution"
+    p = plan(goal)
+    assert p.found and len(p.repositionings) >= 1
+    assert np.allclose(p.box_poses(0.01)[-1, :2], goal, atol=1e-7)
+    assert_pushes_valid(p, (), SQUARE)
+    for rep in p.repositionings:
+        assert_repositioning_is_clear(rep, (), SQUARE)
+    # the cost is the robot's distance plus one reposition_cost (1 m) per repositioning
+    assert p.cost == pytest.approx(p.distance + len(p.repositionings))
+    # the time: pushes at 0.5 m/s, repositionings at 0.5 m/s or 1 rad/s per piece
+    assert p.time == pytest.approx(p.push_distance / 0.5 + sum(
+        r.duration(0.5, 1.0) for r in p.repositionings))
+    # the steps alternate and join: each push starts where the box was left
+    for a, b in zip(p.steps[:-1], p.steps[1:], strict=True):
+        assert isinstance(a, PushPhase) != isinstance(b, PushPhase)
+        if isinstance(a, PushPhase):
+            assert np.allclose(a.box_pose, b.box)
+        else:
+            assert np.allclose(a.poses[-1, :2], b.path.start[:2], atol=1e-9)
+
+
+def test_the_obstacle_case_goes_round_the_obstacle_with_repositionings():
+    p = plan((2, 1), obstacles=[OBSTACLE])
+    assert p.found and len(p.repositionings) >= 1
+    assert_pushes_valid(p, [OBSTACLE], SQUARE)
+    for rep in p.repositionings:
+        assert_repositioning_is_clear(rep, [OBSTACLE], SQUARE)
+
+
+def test_a_higher_repositioning_cost_never_buys_more_repositionings():
+    cheap, dear = plan((0, 0), reposition_cost=0.0), plan((0, 0), reposition_cost=3.0)
+    assert len(dear.repositionings) <= len(cheap.repositionings)
+    assert cheap.cost <= dear.cost
+
+
+def test_no_plan_is_reported_for_an_impossible_case():
+    # a corridor too narrow to turn in or to drive round the box: the goal is behind
+    kw = dict(workspace=(-3, 6, -0.5, 0.5), robot_radius=0.3, object_radius=0.2)
+    push = face_pushes(PAPER_PUSH)
+    p = plan_repositioning_push((0, 0, 0), (-2, 0), push, **kw)
+    assert p.status == "no_plan_at_resolution" and not p.found and p.steps == ()
+    assert p.cost == np.inf and p.expansions > 0
+    assert repositioning_path((0.66, 0, 0), 0, 2, PAPER_PUSH, workspace=kw["workspace"],
+                              robot_radius=0.3, object_radius=0.2) is None
+    p = plan_repositioning_push((0, 0, 0), (-2, 0), push, max_expansions=1,
+                                **dict(kw, workspace=(-3, 6, -3, 3)))
+    assert p.status in ("expansion_limit", "found")
+
+
+def test_collisions_at_the_ends():
+    assert plan((2, 1), obstacles=[EllipticalObstacle(-2, 1, 0.2, 0.2)]).status == \
+        "start_in_collision"
+    assert plan((1, -1), obstacles=[EllipticalObstacle(1, -1, 0.2, 0.2)]).status == \
+        "goal_in_collision"
+
+
+def test_repositioning_to_the_opposite_face_is_a_half_circle():
+    # back off to the standoff circle, half a turn round it, approach: closed form
+    r = repositioning_path((0, 0, 0), 0, 2, PAPER_PUSH, workspace=SQUARE, step=0.01)
+    standoff = R_ROBOT + R_BOX + 0.05
+    exact = 2 * (standoff - 0.66) + np.pi * standoff
+    assert r.length == pytest.approx(exact, rel=1e-4)
+    assert r.length <= exact
+    assert_repositioning_is_clear(r, (), SQUARE)
+    # the turns in place: a quarter turn onto the circle and one off it, and the half turn
+    assert r.rotation == pytest.approx(2 * np.pi, abs=1e-6)
+
+
+def test_a_blocked_way_round_takes_the_other_or_the_grid():
+    # an obstacle on the short way forces the long way round (or a grid detour)
+    box = np.array([0.0, 0.0, 0.0])
+    short = repositioning_path(box, 0, 1, PAPER_PUSH, workspace=SQUARE)
+    obs = [EllipticalObstacle(-0.9, -0.9, 0.2, 0.2)]
+    long = repositioning_path(box, 0, 1, PAPER_PUSH, workspace=SQUARE, obstacles=obs)
+    assert long is not None and long.length > short.length
+    assert_repositioning_is_clear(long, obs, SQUARE)
+    # both ways round blocked near the circle, a way further out exists: the grid finds it
+    obs = [EllipticalObstacle(-0.9, 1.25, 0.15, 0.15), EllipticalObstacle(0.2, -1.25, 0.15, 0.15)]
+    grid = repositioning_path(box, 0, 2, PAPER_PUSH, workspace=SQUARE, obstacles=obs)
+    assert grid is not None and np.hypot(*grid.poses[:, :2].T).max() > 1.2
+    assert_repositioning_is_clear(grid, obs, SQUARE)
+
+
+# --- execution in the simulator --------------------------------------------------------
+
+@pytest.mark.parametrize("goal,obstacles", [((0, 0), ()), ((0, -1), ()),
+                                            ((2, 1), (OBSTACLE,))])
+def test_the_executed_plan_reaches_the_goal_without_sliding(goal, obstacles):
+    p = plan(goal, obstacles=list(obstacles))
+    run = execute_plan(p, PAPER_PUSH, workspace=SQUARE, obstacles=list(obstacles))
+    assert run.success and run.final_distance < 0.02
+    assert run.max_slide < 1e-9 and run.max_violation < 1e-9
+    assert not run.touched and run.in_workspace and run.clear_of_obstacles
+    assert run.distance == pytest.approx(p.distance, abs=0.05)
+    assert [s.kind for s in run.steps] == ["push" if isinstance(s, PushPhase) else
+                                           "reposition" for s in p.steps]
+    # the simulator's box ends each push where the plan said, to the tracking error
+    for s, res in zip(p.steps, run.steps, strict=True):
+        if isinstance(s, PushPhase):
+            assert np.hypot(*(res.box_W[:2] - s.box_pose[:2])) < 0.02
+            ratio = np.abs(res.trajectory.command[0, :, 1]) / np.maximum(
+                res.trajectory.command[0, :, 0], 1e-12)
+            assert ratio.max() <= max(abs(b) for b in s.bounds) + 1e-9
+
+
+def test_a_controller_passed_in_is_used():
+    calls = []
+
+    def factory(phase, push):
+        calls.append((phase.face, float(push.d_ro)))
+        return path_tracking_controller(phase.path, phase.bounds, speed=0.25)
+
+    p = plan((0, -1))
+    run = execute_plan(p, PAPER_PUSH, controller=factory)
+    assert [c[0] for c in calls] == [ph.face for ph in p.phases]
+    assert calls[-1][1] == pytest.approx(0.74)
+    assert run.success
+    fast = execute_plan(p, PAPER_PUSH)
+    push_time = sum(s.time for s in run.steps if s.kind == "push")
+    assert push_time > 1.8 * sum(s.time for s in fast.steps if s.kind == "push")
+
+
+def test_the_tracking_controller_stays_in_its_bounds_off_the_path():
+    path = PushPath((0.0, 0.0, 0.0), (PathSegment("S", 0.0, 2.0),))
+    ctrl = path_tracking_controller(path, (-0.2, 0.3))
+    for y in (-0.5, 0.5):
+        v, w, stop = ctrl(SimState.flush(PAPER_PUSH, robot_W=(0.1, y, 0.0)))
+        assert float(v) == 0.5 and not bool(stop)
+        assert float(w / v) == pytest.approx(0.3 if y < 0 else -0.2)
+
+
+# --- bad input -------------------------------------------------------------------------
+
+def test_bad_input_names_the_parameter():
+    with pytest.raises(ValueError, match="start"):
+        plan_repositioning_push((0, 0), (1, 1), PAPER_PUSH, workspace=SQUARE)
+    with pytest.raises(ValueError, match="goal"):
+        plan_repositioning_push(START, (1, 1, 1, 1), PAPER_PUSH, workspace=SQUARE)
+    with pytest.raises(ValueError, match="push"):
+        plan_repositioning_push(START, (1, 1), [PAPER_PUSH] * 3, workspace=SQUARE)
+    with pytest.raises(ValueError, match="faces"):
+        plan_repositioning_push(START, (1, 1), PAPER_PUSH, workspace=SQUARE, faces=(0, 4))
+    with pytest.raises(ValueError, match="start_face"):
+        plan_repositioning_push(START, (1, 1), PAPER_PUSH, workspace=SQUARE, faces=(1, 2))
+    with pytest.raises(ValueError, match="bounds"):
+        plan_repositioning_push(START, (1, 1), PAPER_PUSH, workspace=SQUARE, bounds=[1])
+    with pytest.raises(ValueError, match="reposition_cost"):
+        plan_repositioning_push(START, (1, 1), PAPER_PUSH, workspace=SQUARE,
+                                reposition_cost=-1)
+    with pytest.raises(ValueError, match="workspace"):
+        plan_repositioning_push(START, (1, 1), PAPER_PUSH, workspace=(1, 0, 0, 1))
+    with pytest.raises(ValueError, match="limit surface"):
+        face_pushes(PAPER_PUSH.__class__(0.2, 0.66, depth=0.32, width=0.48,
+                                         limit_surface="exact"))
+    with pytest.raises(ValueError, match="status"):
+        PushPlan("maybe", (), (0.0, 0.0), 0.0, 0.0, 0, 0.0)
+    with pytest.raises(ValueError, match="plan"):
+        execute_plan(plan((0, 0), workspace=(-3, 6, -0.5, 0.5)), PAPER_PUSH)
+    with pytest.raises(ValueError, match="controller"):
+        execute_plan(plan((2, 1)), PAPER_PUSH, controller=3)
+    with pytest.raises(ValueError, match="box"):
+        repositioning_path((0, 0), 0, 1, PAPER_PUSH, workspace=SQUARE)
+    assert isinstance(Repositioning(0, 1, np.zeros((2, 3)), np.zeros(3)).length, float)
