@@ -1,13 +1,22 @@
 """The paper's experiments (Sec. V) in closed loop against motioncone's simulator.
 
-Run: python examples/paper_experiments.py [--quick]
+Run: python examples/paper_experiments.py [--quick] [--no-body]
 
 The stable-pushing NMPC (N = 20, dt = 0.1 s, weights 1, 0.1, 0.1) pushes the paper's
 0.32 x 0.48 box (theta_mu = 12 deg, d_ro = 0.66, a 0.67 m bumper) from (-2, 1) facing
 +x to each of the six goals at 20 Hz; then the obstacle case, the ablation without the
 sticking constraint and the reactive baseline on the same goals. Every number is
-measured here by the simulator (success: the box within 0.1 m of its goal). ``--quick``
-shortens the runs (for the example test); without it the script takes ~30 s.
+measured here by the simulator (success: the box within 0.1 m of its goal).
+
+The simulator is given the Husky's body (``BODY``): the paper's 0.97 x 0.67 m rectangle
+centred on the robot's centre (the wheel axis, from which d_ro = 0.66 is measured), so
+its front is 0.485 m ahead; the box's face, and so the bumper line, is 0.66 - 0.16 =
+0.50 m ahead, so the body behind the bumper line is 0.985 m long and 0.67 m wide
+(the bumper's width). The box cannot pass through it. The reactive baseline
+repositions around the box (``motioncone.planning.baseline.reactive_push``).
+``--no-body`` runs everything without the body (the earlier measurements).
+
+Without flags the script takes ~15 s; ``--quick`` shortens the NMPC runs.
 Needs the ``plan`` extra (CasADi); without it the script says so and exits.
 """
 
@@ -20,6 +29,7 @@ import time
 import numpy as np
 
 from motioncone import PushConfiguration, compute_curvature_bounds, simulate_push
+from motioncone.sim import RobotBody
 
 try:
     import casadi  # noqa: F401
@@ -28,7 +38,14 @@ except ImportError:
     sys.exit(0)
 
 from motioncone.planning import EllipticalObstacle, StablePushingMPC
-from motioncone.planning.baseline import ReactivePushController
+from motioncone.planning.baseline import (
+    BACK_TIME,
+    CLEARANCE,
+    ORBIT_GAIN,
+    ORBIT_MARGIN,
+    keep_out_radius,
+    reactive_push,
+)
 from motioncone.planning.closed_loop import MPCController, push_metrics, to_task_frame
 
 MU = float(np.tan(np.radians(12.0)))
@@ -37,25 +54,35 @@ START = (-2.0, 1.0, 0.0)
 GOALS = np.array([(2, 1), (2, 0), (2, -1), (0, 1), (0, 0), (0, -1)], dtype=float)
 LABELS = "abcdef"
 PERIOD = 0.05  # 20 Hz
+#: The Husky behind its bumper line (module docstring); None with --no-body.
+HUSKY = RobotBody.rectangle(0.985, 0.67)
+BODY: RobotBody | None = HUSKY
 
 
 def run(controller, goals, duration):
     tr = simulate_push(PUSH, v=np.zeros(len(goals)), duration=duration, dt=PERIOD,
-                       controller=controller)
-    return tr, push_metrics(tr, goals, start=START, bounds=compute_curvature_bounds(PUSH),
-                            records=controller.records)
+                       controller=controller, body=BODY)
+    rows = push_metrics(tr, goals, start=START, bounds=compute_curvature_bounds(PUSH),
+                        records=controller.records)
+    for i, r in enumerate(rows):  # what push_metrics does not give: the body, the contact
+        lost = np.flatnonzero(tr.contact[i] == 0)
+        r["contact_lost"] = float(tr.t[lost[0]]) if lost.size else float("nan")
+        r["blocked"] = int(tr.blocked[i].sum())
+    return tr, rows
 
 
 def table(title, labels, goals, rows, extra=None):
     print(f"\n{title}")
     head = (f"{'goal':>12} {'reached':>7} {'final m':>7} {'time s':>6} {'dist m':>6} "
-            f"{'slide m':>7} {'1st slip':>8} {'|k|/bnd':>7} {'viol':>7} {'fails':>5}")
+            f"{'slide m':>7} {'1st slip':>8} {'lost at':>7} {'|k|/bnd':>7} {'viol':>7} "
+            f"{'fails':>5} {'blocked':>7}")
     print(head + ("" if extra is None else f" {extra[0]:>5}"))
     for i, (lab, g, r) in enumerate(zip(labels, goals, rows, strict=True)):
         line = (f"{lab} ({g[0]:+.0f},{g[1]:+.0f})".rjust(12)
                 + f" {str(r['success']):>7} {r['final_distance']:7.3f} {r['time']:6.1f}"
                 f" {r['distance']:6.2f} {r['max_slide']:7.3f} {r['first_slip']:8.2f}"
-                f" {r['max_k_ratio']:7.3f} {r['max_violation']:7.1e} {r['failures']:5d}")
+                f" {r['contact_lost']:7.2f} {r['max_k_ratio']:7.3f} {r['max_violation']:7.1e}"
+                f" {r['failures']:5d} {r['blocked']:7d}")
         print(line + ("" if extra is None else f" {extra[1][i]:5d}"))
 
 
@@ -112,31 +139,65 @@ def ablation(duration):
 
 
 def reactive(duration):
-    ctrl = ReactivePushController(GOALS, d_ro=0.66, bumper_half_width=0.335, start=START,
-                                  period=PERIOD)
-    _, rows = run(ctrl, GOALS, duration)
-    table("Reactive baseline (PID on the alignment angle, repositioning; 5 hyper-parameters)",
-          LABELS, GOALS, rows, extra=("repos", ctrl.contacts_lost))
+    body = "no body" if BODY is None else (
+        f"body {BODY.length} x {BODY.width} m, keep-out {keep_out_radius(PUSH, BODY):.3f} m")
+    print(f"\nReactive baseline (PID on the alignment angle, repositioning; {body}), "
+          f"{duration:.0f} s")
+    print(f"{'goal':>12} {'reached':>7} {'final m':>7} {'time s':>6} {'dist m':>6} "
+          f"{'slid m':>6} {'repos':>5} {'bumps':>5} {'blocked':>7} faces")
+    rows = []
+    for lab, g in zip(LABELS, GOALS, strict=True):
+        res = reactive_push(PUSH, g, duration=duration, start=START, body=BODY,
+                            period=PERIOD)
+        r = res.metrics()
+        rows.append(r)
+        print(f"{lab} ({g[0]:+.0f},{g[1]:+.0f})".rjust(12)
+              + f" {str(r['success']):>7} {r['final_distance']:7.3f} {r['time']:6.1f}"
+              f" {r['distance']:6.2f} {r['slid']:6.2f} {r['repositions']:5d} {r['bumps']:5d}"
+              f" {r['blocked_steps']:7d} {','.join(map(str, res.faces))}")
     return rows
 
 
+def comparison(nmpc, react, horizon):
+    """The paper's comparison table (Table II), with what was measured here."""
+    def mean(rows, key):
+        hit = [r[key] for r in rows[3:] if r["success"]]
+        return f"{np.mean(hit):.2f}" if hit else "-"
+
+    n = horizon
+    print("\nComparison (the paper's Table II and its text; d, e, f = the paper's three "
+          "hardest goals, means over the reached ones):")
+    print(f"{'':>10} {'reached a-f':>11} {'reached d,e,f':>13} {'dist m d-f':>10} "
+          f"{'time s d-f':>10} {'hyper-par.':>10} {'dec. var./step':>14}")
+    for name, rows, hyper, dv in (
+            ("NMPC", nmpc, "1 (k'=-k'')", f"7 ({7 * n + 5} / NLP)"),
+            ("reactive", react, "5", "0")):
+        print(f"{name:>10} {sum(r['success'] for r in rows):>9}/6 "
+              f"{sum(r['success'] for r in rows[3:]):>11}/3 {mean(rows, 'distance'):>10} "
+              f"{mean(rows, 'time'):>10} {hyper:>10} {dv:>14}")
+    print("  (the paper: NMPC 1 hyper-parameter, 7 decision variables, 6.53 m, 13.2 s; "
+          "reactive 5, -, 8.53 m, 58.4 s, success 100 %, 60 %, 0 %)")
+    print(f"  the reactive baseline's fixed constants (not tuned, not counted): back-off "
+          f"{BACK_TIME} s, clearance {CLEARANCE} m, orbit gain {ORBIT_GAIN} 1/m, orbit "
+          f"margin {ORBIT_MARGIN} m, heading/arrival tolerances")
+
+
 def main():
+    global BODY
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--quick", action="store_true", help="shorter runs, for the tests")
-    quick = p.parse_args().quick
+    p.add_argument("--quick", action="store_true", help="shorter NMPC runs")
+    p.add_argument("--no-body", action="store_true",
+                   help="no robot body in the simulator (the earlier measurements)")
+    args = p.parse_args()
+    quick = args.quick
+    if args.no_body:
+        BODY = None
+    print(f"robot body: {BODY}")
     nmpc = nmpc_goals(12.0 if quick else 30.0)
     obstacle_case(12.0 if quick else 30.0)
     ablation(6.0 if quick else 20.0)
-    react = reactive(20.0 if quick else 90.0)
-    print("\nGoals d, e, f (the paper's three hardest), mean over the reached ones:")
-    for name, rows in (("NMPC", nmpc), ("reactive", react)):
-        hit = [r for r in rows[3:] if r["success"]]
-        if hit:
-            print(f"  {name:>8}: {len(hit)}/3 reached, {np.mean([r['distance'] for r in hit]):.2f}"
-                  f" m, {np.mean([r['time'] for r in hit]):.1f} s")
-        else:
-            print(f"  {name:>8}: 0/3 reached")
-    print("  (the paper: NMPC 6.53 m, 13.2 s; reactive 8.53 m, 58.4 s)")
+    react = reactive(90.0)
+    comparison(nmpc, react, 20)  # StablePushingMPC's default horizon, the paper's
 
 
 if __name__ == "__main__":

@@ -22,6 +22,9 @@ within 0.1 m of the goal), time, the largest slide of the box on the bumper and 
 time it was not stuck are all measured by the simulator on the true push; ``|k|/true``
 is the largest curvature driven while touching, over the true push's bounds.
 
+Every run gives the simulator the Husky's body behind the bumper (0.985 x 0.67 m, as in
+``examples/paper_experiments.py``); the box stays on the bumper, so it never reaches it.
+
 ``--plot FILE`` also runs the six goals and the obstacle case on the nominal push and
 draws the robot's and the box's paths to scale (matplotlib; ~20 s more). Without flags
 the script takes about 15 s; ``--quick`` shortens the runs.
@@ -44,6 +47,7 @@ from motioncone import (
 )
 from motioncone.loads import compute_unknown_load_bounds
 from motioncone.pressure import PressureDistribution
+from motioncone.sim import RobotBody
 
 try:
     import casadi  # noqa: F401
@@ -62,6 +66,7 @@ ALL_GOALS = np.array([(2, 1), (2, 0), (2, -1), (0, 1), (0, 0), (0, -1)], dtype=f
 LABELS = "abcdef"
 REACHED = [0, 1, 2, 3]  # goals a-d: e and f lie inside the minimum turning circle
 PERIOD = 0.05  # 20 Hz
+HUSKY = RobotBody.rectangle(0.985, 0.67)  # the robot behind its bumper line
 
 
 def mu_of(deg):
@@ -106,7 +111,8 @@ def closed_loop(true_push, mpc, goals, duration, offset=0.0):
     ctrl = MPCController(mpc, goals, start=START, period=PERIOD)
     wrapped = CentreController(ctrl, offset) if offset else ctrl
     tr = simulate_push(true_push, v=np.zeros(len(goals)), duration=duration, dt=PERIOD,
-                       controller=wrapped)
+                       controller=wrapped, body=HUSKY)
+    assert not tr.blocked.any(), "the box ran into the robot's body"
     if offset:
         tr = dataclasses.replace(tr, object_W=geometric_centre(tr.object_W, offset))
     rows = push_metrics(tr, goals, start=START, bounds=compute_curvature_bounds(true_push),
