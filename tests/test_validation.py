@@ -1,0 +1,184 @@
+"""motioncone.validation: the MuJoCo harness, its sweep, ``motioncone validate``.
+
+The engine tests are marked ``mujoco`` and skipped (with a message) without the
+extra. Their tolerances are what the full sweep measured (``docs/validation.md``):
+under the same slide criterion (1 mm in 4 s) the engine's bisected threshold and
+motioncone.sim's (exact surface) agree within 1.1 %; both lie 1.5-3.5 % beyond the
+exact bound, the criterion's own offset (a box just past the bound slides slowly);
+slides beyond 1.25 k' agree within 1 %.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import io
+import json
+import sys
+
+import numpy as np
+import pytest
+
+from motioncone import PressureDistribution, PushConfiguration, compute_curvature_bounds
+from motioncone.validation import EngineSettings, support_grid
+from motioncone.validation.command import CASE_KEYS, add_validate_parser, validate_main
+from motioncone.validation.report import unsafe_error
+from motioncone.validation.run import run_arc, sim_slide
+from motioncone.validation.sweep import beyond, bisect_threshold, run_case
+
+PAPER = PushConfiguration(np.tan(np.radians(12)), 0.66, depth=0.32, width=0.48)
+
+#: Engine vs simulator, same criterion (measured <= 1.1 %).
+ENGINE_VS_SIM = 0.015
+#: How far beyond the exact bound the 1 mm / 4 s criterion puts a threshold
+#: (measured 1.5-3.5 % over the sweep).
+CRITERION_OFFSET = (0.0, 0.045)
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="motioncone")
+    add_validate_parser(parser.add_subparsers(dest="command"))
+    return parser
+
+
+@pytest.fixture(scope="module")
+def quick_json():
+    pytest.importorskip("mujoco", reason="the mujoco extra is not installed: "
+                                         'pip install "motioncone[mujoco]"')
+    out = io.StringIO()
+    args = _parser().parse_args(["validate", "--quick", "--json", "--no-progress"])
+    with contextlib.redirect_stdout(out):
+        rc = validate_main(args)
+    assert rc == 0
+    return json.loads(out.getvalue())
+
+
+@pytest.mark.mujoco
+def test_quick_sweep_json_has_the_keys_and_the_three_kinds_of_case(quick_json):
+    cases = quick_json["cases"]
+    assert len(cases) == 3
+    for c in cases:
+        assert set(CASE_KEYS) <= set(c)
+    lengths = [c["contact_length"] for c in cases]
+    assert lengths[0] == pytest.approx(0.48) and lengths[1] < 0.48  # full face, short
+    assert cases[2]["d_ro"] != pytest.approx(0.66)  # off-centre load: O moved
+
+
+@pytest.mark.mujoco
+def test_engine_brackets_hold_the_exact_prediction_and_the_simulator(quick_json):
+    for c in quick_json["cases"]:
+        k_exact = c["predicted_k_max"]
+        # the predicted bound sticks in the engine; the criterion's offset is small
+        lo, hi = (unsafe_error(c[key], k_exact, "k_max") for key in ("stick_k", "slide_k"))
+        assert CRITERION_OFFSET[0] <= lo < hi <= CRITERION_OFFSET[1], (c["name"], lo, hi)
+        mid = 0.5 * (c["stick_k"] + c["slide_k"])
+        sim_mid = 0.5 * (c["sim_stick_k"] + c["sim_slide_k"])
+        assert abs(mid - sim_mid) <= ENGINE_VS_SIM * abs(sim_mid), c["name"]
+
+
+@pytest.mark.mujoco
+def test_slide_beyond_the_bound_matches_the_simulator():
+    pytest.importorskip("mujoco", reason="the mujoco extra is not installed")
+    push = PushConfiguration(PAPER.mu, 0.66, depth=0.32, width=0.48, limit_surface="exact")
+    k = float(beyond(float(compute_curvature_bounds(push).k_max), "k_max", 1.25))
+    engine = run_arc(PAPER, k)
+    sim, sim_yaw = sim_slide(push, k)
+    assert engine.slid_distance == pytest.approx(float(sim), rel=0.05)
+    assert engine.slide < 0  # turning left too sharply, the box slides to the right
+
+
+@pytest.mark.mujoco
+def test_a_straight_push_does_not_slide_a_centred_box():
+    pytest.importorskip("mujoco", reason="the mujoco extra is not installed")
+    r = run_arc(PAPER, 0.0, duration=1.0)
+    assert abs(r.slide) < 1e-9 and abs(r.yaw) < 1e-9  # mirror symmetry
+    assert r.slid_distance < 1e-4  # only the soft bumper's compression settling
+
+
+@pytest.mark.mujoco
+def test_run_case_bisects_k_min_of_a_short_contact():
+    pytest.importorskip("mujoco", reason="the mujoco extra is not installed")
+    case_push = PushConfiguration(PAPER.mu, 0.66, depth=0.32, width=0.48,
+                                  contact=(-0.24, 0.02))
+    from motioncone.validation.sweep import Case
+
+    r = run_case(Case("short", case_push), "k_min", rel_tol=0.04, fractions=())
+    k_exact = r.predicted["exact"]
+    assert r.predicted["ellipsoid"] > k_exact  # contact-limited: the ellipsoid is tighter
+    lo, hi = (unsafe_error(k, k_exact, "k_min") for k in (r.engine.stick_k, r.engine.slide_k))
+    assert CRITERION_OFFSET[0] <= lo < hi <= CRITERION_OFFSET[1] + 0.04  # a 4 % bracket
+
+
+def test_support_grid_keeps_point_supports_and_weights():
+    legs = PressureDistribution.point_supports(
+        [(-0.1, -0.2), (-0.1, 0.2), (0.1, -0.2), (0.1, 0.2)], [1, 1, 3, 3],
+        depth=0.32, width=0.48)
+    pts, w = support_grid(0.32, 0.48, legs)
+    order = np.lexsort((pts[:, 1], pts[:, 0]))
+    np.testing.assert_allclose(pts[order], [[-0.1, -0.2], [-0.1, 0.2], [0.1, -0.2],
+                                            [0.1, 0.2]], atol=1e-15)
+    np.testing.assert_allclose(w[order], [0.125, 0.125, 0.375, 0.375], rtol=1e-14)
+    pts, w = support_grid(0.32, 0.48)  # uniform: a midpoint grid of 2 cm cells
+    assert len(pts) == 16 * 24 and w.sum() == pytest.approx(1.0)
+    assert pts.mean(axis=0) == pytest.approx([0.0, 0.0], abs=1e-12)
+
+
+def test_bisection_brackets_a_known_threshold_on_both_sides():
+    t = bisect_threshold(lambda k: k > 0.5, 0.4, rel_tol=1e-3)
+    assert t.stick_k <= 0.5 < t.slide_k and t.slide_k - t.stick_k <= 0.4e-3 + 1e-12
+    t = bisect_threshold(lambda k: k < -0.1, -0.3, -1.0, rel_tol=1e-3)
+    assert t.slide_k < -0.1 <= t.stick_k
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    (dict(timestep=0.0), "timestep must be a positive finite number, got 0.0"),
+    (dict(mu_g=float("nan")), "mu_g must be"),
+    (dict(push_height=0.5), "push_height must be below the box's height 0.3, got 0.5"),
+])
+def test_bad_settings(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        EngineSettings(**kwargs)
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    (dict(k=float("inf")), "k must be a finite number, got inf"),
+    (dict(k=0.1, speed=-1.0), "speed must be a positive finite number, got -1.0"),
+    (dict(k=0.1, duration=0.05), "duration must exceed REFERENCE_TIME"),
+    (dict(k=0.1, stop_slide=0.0), "stop_slide must be None or a positive"),
+])
+def test_bad_run_arguments(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        run_arc(PAPER, **kwargs)
+
+
+def test_bad_pushes_and_guesses():
+    from motioncone.validation.scene import build_scene
+
+    with pytest.raises(ValueError, match="push must be a PushConfiguration, got dict"):
+        build_scene({"mu": 0.2})
+    with pytest.raises(ValueError, match=r"push must hold one configuration, got shape \(2,\)"):
+        build_scene(PushConfiguration([0.1, 0.2], 0.66, depth=0.32, width=0.48))
+    with pytest.raises(ValueError, match="push must have a footprint"):
+        build_scene(PushConfiguration(0.2, 0.66))
+    with pytest.raises(ValueError, match="k_guess must be a finite non-zero curvature, got 0"):
+        bisect_threshold(lambda k: True, 0.0)
+    with pytest.raises(ValueError, match="direction must be 1 or -1, got 2"):
+        bisect_threshold(lambda k: True, 0.1, 2)
+    with pytest.raises(ValueError, match="side must be 'k_max' or 'k_min', got 'up'"):
+        from motioncone.validation.sweep import Case
+
+        run_case(Case("x", PAPER), "up")
+
+
+def test_without_mujoco_one_import_error_names_the_extra(monkeypatch):
+    import motioncone.validation as validation
+
+    monkeypatch.setitem(sys.modules, "mujoco", None)  # import mujoco -> ImportError
+    with pytest.raises(ImportError, match=r'pip install "motioncone\[mujoco\]"'):
+        validation.build_scene(PAPER)
+    out = io.StringIO()
+    err = io.StringIO()
+    args = _parser().parse_args(["validate", "--quick", "--json", "--no-progress"])
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        assert validate_main(args) == 2
+    assert 'pip install "motioncone[mujoco]"' in err.getvalue() and out.getvalue() == ""
