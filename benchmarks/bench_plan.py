@@ -12,8 +12,10 @@ Every row runs in lockstep with the others (step k of every row, then step k + 1
 the load of the shared machine falls on all rows alike; the load average is printed
 before and after. Columns: ``solve`` is the solver call alone, ``step`` the whole
 ``StablePushingMPC.solve`` (argument packing and unpacking included) plus the shift of
-the warm start. Failures are split into the four goals the local NMPC can reach
-(a-d) and the two it cannot (e, f: inside the box's minimum turning circle). ``dev``
+the warm start, ``cpu`` the same step in this thread's CPU time (what the step costs
+when the process is not descheduled by the other jobs of the machine). Failures are
+split into the four goals the local NMPC can reach (a-d) and the two it cannot (e, f:
+inside the box's minimum turning circle). ``dev``
 is the largest difference of the first planned input (m/s^2, rad/s^2) from a tightly
 converged IPOPT solve (tolerance 1e-10, cold) of the same step, on 1 step in 10, per
 group of goals: what a looser tolerance costs in what is applied.
@@ -52,6 +54,7 @@ def arc(state, v, w, h):
 def rows(jit, quick):
     """(name, kwargs, warm) of every row; the first is the library's default."""
     out = [("fatrop (default: tol 1e-6)", {}, True),
+           ("fatrop, tol 1e-7", dict(tolerance=1e-7), True),
            ("fatrop, tol 1e-8 (fatrop's own)", dict(tolerance=1e-8), True),
            ("fatrop, tol 1e-6, mu_init 1e-3", dict(solver_options=dict(mu_init=1e-3)), True),
            ("fatrop, tol 1e-6, cold start", {}, False),
@@ -63,7 +66,7 @@ def rows(jit, quick):
                 warm_start_mult_bound_push=1e-6)), True),
            ("fatrop, tol 1e-8, plain norm", dict(tolerance=1e-8, smoothing=0.0), True)]
     if quick:
-        out = out[:1] + out[4:5]
+        out = out[:1] + out[5:6]
     if jit:
         out[1:1] = [("fatrop, tol 1e-6, jit -O2", dict(jit=True), True)]
         if not quick:
@@ -74,12 +77,13 @@ def rows(jit, quick):
 def step(run, goal, exact, check):
     """One receding-horizon step of one row; returns its record."""
     mpc, state, plan = run["mpc"], run["state"], run["plan"]
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.thread_time()
     warm = plan.shifted(PERIOD, mpc.problem.dt) if plan is not None and run["warm"] else None
     sol = mpc.solve(state, goal, warm)
-    total = time.perf_counter() - t0
+    total, cpu = time.perf_counter() - t0, time.thread_time() - c0
     run["solve"].append(sol.solve_time * 1e3)
     run["step"].append(total * 1e3)
+    run["cpu"].append(cpu * 1e3)
     if sol.success:
         run["plan"] = sol
         if check:
@@ -108,7 +112,7 @@ def measure(specs, steps, rounds):
         t0 = time.perf_counter()
         mpc = StablePushingMPC(PUSH, **kw)
         runs.append(dict(name=name, mpc=mpc, warm=warm, build=time.perf_counter() - t0,
-                         solve=[], step=[], fails=[0, 0], dev=[0.0, 0.0]))
+                         solve=[], step=[], cpu=[], fails=[0, 0], dev=[0.0, 0.0]))
     for _ in range(rounds):
         for gi, g in enumerate(GOALS):
             goal = np.array(g, dtype=float)
@@ -124,14 +128,15 @@ def report(runs, steps, rounds):
     """The table: one row per solver and option set."""
     n = len(GOALS) * steps * rounds
     print(f"{'solver / options':<42} {'build s':>7} {'median':>7} {'p95':>7} {'max':>7} "
-          f"{'step med':>8} {'step p95':>8} {'fail a-d':>9} {'fail e-f':>9} {'dev a-d':>8} "
-          f"{'dev e-f':>8} "
+          f"{'step med':>8} {'step p95':>8} {'cpu med':>7} {'cpu p95':>7} {'fail a-d':>9} "
+          f"{'fail e-f':>9} {'dev a-d':>8} {'dev e-f':>8} "
           f"{'median/2ms':>10} {'p95/5ms':>8}")
     for r in runs:
-        t, s = np.array(r["solve"]), np.array(r["step"])
+        t, s, c = np.array(r["solve"]), np.array(r["step"]), np.array(r["cpu"])
         med, p95 = np.median(t), np.percentile(t, 95)
         print(f"{r['name']:<42} {r['build']:7.2f} {med:7.2f} {p95:7.2f} {t.max():7.2f} "
               f"{np.median(s):8.2f} {np.percentile(s, 95):8.2f} "
+              f"{np.median(c):7.2f} {np.percentile(c, 95):7.2f} "
               f"{r['fails'][0]:4d}/{n * REACHABLE // len(GOALS):<4d} "
               f"{r['fails'][1]:4d}/{n * (len(GOALS) - REACHABLE) // len(GOALS):<4d} "
               f"{r['dev'][0]:8.1e} {r['dev'][1]:8.1e} {med / TARGET[0]:10.2f} "
