@@ -14,8 +14,14 @@ holds (the answer to that is repositioning, a later item of the issue). A second
 row moves the same ellipse to (0.8, 1.1), where a detour exists, so the search itself is
 timed as well, and then once more in a tight 8 m x 7 m workspace (x in [-4, 4], y in
 [-3, 4]) where the loops do not fit, so that the search must expand every reachable cell
-before it can say that no path exists (neither is a target scene). Times are the median
-over the repeats, on the shared 2-core machine.
+before it can say that no path exists (neither is a target scene).
+
+Then the planner with repositionings (item 3, ``plan_repositioning_push``) in the
+paper's workspace: the 4 m square spanned by the goals and the start (x and y in
+[-2, 2]) plus a 1 m margin, x and y in [-3, 3]; without and with the obstacle (the
+target scenes), then with ``improve_expansions=0`` (the first plan found), and in the
+tighter rectangle x in [-3, 3], y in [-2, 2] (the goals' 4 m x 2 m bounding box plus
+1 m). Times are the median over the repeats, on the shared 2-core machine.
 """
 
 from __future__ import annotations
@@ -27,12 +33,16 @@ import numpy as np
 
 from motioncone import compute_curvature_bounds
 from motioncone.planning import EllipticalObstacle
+from motioncone.planning.reposition import PushPhase, plan_repositioning_push
+from motioncone.planning.run import PAPER_PUSH
 from motioncone.planning.search import plan_push_path
 
 BOUNDS = compute_curvature_bounds(np.tan(np.radians(12.0)), 0.66, depth=0.32, width=0.48)
 START = (-2.0, 1.0, 0.0)
 GOALS = [(2, 1), (2, 0), (2, -1), (0, 1), (0, 0), (0, -1)]
 WORKSPACE = (-8.0, 8.0, -8.0, 8.0)
+PAPER_WORKSPACE = (-3.0, 3.0, -3.0, 3.0)
+TIGHT_WORKSPACE = (-3.0, 3.0, -2.0, 2.0)
 PAPER_OBSTACLE = EllipticalObstacle(0.2, 1.1, 0.3, 0.2)
 MOVED_OBSTACLE = EllipticalObstacle(0.8, 1.1, 0.3, 0.2)
 
@@ -62,19 +72,60 @@ def scene(name, obstacles, target, repeats, workspace=WORKSPACE):
     print(f"worst {worst * 1e3:.1f} ms: target {'met' if worst < target else 'MISSED'}")
 
 
+def describe(plan):
+    """The faces pushed, e.g. '0 > 3' (a '>' per repositioning)."""
+    return " > ".join(str(s.face) for s in plan.steps if isinstance(s, PushPhase)) or "-"
+
+
+def multi_face(name, obstacles, target, repeats, workspace=PAPER_WORKSPACE, **kw):
+    print(f"\n{name} (target < {target * 1e3:.0f} ms per goal)")
+    print(f"{'goal':>10} {'status':>22} {'faces':>12} {'dist m':>7} {'cost m':>7} "
+          f"{'est s':>6} {'expanded':>8} {'time ms':>8}  target")
+    worst = 0.0
+    for goal in GOALS:
+        times, p = [], None
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            p = plan_repositioning_push(START, goal, PAPER_PUSH, workspace=workspace,
+                                        obstacles=obstacles, **kw)
+            times.append(time.perf_counter() - t0)
+        t = float(np.median(times))
+        worst = max(worst, t)
+        dist = f"{p.distance:7.2f} {p.cost:7.2f} {p.time:6.1f}" if p.found else \
+            f"{'-':>7} {'-':>7} {'-':>6}"
+        print(f"{str(goal):>10} {p.status:>22} {describe(p):>12} {dist} {p.expansions:8d} "
+              f"{t * 1e3:8.1f}  {'met' if t < target else 'MISSED'}")
+    print(f"worst {worst * 1e3:.1f} ms: target {'met' if worst < target else 'MISSED'}")
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--repeats", type=int, default=5, help="runs per goal (median)")
-    repeats = p.parse_args().repeats
+    p.add_argument("--only-repositioning", action="store_true",
+                   help="time only the planner with repositionings")
+    args = p.parse_args()
+    repeats = args.repeats
     print(f"k_min {float(BOUNDS.k_min):.4f}, k_max {float(BOUNDS.k_max):.4f} 1/m; "
           f"start {START}; workspace {WORKSPACE}")
-    scene("no obstacle", [], 0.05, repeats)
-    scene("the NMPC's obstacle, ellipse at (0.2, 1.1), 0.3 x 0.2", [PAPER_OBSTACLE], 1.0,
-          repeats)
-    scene("the same ellipse moved to (0.8, 1.1) (a detour exists)", [MOVED_OBSTACLE], 1.0,
-          repeats)
-    scene("moved ellipse, tight workspace [-4, 4] x [-3, 4]", [MOVED_OBSTACLE], 1.0,
-          repeats, (-4.0, 4.0, -3.0, 4.0))
+    if not args.only_repositioning:
+        scene("no obstacle", [], 0.05, repeats)
+        scene("the NMPC's obstacle, ellipse at (0.2, 1.1), 0.3 x 0.2", [PAPER_OBSTACLE], 1.0,
+              repeats)
+        scene("the same ellipse moved to (0.8, 1.1) (a detour exists)", [MOVED_OBSTACLE], 1.0,
+              repeats)
+        scene("moved ellipse, tight workspace [-4, 4] x [-3, 4]", [MOVED_OBSTACLE], 1.0,
+              repeats, (-4.0, 4.0, -3.0, 4.0))
+    print(f"\n--- with repositionings, paper workspace {PAPER_WORKSPACE} ---")
+    multi_face("no obstacle", [], 0.05, repeats)
+    multi_face("the NMPC's obstacle", [PAPER_OBSTACLE], 1.0, repeats)
+    multi_face("no obstacle, first plan (improve_expansions=0)", [], 0.05, repeats,
+               improve_expansions=0)
+    multi_face("the NMPC's obstacle, first plan (improve_expansions=0)", [PAPER_OBSTACLE],
+               1.0, repeats, improve_expansions=0)
+    multi_face(f"no obstacle, tighter workspace {TIGHT_WORKSPACE}", [], 0.05, repeats,
+               TIGHT_WORKSPACE)
+    multi_face(f"the NMPC's obstacle, tighter workspace {TIGHT_WORKSPACE}", [PAPER_OBSTACLE],
+               1.0, repeats, TIGHT_WORKSPACE)
 
 
 if __name__ == "__main__":

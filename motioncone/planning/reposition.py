@@ -707,7 +707,7 @@ def plan_repositioning_push(
     heading_bins: int = 48, shot_headings: int = 36, shot_candidates: int = 4,
     heuristic_weight: float = 1.0, collision_step: float = 0.05,
     transit_resolution: float = 0.1, max_expansions: int = 20_000,
-    improve_expansions: int = 300,
+    improve_expansions: int = 100,
 ) -> PushPlan:
     """Pushes and repositionings that bring the box to its goal (module docs).
 
@@ -745,8 +745,13 @@ def plan_repositioning_push(
         Spacing of the collision checks, metres (default 0.05).
     transit_resolution : float, optional
         Cell of the repositioning's fallback grid, metres (default 0.1).
-    max_expansions, improve_expansions : int, optional
-        As in :func:`~motioncone.planning.plan_push_path`.
+    max_expansions : int, optional
+        Give up (status ``"expansion_limit"``) after this many expansions (default 20000).
+    improve_expansions : int, optional
+        After the first plan, expand at most this many more nodes looking for a cheaper
+        one (default 100; the search stops earlier when no open node can beat it under
+        the heuristic). On the paper's scene 100 found the same plans as 300 or 1000
+        (``benchmarks/bench_paths.py``).
 
     Returns
     -------
