@@ -58,6 +58,9 @@ class ArcResult:
         Relative yaw at the end minus at the reference time, radians.
     stopped : bool
         Whether the run stopped early because the slide passed ``stop_slide``.
+    floor_contacts : int
+        The fewest support points touching the floor at a recorded step of the
+        push (fewer than all: the box hopped or tipped).
     """
 
     t: FloatArray
@@ -66,6 +69,7 @@ class ArcResult:
     slide: float
     yaw: float
     stopped: bool
+    floor_contacts: int = -1
 
 
 def arc_pose(k: float, speed: float, t: FloatArray | float) -> tuple[Any, Any, Any, Any, Any]:
@@ -111,6 +115,11 @@ class _Box:
         self.planar = scene.settings.planar
         self.q0, self.v0 = 3, 3  # the robot's three joints come first
         self.eps2 = scene.settings.regularisation ** 2
+        self.explicit = scene.settings.floor == "explicit"
+
+    def floor_contacts(self, data: Any) -> int:
+        """How many support spheres touch the floor (carry a normal force)."""
+        return int(np.count_nonzero(self.normal_forces(data) > 0))
 
     def normal_forces(self, data: Any) -> FloatArray:
         """The engine's normal force on every support sphere (previous solve)."""
@@ -123,7 +132,7 @@ class _Box:
         mask = (geom[:, 0] == self.floor) | (geom[:, 1] == self.floor)
         sphere = np.where(geom[:, 0] == self.floor, geom[:, 1], geom[:, 0])[mask]
         addr = con.efc_address[:ncon][mask]
-        np.add.at(out, sphere - self.first_sphere, data.efc_force[addr])
+        np.add.at(out, sphere - self.first_sphere, data.efc_force[addr])  # normal rows first
         return out
 
     def apply_floor_friction(self, data: Any) -> None:
@@ -260,12 +269,13 @@ def run_arc(
     dt = scene.settings.timestep
     n_steps = int(round(duration / dt))
     n_ref = int(round(REFERENCE_TIME / dt))
-    times, poses, ref, stopped = [], [], None, False
+    times, poses, ref, stopped, touching = [], [], None, False, box.n
     for i in range(n_steps + 1):
         robot = _set_robot(data, float(k), float(speed), i * dt)
         if i % record_every == 0 or i == n_ref or i == n_steps:
             times.append(i * dt)
             poses.append(_relative(robot, box.pose_O_W(data, scene.centre)))
+            touching = min(touching, box.floor_contacts(data))
             if i == n_ref:
                 ref = poses[-1]
             if stop_slide is not None and ref is not None and np.hypot(
@@ -274,13 +284,14 @@ def run_arc(
                 break
         if i == n_steps:
             break
-        box.apply_floor_friction(data)
+        if box.explicit:
+            box.apply_floor_friction(data)
         mujoco.mj_step(scene.model, data)
     obj = np.array(poses)
     ref = obj[-1] if ref is None else ref
     d = obj[-1] - ref
     return ArcResult(np.array(times), obj, float(np.hypot(d[0], d[1])), float(d[1]),
-                     float(d[2]), stopped)
+                     float(d[2]), stopped, touching)
 
 
 def sim_slide(push: PushConfiguration, k: Any, *, speed: float = 0.05,

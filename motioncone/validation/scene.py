@@ -71,6 +71,12 @@ class EngineSettings:
         ``F = -mu_g N v / sqrt(|v|^2 + eps^2)``, m/s (default 1e-4).
     planar : bool
         Box on planar joints (no pitch or roll; default) or a free body.
+    floor : {"explicit", "engine"}
+        ``"explicit"`` (default): frictionless floor contacts and explicit Coulomb
+        forces per support; ``"engine"``: MuJoCo's own floor friction ``mu_g``
+        (``condim = 3``), kept to show why not (the box hops and slides).
+    noslip_iterations : int
+        MuJoCo's noslip post-solve (default 0: it adds creep).
     impratio, solref, bumper_solimp
         MuJoCo's friction-to-normal impedance ratio, the contacts' ``solref`` and
         the bumper contact's ``solimp`` (defaults 100, (0.01, 1), (0.5, 0.99, 0.005)).
@@ -88,6 +94,8 @@ class EngineSettings:
     grid: float = GRID_SPACING
     regularisation: float = 1e-4
     planar: bool = True
+    floor: str = "explicit"
+    noslip_iterations: int = 0
     impratio: float = 100.0
     solref: tuple[float, float] = (0.01, 1.0)
     bumper_solimp: tuple[float, float, float] = (0.5, 0.99, 0.005)
@@ -98,6 +106,11 @@ class EngineSettings:
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and np.isfinite(value) and value > 0):
                 raise ValueError(f"{name} must be a positive finite number, got {value!r}")
+        if self.floor not in ("explicit", "engine"):
+            raise ValueError(f"floor must be 'explicit' or 'engine', got {self.floor!r}")
+        if not isinstance(self.noslip_iterations, int) or self.noslip_iterations < 0:
+            raise ValueError("noslip_iterations must be a non-negative integer, got "
+                             f"{self.noslip_iterations!r}")
         if self.push_height >= self.height:
             raise ValueError(
                 f"push_height must be below the box's height {self.height!r}, got "
@@ -289,9 +302,11 @@ def _mjcf(push: PushConfiguration, s: EngineSettings, depth: float, width: float
     t = BUMPER_HALF_THICKNESS
     bumper_size = _fmt(t, 0.5 * (bumper[1] - bumper[0]), bumper_half_h)
     bumper_pos = _fmt(face_x - t, 0.5 * (bumper[0] + bumper[1]), s.push_height + SUPPORT_RADIUS)
+    floor = ('condim="1"' if s.floor == "explicit" else
+             f'condim="3" friction="{_fmt(s.mu_g)} 0 0"')
     spheres = "\n".join(
         f'      <geom name="s{i}" type="sphere" size="{SUPPORT_RADIUS}" '
-        f'pos="{_fmt(px, py, -half_h)}" contype="1" conaffinity="0" condim="1" mass="0"/>'
+        f'pos="{_fmt(px, py, -half_h)}" contype="1" conaffinity="0" {floor} mass="0"/>'
         for i, (px, py) in enumerate(points)
     )
     if s.planar:
@@ -308,10 +323,11 @@ def _mjcf(push: PushConfiguration, s: EngineSettings, depth: float, width: float
     izz = s.mass * (depth**2 + width**2) / 12.0
     return f"""<mujoco model="motioncone_push">
   <option timestep="{_fmt(s.timestep)}" cone="elliptic" impratio="{_fmt(s.impratio)}"
-          solver="Newton" iterations="100" tolerance="1e-10" gravity="0 0 -9.81"/>
+          solver="Newton" iterations="100" tolerance="1e-10" gravity="0 0 -9.81"
+          noslip_iterations="{s.noslip_iterations}"/>
   <default><geom solref="{_fmt(*s.solref)}"/></default>
   <worldbody>
-    <geom name="floor" type="plane" size="0 0 1" contype="0" conaffinity="1" condim="1"/>
+    <geom name="floor" type="plane" size="0 0 1" contype="0" conaffinity="1" {floor}/>
     <body name="robot">
       <joint name="rx" type="slide" axis="1 0 0" damping="0"/>
       <joint name="ry" type="slide" axis="0 1 0" damping="0"/>

@@ -1,0 +1,126 @@
+"""motioncone against the MuJoCo physics engine (issue #15; docs/validation.md).
+
+By default (a few seconds): the paper's case in MuJoCo -- the curvature where the box
+starts to slide, bisected to 2 %, next to the exact-surface bound and motioncone.sim's
+threshold under the same slide criterion, and the slide at 1.25 k'.
+
+    python examples/engine_validation.py             # the paper's case (seconds)
+    python examples/engine_validation.py --quick     # three cases (under a minute)
+    python examples/engine_validation.py --full --plot docs/validation.png
+                                                     # the published sweep (minutes)
+    python examples/engine_validation.py --facts     # the issue's "facts learned"
+
+Without the ``mujoco`` extra it says so and exits 0.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib.util
+import sys
+
+import numpy as np
+
+from motioncone import PushConfiguration
+
+
+def paper_case() -> None:
+    from motioncone.validation.report import agreement
+    from motioncone.validation.sweep import quick_cases, run_case
+
+    r = run_case(quick_cases()[0], "k_max", rel_tol=0.02, fractions=(1.25, 1.5))
+    a = agreement(r)
+    print("the paper's case (12 deg, d_ro = 0.66 m, 0.32 x 0.48 m box), k_max:")
+    for name, k in r.predicted.items():
+        print(f"  predicted ({name:<11}) {k:.4f} 1/m")
+    print(f"  engine: stuck at {r.engine.stick_k:.4f}, slid at {r.engine.slide_k:.4f} "
+          f"(1 mm in 4 s); motioncone.sim: {r.sim.stick_k:.4f} .. {r.sim.slide_k:.4f}")
+    print(f"  engine zero-slide threshold {a['zero_slide_k']:.4f} "
+          f"(exact bound {100 * a['exact']:+.2f} % of it)")
+    for s in r.slides:
+        print(f"  slide at {s['f']:g} k': engine {1e3 * s['engine_slide']:.3f} mm, "
+              f"sim {1e3 * s['sim_slide']:.3f} mm")
+    assert r.engine.stick_k >= r.predicted["exact"]  # the predicted bound sticks
+
+
+def facts() -> None:
+    """The issue's "facts learned", measured on the paper's case (about a minute)."""
+    from dataclasses import replace
+
+    from motioncone import PressureDistribution, compute_curvature_bounds
+    from motioncone.validation import EngineSettings, run_arc, sim_slide, support_grid
+    from motioncone.validation.sweep import exact_push
+
+    push = PushConfiguration(np.tan(np.radians(12)), 0.66, depth=0.32, width=0.48)
+    kp = float(compute_curvature_bounds(exact_push(push)).k_max)
+    base = EngineSettings()
+    sim = {f: float(sim_slide(exact_push(push), f * kp)[0]) for f in (1.1, 1.25)}
+    print(f"exact k' = {kp:.5f}; sim slides 1.1 k': {1e3 * sim[1.1]:.3f} mm, "
+          f"1.25 k': {1e3 * sim[1.25]:.3f} mm")
+
+    def show(label: str, settings: EngineSettings, fractions=(0.0, 0.5, 0.9, 1.1)) -> None:
+        parts = []
+        for f in fractions:
+            r = run_arc(push, f * kp, settings=settings)
+            parts.append(f"{f:g}k': {1e3 * r.slid_distance:.3f} mm "
+                         f"({r.floor_contacts} supports down)")
+        print(f"{label:<34}", "; ".join(parts), flush=True)
+
+    show("explicit floor friction", base)
+    show("MuJoCo's own floor friction", replace(base, floor="engine"), (0.0, 0.5))
+    show("impratio 10 (creep)", replace(base, impratio=10.0), (0.5, 0.9, 1.1))
+    show("noslip 10 iterations", replace(base, noslip_iterations=10), (0.5, 0.9, 1.1))
+    show("default solimp at the bumper", replace(base, bumper_solimp=(0.9, 0.95, 0.001)),
+         (0.9, 1.1))
+    show("stiffer contacts solref 0.002", replace(base, solref=(0.002, 1.0)), (0.9, 1.1))
+    show("1 cm support grid", replace(base, grid=0.01), (0.9, 1.1))
+    # the grid's own discretisation of the exact surface, without the engine
+    for spacing in (0.02, 0.01):
+        pts, w = support_grid(0.32, 0.48, spacing=spacing)
+        grid = PressureDistribution.point_supports(pts, w, depth=0.32, width=0.48)
+        b = compute_curvature_bounds(PushConfiguration.from_pressure(grid, push.mu, 0.66))
+        print(f"exact bound of the {100 * spacing:g} cm grid itself: {float(b.k_max):.5f} "
+              f"({float(b.k_max) / kp - 1:+.1e} relative)")
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="the three-case quick sweep")
+    parser.add_argument("--full", action="store_true", help="the full sweep (minutes)")
+    parser.add_argument("--plot", metavar="FILE", help="write the figure (with a sweep)")
+    parser.add_argument("--table", metavar="FILE", help="write the Markdown table")
+    parser.add_argument("--facts", action="store_true", help="check the issue's facts")
+    args = parser.parse_args(argv)
+    if importlib.util.find_spec("mujoco") is None:
+        print('MuJoCo is not installed (pip install "motioncone[mujoco]"): nothing to run')
+        return 0
+    if args.facts:
+        facts()
+        return 0
+    if not (args.quick or args.full):
+        paper_case()
+        return 0
+    from motioncone.validation import full_cases, quick_cases, sweep
+    from motioncone.validation.report import plot_results, results_table
+
+    def bar(done: int, total: int, label: str) -> None:
+        print(f"{done}/{total} {label}", file=sys.stderr, flush=True)
+
+    if args.full:
+        results = sweep(full_cases(), progress=bar)
+    else:
+        results = sweep(quick_cases(), sides_of=lambda c: ("k_max",), rel_tol=0.01,
+                        fractions=(1.25,), progress=bar)
+    table = results_table(results)
+    print(table)
+    if args.table:
+        with open(args.table, "w") as fh:
+            fh.write(table)
+    if args.plot:
+        plot_results(results, args.plot)
+        print(f"wrote {args.plot}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
