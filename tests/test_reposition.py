@@ -35,8 +35,8 @@ def plan(goal, **kw):
 # --- independent geometric checks ------------------------------------------------------
 
 def footprint_points(pose, n=25):
-    """Points filling the Husky's footprint: 0.99 m behind the bumper line (x = 0.5)."""
-    u, v = np.meshgrid(np.linspace(0.5 - 0.99, 0.5, n), np.linspace(-0.335, 0.335, n))
+    """Points filling the Husky's footprint: 0.985 m behind the bumper line (x = 0.5)."""
+    u, v = np.meshgrid(np.linspace(0.5 - 0.985, 0.5, n), np.linspace(-0.335, 0.335, n))
     c, s = np.cos(pose[2]), np.sin(pose[2])
     return np.stack([pose[0] + c * u.ravel() - s * v.ravel(),
                      pose[1] + s * u.ravel() + c * v.ravel()], -1)

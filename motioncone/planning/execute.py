@@ -40,8 +40,9 @@ from .reposition import (
 
 __all__ = ["PlanExecution", "StepResult", "execute_plan", "path_tracking_controller"]
 
-#: The robot's footprint of the paper (a Husky): 0.99 m behind the bumper line, 0.67 wide.
-HUSKY_BODY = RobotBody.rectangle(0.99, 0.67)
+#: The robot's footprint of the paper (a Husky): 0.985 m behind the bumper line, 0.67 m
+#: wide (as in examples/paper_experiments.py).
+HUSKY_BODY = RobotBody.rectangle(0.985, 0.67)
 #: Lateral (1/m^2) and heading (1/m) gains of :func:`path_tracking_controller`.
 TRACKING_GAINS = (4.0, 2.0)
 #: Extra simulated seconds a phase may take beyond its length at the speed.
@@ -365,7 +366,7 @@ def execute_plan(
     robot_radius, object_radius, clearance : float, optional
         As given to the planner (the repositionings are planned again with them).
     body : RobotBody, optional
-        The robot's footprint behind the bumper (default a Husky's, 0.99 x 0.67 m): the
+        The robot's footprint behind the bumper (default a Husky's, 0.985 x 0.67 m): the
         simulator's body, and the rectangle checked against the box while repositioning.
     push_speed, travel_speed, turn_rate : float, optional
         m/s pushing (the default controller's), m/s and rad/s of the repositionings'

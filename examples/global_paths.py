@@ -1,0 +1,175 @@
+"""Global stable-pushing plans with repositionings: all six paper goals and the obstacle case.
+
+Run: python examples/global_paths.py [--plot FILE] [--workspace X0 X1 Y0 Y1]
+
+The paper's scene (issue #16, item 5): the robot starts at (-2, 1) facing +x with the
+0.32 x 0.48 box on its 0.67 m bumper (theta_mu = 12 deg, d_ro = 0.66: bounds +-0.322 1/m
+on the long faces, +-0.287 1/m on the short ones, d_ro = 0.74 there). The workspace is
+the paper's motion-capture area as documented here: the 4 m square spanned by the goals
+and the start (x and y in [-2, 2]) plus a 1 m margin, so x and y in [-3, 3]; the robot's
+disc (0.59 m) and the box's (0.29 m) stay inside it and outside the obstacle (ellipse at
+(0.2, 1.1), semi-axes 0.3 x 0.2, goal (2, 1)).
+
+For each goal, ``plan_repositioning_push`` plans pushes and repositionings (cost: the
+robot's distance plus 1 m per repositioning) and ``execute_plan`` runs the plan in
+``motioncone.sim`` phase by phase (the path-tracking controller, 0.5 m/s, 20 Hz, the
+Husky's body behind the bumper; repositionings kinematic at 0.5 m/s and 1 rad/s). The
+table gives what the simulator measured and compares the goals the paper's NMPC averages
+over with its numbers. ``--plot FILE`` draws the plans to scale. About 10 s.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+
+from motioncone.planning import EllipticalObstacle
+from motioncone.planning.execute import execute_plan
+from motioncone.planning.reposition import PushPhase, plan_repositioning_push
+from motioncone.planning.run import PAPER_PUSH
+
+START = (-2.0, 1.0, 0.0)
+GOALS = {"a": (2, 1), "b": (2, 0), "c": (2, -1), "d": (0, 1), "e": (0, 0), "f": (0, -1)}
+OBSTACLE = EllipticalObstacle(0.2, 1.1, 0.3, 0.2)
+WORKSPACE = (-3.0, 3.0, -3.0, 3.0)
+#: The paper's averages over its three hardest goals (its "d, e, f"): NMPC and reactive.
+PAPER = {"NMPC": (6.53, 13.2), "reactive": (8.53, 58.4)}
+
+
+def run_case(goal, obstacles, workspace):
+    plan = plan_repositioning_push(START, goal, PAPER_PUSH, workspace=workspace,
+                                   obstacles=obstacles)
+    if not plan.found:
+        return plan, None
+    run = execute_plan(plan, PAPER_PUSH, workspace=workspace, obstacles=obstacles)
+    return plan, run
+
+
+def faces_of(plan):
+    return " > ".join(str(s.face) for s in plan.steps if isinstance(s, PushPhase))
+
+
+def table(cases, workspace):
+    print(f"workspace x in [{workspace[0]}, {workspace[1]}], y in [{workspace[2]}, "
+          f"{workspace[3]}]; start {START}")
+    print(f"{'case':>12} {'faces':>10} {'rep':>3} {'plan m':>7} {'sim m':>6} {'sim s':>6} "
+          f"{'est s':>6} {'left m':>7} {'slide m':>8} {'viol':>8} {'touch':>5} {'in ws':>5} "
+          f"{'plan ms':>7}")
+    out = {}
+    for name, (goal, obstacles) in cases.items():
+        plan, run = run_case(goal, obstacles, workspace)
+        out[name] = (plan, run)
+        if run is None:
+            print(f"{name:>12} {plan.status} ({plan.expansions} expansions, "
+                  f"{plan.planning_time * 1e3:.0f} ms)")
+            continue
+        print(f"{name:>12} {faces_of(plan):>10} {len(plan.repositionings):3d} "
+              f"{plan.distance:7.2f} {run.distance:6.2f} {run.time:6.1f} {plan.time:6.1f} "
+              f"{run.final_distance:7.4f} {run.max_slide:8.1e} {run.max_violation:8.1e} "
+              f"{str(run.touched):>5} {str(run.in_workspace and run.clear_of_obstacles):>5} "
+              f"{plan.planning_time * 1e3:7.0f}")
+    return out
+
+
+def compare(out):
+    print("\nagainst the paper (averages over three goals; distance m, time s):")
+    for label, names in (("goals d, e, f (the paper's labels)", "def"),
+                         ("goals c, e, f (the turning ones)", "cef")):
+        runs = [out[n][1] for n in names if out[n][1] is not None]
+        if len(runs) == 3:
+            d, t = np.mean([r.distance for r in runs]), np.mean([r.time for r in runs])
+            print(f"  here, {label}: {d:.2f} m, {t:.1f} s")
+    for who, (d, t) in PAPER.items():
+        print(f"  paper {who}: {d:.2f} m, {t:.1f} s")
+
+
+def plot(out, workspace, path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.patches import Ellipse, Polygon, Rectangle
+
+    def box_corners(pose):
+        d, w = 0.16, 0.24
+        c = np.array([(-d, -w), (d, -w), (d, w), (-d, w)])
+        rot = np.array([[np.cos(pose[2]), -np.sin(pose[2])], [np.sin(pose[2]), np.cos(pose[2])]])
+        return c @ rot.T + pose[:2]
+
+    fig, axes = plt.subplots(1, 2, figsize=(12, 6))
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    panels = [(axes[0], list(GOALS), "The six goals"), (axes[1], ["a + obstacle"],
+                                                         "Obstacle case, goal (2, 1)")]
+    for ax, names, title in panels:
+        for i, name in enumerate(names):
+            plan, run = out[name]
+            col = colours[i % len(colours)]
+            if run is None:
+                continue
+            for step in run.steps:
+                if step.kind == "push":
+                    box = step.trajectory.object_W[0]
+                    ax.plot(step.poses[:, 0], step.poses[:, 1], "--", color=col, lw=0.9)
+                    ax.plot(box[:, 0], box[:, 1], "-", color=col, lw=1.8)
+                    ax.add_patch(Polygon(box_corners(box[-1]), closed=True, fill=False,
+                                         ec=col, lw=0.8))
+                else:
+                    ax.plot(step.poses[:, 0], step.poses[:, 1], ":", color=col, lw=1.2)
+            goal = plan.goal
+            ax.plot(*goal, marker="*", ms=12, color=col, ls="none")
+            ax.annotate(f"{name[0]} ({len(plan.repositionings)} rep.)", goal, xytext=(6, 6),
+                        textcoords="offset points", fontsize=8, color=col)
+        x0, x1, y0, y1 = workspace
+        ax.add_patch(Rectangle((x0, y0), x1 - x0, y1 - y0, fill=False, ec="k", lw=1.2))
+        ax.add_patch(Polygon(box_corners(np.array([-1.34, 1.0, 0.0])), closed=True,
+                             fill=False, ec="k", lw=1))
+        ax.plot(*START[:2], "ks", ms=5)
+        ax.set_title(title)
+        ax.set_aspect("equal")
+        ax.set_xlim(x0 - 0.2, x1 + 0.2)
+        ax.set_ylim(y0 - 0.2, y1 + 0.2)
+        ax.set_xlabel("x (m)")
+        ax.set_ylabel("y (m)")
+        ax.grid(alpha=0.3)
+    o = OBSTACLE
+    axes[1].add_patch(Ellipse((o.x, o.y), 2 * o.a, 2 * o.b, angle=np.degrees(o.theta),
+                              fc="0.6", ec="k"))
+    for r, ls in ((0.59, ":"), (0.29, "-.")):
+        axes[1].add_patch(Ellipse((o.x, o.y), 2 * (o.a + r), 2 * (o.b + r),
+                                  angle=np.degrees(o.theta), fill=False, ec="0.4", ls=ls,
+                                  lw=0.8))
+    axes[0].plot([], [], "k--", lw=0.9, label="robot pushing (wheel axis)")
+    axes[0].plot([], [], "k-", lw=1.8, label="box centre")
+    axes[0].plot([], [], "k:", lw=1.2, label="robot repositioning")
+    axes[0].legend(loc="lower left", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    print(f"\nwrote {path}")
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--plot", metavar="FILE", help="draw the plans to scale into FILE")
+    p.add_argument("--workspace", type=float, nargs=4, default=WORKSPACE,
+                   metavar=("X0", "X1", "Y0", "Y1"), help="the workspace rectangle, m")
+    args = p.parse_args()
+    ws = tuple(args.workspace)
+    cases = {name: (g, []) for name, g in GOALS.items()}
+    cases["a + obstacle"] = (GOALS["a"], [OBSTACLE])
+    t0 = time.perf_counter()
+    out = table(cases, ws)
+    compare(out)
+    print(f"\n{time.perf_counter() - t0:.1f} s in all")
+    if ws == WORKSPACE:  # the documented result: every case reached, cleanly
+        for name, (_, run) in out.items():
+            assert run is not None and run.success, name
+            assert run.max_slide < 1e-9 and run.max_violation < 1e-9, name
+            assert not run.touched and run.in_workspace and run.clear_of_obstacles, name
+    if args.plot:
+        plot(out, ws, args.plot)
+
+
+if __name__ == "__main__":
+    main()
