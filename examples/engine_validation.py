@@ -9,6 +9,7 @@ threshold under the same slide criterion, and the slide at 1.25 k'.
     python examples/engine_validation.py --full --plot docs/validation.png
                                                      # the published sweep (minutes)
     python examples/engine_validation.py --facts     # the issue's "facts learned"
+    python examples/engine_validation.py --nmpc      # the NMPC with MuJoCo as the plant
 
 Without the ``mujoco`` extra it says so and exits 0.
 """
@@ -83,6 +84,53 @@ def facts() -> None:
               f"({float(b.k_max) / kp - 1:+.1e} relative)")
 
 
+def nmpc() -> None:
+    """The NMPC experiments of docs/planning.md (goals a-d, the obstacle) in both plants."""
+    import time
+
+    from motioncone import simulate_push
+    from motioncone.planning import EllipticalObstacle, StablePushingMPC
+    from motioncone.planning.closed_loop import MPCController
+    from motioncone.validation.plant import engine_closed_loop
+
+    push = PushConfiguration(float(np.tan(np.radians(12.0))), 0.66, depth=0.32, width=0.48,
+                             bumper=(-0.335, 0.335))
+    start = (-2.0, 1.0, 0.0)
+    obstacle = EllipticalObstacle(0.2, 1.1, 0.3, 0.2)
+    cases = [("a", (2, 1), []), ("b", (2, 0), []), ("c", (2, -1), []), ("d", (0, 1), []),
+             ("a + obstacle", (2, 1), [obstacle])]
+    print(f"{'goal':>13} {'plant':>7} {'reached s':>9} {'final m':>7} {'slide mm':>8} "
+          f"{'along mm':>8} {'yaw mrad':>8} {'touch %':>7} {'wall s':>6}")
+    for label, goal, obstacles in cases:
+        for plant in ("sim", "mujoco"):
+            mpc = StablePushingMPC(push, obstacles=obstacles)
+            ctrl = MPCController(mpc, [goal], start=start, period=0.05)
+            t0 = time.perf_counter()
+            if plant == "sim":
+                tr = simulate_push(push, v=np.zeros(1), duration=16.0, dt=0.05,
+                                   controller=ctrl)
+                rel, touch, box = tr.object_R[0], tr.contact[0] > 0, tr.object_W[0]
+            else:
+                et = engine_closed_loop(push, ctrl, duration=16.0,
+                                        done=lambda c=ctrl: c.records[0].reached is not None)
+                rel, touch, box = et.object_R, et.touching, et.object_W
+            wall = time.perf_counter() - t0
+            d = rel - rel[0]
+            reached = ctrl.records[0].reached
+            final = np.hypot(*(np.asarray(goal) - _task(start, box[-1])[:2]))
+            print(f"{label:>13} {plant:>7} {'-' if reached is None else f'{reached:.2f}':>9} "
+                  f"{final:7.3f} {1e3 * np.hypot(d[:, 0], d[:, 1]).max():8.3f} "
+                  f"{1e3 * np.abs(d[:, 1]).max():8.3f} {1e3 * np.abs(d[:, 2]).max():8.3f} "
+                  f"{100 * touch.mean():7.1f} {wall:6.1f}", flush=True)
+
+
+def _task(start, pose_W):
+    """A pose of the plant's frame (robot starting at the origin) in the task frame."""
+    c, s = np.cos(start[2]), np.sin(start[2])
+    return np.array([start[0] + c * pose_W[0] - s * pose_W[1],
+                     start[1] + s * pose_W[0] + c * pose_W[1], start[2] + pose_W[2]])
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="the three-case quick sweep")
@@ -90,12 +138,17 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--plot", metavar="FILE", help="write the figure (with a sweep)")
     parser.add_argument("--table", metavar="FILE", help="write the Markdown table")
     parser.add_argument("--facts", action="store_true", help="check the issue's facts")
+    parser.add_argument("--nmpc", action="store_true",
+                        help="the NMPC goals a-d and the obstacle case, sim vs MuJoCo plant")
     args = parser.parse_args(argv)
     if importlib.util.find_spec("mujoco") is None:
         print('MuJoCo is not installed (pip install "motioncone[mujoco]"): nothing to run')
         return 0
     if args.facts:
         facts()
+        return 0
+    if args.nmpc:
+        nmpc()
         return 0
     if not (args.quick or args.full):
         paper_case()

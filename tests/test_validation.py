@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import importlib.util
 import io
 import json
 import sys
@@ -182,3 +183,39 @@ def test_without_mujoco_one_import_error_names_the_extra(monkeypatch):
     with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
         assert validate_main(args) == 2
     assert 'pip install "motioncone[mujoco]"' in err.getvalue() and out.getvalue() == ""
+
+
+@pytest.mark.mujoco
+def test_the_engine_plant_follows_a_constant_command_and_carries_the_box():
+    pytest.importorskip("mujoco", reason="the mujoco extra is not installed")
+    from motioncone.validation.plant import engine_closed_loop
+
+    calls = []
+
+    def controller(t, robot_W, object_W):
+        calls.append((t, robot_W.shape, object_W.shape))
+        return np.array([0.1]), np.array([0.0])
+
+    tr = engine_closed_loop(PAPER, controller, duration=1.0, start_W=(1.0, 2.0, np.pi / 2))
+    assert len(calls) == 20 and calls[0] == (0.0, (1, 3), (1, 3))  # 20 Hz, flat poses
+    np.testing.assert_allclose(tr.robot_W[-1], [1.0, 2.1, np.pi / 2], atol=1e-9)
+    # the box rides 0.66 m ahead, pushed straight: no slide along the bumper
+    assert tr.object_W[-1, 1] == pytest.approx(2.1 + 0.66, abs=1e-3)
+    assert tr.max_slide_along < 1e-6 and tr.touching[-1]
+
+
+def test_the_engine_plant_rejects_bad_input():
+    from motioncone.validation.plant import engine_closed_loop
+
+    def ctrl(t, r, o):
+        return np.array([np.nan]), np.array([0.0])
+
+    with pytest.raises(ValueError, match="duration must be a positive number of seconds"):
+        engine_closed_loop(PAPER, ctrl, duration=-1.0)
+    with pytest.raises(ValueError, match="control_period must be a whole number of 0.001 s"):
+        engine_closed_loop(PAPER, ctrl, duration=1.0, control_period=0.0305)
+    with pytest.raises(ValueError, match="start_W must be a finite"):
+        engine_closed_loop(PAPER, ctrl, duration=1.0, start_W=(0, 0))
+    if importlib.util.find_spec("mujoco") is not None:
+        with pytest.raises(ValueError, match="the controller returned a non-finite command"):
+            engine_closed_loop(PAPER, ctrl, duration=1.0)

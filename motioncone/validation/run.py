@@ -29,7 +29,8 @@ from motioncone.sim import simulate_push
 from ._engine import load_mujoco
 from .scene import SUPPORT_RADIUS, EngineSettings, Scene, build_scene
 
-__all__ = ["REFERENCE_TIME", "SETTLE_TIME", "ArcResult", "arc_pose", "run_arc", "sim_slide"]
+__all__ = ["REFERENCE_TIME", "SETTLE_TIME", "ArcResult", "SupportFriction", "arc_pose",
+           "relative_pose", "run_arc", "sim_slide"]
 
 #: Seconds the box settles on the floor (robot and box at rest) before the push.
 SETTLE_TIME = 0.2
@@ -102,12 +103,21 @@ def arc_pose(k: float, speed: float, t: FloatArray | float) -> tuple[Any, Any, A
     return x, y, th, speed * np.cos(th), speed * np.sin(th)
 
 
-class _Box:
-    """Index bookkeeping of the box in a model: joints, support geoms."""
+class SupportFriction:
+    """The box of a scene in the engine: its supports' floor friction, its pose, its contact.
+
+    Parameters
+    ----------
+    scene : Scene
+        The scene.
+    mujoco : module
+        ``mujoco``.
+    """
 
     def __init__(self, scene: Scene, mujoco: Any) -> None:
         m = scene.model
         self.body = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "box")
+        self.bumper = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "bumper")
         self.first_sphere = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "s0")
         self.n = len(scene.weights)
         self.floor = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "floor")
@@ -116,6 +126,14 @@ class _Box:
         self.q0, self.v0 = 3, 3  # the robot's three joints come first
         self.eps2 = scene.settings.regularisation ** 2
         self.explicit = scene.settings.floor == "explicit"
+
+    def touches_bumper(self, data: Any) -> bool:
+        """Whether the bumper pushes on the box (a contact with a normal force)."""
+        con = data.contact
+        for j in range(data.ncon):
+            if self.bumper in con.geom[j] and data.efc_force[con.efc_address[j]] > 0:
+                return True
+        return False
 
     def floor_contacts(self, data: Any) -> int:
         """How many support spheres touch the floor (carry a normal force)."""
@@ -171,10 +189,10 @@ def _set_robot(data: Any, k: float, speed: float, t: float) -> tuple[float, floa
     return float(x), float(y), float(th)
 
 
-def _start(scene: Scene, k: float, speed: float, mujoco: Any) -> tuple[Any, _Box]:
+def _start(scene: Scene, k: float, speed: float, mujoco: Any) -> tuple[Any, SupportFriction]:
     """A settled box on the floor, flush on the bumper, moving as if stuck."""
     data = mujoco.MjData(scene.model)
-    box = _Box(scene, mujoco)
+    box = SupportFriction(scene, mujoco)
     for _ in range(int(round(SETTLE_TIME / scene.settings.timestep))):
         data.qpos[:3] = 0.0
         data.qvel[:] = 0.0
@@ -195,7 +213,24 @@ def _start(scene: Scene, k: float, speed: float, mujoco: Any) -> tuple[Any, _Box
     return data, box
 
 
-def _relative(robot: tuple[float, float, float], obj: tuple[float, float, float]) -> FloatArray:
+def relative_pose(robot: tuple[float, ...], obj: tuple[float, ...]) -> FloatArray:
+    """The pose ``obj`` (in W) seen from ``robot`` (in W): ``(x, y)`` in R and the yaw.
+
+    Parameters
+    ----------
+    robot, obj : tuple of float
+        ``(x, y, theta)`` in W.
+
+    Returns
+    -------
+    numpy.ndarray, shape (3,)
+        ``obj`` in R, the relative yaw wrapped to ``[-pi, pi)``.
+
+    Examples
+    --------
+    >>> relative_pose((1.0, 0.0, np.pi / 2), (1.0, 2.0, np.pi / 2)).round(12).tolist()
+    [2.0, 0.0, 0.0]
+    """
     c, s = np.cos(robot[2]), np.sin(robot[2])
     dx, dy = obj[0] - robot[0], obj[1] - robot[1]
     yaw = (obj[2] - robot[2] + np.pi) % (2.0 * np.pi) - np.pi
@@ -274,7 +309,7 @@ def run_arc(
         robot = _set_robot(data, float(k), float(speed), i * dt)
         if i % record_every == 0 or i == n_ref or i == n_steps:
             times.append(i * dt)
-            poses.append(_relative(robot, box.pose_O_W(data, scene.centre)))
+            poses.append(relative_pose(robot, box.pose_O_W(data, scene.centre)))
             touching = min(touching, box.floor_contacts(data))
             if i == n_ref:
                 ref = poses[-1]
