@@ -10,13 +10,20 @@ sticking constraint, so it slides the box.
 
 With a robot body (``keep_out`` > 0, the radius of the disc about the box's centre that
 the robot's centre must stay outside of for its body to clear the box: the robot's
-enclosing disc plus the box's), the drive to the approach point goes *around* the box:
-while the straight line to it would bring the robot's centre within ``keep_out`` of the
-box's, the robot follows the circle through the approach point about the box's centre
-(a heading field, :data:`ORBIT_GAIN`). After the turn, the face of the box the bumper is
-about to meet may not be the one the simulation models (a simulation models one face
-against the bumper); the controller then asks to stop, and :func:`reactive_push` starts
-a new push phase on that face from where the robot and the box are (no teleport).
+enclosing disc plus the box's, :func:`keep_out_radius`), the drive to the approach point
+goes *around* the box: while the straight line to it would bring the robot's centre
+within ``keep_out`` of the box's, the robot follows the circle through the approach
+point about the box's centre (a heading field, gain ``ORBIT_GAIN``).
+
+:func:`reactive_push` runs it face by face: each push phase is a simulation
+(:func:`~motioncone.sim.simulate_push`, which models one face of the box against the
+bumper); the controller, called with a :class:`~motioncone.sim.SimState`, stops it when
+it starts to reposition; the reposition is a free drive of the robot alone
+(:class:`FreeDrive`: the box at rest, the body stopped by the box), and the next phase
+starts from the same poses with the face the robot then meets (no teleport). The free
+drive stands in for the simulator's separated mode because the simulator's contact test
+assumes the box ahead of the bumper line: with the box beside the robot it can report a
+contact and move the box onto the bumper.
 
 Five hyper-parameters (the paper's count): ``speed``, ``kp``, ``ki``, ``kd`` and the
 re-alignment threshold ``realign``; no decision variables (nothing is optimised). The
@@ -123,8 +130,8 @@ class ReactivePushController:
     """The reactive pushing baseline as a controller for :func:`~motioncone.sim.simulate_push`.
 
     Called as ``controller(state)`` with a :class:`~motioncone.sim.SimState` (it then
-    sees the body's ``blocked`` events and the pushed face, returns ``(v, omega, stop)``
-    and stops a configuration that reached its goal or needs another face) or, as before,
+    sees the body's ``blocked`` events, returns ``(v, omega, stop)``
+    and asks to stop a configuration that reached its goal or is repositioning) or, as before,
     ``controller(t, robot_W, object_W)`` with flat world poses (returns ``(v, omega)``).
 
     Parameters
