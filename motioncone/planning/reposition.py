@@ -70,7 +70,7 @@ from .search import (
     MoveGrid,
     Scene,
     ShotGoal,
-    analytic_shot,
+    bounded_shot,
     discs_free,
     free_shortest,
     join_path,
@@ -564,17 +564,22 @@ def _steps(nodes: list[_Node], i: int, tail: PushPath,
     return tuple(steps)
 
 
-def _children(pose: FloatArray, face: int, move: _Move,
-              prob: _Problem) -> list[tuple[FloatArray, int, _Move, float]]:
-    """The free children of a node: pushes on its face, then switches to the others."""
+def _children(pose: FloatArray, face: int, move: _Move, prob: _Problem,
+              budget: float) -> list[tuple[FloatArray, int, _Move, float]]:
+    """The free children of a node: pushes on its face, then switches to the others.
+
+    Switches are not tried when ``reposition_cost`` plus the heuristic reaches
+    ``budget`` (what a child may cost and still lead to a cheaper plan).
+    """
     f = prob.faces[face]
     out: list[tuple[FloatArray, int, _Move, float]] = []
     for m, seg in enumerate(f.grid.moves):
         arc = f.grid.after(pose, m)
         if f.scene.free(arc):
             out.append((arc[-1], face, seg, f.grid.step))
-    if isinstance(move, Repositioning):
-        return out  # two repositionings in a row are one
+    if isinstance(move, Repositioning) or (
+            prob.reposition_cost + prob.heuristic(pose, face) >= budget):
+        return out  # two repositionings in a row are one; or no switch can pay
     box = box_from_robot(pose, face, f.offset)
     for j, other in prob.faces.items():
         if j == face:
@@ -590,14 +595,21 @@ def _children(pose: FloatArray, face: int, move: _Move,
 
 
 def _try_shot(nodes: list[_Node], i: int, g: float, prob: _Problem, steps: Any,
-              cost: float) -> tuple[Any, float]:
-    """The plan through node ``i`` and its analytic shot, if it beats ``cost``."""
+              cost: float) -> tuple[Any, float, float]:
+    """The plan through node ``i`` and its shot, if it beats ``cost``; its heuristic.
+
+    A plan from the node either pushes on to the goal on this face (no shorter than the
+    shot's shortest candidate, free or not) or repositions again (no cheaper than
+    ``reposition_cost`` plus the box's distance): the heuristic is the smaller of the two.
+    """
     pose, face = nodes[i][0], nodes[i][1]
     f = prob.faces[face]
-    tail = analytic_shot(pose, f.goal, f.scene, cost - g - COST_TOL)
+    tail, shortest = bounded_shot(pose, f.goal, f.scene, cost - g - COST_TOL)
+    plain = prob.heuristic(pose, face)
+    refined = max(plain, min(prob.weight * shortest, prob.reposition_cost + plain))
     if tail is not None and g + tail.length < cost - COST_TOL:
-        return _steps(nodes, i, tail, prob), g + tail.length
-    return steps, cost
+        return _steps(nodes, i, tail, prob), g + tail.length, refined
+    return steps, cost, refined
 
 
 def _exact_first(start: FloatArray, face: int, prob: _Problem) -> tuple[Any, float]:
@@ -631,23 +643,30 @@ def _search(start: FloatArray, start_face: int, prob: _Problem,
         cell = prob.cell(pose, face)
         if cell in closed:
             continue
-        closed.add(cell)
         if i not in shot:
-            steps, cost = _try_shot(nodes, i, g, prob, steps, cost)
+            shot.add(i)
+            steps, cost, h = _try_shot(nodes, i, g, prob, steps, cost)
+            found_at = expansions if found_at < 0 and steps else found_at
+            if g + h > f_val + COST_TOL:  # the refined heuristic puts it back in line
+                heapq.heappush(heap, (g + h, g, i))
+                continue
+        closed.add(cell)
         found_at = expansions if found_at < 0 and steps else found_at
         if expansions >= max_expansions:
             return ("found" if steps else "expansion_limit"), steps, cost, expansions
         expansions += 1
-        for child, j, m, c in _children(pose, face, move, prob):
+        for child, j, m, c in _children(pose, face, move, prob, cost - g):
             cc, g_new = prob.cell(child, j), g + c
-            if cc in closed or g_new >= best.get(cc, np.inf) - COST_TOL:
+            h = prob.heuristic(child, j)
+            if (cc in closed or g_new >= best.get(cc, np.inf) - COST_TOL
+                    or g_new + h >= cost - COST_TOL):
                 continue
             best[cc] = g_new
             nodes.append((child, j, i, m))
-            heapq.heappush(heap, (g_new + prob.heuristic(child, j), g_new, len(nodes) - 1))
             if isinstance(m, Repositioning):  # a new face: shoot now, not when expanded
                 shot.add(len(nodes) - 1)
-                steps, cost = _try_shot(nodes, len(nodes) - 1, g_new, prob, steps, cost)
+                steps, cost, h = _try_shot(nodes, len(nodes) - 1, g_new, prob, steps, cost)
+            heapq.heappush(heap, (g_new + h, g_new, len(nodes) - 1))
     return ("found" if steps else "no_plan_at_resolution"), steps, cost, expansions
 
 

@@ -134,8 +134,18 @@ class ShotGoal:
 def analytic_shot(pose: FloatArray, goal: ShotGoal, scene: Scene,
                   budget: float = np.inf) -> PushPath | None:
     """The first free analytic path from ``pose`` to the goal under ``budget`` m (kernel)."""
+    return bounded_shot(pose, goal, scene, budget)[0]
+
+
+def bounded_shot(pose: FloatArray, goal: ShotGoal, scene: Scene,
+                 budget: float = np.inf) -> tuple[PushPath | None, float]:
+    """:func:`analytic_shot` and the shortest candidate's length, free or not (kernel).
+
+    That length (inf without a candidate) is the shortest forward path to any of the
+    goal's free placements ignoring the obstacles, to the sampling of the final heading.
+    """
     if goal.headings.size == 0:
-        return None
+        return None, np.inf
     rg = robot_goals(goal.goal[:2], goal.headings, scene.offset)
     words, lengths = pose_word_lengths(pose, rg, *goal.k_range)
     total = np.where(np.isnan(lengths).any(-1), np.inf, lengths.sum(-1))
@@ -146,6 +156,7 @@ def analytic_shot(pose: FloatArray, goal: ShotGoal, scene: Scene,
         order = np.lexsort((best, ~is_min))
     else:
         order = np.argsort(best)
+    shortest = float(best.min())
     for m in order[: goal.candidates]:
         if not best[m] < budget:
             continue
@@ -154,8 +165,8 @@ def analytic_shot(pose: FloatArray, goal: ShotGoal, scene: Scene,
                      zip(words[best_word[m]], lengths[best_word[m], m], strict=True) if n > 0)
         path = PushPath((float(pose[0]), float(pose[1]), float(pose[2])), segs, scene.offset)
         if scene.free(path.sample(goal.collision_step)):
-            return path
-    return None
+            return path, shortest
+    return None, shortest
 
 
 def join_path(start: FloatArray, moves: list[PathSegment], tail: PushPath,
