@@ -1,6 +1,6 @@
 """Global stable-pushing plans with repositionings: all six paper goals and the obstacle case.
 
-Run: python examples/global_paths.py [--plot FILE] [--workspace X0 X1 Y0 Y1]
+Run: python examples/global_paths.py [--plot FILE] [--workspace X0 X1 Y0 Y1] [--nmpc]
 
 The paper's scene (issue #16, item 5): the robot starts at (-2, 1) facing +x with the
 0.32 x 0.48 box on its 0.67 m bumper (theta_mu = 12 deg, d_ro = 0.66: bounds +-0.322 1/m
@@ -16,6 +16,10 @@ robot's distance plus 1 m per repositioning) and ``execute_plan`` runs the plan 
 Husky's body behind the bumper; repositionings kinematic at 0.5 m/s and 1 rad/s). The
 table gives what the simulator measured and compares the goals the paper's NMPC averages
 over with its numbers. ``--plot FILE`` draws the plans to scale. About 10 s.
+
+``--nmpc`` runs every push phase under the paper's NMPC instead, tracking the phase's
+box path (``MPCController(..., reference=phase.path)``, the face's push and bounds, the
+obstacle in its constraints; needs CasADi, about 15 s more).
 """
 
 from __future__ import annotations
@@ -38,12 +42,25 @@ WORKSPACE = (-3.0, 3.0, -3.0, 3.0)
 PAPER = {"NMPC": (6.53, 13.2), "reactive": (8.53, 58.4)}
 
 
-def run_case(goal, obstacles, workspace):
+def nmpc_tracking(obstacles):
+    """Per phase, the NMPC of the face's push tracking the phase's box path."""
+    from motioncone.planning.closed_loop import MPCController
+    from motioncone.planning.mpc import StablePushingMPC
+
+    def factory(phase, push):
+        return MPCController(StablePushingMPC(push, obstacles=obstacles), phase.box_pose[:2],
+                             reference=phase.path, tolerance=0.03)
+
+    return factory
+
+
+def run_case(goal, obstacles, workspace, nmpc=False):
     plan = plan_repositioning_push(START, goal, PAPER_PUSH, workspace=workspace,
                                    obstacles=obstacles)
     if not plan.found:
         return plan, None
-    run = execute_plan(plan, PAPER_PUSH, workspace=workspace, obstacles=obstacles)
+    run = execute_plan(plan, PAPER_PUSH, workspace=workspace, obstacles=obstacles,
+                       controller=nmpc_tracking(obstacles) if nmpc else None)
     return plan, run
 
 
@@ -51,15 +68,16 @@ def faces_of(plan):
     return " > ".join(str(s.face) for s in plan.steps if isinstance(s, PushPhase))
 
 
-def table(cases, workspace):
-    print(f"workspace x in [{workspace[0]}, {workspace[1]}], y in [{workspace[2]}, "
+def table(cases, workspace, nmpc=False):
+    who = "NMPC tracking each phase" if nmpc else "path-tracking controller"
+    print(f"{who}; workspace x in [{workspace[0]}, {workspace[1]}], y in [{workspace[2]}, "
           f"{workspace[3]}]; start {START}")
     print(f"{'case':>12} {'faces':>10} {'rep':>3} {'plan m':>7} {'sim m':>6} {'sim s':>6} "
           f"{'est s':>6} {'left m':>7} {'slide m':>8} {'viol':>8} {'touch':>5} {'in ws':>5} "
           f"{'plan ms':>7}")
     out = {}
     for name, (goal, obstacles) in cases.items():
-        plan, run = run_case(goal, obstacles, workspace)
+        plan, run = run_case(goal, obstacles, workspace, nmpc)
         out[name] = (plan, run)
         if run is None:
             print(f"{name:>12} {plan.status} ({plan.expansions} expansions, "
@@ -154,6 +172,8 @@ def main():
     p.add_argument("--plot", metavar="FILE", help="draw the plans to scale into FILE")
     p.add_argument("--workspace", type=float, nargs=4, default=WORKSPACE,
                    metavar=("X0", "X1", "Y0", "Y1"), help="the workspace rectangle, m")
+    p.add_argument("--nmpc", action="store_true",
+                   help="also run each push phase under the NMPC tracking its path")
     args = p.parse_args()
     ws = tuple(args.workspace)
     cases = {name: (g, []) for name, g in GOALS.items()}
@@ -162,11 +182,22 @@ def main():
     out = table(cases, ws)
     compare(out)
     print(f"\n{time.perf_counter() - t0:.1f} s in all")
+    runs = [out]
+    if args.nmpc:
+        try:
+            import casadi  # noqa: F401
+        except ImportError:
+            print("--nmpc skipped: the NMPC needs CasADi: pip install \"motioncone[plan]\"")
+        else:
+            print()
+            runs.append(table(cases, ws, nmpc=True))
+            compare(runs[-1])
     if ws == WORKSPACE:  # the documented result: every case reached, cleanly
-        for name, (_, run) in out.items():
-            assert run is not None and run.success, name
-            assert run.max_slide < 1e-9 and run.max_violation < 1e-9, name
-            assert not run.touched and run.in_workspace and run.clear_of_obstacles, name
+        for result in runs:
+            for name, (_, run) in result.items():
+                assert run is not None and run.success, name
+                assert run.max_slide < 1e-9 and run.max_violation < 1e-9, name
+                assert not run.touched and run.in_workspace and run.clear_of_obstacles, name
     if args.plot:
         plot(out, ws, args.plot)
 
