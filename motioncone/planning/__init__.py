@@ -17,7 +17,7 @@
 
 from __future__ import annotations
 
-from motioncone.planning.baseline import ReactivePushController
+from motioncone.planning.baseline import ReactivePushController, ReactiveRun, reactive_push
 from motioncone.planning.closed_loop import MPCController, PlanRecord, push_metrics, to_task_frame
 from motioncone.planning.mpc import (
     EllipticalObstacle,
@@ -49,6 +49,7 @@ __all__ = [
     "PushPath",
     "PushRun",
     "ReactivePushController",
+    "ReactiveRun",
     "RobotLimits",
     "StablePushingMPC",
     "curvature_limits",
@@ -57,6 +58,7 @@ __all__ = [
     "planning_bounds",
     "push_metrics",
     "push_to_goal",
+    "reactive_push",
     "run_push",
     "shortest_path_to_point",
     "shortest_path_to_pose",
