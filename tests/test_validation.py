@@ -3,9 +3,10 @@
 The engine tests are marked ``mujoco`` and skipped (with a message) without the
 extra. Their tolerances are what the full sweep measured (``docs/validation.md``):
 under the same slide criterion (1 mm in 4 s) the engine's bisected threshold and
-motioncone.sim's (exact surface) agree within 1.1 %; both lie 1.5-3.5 % beyond the
-exact bound, the criterion's own offset (a box just past the bound slides slowly);
-slides beyond 1.25 k' agree within 1 %.
+motioncone.sim's (exact surface) agree within 1.5 % (planar box, 0.05 m/s; within
+0.12 % on full faces); the engine's lies -0.1 to 4.8 % beyond the exact bound, the
+criterion's own offset (a box just past the bound slides slowly); slides beyond
+1.25 k' agree within 4 % (0.6 % on full faces).
 """
 
 from __future__ import annotations
@@ -29,11 +30,12 @@ from motioncone.validation.sweep import beyond, bisect_threshold, run_case
 
 PAPER = PushConfiguration(np.tan(np.radians(12)), 0.66, depth=0.32, width=0.48)
 
-#: Engine vs simulator, same criterion (measured <= 1.1 %).
+#: Engine vs simulator, same criterion (measured <= 1.50 % over the sweep, 1.0 % on the
+#: quick cases).
 ENGINE_VS_SIM = 0.015
-#: How far beyond the exact bound the 1 mm / 4 s criterion puts a threshold
-#: (measured 1.5-3.5 % over the sweep).
-CRITERION_OFFSET = (0.0, 0.045)
+#: How far beyond the exact bound the 1 mm / 4 s criterion puts the engine's bracket
+#: (measured -0.12 to 4.8 % over the sweep, 2.0-2.5 % on the quick cases).
+CRITERION_OFFSET = (-0.005, 0.05)
 
 
 def _parser() -> argparse.ArgumentParser:

@@ -8,7 +8,8 @@ drives arcs (:mod:`~motioncone.validation.run`); the sweep
 (:mod:`~motioncone.validation.sweep`) bisects the curvature where the box starts to
 slide and compares it and the slides beyond it with the predictions and with
 :mod:`motioncone.sim`; :mod:`~motioncone.validation.report` writes the table and the
-figure, :mod:`~motioncone.validation.command` is ``motioncone validate``.
+figure, :mod:`~motioncone.validation.command` is ``motioncone validate``, and
+:mod:`~motioncone.validation.plant` makes the engine the plant of a closed loop.
 
 ``import motioncone.validation`` works without MuJoCo; building a scene raises an
 :class:`ImportError` that names the extra (``pip install "motioncone[mujoco]"``).
@@ -17,7 +18,7 @@ The results are in ``docs/validation.md``.
 
 from __future__ import annotations
 
-from motioncone.validation._engine import INSTALL_HINT, load_mujoco
+from motioncone.validation.plant import EngineTrajectory, engine_closed_loop
 from motioncone.validation.run import ArcResult, run_arc, sim_slide
 from motioncone.validation.scene import EngineSettings, Scene, build_scene, support_grid
 from motioncone.validation.sweep import (
@@ -32,16 +33,16 @@ from motioncone.validation.sweep import (
 )
 
 __all__ = [
-    "INSTALL_HINT",
     "ArcResult",
     "Case",
     "CaseResult",
     "EngineSettings",
+    "EngineTrajectory",
     "Scene",
     "Threshold",
     "build_scene",
+    "engine_closed_loop",
     "full_cases",
-    "load_mujoco",
     "predictions",
     "quick_cases",
     "run_arc",

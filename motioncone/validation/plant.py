@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
+from motioncone._checks import FloatArray
 from motioncone.push import PushConfiguration
 
 from ._engine import load_mujoco
@@ -26,8 +27,6 @@ from .run import SETTLE_TIME, SupportFriction, relative_pose
 from .scene import EngineSettings, build_scene
 
 __all__ = ["EngineTrajectory", "engine_closed_loop"]
-
-FloatArray = np.ndarray
 
 
 @dataclass(frozen=True)

@@ -23,6 +23,7 @@ from typing import Any
 
 import numpy as np
 
+from motioncone._checks import FloatArray
 from motioncone.push import PushConfiguration
 from motioncone.sim import simulate_push
 
@@ -36,8 +37,6 @@ __all__ = ["REFERENCE_TIME", "SETTLE_TIME", "ArcResult", "SupportFriction", "arc
 SETTLE_TIME = 0.2
 #: Seconds into the push from which the slide is measured (bumper compression first).
 REFERENCE_TIME = 0.1
-
-FloatArray = np.ndarray
 
 
 @dataclass(frozen=True)

@@ -34,6 +34,7 @@ from typing import Any
 
 import numpy as np
 
+from motioncone._checks import FloatArray
 from motioncone.exact_limit_surface import ExactLimitSurface
 from motioncone.pressure import PressureDistribution
 from motioncone.push import PushConfiguration
@@ -44,8 +45,6 @@ __all__ = ["GRID_SPACING", "EngineSettings", "Scene", "build_scene", "support_gr
 
 #: Spacing of the support grid, metres (a finer grid moves the bounds by < 5e-4).
 GRID_SPACING = 0.02
-
-FloatArray = np.ndarray
 
 
 @dataclass(frozen=True)
@@ -245,7 +244,7 @@ def build_scene(push: PushConfiguration, settings: EngineSettings | None = None)
         footprint and support weights; any other push a uniform box of
         ``depth x width`` centred on O.
     settings : EngineSettings, optional
-        Physical and numerical settings (default :class:`EngineSettings()`).
+        Physical and numerical settings (default ``EngineSettings()``).
 
     Returns
     -------

@@ -62,7 +62,7 @@ DURATION = 4.0
 SPEED = 0.05
 #: Where the slides are compared, as fractions of the exact-surface bound.
 SLIDE_FRACTIONS = (1.1, 1.25, 1.5)
-sides = ("k_max", "k_min")
+_SIDES = ("k_max", "k_min")
 
 
 @dataclass(frozen=True)
@@ -441,7 +441,7 @@ def run_case(case: Case, side: str = "k_max", *, rel_tol: float = 0.0025,
         For an unknown side, or a bound that is not finite and non-zero (nothing
         to bisect).
     """
-    if side not in sides:
+    if side not in _SIDES:
         raise ValueError(f"side must be 'k_max' or 'k_min', got {side!r}")
     j = 1 if side == "k_max" else 0
     pred = {name: v[j] for name, v in predictions(case.push).items()}
@@ -478,7 +478,7 @@ def sweep(
     list of CaseResult
         In order.
     """
-    jobs = [(c, s) for c in cases for s in (sides if sides_of is None else sides_of(c))]
+    jobs = [(c, s) for c in cases for s in (_SIDES if sides_of is None else sides_of(c))]
     out = []
     for i, (c, s) in enumerate(jobs):
         if progress is not None:
