@@ -1,7 +1,7 @@
 """motioncone against the MuJoCo physics engine (issue #15; docs/validation.md).
 
 By default (a few seconds): the paper's case in MuJoCo -- the curvature where the box
-starts to slide, bisected to 2 %, next to the exact-surface bound and motioncone.sim's
+starts to slide, bracketed to 4 %, next to the exact-surface bound and motioncone.sim's
 threshold under the same slide criterion, and the slide at 1.25 k'.
 
     python examples/engine_validation.py             # the paper's case (seconds)
@@ -29,7 +29,7 @@ def paper_case() -> None:
     from motioncone.validation.report import agreement
     from motioncone.validation.sweep import quick_cases, run_case
 
-    r = run_case(quick_cases()[0], "k_max", rel_tol=0.02, fractions=(1.25, 1.5))
+    r = run_case(quick_cases()[0], "k_max", rel_tol=0.04, fractions=(1.1, 1.25))
     a = agreement(r)
     print("the paper's case (12 deg, d_ro = 0.66 m, 0.32 x 0.48 m box), k_max:")
     for name, k in r.predicted.items():
@@ -37,7 +37,7 @@ def paper_case() -> None:
     print(f"  engine: stuck at {r.engine.stick_k:.4f}, slid at {r.engine.slide_k:.4f} "
           f"(1 mm in 4 s); motioncone.sim: {r.sim.stick_k:.4f} .. {r.sim.slide_k:.4f}")
     print(f"  engine zero-slide threshold {a['zero_slide_k']:.4f} "
-          f"(exact bound {100 * a['exact']:+.2f} % of it)")
+          f"(the exact bound's error against it: {100 * a['exact']:+.2f} %, > 0 unsafe)")
     for s in r.slides:
         print(f"  slide at {s['f']:g} k': engine {1e3 * s['engine_slide']:.3f} mm, "
               f"sim {1e3 * s['sim_slide']:.3f} mm")

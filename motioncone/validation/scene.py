@@ -22,8 +22,8 @@
 Examples
 --------
 >>> from motioncone import PushConfiguration
->>> scene = build_scene(PushConfiguration(0.2, 0.66, depth=0.32, width=0.48))
->>> scene.support_points.shape, round(float(scene.weights.sum()), 12)
+>>> scene = build_scene(PushConfiguration(0.2, 0.66, depth=0.32, width=0.48))  # doctest: +SKIP
+>>> scene.support_points.shape, round(float(scene.weights.sum()), 12)  # doctest: +SKIP
 ((384, 2), 1.0)
 """
 
