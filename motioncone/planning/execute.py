@@ -1,17 +1,18 @@
 """A push plan run in the simulator, phase by phase, and what the simulator measured.
 
-Each :class:`~motioncone.planning.PushPhase` of a :class:`~motioncone.planning.PushPlan`
-is one :func:`~motioncone.sim.simulate_push` of that face's push, started with the robot
-flush on that face of the box where the previous phase left it
+Each :class:`~motioncone.planning.reposition.PushPhase` of a
+:class:`~motioncone.planning.reposition.PushPlan` is one
+:func:`~motioncone.sim.simulate_push` of that face's push, started with the robot flush
+on that face of the box where the previous phase left it
 (:meth:`~motioncone.sim.SimState.against`), under a controller: by default
 :func:`path_tracking_controller`, which follows the phase's robot path (its curvature
 fed forward, lateral and heading errors fed back) with every command projected into
 the face's bounds. Each repositioning is kinematic: the box does not move, the robot's
 way is planned again from where the box really is
-(:func:`~motioncone.planning.repositioning_path`) and checked: the robot's footprint
-(a rectangle behind the bumper line) must not touch the box's rectangle between leaving
-one face and reaching the next, and its disc must stay in the workspace and out of the
-obstacles.
+(:func:`~motioncone.planning.reposition.repositioning_path`) and checked: the robot's
+footprint (a rectangle behind the bumper line) must not touch the box's rectangle
+between leaving one face and reaching the next, and its disc must stay in the workspace
+and out of the obstacles.
 """
 
 from __future__ import annotations
@@ -353,7 +354,7 @@ def execute_plan(
     plan : PushPlan
         A found plan.
     push : PushConfiguration or sequence of four
-        As given to :func:`~motioncone.planning.plan_repositioning_push` (the simulator
+        As given to :func:`~motioncone.planning.reposition.plan_repositioning_push` (the simulator
         runs each face's push).
     controller : callable, optional
         ``controller(phase, push) -> controller`` for :func:`~motioncone.sim.simulate_push`
