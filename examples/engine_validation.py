@@ -153,16 +153,16 @@ def main(argv: list[str] | None = None) -> int:
     if not (args.quick or args.full):
         paper_case()
         return 0
-    from motioncone.validation import full_cases, quick_cases, sweep
+    from motioncone.validation import full_cases, quick_cases, run_sweep
     from motioncone.validation.report import plot_results, results_table
 
     def bar(done: int, total: int, label: str) -> None:
         print(f"{done}/{total} {label}", file=sys.stderr, flush=True)
 
     if args.full:
-        results = sweep(full_cases(), progress=bar)
+        results = run_sweep(full_cases(), progress=bar)
     else:
-        results = sweep(quick_cases(), sides_of=lambda c: ("k_max",), rel_tol=0.01,
+        results = run_sweep(quick_cases(), sides_of=lambda c: ("k_max",), rel_tol=0.01,
                         fractions=(1.25,), progress=bar)
     table = results_table(results)
     print(table)

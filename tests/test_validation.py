@@ -221,3 +221,38 @@ def test_the_engine_plant_rejects_bad_input():
     if importlib.util.find_spec("mujoco") is not None:
         with pytest.raises(ValueError, match="the controller returned a non-finite command"):
             engine_closed_loop(PAPER, ctrl, duration=1.0)
+
+
+def _fake_result(side="k_max"):
+    from motioncone.validation.sweep import Case, CaseResult, Threshold
+
+    sign = 1.0 if side == "k_max" else -1.0
+    pred = {"ellipsoid": sign * 0.33, "exact": sign * 0.32, "closed_form": sign * 0.34}
+    # slides 2 mm at 1.1 k' and 5 mm at 1.25 k': zero slide at f = 1.1 - 2 * 0.15 / 3 = 1.0
+    slides = [dict(f=1.1, engine_slide=2e-3, sim_slide=2e-3, engine_yaw=0.0, sim_yaw=0.0),
+              dict(f=1.25, engine_slide=5e-3, sim_slide=4e-3, engine_yaw=0.0, sim_yaw=0.0)]
+    return CaseResult(Case("fake", PAPER), side, pred, Threshold(sign * 0.325, sign * 0.327, 5),
+                      Threshold(sign * 0.326, sign * 0.328, 5), slides)
+
+
+@pytest.mark.parametrize("side", ["k_max", "k_min"])
+def test_report_signs_errors_unsafe_positive_on_both_sides(side):
+    from motioncone.validation.report import agreement, results_table
+
+    r = _fake_result(side)
+    assert r.zero_slide_k() == pytest.approx(r.predicted["exact"], rel=1e-12)
+    a = agreement(r)
+    assert a["ellipsoid"] == pytest.approx(0.01 / 0.32)  # admits more than the engine
+    assert a["closed_form"] == pytest.approx(0.02 / 0.32)
+    assert a["slide_1.25"] == pytest.approx(0.25) and a["slide_1.1"] == pytest.approx(0.0)
+    assert a["engine_vs_sim"] == pytest.approx(0.001 / 0.326)
+    row = results_table([r]).splitlines()[2]
+    assert row.startswith("| fake | " + side) and "+3.12" in row and "5.00 / 4.00" in row
+
+
+def test_report_writes_the_figure(tmp_path):
+    pytest.importorskip("matplotlib", reason="the figure needs the plot extra")
+    from motioncone.validation.report import plot_results
+
+    plot_results([_fake_result("k_max"), _fake_result("k_min")], tmp_path / "v.png")
+    assert (tmp_path / "v.png").stat().st_size > 10_000

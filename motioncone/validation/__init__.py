@@ -18,19 +18,33 @@ The results are in ``docs/validation.md``.
 
 from __future__ import annotations
 
-from motioncone.validation.plant import EngineTrajectory, engine_closed_loop
-from motioncone.validation.run import ArcResult, run_arc, sim_slide
-from motioncone.validation.scene import EngineSettings, Scene, build_scene, support_grid
-from motioncone.validation.sweep import (
-    Case,
-    CaseResult,
-    Threshold,
-    full_cases,
-    predictions,
-    quick_cases,
-    run_case,
-    sweep,
-)
+import importlib
+from typing import TYPE_CHECKING, Any
+
+#: Where each name lives: ``import motioncone.validation`` (and the command line's
+#: ``validate`` parser) imports none of them; each module loads on first use (PEP 562).
+_LAZY = {
+    **dict.fromkeys(("EngineTrajectory", "engine_closed_loop"), "plant"),
+    **dict.fromkeys(("ArcResult", "run_arc", "sim_slide"), "run"),
+    **dict.fromkeys(("EngineSettings", "Scene", "build_scene", "support_grid"), "scene"),
+    **dict.fromkeys(("Case", "CaseResult", "Threshold", "full_cases", "predictions",
+                     "quick_cases", "run_case", "run_sweep"), "sweep"),
+}
+
+if TYPE_CHECKING:  # the same names, for type checkers and editors
+    from motioncone.validation.plant import EngineTrajectory, engine_closed_loop
+    from motioncone.validation.run import ArcResult, run_arc, sim_slide
+    from motioncone.validation.scene import EngineSettings, Scene, build_scene, support_grid
+    from motioncone.validation.sweep import (
+        Case,
+        CaseResult,
+        Threshold,
+        full_cases,
+        predictions,
+        quick_cases,
+        run_case,
+        run_sweep,
+    )
 
 __all__ = [
     "ArcResult",
@@ -49,5 +63,18 @@ __all__ = [
     "run_case",
     "sim_slide",
     "support_grid",
-    "sweep",
+    "run_sweep",
 ]
+
+
+def __getattr__(name: str) -> Any:
+    """Import a name's module on first use."""
+    if name in _LAZY:
+        value = getattr(importlib.import_module(f"motioncone.validation.{_LAZY[name]}"), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'motioncone.validation' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))

@@ -51,7 +51,7 @@ __all__ = [
     "quick_cases",
     "run_case",
     "sim_threshold",
-    "sweep",
+    "run_sweep",
 ]
 
 #: A run "slid" when the box moved more than this in the robot frame, metres.
@@ -455,7 +455,7 @@ def run_case(case: Case, side: str = "k_max", *, rel_tol: float = 0.0025,
     return CaseResult(case, side, pred, engine, sim, slides)
 
 
-def sweep(
+def run_sweep(
     cases: Sequence[Case], *, sides_of: Callable[[Case], Sequence[str]] | None = None,
     rel_tol: float = 0.0025, fractions: Sequence[float] = SLIDE_FRACTIONS,
     progress: Callable[[int, int, str], None] | None = None,
