@@ -15,7 +15,8 @@ before and after. Columns: ``solve`` is the solver call alone, ``step`` the whol
 the warm start, ``cpu`` the same step in this thread's CPU time (what the step costs
 when the process is not descheduled by the other jobs of the machine). Failures are
 split into the four goals the local NMPC can reach (a-d) and the two it cannot (e, f:
-inside the box's minimum turning circle). ``dev``
+inside the box's minimum turning circle); ``fallback`` counts the steps the SQP row
+handed to fatrop (then counted as failures only if fatrop failed too). ``dev``
 is the largest difference of the first planned input (m/s^2, rad/s^2) from a tightly
 converged IPOPT solve (tolerance 1e-10, cold) of the same step, on 1 step in 10, per
 group of goals: what a looser tolerance costs in what is applied.
@@ -64,7 +65,8 @@ def rows(jit, quick):
             dict(solver="ipopt", solver_options=dict(
                 warm_start_init_point="yes", mu_init=1e-3, warm_start_bound_push=1e-6,
                 warm_start_mult_bound_push=1e-6)), True),
-           ("fatrop, tol 1e-8, plain norm", dict(tolerance=1e-8, smoothing=0.0), True)]
+           ("fatrop, tol 1e-8, plain norm", dict(tolerance=1e-8, smoothing=0.0), True),
+           ("sqp (qrqp; fatrop fallback), tol 1e-6", dict(solver="sqp"), True)]
     if quick:
         out = out[:1] + out[5:6]
     if jit:
@@ -129,7 +131,7 @@ def report(runs, steps, rounds):
     n = len(GOALS) * steps * rounds
     print(f"{'solver / options':<42} {'build s':>7} {'median':>7} {'p95':>7} {'max':>7} "
           f"{'step med':>8} {'step p95':>8} {'cpu med':>7} {'cpu p95':>7} {'fail a-d':>9} "
-          f"{'fail e-f':>9} {'dev a-d':>8} {'dev e-f':>8} "
+          f"{'fail e-f':>9} {'fallback':>8} {'dev a-d':>8} {'dev e-f':>8} "
           f"{'median/2ms':>10} {'p95/5ms':>8}")
     for r in runs:
         t, s, c = np.array(r["solve"]), np.array(r["step"]), np.array(r["cpu"])
@@ -139,8 +141,8 @@ def report(runs, steps, rounds):
               f"{np.median(c):7.2f} {np.percentile(c, 95):7.2f} "
               f"{r['fails'][0]:4d}/{n * REACHABLE // len(GOALS):<4d} "
               f"{r['fails'][1]:4d}/{n * (len(GOALS) - REACHABLE) // len(GOALS):<4d} "
-              f"{r['dev'][0]:8.1e} {r['dev'][1]:8.1e} {med / TARGET[0]:10.2f} "
-              f"{p95 / TARGET[1]:8.2f}")
+              f"{r['mpc'].fallbacks:8d} {r['dev'][0]:8.1e} {r['dev'][1]:8.1e} "
+              f"{med / TARGET[0]:10.2f} {p95 / TARGET[1]:8.2f}")
     print("times in ms; median/2ms and p95/5ms <= 1 meet the target (issue #14 item 8)")
 
 

@@ -79,6 +79,20 @@ def test_fatrop_and_ipopt_agree(mpc, casadi):
     np.testing.assert_allclose(a.states, b.states, atol=1e-4)
 
 
+def test_sqp_agrees_with_fatrop_and_falls_back_to_it(mpc, casadi):
+    from motioncone.planning import StablePushingMPC
+    sqp = StablePushingMPC(PUSH, solver="sqp")
+    a = mpc.solve([0, 0, 0, 0.1, 0], [2.0, 1.0])
+    b = sqp.solve([0, 0, 0, 0.1, 0], [2.0, 1.0])
+    assert a.success and b.success and sqp.fallbacks == 0
+    np.testing.assert_allclose(b.states, a.states, atol=1e-3)
+    # one SQP iteration cannot solve a cold start: fatrop takes over, and it is counted
+    short = StablePushingMPC(PUSH, solver="sqp", solver_options=dict(max_iter=1))
+    c = short.solve([0, 0, 0, 0.1, 0], [2.0, 1.0])
+    assert c.success and short.fallbacks == 1 and "fatrop fallback" in c.status
+    np.testing.assert_allclose(c.states, a.states, atol=1e-6)
+
+
 def test_warm_start_reproduces_the_solution(casadi):
     from motioncone.planning import StablePushingMPC
     mpc = StablePushingMPC(PUSH, tolerance=1e-8)  # tight: the default 1e-6 leaves ~1e-4

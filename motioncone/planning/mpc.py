@@ -49,8 +49,14 @@ __all__ = [
 
 #: Number of state and input components.
 NX, NU = 5, 2
-#: Solvers the MPC can use: fatrop (structure-exploiting interior point) and IPOPT.
-SOLVERS = ("fatrop", "ipopt")
+#: Solvers the MPC can use: fatrop (structure-exploiting interior point), IPOPT, and
+#: CasADi's SQP method (``sqpmethod``, exact Hessian, QPs by ``qrqp`` unless
+#: ``solver_options`` names another ``qpsol``).
+SOLVERS = ("fatrop", "ipopt", "sqp")
+#: SQP iterations before a step is handed to fatrop (warm-started steps take 1-4).
+SQP_MAX_ITER = 10
+#: Active-set iterations of one QP (qrqp) before the QP is given up.
+QP_MAX_ITER = 100
 #: fatrop's return flags (``stats()["fatrop"]["return_flag"]``), by index.
 FATROP_FLAGS = ("success", "max_iter_exceeded", "stop_at_acceptable_point",
                 "local_infeasibility", "line_search_failed", "error_in_step_computation",
@@ -405,9 +411,14 @@ class StablePushingMPC:
     smoothing : float, optional
         ``eps`` of the terminal cost ``sqrt(|e|^2 + eps^2)``, metres, >= 0 (default
         0.01; 0 is the paper's plain norm, whose gradient is undefined at the goal).
-    solver : {"fatrop", "ipopt"}, optional
+    solver : {"fatrop", "ipopt", "sqp"}, optional
         The NLP solver (default ``"fatrop"``: the fastest reliable one measured,
-        ``benchmarks/bench_plan.py``).
+        ``benchmarks/bench_plan.py``). ``"sqp"`` is CasADi's SQP method with the
+        active-set QP solver qrqp: a warm-started step takes 1-4 iterations and about a
+        third of fatrop's time, but a step it does not converge on within
+        ``SQP_MAX_ITER`` iterations costs far more and is handed to fatrop (counted in
+        :attr:`fallbacks`): about 4 % of the steps when tracking paths, some of them
+        taking hundreds of milliseconds, which is why it is not the default.
     q_track : float, optional
         Weight of the reference tracking term ``q_track sum_k |p_o^k - r_k|^2``, 1/m^2,
         >= 0, used when :meth:`solve` is given a reference (default 10). The goal's pull
@@ -484,6 +495,11 @@ class StablePushingMPC:
             raise ValueError(f"solver_options must be a dict, got {solver_options!r}")
         self._solver, self._data = _make_solver(self.problem, solver, self.tolerance,
                                                 self.jit, solver_options or {})
+        #: With ``solver="sqp"``: fatrop, for the steps SQP does not converge on.
+        self._fallback = (_make_solver(self.problem, "fatrop", self.tolerance, self.jit)[0]
+                          if solver == "sqp" else None)
+        #: Solves SQP handed to the fallback (``solver="sqp"`` only).
+        self.fallbacks = 0
         self._lbx, self._ubx = _box(self.problem.horizon, self.limits)
         self._p = np.zeros(NX + 3 + 2 * self.problem.horizon)
 
@@ -540,10 +556,15 @@ class StablePushingMPC:
                         lam_g0=warm.warm["lam_g"])
         start = time.perf_counter()
         out = self._solver(**args)
+        ok, status = _converged(self._solver.stats(), self.solver_name)
+        if not ok and self._fallback is not None:
+            self.fallbacks += 1
+            out = self._fallback(**args)
+            ok, again = _converged(self._fallback.stats(), "fatrop")
+            status = f"sqp: {status}; fatrop fallback: {again}"
         elapsed = time.perf_counter() - start
         w = np.asarray(out["x"], dtype=float).ravel()
         states, inputs = _unpack(w, n)
-        ok, status = _converged(self._solver.stats(), self.solver_name)
         warm_out = {k: np.asarray(out[k], dtype=float).ravel() for k in ("lam_x", "lam_g")}
         return MPCSolution(states, inputs, ok and bool(np.all(np.isfinite(w))), status,
                            elapsed, dict(warm_out, x=w))
@@ -579,10 +600,19 @@ def _make_solver(prob: _Problem, solver: str, tolerance: float = 1e-6, jit: bool
         opts.update(structure_detection="auto", equality=data["equality"],
                     fatrop={**dict(print_level=0, max_iter=200, tolerance=tolerance),
                             **(extra or {})})
-    else:
+    elif solver == "ipopt":
         opts.update(ipopt={**dict(print_level=0, sb="yes", max_iter=200, tol=tolerance),
                            **(extra or {})})
-    return ca.nlpsol("stable_pushing_mpc", solver, nlp, opts), data
+    else:
+        opts.update(qpsol="qrqp", max_iter=SQP_MAX_ITER, tol_pr=tolerance, tol_du=tolerance,
+                    print_header=False, print_iteration=False, print_status=False,
+                    qpsol_options=dict(print_iter=False, print_header=False,
+                                       error_on_fail=False, max_iter=QP_MAX_ITER))
+        if extra and "qpsol" in extra and "qpsol_options" not in extra:
+            opts["qpsol_options"] = dict(error_on_fail=False)
+        opts.update(extra or {})
+    name = "sqpmethod" if solver == "sqp" else solver
+    return ca.nlpsol("stable_pushing_mpc", name, nlp, opts), data
 
 
 def _box(n: int, limits: RobotLimits) -> tuple[FloatArray, FloatArray]:
