@@ -231,7 +231,8 @@ def test_the_executed_plan_reaches_the_goal_without_sliding(goal, obstacles):
     # the simulator's box ends each push where the plan said, to the tracking error
     for s, res in zip(p.steps, run.steps, strict=True):
         if isinstance(s, PushPhase):
-            assert np.hypot(*(res.box_W[:2] - s.box_pose[:2])) < 0.02
+            assert np.hypot(*(res.box_W[:2] - s.box_pose[:2])) == pytest.approx(res.end_error)
+            assert res.end_error < 0.02
             ratio = np.abs(res.trajectory.command[0, :, 1]) / np.maximum(
                 res.trajectory.command[0, :, 0], 1e-12)
             assert ratio.max() <= max(abs(b) for b in s.bounds) + 1e-9

@@ -149,6 +149,9 @@ class StepResult:
         between leaving and reaching it, metres (> 0: never touches); NaN for a push.
     in_workspace, clear_of_obstacles : bool
         Whether both discs stayed inside the workspace and outside every obstacle.
+    end_error : float
+        A push: the box's distance from where the plan ends the phase, metres (NaN for
+        a repositioning).
     box_W : numpy.ndarray, shape (3,)
         The box frame's pose at the end.
     trajectory : PushTrajectory or None
@@ -167,6 +170,7 @@ class StepResult:
     min_gap: float
     in_workspace: bool
     clear_of_obstacles: bool
+    end_error: float
     box_W: FloatArray = field(compare=False)
     trajectory: PushTrajectory | None = field(compare=False)
     poses: FloatArray = field(compare=False)
@@ -308,7 +312,7 @@ def _run_push(phase: PushPhase, box_W: FloatArray, setup: _Setup) -> StepResult:
         and _inside(box, setup.radii[1], setup.workspace),
         _clear(rob, setup.radii[0], setup.obstacles)
         and _clear(box, setup.radii[1], setup.obstacles),
-        end.copy(), tr, rob.copy())
+        float(np.hypot(*(end[:2] - phase.box_pose[:2]))), end.copy(), tr, rob.copy())
 
 
 def _run_reposition(rep: Repositioning, box_W: FloatArray, setup: _Setup) -> StepResult:
@@ -335,7 +339,8 @@ def _run_reposition(rep: Repositioning, box_W: FloatArray, setup: _Setup) -> Ste
         "reposition", rep.to_face, way.length, way.duration(*setup.speeds[1:]), 0.0, 0.0,
         0.0, float(inner.min()) if inner.size else float("inf"),
         _inside(poses, setup.radii[0], setup.workspace),
-        _clear(poses, setup.radii[0], setup.obstacles), box_W.copy(), None, poses)
+        _clear(poses, setup.radii[0], setup.obstacles), float("nan"), box_W.copy(), None,
+        poses)
 
 
 def execute_plan(

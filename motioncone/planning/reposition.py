@@ -88,7 +88,9 @@ __all__ = [
     "repositioning_path",
 ]
 
+#: The faces of the box, :class:`~motioncone.sim.SimState`'s convention.
 FACES = (0, 1, 2, 3)
+#: A quarter turn, radians: face ``k``'s frame is the box frame turned by ``k * QUARTER``.
 QUARTER = 0.5 * np.pi
 #: What :attr:`PushPlan.status` may say.
 STATUSES = ("found", "no_plan_at_resolution", "expansion_limit", "start_in_collision",
