@@ -256,3 +256,12 @@ def test_report_writes_the_figure(tmp_path):
 
     plot_results([_fake_result("k_max"), _fake_result("k_min")], tmp_path / "v.png")
     assert (tmp_path / "v.png").stat().st_size > 10_000
+
+
+def test_validate_writes_the_table_and_the_figure(tmp_path):
+    pytest.importorskip("matplotlib", reason="the figure needs the plot extra")
+    from motioncone.validation.command import _write
+
+    written = _write([_fake_result("k_max")], tmp_path / "out")
+    assert [p.name for p in written] == ["validation.md", "validation.png"]
+    assert (tmp_path / "out" / "validation.md").read_text().startswith("| case | side |")
