@@ -296,3 +296,13 @@ def test_bad_input_names_the_parameter():
     with pytest.raises(ValueError, match="box"):
         repositioning_path((0, 0), 0, 1, PAPER_PUSH, workspace=SQUARE)
     assert isinstance(Repositioning(0, 1, np.zeros((2, 3)), np.zeros(3)).length, float)
+
+
+@pytest.mark.parametrize("goal", [(2.0, 0.0, -0.3), (0.0, 0.0, 0.0)])
+def test_a_goal_pose_puts_the_box_frame_on_it(goal):
+    p = plan(goal)
+    assert p.found
+    end = p.box_poses(0.01)[-1]
+    assert np.allclose(end[:2], goal[:2], atol=1e-7)
+    assert np.isclose(np.remainder(end[2] - goal[2] + np.pi, 2 * np.pi) - np.pi, 0.0,
+                      atol=1e-7)
