@@ -19,7 +19,9 @@ inside the box's minimum turning circle); ``fallback`` counts the steps the SQP 
 handed to fatrop (then counted as failures only if fatrop failed too). ``dev``
 is the largest difference of the first planned input (m/s^2, rad/s^2) from a tightly
 converged IPOPT solve (tolerance 1e-10, cold) of the same step, on 1 step in 10, per
-group of goals: what a looser tolerance costs in what is applied.
+group of goals: what a looser tolerance costs in what is applied (for the untracked
+problem). The tracking rows follow the shortest stable-pushing path to each goal
+(``shortest_push_path``, loops included for e and f) as ``MPCController`` does.
 """
 
 from __future__ import annotations
@@ -31,7 +33,8 @@ import time
 import numpy as np
 
 from motioncone import PushConfiguration
-from motioncone.planning import StablePushingMPC
+from motioncone.planning import StablePushingMPC, shortest_push_path
+from motioncone.planning.closed_loop import REFERENCE_SPEED_FRACTION, ReferencePath
 
 MU = float(np.tan(np.radians(12.0)))
 PUSH = PushConfiguration(MU, 0.66, depth=0.32, width=0.48)
@@ -66,7 +69,9 @@ def rows(jit, quick):
                 warm_start_init_point="yes", mu_init=1e-3, warm_start_bound_push=1e-6,
                 warm_start_mult_bound_push=1e-6)), True),
            ("fatrop, tol 1e-8, plain norm", dict(tolerance=1e-8, smoothing=0.0), True),
-           ("sqp (qrqp; fatrop fallback), tol 1e-6", dict(solver="sqp"), True)]
+           ("sqp (qrqp; fatrop fallback), tol 1e-6", dict(solver="sqp"), True),
+           ("fatrop, tracking the shortest path", dict(), "track"),
+           ("sqp, tracking the shortest path", dict(solver="sqp"), "track")]
     if quick:
         out = out[:1] + out[5:6]
     if jit:
@@ -81,14 +86,14 @@ def step(run, goal, exact, check):
     mpc, state, plan = run["mpc"], run["state"], run["plan"]
     t0, c0 = time.perf_counter(), time.thread_time()
     warm = plan.shifted(PERIOD, mpc.problem.dt) if plan is not None and run["warm"] else None
-    sol = mpc.solve(state, goal, warm)
+    sol = mpc.solve(state, goal, warm, track(run, state))
     total, cpu = time.perf_counter() - t0, time.thread_time() - c0
     run["solve"].append(sol.solve_time * 1e3)
     run["step"].append(total * 1e3)
     run["cpu"].append(cpu * 1e3)
     if sol.success:
         run["plan"] = sol
-        if check:
+        if check and run.get("path") is None:
             ref = exact.solve(state, goal)
             if ref.success:
                 i = int(run["goal"] >= REACHABLE)
@@ -106,6 +111,18 @@ def step(run, goal, exact, check):
     run["state"] = arc(state, v, w, PERIOD)
 
 
+def track(run, state):
+    """The controller's tracking reference (``MPCController``'s rule) or None."""
+    path = run.get("path")
+    if path is None:
+        return None
+    mpc = run["mpc"]
+    prob, speed = mpc.problem, REFERENCE_SPEED_FRACTION * mpc.limits.v_max
+    run["s"] = path.progress(mpc.object_position(state), since=run["s"],
+                             window=mpc.limits.v_max * prob.horizon * prob.dt)
+    return path.at(run["s"] + speed * prob.dt * np.arange(1, prob.horizon + 1))
+
+
 def measure(specs, steps, rounds):
     """Every row over every goal and step, in lockstep; returns the runs."""
     exact = StablePushingMPC(PUSH, solver="ipopt", tolerance=1e-10)
@@ -113,13 +130,17 @@ def measure(specs, steps, rounds):
     for name, kw, warm in specs:
         t0 = time.perf_counter()
         mpc = StablePushingMPC(PUSH, **kw)
+        dev = [float("nan")] * 2 if warm == "track" else [0.0, 0.0]  # not measured
         runs.append(dict(name=name, mpc=mpc, warm=warm, build=time.perf_counter() - t0,
-                         solve=[], step=[], cpu=[], fails=[0, 0], dev=[0.0, 0.0]))
+                         solve=[], step=[], cpu=[], fails=[0, 0], dev=dev))
     for _ in range(rounds):
         for gi, g in enumerate(GOALS):
             goal = np.array(g, dtype=float)
             for run in runs:
-                run.update(state=START.copy(), plan=None, goal=gi)
+                run.update(state=START.copy(), plan=None, goal=gi, s=0.0, path=None)
+                if run["warm"] == "track":  # the global path to the goal, at the bounds
+                    run["path"] = ReferencePath.from_path(shortest_push_path(
+                        START[:3], goal, run["mpc"].bounds, d_ro=PUSH.d_ro))
             for k in range(steps):
                 for run in runs:
                     step(run, goal, exact, check=k % 10 == 5)
