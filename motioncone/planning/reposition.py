@@ -519,6 +519,7 @@ class _Problem:
     reposition_cost: float
     weight: float
     goal_xy: FloatArray
+    switch_cost: dict[int, float]  # the least a repositioning off each face costs
 
     def cell(self, robot: FloatArray, face: int) -> tuple[int, int, int, int]:
         """The cell of a node: the box's position and heading, and the face."""
@@ -566,6 +567,34 @@ def _steps(nodes: list[_Node], i: int, tail: PushPath,
     return tuple(steps)
 
 
+def _switch_costs(faces: dict[int, _Face], tr: _Transit, fixed: float) -> dict[int, float]:
+    """Per face, a lower bound on the cost of repositioning off it (inf: no other face).
+
+    ``fixed`` plus the two back-offs plus the shortest way between the two standoff
+    points outside the standoff disc: the arc when both lie on the circle, else the chord.
+    """
+    box = np.zeros(3)
+    ends = {}
+    for k, f in faces.items():
+        robot = robot_from_box(box, k, f.offset)
+        back = _backoff(robot, box[:2], tr.standoff)
+        ends[k] = (back, robot[:2] - back * np.array([np.cos(robot[2]), np.sin(robot[2])]))
+    out = {}
+    for k in faces:
+        best = np.inf
+        for j in faces:
+            if j == k:
+                continue
+            (ba, a), (bb, b) = ends[k], ends[j]
+            on_circle = max(abs(np.hypot(*a) - tr.standoff), abs(np.hypot(*b) - tr.standoff))
+            sweep = abs(float(np.remainder(np.arctan2(b[1], b[0]) - np.arctan2(a[1], a[0])
+                                           + np.pi, 2 * np.pi) - np.pi))
+            way = tr.standoff * sweep if on_circle < 1e-9 else float(np.hypot(*(b - a)))
+            best = min(best, ba + bb + way)
+        out[k] = fixed + best
+    return out
+
+
 def _children(pose: FloatArray, face: int, move: _Move, prob: _Problem,
               budget: float) -> list[tuple[FloatArray, int, _Move, float]]:
     """The free children of a node: pushes on its face, then switches to the others.
@@ -580,7 +609,7 @@ def _children(pose: FloatArray, face: int, move: _Move, prob: _Problem,
         if f.scene.free(arc):
             out.append((arc[-1], face, seg, f.grid.step))
     if isinstance(move, Repositioning) or (
-            prob.reposition_cost + prob.heuristic(pose, face) >= budget):
+            prob.switch_cost[face] + prob.heuristic(pose, face) >= budget):
         return out  # two repositionings in a row are one; or no switch can pay
     box = box_from_robot(pose, face, f.offset)
     for j, other in prob.faces.items():
@@ -601,14 +630,15 @@ def _try_shot(nodes: list[_Node], i: int, g: float, prob: _Problem, steps: Any,
     """The plan through node ``i`` and its shot, if it beats ``cost``; its heuristic.
 
     A plan from the node either pushes on to the goal on this face (no shorter than the
-    shot's shortest candidate, free or not) or repositions again (no cheaper than
-    ``reposition_cost`` plus the box's distance): the heuristic is the smaller of the two.
+    shot's shortest candidate, free or not) or repositions again (no cheaper than the
+    face's least repositioning, :func:`_switch_costs`, plus the box's distance): the
+    heuristic is the smaller of the two.
     """
     pose, face = nodes[i][0], nodes[i][1]
     f = prob.faces[face]
     tail, shortest = bounded_shot(pose, f.goal, f.scene, cost - g - COST_TOL)
     plain = prob.heuristic(pose, face)
-    refined = max(plain, min(prob.weight * shortest, prob.reposition_cost + plain))
+    refined = max(plain, min(prob.weight * shortest, prob.switch_cost[face] + plain))
     if tail is not None and g + tail.length < cost - COST_TOL:
         return _steps(nodes, i, tail, prob), g + tail.length, refined
     return steps, cost, refined
@@ -823,7 +853,8 @@ def plan_repositioning_push(
     tr = _Transit(sum(radii) + extra["clearance"], radii[0], table[f0].scene.obstacles,
                   table[f0].scene.box, num["collision_step"], num["transit_resolution"])
     prob = _Problem(table, tr, num["xy_resolution"], ints["heading_bins"],
-                    extra["reposition_cost"], extra["heuristic_weight"], g[:2])
+                    extra["reposition_cost"], extra["heuristic_weight"], g[:2],
+                    _switch_costs(table, tr, extra["reposition_cost"]))
     if not table[f0].scene.free(s[None]):
         status, steps, cost, n = "start_in_collision", (), np.inf, 0
     elif not any(f.goal.headings.size for f in table.values()):

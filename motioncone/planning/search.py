@@ -52,6 +52,8 @@ STATUSES = ("found", "no_path_at_resolution", "expansion_limit", "start_in_colli
             "goal_in_collision")
 #: A move's cost must beat a cell's best by this much (metres) to reopen it.
 COST_TOL = 1e-9
+#: Spacing (metres) of the quick collision pass over an analytic shot before the full one.
+COARSE_STEP = 0.3
 
 
 @dataclass(frozen=True)
@@ -164,7 +166,9 @@ def bounded_shot(pose: FloatArray, goal: ShotGoal, scene: Scene,
         segs = tuple(PathSegment("LSR"[1 - s], k[s], float(n)) for s, n in
                      zip(words[best_word[m]], lengths[best_word[m], m], strict=True) if n > 0)
         path = PushPath((float(pose[0]), float(pose[1]), float(pose[2])), segs, scene.offset)
-        if scene.free(path.sample(goal.collision_step)):
+        # a coarse pass first: most candidates that collide do so by far (loops)
+        if (scene.free(path.sample(max(goal.collision_step, COARSE_STEP)))
+                and scene.free(path.sample(goal.collision_step))):
             return path, shortest
     return None, shortest
 
