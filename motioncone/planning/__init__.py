@@ -18,7 +18,13 @@
 from __future__ import annotations
 
 from motioncone.planning.baseline import ReactivePushController, ReactiveRun, reactive_push
-from motioncone.planning.closed_loop import MPCController, PlanRecord, push_metrics, to_task_frame
+from motioncone.planning.closed_loop import (
+    MPCController,
+    PlanRecord,
+    ReferencePath,
+    push_metrics,
+    to_task_frame,
+)
 from motioncone.planning.mpc import (
     EllipticalObstacle,
     MPCSolution,
@@ -50,6 +56,7 @@ __all__ = [
     "PushRun",
     "ReactivePushController",
     "ReactiveRun",
+    "ReferencePath",
     "RobotLimits",
     "StablePushingMPC",
     "curvature_limits",
