@@ -1,5 +1,8 @@
 """The simulator at the edges (issue #11, defects 1 and 5): total mode choice, step limits,
-a duration that lands on time, re-contact without penetration, a real initial gap."""
+a duration that lands on time, re-contact without penetration, a real initial gap; a box
+beside or behind the bumper is not touching it."""
+
+import dataclasses
 
 import numpy as np
 import pytest
@@ -10,9 +13,16 @@ from motioncone import (
     PushConfiguration,
     compute_curvature_bounds,
 )
+from motioncone.planning.run import PAPER_PUSH
 from motioncone.push import bumper_from_contact
-from motioncone.sim import MODES, pursuit_controller, simulate_push, slide_after_arc
-from motioncone.sim.contact_geometry import TOUCH_GAP, PushGeometry, contact_of
+from motioncone.sim import MODES, SimState, pursuit_controller, simulate_push, slide_after_arc
+from motioncone.sim.contact_geometry import (
+    PENETRATION,
+    TOUCH_GAP,
+    PushGeometry,
+    contact_of,
+    rotate,
+)
 from motioncone.sim.modes import MODE_TOL
 
 MU = float(np.tan(np.radians(12.0)))
@@ -20,14 +30,38 @@ BOX = dict(d_ro=0.66, depth=0.32, width=0.48)
 
 
 def gaps(tr):
-    """Gap of the nearest face feature of the BOX at every recorded state (metres; < 0:
-    inside the bumper), for the default unbounded bumper."""
-    poses = tr.object_R.reshape(-1, 3)
-    n = len(poses)
+    """How far the BOX's rearmost corner is ahead of the default unbounded bumper at every
+    recorded state (metres; < 0: inside it), from the rectangle's corners, not from the
+    simulator's contact features (which do not see a box that passed deep through)."""
     a, half_w, d_ro = BOX["depth"] / 2, BOX["width"] / 2, BOX["d_ro"]
-    geo = PushGeometry(*(np.full(n, value) for value in (
-        a, -half_w, half_w, d_ro - a, -np.inf, np.inf, 2 * a, np.hypot(a, half_w))))
-    return contact_of(poses, geo).gap.reshape(tr.object_R.shape[:-1])
+    x, y, th = (tr.object_R[..., i, None] for i in range(3))
+    cx, cy = np.array([-a, -a, a, a]), np.array([-half_w, half_w, -half_w, half_w])
+    return (x + np.cos(th) * cx - np.sin(th) * cy).min(axis=-1) - (d_ro - a)
+
+
+def separation(pose_R, box, bumper_x, bumper_lo, bumper_hi):
+    """Separating-axis test of the box's rectangle against the bumper segment.
+
+    ``box`` is the rectangle ``(x_lo, x_hi, y_lo, y_hi)`` in O; the bumper runs from
+    ``(bumper_x, bumper_lo)`` to ``(bumper_x, bumper_hi)`` in R. Returns, per pose, the
+    largest gap between the two projections over the axes x and y of R and of O (the
+    edge normals of both): > 0 is a lower bound on their distance (disjoint), <= 0 means
+    they intersect, by as much as -value.
+    """
+    x, y, th = pose_R[:, 0, None], pose_R[:, 1, None], pose_R[:, 2, None]
+    x_lo, x_hi, y_lo, y_hi = box
+    ox, oy = np.array([x_lo, x_lo, x_hi, x_hi]), np.array([y_lo, y_hi, y_lo, y_hi])
+    c, s = np.cos(th), np.sin(th)
+    rect = np.stack([x + c * ox - s * oy, y + s * ox + c * oy], -1)  # (B, 4, 2) in R
+    seg = np.array([[bumper_x, bumper_lo], [bumper_x, bumper_hi]])  # (2, 2) in R
+    best = np.full(len(pose_R), -np.inf)
+    for axis in (np.array([[1.0, 0.0]]), np.array([[0.0, 1.0]]),
+                 np.c_[c, s], np.c_[-s, c]):  # (1 or B, 2)
+        p_rect = np.einsum("bkj,bj->bk", rect, np.broadcast_to(axis, (len(pose_R), 2)))
+        p_seg = axis @ seg.T  # (1 or B, 2)
+        gap = np.maximum(p_rect.min(-1) - p_seg.max(-1), p_seg.min(-1) - p_rect.max(-1))
+        best = np.maximum(best, gap)
+    return best
 
 
 @pytest.mark.parametrize("surface, duration, dt, omega", [
@@ -182,3 +216,166 @@ def test_a_step_beyond_the_substep_limit_warns():
     step is not resolved, and the simulator says so instead of passing silently."""
     with pytest.warns(RuntimeWarning, match="needed more than MAX_SUBSTEPS"):
         simulate_push(MU, **BOX, omega=1e5, duration=0.01, dt=0.01)
+
+
+# --- a box beside or behind the bumper (the half-plane contact bug) --------------------
+
+#: Box rectangles in O (x_lo, x_hi, y_lo, y_hi) with their bumpers (x, lo, hi) in R: the
+#: paper's box on the Husky's bumper, on a bumper narrower than the face, and an
+#: off-centre load whose centre of friction is 5 cm from the back and off the face's middle.
+GEOMETRIES = {
+    "paper": ((-0.16, 0.16, -0.24, 0.24), (0.5, -0.335, 0.335)),
+    "narrow_bumper": ((-0.16, 0.16, -0.24, 0.24), (0.5, -0.1, 0.1)),
+    "off_centre": ((-0.25, 0.05, -0.1, 0.38), (0.4, -0.2, 0.2)),
+}
+
+
+def geometry(n, box, bumper):
+    """The simulator's PushGeometry of ``n`` copies, as the integrator builds it: half
+    depth = distance to the face, size = min(2 half depth, twice the farther face end)."""
+    (x_lo, _, y_lo, y_hi), (bx, lo, hi) = box, bumper
+    a = -x_lo
+    size = min(2 * a, 2 * max(abs(y_lo), abs(y_hi)))
+    reach = np.hypot(a, max(abs(y_lo), abs(y_hi)))
+    return PushGeometry(*(np.full(n, float(v)) for v in (a, y_lo, y_hi, bx, lo, hi, size,
+                                                         reach)))
+
+
+def pose_grid(bumper_x):
+    """About 100k poses of O in R around the bumper: beside, behind, ahead, all yaws
+    (offsets keep grid points off the exact touching boundaries)."""
+    xs = bumper_x + np.linspace(-1.3, 1.0, 47) + 1e-3 * np.sqrt(2)
+    ys = np.linspace(-1.2, 1.2, 49) + 1e-3 * np.sqrt(3)
+    ths = np.linspace(-np.pi, np.pi, 45, endpoint=False) + 1e-3 * np.sqrt(5)
+    ths = np.r_[ths, 0.0]  # and flush
+    return np.stack(np.meshgrid(xs, ys, ths, indexing="ij"), -1).reshape(-1, 3)
+
+
+@pytest.mark.parametrize("name", sorted(GEOMETRIES))
+def test_contact_only_where_the_box_meets_the_bumper_segment(name):
+    """Against a separating-axis test of the rectangle and the bumper segment: a box
+    apart from the bumper never touches and is never 'inside' it (the old half-plane
+    tests put every box behind the bumper line, beside or behind the robot, in contact
+    or deep inside); a contact or a penetration always has the two meeting."""
+    box, bumper = GEOMETRIES[name]
+    poses = pose_grid(bumper[0])
+    con = contact_of(poses, geometry(len(poses), box, bumper))
+    sep = separation(poses, box, *bumper)
+    apart = sep > TOUCH_GAP
+    # the grid is not vacuous: many apart boxes lie (partly) behind the bumper line
+    behind = gaps_to_line(poses, box, bumper[0]) < -0.01
+    assert np.count_nonzero(apart & behind) > 10_000
+    assert np.count_nonzero(con.n_points > 0) > 100
+    assert np.all(con.n_points[apart] == 0)
+    assert np.all(con.gap[apart] > TOUCH_GAP)  # nothing to push the box out of
+    assert np.all(sep[con.n_points > 0] <= TOUCH_GAP + 1e-12)
+    inside = np.isfinite(con.gap) & (con.gap < 0.0)
+    assert np.all(sep[inside] <= 1e-12)
+
+
+def gaps_to_line(poses, box, bumper_x):
+    """How far the rectangle's rearmost corner is ahead of the bumper's line (R's x)."""
+    x_lo, x_hi, y_lo, y_hi = box
+    ox, oy = np.array([x_lo, x_lo, x_hi, x_hi]), np.array([y_lo, y_hi, y_lo, y_hi])
+    x, th = poses[:, 0, None], poses[:, 2, None]
+    return (x + np.cos(th) * ox - np.sin(th) * oy).min(-1) - bumper_x
+
+
+def test_the_reported_box_beside_the_robot_stays_put():
+    """The reproducer: a box beside the robot, behind the bumper line, turned 35 deg. The
+    old simulator put it in contact after one step and moved it by (0.77, -0.54) m."""
+    start = dataclasses.replace(SimState.flush(PAPER_PUSH),
+                                object_W=np.array([0.0, 0.98, -0.61]))
+    tr = simulate_push(PAPER_PUSH, v=0.2, omega=0.204, duration=0.05, dt=0.05, start=start)
+    np.testing.assert_allclose(tr.object_W[-1], [0.0, 0.98, -0.61], atol=1e-12)  # rounding
+    np.testing.assert_array_equal(tr.contact, [0, 0])
+    assert tr.mode_names.tolist() == ["separated"]
+    box, bumper = GEOMETRIES["paper"]
+    assert np.all(separation(tr.object_R, box, *bumper) > 0.0)
+
+
+def test_boxes_apart_from_the_bumper_do_not_move_in_the_simulator():
+    """A batch of boxes around a robot at the origin: standing still, every box that does
+    not meet the bumper stays exactly where it is; driving the reproducer's arc for one
+    0.05 s step (the bumper moves under 2 cm), so does every box more than 5 cm away
+    (its yaw aside where the robot's heading sweeps through the box's: the separate
+    flush snap of test_a_separated_box_keeps_its_yaw_when_the_robot_turns_past_it)."""
+    box, bumper = GEOMETRIES["paper"]
+    g = np.stack(np.meshgrid(np.linspace(-1.0, 1.3, 16) + 1e-3, np.linspace(-1.2, 1.2, 17),
+                             np.linspace(-np.pi, np.pi, 12, endpoint=False) + 1e-3,
+                             indexing="ij"), -1).reshape(-1, 3)
+    start = SimState.flush(PAPER_PUSH, robot_W=np.zeros((len(g), 3)))
+    start = dataclasses.replace(start, object_W=g)
+    sep = separation(start.object_R, box, *bumper)
+    for (v, w), clear in (((0.0, 0.0), TOUCH_GAP), ((0.2, 0.204), 0.05)):
+        tr = simulate_push(PAPER_PUSH, v=v, omega=w, duration=0.05, dt=0.05, start=start)
+        far = sep > clear
+        assert np.count_nonzero(far) > 2000
+        np.testing.assert_allclose(tr.object_W[far, -1, :2], g[far, :2], atol=1e-12)
+        swept = (g[:, 2] > 0.0) & (g[:, 2] < w * 0.05)
+        assert np.count_nonzero(far & ~swept) > 2000
+        np.testing.assert_allclose(tr.object_W[far & ~swept, -1, 2], g[far & ~swept, 2],
+                                   atol=1e-12)  # W-R-W rounding
+        assert np.all(tr.contact[far] == 0)
+
+
+@pytest.mark.xfail(strict=True, reason="integrator._move_object snaps a relative yaw that "
+                   "crosses 0 to flush for every mode, a separated box too (not a contact "
+                   "geometry issue; reported to the lead)")
+def test_a_separated_box_keeps_its_yaw_when_the_robot_turns_past_it():
+    """A box 2.8 m away, never touched: the robot turning in place past its heading must
+    not rotate it (it turns by 1.3e-4 rad, snapped to the robot's heading mid-step)."""
+    start = dataclasses.replace(SimState.flush(PAPER_PUSH),
+                                object_W=np.array([-2.0, -2.0, 0.005]))
+    tr = simulate_push(PAPER_PUSH, v=0.0, omega=0.2, duration=0.05, dt=0.05, start=start)
+    np.testing.assert_array_equal(tr.contact, [0, 0])
+    np.testing.assert_allclose(tr.object_W[-1], [-2.0, -2.0, 0.005], atol=1e-12)
+
+
+def touching_poses():
+    """Poses of the paper's box that touch the paper's bumper and do not penetrate it,
+    each with its kind and touching point in O: flush (also half off the bumper's end),
+    the leading corner on the bumper, a bumper end on the face."""
+    (x_lo, _, y_lo, y_hi), (bx, lo, hi) = GEOMETRIES["paper"]
+    a = -x_lo
+    out = [("line", np.array([bx + a, y, 0.0]), None) for y in (0.0, 0.09, 0.3, -0.5)]
+    for th in (0.05, 0.4, 1.2, -0.05, -0.4, -1.2):
+        corner = np.array([-a, y_hi if th > 0 else y_lo])
+        cx, cy = rotate(th, *corner)
+        out += [("corner", np.array([bx - cx, yc - cy, th]), corner)
+                for yc in (-0.3, 0.0, 0.3)]
+    for th in (0.3, 0.9, -0.3, -0.9):
+        for ey in (-0.2, 0.1):
+            px, py = rotate(th, -a, ey)
+            end = hi if th > 0 else lo
+            out.append(("end", np.array([bx - px, end - py, th]), np.array([-a, ey])))
+    return out
+
+
+def test_genuine_contacts_are_still_detected_and_penetration_still_seen():
+    """Every touching pose touches (a line flush, a point tilted) with gap 0, at the right
+    point; pressed 1 mm into the bumper it is a 1 mm penetration (what the integrator
+    pushes out of); 1 mm away it touches nothing; pressed deeper than PENETRATION times
+    the box's smaller side (flush, or a corner: the feature stays the same) it is taken
+    for a box behind the bumper."""
+    box, bumper = GEOMETRIES["paper"]
+    cases = touching_poses()
+    poses = np.array([p for _, p, _ in cases])
+    geo = geometry(len(poses), box, bumper)
+    np.testing.assert_allclose(separation(poses, box, *bumper), 0.0, atol=1e-12)
+    con = contact_of(poses, geo)
+    np.testing.assert_allclose(con.gap, 0.0, atol=1e-12)
+    kinds = np.array([k for k, _, _ in cases])
+    np.testing.assert_array_equal(con.n_points, np.where(kinds == "line", 2, 1))
+    for (kind, _, point), pts, normal in zip(cases, con.points_O, con.normal_O, strict=True):
+        if kind != "line":
+            np.testing.assert_allclose(pts, [point, point], atol=1e-12)
+        if kind == "end":
+            np.testing.assert_allclose(normal, [1.0, 0.0], atol=1e-15)
+    for depth in (1e-3, -1e-3):
+        moved = contact_of(poses - depth * np.c_[con.normal_R, np.zeros(len(poses))], geo)
+        np.testing.assert_allclose(moved.gap, -depth, atol=1e-12)
+        assert np.all((moved.n_points > 0) == (depth > 0))
+    deep = poses[kinds != "end"] - [1.01 * PENETRATION * 0.32, 0.0, 0.0]
+    behind = contact_of(deep, geo.take(np.flatnonzero(kinds != "end")))
+    assert np.all(behind.gap == np.inf) and np.all(behind.n_points == 0)
