@@ -21,7 +21,9 @@ paper's workspace: the 4 m square spanned by the goals and the start (x and y in
 [-2, 2]) plus a 1 m margin, x and y in [-3, 3]; without and with the obstacle (the
 target scenes), then with ``improve_expansions=0`` (the first plan found), and in the
 tighter rectangle x in [-3, 3], y in [-2, 2] (the goals' 4 m x 2 m bounding box plus
-1 m). Times are the median over the repeats, on the shared 2-core machine.
+1 m). Times are the median over the repeats, on the shared 2-core machine: wall time
+(what the targets are about) and the process's CPU time (less sensitive to the other
+jobs on the machine).
 """
 
 from __future__ import annotations
@@ -73,28 +75,32 @@ def scene(name, obstacles, target, repeats, workspace=WORKSPACE):
 
 
 def describe(plan):
-    """The faces pushed, e.g. '0 > 3' (a '>' per repositioning)."""
-    return " > ".join(str(s.face) for s in plan.steps if isinstance(s, PushPhase)) or "-"
+    """The faces pushed, e.g. '0 > 3' (a '>' per repositioning; '(0) > 3': one first)."""
+    return " > ".join(str(s.face) if isinstance(s, PushPhase) else
+                      (f"({s.from_face})" if i == 0 else "") for i, s in
+                      enumerate(plan.steps)).replace(" >  > ", " > ") or "-"
 
 
 def multi_face(name, obstacles, target, repeats, workspace=PAPER_WORKSPACE, **kw):
     print(f"\n{name} (target < {target * 1e3:.0f} ms per goal)")
     print(f"{'goal':>10} {'status':>22} {'faces':>12} {'dist m':>7} {'cost m':>7} "
-          f"{'est s':>6} {'expanded':>8} {'time ms':>8}  target")
+          f"{'est s':>6} {'expanded':>8} {'time ms':>8} {'cpu ms':>7}  target")
     worst = 0.0
     for goal in GOALS:
-        times, p = [], None
+        times, cpu, p = [], [], None
         for _ in range(repeats):
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             p = plan_repositioning_push(START, goal, PAPER_PUSH, workspace=workspace,
                                         obstacles=obstacles, **kw)
             times.append(time.perf_counter() - t0)
+            cpu.append(time.process_time() - c0)
         t = float(np.median(times))
         worst = max(worst, t)
         dist = f"{p.distance:7.2f} {p.cost:7.2f} {p.time:6.1f}" if p.found else \
             f"{'-':>7} {'-':>7} {'-':>6}"
         print(f"{str(goal):>10} {p.status:>22} {describe(p):>12} {dist} {p.expansions:8d} "
-              f"{t * 1e3:8.1f}  {'met' if t < target else 'MISSED'}")
+              f"{t * 1e3:8.1f} {np.median(cpu) * 1e3:7.1f}  "
+              f"{'met' if t < target else 'MISSED'}")
     print(f"worst {worst * 1e3:.1f} ms: target {'met' if worst < target else 'MISSED'}")
 
 

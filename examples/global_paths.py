@@ -65,7 +65,10 @@ def run_case(goal, obstacles, workspace, nmpc=False):
 
 
 def faces_of(plan):
-    return " > ".join(str(s.face) for s in plan.steps if isinstance(s, PushPhase))
+    """The faces pushed in order, '>' per repositioning; '(k) >' a repositioning first."""
+    return " > ".join(str(s.face) if isinstance(s, PushPhase) else
+                      (f"({s.from_face})" if i == 0 else "") for i, s in
+                      enumerate(plan.steps)).replace(" >  > ", " > ")
 
 
 def table(cases, workspace, nmpc=False):
