@@ -135,12 +135,14 @@ def _add_push_parser(sub: Any) -> None:
     """``motioncone push``: the paper's NMPC in closed loop with the simulator."""
     p = sub.add_parser(
         "push",
-        help="push the paper's box to a goal with the stable-pushing NMPC (extra 'plan')",
+        help="push the paper's box to a goal without sliding it (extra 'plan')",
         description=(
             "Push the paper's box (theta_mu = 12 deg, d_ro = 0.66 m, 0.32 x 0.48 m, a "
-            "0.67 m bumper) from --start to --goal with the paper's local NMPC (the "
-            "sticking constraint from the curvature bounds), in closed loop at 20 Hz "
-            "with the quasi-static simulator, and report what the simulator measured."
+            "0.67 m bumper) from --start to --goal and report what the quasi-static "
+            "simulator measured. By default a global plan of pushes from any face and "
+            "repositionings round the box, inside --workspace and clear of the obstacles, "
+            "each push tracked by the paper's NMPC (the sticking constraint from the "
+            "curvature bounds) at 20 Hz; --local: the paper's local NMPC alone."
         ),
         epilog=JSON_NULL + " Exit codes: 0 the run finished (reached or not: see 'success'), "
                "2 bad options or the 'plan' extra missing.",
@@ -153,12 +155,18 @@ def _add_push_parser(sub: Any) -> None:
                    metavar=("X", "Y", "A", "B", "THETA"),
                    help="an elliptical obstacle (centre, semi-axes, orientation); repeatable")
     p.add_argument("--local", action="store_true",
-                   help="the paper's local NMPC alone (the only planner so far)")
+                   help="the paper's local NMPC alone, pulled by the goal (no global plan, "
+                        "no repositioning)")
+    p.add_argument("--workspace", type=_real, nargs=4, metavar=("X0", "X1", "Y0", "Y1"),
+                   default=(-3.0, 3.0, -3.0, 3.0),
+                   help="the rectangle the global plan keeps robot and box in (default: "
+                        "the paper's, -3 3 -3 3)")
     p.add_argument("--duration", type=_real, default=30.0, metavar="S",
-                   help="simulated seconds at most (default %(default)s)")
+                   help="--local: simulated seconds at most (default %(default)s)")
     p.add_argument("--plot", metavar="FILE",
-                   help="draw the robot and box paths over time, the goal and the obstacles "
-                        "to scale (PNG, PDF, SVG: by the extension; needs the 'plot' extra)")
+                   help="draw the robot and box paths over time (pushes and repositionings), "
+                        "the goal, the obstacles and the workspace to scale (PNG, PDF, SVG: by "
+                        "the extension; needs the 'plot' extra)")
     p.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
                    help="a progress bar on stderr (default: when stderr is a terminal)")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
@@ -452,7 +460,8 @@ def _push_main(args: argparse.Namespace) -> int:
         from .planning.run import run_push
 
         run = run_push(args.start, args.goal, obstacles=args.obstacle,
-                       duration=args.duration, progress=bar)
+                       duration=args.duration, planner="local" if args.local else "global",
+                       workspace=args.workspace, progress=bar)
     except (ValueError, ImportError) as exc:
         print(f"motioncone: error: {exc}", file=sys.stderr)
         return 2

@@ -583,7 +583,8 @@ def plot_push_run(run: Any, *, snapshots: int = 6, robot_length: float = 0.97,
     run : PushRun
         A run of :func:`motioncone.planning.run.run_push` (anything with its
         attributes ``t``, ``robot_W``, ``object_W``, ``touching``, ``goal``,
-        ``obstacles``, ``push`` and ``report``).
+        ``obstacles``, ``push`` and ``report``; optionally ``segment``, ``segments``
+        and ``workspace``).
     snapshots : int, optional
         Box outlines drawn, evenly spaced in time, start and end included (>= 2,
         default 6); the box is drawn centred on the frame B the simulator moves
@@ -597,8 +598,10 @@ def plot_push_run(run: Any, *, snapshots: int = 6, robot_length: float = 0.97,
     Returns
     -------
     matplotlib.axes.Axes
-        Lines ``robot (wheel axis)``, ``robot body``, ``box (pushed)``, ``box (not touching)`` (when
-        it happened), box outlines, the goal and the obstacles, equal aspect.
+        Lines ``robot (wheel axis)`` (pushing), ``robot repositioning`` (a global run's
+        repositionings, when there are some), ``robot body``, ``box (pushed)``,
+        ``box (not touching)`` (a lost contact, when it happened), box outlines, the
+        goal, the obstacles and a global run's workspace, equal aspect.
 
     Raises
     ------
@@ -611,11 +614,25 @@ def plot_push_run(run: Any, *, snapshots: int = 6, robot_length: float = 0.97,
     ax = ax if ax is not None else plt.subplots(figsize=(7, 4.5), layout="constrained")[1]
     _draw_obstacles(ax, run.obstacles)
     rob, obj, touch = run.robot_W, run.object_W, np.asarray(run.touching, bool)
-    ax.plot(*rob[:, :2].T, "--", color="C0", lw=1.2, label="robot (wheel axis)")
-    pushed = np.where(touch, obj[:, 1], np.nan)
+    kinds = getattr(run, "segments", (("push", 0),))
+    seg = getattr(run, "segment", None)
+    seg = np.zeros(len(run.t), int) if seg is None else np.asarray(seg)
+    moving = np.array([kinds[i][0] == "reposition" for i in seg], bool) if len(kinds) else (
+        np.zeros(len(run.t), bool))
+    ax.plot(rob[:, 0], np.where(moving, np.nan, rob[:, 1]), "--", color="C0", lw=1.2,
+            label="robot (wheel axis)")
+    if moving.any():
+        ax.plot(rob[:, 0], np.where(moving, rob[:, 1], np.nan), ":", color="C2", lw=1.4,
+                label="robot repositioning")
+    if getattr(run, "workspace", None) is not None:
+        x0, x1, y0, y1 = run.workspace
+        ax.add_patch(Rectangle((x0, y0), x1 - x0, y1 - y0, fill=False, ec="k", lw=1.0,
+                               label="workspace"))
+    pushed = np.where(touch & ~moving, obj[:, 1], np.nan)
     ax.plot(obj[:, 0], pushed, "-", color="C1", lw=2, label="box (pushed)")
-    if not touch.all():
-        ax.plot(obj[:, 0], np.where(touch, np.nan, obj[:, 1]), ":", color="C3", lw=2,
+    lost = ~touch & ~moving  # a repositioning leaves the box on purpose
+    if lost.any():
+        ax.plot(obj[:, 0], np.where(lost, obj[:, 1], np.nan), ":", color="C3", lw=2,
                 label="box (not touching)")
     depth, width = float(run.push.depth), float(run.push.width)
     for j, i in enumerate(np.linspace(0, len(run.t) - 1, snapshots).round().astype(int)):
@@ -636,6 +653,9 @@ def plot_push_run(run: Any, *, snapshots: int = 6, robot_length: float = 0.97,
     r = run.report
     status = f"reached in {r['time']:.1f} s" if r["success"] else (
         f"not reached ({r['final_distance']:.2f} m left)")
+    if r.get("repositionings"):
+        status += f", {r['repositionings']} repositioning" + (
+            "s" if r["repositionings"] > 1 else "")
     ax.set_title(f"{status}, robot {r['distance']:.2f} m, largest slide "
                  f"{r['max_slide'] * 1e3:.1f} mm", fontsize=10)
     ax.set_aspect("equal")

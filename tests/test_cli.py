@@ -262,7 +262,7 @@ def test_unknown_load_rejects_options_it_cannot_honour(capsys):
 
 def test_push_delivers_the_paper_goal_a_and_reports_what_the_simulator_measured(capsys):
     pytest.importorskip("casadi")
-    assert main(["push", "--json", "--goal", "2", "1", "--duration", "15"]) == 0
+    assert main(["push", "--json", "--goal", "2", "1", "--duration", "15", "--local"]) == 0
     r = json.loads(capsys.readouterr().out)
     assert r["success"] and r["final_distance"] < 0.1 and 5 < r["time"] < 15
     assert r["max_slide"] < 1e-9 and r["max_constraint_violation"] <= 1e-9
@@ -270,11 +270,43 @@ def test_push_delivers_the_paper_goal_a_and_reports_what_the_simulator_measured(
                       "solve_time_median"}
 
 
-def test_push_reports_a_goal_inside_the_turning_circle_as_not_reached(capsys):
+def test_push_local_reports_a_goal_inside_the_turning_circle_as_not_reached(capsys):
     pytest.importorskip("casadi")
-    assert main(["push", "--json", "--goal", "0", "0", "--duration", "8"]) == 0
+    assert main(["push", "--json", "--goal", "0", "0", "--duration", "8", "--local"]) == 0
     r = json.loads(capsys.readouterr().out)
     assert not r["success"] and r["time"] is None and r["max_slide"] < 1e-9
+    assert r["planner"] == "local"
+
+
+def test_push_global_reaches_the_goal_inside_the_turning_circle_by_repositioning(capsys):
+    pytest.importorskip("casadi")
+    assert main(["push", "--json", "--goal", "0", "0"]) == 0
+    r = json.loads(capsys.readouterr().out)
+    assert r["planner"] == "global" and r["plan_status"] == "found"
+    assert r["success"] and r["final_distance"] < 0.1
+    # the box starts at (-1.34, 1): the robot drives at least its way less the tolerance
+    assert r["distance"] >= np.hypot(1.34, 1.0) - 0.1
+    assert r["repositionings"] >= 1 and len(r["faces"]) == r["repositionings"] + 1
+    assert r["max_slide"] < 1e-9 and r["max_constraint_violation"] <= 1e-9
+    assert not r["touched_box"] and r["in_workspace"] and r["solver_failures"] == 0
+
+
+def test_push_global_in_a_workspace_too_small_says_no_plan(capsys):
+    pytest.importorskip("casadi")
+    # a corridor 1.4 m wide: the robot's disc (0.59 m) cannot pass the box's (0.29 m) to
+    # push it back the way it came, and no forward arc turns it round: no plan, not an error
+    assert main(["push", "--json", "--start", "-0.5", "0", "0", "--goal", "-0.8", "0",
+                 "--workspace", "-1.7", "1.7", "-0.7", "0.7"]) == 0
+    r = json.loads(capsys.readouterr().out)
+    assert not r["success"] and r["plan_status"] == "no_plan_at_resolution"
+    assert r["distance"] == 0.0 and r["final_distance"] == pytest.approx(0.96)
+    # the same corridor, the goal ahead: a straight push
+    assert main(["push", "--json", "--start", "-1", "0", "0", "--goal", "0.9", "0",
+                 "--workspace", "-1.7", "1.7", "-0.7", "0.7"]) == 0
+    r = json.loads(capsys.readouterr().out)
+    assert r["success"] and r["repositionings"] == 0 and r["faces"] == [0]
+    assert main(["push", "--workspace", "1", "-1", "0", "1"]) == 2
+    assert "workspace must be" in capsys.readouterr().err
 
 
 def test_push_rejects_bad_obstacles(capsys):
@@ -287,7 +319,7 @@ def test_push_plot_and_progress_bar(capsys, tmp_path):
     pytest.importorskip("matplotlib")
     out = tmp_path / "run.png"
     assert main(["push", "--json", "--goal", "0", "1", "--duration", "10", "--plot", str(out),
-                 "--progress"]) == 0
+                 "--progress", "--local"]) == 0
     cap = capsys.readouterr()
     r = json.loads(cap.out)
     # a straight push: the box's centre starts d_ro ahead of the robot at x = -2 and is
@@ -295,7 +327,7 @@ def test_push_plot_and_progress_bar(capsys, tmp_path):
     assert r["success"] and r["distance"] == pytest.approx(2 - 0.66 - 0.1, abs=0.01)
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert cap.err.rstrip().endswith("100%") and "pushing [" in cap.err
-    assert main(["push", "--goal", "0", "1", "--duration", "10", "--no-progress"]) == 0
+    assert main(["push", "--goal", "0", "1", "--no-progress"]) == 0
     cap = capsys.readouterr()
     assert cap.err == "" and cap.out.startswith("success")
 

@@ -333,3 +333,31 @@ def test_plot_push_run_draws_the_run_it_is_given():
     with pytest.raises(ValueError, match="snapshots"):
         plot_push_run(run, snapshots=1)
     plt.close("all")
+
+
+def test_plot_push_run_tells_repositionings_from_pushes():
+    from types import SimpleNamespace
+
+    from motioncone.plot import plot_push_run
+
+    t = np.linspace(0.0, 3.0, 31)
+    robot = np.stack([t, np.zeros_like(t), np.zeros_like(t)], -1)
+    segment = (t > 1.0).astype(int) + (t > 2.0).astype(int)  # push, reposition, push
+    run = SimpleNamespace(
+        t=t, robot_W=robot, object_W=robot + [0.66, 0.0, 0.0], touching=segment != 1,
+        goal=np.array([3.7, 0.0]), obstacles=(), workspace=(-1.0, 5.0, -2.0, 2.0),
+        push=PushConfiguration(MU, 0.66, depth=0.32, width=0.48), segment=segment,
+        segments=(("push", 0), ("reposition", 3), ("push", 3)),
+        report=dict(success=True, time=3.0, distance=3.0, final_distance=0.05, max_slide=0.0,
+                    repositionings=1))
+    ax = plot_push_run(run)
+    lines = {ln.get_label(): ln.get_xydata() for ln in ax.get_lines()}
+    moving = segment == 1
+    assert np.isnan(lines["robot (wheel axis)"][moving, 1]).all()
+    assert np.allclose(lines["robot repositioning"][moving], robot[moving, :2])
+    assert np.isnan(lines["robot repositioning"][~moving, 1]).all()
+    assert "box (not touching)" not in lines  # leaving the box on purpose is not a loss
+    (ws,) = [p for p in ax.patches if p.get_label() == "workspace"]
+    assert (ws.get_x(), ws.get_y(), ws.get_width(), ws.get_height()) == (-1.0, -2.0, 6.0, 4.0)
+    assert "1 repositioning," in ax.get_title()
+    plt.close("all")

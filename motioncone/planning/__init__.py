@@ -9,6 +9,10 @@
   with the two turn radii of the bounds), :class:`PushPath` (NumPy and SciPy only);
 * :mod:`~motioncone.planning.search`: :func:`plan_push_path`, a hybrid A* around
   elliptical obstacles in a rectangular workspace (NumPy and SciPy only);
+* :mod:`~motioncone.planning.reposition`: :func:`plan_repositioning_push`, plans that push
+  the box from several faces with repositionings round it (NumPy and SciPy only);
+* :mod:`~motioncone.planning.execute`: :func:`execute_plan`, such a plan run in
+  :mod:`motioncone.sim` phase by phase;
 * :mod:`~motioncone.planning.run`: :func:`run_push` / :func:`push_to_goal`, one
   closed-loop push of the paper's box (what ``motioncone push`` runs).
 
@@ -24,6 +28,12 @@ from motioncone.planning.closed_loop import (
     ReferencePath,
     push_metrics,
     to_task_frame,
+)
+from motioncone.planning.execute import (
+    PlanExecution,
+    StepResult,
+    execute_plan,
+    path_tracking_controller,
 )
 from motioncone.planning.mpc import (
     EllipticalObstacle,
@@ -41,6 +51,14 @@ from motioncone.planning.paths import (
     shortest_path_to_pose,
     shortest_push_path,
 )
+from motioncone.planning.reposition import (
+    PushPhase,
+    PushPlan,
+    Repositioning,
+    face_pushes,
+    plan_repositioning_push,
+    repositioning_path,
+)
 from motioncone.planning.run import PAPER_PUSH, PushRun, push_to_goal, run_push
 from motioncone.planning.search import PathSearchResult, plan_push_path
 
@@ -51,21 +69,31 @@ __all__ = [
     "PAPER_PUSH",
     "PathSearchResult",
     "PathSegment",
+    "PlanExecution",
     "PlanRecord",
     "PushPath",
+    "PushPhase",
+    "PushPlan",
     "PushRun",
     "ReactivePushController",
     "ReactiveRun",
     "ReferencePath",
+    "Repositioning",
     "RobotLimits",
     "StablePushingMPC",
+    "StepResult",
     "curvature_limits",
+    "execute_plan",
+    "face_pushes",
     "import_casadi",
+    "path_tracking_controller",
     "plan_push_path",
+    "plan_repositioning_push",
     "planning_bounds",
     "push_metrics",
     "push_to_goal",
     "reactive_push",
+    "repositioning_path",
     "run_push",
     "shortest_path_to_point",
     "shortest_path_to_pose",
