@@ -8,6 +8,7 @@ threshold under the same slide criterion, and the slide at 1.25 k'.
     python examples/engine_validation.py --quick     # three cases (under a minute)
     python examples/engine_validation.py --full --plot docs/validation.png
                                                      # the published sweep (minutes)
+    python examples/engine_validation.py --full --stiff-bumper   # MuJoCo's default solimp
     python examples/engine_validation.py --facts     # the issue's "facts learned"
     python examples/engine_validation.py --nmpc      # the NMPC with MuJoCo as the plant
 
@@ -137,6 +138,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--full", action="store_true", help="the full sweep (minutes)")
     parser.add_argument("--plot", metavar="FILE", help="write the figure (with a sweep)")
     parser.add_argument("--table", metavar="FILE", help="write the Markdown table")
+    parser.add_argument("--stiff-bumper", action="store_true",
+                        help="MuJoCo's default solimp at the bumper (the sensitivity run)")
     parser.add_argument("--facts", action="store_true", help="check the issue's facts")
     parser.add_argument("--nmpc", action="store_true",
                         help="the NMPC goals a-d and the obstacle case, sim vs MuJoCo plant")
@@ -160,7 +163,13 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{done}/{total} {label}", file=sys.stderr, flush=True)
 
     if args.full:
-        results = run_sweep(full_cases(), progress=bar)
+        cases = full_cases()
+        if args.stiff_bumper:
+            from dataclasses import replace
+
+            cases = [replace(c, settings=replace(c.settings, bumper_solimp=(0.9, 0.95, 0.001)))
+                     for c in cases]
+        results = run_sweep(cases, progress=bar)
     else:
         results = run_sweep(quick_cases(), sides_of=lambda c: ("k_max",), rel_tol=0.01,
                         fractions=(1.25,), progress=bar)
