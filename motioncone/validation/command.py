@@ -1,0 +1,155 @@
+"""``motioncone validate``: the MuJoCo sweep from the command line.
+
+``motioncone validate`` runs the full sweep (a few minutes) with a progress bar on
+stderr and writes ``validation.md`` (the table) and ``validation.png`` (the figure) to
+``--output``; ``motioncone validate --quick --json`` runs the three-case sweep (well
+under a minute) and prints ``{"cases": [...]}``, each case with ``theta_mu`` (degrees),
+``d_ro``, ``contact_length``, ``stick_k`` (the largest ``k`` that stuck), ``slide_k``
+(the smallest that slid) and ``predicted_k_max`` (exact limit surface).
+
+The command line wires it with :func:`add_validate_parser` and :func:`validate_main`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import pathlib
+import sys
+from typing import Any, TextIO
+
+__all__ = ["add_validate_parser", "validate_main"]
+
+#: The JSON keys of every case (more may follow).
+CASE_KEYS = ("theta_mu", "d_ro", "contact_length", "stick_k", "slide_k", "predicted_k_max")
+
+
+def add_validate_parser(subparsers: Any) -> argparse.ArgumentParser:
+    """Add ``validate`` to a command line's subparsers.
+
+    Parameters
+    ----------
+    subparsers : argparse._SubParsersAction
+        What ``ArgumentParser.add_subparsers()`` returned.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The ``validate`` parser.
+
+    Examples
+    --------
+    >>> parser = argparse.ArgumentParser(prog="motioncone")
+    >>> p = add_validate_parser(parser.add_subparsers(dest="command"))
+    >>> args = parser.parse_args(["validate", "--quick", "--json"])
+    >>> args.command, args.quick, args.json, args.output
+    ('validate', True, True, None)
+    """
+    p = subparsers.add_parser(
+        "validate",
+        help="check the bounds against the MuJoCo physics engine (extra: mujoco)",
+        description="Bisect the curvature where the box starts to slide in MuJoCo, for a "
+                    "sweep of pushes, and compare it with the predicted bounds (ellipsoid, "
+                    "exact limit surface, the paper's closed form) and the slides beyond "
+                    "it with motioncone.sim. Needs: pip install \"motioncone[mujoco]\".",
+    )
+    p.add_argument("--quick", action="store_true",
+                   help="three cases, k_max only, 1%% brackets (well under a minute)")
+    p.add_argument("--json", action="store_true", help='print {"cases": [...]} as JSON')
+    p.add_argument("--output", "-o", metavar="DIR", default=None,
+                   help="directory for validation.md and validation.png (default: "
+                        "./validation without --json; nothing is written with --json "
+                        "unless given)")
+    p.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
+                   help="progress bar on stderr (default: when stderr is a terminal)")
+    return p
+
+
+class _Bar:
+    """A one-line progress bar."""
+
+    def __init__(self, stream: TextIO, width: int = 30) -> None:
+        self.stream, self.width = stream, width
+
+    def __call__(self, done: int, total: int, label: str) -> None:
+        n = int(self.width * done / max(total, 1))
+        self.stream.write(f"\r[{'#' * n}{'.' * (self.width - n)}] {done}/{total} {label:<24}")
+        self.stream.flush()
+        if done >= total:
+            self.stream.write("\n")
+
+
+def _number(x: Any) -> float | None:
+    return float(x) if x is not None and math.isfinite(float(x)) else None
+
+
+def _jsonable(v: Any) -> Any:
+    if isinstance(v, dict):
+        return {k: _jsonable(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [_jsonable(x) for x in v]
+    if isinstance(v, (str, bool)) or v is None:
+        return v
+    return _number(v)
+
+
+def _run(args: argparse.Namespace) -> list[Any]:
+    from .sweep import full_cases, quick_cases, run_sweep
+
+    show = sys.stderr.isatty() if args.progress is None else args.progress
+    bar = _Bar(sys.stderr) if show else None
+    if args.quick:
+        return run_sweep(quick_cases(), sides_of=lambda c: ("k_max",), rel_tol=0.01,
+                     fractions=(), progress=bar)
+    return run_sweep(full_cases(), progress=bar)
+
+
+def _write(results: list[Any], out: pathlib.Path) -> list[pathlib.Path]:
+    from .report import plot_results, results_table
+
+    out.mkdir(parents=True, exist_ok=True)
+    table = out / "validation.md"
+    table.write_text(results_table(results))
+    written = [table]
+    try:
+        plot_results(results, out / "validation.png")
+        written.append(out / "validation.png")
+    except ImportError as exc:  # no plot extra: the table is still useful
+        print(f"motioncone: note: no figure ({exc})", file=sys.stderr)
+    return written
+
+
+def validate_main(args: argparse.Namespace) -> int:
+    """Run ``motioncone validate`` with parsed arguments.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        From the parser :func:`add_validate_parser` made.
+
+    Returns
+    -------
+    int
+        Exit code: 0, 2 for a missing extra or an error, 1 if stdout closed early.
+    """
+    try:
+        results = _run(args)
+        output = args.output if args.output is not None or args.json else "validation"
+        written = [] if output is None else _write(results, pathlib.Path(output))
+    except (ImportError, ValueError, OSError) as exc:
+        print(f"motioncone: error: {exc}", file=sys.stderr)
+        return 2
+    if args.json:
+        text = json.dumps({"cases": [_jsonable(r.as_dict()) for r in results]}, indent=2)
+    else:
+        from .report import results_table
+
+        text = results_table(results) + "".join(f"\nwrote {p}" for p in written)
+    try:
+        print(text, flush=True)
+    except BrokenPipeError:  # the reader went away: end quietly
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 1
+    return 0
