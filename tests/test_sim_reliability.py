@@ -319,9 +319,6 @@ def test_boxes_apart_from_the_bumper_do_not_move_in_the_simulator():
         assert np.all(tr.contact[far] == 0)
 
 
-@pytest.mark.xfail(strict=True, reason="integrator._move_object snaps a relative yaw that "
-                   "crosses 0 to flush for every mode, a separated box too (not a contact "
-                   "geometry issue; reported to the lead)")
 def test_a_separated_box_keeps_its_yaw_when_the_robot_turns_past_it():
     """A box 2.8 m away, never touched: the robot turning in place past its heading must
     not rotate it (it turns by 1.3e-4 rad, snapped to the robot's heading mid-step)."""

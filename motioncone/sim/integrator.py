@@ -260,7 +260,9 @@ def _move_object(obj_R: FloatArray, rel: FloatArray, h: FloatArray, mode: NDArra
     ddx, ddy = rotate(th, dx, dy)  # the displacement is in O's axes at the start
     th_new = th + dth
     crossed = (np.abs(th) > FLUSH_YAW) & (np.sign(th_new) != np.sign(th))
-    th_new = np.where(crossed | (np.abs(th_new) <= FLUSH_YAW), 0.0, th_new)
+    # a touching box that turns through flush lands flush; a separated one keeps its yaw
+    snap = (mode != SEPARATED) & (crossed | (np.abs(th_new) <= FLUSH_YAW))
+    th_new = np.where(snap, 0.0, th_new)
     moved = np.stack([x + ddx, y + ddy, th_new], -1)
     # touching: remove the O(h^2) drift of the gap; separated: never end inside the bumper
     after = contact_of(moved, geo)
