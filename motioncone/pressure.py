@@ -192,12 +192,13 @@ class PressureDistribution:
         n = _resolution(resolution)
         pts, wts = [], []
         edges = np.linspace(0.0, r_, n + 1)
+        unit = edges / r_  # the cell areas over r^2 (the weights are normalised anyway)
         for i in range(n):
             m = 4 * i + 4
             th = (np.arange(m) + 0.5) * 2 * np.pi / m
             rm = 0.5 * (edges[i] + edges[i + 1])
             pts.append(np.c_[rm * np.cos(th), rm * np.sin(th)])
-            wts.append(np.full(m, (edges[i + 1] ** 2 - edges[i] ** 2) / m))
+            wts.append(np.full(m, (unit[i + 1] ** 2 - unit[i] ** 2) / m))
         return cls(np.vstack(pts), np.concatenate(wts), 2 * r_, 2 * r_)
 
     @classmethod
