@@ -89,6 +89,9 @@ def build_parser() -> argparse.ArgumentParser:
                "represent, or a --plot file that cannot be written).",
     )
     _add_push_parser(sub)
+    from .validation.command import add_validate_parser  # mujoco is imported on use only
+
+    add_validate_parser(sub)
     fr = b.add_mutually_exclusive_group()
     fr.add_argument("--mu", type=_real, help="pusher-object friction coefficient tan(theta_mu)")
     fr.add_argument(
@@ -412,6 +415,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
     if args.command == "push":
         return _push_main(args)
+    if args.command == "validate":
+        from .validation.command import validate_main
+
+        return validate_main(args)
     try:
         report = _bounds_report(args)
     except ValueError as exc:

@@ -35,7 +35,7 @@ def _imports(name: str, tree: ast.Module) -> list[tuple[str, list[str]]]:
     return found
 
 
-_PACKAGES = {"motioncone", "motioncone.sim", "motioncone.planning"}
+_PACKAGES = {"motioncone", "motioncone.sim", "motioncone.planning", "motioncone.validation"}
 
 #: The simulator is being split into a package (issue #10 item 5, not landed yet): its
 #: long functions and its private import of the exact surface's rectangle kernel are the
@@ -82,7 +82,7 @@ def test_the_import_graph_has_no_cycle():
 
 def test_lower_layers_do_not_import_higher_ones():
     above_bounds = {"motioncone.cli", "motioncone.plot", "motioncone.sim", "motioncone.robust",
-                    "motioncone.symbolic"}
+                    "motioncone.symbolic", "motioncone.planning", "motioncone.validation"}
     core = ["motioncone.friction_cone", "motioncone.contact", "motioncone.wrench_cone",
             "motioncone.limit_surface", "motioncone.exact_limit_surface",
             "motioncone.pressure", "motioncone.polyhedral_cone", "motioncone.motion_cone",
@@ -90,7 +90,8 @@ def test_lower_layers_do_not_import_higher_ones():
     modules = _modules()
     for name in core:
         deps = {m for m, _ in _imports(name, modules[name])}
-        assert not deps & above_bounds, (name, deps & above_bounds)
+        higher = {m for m in deps if any(m == h or m.startswith(h + ".") for h in above_bounds)}
+        assert not higher, (name, higher)
     pressure = {m for m, _ in _imports("motioncone.pressure", modules["motioncone.pressure"])}
     assert not pressure & {"motioncone.exact_limit_surface", "motioncone.push",
                            "motioncone.bounds"}, pressure  # a load knows no robot
