@@ -84,6 +84,9 @@ class ReferencePath:
     points : array_like, shape (M, 2)
         Object positions in the task frame, M >= 2, in the order to follow; repeated
         consecutive points are dropped.
+    arc : numpy.ndarray, shape (M,)
+        Computed, not given: the arc length along the polyline at each point, metres
+        (0 at the first).
 
     Raises
     ------
