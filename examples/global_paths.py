@@ -18,8 +18,9 @@ table gives what the simulator measured and compares the goals the paper's NMPC 
 over with its numbers. ``--plot FILE`` draws the plans to scale. About 10 s.
 
 ``--nmpc`` runs every push phase under the paper's NMPC instead, tracking the phase's
-box path (``MPCController(..., reference=phase.path)``, the face's push and bounds, the
-obstacle in its constraints; needs CasADi, about 15 s more).
+box path (``NMPCPhaseTracking``: ``MPCController(..., reference=phase.path)``, the face's
+push and bounds, the obstacle in its constraints, each phase ended once delivered; what
+``motioncone push`` runs; needs CasADi, about 10 s more).
 """
 
 from __future__ import annotations
@@ -32,7 +33,7 @@ import numpy as np
 from motioncone.planning import EllipticalObstacle
 from motioncone.planning.execute import execute_plan
 from motioncone.planning.reposition import PushPhase, plan_repositioning_push
-from motioncone.planning.run import PAPER_PUSH
+from motioncone.planning.run import PAPER_PUSH, NMPCPhaseTracking
 
 START = (-2.0, 1.0, 0.0)
 GOALS = {"a": (2, 1), "b": (2, 0), "c": (2, -1), "d": (0, 1), "e": (0, 0), "f": (0, -1)}
@@ -42,25 +43,13 @@ WORKSPACE = (-3.0, 3.0, -3.0, 3.0)
 PAPER = {"NMPC": (6.53, 13.2), "reactive": (8.53, 58.4)}
 
 
-def nmpc_tracking(obstacles):
-    """Per phase, the NMPC of the face's push tracking the phase's box path."""
-    from motioncone.planning.closed_loop import MPCController
-    from motioncone.planning.mpc import StablePushingMPC
-
-    def factory(phase, push):
-        return MPCController(StablePushingMPC(push, obstacles=obstacles), phase.box_pose[:2],
-                             reference=phase.path, tolerance=0.03)
-
-    return factory
-
-
 def run_case(goal, obstacles, workspace, nmpc=False):
     plan = plan_repositioning_push(START, goal, PAPER_PUSH, workspace=workspace,
                                    obstacles=obstacles)
     if not plan.found:
         return plan, None
     run = execute_plan(plan, PAPER_PUSH, workspace=workspace, obstacles=obstacles,
-                       controller=nmpc_tracking(obstacles) if nmpc else None)
+                       controller=NMPCPhaseTracking(plan, obstacles) if nmpc else None)
     return plan, run
 
 

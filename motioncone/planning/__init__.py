@@ -59,14 +59,23 @@ from motioncone.planning.reposition import (
     plan_repositioning_push,
     repositioning_path,
 )
-from motioncone.planning.run import PAPER_PUSH, PushRun, push_to_goal, run_push
+from motioncone.planning.run import (
+    PAPER_PUSH,
+    PAPER_WORKSPACE,
+    NMPCPhaseTracking,
+    PushRun,
+    push_to_goal,
+    run_push,
+)
 from motioncone.planning.search import PathSearchResult, plan_push_path
 
 __all__ = [
     "EllipticalObstacle",
     "MPCController",
     "MPCSolution",
+    "NMPCPhaseTracking",
     "PAPER_PUSH",
+    "PAPER_WORKSPACE",
     "PathSearchResult",
     "PathSegment",
     "PlanExecution",

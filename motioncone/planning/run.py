@@ -33,7 +33,8 @@ from motioncone.bounds import compute_curvature_bounds
 from motioncone.push import PushConfiguration
 from motioncone.sim import SimState, simulate_push
 
-__all__ = ["PAPER_PUSH", "PAPER_WORKSPACE", "PushRun", "push_to_goal", "run_push"]
+__all__ = ["PAPER_PUSH", "PAPER_WORKSPACE", "NMPCPhaseTracking", "PushRun", "push_to_goal",
+           "run_push"]
 
 #: The paper's push: friction angle 12 deg, d_ro = 0.66 m, the 0.32 x 0.48 m box, a
 #: bumper as wide as the Husky's (0.67 m).
@@ -213,15 +214,44 @@ def _run_local(s: FloatArray, g: FloatArray, obs: list[Any], dur: float,
                    tr.contact[0] > 0, g, tuple(obs), push)
 
 
-class _Tracking:
-    """Per push phase of a plan, the NMPC of the face's push tracking the phase's path."""
+class NMPCPhaseTracking:
+    """Per push phase of a plan, the NMPC of the face's push tracking the phase's path.
 
-    def __init__(self, plan: Any, obstacles: list[Any],
-                 progress: Callable[[float], None] | None) -> None:
-        self.plan, self.obstacles, self.progress = plan, obstacles, progress
+    The ``controller`` of :func:`~motioncone.planning.execute.execute_plan`: called with
+    a phase and its face's push, it builds a
+    :class:`~motioncone.planning.StablePushingMPC` of that push (the obstacles in its
+    constraints) and an :class:`~motioncone.planning.MPCController` tracking the
+    phase's box path (delivery within :data:`PHASE_TOLERANCE` of the phase's end), and
+    stops the phase's simulation once the box is delivered.
+
+    Parameters
+    ----------
+    plan : PushPlan
+        The plan being run (to place a phase in the progress).
+    obstacles : sequence of EllipticalObstacle, optional
+        Known obstacles.
+    progress : callable, optional
+        Called with the fraction of the plan done, as in :func:`run_push`.
+
+    Examples
+    --------
+    >>> from motioncone.planning.reposition import plan_repositioning_push
+    >>> from motioncone.planning.execute import execute_plan
+    >>> plan = plan_repositioning_push((-2, 1, 0), (0, 1), PAPER_PUSH,
+    ...                                workspace=PAPER_WORKSPACE)
+    >>> tracking = NMPCPhaseTracking(plan)
+    >>> run = execute_plan(plan, PAPER_PUSH, controller=tracking)  # doctest: +SKIP
+    >>> run.success, tracking.solver_stats()[0]  # doctest: +SKIP
+    (True, 0)
+    """
+
+    def __init__(self, plan: Any, obstacles: Any = (),
+                 progress: Callable[[float], None] | None = None) -> None:
+        self.plan, self.obstacles, self.progress = plan, list(obstacles), progress
         self.controllers: list[Any] = []
 
     def __call__(self, phase: Any, push: PushConfiguration) -> _Watch:
+        """The simulator's controller of one push phase (a new NMPC of its face's push)."""
         from motioncone.planning.closed_loop import MPCController
         from motioncone.planning.mpc import StablePushingMPC
 
@@ -259,7 +289,7 @@ def _run_global(s: FloatArray, g: FloatArray, obs: list[Any], push: PushConfigur
         return PushRun(report, np.zeros(1), s[None, :].copy(), box0[None, :].copy(),
                        np.ones(1, bool), g, tuple(obs), push, "global", np.zeros(1, int),
                        (), ws)
-    tracking = _Tracking(plan, obs, progress)
+    tracking = NMPCPhaseTracking(plan, obs, progress)
     run = execute_plan(plan, push, controller=tracking, workspace=ws, obstacles=obs,
                        control_period=CONTROL_PERIOD)
     fails, median = tracking.solver_stats()
