@@ -63,7 +63,7 @@ def build_parser() -> argparse.ArgumentParser:
     Returns
     -------
     argparse.ArgumentParser
-        Parser with the ``bounds`` subcommand.
+        Parser with the ``bounds``, ``push`` and ``validate`` subcommands.
     """
     parser = _Parser(
         prog="motioncone",
@@ -148,7 +148,8 @@ def _add_push_parser(sub: Any) -> None:
             "curvature bounds) at 20 Hz; --local: the paper's local NMPC alone."
         ),
         epilog=JSON_NULL + " Exit codes: 0 the run finished (reached or not: see 'success'), "
-               "2 bad options or the 'plan' extra missing.",
+               "1 the output pipe closed, 2 bad options, a --plot that cannot be written "
+               "(checked before the run) or the 'plan' extra missing.",
     )
     p.add_argument("--start", type=_real, nargs=3, metavar=("X", "Y", "THETA"),
                    default=(-2.0, 1.0, 0.0), help="robot start pose in W (default -2 1 0)")
@@ -455,12 +456,15 @@ def _write_plot(args: argparse.Namespace, report: dict[str, Any]) -> None:
     fig.savefig(args.plot, dpi=110)
 
 
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
-
 
 def _push_main(args: argparse.Namespace) -> int:
     """Run ``motioncone push`` and print its report (text or JSON)."""
+    if args.plot:  # before a long run: a plot that cannot be written is an error now
+        problem = _unwritable(args.plot)
+        if problem:
+            print(f"motioncone: error: cannot write --plot {args.plot}: {problem}",
+                  file=sys.stderr)
+            return 2
     show = sys.stderr.isatty() if args.progress is None else args.progress
     bar = _ProgressBar(sys.stderr) if show else None
     try:
@@ -480,8 +484,7 @@ def _push_main(args: argparse.Namespace) -> int:
             from .plot import plot_push_run, plt
 
             plt.switch_backend("Agg")
-            fig = plot_push_run(run).get_figure(root=True)
-            assert fig is not None  # the axes were made with a figure
+            fig: Any = plot_push_run(run).figure  # the figure plot_push_run made
             fig.savefig(args.plot, dpi=110)
         except (OSError, ValueError, ImportError) as exc:
             print(f"motioncone: error: cannot write --plot {args.plot}: {exc}", file=sys.stderr)
@@ -494,6 +497,24 @@ def _push_main(args: argparse.Namespace) -> int:
         text = "\n".join(f"{k:26s} {v}" for k, v in report.items())
         text += f"\nwrote {args.plot}" if args.plot else ""
     return _print(text)
+
+
+#: File types ``--plot`` writes (matplotlib's Agg and vector back ends).
+PLOT_TYPES = (".png", ".pdf", ".svg", ".jpg", ".jpeg", ".eps", ".ps", ".tif", ".tiff",
+              ".webp")
+
+
+def _unwritable(path: str) -> str:
+    """Why ``path`` cannot take a figure (an empty string when it can)."""
+    ext = os.path.splitext(path)[1].lower()
+    if ext not in PLOT_TYPES:
+        return f"the extension {ext or '(none)'!r} is not one of {', '.join(PLOT_TYPES)}"
+    folder = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(folder):
+        return f"no such directory {folder!r}"
+    if not os.access(folder, os.W_OK):
+        return f"the directory {folder!r} is not writable"
+    return ""
 
 
 class _ProgressBar:
@@ -516,3 +537,7 @@ class _ProgressBar:
         if self.shown >= 0:
             self.stream.write("\n")
             self.stream.flush()
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

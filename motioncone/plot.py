@@ -574,7 +574,7 @@ def _draw_obstacles(ax: Any, obstacles: Any) -> None:
                              fc="0.6", ec="0.3", label="obstacle"))
 
 
-def plot_push_run(run: Any, *, snapshots: int = 6, robot_length: float = 0.97,
+def plot_push_run(run: Any, *, snapshots: int = 6, robot_length: float = 0.985,
                   robot_width: float = 0.67, ax: Axes | None = None) -> Axes:
     """A closed-loop push to scale: robot and box paths, the box over time, the goal.
 
@@ -590,8 +590,9 @@ def plot_push_run(run: Any, *, snapshots: int = 6, robot_length: float = 0.97,
         default 6); the box is drawn centred on the frame B the simulator moves
         (the centre of friction: the geometric centre for a uniform load).
     robot_length, robot_width : float, optional
-        The robot's body behind the bumper, drawn at the start and at the end, metres,
-        > 0 (default: the paper's Husky, 0.97 x 0.67 m).
+        The robot's body behind the bumper line, drawn at the start and at the end,
+        metres, > 0 (default: the Husky's body as simulated by the planners, 0.985 x
+        0.67 m: its 0.97 m footprint centred on the wheel axis, reaching the bumper line).
     ax : matplotlib.axes.Axes, optional
         Axes to draw on.
 

@@ -338,3 +338,29 @@ def test_push_plot_to_an_unwritable_place_is_an_error(capsys, tmp_path):
     bad = tmp_path / "no" / "such" / "dir" / "run.png"
     assert main(["push", "--goal", "0", "1", "--duration", "2", "--plot", str(bad)]) == 2
     assert "cannot write --plot" in capsys.readouterr().err
+
+
+def test_push_a_goal_where_the_box_already_is_is_delivered_at_once(capsys):
+    pytest.importorskip("casadi")
+    # the box starts d_ro = 0.66 m ahead of the robot at (-2, 1): at (-1.34, 1), and 2 cm
+    # off that is within the 0.1 m tolerance too
+    for goal in (["-1.34", "1"], ["-1.34", "1.02"]):
+        assert main(["push", "--json", "--goal", *goal]) == 0
+        r = json.loads(capsys.readouterr().out)
+        assert r["success"] and r["time"] == 0.0 and r["distance"] == 0.0
+        assert r["plan_status"] == "delivered_at_start"
+
+
+def test_push_checks_the_plot_file_before_the_run(capsys, tmp_path):
+    for bad, why in ((tmp_path / "run.txt", "extension '.txt'"),
+                     (tmp_path / "no" / "run.png", "no such directory")):
+        assert main(["push", "--goal", "0", "0", "--plot", str(bad)]) == 2
+        cap = capsys.readouterr()
+        assert why in cap.err and cap.out == ""  # nothing ran, nothing printed
+
+
+def test_python_m_motioncone_cli_runs_every_command():
+    for cmd in ("push", "validate", "bounds"):
+        res = subprocess.run([sys.executable, "-m", "motioncone.cli", cmd, "--help"],
+                             capture_output=True, text=True, timeout=60)
+        assert res.returncode == 0 and "usage:" in res.stdout, res.stderr

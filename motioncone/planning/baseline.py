@@ -21,9 +21,7 @@ bumper); the controller, called with a :class:`~motioncone.sim.SimState`, stops 
 it starts to reposition; the reposition is a free drive of the robot alone
 (:class:`FreeDrive`: the box at rest, the body stopped by the box), and the next phase
 starts from the same poses with the face the robot then meets (no teleport). The free
-drive stands in for the simulator's separated mode because the simulator's contact test
-assumes the box ahead of the bumper line: with the box beside the robot it can report a
-contact and move the box onto the bumper.
+drive stands in for the simulator's separated mode: exact arcs of the robot alone.
 
 Five hyper-parameters (the paper's count): ``speed``, ``kp``, ``ki``, ``kd`` and the
 re-alignment threshold ``realign``; no decision variables (nothing is optimised). The

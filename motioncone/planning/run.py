@@ -53,6 +53,8 @@ CONTROL_PERIOD = 0.05
 #: the next phase starts where it was planned.
 PHASE_TOLERANCE = 0.03
 PLANNERS = ("global", "local")
+#: The box within this distance (metres) of its goal is delivered (the report's success).
+TOLERANCE = 0.1
 
 #: The report's keys, in the order ``motioncone push`` prints them.
 REPORT_KEYS = ("success", "time", "distance", "final_distance", "max_constraint_violation",
@@ -141,7 +143,8 @@ def _inputs(start: ArrayLike, goal: ArrayLike, obstacles: Any,
             continue
         row = np.asarray(o, dtype=float).ravel()
         if row.shape != (5,):
-            raise ValueError(f"an obstacle must be (x, y, a, b, theta), got {o!r}")
+            raise ValueError(f"obstacles must hold (x, y, a, b, theta) rows or "
+                             f"EllipticalObstacle, got {o!r}")
         obs.append(EllipticalObstacle(*map(float, row)))
     return s, g, obs, dur
 
@@ -214,6 +217,13 @@ def _run_local(s: FloatArray, g: FloatArray, obs: list[Any], dur: float,
                    tr.contact[0] > 0, g, tuple(obs), push)
 
 
+class _Stopped:
+    """A controller that stops the simulation at once (a phase with nothing to push)."""
+
+    def __call__(self, state: SimState) -> tuple[float, float, bool]:
+        return 0.0, 0.0, True
+
+
 class NMPCPhaseTracking:
     """Per push phase of a plan, the NMPC of the face's push tracking the phase's path.
 
@@ -250,11 +260,13 @@ class NMPCPhaseTracking:
         self.plan, self.obstacles, self.progress = plan, list(obstacles), progress
         self.controllers: list[Any] = []
 
-    def __call__(self, phase: Any, push: PushConfiguration) -> _Watch:
+    def __call__(self, phase: Any, push: PushConfiguration) -> _Watch | _Stopped:
         """The simulator's controller of one push phase (a new NMPC of its face's push)."""
         from motioncone.planning.closed_loop import MPCController
         from motioncone.planning.mpc import StablePushingMPC
 
+        if phase.length <= 0.0:  # nothing to push: stop at once
+            return _Stopped()
         ctrl = MPCController(StablePushingMPC(push, obstacles=self.obstacles),
                              phase.box_pose[:2], reference=phase.path,
                              tolerance=PHASE_TOLERANCE, period=CONTROL_PERIOD)
@@ -276,19 +288,27 @@ def _run_global(s: FloatArray, g: FloatArray, obs: list[Any], push: PushConfigur
     from motioncone.planning.execute import execute_plan
     from motioncone.planning.reposition import PushPhase, box_from_robot, plan_repositioning_push
 
-    plan = plan_repositioning_push(s, g, push, workspace=ws, obstacles=obs)
     box0 = box_from_robot(s, 0, (float(push.d_ro), float(push.y_o)))
-    base = {"planner": "global", "plan_status": plan.status,
-            "planning_time": plan.planning_time}
-    if not plan.found:
-        report = {"success": False, "time": float("nan"), "distance": 0.0,
-                  "final_distance": float(np.hypot(*(box0[:2] - g))),
-                  "max_constraint_violation": 0.0, "max_slide": 0.0, "solver_failures": 0,
-                  "solve_time_median": float("nan"), **base, "repositionings": 0,
-                  "faces": [], "touched_box": False, "in_workspace": True}
+    left = float(np.hypot(*(box0[:2] - g)))
+    if left < TOLERANCE:  # delivered before anything moves: nothing to plan
+        plan = None
+        base: dict[str, Any] = {"planner": "global", "plan_status": "delivered_at_start",
+                                "planning_time": 0.0}
+    else:
+        plan = plan_repositioning_push(s, g, push, workspace=ws, obstacles=obs)
+        base = {"planner": "global", "plan_status": plan.status,
+                "planning_time": plan.planning_time}
+    if plan is None or not plan.found:
+        done = plan is None
+        report = {"success": done, "time": 0.0 if done else float("nan"), "distance": 0.0,
+                  "final_distance": left, "max_constraint_violation": 0.0, "max_slide": 0.0,
+                  "solver_failures": 0, "solve_time_median": float("nan"), **base,
+                  "repositionings": 0, "faces": [],
+                  "touched_box": False if done else None,  # None: no plan ran
+                  "in_workspace": None}
         return PushRun(report, np.zeros(1), s[None, :].copy(), box0[None, :].copy(),
                        np.ones(1, bool), g, tuple(obs), push, "global", np.zeros(1, int),
-                       (), ws)
+                       (("push", 0),), ws)
     tracking = NMPCPhaseTracking(plan, obs, progress)
     run = execute_plan(plan, push, controller=tracking, workspace=ws, obstacles=obs,
                        control_period=CONTROL_PERIOD)
@@ -364,14 +384,19 @@ def push_to_goal(
     Returns
     -------
     dict
-        ``success`` (the box within 0.1 m of the goal), ``time`` (s, NaN if not reached;
-        a global plan's repositionings counted at 0.5 m/s and 1 rad/s), ``distance``
+        ``success`` (the box within 0.1 m of the goal: for ``"local"`` at any moment of
+        the run, for ``"global"`` at its end, the last phase delivered within 3 cm of the
+        plan's end), ``time`` (s, NaN if not reached: ``"local"`` the first moment within
+        0.1 m; ``"global"`` the whole plan's, its repositionings counted at 0.5 m/s and
+        1 rad/s), ``distance``
         (robot, m), ``final_distance`` (m), ``max_constraint_violation`` (of
         ``k_min v <= omega <= k_max v`` by the driven commands while the box touched),
         ``max_slide`` (m), ``solver_failures``, ``solve_time_median`` (s), ``planner``;
-        a global run adds ``plan_status``, ``planning_time`` (s), ``repositionings``,
-        ``faces`` (pushed, in order), ``touched_box`` (the robot's footprint while
-        repositioning) and ``in_workspace``.
+        a global run adds ``plan_status`` (the planner's
+        :attr:`~motioncone.planning.reposition.PushPlan.status`, or
+        ``"delivered_at_start"``), ``planning_time`` (s), ``repositionings``, ``faces``
+        (pushed, in order), ``touched_box`` (the robot's footprint while repositioning)
+        and ``in_workspace`` (both ``None`` when no plan was found).
 
     Raises
     ------
