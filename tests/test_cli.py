@@ -364,3 +364,11 @@ def test_python_m_motioncone_cli_runs_every_command():
         res = subprocess.run([sys.executable, "-m", "motioncone.cli", cmd, "--help"],
                              capture_output=True, text=True, timeout=60)
         assert res.returncode == 0 and "usage:" in res.stdout, res.stderr
+
+
+def test_validate_checks_its_output_before_the_sweep(capsys, tmp_path):
+    afile = tmp_path / "afile"
+    afile.write_text("")
+    assert main(["validate", "--quick", "-o", str(afile)]) == 2
+    cap = capsys.readouterr()
+    assert "is not a directory" in cap.err and cap.out == ""

@@ -121,6 +121,18 @@ def _write(results: list[Any], out: pathlib.Path) -> list[pathlib.Path]:
     return written
 
 
+def _unusable(out: pathlib.Path) -> str:
+    """Why ``out`` cannot be the output directory (an empty string when it can)."""
+    if out.exists() and not out.is_dir():
+        return "it exists and is not a directory"
+    parent = out.resolve()
+    while not parent.exists():  # the nearest existing ancestor must be writable
+        parent = parent.parent
+    if not os.access(parent, os.W_OK):
+        return f"{parent} is not writable"
+    return ""
+
+
 def validate_main(args: argparse.Namespace) -> int:
     """Run ``motioncone validate`` with parsed arguments.
 
@@ -134,9 +146,15 @@ def validate_main(args: argparse.Namespace) -> int:
     int
         Exit code: 0, 2 for a missing extra or an error, 1 if stdout closed early.
     """
+    output = args.output if args.output is not None or args.json else "validation"
+    if output is not None:  # before a sweep of minutes: an output that cannot be made
+        problem = _unusable(pathlib.Path(output))
+        if problem:
+            print(f"motioncone: error: cannot write to --output {output}: {problem}",
+                  file=sys.stderr)
+            return 2
     try:
         results = _run(args)
-        output = args.output if args.output is not None or args.json else "validation"
         written = [] if output is None else _write(results, pathlib.Path(output))
     except (ImportError, ValueError, OSError) as exc:
         print(f"motioncone: error: {exc}", file=sys.stderr)
