@@ -11,6 +11,7 @@ threshold under the same slide criterion, and the slide at 1.25 k'.
     python examples/engine_validation.py --full --stiff-bumper   # MuJoCo's default solimp
     python examples/engine_validation.py --facts     # the issue's "facts learned"
     python examples/engine_validation.py --nmpc      # the NMPC with MuJoCo as the plant
+    python examples/engine_validation.py --nmpc-slide   # why the NMPC's box slides there
 
 Without the ``mujoco`` extra it says so and exits 0.
 """
@@ -94,8 +95,7 @@ def nmpc() -> None:
     from motioncone.planning.closed_loop import MPCController
     from motioncone.validation.plant import engine_closed_loop
 
-    push = PushConfiguration(float(np.tan(np.radians(12.0))), 0.66, depth=0.32, width=0.48,
-                             bumper=(-0.335, 0.335))
+    push = _nmpc_push()
     start = (-2.0, 1.0, 0.0)
     obstacle = EllipticalObstacle(0.2, 1.1, 0.3, 0.2)
     cases = [("a", (2, 1), []), ("b", (2, 0), []), ("c", (2, -1), []), ("d", (0, 1), []),
@@ -125,6 +125,92 @@ def nmpc() -> None:
                   f"{100 * touch.mean():7.1f} {wall:6.1f}", flush=True)
 
 
+def _nmpc_push() -> PushConfiguration:
+    return PushConfiguration(float(np.tan(np.radians(12.0))), 0.66, depth=0.32, width=0.48,
+                             bumper=(-0.335, 0.335))
+
+
+def nmpc_slide() -> None:
+    """The slide of the NMPC's turns in the engine, taken apart (a few minutes).
+
+    First steady arcs (the robot accelerates at the NMPC's 0.5 m/s^2 to ``v`` on an arc
+    of fixed curvature, then holds it for 1 m), with the box's centripetal inertia and
+    with it cancelled by an external force, next to :func:`steady_turn_bounds`; then
+    the NMPC's goals c and b under lower speed limits, margins, the exact bound, and
+    with the centripetal force cancelled.
+    """
+    from motioncone import compute_curvature_bounds
+    from motioncone.validation.plant import engine_closed_loop, steady_turn_bounds
+    from motioncone.validation.sweep import exact_push
+
+    push = _nmpc_push()
+    kx = float(compute_curvature_bounds(exact_push(push)).k_max)
+    print(f"steady arcs (exact k' = {kx:.4f} 1/m, mu_g = 0.5): along-bumper slide, mm, "
+          "during the ramp / over the 1 m hold; 'cancelled': no centripetal inertia")
+    print(f"{'v m/s':>6} {'model k/k_exact':>15} {'k/k_exact':>9} {'ramp':>6} {'hold':>7} "
+          f"{'cancelled':>9} {'hold - cancelled':>16}")
+    for v_top in (0.05, 0.1, 0.25, 0.5):
+        model = steady_turn_bounds(exact_push(push), v_top, mu_g=0.5)[1] / kx
+        for f in (0.9, 0.95, 0.975, 1.0):
+            (r0, h0), (_, h1) = (_ramp_hold(engine_closed_loop, push, f * kx, v_top, c)
+                                 for c in (False, True))
+            print(f"{v_top:6.2f} {model:15.4f} {f:9.3f} {r0:6.2f} {h0:7.2f} {h1:9.2f} "
+                  f"{h0 - h1:16.2f}", flush=True)
+    _nmpc_variants(push, kx)
+
+
+def _ramp_hold(run, push, k, v_top, cancel, accel=0.5, hold=1.0):
+    """(slide during the ramp, slide over the hold) along the bumper, mm."""
+    def ctrl(t, robot_W, object_W):
+        v = min(v_top, accel * (t + 0.05))
+        return np.array([v]), np.array([k * v])
+
+    t_ramp = v_top / accel
+    et = run(push, ctrl, duration=round(t_ramp + hold / v_top + 0.05, 2),
+             cancel_centripetal=cancel)
+    y = 1e3 * (et.object_R[:, 1] - et.object_R[0, 1])
+    i = int(np.searchsorted(et.t, t_ramp + 0.05 - 1e-9))
+    return abs(y[i]), abs(y[-1] - y[i])
+
+
+def _nmpc_variants(push, kx) -> None:
+    from motioncone import compute_curvature_bounds
+    from motioncone.planning import StablePushingMPC
+    from motioncone.planning.closed_loop import MPCController
+    from motioncone.planning.mpc import RobotLimits
+    from motioncone.validation.plant import engine_closed_loop, steady_turn_bounds
+
+    k_qs = float(compute_curvature_bounds(push).k_max)
+    dyn = 1.0 - steady_turn_bounds(push, 0.5, mu_g=0.5)[1] / k_qs
+    variants = [("v_max 0.5 (the paper's)", {}, False),
+                ("v_max 0.25", {"limits": RobotLimits(v_max=0.25)}, False),
+                ("v_max 0.1", {"limits": RobotLimits(v_max=0.1)}, False),
+                ("margin 0.05", {"margin": 0.05}, False),
+                (f"margin {dyn:.3f} (steady_turn_bounds)", {"margin": dyn}, False),
+                ("margin 0.1", {"margin": 0.1}, False), ("margin 0.2", {"margin": 0.2}, False),
+                ("exact bound", {"bounds": compute_curvature_bounds(
+                    push.mu, **dict(push.geometry, limit_surface="exact"))}, False),
+                ("centripetal cancelled", {}, True)]
+    print(f"\nthe NMPC in the engine (start (-2, 1, 0)); k' = {k_qs:.4f} (exact {kx:.4f})")
+    print(f"{'variant':>34} {'goal':>7} {'reached s':>9} {'along mm':>8} {'max |k|':>7} "
+          f"{'s at bound':>10} {'max v2|k|':>9}")
+    for label, kw, cancel in variants:
+        for goal in ((2, -1), (2, 0)):
+            mpc = StablePushingMPC(push, **kw)
+            ctrl = MPCController(mpc, [goal], start=(-2.0, 1.0, 0.0), period=0.05)
+            et = engine_closed_loop(push, ctrl, duration=8.0 / mpc.limits.v_max,
+                                    done=lambda c=ctrl: c.records[0].reached is not None,
+                                    cancel_centripetal=cancel)
+            v, w = et.command[:, 0], et.command[:, 1]
+            k = np.abs(w) / np.maximum(v, 1e-9)
+            held = float(mpc.bounds.shrunk(mpc.margin)[1])
+            reached = ctrl.records[0].reached
+            print(f"{label:>34} {str(goal):>7} {'-' if reached is None else f'{reached:.2f}':>9} "
+                  f"{1e3 * np.abs(et.object_R[:, 1] - et.object_R[0, 1]).max():8.2f} "
+                  f"{k.max():7.4f} {0.05 * np.count_nonzero(k > 0.99 * held):10.2f} "
+                  f"{(v * v * k).max():9.4f}", flush=True)
+
+
 def _task(start, pose_W):
     """A pose of the plant's frame (robot starting at the origin) in the task frame."""
     c, s = np.cos(start[2]), np.sin(start[2])
@@ -143,6 +229,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--facts", action="store_true", help="check the issue's facts")
     parser.add_argument("--nmpc", action="store_true",
                         help="the NMPC goals a-d and the obstacle case, sim vs MuJoCo plant")
+    parser.add_argument("--nmpc-slide", action="store_true",
+                        help="why the NMPC's box slides in the engine (minutes)")
     args = parser.parse_args(argv)
     if importlib.util.find_spec("mujoco") is None:
         print('MuJoCo is not installed (pip install "motioncone[mujoco]"): nothing to run')
@@ -152,6 +240,9 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     if args.nmpc:
         nmpc()
+        return 0
+    if args.nmpc_slide:
+        nmpc_slide()
         return 0
     if not (args.quick or args.full):
         paper_case()

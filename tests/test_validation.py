@@ -265,3 +265,69 @@ def test_validate_writes_the_table_and_the_figure(tmp_path):
     written = _write([_fake_result("k_max")], tmp_path / "out")
     assert [p.name for p in written] == ["validation.md", "validation.png"]
     assert (tmp_path / "out" / "validation.md").read_text().startswith("| case | side |")
+
+
+@pytest.mark.parametrize("push", [
+    PAPER,
+    PushConfiguration(np.tan(np.radians(12)), 0.66, depth=0.32, width=0.48,
+                      limit_surface="exact"),
+    PushConfiguration(np.tan(np.radians(20)), 0.5, y_o=0.05, depth=0.32, width=0.48,
+                      contact=(-0.1, 0.05)),
+])
+def test_steady_turn_bounds_at_rest_are_the_quasi_static_bounds(push):
+    # a separate formulation (cone membership of the stuck twist's wrench, bisected)
+    # against compute_curvature_bounds' closed forms and exact-surface solver
+    from motioncone.validation.plant import steady_turn_bounds
+
+    b = compute_curvature_bounds(push)
+    k_min, k_max = steady_turn_bounds(push, 0.0, mu_g=0.5)
+    assert k_min == pytest.approx(float(b.k_min), rel=1e-5)
+    assert k_max == pytest.approx(float(b.k_max), rel=1e-5)
+
+
+def test_steady_turn_bound_of_a_full_face_solves_the_friction_edge_with_inertia():
+    # full face, y_o = 0, ellipsoid: the bound is the friction edge f_y = mu f_x of the
+    # bumper's force, the floor's (1, k d, k / gamma^2) / n plus the centripetal
+    # s (-k^2 d, k) with s = v^2 / (mu_g g), in units of mu_g m g: one scalar equation
+    from scipy.optimize import brentq
+
+    from motioncone.limit_surface import gamma_rectangle
+    from motioncone.validation.plant import steady_turn_bounds
+
+    mu, d, gam = float(PAPER.mu), 0.66, float(gamma_rectangle(0.32, 0.48))
+    for v, mu_g in ((0.5, 0.5), (0.3, 0.2)):
+        s = v * v / (mu_g * 9.81)
+
+        def edge(k, s=s):
+            n = np.sqrt(1 + (k * d) ** 2 + (k / gam) ** 2)
+            return k * d / n + s * k - mu * (1 / n - s * k * k * d)
+
+        expected = brentq(edge, 1e-6, mu / d)
+        k_min, k_max = steady_turn_bounds(PAPER, v, mu_g=mu_g)
+        assert k_max == pytest.approx(expected, rel=1e-5) and k_min == pytest.approx(-k_max)
+    with pytest.raises(ValueError, match="mu_g must be a positive finite number, got 0"):
+        steady_turn_bounds(PAPER, 0.5, mu_g=0)
+    with pytest.raises(ValueError, match="speed must be a non-negative finite number"):
+        steady_turn_bounds(PAPER, -0.1, mu_g=0.5)
+
+
+@pytest.mark.mujoco
+def test_a_fast_turn_at_the_bound_slides_by_its_centripetal_inertia():
+    # 0.5 m/s on an arc at 0.99 k' (exact), 1 m held: beyond steady_turn_bounds'
+    # 0.925 k', the box slides (14 mm measured); with its centripetal force supplied
+    # externally it only creeps like a quasi-static push (0.9 mm measured)
+    pytest.importorskip("mujoco", reason="the mujoco extra is not installed")
+    from motioncone.validation.plant import engine_closed_loop
+    from motioncone.validation.sweep import exact_push
+
+    k = 0.99 * float(compute_curvature_bounds(exact_push(PAPER)).k_max)
+
+    def ctrl(t, robot_W, object_W):
+        return np.array([0.5]), np.array([0.5 * k])
+
+    along = []
+    for cancel in (False, True):
+        tr = engine_closed_loop(PAPER, ctrl, duration=2.5, cancel_centripetal=cancel)
+        i = int(np.searchsorted(tr.t, 0.5))  # after the start's transient
+        along.append(abs(tr.object_R[-1, 1] - tr.object_R[i, 1]))
+    assert along[0] > 8e-3 and along[1] < 1.5e-3

@@ -18,15 +18,19 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
+from scipy.optimize import nnls
 
 from motioncone._checks import FloatArray
-from motioncone.push import PushConfiguration
+from motioncone.bounds import compute_curvature_bounds
+from motioncone.push import PushConfiguration, resolve_limit_surface
+from motioncone.wrench_cone import face_wrench_cone_rays
 
 from ._engine import load_mujoco
 from .run import SETTLE_TIME, SupportFriction, relative_pose
 from .scene import EngineSettings, build_scene
 
-__all__ = ["EngineTrajectory", "engine_closed_loop"]
+__all__ = ["EngineTrajectory", "centripetal_acceleration", "engine_closed_loop",
+           "steady_turn_bounds"]
 
 
 @dataclass(frozen=True)
@@ -85,6 +89,136 @@ def _advance(pose: FloatArray, v: float, omega: float, h: float) -> FloatArray:
                      pose[2] + dth])
 
 
+def centripetal_acceleration(robot: ArrayLike, v: float, omega: float,
+                             point: ArrayLike) -> FloatArray:
+    """Acceleration in W of a point carried rigidly by a robot on the arc ``(v, omega)``.
+
+    ``-omega^2 (p - ICR)`` with the instantaneous centre ``ICR = r + (v / omega) n``
+    (``n`` the robot's left normal), written as ``-omega^2 (p - r) + omega v n`` so that
+    it holds for ``omega = 0`` (no acceleration) and for turns in place.
+
+    Parameters
+    ----------
+    robot : array_like, shape (3,)
+        The robot's pose ``(x, y, theta)`` in W.
+    v, omega : float
+        Its held forward speed (m/s) and yaw rate (rad/s).
+    point : array_like, shape (2,)
+        The point in W.
+
+    Returns
+    -------
+    numpy.ndarray, shape (2,)
+        m/s^2 in W.
+
+    Examples
+    --------
+    A point 1 m ahead of a robot turning left at 1 m/s on a circle of 1 m:
+
+    >>> centripetal_acceleration((0, 0, 0), 1.0, 1.0, (1.0, 0.0)).tolist()
+    [-1.0, 1.0]
+    """
+    r = np.asarray(robot, dtype=float)
+    p = np.asarray(point, dtype=float)
+    normal = np.array([-np.sin(r[2]), np.cos(r[2])])
+    return np.asarray(-omega**2 * (p - r[:2]) + omega * v * normal, dtype=float)
+
+
+def _sticks_in_turn(push: PushConfiguration, rays: FloatArray, surface: Any, k: float,
+                    inertia: float) -> bool:
+    """Whether the bumper's wrench of a steady turn at ``k`` lies in the contact's cone.
+
+    ``inertia`` is ``speed^2 / (mu_g g)``; wrenches are in units of ``mu_g m g``.
+    """
+    d_ro, y_o = float(push.d_ro), float(push.y_o)
+    t = np.array([1.0 - k * y_o, k * d_ro, k])  # the stuck box's twist in O per unit v
+    w = np.asarray(surface.wrench_from_twist(t), dtype=float)
+    w = w / float(np.hypot(*np.asarray(surface.wrench_from_twist([1.0, 0.0, 0.0]))[:2]))
+    # the centre of mass (over O) circles the ICR, (-d_ro, 1/k - y_o) in O
+    w[:2] += inertia * np.array([-k * k * d_ro, k - k * k * y_o])
+    res = nnls(rays.T, w)[1]
+    return bool(res <= 1e-9 * max(1.0, float(np.linalg.norm(w))))
+
+
+def steady_turn_bounds(push: PushConfiguration, speed: float, *, mu_g: float,
+                       g: float = 9.81, rel_tol: float = 1e-6) -> tuple[float, float]:
+    """The curvature bounds of a steady turn at ``speed``: quasi-static plus centripetal.
+
+    While the box sticks on an arc of constant ``(v, omega)`` its centre of mass (taken
+    over O, as the engine scene puts it) circles the instantaneous centre at ``omega``:
+    the bumper must supply the floor's quasi-static wrench (the limit surface's, for the
+    stuck twist) *plus* ``m omega^2 (ICR - c)``. The bound is where that sum leaves the
+    contact's wrench cone. Relative to the floor friction ``mu_g m g`` the extra force is
+    ``v^2 k / (mu_g g)`` across the push, so ``mu_g`` enters, unlike the quasi-static
+    bounds; for a full-face contact the bound falls by about
+    ``v^2 |k'| / (mu mu_g g)`` (the force relative to the bumper's friction).
+
+    Parameters
+    ----------
+    push : PushConfiguration
+        One push with its footprint (its limit surface, the paper's ellipsoid by
+        default, gives the floor's wrench).
+    speed : float
+        Forward speed, m/s, >= 0 (0: the quasi-static bounds).
+    mu_g : float
+        The floor's friction coefficient, > 0.
+    g : float, optional
+        Gravity, m/s^2.
+    rel_tol : float, optional
+        Bisection tolerance, a fraction of the quasi-static bound.
+
+    Returns
+    -------
+    k_min, k_max : float
+        1/m; NaN when even ``k = 0`` does not stick, +-inf when the side is unbounded
+        up to 100 times the quasi-static bound.
+
+    Raises
+    ------
+    ValueError
+        For a batch, a push without footprint, or a bad ``speed``, ``mu_g`` or ``g``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> push = PushConfiguration(np.tan(np.radians(12)), 0.66, depth=0.32, width=0.48)
+    >>> [round(k, 4) for k in steady_turn_bounds(push, 0.0, mu_g=0.5)]
+    [-0.3221, 0.3221]
+    >>> [round(k, 4) for k in steady_turn_bounds(push, 0.5, mu_g=0.5)]
+    [-0.2976, 0.2976]
+    """
+    if not isinstance(push, PushConfiguration) or push.shape != () or not push.has_geometry:
+        raise ValueError(f"push must be one PushConfiguration with its footprint, got {push!r}")
+    for name, value, strict in (("speed", speed, False), ("mu_g", mu_g, True), ("g", g, True)):
+        if not (isinstance(value, (int, float, np.floating)) and np.isfinite(value)
+                and (value > 0 or (value == 0 and not strict))):
+            raise ValueError(f"{name} must be a {'positive' if strict else 'non-negative'} "
+                             f"finite number, got {value!r}")
+    surface = resolve_limit_surface(push.limit_surface, push.depth, push.width)
+    rays = np.asarray(face_wrench_cone_rays(push.mu, push.depth, push.contact), dtype=float)
+    inertia = float(speed) ** 2 / (float(mu_g) * float(g))
+    qs = compute_curvature_bounds(push)
+    if not _sticks_in_turn(push, rays, surface, 0.0, inertia):
+        return float("nan"), float("nan")
+    out = []
+    for side, k_qs in ((-1.0, float(qs.k_min)), (1.0, float(qs.k_max))):
+        scale = abs(k_qs) if np.isfinite(k_qs) and k_qs != 0 else 1.0
+        lo, hi = 0.0, scale
+        while _sticks_in_turn(push, rays, surface, side * hi, inertia):
+            lo, hi = hi, 2.0 * hi
+            if hi > 100.0 * scale:
+                break
+        if hi > 100.0 * scale:
+            out.append(side * float("inf"))
+            continue
+        while hi - lo > rel_tol * scale:
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if _sticks_in_turn(push, rays, surface, side * mid,
+                                                   inertia) else (lo, mid)
+        out.append(side * lo)
+    return out[0], out[1]
+
+
 def _command(out: Any) -> tuple[float, float]:
     v, w = out[0], out[1]
     v_, w_ = float(np.ravel(v)[0]), float(np.ravel(w)[0])
@@ -97,6 +231,7 @@ def engine_closed_loop(
     push: PushConfiguration, controller: Callable[..., Any], *, duration: float,
     start_W: ArrayLike = (0.0, 0.0, 0.0), control_period: float = 0.05,
     settings: EngineSettings | None = None, done: Callable[[], bool] | None = None,
+    cancel_centripetal: bool = False,
 ) -> EngineTrajectory:
     """Run a closed-loop controller with MuJoCo as the plant.
 
@@ -117,6 +252,13 @@ def engine_closed_loop(
         The scene's settings.
     done : callable, optional
         ``done() -> bool``, asked after every controller call: stop when True.
+    cancel_centripetal : bool, optional
+        A diagnostic (default False): apply to the box's centre of mass the external
+        force ``m a_c`` that gives it the centripetal acceleration of the robot's held
+        arc, ``a_c = -omega^2 (c - ICR)`` (:func:`centripetal_acceleration`), so that
+        neither bumper nor floor has to. It removes the steady turn's inertia and keeps
+        every other dynamic effect (the accelerations between commands, the contact's
+        compliance): the engine's turn becomes quasi-static in that one respect.
 
     Returns
     -------
@@ -143,6 +285,7 @@ def engine_closed_loop(
     mujoco = load_mujoco()
     data = mujoco.MjData(scene.model)
     box = SupportFriction(scene, mujoco)
+    mass = float(scene.model.body_mass[box.body])
     for _ in range(int(round(SETTLE_TIME / dt))):
         data.qpos[:3] = 0.0
         data.qvel[:] = 0.0
@@ -170,6 +313,11 @@ def engine_closed_loop(
         data.qvel[:3] = (v * np.cos(pose[2]), v * np.sin(pose[2]), w)
         if box.explicit:
             box.apply_floor_friction(data)
+        else:
+            data.xfrc_applied[box.body] = 0.0
+        if cancel_centripetal:
+            a_c = centripetal_acceleration(pose, v, w, data.xipos[box.body][:2])
+            data.xfrc_applied[box.body, :2] += mass * a_c
         mujoco.mj_step(scene.model, data)
         pose = _advance(pose, v, w, dt)
     return EngineTrajectory(np.array(rec["t"]), np.array(rec["rob"]), np.array(rec["obj"]),
