@@ -158,6 +158,10 @@ class StepResult:
         The simulation (a push), or None.
     poses : numpy.ndarray, shape (n, 3)
         The robot's poses (a push: the simulated ones).
+    replanned : bool
+        A repositioning: whether it was planned again round the box where it really
+        lay; False when that failed and the plan's own way was driven (its end may then
+        miss the face: the next push starts flush on it all the same). True for a push.
     """
 
     kind: str
@@ -174,6 +178,7 @@ class StepResult:
     box_W: FloatArray = field(compare=False)
     trajectory: PushTrajectory | None = field(compare=False)
     poses: FloatArray = field(compare=False)
+    replanned: bool = True
 
 
 @dataclass(frozen=True)
@@ -340,7 +345,7 @@ def _run_reposition(rep: Repositioning, box_W: FloatArray, setup: _Setup) -> Ste
         0.0, float(inner.min()) if inner.size else float("inf"),
         _inside(poses, setup.radii[0], setup.workspace),
         _clear(poses, setup.radii[0], setup.obstacles), float("nan"), box_W.copy(), None,
-        poses)
+        poses, again is not None)
 
 
 def execute_plan(

@@ -305,7 +305,7 @@ def _run_global(s: FloatArray, g: FloatArray, obs: list[Any], push: PushConfigur
                   "solver_failures": 0, "solve_time_median": float("nan"), **base,
                   "repositionings": 0, "faces": [],
                   "touched_box": False if done else None,  # None: no plan ran
-                  "in_workspace": None}
+                  "in_workspace": None, "repositionings_not_replanned": 0}
         return PushRun(report, np.zeros(1), s[None, :].copy(), box0[None, :].copy(),
                        np.ones(1, bool), g, tuple(obs), push, "global", np.zeros(1, int),
                        (("push", 0),), ws)
@@ -321,6 +321,7 @@ def _run_global(s: FloatArray, g: FloatArray, obs: list[Any], push: PushConfigur
         "repositionings": len(plan.repositionings),
         "faces": [int(st.face) for st in plan.steps if isinstance(st, PushPhase)],
         "touched_box": run.touched, "in_workspace": run.in_workspace,
+        "repositionings_not_replanned": sum(not st.replanned for st in run.steps),
     }
     if progress is not None:
         progress(1.0)
@@ -396,7 +397,10 @@ def push_to_goal(
         :attr:`~motioncone.planning.reposition.PushPlan.status`, or
         ``"delivered_at_start"``), ``planning_time`` (s), ``repositionings``, ``faces``
         (pushed, in order), ``touched_box`` (the robot's footprint while repositioning)
-        and ``in_workspace`` (both ``None`` when no plan was found).
+        and ``in_workspace`` (both ``None`` when no plan was found),
+        ``repositionings_not_replanned`` (driven as planned because no way round the box
+        where it really lay was found: :attr:`StepResult.replanned
+        <motioncone.planning.execute.StepResult.replanned>`).
 
     Raises
     ------
