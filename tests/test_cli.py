@@ -289,6 +289,7 @@ def test_push_global_reaches_the_goal_inside_the_turning_circle_by_repositioning
     assert r["repositionings"] >= 1 and len(r["faces"]) == r["repositionings"] + 1
     assert r["max_slide"] < 1e-9 and r["max_constraint_violation"] <= 1e-9
     assert not r["touched_box"] and r["in_workspace"] and r["solver_failures"] == 0
+    assert r["repositionings_not_replanned"] == 0
 
 
 def test_push_global_in_a_workspace_too_small_says_no_plan(capsys):
