@@ -31,7 +31,7 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from numpy.typing import ArrayLike
+from numpy.typing import ArrayLike, NDArray
 from scipy.optimize import minimize_scalar
 
 from .._checks import FloatArray, as_float_array
@@ -65,6 +65,13 @@ REFINE_GAIN = 1e-9
 _CSC = ((1, 0, 1), (-1, 0, -1), (1, 0, -1), (-1, 0, 1))
 _CCC = ((1, -1, 1), (-1, 1, -1))
 _KIND = {1: "L", 0: "S", -1: "R"}
+#: The words of :func:`pose_word_lengths` in its order: CSC, then each CCC on both branches.
+POSE_WORDS = (*_CSC, *(w for w in _CCC for _ in (1, -1)))
+# Per word: first and last turn (CSC), first turn and branch of the middle circle (CCC).
+_CSC_FIRST, _CSC_LAST = np.array([1.0, -1.0, 1.0, -1.0]), np.array([1.0, -1.0, -1.0, 1.0])
+_CCC_FIRST, _CCC_BRANCH = np.array([1.0, 1.0, -1.0, -1.0]), np.array([1.0, -1.0, 1.0, -1.0])
+# Which radius and centre (0 left, 1 right) each of those turns uses.
+_CSC_I1, _CSC_I3, _CCC_I1 = ((s < 0).astype(int) for s in (_CSC_FIRST, _CSC_LAST, _CCC_FIRST))
 
 
 @dataclass(frozen=True)
@@ -199,19 +206,8 @@ class PushPath:
             Poses in W; the heading is unwrapped (continuous).
         """
         h = float(as_float_array("step", step, lower=0.0, strict=True, meaning="metres"))
-        poses, ks, counts, hs = [self.start], [0.0], [1], [0.0]
-        for g in self.segments:
-            n = max(1, int(np.ceil(g.length / h)))
-            ks.append(g.curvature)
-            counts.append(n)
-            hs.append(g.length / n)
-            poses.append(_advance_one(poses[-1], g.curvature, g.length))
-        counts_a = np.array(counts)
-        first = np.repeat(np.cumsum(counts_a) - counts_a, counts_a)
-        s = (np.arange(first.size) - first + 1) * np.repeat(hs, counts_a)
-        s[0] = 0.0
-        starts = np.array([self.start, *poses[:-1]])  # the first sample is the start itself
-        return advance(np.repeat(starts, counts_a, axis=0), np.repeat(ks, counts_a), s)
+        pieces = [(g.curvature, g.length) for g in self.segments]
+        return sample_paths(self.start, [pieces], h)[0]
 
     def object_poses(self, step: float) -> FloatArray:
         """The object's poses ``(n, 3)`` at the samples of :meth:`sample`.
@@ -229,9 +225,49 @@ class PushPath:
         return object_from_robot(self.sample(step), self.offset)
 
 
+def sample_paths(start: tuple[float, float, float],
+                 paths: list[list[tuple[float, float]]],
+                 step: float) -> tuple[FloatArray, NDArray[np.int_]]:
+    """Poses along several paths from one start, as :meth:`PushPath.sample` (kernel).
+
+    Each path is a list of ``(curvature, length)`` pieces; returns the poses ``(n, 3)`` of
+    all the paths one after the other and the number of poses of each, ``(P,)``.
+    """
+    starts: list[tuple[float, float, float]] = []
+    ks: list[float] = []
+    counts: list[int] = []
+    hs: list[float] = []
+    sizes = []
+    for pieces in paths:
+        pose = start
+        starts.append(pose)
+        ks.append(0.0)
+        counts.append(1)
+        hs.append(0.0)  # the path's first sample is its start
+        size = 1
+        for k, length in pieces:
+            n = max(1, math.ceil(length / step))
+            starts.append(pose)
+            ks.append(k)
+            counts.append(n)
+            hs.append(length / n)
+            size += n
+            pose = _advance_one(pose, k, length)
+        sizes.append(size)
+    counts_a = np.array(counts)
+    first = np.repeat(np.cumsum(counts_a) - counts_a, counts_a)
+    s = (np.arange(first.size) - first + 1) * np.repeat(hs, counts_a)
+    return (advance(np.repeat(np.array(starts), counts_a, axis=0), np.repeat(ks, counts_a), s),
+            np.array(sizes, dtype=int))
+
+
 def object_from_robot(poses: FloatArray, offset: tuple[float, float]) -> FloatArray:
     """Object poses ``(..., 3)`` of robot poses ``(..., 3)`` (kernel)."""
     d, y = offset
+    if poses.shape == (3,):  # one pose: the same arithmetic without the array overhead
+        px, py, th = (float(v) for v in poses)
+        c1, s1 = math.cos(th), math.sin(th)
+        return np.array([px + c1 * d - s1 * y, py + s1 * d + c1 * y, th])
     c, s = np.cos(poses[..., 2]), np.sin(poses[..., 2])
     return np.stack([poses[..., 0] + c * d - s * y, poses[..., 1] + s * d + c * y,
                      poses[..., 2]], axis=-1)
@@ -296,67 +332,91 @@ def _heading_on(normal: FloatArray, side: int) -> FloatArray:
     return np.arctan2(side * normal[..., 0], -side * normal[..., 1])
 
 
-_Centres = tuple[dict[int, FloatArray], dict[int, FloatArray]]
+def goal_centres(goals: FloatArray, k_min: float, k_max: float) -> FloatArray:
+    """Centres ``(2, ..., 2)`` of the left and right turning circles at goal poses (kernel).
+
+    What :func:`pose_word_lengths` computes at the goals; pass it as ``centres`` when the
+    same goals are reached from many starts.
+    """
+    return np.stack([_centre(goals, 1, 1.0 / k_max), _centre(goals, -1, -1.0 / k_min)])
 
 
-def _csc(start: FloatArray, goals: FloatArray, word: tuple[int, ...],
-         radius: dict[int, float], centres: _Centres) -> FloatArray:
-    """Segment lengths ``(M, 3)`` of one CSC word (NaN where it does not exist)."""
-    s1, _, s3 = word
-    r1, r3 = radius[s1], radius[s3]
-    c1, c3 = centres[0][s1], centres[1][s3]
-    dvec = c3 - c1
+def _csc(th0: FloatArray, goal_th: FloatArray, radii: FloatArray, starts: FloatArray,
+         ends: FloatArray, out: FloatArray, turns: FloatArray) -> None:
+    """The CSC words' segment lengths into ``out`` ``(4, ..., 3)`` (NaN: no such word).
+
+    ``radii`` are the left and right radii; ``starts`` and ``ends`` the left and right
+    turning circles' centres at the start and at the goals, each ``(2, ..., 2)``. The
+    two turns (before :func:`_turn`) go to ``turns`` ``(2, 4, ...)``.
+    """
+    i1, i3 = _CSC_I1, _CSC_I3
+    dx, dy = ends[i3, ..., 0] - starts[i1, ..., 0], ends[i3, ..., 1] - starts[i1, ..., 1]
+    shape = (-1,) + (1,) * (dx.ndim - 1)
+    r1, r3 = radii[i1].reshape(shape), radii[i3].reshape(shape)
+    s1, s3 = _CSC_FIRST.reshape(shape), _CSC_LAST.reshape(shape)
     a = s3 * r3 - s1 * r1
-    dd = np.einsum("...i,...i", dvec, dvec) - a * a
-    straight = np.sqrt(np.where(dd >= 0, dd, np.nan))
-    phi = np.arctan2(dvec[..., 1], dvec[..., 0]) - np.arctan2(a, straight)
-    a1 = _turn(s1 * (phi - start[2]))
-    a3 = _turn(s3 * (goals[..., 2] - phi))
-    return np.stack([r1 * a1, straight, r3 * a3], axis=-1)
+    dd = (dx * dx + dy * dy) - a * a
+    out[..., 1] = np.sqrt(np.where(dd >= 0, dd, np.nan))
+    phi = np.arctan2(dy, dx) - np.arctan2(a, out[..., 1])
+    turns[0] = s1 * (phi - th0)
+    turns[1] = s3 * (goal_th - phi)
 
 
-def _ccc(start: FloatArray, goals: FloatArray, word: tuple[int, ...],
-         radius: dict[int, float], centres: _Centres, branch: int) -> FloatArray:
-    """Segment lengths ``(M, 3)`` of one CCC word on one ``branch`` (+-1) of its middle."""
-    s1, s2, _ = word
-    r1, r2 = radius[s1], radius[s2]
-    c1, c3 = centres[0][s1], centres[1][s1]
-    dvec = c3 - c1
-    d = np.hypot(dvec[..., 0], dvec[..., 1])
-    big = r1 + r2
+def _ccc(th0: FloatArray, goal_th: FloatArray, radii: FloatArray, starts: FloatArray,
+         ends: FloatArray, turns: FloatArray) -> None:
+    """The CCC words' three turns (before :func:`_turn`) into ``turns`` ``(3, 4, ...)``.
+
+    Each word on both branches of its middle circle; arguments as :func:`_csc`.
+    """
+    i1 = _CCC_I1
+    c1x, c1y = starts[i1, ..., 0], starts[i1, ..., 1]
+    c3x, c3y = ends[i1, ..., 0], ends[i1, ..., 1]
+    dx, dy = c3x - c1x, c3y - c1y
+    shape = (-1,) + (1,) * (dx.ndim - 1)
+    s1, branch = _CCC_FIRST.reshape(shape), _CCC_BRANCH.reshape(shape)
+    big = radii[i1].reshape(shape) + radii[1 - i1].reshape(shape)
+    d = np.hypot(dx, dy)
     hh = big * big - 0.25 * d * d
-    h = np.sqrt(np.where((hh >= 0) & (d > 0), hh, np.nan))
-    u = dvec / np.where(d > 0, d, 1.0)[..., None]
-    perp = np.stack([-u[..., 1], u[..., 0]], axis=-1)
-    c2 = c1 + 0.5 * dvec + branch * h[..., None] * perp
-    h1 = _heading_on((c2 - c1) / big, s1)
-    h2 = _heading_on((c3 - c2) / big, s2)
-    a1 = _turn(s1 * (h1 - start[2]))
-    a2 = _turn(s2 * (h2 - h1))
-    a3 = _turn(s1 * (goals[..., 2] - h2))
-    return np.stack([r1 * a1, r2 * a2, r1 * a3], axis=-1)
+    bh = branch * np.sqrt(np.where((hh >= 0) & (d > 0), hh, np.nan))
+    safe = np.where(d > 0, d, 1.0)
+    ux, uy = dx / safe, dy / safe
+    c2x, c2y = c1x + 0.5 * dx + bh * -uy, c1y + 0.5 * dy + bh * ux
+    h1 = np.arctan2(s1 * ((c2x - c1x) / big), -s1 * ((c2y - c1y) / big))
+    h2 = np.arctan2(-s1 * ((c3x - c2x) / big), s1 * ((c3y - c2y) / big))
+    turns[0] = s1 * (h1 - th0)
+    turns[1] = -s1 * (h2 - h1)
+    turns[2] = s1 * (goal_th - h2)
 
 
-def pose_word_lengths(start: FloatArray, goals: FloatArray, k_min: float,
-                      k_max: float) -> tuple[list[tuple[int, ...]], FloatArray]:
+def pose_word_lengths(start: FloatArray, goals: FloatArray, k_min: float, k_max: float,
+                      centres: FloatArray | None = None
+                      ) -> tuple[list[tuple[int, ...]], FloatArray]:
     """Every CSC and CCC word to every goal pose (kernel).
 
-    Returns the words and their segment lengths, shape ``(W, M, 3)`` for goals ``(M, 3)``,
-    NaN where a word does not exist.
+    Returns the words (:data:`POSE_WORDS`) and their segment lengths, shape ``(W, M, 3)``
+    for goals ``(M, 3)``, NaN where a word does not exist; all words and goals at once.
+    ``centres`` is :func:`goal_centres` of the goals, if already known.
     """
-    radius = {1: 1.0 / k_max, -1: -1.0 / k_min, 0: 0.0}
-    centres = ({s: _centre(start, s, radius[s]) for s in (1, -1)},
-               {s: _centre(goals, s, radius[s]) for s in (1, -1)})
-    words: list[tuple[int, ...]] = []
-    lengths = []
-    for w in _CSC:
-        words.append(w)
-        lengths.append(_csc(start, goals, w, radius, centres))
-    for w in _CCC:
-        for branch in (1, -1):
-            words.append(w)
-            lengths.append(_ccc(start, goals, w, radius, centres, branch))
-    return words, np.stack(lengths)
+    radii = np.array([1.0 / k_max, -1.0 / k_min])
+    starts = np.stack([_centre(start, 1, radii[0]), _centre(start, -1, radii[1])])
+    ends = goal_centres(goals, k_min, k_max) if centres is None else centres
+    extra = max(0, ends.ndim - starts.ndim)  # a start for many goals: axes for the goals
+    starts = starts.reshape(starts.shape[:1] + (1,) * extra + starts.shape[1:])
+    th0, goal_th = start[..., 2], goals[..., 2]
+    shape = np.broadcast_shapes(th0.shape, goal_th.shape, ends.shape[1:-1])
+    out = np.empty((8, *shape, 3))
+    turns = np.empty((5, 4, *shape))
+    _csc(th0, goal_th, radii, starts, ends, out[:4], turns[:2])
+    _ccc(th0, goal_th, radii, starts, ends, turns[2:])
+    turned = _turn(turns)
+    i1, i3, j1 = _CSC_I1, _CSC_I3, _CCC_I1
+    col = (-1,) + (1,) * len(shape)
+    out[:4, ..., 0] = radii[i1].reshape(col) * turned[0]
+    out[:4, ..., 2] = radii[i3].reshape(col) * turned[1]
+    out[4:, ..., 0] = radii[j1].reshape(col) * turned[2]
+    out[4:, ..., 1] = radii[1 - j1].reshape(col) * turned[3]
+    out[4:, ..., 2] = radii[j1].reshape(col) * turned[4]
+    return list(POSE_WORDS), out
 
 
 def point_word_lengths(start: FloatArray, goals: FloatArray, k_min: float,

@@ -73,13 +73,16 @@ from .search import (
     MoveGrid,
     Scene,
     ShotGoal,
+    ShotTable,
     bounded_shot,
     discs_free,
     free_shortest,
     join_path,
     make_scene,
     move_grid,
+    placed,
     positive,
+    shot_tables,
 )
 
 __all__ = [
@@ -277,6 +280,9 @@ class PushPlan:
 def box_from_robot(robot: FloatArray, face: int, offset: tuple[float, float]) -> FloatArray:
     """The box frame's poses ``(..., 3)`` of robot poses pushing ``face`` (kernel)."""
     obj = object_from_robot(np.asarray(robot, float), offset)
+    if obj.shape == (3,):
+        obj[2] -= face * QUARTER
+        return obj
     return np.concatenate([obj[..., :2], obj[..., 2:] - face * QUARTER], axis=-1)
 
 
@@ -629,7 +635,7 @@ def _children(pose: FloatArray, face: int, move: _Move, prob: _Problem,
 
 
 def _try_shot(nodes: list[_Node], i: int, g: float, prob: _Problem, steps: Any,
-              cost: float) -> tuple[Any, float, float]:
+              cost: float, table: ShotTable | None = None) -> tuple[Any, float, float]:
     """The plan through node ``i`` and its shot, if it beats ``cost``; its heuristic.
 
     A plan from the node either pushes on to the goal on this face (no shorter than the
@@ -639,12 +645,31 @@ def _try_shot(nodes: list[_Node], i: int, g: float, prob: _Problem, steps: Any,
     """
     pose, face = nodes[i][0], nodes[i][1]
     f = prob.faces[face]
-    tail, shortest = bounded_shot(pose, f.goal, f.scene, cost - g - COST_TOL)
+    tail, shortest = bounded_shot(pose, f.goal, f.scene, cost - g - COST_TOL, table)
     plain = prob.heuristic(pose, face)
     refined = max(plain, min(prob.weight * shortest, prob.switch_cost[face] + plain))
     if tail is not None and g + tail.length < cost - COST_TOL:
         return _steps(nodes, i, tail, prob), g + tail.length, refined
     return steps, cost, refined
+
+
+def _child_tables(kids: list[Any], prob: _Problem) -> list[ShotTable | None]:
+    """The shots of the children ``(child, ...)``, batched per goal placement set.
+
+    Faces with the same offset and bounds share their :class:`ShotGoal`, so an expansion
+    costs one batch per set instead of one shot per child.
+    """
+    out: list[ShotTable | None] = [None] * len(kids)
+    groups: dict[int, list[int]] = {}
+    for n, ((_, j, _, _), *_) in enumerate(kids):
+        if prob.faces[j].goal.headings.size:
+            groups.setdefault(id(prob.faces[j].goal), []).append(n)
+    for members in groups.values():
+        f = prob.faces[kids[members[0]][0][1]]
+        poses = np.array([kids[n][0][0] for n in members])
+        for n, t in zip(members, shot_tables(poses, f.goal, f.scene), strict=True):
+            out[n] = t
+    return out
 
 
 def _exact_first(start: FloatArray, face: int, prob: _Problem) -> tuple[Any, float]:
@@ -670,6 +695,7 @@ def _search(start: FloatArray, start_face: int, prob: _Problem,
     heap = [(prob.heuristic(start, start_face), 0.0, 0)]
     expansions, found_at = 0, (0 if steps else -1)
     shot: set[int] = set()
+    tables: dict[int, ShotTable] = {}  # the shots of nodes not yet shot, computed in batches
     while heap:
         f_val, g, i = heapq.heappop(heap)
         if steps and (f_val >= cost - COST_TOL or expansions - found_at >= improve):
@@ -680,7 +706,7 @@ def _search(start: FloatArray, start_face: int, prob: _Problem,
             continue
         if i not in shot:
             shot.add(i)
-            steps, cost, h = _try_shot(nodes, i, g, prob, steps, cost)
+            steps, cost, h = _try_shot(nodes, i, g, prob, steps, cost, tables.pop(i, None))
             found_at = expansions if found_at < 0 and steps else found_at
             if g + h > f_val + COST_TOL:  # the refined heuristic puts it back in line
                 heapq.heappush(heap, (g + h, g, i))
@@ -690,17 +716,22 @@ def _search(start: FloatArray, start_face: int, prob: _Problem,
         if expansions >= max_expansions:
             return ("found" if steps else "expansion_limit"), steps, cost, expansions
         expansions += 1
-        for child, j, m, c in _children(pose, face, move, prob, cost - g):
-            cc, g_new = prob.cell(child, j), g + c
-            h = prob.heuristic(child, j)
-            if (cc in closed or g_new >= best.get(cc, np.inf) - COST_TOL
-                    or g_new + h >= cost - COST_TOL):
-                continue
+        kids = [(k, prob.cell(k[0], k[1]), g + k[3], prob.heuristic(k[0], k[1]))
+                for k in _children(pose, face, move, prob, cost - g)]
+        kids = [k for k in kids if not (k[1] in closed or k[2] >= best.get(k[1], np.inf)
+                                        - COST_TOL or k[2] + k[3] >= cost - COST_TOL)]
+        for ((child, j, m, _), cc, g_new, h), table in zip(kids, _child_tables(kids, prob),
+                                                           strict=True):
+            if g_new >= best.get(cc, np.inf) - COST_TOL or g_new + h >= cost - COST_TOL:
+                continue  # a sibling reached the cell first, or a switch found a plan
             best[cc] = g_new
             nodes.append((child, j, i, m))
             if isinstance(m, Repositioning):  # a new face: shoot now, not when expanded
                 shot.add(len(nodes) - 1)
-                steps, cost, h = _try_shot(nodes, len(nodes) - 1, g_new, prob, steps, cost)
+                steps, cost, h = _try_shot(nodes, len(nodes) - 1, g_new, prob, steps, cost,
+                                           table)
+            elif table is not None:
+                tables[len(nodes) - 1] = table
             heapq.heappush(heap, (g_new + h, g_new, len(nodes) - 1))
     return ("found" if steps else "no_plan_at_resolution"), steps, cost, expansions
 
@@ -747,8 +778,8 @@ def _shot_goal(goal: FloatArray, face: int, k_range: tuple[float, float], headin
     else:
         heads = np.linspace(-np.pi, np.pi, headings, endpoint=False)
     rg = robot_goals(goal[:2], heads, scene.offset)
-    free = np.array([scene.free(p[None]) for p in rg], dtype=bool)
-    return ShotGoal(goal, k_range, heads[free], candidates, collision_step)
+    free = scene.free_each(rg)
+    return placed(ShotGoal(goal, k_range, heads[free], candidates, collision_step), scene)
 
 
 def plan_repositioning_push(
@@ -845,14 +876,18 @@ def plan_repositioning_push(
     extra = {n: float(as_float_array(n, v, lower=0.0)) for n, v in (
         ("clearance", clearance), ("reposition_cost", reposition_cost),
         ("heuristic_weight", heuristic_weight), ("improve_expansions", improve_expansions))}
-    table = {}
+    table, shared = {}, {}
     for k in fs:
         off = (float(pushes[k].d_ro), float(pushes[k].y_o))
-        scene = make_scene(obstacles, workspace, radii, off)
-        table[k] = _Face(k, off, ks[k], scene, move_grid(num["step"], num["xy_resolution"],
-                         ints["heading_bins"], ks[k], num["collision_step"]),
-                         _shot_goal(g, k, ks[k], ints["shot_headings"],
-                                    ints["shot_candidates"], num["collision_step"], scene))
+        key = (off, ks[k], k if g.shape == (3,) else None)  # faces that shoot alike share
+        if key not in shared:
+            scene = make_scene(obstacles, workspace, radii, off)
+            shared[key] = scene, _shot_goal(g, k, ks[k], ints["shot_headings"],
+                                            ints["shot_candidates"], num["collision_step"],
+                                            scene)
+        table[k] = _Face(k, off, ks[k], shared[key][0],
+                         move_grid(num["step"], num["xy_resolution"], ints["heading_bins"],
+                                   ks[k], num["collision_step"]), shared[key][1])
     tr = _Transit(sum(radii) + extra["clearance"], radii[0], table[f0].scene.obstacles,
                   table[f0].scene.box, num["collision_step"], num["transit_resolution"])
     prob = _Problem(table, tr, num["xy_resolution"], ints["heading_bins"],

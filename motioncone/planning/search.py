@@ -26,22 +26,25 @@ from __future__ import annotations
 import heapq
 import time
 from collections.abc import Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 import numpy as np
-from numpy.typing import ArrayLike
+from numpy.typing import ArrayLike, NDArray
 
 from .._checks import FloatArray, as_float_array
 from ..bounds import CurvatureBounds
 from .mpc import EllipticalObstacle
 from .paths import (
+    POSE_WORDS,
     PathSegment,
     PushPath,
     advance,
     curvature_limits,
+    goal_centres,
     object_from_robot,
     pose_word_lengths,
     robot_goals,
+    sample_paths,
     shortest_push_path,
 )
 
@@ -52,6 +55,7 @@ STATUSES = ("found", "no_path_at_resolution", "expansion_limit", "start_in_colli
             "goal_in_collision")
 #: A move's cost must beat a cell's best by this much (metres) to reopen it.
 COST_TOL = 1e-9
+BoolArray = NDArray[np.bool_]
 #: Spacing (metres) of the quick collision pass over an analytic shot before the full one.
 COARSE_STEP = 0.3
 
@@ -111,6 +115,16 @@ class Scene:
         return (discs_free(poses, self.radii[0], self.obstacles, self.box)
                 and discs_free(obj, self.radii[1], self.obstacles, self.box))
 
+    def free_each(self, poses: FloatArray) -> BoolArray:
+        """Whether each robot pose ``(n, 3)`` is free (both discs): booleans ``(n,)``."""
+        obj = object_from_robot(poses, self.offset)
+        return (discs_free_each(poses, self.radii[0], self.obstacles, self.box)
+                & discs_free_each(obj, self.radii[1], self.obstacles, self.box))
+
+    def paths_free(self, poses: FloatArray, sizes: NDArray[np.int_]) -> BoolArray:
+        """Whether each of several sampled paths is free, poses ``(n, 3)`` in runs of ``sizes``."""
+        return np.logical_and.reduceat(self.free_each(poses), np.cumsum(sizes) - sizes)
+
 
 def discs_free(points: FloatArray, radius: float, obstacles: Sequence[EllipticalObstacle],
                box: tuple[float, float, float, float]) -> bool:
@@ -122,6 +136,18 @@ def discs_free(points: FloatArray, radius: float, obstacles: Sequence[Elliptical
     return all(np.min(o.level(points[:, 0], points[:, 1], radius)) >= 1.0 for o in obstacles)
 
 
+def discs_free_each(points: FloatArray, radius: float,
+                    obstacles: Sequence[EllipticalObstacle],
+                    box: tuple[float, float, float, float]) -> BoolArray:
+    """:func:`discs_free` of each point ``(n, >=2)`` on its own: booleans ``(n,)`` (kernel)."""
+    x0, x1, y0, y1 = box
+    x, y = points[:, 0], points[:, 1]
+    ok = (x >= x0 + radius) & (x <= x1 - radius) & (y >= y0 + radius) & (y <= y1 - radius)
+    for o in obstacles:
+        ok &= o.level(x, y, radius) >= 1.0
+    return ok
+
+
 @dataclass(frozen=True)
 class ShotGoal:
     """The object's goal, the bounds and how shots are tried."""
@@ -131,6 +157,22 @@ class ShotGoal:
     headings: FloatArray  # final headings tried (goal position), or the goal's own
     candidates: int
     collision_step: float
+    #: The robot's placements at the goal for ``headings`` and their turning circles'
+    #: centres (:func:`~motioncone.planning.paths.goal_centres`), computed once per scene
+    #: by :func:`placed`; None: computed at every shot.
+    placements: tuple[FloatArray, FloatArray] | None = field(default=None, compare=False,
+                                                             repr=False)
+
+
+def _placements(goal: ShotGoal, scene: Scene) -> tuple[FloatArray, FloatArray]:
+    """The robot's placements at the goal and their turning circles' centres."""
+    rg = robot_goals(goal.goal[:2], goal.headings, scene.offset)
+    return rg, goal_centres(rg, *goal.k_range)
+
+
+def placed(goal: ShotGoal, scene: Scene) -> ShotGoal:
+    """``goal`` with its robot placements for ``scene``'s offset computed once (kernel)."""
+    return replace(goal, placements=_placements(goal, scene))
 
 
 def analytic_shot(pose: FloatArray, goal: ShotGoal, scene: Scene,
@@ -139,38 +181,75 @@ def analytic_shot(pose: FloatArray, goal: ShotGoal, scene: Scene,
     return bounded_shot(pose, goal, scene, budget)[0]
 
 
-def bounded_shot(pose: FloatArray, goal: ShotGoal, scene: Scene,
-                 budget: float = np.inf) -> tuple[PushPath | None, float]:
+@dataclass(frozen=True)
+class ShotTable:
+    """One shot's candidates before any collision check: what :func:`shot_tables` gives.
+
+    ``lengths`` ``(W, M, 3)`` of every word to each of the goal's ``M`` placements,
+    ``best_word`` and ``best`` (its length, inf if none) per placement, ``order``: the
+    placements in the order they are tried, ``shortest``: the least of ``best``.
+    """
+
+    lengths: FloatArray
+    best_word: FloatArray
+    best: FloatArray
+    order: FloatArray
+    shortest: float
+
+
+def shot_tables(poses: FloatArray, goal: ShotGoal, scene: Scene) -> list[ShotTable]:
+    """The :class:`ShotTable` of a shot from each robot pose ``(N, 3)``, all at once (kernel).
+
+    The goal must have a free heading.
+    """
+    rg, centres = goal.placements if goal.placements is not None else _placements(goal, scene)
+    _, lengths = pose_word_lengths(poses[:, None, :], rg[None], *goal.k_range,
+                                   centres=centres[:, None])
+    total = lengths.sum(-1)  # (W, N, M), NaN where a word does not exist
+    total[np.isnan(total)] = np.inf
+    best_word = np.argmin(total, axis=0)
+    best = np.take_along_axis(total, best_word[None], axis=0)[0]
+    if rg.shape[0] > 2:  # local minima over the final heading first, then the rest
+        is_min = ((best <= np.concatenate((best[:, -1:], best[:, :-1]), axis=1))
+                  & (best <= np.concatenate((best[:, 1:], best[:, :1]), axis=1)))
+        order = np.lexsort((best, ~is_min), axis=-1)
+    else:
+        order = np.argsort(best, axis=-1)
+    shortest = best.min(axis=-1).tolist()
+    return [ShotTable(lengths[:, i], best_word[i], best[i], order[i], shortest[i])
+            for i in range(poses.shape[0])]
+
+
+def bounded_shot(pose: FloatArray, goal: ShotGoal, scene: Scene, budget: float = np.inf,
+                 table: ShotTable | None = None) -> tuple[PushPath | None, float]:
     """:func:`analytic_shot` and the shortest candidate's length, free or not (kernel).
 
     That length (inf without a candidate) is the shortest forward path to any of the
     goal's free placements ignoring the obstacles, to the sampling of the final heading.
+    ``table`` is the pose's :func:`shot_tables` entry when already computed.
     """
     if goal.headings.size == 0:
         return None, np.inf
-    rg = robot_goals(goal.goal[:2], goal.headings, scene.offset)
-    words, lengths = pose_word_lengths(pose, rg, *goal.k_range)
-    total = np.where(np.isnan(lengths).any(-1), np.inf, lengths.sum(-1))
-    best_word = np.argmin(total, axis=0)
-    best = total[best_word, np.arange(len(rg))]
-    if len(rg) > 2:  # local minima over the final heading first, then the rest
-        is_min = (best <= np.roll(best, 1)) & (best <= np.roll(best, -1))
-        order = np.lexsort((best, ~is_min))
-    else:
-        order = np.argsort(best)
-    shortest = float(best.min())
-    for m in order[: goal.candidates]:
-        if not best[m] < budget:
-            continue
-        k = {1: goal.k_range[1], 0: 0.0, -1: goal.k_range[0]}
-        segs = tuple(PathSegment("LSR"[1 - s], k[s], float(n)) for s, n in
-                     zip(words[best_word[m]], lengths[best_word[m], m], strict=True) if n > 0)
-        path = PushPath((float(pose[0]), float(pose[1]), float(pose[2])), segs, scene.offset)
-        # a coarse pass first: most candidates that collide do so by far (loops)
-        if (scene.free(path.sample(max(goal.collision_step, COARSE_STEP)))
-                and scene.free(path.sample(goal.collision_step))):
-            return path, shortest
-    return None, shortest
+    t = shot_tables(np.asarray(pose, float)[None], goal, scene)[0] if table is None else table
+    tried = [m for m in t.order[: goal.candidates].tolist() if t.best[m] < budget]
+    if not tried:
+        return None, t.shortest
+    k = {1: goal.k_range[1], 0: 0.0, -1: goal.k_range[0]}
+    words = t.best_word[tried].tolist()
+    chosen = [(POSE_WORDS[w], n) for w, n in zip(words, t.lengths[words, tried].tolist(),
+                                                 strict=True)]
+    pieces = [[(k[s], n) for s, n in zip(word, ns, strict=True) if n > 0]
+              for word, ns in chosen]
+    start = (float(pose[0]), float(pose[1]), float(pose[2]))
+    # a coarse pass first, all candidates at once: most that collide do so by far (loops)
+    coarse = scene.paths_free(*sample_paths(start, pieces, max(goal.collision_step,
+                                                               COARSE_STEP)))
+    for (word, ns), p, ok in zip(chosen, pieces, coarse.tolist(), strict=True):
+        if ok and scene.free(sample_paths(start, [p], goal.collision_step)[0]):
+            segs = tuple(PathSegment("LSR"[1 - s], k[s], n)
+                         for s, n in zip(word, ns, strict=True) if n > 0)
+            return PushPath(start, segs, scene.offset), t.shortest
+    return None, t.shortest
 
 
 def join_path(start: FloatArray, moves: list[PathSegment], tail: PushPath,
@@ -406,10 +485,10 @@ def first_checks(start: FloatArray, goal: ShotGoal,
     if not scene.free(start[None]):
         return "start_in_collision", goal
     rg = robot_goals(goal.goal[:2], goal.headings, scene.offset)
-    free = np.array([scene.free(p[None]) for p in rg])
+    free = scene.free_each(rg)
     if not free.any():
         return "goal_in_collision", goal
-    return None, replace(goal, headings=goal.headings[free])
+    return None, placed(replace(goal, headings=goal.headings[free]), scene)
 
 
 def free_shortest(start: FloatArray, goal: FloatArray, k_range: tuple[float, float],
