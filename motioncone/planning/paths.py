@@ -225,21 +225,22 @@ class PushPath:
         return object_from_robot(self.sample(step), self.offset)
 
 
-def sample_paths(start: tuple[float, float, float],
+def sample_paths(start: tuple[float, float, float] | list[tuple[float, float, float]],
                  paths: list[list[tuple[float, float]]],
                  step: float) -> tuple[FloatArray, NDArray[np.int_]]:
-    """Poses along several paths from one start, as :meth:`PushPath.sample` (kernel).
+    """Poses along several paths, as :meth:`PushPath.sample` of each (kernel).
 
-    Each path is a list of ``(curvature, length)`` pieces; returns the poses ``(n, 3)`` of
-    all the paths one after the other and the number of poses of each, ``(P,)``.
+    Each path is a list of ``(curvature, length)`` pieces from ``start`` (one pose, or a
+    list of one per path); returns the poses ``(n, 3)`` of all the paths one after the
+    other and the number of poses of each, ``(P,)``.
     """
+    firsts = start if isinstance(start, list) else [start] * len(paths)
     starts: list[tuple[float, float, float]] = []
     ks: list[float] = []
     counts: list[int] = []
     hs: list[float] = []
     sizes = []
-    for pieces in paths:
-        pose = start
+    for pose, pieces in zip(firsts, paths, strict=True):
         starts.append(pose)
         ks.append(0.0)
         counts.append(1)
@@ -320,7 +321,7 @@ def _turn(delta: FloatArray) -> FloatArray:
     return np.where(a > TWO_PI - ANGLE_TOL, 0.0, a)
 
 
-def _centre(pose: FloatArray, side: int, radius: float) -> FloatArray:
+def _centre(pose: FloatArray, side: int, radius: Any) -> FloatArray:
     """Centre ``(..., 2)`` of the turning circle on ``side`` (+1 left, -1 right)."""
     th = pose[..., 2]
     return np.stack([pose[..., 0] - side * radius * np.sin(th),
@@ -332,7 +333,7 @@ def _heading_on(normal: FloatArray, side: int) -> FloatArray:
     return np.arctan2(side * normal[..., 0], -side * normal[..., 1])
 
 
-def goal_centres(goals: FloatArray, k_min: float, k_max: float) -> FloatArray:
+def goal_centres(goals: FloatArray, k_min: Any, k_max: Any) -> FloatArray:
     """Centres ``(2, ..., 2)`` of the left and right turning circles at goal poses (kernel).
 
     What :func:`pose_word_lengths` computes at the goals; pass it as ``centres`` when the
@@ -352,7 +353,7 @@ def _csc(th0: FloatArray, goal_th: FloatArray, radii: FloatArray, starts: FloatA
     i1, i3 = _CSC_I1, _CSC_I3
     dx, dy = ends[i3, ..., 0] - starts[i1, ..., 0], ends[i3, ..., 1] - starts[i1, ..., 1]
     shape = (-1,) + (1,) * (dx.ndim - 1)
-    r1, r3 = radii[i1].reshape(shape), radii[i3].reshape(shape)
+    r1, r3 = radii[i1], radii[i3]
     s1, s3 = _CSC_FIRST.reshape(shape), _CSC_LAST.reshape(shape)
     a = s3 * r3 - s1 * r1
     dd = (dx * dx + dy * dy) - a * a
@@ -374,7 +375,7 @@ def _ccc(th0: FloatArray, goal_th: FloatArray, radii: FloatArray, starts: FloatA
     dx, dy = c3x - c1x, c3y - c1y
     shape = (-1,) + (1,) * (dx.ndim - 1)
     s1, branch = _CCC_FIRST.reshape(shape), _CCC_BRANCH.reshape(shape)
-    big = radii[i1].reshape(shape) + radii[1 - i1].reshape(shape)
+    big = radii[i1] + radii[1 - i1]
     d = np.hypot(dx, dy)
     hh = big * big - 0.25 * d * d
     bh = branch * np.sqrt(np.where((hh >= 0) & (d > 0), hh, np.nan))
@@ -388,34 +389,37 @@ def _ccc(th0: FloatArray, goal_th: FloatArray, radii: FloatArray, starts: FloatA
     turns[2] = s1 * (goal_th - h2)
 
 
-def pose_word_lengths(start: FloatArray, goals: FloatArray, k_min: float, k_max: float,
+def pose_word_lengths(start: FloatArray, goals: FloatArray, k_min: Any, k_max: Any,
                       centres: FloatArray | None = None
                       ) -> tuple[list[tuple[int, ...]], FloatArray]:
     """Every CSC and CCC word to every goal pose (kernel).
 
     Returns the words (:data:`POSE_WORDS`) and their segment lengths, shape ``(W, M, 3)``
     for goals ``(M, 3)``, NaN where a word does not exist; all words and goals at once.
-    ``centres`` is :func:`goal_centres` of the goals, if already known.
+    Starts, goals and the bounds broadcast: starts ``(N, 1, 3)``, goals ``(N, M, 3)`` and
+    bounds ``(N, 1)`` give ``(W, N, M, 3)``. ``centres`` is :func:`goal_centres` of the
+    goals, if already known.
     """
-    radii = np.array([1.0 / k_max, -1.0 / k_min])
-    starts = np.stack([_centre(start, 1, radii[0]), _centre(start, -1, radii[1])])
+    left, right = 1.0 / np.asarray(k_max, float), -1.0 / np.asarray(k_min, float)
+    starts = np.stack([_centre(start, 1, left), _centre(start, -1, right)])
     ends = goal_centres(goals, k_min, k_max) if centres is None else centres
     extra = max(0, ends.ndim - starts.ndim)  # a start for many goals: axes for the goals
     starts = starts.reshape(starts.shape[:1] + (1,) * extra + starts.shape[1:])
     th0, goal_th = start[..., 2], goals[..., 2]
     shape = np.broadcast_shapes(th0.shape, goal_th.shape, ends.shape[1:-1])
+    radii = np.stack(np.broadcast_arrays(left, right))
+    radii = radii.reshape((2,) + (1,) * (len(shape) + 1 - radii.ndim) + radii.shape[1:])
     out = np.empty((8, *shape, 3))
     turns = np.empty((5, 4, *shape))
     _csc(th0, goal_th, radii, starts, ends, out[:4], turns[:2])
     _ccc(th0, goal_th, radii, starts, ends, turns[2:])
     turned = _turn(turns)
     i1, i3, j1 = _CSC_I1, _CSC_I3, _CCC_I1
-    col = (-1,) + (1,) * len(shape)
-    out[:4, ..., 0] = radii[i1].reshape(col) * turned[0]
-    out[:4, ..., 2] = radii[i3].reshape(col) * turned[1]
-    out[4:, ..., 0] = radii[j1].reshape(col) * turned[2]
-    out[4:, ..., 1] = radii[1 - j1].reshape(col) * turned[3]
-    out[4:, ..., 2] = radii[j1].reshape(col) * turned[4]
+    out[:4, ..., 0] = radii[i1] * turned[0]
+    out[:4, ..., 2] = radii[i3] * turned[1]
+    out[4:, ..., 0] = radii[j1] * turned[2]
+    out[4:, ..., 1] = radii[1 - j1] * turned[3]
+    out[4:, ..., 2] = radii[j1] * turned[4]
     return list(POSE_WORDS), out
 
 

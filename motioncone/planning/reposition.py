@@ -75,6 +75,7 @@ from .search import (
     ShotGoal,
     ShotTable,
     bounded_shot,
+    coarse_passed,
     discs_free,
     free_shortest,
     join_path,
@@ -654,20 +655,23 @@ def _try_shot(nodes: list[_Node], i: int, g: float, prob: _Problem, steps: Any,
 
 
 def _child_tables(kids: list[Any], prob: _Problem) -> list[ShotTable | None]:
-    """The shots of the children ``(child, ...)``, batched per goal placement set.
+    """The shots of the children ``((child, face, ...), ...)``, batched.
 
-    Faces with the same offset and bounds share their :class:`ShotGoal`, so an expansion
-    costs one batch per set instead of one shot per child.
+    One batch per number of free goal headings (one batch when every face has as many),
+    so an expansion costs one call instead of one shot per child.
     """
     out: list[ShotTable | None] = [None] * len(kids)
     groups: dict[int, list[int]] = {}
     for n, ((_, j, _, _), *_) in enumerate(kids):
-        if prob.faces[j].goal.headings.size:
-            groups.setdefault(id(prob.faces[j].goal), []).append(n)
+        size = prob.faces[j].goal.headings.size
+        if size:
+            groups.setdefault(size, []).append(n)
     for members in groups.values():
-        f = prob.faces[kids[members[0]][0][1]]
         poses = np.array([kids[n][0][0] for n in members])
-        for n, t in zip(members, shot_tables(poses, f.goal, f.scene), strict=True):
+        faces = [prob.faces[kids[n][0][1]] for n in members]
+        goals = [f.goal for f in faces]
+        tables = coarse_passed(poses, shot_tables(poses, goals), goals, [f.scene for f in faces])
+        for n, t in zip(members, tables, strict=True):
             out[n] = t
     return out
 

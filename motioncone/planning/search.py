@@ -27,6 +27,7 @@ import heapq
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -195,21 +196,78 @@ class ShotTable:
     best: FloatArray
     order: FloatArray
     shortest: float
+    #: The coarse collision pass of the first candidates, by placement (:func:`coarse_passed`).
+    coarse: dict[int, bool] | None = None
+
+    def candidates(self, tried: list[int], k_range: tuple[float, float]
+                   ) -> tuple[list[tuple[tuple[int, ...], list[float]]],
+                              list[list[tuple[float, float]]]]:
+        """The best word and lengths to each placement in ``tried``, and its pieces."""
+        k = {1: k_range[1], 0: 0.0, -1: k_range[0]}
+        words = self.best_word[tried].tolist()
+        chosen = [(POSE_WORDS[w], n) for w, n in zip(words, self.lengths[words, tried].tolist(),
+                                                     strict=True)]
+        return chosen, [[(k[s], n) for s, n in zip(word, ns, strict=True) if n > 0]
+                        for word, ns in chosen]
 
 
-def shot_tables(poses: FloatArray, goal: ShotGoal, scene: Scene) -> list[ShotTable]:
-    """The :class:`ShotTable` of a shot from each robot pose ``(N, 3)``, all at once (kernel).
+def coarse_passed(poses: FloatArray, tables: list[ShotTable], goals: Sequence[ShotGoal],
+                  scenes: Sequence[Scene]) -> list[ShotTable]:
+    """The tables with the coarse collision pass of their first candidates done (kernel).
 
-    The goal must have a free heading.
+    Pose ``i`` shoots with ``tables[i]`` to ``goals[i]`` in ``scenes[i]``; one sampling and
+    one check per scene, whatever the budget will be (it only drops candidates).
     """
-    rg, centres = goal.placements if goal.placements is not None else _placements(goal, scene)
-    _, lengths = pose_word_lengths(poses[:, None, :], rg[None], *goal.k_range,
-                                   centres=centres[:, None])
+    groups: dict[int, list[int]] = {}
+    for i, s in enumerate(scenes):
+        groups.setdefault(id(s), []).append(i)
+    out = list(tables)
+    for members in groups.values():
+        starts, pieces, owners = [], [], []
+        for i in members:
+            ms = tables[i].order[: goals[i].candidates].tolist()
+            start = (float(poses[i][0]), float(poses[i][1]), float(poses[i][2]))
+            for m, p in zip(ms, tables[i].candidates(ms, goals[i].k_range)[1], strict=True):
+                starts.append(start)
+                pieces.append(p)
+                owners.append((i, m))
+        if not pieces:
+            continue
+        step = max(goals[members[0]].collision_step, COARSE_STEP)
+        ok = scenes[members[0]].paths_free(*sample_paths(starts, pieces, step)).tolist()
+        found: dict[int, dict[int, bool]] = {i: {} for i in members}
+        for (i, m), v in zip(owners, ok, strict=True):
+            found[i][m] = v
+        for i in members:
+            out[i] = replace(tables[i], coarse=found[i])
+    return out
+
+
+def shot_tables(poses: FloatArray, goals: Sequence[ShotGoal]) -> list[ShotTable]:
+    """The :class:`ShotTable` of a shot from each robot pose ``(N, 3)`` to its goal (kernel).
+
+    All at once: the goals may differ (bounds, placements) but must have their
+    placements (:func:`placed`) and as many free headings, at least one.
+    """
+    first = goals[0].placements
+    if first is None or any(g.placements is None for g in goals):
+        raise ValueError("shot_tables needs goals with their placements (see placed)")
+    k_min: Any
+    k_max: Any
+    if all(g is goals[0] for g in goals):
+        rg, centres = first[0][None], first[1][:, None]
+        k_min, k_max = goals[0].k_range
+    else:
+        places = [g.placements for g in goals if g.placements is not None]
+        rg = np.stack([p[0] for p in places])
+        centres = np.stack([p[1] for p in places], axis=1)
+        k_min, k_max = (np.array([g.k_range[i] for g in goals])[:, None] for i in (0, 1))
+    _, lengths = pose_word_lengths(poses[:, None, :], rg, k_min, k_max, centres=centres)
     total = lengths.sum(-1)  # (W, N, M), NaN where a word does not exist
     total[np.isnan(total)] = np.inf
     best_word = np.argmin(total, axis=0)
     best = np.take_along_axis(total, best_word[None], axis=0)[0]
-    if rg.shape[0] > 2:  # local minima over the final heading first, then the rest
+    if rg.shape[1] > 2:  # local minima over the final heading first, then the rest
         is_min = ((best <= np.concatenate((best[:, -1:], best[:, :-1]), axis=1))
                   & (best <= np.concatenate((best[:, 1:], best[:, :1]), axis=1)))
         order = np.lexsort((best, ~is_min), axis=-1)
@@ -230,22 +288,23 @@ def bounded_shot(pose: FloatArray, goal: ShotGoal, scene: Scene, budget: float =
     """
     if goal.headings.size == 0:
         return None, np.inf
-    t = shot_tables(np.asarray(pose, float)[None], goal, scene)[0] if table is None else table
+    if table is None:
+        ready = goal if goal.placements is not None else placed(goal, scene)
+        table = shot_tables(np.asarray(pose, float)[None], [ready])[0]
+    t = table
     tried = [m for m in t.order[: goal.candidates].tolist() if t.best[m] < budget]
     if not tried:
         return None, t.shortest
-    k = {1: goal.k_range[1], 0: 0.0, -1: goal.k_range[0]}
-    words = t.best_word[tried].tolist()
-    chosen = [(POSE_WORDS[w], n) for w, n in zip(words, t.lengths[words, tried].tolist(),
-                                                 strict=True)]
-    pieces = [[(k[s], n) for s, n in zip(word, ns, strict=True) if n > 0]
-              for word, ns in chosen]
+    chosen, pieces = t.candidates(tried, goal.k_range)
     start = (float(pose[0]), float(pose[1]), float(pose[2]))
-    # a coarse pass first, all candidates at once: most that collide do so by far (loops)
-    coarse = scene.paths_free(*sample_paths(start, pieces, max(goal.collision_step,
-                                                               COARSE_STEP)))
-    for (word, ns), p, ok in zip(chosen, pieces, coarse.tolist(), strict=True):
+    if t.coarse is not None and all(m in t.coarse for m in tried):
+        coarse = [t.coarse[m] for m in tried]
+    else:  # a coarse pass first, all candidates at once: most that collide do so by far
+        coarse = scene.paths_free(*sample_paths(start, pieces, max(goal.collision_step,
+                                                                   COARSE_STEP))).tolist()
+    for (word, ns), p, ok in zip(chosen, pieces, coarse, strict=True):
         if ok and scene.free(sample_paths(start, [p], goal.collision_step)[0]):
+            k = {1: goal.k_range[1], 0: 0.0, -1: goal.k_range[0]}
             segs = tuple(PathSegment("LSR"[1 - s], k[s], n)
                          for s, n in zip(word, ns, strict=True) if n > 0)
             return PushPath(start, segs, scene.offset), t.shortest
