@@ -147,14 +147,14 @@ def nmpc_slide() -> None:
     kx = float(compute_curvature_bounds(exact_push(push)).k_max)
     print(f"steady arcs (exact k' = {kx:.4f} 1/m, mu_g = 0.5): along-bumper slide, mm, "
           "during the ramp / over the 1 m hold; 'cancelled': no centripetal inertia")
-    print(f"{'v m/s':>6} {'model k/k_exact':>15} {'k/k_exact':>9} {'ramp':>6} {'hold':>7} "
-          f"{'cancelled':>9} {'hold - cancelled':>16}")
+    print(f"{'v m/s':>6} {'model k/k_exact':>15} {'k/k_exact':>9} {'ramp':>6} {'cancelled':>9} "
+          f"{'hold':>7} {'cancelled':>9} {'hold - cancelled':>16}")
     for v_top in (0.05, 0.1, 0.25, 0.5):
         model = steady_turn_bounds(exact_push(push), v_top, mu_g=0.5)[1] / kx
         for f in (0.9, 0.95, 0.975, 1.0):
-            (r0, h0), (_, h1) = (_ramp_hold(engine_closed_loop, push, f * kx, v_top, c)
-                                 for c in (False, True))
-            print(f"{v_top:6.2f} {model:15.4f} {f:9.3f} {r0:6.2f} {h0:7.2f} {h1:9.2f} "
+            (r0, h0), (r1, h1) = (_ramp_hold(engine_closed_loop, push, f * kx, v_top, c)
+                                  for c in (False, True))
+            print(f"{v_top:6.2f} {model:15.4f} {f:9.3f} {r0:6.2f} {r1:9.2f} {h0:7.2f} {h1:9.2f} "
                   f"{h0 - h1:16.2f}", flush=True)
     _nmpc_variants(push, kx)
 
