@@ -24,7 +24,8 @@ from typing import TYPE_CHECKING, Any
 #: Where each name lives: ``import motioncone.validation`` (and the command line's
 #: ``validate`` parser) imports none of them; each module loads on first use (PEP 562).
 _LAZY = {
-    **dict.fromkeys(("EngineTrajectory", "engine_closed_loop"), "plant"),
+    **dict.fromkeys(("EngineTrajectory", "centripetal_acceleration", "engine_closed_loop",
+                     "steady_turn_bounds"), "plant"),
     **dict.fromkeys(("ArcResult", "run_arc", "sim_slide"), "run"),
     **dict.fromkeys(("EngineSettings", "Scene", "build_scene", "support_grid"), "scene"),
     **dict.fromkeys(("Case", "CaseResult", "Threshold", "full_cases", "predictions",
@@ -32,7 +33,12 @@ _LAZY = {
 }
 
 if TYPE_CHECKING:  # the same names, for type checkers and editors
-    from motioncone.validation.plant import EngineTrajectory, engine_closed_loop
+    from motioncone.validation.plant import (
+        EngineTrajectory,
+        centripetal_acceleration,
+        engine_closed_loop,
+        steady_turn_bounds,
+    )
     from motioncone.validation.run import ArcResult, run_arc, sim_slide
     from motioncone.validation.scene import EngineSettings, Scene, build_scene, support_grid
     from motioncone.validation.sweep import (
@@ -55,15 +61,17 @@ __all__ = [
     "Scene",
     "Threshold",
     "build_scene",
+    "centripetal_acceleration",
     "engine_closed_loop",
     "full_cases",
     "predictions",
     "quick_cases",
     "run_arc",
     "run_case",
-    "sim_slide",
-    "support_grid",
     "run_sweep",
+    "sim_slide",
+    "steady_turn_bounds",
+    "support_grid",
 ]
 
 
