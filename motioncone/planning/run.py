@@ -394,13 +394,13 @@ def push_to_goal(
         ``k_min v <= omega <= k_max v`` by the driven commands while the box touched),
         ``max_slide`` (m), ``solver_failures``, ``solve_time_median`` (s), ``planner``;
         a global run adds ``plan_status`` (the planner's
-        :attr:`~motioncone.planning.reposition.PushPlan.status`, or
+        :attr:`~motioncone.planning.PushPlan.status`, or
         ``"delivered_at_start"``), ``planning_time`` (s), ``repositionings``, ``faces``
         (pushed, in order), ``touched_box`` (the robot's footprint while repositioning)
         and ``in_workspace`` (both ``None`` when no plan was found),
         ``repositionings_not_replanned`` (driven as planned because no way round the box
         where it really lay was found: :attr:`StepResult.replanned
-        <motioncone.planning.execute.StepResult.replanned>`).
+        <motioncone.planning.StepResult.replanned>`).
 
     Raises
     ------
