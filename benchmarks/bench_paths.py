@@ -24,11 +24,20 @@ tighter rectangle x in [-3, 3], y in [-2, 2] (the goals' 4 m x 2 m bounding box 
 1 m). Times are the median over the repeats, on the shared 2-core machine: wall time
 (what the targets are about) and the process's CPU time (less sensitive to the other
 jobs on the machine).
+
+``--compare-old DIR`` times a copy of an older motioncone against this one, interleaved
+run by run on the two target scenes, and asserts that both return the same plans (status,
+expansions, faces, words, segment lengths, repositioning poses and cost to 1e-9). Make
+the copy with ``git archive <commit> motioncone | tar -x -C DIR`` and rename the package
+``motioncone_old`` (its absolute ``motioncone`` imports too, e.g. with ``sed``).
 """
 
 from __future__ import annotations
 
 import argparse
+import importlib
+import os
+import sys
 import time
 
 import numpy as np
@@ -104,13 +113,69 @@ def multi_face(name, obstacles, target, repeats, workspace=PAPER_WORKSPACE, **kw
     print(f"worst {worst * 1e3:.1f} ms: target {'met' if worst < target else 'MISSED'}")
 
 
+def same_plans(a, b):
+    """Assert that two plans are the same: steps, faces, words, lengths, poses and cost."""
+    assert (a.status, a.expansions, len(a.steps)) == (b.status, b.expansions, len(b.steps)), \
+        (a.status, a.expansions, b.status, b.expansions)
+    assert a.cost == b.cost or abs(a.cost - b.cost) <= 1e-9, (a.cost, b.cost)
+    for s, t in zip(a.steps, b.steps, strict=True):
+        assert type(s).__name__ == type(t).__name__
+        if hasattr(s, "path"):
+            assert (s.face, s.path.word) == (t.face, t.path.word)
+            assert np.allclose([g.length for g in s.path.segments],
+                               [g.length for g in t.path.segments], rtol=0, atol=1e-9)
+        else:
+            assert (s.from_face, s.to_face, s.poses.shape) == (t.from_face, t.to_face,
+                                                                t.poses.shape)
+            assert np.allclose(s.poses, t.poses, rtol=0, atol=1e-9)
+
+
+def compare_old(path, repeats):
+    """Old (a copy under ``path``) against new, interleaved; the plans must be the same."""
+    sys.path.insert(0, path)
+    old = importlib.import_module("motioncone_old.planning.reposition")
+    old_push = importlib.import_module("motioncone_old.planning.run").PAPER_PUSH
+    old_obstacle = importlib.import_module("motioncone_old.planning").EllipticalObstacle
+    print(f"\n--- old ({path}) against new, interleaved, {repeats} runs each; load average "
+          f"{' '.join(f'{v:.2f}' for v in os.getloadavg())} ---")
+    print(f"{'scene':>8} {'goal':>8} {'status':>18} {'cost m':>7} {'expanded':>8} "
+          f"{'old ms wall/cpu':>16} {'new ms wall/cpu':>16}")
+    for name, obstacles in (("none", []), ("obstacle", [PAPER_OBSTACLE])):
+        old_obstacles = [old_obstacle(o.x, o.y, o.a, o.b) for o in obstacles]
+        for goal in GOALS:
+            times = {"old": ([], []), "new": ([], [])}
+            for _ in range(repeats):
+                plans = {}
+                for tag, fn, push, obs in (("old", old.plan_repositioning_push, old_push,
+                                            old_obstacles),
+                                           ("new", plan_repositioning_push, PAPER_PUSH,
+                                            obstacles)):
+                    t0, c0 = time.perf_counter(), time.process_time()
+                    plans[tag] = fn(START, goal, push, workspace=PAPER_WORKSPACE, obstacles=obs)
+                    times[tag][0].append(time.perf_counter() - t0)
+                    times[tag][1].append(time.process_time() - c0)
+                same_plans(plans["old"], plans["new"])
+            p = plans["new"]
+            cells = [f"{np.median(w) * 1e3:7.1f} /{np.median(c) * 1e3:6.1f}"
+                     for w, c in times.values()]
+            print(f"{name:>8} {str(goal):>8} {p.status:>18} {p.cost:7.3f} {p.expansions:8d} "
+                  f"{cells[0]:>16} {cells[1]:>16}")
+    print(f"same plans: yes; load average {' '.join(f'{v:.2f}' for v in os.getloadavg())}")
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--repeats", type=int, default=5, help="runs per goal (median)")
     p.add_argument("--only-repositioning", action="store_true",
                    help="time only the planner with repositionings")
+    p.add_argument("--compare-old", metavar="DIR",
+                   help="time a copy of an older motioncone (package motioncone_old in DIR) "
+                        "against this one and assert the same plans")
     args = p.parse_args()
     repeats = args.repeats
+    if args.compare_old:
+        compare_old(args.compare_old, repeats)
+        return
     print(f"k_min {float(BOUNDS.k_min):.4f}, k_max {float(BOUNDS.k_max):.4f} 1/m; "
           f"start {START}; workspace {WORKSPACE}")
     if not args.only_repositioning:
@@ -121,7 +186,8 @@ def main():
               repeats)
         scene("moved ellipse, tight workspace [-4, 4] x [-3, 4]", [MOVED_OBSTACLE], 1.0,
               repeats, (-4.0, 4.0, -3.0, 4.0))
-    print(f"\n--- with repositionings, paper workspace {PAPER_WORKSPACE} ---")
+    print(f"\n--- with repositionings, paper workspace {PAPER_WORKSPACE}; load average "
+          f"{' '.join(f'{v:.2f}' for v in os.getloadavg())} ---")
     multi_face("no obstacle", [], 0.05, repeats)
     multi_face("the NMPC's obstacle", [PAPER_OBSTACLE], 1.0, repeats)
     multi_face("no obstacle, first plan (improve_expansions=0)", [], 0.05, repeats,

@@ -14,6 +14,7 @@ from motioncone.planning.paths import (
     curvature_limits,
     point_word_lengths,
     pose_word_lengths,
+    sample_paths,
     shortest_path_to_point,
     shortest_path_to_pose,
     shortest_push_path,
@@ -104,6 +105,42 @@ def test_every_candidate_word_reaches_the_goal():
             if not np.isnan(seg).any():
                 assert np.allclose(end_of(start, w, seg[None], ASYM)[0, :2], goal[:2],
                                    atol=1e-9), w
+
+
+def test_batched_word_lengths_reach_every_goal_and_match_one_start_at_a_time():
+    """Many starts, each with its own bounds and goals, in one call (the planner's batch)."""
+    rng = np.random.default_rng(5)
+    n, m = 4, 7
+    starts = rng.uniform(-3, 3, (n, 3))
+    goals = rng.uniform(-3, 3, (n, m, 3))
+    k_min, k_max = -rng.uniform(0.3, 2.0, (n, 1)), rng.uniform(0.3, 2.0, (n, 1))
+    words, batch = pose_word_lengths(starts[:, None, :], goals, k_min, k_max)
+    assert batch.shape == (8, n, m, 3)
+    for i in range(n):
+        bounds = (float(k_min[i, 0]), float(k_max[i, 0]))
+        _, alone = pose_word_lengths(starts[i], goals[i], *bounds)
+        np.testing.assert_allclose(batch[:, i], alone, rtol=0, atol=1e-12)
+        for w, word in enumerate(words):  # independent: integrate the arcs
+            ok = ~np.isnan(batch[w, i]).any(-1)
+            end = end_of(starts[i], word, batch[w, i][ok], bounds)
+            np.testing.assert_allclose(end[:, :2], goals[i][ok, :2], atol=1e-9)
+            assert np.all(np.abs(wrap(end[:, 2] - goals[i][ok, 2])) < 1e-9)
+
+
+def test_sampling_several_paths_at_once_is_sampling_each():
+    rng = np.random.default_rng(8)
+    paths = [PushPath(tuple(rng.uniform(-2, 2, 3)),
+                      tuple(PathSegment(kind, k, float(rng.uniform(0, 3))) for kind, k in
+                            list(zip("LSR", (0.5, 0.0, -0.8), strict=True))[: 1 + i % 3]))
+             for i in range(5)]
+    poses, sizes = sample_paths([p.start for p in paths],
+                                [[(g.curvature, g.length) for g in p.segments] for p in paths],
+                                0.1)
+    parts = np.split(poses, np.cumsum(sizes)[:-1])
+    for p, part in zip(paths, parts, strict=True):
+        np.testing.assert_array_equal(part, p.sample(0.1))
+        np.testing.assert_allclose(part[-1], p.end, atol=1e-12)  # a closed-form end
+        assert np.hypot(*np.diff(part[:, :2], axis=0).T).max() <= 0.1 + 1e-12
 
 
 # --- known Dubins results (symmetric) ------------------------------------------------

@@ -17,7 +17,15 @@ from motioncone.planning.reposition import (
     robot_from_box,
 )
 from motioncone.planning.run import PAPER_PUSH
-from motioncone.planning.search import plan_push_path
+from motioncone.planning.search import (
+    ShotGoal,
+    bounded_shot,
+    coarse_passed,
+    make_scene,
+    placed,
+    plan_push_path,
+    shot_tables,
+)
 from motioncone.sim import SimState
 
 START = (-2.0, 1.0, 0.0)
@@ -306,3 +314,36 @@ def test_a_goal_pose_puts_the_box_frame_on_it(goal):
     assert np.allclose(end[:2], goal[:2], atol=1e-7)
     assert np.isclose(np.remainder(end[2] - goal[2] + np.pi, 2 * np.pi) - np.pi, 0.0,
                       atol=1e-7)
+
+
+def test_batched_shots_are_the_shots_one_at_a_time():
+    """The planner shoots a whole expansion at once: faces with their own bounds and goals."""
+    pushes = face_pushes(PAPER_PUSH)
+    goals, scenes, poses = [], [], []
+    for n, (face, xy) in enumerate(zip((0, 1, 2, 3, 1), ((-1.6, 0.3), (-1.2, -0.9), (1.5, 0.2),
+                                                          (0.3, -1.6), (-0.4, 1.7)),
+                                       strict=True)):
+        off = (float(pushes[face].d_ro), float(pushes[face].y_o))
+        scene = make_scene([OBSTACLE] if n % 2 else [], SQUARE, (R_ROBOT, R_BOX), off)
+        k = (-0.3 - 0.1 * (face % 2), 0.3 + 0.1 * (face % 2))
+        heads = np.linspace(-np.pi, np.pi, 36, endpoint=False)
+        goals.append(placed(ShotGoal(np.array([0.0, 0.0]), k, heads, 4, 0.05), scene))
+        scenes.append(scene)
+        towards = np.arctan2(-xy[1], -xy[0]) + 0.2  # roughly at the goal: some shots free
+        poses.append(robot_from_box(np.array([*xy, towards - face * np.pi / 2]), face, off))
+    poses = np.array(poses)
+    tables = coarse_passed(poses, shot_tables(poses, goals), goals, scenes)
+    found = 0
+    for pose, goal, scene, table in zip(poses, goals, scenes, tables, strict=True):
+        for budget in (np.inf, 6.0):
+            alone = bounded_shot(pose, goal, scene, budget)
+            batch = bounded_shot(pose, goal, scene, budget, table)
+            assert batch[1] == pytest.approx(alone[1], abs=1e-12)
+            assert (batch[0] is None) == (alone[0] is None)
+            if alone[0] is not None:
+                assert batch[0].word == alone[0].word
+                assert batch[0].length == pytest.approx(alone[0].length, abs=1e-12)
+                found += 1  # independent: the box ends on its goal
+                np.testing.assert_allclose(batch[0].object_poses(1.0)[-1, :2], goal.goal,
+                                           atol=1e-9)
+    assert found >= 2

@@ -54,6 +54,7 @@ repositioning's pieces at ``travel_speed`` or ``turn_rate``, whichever is slower
 
 from __future__ import annotations
 
+import functools
 import heapq
 import time
 from collections.abc import Sequence
@@ -372,6 +373,14 @@ def _turned(from_heading: float, to_heading: float) -> float:
                                 - np.pi)
 
 
+@functools.lru_cache(maxsize=256)
+def _unit_steps(n: int) -> FloatArray:
+    """``linspace(0, 1, n + 1)``, shared (read only)."""
+    t = np.linspace(0.0, 1.0, n + 1)
+    t.flags.writeable = False
+    return t
+
+
 def _round(a: FloatArray, b: FloatArray, centre: FloatArray, sense: int,
            step: float) -> FloatArray:
     """Poses ``(n, 3)`` from ``a`` to ``b`` round ``centre`` (``sense`` +1: CCW), tangent."""
@@ -379,8 +388,7 @@ def _round(a: FloatArray, b: FloatArray, centre: FloatArray, sense: int,
     phi_a, phi_b = np.arctan2(pa[1], pa[0]), np.arctan2(pb[1], pb[0])
     sweep = float(np.remainder(sense * (phi_b - phi_a), 2 * np.pi))
     ra, rb = float(np.hypot(*pa)), float(np.hypot(*pb))
-    n = max(1, int(np.ceil(sweep * max(ra, rb) / step)))
-    t = np.linspace(0.0, 1.0, n + 1)
+    t = _unit_steps(max(1, int(np.ceil(sweep * max(ra, rb) / step))))
     phi, rho = phi_a + sense * sweep * t, ra + (rb - ra) * t
     return np.stack([centre[0] + rho * np.cos(phi), centre[1] + rho * np.sin(phi),
                      phi + sense * QUARTER], -1)
@@ -486,11 +494,13 @@ def _transit(box: FloatArray, robot_from: FloatArray, robot_to: FloatArray,
             return None
     a, b = back[-1, :2], ahead[0, :2]
     best: FloatArray | None = None
+    best_length = np.inf
     for sense in (1, -1):
         route = _round(a, b, c, sense, tr.step)
-        if discs_free(route, tr.radius, tr.obstacles, tr.workspace) and (
-                best is None or _length(route[:, :2]) < _length(best[:, :2])):
-            best = route
+        if discs_free(route, tr.radius, tr.obstacles, tr.workspace):
+            length = _length(route[:, :2])
+            if length < best_length:  # the first free one, then only a shorter one
+                best, best_length = route, length
     if best is not None:
         middle = _onto(best, float(robot_from[2]), float(robot_to[2]))
     else:
