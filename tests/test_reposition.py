@@ -104,8 +104,9 @@ def assert_pushes_valid(p, obstacles, workspace):
         for pts, r in ((rob, R_ROBOT), (box, R_BOX)):
             for o in obstacles:
                 assert not disc_hits_ellipse(pts[:, :2], r - 1e-3, o)
-            assert pts[:, 0].min() >= workspace[0] + r - 1e-9
-            assert pts[:, 1].max() <= workspace[3] + 1e-9 - r
+            x0, x1, y0, y1 = workspace  # all four sides (y_min is goal f's)
+            assert pts[:, 0].min() >= x0 + r - 1e-9 and pts[:, 0].max() <= x1 - r + 1e-9
+            assert pts[:, 1].min() >= y0 + r - 1e-9 and pts[:, 1].max() <= y1 - r + 1e-9
 
 
 # --- faces -------------------------------------------------------------------------------
@@ -184,9 +185,11 @@ def test_no_plan_is_reported_for_an_impossible_case():
     assert p.cost == np.inf and p.expansions > 0
     assert repositioning_path((0.66, 0, 0), 0, 2, PAPER_PUSH, workspace=kw["workspace"],
                               robot_radius=0.3, object_radius=0.2) is None
-    p = plan_repositioning_push((0, 0, 0), (-2, 0), push, max_expansions=1,
-                                **dict(kw, workspace=(-3, 6, -3, 3)))
-    assert p.status in ("expansion_limit", "found")
+    # undecided is not "no plan": the obstacle case needs a repositioning first (its
+    # planner expands far more than 5 nodes), so 5 expansions stop it short
+    p = plan_repositioning_push(START, (2, 1), PAPER_PUSH, workspace=SQUARE,
+                                obstacles=[OBSTACLE], max_expansions=5)
+    assert p.status == "expansion_limit" and not p.found and p.expansions == 5
 
 
 def test_collisions_at_the_ends():
@@ -239,8 +242,8 @@ def test_the_executed_plan_reaches_the_goal_without_sliding(goal, obstacles):
     # the simulator's box ends each push where the plan said, to the tracking error
     for s, res in zip(p.steps, run.steps, strict=True):
         if isinstance(s, PushPhase):
-            assert np.hypot(*(res.box_W[:2] - s.box_pose[:2])) == pytest.approx(res.end_error)
-            assert res.end_error < 0.02
+            # from the raw trajectory, not from end_error (the same formula as the code)
+            assert np.hypot(*(res.trajectory.object_W[0, -1, :2] - s.box_pose[:2])) < 0.02
             ratio = np.abs(res.trajectory.command[0, :, 1]) / np.maximum(
                 res.trajectory.command[0, :, 0], 1e-12)
             assert ratio.max() <= max(abs(b) for b in s.bounds) + 1e-9
@@ -303,7 +306,9 @@ def test_bad_input_names_the_parameter():
         execute_plan(plan((2, 1)), PAPER_PUSH, controller=3)
     with pytest.raises(ValueError, match="box"):
         repositioning_path((0, 0), 0, 1, PAPER_PUSH, workspace=SQUARE)
-    assert isinstance(Repositioning(0, 1, np.zeros((2, 3)), np.zeros(3)).length, float)
+    # a 3-4-5 drive and a turn in place of 1 rad: length 5 m, rotation 1 rad
+    rep = Repositioning(0, 1, np.array([[0, 0, 0], [3, 4, 0], [3, 4, 1.0]]), np.zeros(3))
+    assert rep.length == pytest.approx(5.0) and rep.rotation == pytest.approx(1.0)
 
 
 @pytest.mark.parametrize("goal", [(2.0, 0.0, -0.3), (0.0, 0.0, 0.0)])
