@@ -373,3 +373,16 @@ def test_validate_checks_its_output_before_the_sweep(capsys, tmp_path):
     assert main(["validate", "--quick", "-o", str(afile)]) == 2
     cap = capsys.readouterr()
     assert "is not a directory" in cap.err and cap.out == ""
+
+
+def test_push_says_which_end_leaves_the_workspace(capsys):
+    pytest.importorskip("casadi")
+    # the robot's 0.59 m disc at x = 2.8 leaves the [-3, 3] square; a box goal at y = 2.9
+    # leaves it by the box's 0.29 m disc
+    for argv, status in ((["--start", "2.8", "1", "0", "--goal", "0", "0"],
+                          "start_outside_workspace"),
+                         (["--goal", "0", "2.9"], "goal_outside_workspace")):
+        assert main(["push", "--json", *argv]) == 0
+        r = json.loads(capsys.readouterr().out)
+        assert not r["success"] and r["plan_status"] == status
+        assert r["touched_box"] is None and r["in_workspace"] is None

@@ -53,6 +53,8 @@ CONTROL_PERIOD = 0.05
 #: the next phase starts where it was planned.
 PHASE_TOLERANCE = 0.03
 PLANNERS = ("global", "local")
+#: The discs bounding the robot and the box in the global plan (the planner's defaults).
+ROBOT_RADIUS, OBJECT_RADIUS = 0.59, 0.29
 #: The box within this distance (metres) of its goal is delivered (the report's success).
 TOLERANCE = 0.1
 
@@ -296,7 +298,15 @@ def _run_global(s: FloatArray, g: FloatArray, obs: list[Any], push: PushConfigur
                                 "planning_time": 0.0}
     else:
         plan = plan_repositioning_push(s, g, push, workspace=ws, obstacles=obs)
-        base = {"planner": "global", "plan_status": plan.status,
+        status = plan.status
+        if not plan.found:  # say which end leaves the workspace, if one does
+            for where, centre, radius in (("start", s[:2], ROBOT_RADIUS),
+                                          ("start", box0[:2], OBJECT_RADIUS),
+                                          ("goal", g, OBJECT_RADIUS)):
+                if not _disc_inside(centre, radius, ws):
+                    status = f"{where}_outside_workspace"
+                    break
+        base = {"planner": "global", "plan_status": status,
                 "planning_time": plan.planning_time}
     if plan is None or not plan.found:
         done = plan is None
@@ -326,6 +336,13 @@ def _run_global(s: FloatArray, g: FloatArray, obs: list[Any], push: PushConfigur
     if progress is not None:
         progress(1.0)
     return _stitched(report, run, g, obs, push, ws)
+
+
+def _disc_inside(centre: FloatArray, radius: float, ws: tuple[float, ...]) -> bool:
+    """Whether a disc lies inside the workspace rectangle."""
+    x0, x1, y0, y1 = ws
+    return bool(x0 + radius <= centre[0] <= x1 - radius
+                and y0 + radius <= centre[1] <= y1 - radius)
 
 
 def _stitched(report: dict[str, Any], run: Any, g: FloatArray, obs: list[Any],
@@ -394,10 +411,12 @@ def push_to_goal(
         ``k_min v <= omega <= k_max v`` by the driven commands while the box touched),
         ``max_slide`` (m), ``solver_failures``, ``solve_time_median`` (s), ``planner``;
         a global run adds ``plan_status`` (the planner's
-        :attr:`~motioncone.planning.PushPlan.status`, or
-        ``"delivered_at_start"``), ``planning_time`` (s), ``repositionings``, ``faces``
-        (pushed, in order), ``touched_box`` (the robot's footprint while repositioning)
-        and ``in_workspace`` (both ``None`` when no plan was found),
+        :attr:`~motioncone.planning.PushPlan.status`, ``"delivered_at_start"``, or
+        ``"start_outside_workspace"`` / ``"goal_outside_workspace"`` when no plan was
+        found because the robot's or the box's disc does not fit there),
+        ``planning_time`` (s), ``repositionings``, ``faces`` (pushed, in order),
+        ``touched_box`` (the robot's footprint while repositioning) and
+        ``in_workspace`` (both ``None`` when no plan was found),
         ``repositionings_not_replanned`` (driven as planned because no way round the box
         where it really lay was found: :attr:`StepResult.replanned
         <motioncone.planning.StepResult.replanned>`).
