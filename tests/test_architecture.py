@@ -86,7 +86,8 @@ def test_lower_layers_do_not_import_higher_ones():
     core = ["motioncone.friction_cone", "motioncone.contact", "motioncone.wrench_cone",
             "motioncone.limit_surface", "motioncone.exact_limit_surface",
             "motioncone.pressure", "motioncone.polyhedral_cone", "motioncone.motion_cone",
-            "motioncone.closed_form", "motioncone.push", "motioncone.bounds"]
+            "motioncone.closed_form", "motioncone.push", "motioncone.bounds",
+            "motioncone.steady_turn"]
     modules = _modules()
     for name in core:
         deps = {m for m, _ in _imports(name, modules[name])}

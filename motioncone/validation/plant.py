@@ -18,12 +18,10 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy.optimize import nnls
 
+from motioncone import steady_turn
 from motioncone._checks import FloatArray
-from motioncone.bounds import compute_curvature_bounds
-from motioncone.push import PushConfiguration, resolve_limit_surface
-from motioncone.wrench_cone import face_wrench_cone_rays
+from motioncone.push import PushConfiguration
 
 from ._engine import load_mujoco
 from .run import SETTLE_TIME, SupportFriction, relative_pose
@@ -124,42 +122,19 @@ def centripetal_acceleration(robot: ArrayLike, v: float, omega: float,
     return np.asarray(-omega**2 * (p - r[:2]) + omega * v * normal, dtype=float)
 
 
-def _sticks_in_turn(push: PushConfiguration, rays: FloatArray, surface: Any, k: float,
-                    inertia: float) -> bool:
-    """Whether the bumper's wrench of a steady turn at ``k`` lies in the contact's cone.
-
-    ``inertia`` is ``speed^2 / (mu_g g)``; wrenches are in units of ``mu_g m g``.
-    """
-    d_ro, y_o = float(push.d_ro), float(push.y_o)
-    t = np.array([1.0 - k * y_o, k * d_ro, k])  # the stuck box's twist in O per unit v
-    w = np.asarray(surface.wrench_from_twist(t), dtype=float)
-    w = w / float(np.hypot(*np.asarray(surface.wrench_from_twist([1.0, 0.0, 0.0]))[:2]))
-    # the centre of mass (over O) circles the ICR, (-d_ro, 1/k - y_o) in O
-    w[:2] += inertia * np.array([-k * k * d_ro, k - k * k * y_o])
-    res = nnls(rays.T, w)[1]
-    return bool(res <= 1e-9 * max(1.0, float(np.linalg.norm(w))))
-
-
 def steady_turn_bounds(push: PushConfiguration, speed: float, *, mu_g: float,
                        g: float = 9.81, rel_tol: float = 1e-6) -> tuple[float, float]:
-    """The curvature bounds of a steady turn at ``speed``: quasi-static plus centripetal.
+    """The curvature bounds of a steady turn at ``speed`` (the floor's friction ``mu_g``).
 
-    While the box sticks on an arc of constant ``(v, omega)`` its centre of mass (taken
-    over O, as the engine scene puts it) circles the instantaneous centre at ``omega``:
-    the bumper must supply the floor's quasi-static wrench (the limit surface's, for the
-    stuck twist) *plus* ``m omega^2 (ICR - c)``. The bound is where that sum leaves the
-    contact's wrench cone. Relative to the floor friction ``mu_g m g`` the extra force is
-    ``v^2 k / (mu_g g)`` across the push, so ``mu_g`` enters, unlike the quasi-static
-    bounds; for a full-face contact the bound falls by about
-    ``v^2 |k'| / (mu mu_g g)`` (the force relative to the bumper's friction).
+    :func:`motioncone.steady_turn.steady_turn_bounds` under the engine's name for the
+    floor's friction: ``floor_friction=mu_g``; see there for the model.
 
     Parameters
     ----------
     push : PushConfiguration
-        One push with its footprint (its limit surface, the paper's ellipsoid by
-        default, gives the floor's wrench).
+        One push with its footprint.
     speed : float
-        Forward speed, m/s, >= 0 (0: the quasi-static bounds).
+        Forward speed, m/s, >= 0.
     mu_g : float
         The floor's friction coefficient, > 0.
     g : float, optional
@@ -170,8 +145,7 @@ def steady_turn_bounds(push: PushConfiguration, speed: float, *, mu_g: float,
     Returns
     -------
     k_min, k_max : float
-        1/m; NaN when even ``k = 0`` does not stick, +-inf when the side is unbounded
-        up to 100 times the quasi-static bound.
+        1/m.
 
     Raises
     ------
@@ -182,41 +156,16 @@ def steady_turn_bounds(push: PushConfiguration, speed: float, *, mu_g: float,
     --------
     >>> import numpy as np
     >>> push = PushConfiguration(np.tan(np.radians(12)), 0.66, depth=0.32, width=0.48)
-    >>> [round(k, 4) for k in steady_turn_bounds(push, 0.0, mu_g=0.5)]
-    [-0.3221, 0.3221]
     >>> [round(k, 4) for k in steady_turn_bounds(push, 0.5, mu_g=0.5)]
     [-0.2976, 0.2976]
     """
-    if not isinstance(push, PushConfiguration) or push.shape != () or not push.has_geometry:
-        raise ValueError(f"push must be one PushConfiguration with its footprint, got {push!r}")
-    for name, value, strict in (("speed", speed, False), ("mu_g", mu_g, True), ("g", g, True)):
-        if not (isinstance(value, (int, float, np.floating)) and np.isfinite(value)
-                and (value > 0 or (value == 0 and not strict))):
-            raise ValueError(f"{name} must be a {'positive' if strict else 'non-negative'} "
-                             f"finite number, got {value!r}")
-    surface = resolve_limit_surface(push.limit_surface, push.depth, push.width)
-    rays = np.asarray(face_wrench_cone_rays(push.mu, push.depth, push.contact), dtype=float)
-    inertia = float(speed) ** 2 / (float(mu_g) * float(g))
-    qs = compute_curvature_bounds(push)
-    if not _sticks_in_turn(push, rays, surface, 0.0, inertia):
-        return float("nan"), float("nan")
-    out = []
-    for side, k_qs in ((-1.0, float(qs.k_min)), (1.0, float(qs.k_max))):
-        scale = abs(k_qs) if np.isfinite(k_qs) and k_qs != 0 else 1.0
-        lo, hi = 0.0, scale
-        while _sticks_in_turn(push, rays, surface, side * hi, inertia):
-            lo, hi = hi, 2.0 * hi
-            if hi > 100.0 * scale:
-                break
-        if hi > 100.0 * scale:
-            out.append(side * float("inf"))
-            continue
-        while hi - lo > rel_tol * scale:
-            mid = 0.5 * (lo + hi)
-            lo, hi = (mid, hi) if _sticks_in_turn(push, rays, surface, side * mid,
-                                                   inertia) else (lo, mid)
-        out.append(side * lo)
-    return out[0], out[1]
+    try:
+        return steady_turn.steady_turn_bounds(push, speed, floor_friction=mu_g, g=g,
+                                              rel_tol=rel_tol)
+    except ValueError as err:
+        if "floor_friction" in str(err):
+            raise ValueError(str(err).replace("floor_friction", "mu_g", 1)) from None
+        raise
 
 
 def _command(out: Any) -> tuple[float, float]:

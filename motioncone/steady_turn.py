@@ -1,0 +1,126 @@
+"""Curvature bounds of a steady turn, with the box's centripetal inertia.
+
+The quasi-static bounds (:func:`motioncone.compute_curvature_bounds`) hold as the speed
+goes to zero. On an arc of constant ``(v, omega)`` the stuck box's centre of mass circles
+the instantaneous centre, and the bumper must supply its centripetal force on top of the
+floor's quasi-static wrench: :func:`steady_turn_bounds` is where that sum leaves the
+contact's wrench cone. The deficit grows with ``v^2``, so bounds computed at a speed
+limit are safe at every lower speed.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from scipy.optimize import nnls
+
+from ._checks import FloatArray
+from .bounds import compute_curvature_bounds
+from .push import PushConfiguration, resolve_limit_surface
+from .wrench_cone import face_wrench_cone_rays
+
+__all__ = ["steady_turn_bounds"]
+
+
+def _sticks_in_turn(push: PushConfiguration, rays: FloatArray, surface: Any, k: float,
+                    inertia: float) -> bool:
+    """Whether the bumper's wrench of a steady turn at ``k`` lies in the contact's cone.
+
+    ``inertia`` is ``speed^2 / (mu_g g)``; wrenches are in units of ``mu_g m g``.
+    """
+    d_ro, y_o = float(push.d_ro), float(push.y_o)
+    t = np.array([1.0 - k * y_o, k * d_ro, k])  # the stuck box's twist in O per unit v
+    w = np.asarray(surface.wrench_from_twist(t), dtype=float)
+    w = w / float(np.hypot(*np.asarray(surface.wrench_from_twist([1.0, 0.0, 0.0]))[:2]))
+    # the centre of mass (over O) circles the ICR, (-d_ro, 1/k - y_o) in O
+    w[:2] += inertia * np.array([-k * k * d_ro, k - k * k * y_o])
+    res = nnls(rays.T, w)[1]
+    return bool(res <= 1e-9 * max(1.0, float(np.linalg.norm(w))))
+
+
+def _check(push: PushConfiguration, speed: float, floor_friction: float, g: float) -> None:
+    """Raise ValueError for a push without footprint or a bad speed, friction or g."""
+    if not isinstance(push, PushConfiguration) or push.shape != () or not push.has_geometry:
+        raise ValueError(f"push must be one PushConfiguration with its footprint, got {push!r}")
+    for name, value, strict in (("speed", speed, False),
+                                ("floor_friction", floor_friction, True), ("g", g, True)):
+        if not (isinstance(value, (int, float, np.floating)) and not isinstance(value, bool)
+                and np.isfinite(value) and (value > 0 or (value == 0 and not strict))):
+            raise ValueError(f"{name} must be a {'positive' if strict else 'non-negative'} "
+                             f"finite number, got {value!r}")
+
+
+def steady_turn_bounds(push: PushConfiguration, speed: float, *, floor_friction: float,
+                       g: float = 9.81, rel_tol: float = 1e-6) -> tuple[float, float]:
+    """The curvature bounds of a steady turn at ``speed``: quasi-static plus centripetal.
+
+    While the box sticks on an arc of constant ``(v, omega)`` its centre of mass (taken
+    over O, the centre of friction) circles the instantaneous centre at ``omega``: the
+    bumper must supply the floor's quasi-static wrench (the limit surface's, for the
+    stuck twist) *plus* ``m omega^2 (ICR - c)``. The bound is where that sum leaves the
+    contact's wrench cone. Relative to the floor friction ``mu_g m g`` the extra force is
+    ``v^2 k / (mu_g g)`` across the push, so the floor's friction ``mu_g`` enters, unlike
+    the quasi-static bounds; for a full-face contact the bound falls by about
+    ``v^2 |k'| / (mu mu_g g)`` (the force relative to the bumper's friction). The
+    deficit grows with ``v^2``: bounds at a speed are safe at every lower one.
+
+    Parameters
+    ----------
+    push : PushConfiguration
+        One push with its footprint (its limit surface, the paper's ellipsoid by
+        default, gives the floor's wrench).
+    speed : float
+        Forward speed, m/s, >= 0 (0: the quasi-static bounds).
+    floor_friction : float
+        The floor's friction coefficient ``mu_g``, > 0.
+    g : float, optional
+        Gravity, m/s^2.
+    rel_tol : float, optional
+        Bisection tolerance, a fraction of the quasi-static bound.
+
+    Returns
+    -------
+    k_min, k_max : float
+        1/m; NaN when even ``k = 0`` does not stick, +-inf when the side is unbounded
+        up to 100 times the quasi-static bound.
+
+    Raises
+    ------
+    ValueError
+        For a batch, a push without footprint, or a bad ``speed``, ``floor_friction``
+        or ``g``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> push = PushConfiguration(np.tan(np.radians(12)), 0.66, depth=0.32, width=0.48)
+    >>> [round(k, 4) for k in steady_turn_bounds(push, 0.0, floor_friction=0.5)]
+    [-0.3221, 0.3221]
+    >>> [round(k, 4) for k in steady_turn_bounds(push, 0.5, floor_friction=0.5)]
+    [-0.2976, 0.2976]
+    """
+    _check(push, speed, floor_friction, g)
+    surface = resolve_limit_surface(push.limit_surface, push.depth, push.width)
+    rays = np.asarray(face_wrench_cone_rays(push.mu, push.depth, push.contact), dtype=float)
+    inertia = float(speed) ** 2 / (float(floor_friction) * float(g))
+    qs = compute_curvature_bounds(push)
+    if not _sticks_in_turn(push, rays, surface, 0.0, inertia):
+        return float("nan"), float("nan")
+    out = []
+    for side, k_qs in ((-1.0, float(qs.k_min)), (1.0, float(qs.k_max))):
+        scale = abs(k_qs) if np.isfinite(k_qs) and k_qs != 0 else 1.0
+        lo, hi = 0.0, scale
+        while _sticks_in_turn(push, rays, surface, side * hi, inertia):
+            lo, hi = hi, 2.0 * hi
+            if hi > 100.0 * scale:
+                break
+        if hi > 100.0 * scale:
+            out.append(side * float("inf"))
+            continue
+        while hi - lo > rel_tol * scale:
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if _sticks_in_turn(push, rays, surface, side * mid,
+                                                   inertia) else (lo, mid)
+        out.append(side * lo)
+    return out[0], out[1]
