@@ -28,7 +28,7 @@ CasADi is imported on first use (the ``plan`` extra):
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -37,6 +37,7 @@ from numpy.typing import ArrayLike
 from .._checks import FloatArray, as_float_array
 from ..bounds import CurvatureBounds, compute_curvature_bounds
 from ..push import PushConfiguration
+from ..steady_turn import steady_turn_bounds
 
 __all__ = [
     "EllipticalObstacle",
@@ -177,7 +178,8 @@ class EllipticalObstacle:
         return np.asarray(self.level(np.asarray(px, float), np.asarray(py, float), radius)) < 1
 
 
-def planning_bounds(push: PushConfiguration) -> CurvatureBounds:
+def planning_bounds(push: PushConfiguration, *, speed: float | None = None,
+                    floor_friction: float | None = None) -> CurvatureBounds:
     """The bounds a planner holds: under the exact limit surface when the contact is short.
 
     With the default limit surface (``None``, the paper's ellipsoid) and a contact too
@@ -186,10 +188,22 @@ def planning_bounds(push: PushConfiguration) -> CurvatureBounds:
     (``limit_surface="exact"``), which is where the ellipsoid errs; otherwise they are
     the push's own bounds.
 
+    These are quasi-static. Given ``speed`` and ``floor_friction`` (both or neither),
+    they are instead the bounds of a steady turn at ``speed`` under the same surface
+    (:func:`motioncone.steady_turn.steady_turn_bounds`): the bumper also supplies the
+    box's centripetal force, which narrows the bounds by about
+    ``v^2 |k'| / (mu mu_g g)`` for a full face (7.6 % at 0.5 m/s, ``mu_g = 0.5``). The
+    narrowing grows with ``v^2``, so bounds at a speed limit are safe at every lower
+    speed. Their ``regime`` and limit fields stay the quasi-static bounds'.
+
     Parameters
     ----------
     push : PushConfiguration
         One push (shape ``()``), with its footprint.
+    speed : float, optional
+        The fastest forward speed planned, m/s, >= 0 (with ``floor_friction``).
+    floor_friction : float, optional
+        The floor's friction coefficient ``mu_g``, > 0 (with ``speed``).
 
     Returns
     -------
@@ -199,13 +213,16 @@ def planning_bounds(push: PushConfiguration) -> CurvatureBounds:
     Raises
     ------
     ValueError
-        For a batch, a push without footprint, or bounds where nothing sticks.
+        For a batch, a push without footprint, bounds where nothing sticks, a bad
+        ``speed`` or ``floor_friction``, or one of the two without the other.
 
     Examples
     --------
     >>> p = PushConfiguration(np.tan(np.radians(12)), 0.66, depth=0.32, width=0.48)
     >>> round(float(planning_bounds(p).k_max), 4)
     0.3221
+    >>> round(float(planning_bounds(p, speed=0.5, floor_friction=0.5).k_max), 4)
+    0.2976
     """
     if not isinstance(push, PushConfiguration):
         raise ValueError(f"push must be a PushConfiguration, got {type(push).__name__}")
@@ -213,11 +230,22 @@ def planning_bounds(push: PushConfiguration) -> CurvatureBounds:
         raise ValueError(f"push must describe one configuration, got shape {push.shape}")
     if not push.has_geometry:
         raise ValueError("push needs its footprint (depth and width) for planning bounds")
+    if (speed is None) != (floor_friction is None):
+        missing = "floor_friction" if floor_friction is None else "speed"
+        raise ValueError(f"{missing} is missing: steady-turn bounds need both speed and "
+                         f"floor_friction, got speed={speed!r}, "
+                         f"floor_friction={floor_friction!r}")
     b = compute_curvature_bounds(push)
     if push.limit_surface is None and str(b.regime) in ("contact_limited", "single_curvature"):
-        b = compute_curvature_bounds(push.mu, **dict(push.geometry, limit_surface="exact"))
+        push = PushConfiguration(push.mu, **dict(push.geometry, limit_surface="exact"))
+        b = compute_curvature_bounds(push)
+    if speed is not None and floor_friction is not None:
+        k_min, k_max = steady_turn_bounds(push, speed, floor_friction=floor_friction)
+        b = replace(b, k_min=np.float64(k_min), k_max=np.float64(k_max),
+                    feasible=np.bool_(bool(b.feasible) and not np.isnan(k_max)))
     if not bool(b.feasible):
-        raise ValueError(f"push admits no sticking motion (bounds {b.k_min}, {b.k_max})")
+        raise ValueError(f"push admits no sticking motion (bounds {b.k_min}, {b.k_max}"
+                         + ("" if speed is None else f" at speed {speed!r}") + ")")
     return b
 
 
@@ -437,6 +465,12 @@ class StablePushingMPC:
         Options for the solver itself, added to (and overriding) the defaults, e.g.
         ``{"mu_init": 1e-3}`` for fatrop or ``{"warm_start_init_point": "yes"}`` for
         IPOPT.
+    floor_friction : float, optional
+        The floor's friction coefficient ``mu_g``, > 0. When given (and ``bounds`` is
+        not), the bounds are the steady turn's at ``limits.v_max``,
+        ``planning_bounds(push, speed=limits.v_max, floor_friction=floor_friction)``:
+        room for the box's centripetal inertia, safe at every lower speed. Default
+        None: the quasi-static :func:`planning_bounds`.
 
     Raises
     ------
@@ -462,8 +496,16 @@ class StablePushingMPC:
         margin: float = 0.0, sticking: bool = True, smoothing: float = 0.01,
         solver: str = "fatrop", q_track: float = 10.0, tolerance: float = 1e-6,
         jit: bool = False, solver_options: dict[str, Any] | None = None,
+        floor_friction: float | None = None,
     ) -> None:
-        self.bounds = planning_bounds(push) if bounds is None else bounds
+        if floor_friction is not None:
+            _positive("floor_friction", floor_friction, True)
+        self.floor_friction = None if floor_friction is None else float(floor_friction)
+        lim = RobotLimits() if limits is None else limits
+        if bounds is None:  # the steady turn's at v_max when the floor's friction is known
+            bounds = planning_bounds(push, **({} if floor_friction is None else dict(
+                speed=lim.v_max, floor_friction=floor_friction)))
+        self.bounds = bounds
         if not isinstance(self.bounds, CurvatureBounds) or self.bounds.shape != ():
             raise ValueError(f"bounds must be scalar CurvatureBounds, got {bounds!r}")
         if not isinstance(horizon, int | np.integer) or horizon < 1:
@@ -484,7 +526,7 @@ class StablePushingMPC:
                 raise ValueError(f"obstacles must be EllipticalObstacle, got {obs!r}")
         k_lo, k_hi = (float(k) for k in self.bounds.shrunk(margin))
         self.margin, self.sticking, self.solver_name = float(margin), bool(sticking), solver
-        self.limits = RobotLimits() if limits is None else limits
+        self.limits = lim
         self.problem = _Problem(
             int(horizon), nums["dt"], (nums["q_goal"], nums["q_v"], nums["q_omega"]),
             (k_lo, k_hi) if sticking else (-np.inf, np.inf),
