@@ -20,6 +20,7 @@ from typing import Any, NoReturn
 import numpy as np
 
 from . import __version__
+from ._progress import ProgressBar
 from .bounds import CurvatureBounds, compute_curvature_bounds
 from .closed_form import paper_curvature_bounds
 from .limit_surface import EllipsoidalLimitSurface
@@ -466,7 +467,7 @@ def _push_main(args: argparse.Namespace) -> int:
                   file=sys.stderr)
             return 2
     show = sys.stderr.isatty() if args.progress is None else args.progress
-    bar = _ProgressBar(sys.stderr) if show else None
+    bar = _PushProgress(sys.stderr) if show else None
     try:
         from .planning.run import run_push
 
@@ -491,8 +492,7 @@ def _push_main(args: argparse.Namespace) -> int:
             return 2
     report = run.report
     if args.json:
-        text = json.dumps({k: (_json_number(v) if isinstance(v, float) else v)
-                           for k, v in report.items()}, indent=2)
+        text = json.dumps(_jsonable(report), indent=2)
     else:
         text = "\n".join(f"{k:26s} {v}" for k, v in report.items())
         text += f"\nwrote {args.plot}" if args.plot else ""
@@ -517,26 +517,18 @@ def _unwritable(path: str) -> str:
     return ""
 
 
-class _ProgressBar:
-    """A one-line progress bar on a stream, redrawn when the shown percentage changes."""
+class _PushProgress:
+    """``motioncone push``'s bar: the fraction of the run done, in whole per cent."""
 
-    def __init__(self, stream: Any, width: int = 30) -> None:
-        self.stream, self.width, self.shown = stream, width, -1
+    def __init__(self, stream: Any) -> None:
+        self.bar = ProgressBar(stream, "pushing ")
 
     def __call__(self, fraction: float) -> None:
         percent = int(100 * min(max(fraction, 0.0), 1.0))
-        if percent == self.shown:
-            return
-        self.shown = percent
-        filled = self.width * percent // 100
-        self.stream.write(f"\rpushing [{'#' * filled}{'.' * (self.width - filled)}] "
-                          f"{percent:3d}%")
-        self.stream.flush()
+        self.bar.draw(percent, 100, f"{percent:3d}%")
 
     def close(self) -> None:
-        if self.shown >= 0:
-            self.stream.write("\n")
-            self.stream.flush()
+        self.bar.close()
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -20,6 +20,8 @@ import pathlib
 import sys
 from typing import Any, TextIO
 
+from motioncone._progress import ProgressBar
+
 __all__ = ["add_validate_parser", "validate_main"]
 
 #: The JSON keys of every case (more may follow).
@@ -68,17 +70,15 @@ def add_validate_parser(subparsers: Any) -> argparse.ArgumentParser:
 
 
 class _Bar:
-    """A one-line progress bar."""
+    """The sweep's bar: cases and sides done, and the one running."""
 
-    def __init__(self, stream: TextIO, width: int = 30) -> None:
-        self.stream, self.width = stream, width
+    def __init__(self, stream: TextIO) -> None:
+        self.bar = ProgressBar(stream)
 
     def __call__(self, done: int, total: int, label: str) -> None:
-        n = int(self.width * done / max(total, 1))
-        self.stream.write(f"\r[{'#' * n}{'.' * (self.width - n)}] {done}/{total} {label:<24}")
-        self.stream.flush()
+        self.bar.draw(done, total, f"{done}/{total} {label:<24}")
         if done >= total:
-            self.stream.write("\n")
+            self.bar.close()
 
 
 def _number(x: Any) -> float | None:

@@ -1,0 +1,50 @@
+"""A one-line text progress bar for the command line (stderr), shared by its commands."""
+
+from __future__ import annotations
+
+from typing import TextIO
+
+__all__ = ["ProgressBar"]
+
+
+class ProgressBar:
+    r"""``prefix[#####.....] suffix`` on one line of a stream, redrawn only when it changes.
+
+    Parameters
+    ----------
+    stream : file-like
+        Where to draw (``sys.stderr``).
+    prefix : str, optional
+        Text before the bar.
+    width : int, optional
+        Characters of the bar (default 30).
+
+    Examples
+    --------
+    >>> import io
+    >>> out = io.StringIO()
+    >>> bar = ProgressBar(out, "pushing ", width=4)
+    >>> bar.draw(1, 2, " 50%"); bar.draw(1, 2, " 50%"); bar.close()
+    >>> out.getvalue()
+    '\rpushing [##..]  50%\n'
+    """
+
+    def __init__(self, stream: TextIO, prefix: str = "", width: int = 30) -> None:
+        self.stream, self.prefix, self.width = stream, prefix, width
+        self.line: str | None = None
+
+    def draw(self, done: int, total: int, suffix: str) -> None:
+        """Show ``done`` of ``total`` (integers) filled, then ``suffix``."""
+        filled = self.width * done // max(total, 1)
+        line = f"\r{self.prefix}[{'#' * filled}{'.' * (self.width - filled)}] {suffix}"
+        if line != self.line:
+            self.line = line
+            self.stream.write(line)
+            self.stream.flush()
+
+    def close(self) -> None:
+        """End the line (when anything was drawn)."""
+        if self.line is not None:
+            self.stream.write("\n")
+            self.stream.flush()
+            self.line = None
