@@ -618,8 +618,8 @@ def plot_push_run(run: Any, *, snapshots: int = 6, robot_length: float = 0.985,
     kinds = getattr(run, "segments", (("push", 0),))
     seg = getattr(run, "segment", None)
     seg = np.zeros(len(run.t), int) if seg is None else np.asarray(seg)
-    moving = np.array([kinds[i][0] == "reposition" for i in seg], bool) if len(kinds) else (
-        np.zeros(len(run.t), bool))
+    repositioning = np.array([kind == "reposition" for kind, _ in kinds], bool)
+    moving = repositioning[seg] if len(kinds) else np.zeros(len(run.t), bool)
     ax.plot(rob[:, 0], np.where(moving, np.nan, rob[:, 1]), "--", color="C0", lw=1.2,
             label="robot (wheel axis)")
     if moving.any():

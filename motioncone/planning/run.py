@@ -111,17 +111,17 @@ class _Watch:
     """The controller, reporting progress and stopping the run once the box is there."""
 
     def __init__(self, inner: Any, duration: float,
-                 progress: Callable[[float], None] | None, share: tuple[float, float] = (0, 1),
-                 t0: float = 0.0) -> None:
+                 progress: Callable[[float], None] | None,
+                 share: tuple[float, float] = (0, 1)) -> None:
         self.inner, self.duration, self.progress = inner, duration, progress
-        self.share, self.t0 = share, t0
+        self.share = share
 
     def __call__(self, state: SimState) -> tuple[FloatArray, FloatArray, np.ndarray]:
         t = float(state.t)
         v, w = self.inner(t, state.robot_W.reshape(-1, 3), state.object_W.reshape(-1, 3))
         done = np.array([r.reached is not None for r in self.inner.records])
         if self.progress is not None:
-            part = 1.0 if done.all() else min((t - self.t0) / self.duration, 1.0)
+            part = 1.0 if done.all() else min(t / self.duration, 1.0)
             self.progress(self.share[0] + part * (self.share[1] - self.share[0]))
         return v, w, done
 
@@ -193,7 +193,13 @@ def run_push(
     if ws.shape != (4,) or not (ws[0] < ws[1] and ws[2] < ws[3]):
         raise ValueError(f"workspace must be (x_min, x_max, y_min, y_max) with x_min < x_max "
                          f"and y_min < y_max, got {workspace!r}")
-    return _run_global(s, g, obs, push, tuple(float(v) for v in ws), progress)
+    x0, x1, y0, y1 = (float(v) for v in ws)
+    return _run_global(s, g, obs, push, (x0, x1, y0, y1), progress)
+
+
+def _report(*values: Any, **extra: Any) -> dict[str, Any]:
+    """The report: the :data:`REPORT_KEYS` in order, then the planner's own keys."""
+    return dict(zip(REPORT_KEYS, values, strict=True), **extra)
 
 
 def _run_local(s: FloatArray, g: FloatArray, obs: list[Any], dur: float,
@@ -208,13 +214,9 @@ def _run_local(s: FloatArray, g: FloatArray, obs: list[Any], dur: float,
                        start=SimState.flush(push, robot_W=s[None, :]),
                        controller=_Watch(ctrl, dur, progress))
     row = push_metrics(tr, g, bounds=compute_curvature_bounds(push), records=ctrl.records)[0]
-    report = {
-        "success": row["success"], "time": row["time"], "distance": row["distance"],
-        "final_distance": row["final_distance"],
-        "max_constraint_violation": row["max_violation"], "max_slide": row["max_slide"],
-        "solver_failures": row["failures"], "solve_time_median": row["solve_time_median"],
-        "planner": "local",
-    }
+    report = _report(row["success"], row["time"], row["distance"], row["final_distance"],
+                     row["max_violation"], row["max_slide"], row["failures"],
+                     row["solve_time_median"], planner="local")
     return PushRun(report, tr.t.copy(), tr.robot_W[0].copy(), tr.object_W[0].copy(),
                    tr.contact[0] > 0, g, tuple(obs), push)
 
@@ -285,10 +287,12 @@ class NMPCPhaseTracking:
 
 
 def _run_global(s: FloatArray, g: FloatArray, obs: list[Any], push: PushConfiguration,
-                ws: tuple[float, ...], progress: Callable[[float], None] | None) -> PushRun:
+                ws: tuple[float, float, float, float],
+                progress: Callable[[float], None] | None) -> PushRun:
     """Plan pushes and repositionings, run the plan with the NMPC tracking each push."""
     from motioncone.planning.execute import execute_plan
     from motioncone.planning.reposition import PushPhase, box_from_robot, plan_repositioning_push
+    from motioncone.planning.search import discs_free
 
     box0 = box_from_robot(s, 0, (float(push.d_ro), float(push.y_o)))
     left = float(np.hypot(*(box0[:2] - g)))
@@ -303,19 +307,17 @@ def _run_global(s: FloatArray, g: FloatArray, obs: list[Any], push: PushConfigur
             for where, centre, radius in (("start", s[:2], ROBOT_RADIUS),
                                           ("start", box0[:2], OBJECT_RADIUS),
                                           ("goal", g, OBJECT_RADIUS)):
-                if not _disc_inside(centre, radius, ws):
+                if not discs_free(np.asarray(centre)[None], radius, (), ws):
                     status = f"{where}_outside_workspace"
                     break
         base = {"planner": "global", "plan_status": status,
                 "planning_time": plan.planning_time}
     if plan is None or not plan.found:
         done = plan is None
-        report = {"success": done, "time": 0.0 if done else float("nan"), "distance": 0.0,
-                  "final_distance": left, "max_constraint_violation": 0.0, "max_slide": 0.0,
-                  "solver_failures": 0, "solve_time_median": float("nan"), **base,
-                  "repositionings": 0, "faces": [],
-                  "touched_box": False if done else None,  # None: no plan ran
-                  "in_workspace": None, "repositionings_not_replanned": 0}
+        report = _report(done, 0.0 if done else float("nan"), 0.0, left, 0.0, 0.0, 0,
+                         float("nan"), **base, repositionings=0, faces=[],
+                         touched_box=False if done else None,  # None: no plan ran
+                         in_workspace=None, repositionings_not_replanned=0)
         return PushRun(report, np.zeros(1), s[None, :].copy(), box0[None, :].copy(),
                        np.ones(1, bool), g, tuple(obs), push, "global", np.zeros(1, int),
                        (("push", 0),), ws)
@@ -323,26 +325,16 @@ def _run_global(s: FloatArray, g: FloatArray, obs: list[Any], push: PushConfigur
     run = execute_plan(plan, push, controller=tracking, workspace=ws, obstacles=obs,
                        control_period=CONTROL_PERIOD)
     fails, median = tracking.solver_stats()
-    report = {
-        "success": run.success, "time": run.time if run.success else float("nan"),
-        "distance": run.distance, "final_distance": run.final_distance,
-        "max_constraint_violation": run.max_violation, "max_slide": run.max_slide,
-        "solver_failures": fails, "solve_time_median": median, **base,
-        "repositionings": len(plan.repositionings),
-        "faces": [int(st.face) for st in plan.steps if isinstance(st, PushPhase)],
-        "touched_box": run.touched, "in_workspace": run.in_workspace,
-        "repositionings_not_replanned": sum(not st.replanned for st in run.steps),
-    }
+    report = _report(
+        run.success, run.time if run.success else float("nan"), run.distance,
+        run.final_distance, run.max_violation, run.max_slide, fails, median, **base,
+        repositionings=len(plan.repositionings),
+        faces=[int(st.face) for st in plan.steps if isinstance(st, PushPhase)],
+        touched_box=run.touched, in_workspace=run.in_workspace,
+        repositionings_not_replanned=sum(not st.replanned for st in run.steps))
     if progress is not None:
         progress(1.0)
     return _stitched(report, run, g, obs, push, ws)
-
-
-def _disc_inside(centre: FloatArray, radius: float, ws: tuple[float, ...]) -> bool:
-    """Whether a disc lies inside the workspace rectangle."""
-    x0, x1, y0, y1 = ws
-    return bool(x0 + radius <= centre[0] <= x1 - radius
-                and y0 + radius <= centre[1] <= y1 - radius)
 
 
 def _stitched(report: dict[str, Any], run: Any, g: FloatArray, obs: list[Any],
