@@ -20,7 +20,7 @@ from typing import Any, NoReturn
 import numpy as np
 
 from . import __version__
-from ._progress import ProgressBar
+from ._terminal import ProgressBar, print_result
 from .bounds import CurvatureBounds, compute_curvature_bounds
 from .closed_form import paper_curvature_bounds
 from .limit_surface import EllipsoidalLimitSurface
@@ -432,17 +432,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         except (OSError, ValueError, ImportError) as exc:  # ImportError: no plot extra
             print(f"motioncone: error: cannot write --plot {args.plot}: {exc}", file=sys.stderr)
             return 2
-    return _print(_render(args, report))
-
-
-def _print(text: str) -> int:
-    """Print the result; a closed pipe (``| head``) ends quietly with exit code 1."""
-    try:
-        print(text, flush=True)
-    except BrokenPipeError:  # the reader went away: end quietly
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-        return 1
-    return 0
+    return print_result(_render(args, report))
 
 
 def _write_plot(args: argparse.Namespace, report: dict[str, Any]) -> None:
@@ -496,7 +486,7 @@ def _push_main(args: argparse.Namespace) -> int:
     else:
         text = "\n".join(f"{k:26s} {v}" for k, v in report.items())
         text += f"\nwrote {args.plot}" if args.plot else ""
-    return _print(text)
+    return print_result(text)
 
 
 #: File types ``--plot`` writes (matplotlib's Agg and vector back ends).

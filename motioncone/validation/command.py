@@ -20,7 +20,7 @@ import pathlib
 import sys
 from typing import Any, TextIO
 
-from motioncone._progress import ProgressBar
+from motioncone._terminal import ProgressBar, print_result
 
 __all__ = ["add_validate_parser", "validate_main"]
 
@@ -165,9 +165,4 @@ def validate_main(args: argparse.Namespace) -> int:
         from .report import results_table
 
         text = results_table(results) + "".join(f"\nwrote {p}" for p in written)
-    try:
-        print(text, flush=True)
-    except BrokenPipeError:  # the reader went away: end quietly
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-        return 1
-    return 0
+    return print_result(text)

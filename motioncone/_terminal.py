@@ -1,10 +1,26 @@
-"""A one-line text progress bar for the command line (stderr), shared by its commands."""
+"""What the command line's commands share on the terminal: the result, a progress bar."""
 
 from __future__ import annotations
 
+import os
+import sys
 from typing import TextIO
 
-__all__ = ["ProgressBar"]
+__all__ = ["ProgressBar", "print_result"]
+
+
+def print_result(text: str) -> int:
+    """Print a command's result: 0, or 1 when the reader closed the pipe (``| head``).
+
+    A closed pipe ends quietly: stdout is pointed at the null device so that Python's
+    flush at exit raises nothing either.
+    """
+    try:
+        print(text, flush=True)
+    except BrokenPipeError:  # the reader went away: end quietly
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 1
+    return 0
 
 
 class ProgressBar:
