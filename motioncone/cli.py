@@ -484,7 +484,8 @@ def _push_main(args: argparse.Namespace) -> int:
     if args.json:
         text = json.dumps(_jsonable(report), indent=2)
     else:
-        text = "\n".join(f"{k:26s} {v}" for k, v in report.items())
+        width = max(map(len, report))  # the longest key sets the column
+        text = "\n".join(f"{k:{width}s}  {v}" for k, v in report.items())
         text += f"\nwrote {args.plot}" if args.plot else ""
     return print_result(text)
 
