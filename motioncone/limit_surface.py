@@ -61,6 +61,8 @@ class LimitSurface(Protocol):
         where it is not tied to one (an ellipsoid given by ``gamma``).
     centre : numpy.ndarray
         The centre of friction in the footprint frame: the origin of O.
+    pressure : PressureDistribution or None
+        The load distribution the surface comes from, where it is known.
     """
 
     @property
@@ -78,6 +80,10 @@ class LimitSurface(Protocol):
     @property
     def centre(self) -> FloatArray:
         """Centre of friction in the footprint frame."""
+
+    @property
+    def pressure(self) -> Any:
+        """The :class:`~motioncone.PressureDistribution` the surface comes from, or ``None``."""
 
     def wrench_from_twist(self, t_O: ArrayLike) -> FloatArray:
         """The wrench on the surface whose normal is the twist ``t_O``."""
@@ -537,6 +543,11 @@ class EllipsoidalLimitSurface:
         nf = as_float_array("normal_force", self.normal_force, lower=0.0, strict=True)
         object.__setattr__(self, "mu_g", mg)
         object.__setattr__(self, "normal_force", nf)
+
+    @property
+    def pressure(self) -> None:
+        """The load distribution it comes from: ``None`` (an ellipsoid is given by gamma)."""
+        return None
 
     @classmethod
     def from_rectangle(
