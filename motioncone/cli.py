@@ -22,14 +22,17 @@ import numpy as np
 from . import __version__
 from ._terminal import ProgressBar, print_result
 from .bounds import CurvatureBounds, compute_curvature_bounds
+from .cases import PAPER_FRICTION_ANGLE, PAPER_GOALS, PAPER_PUSH, PAPER_START, PAPER_WORKSPACE
 from .closed_form import paper_curvature_bounds
 from .limit_surface import EllipsoidalLimitSurface
 from .push import PushConfiguration
 
 __all__ = ["build_parser", "main"]
 
-#: The paper's Husky setup: theta_mu = 12 deg, d_ro = 0.66 m, box 0.32 x 0.48 m.
-HUSKY = {"friction_angle": 12.0, "d_ro": 0.66, "y_o": 0.0, "depth": 0.32, "width": 0.48}
+#: The bounds command's defaults: the paper's push (:data:`motioncone.cases.PAPER_PUSH`).
+PAPER = {"friction_angle": PAPER_FRICTION_ANGLE, "d_ro": float(PAPER_PUSH.d_ro),
+         "y_o": float(PAPER_PUSH.y_o), "depth": float(PAPER_PUSH.depth),
+         "width": float(PAPER_PUSH.width)}
 
 
 def _real(text: str) -> float:
@@ -99,15 +102,15 @@ def build_parser() -> argparse.ArgumentParser:
         "--friction-angle",
         type=_real,
         metavar="DEG",
-        help=f"friction cone half-angle in degrees (default {HUSKY['friction_angle']})",
+        help=f"friction cone half-angle in degrees (default {PAPER['friction_angle']})",
     )
-    b.add_argument("--d-ro", type=_real, default=HUSKY["d_ro"], metavar="M",
+    b.add_argument("--d-ro", type=_real, default=PAPER["d_ro"], metavar="M",
                    help="x of the object centre in the robot frame (default %(default)s)")
-    b.add_argument("--y-o", type=_real, default=HUSKY["y_o"], metavar="M",
+    b.add_argument("--y-o", type=_real, default=PAPER["y_o"], metavar="M",
                    help="y of the object centre in the robot frame (default %(default)s)")
-    b.add_argument("--depth", type=_real, default=HUSKY["depth"], metavar="M",
+    b.add_argument("--depth", type=_real, default=PAPER["depth"], metavar="M",
                    help="object extent along the push (default %(default)s)")
-    b.add_argument("--width", type=_real, default=HUSKY["width"], metavar="M",
+    b.add_argument("--width", type=_real, default=PAPER["width"], metavar="M",
                    help="extent of the pushed face (default %(default)s)")
     b.add_argument("--contact", type=_real, nargs=2, metavar=("Y1", "Y2"),
                    help="contact segment on the face in the object frame (default: whole face)")
@@ -153,8 +156,8 @@ def _add_push_parser(sub: Any) -> None:
                "(checked before the run) or the 'plan' extra missing.",
     )
     p.add_argument("--start", type=_real, nargs=3, metavar=("X", "Y", "THETA"),
-                   default=(-2.0, 1.0, 0.0), help="robot start pose in W (default -2 1 0)")
-    p.add_argument("--goal", type=_real, nargs=2, metavar=("X", "Y"), default=(2.0, 1.0),
+                   default=PAPER_START, help="robot start pose in W (default -2 1 0)")
+    p.add_argument("--goal", type=_real, nargs=2, metavar=("X", "Y"), default=PAPER_GOALS[0],
                    help="the box's goal in W (default 2 1)")
     p.add_argument("--obstacle", type=_real, nargs=5, action="append", default=[],
                    metavar=("X", "Y", "A", "B", "THETA"),
@@ -163,7 +166,7 @@ def _add_push_parser(sub: Any) -> None:
                    help="the paper's local NMPC alone, pulled by the goal (no global plan, "
                         "no repositioning)")
     p.add_argument("--workspace", type=_real, nargs=4, metavar=("X0", "X1", "Y0", "Y1"),
-                   default=(-3.0, 3.0, -3.0, 3.0),
+                   default=PAPER_WORKSPACE,
                    help="the rectangle the global plan keeps robot and box in (default: "
                         "the paper's, -3 3 -3 3)")
     p.add_argument("--duration", type=_real, default=30.0, metavar="S",
@@ -185,7 +188,7 @@ def _json_number(x: float) -> float | None:
 def _friction(args: argparse.Namespace) -> float:
     if args.mu is not None:
         return float(args.mu)
-    angle = HUSKY["friction_angle"] if args.friction_angle is None else args.friction_angle
+    angle = PAPER["friction_angle"] if args.friction_angle is None else args.friction_angle
     if not (0.0 <= angle < 90.0):
         raise ValueError(f"--friction-angle must be in [0, 90) degrees, got {angle!r}")
     return float(np.tan(np.radians(angle)))
@@ -461,7 +464,7 @@ def _push_main(args: argparse.Namespace) -> int:
     try:
         from .planning.run import run_push
 
-        run = run_push(args.start, args.goal, obstacles=args.obstacle,
+        run = run_push(PAPER_PUSH, args.start, args.goal, obstacles=args.obstacle,
                        duration=args.duration, planner="local" if args.local else "global",
                        workspace=args.workspace, progress=bar)
     except (ValueError, ImportError) as exc:

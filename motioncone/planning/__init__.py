@@ -1,7 +1,11 @@
 """Planning: the paper's stable-pushing NMPC, a reactive baseline, closed loops (extra: plan).
 
+* :mod:`~motioncone.planning.world`: :class:`EllipticalObstacle`, the workspace and the
+  test of which discs are free of both (NumPy only);
+* :mod:`~motioncone.planning.limits`: :class:`RobotLimits` and :func:`planning_bounds`
+  (NumPy only);
 * :mod:`~motioncone.planning.mpc`: :class:`StablePushingMPC` (CasADi, imported on
-  first use: ``pip install "motioncone[plan]"``), its obstacles and limits;
+  first use: ``pip install "motioncone[plan]"``);
 * :mod:`~motioncone.planning.baseline`: the reactive pushing baseline (NumPy only);
 * :mod:`~motioncone.planning.closed_loop`: controllers for
   :func:`motioncone.sim.simulate_push` and the metrics of a run;
@@ -13,8 +17,13 @@
   the box from several faces with repositionings round it (NumPy and SciPy only);
 * :mod:`~motioncone.planning.execute`: :func:`execute_plan`, such a plan run in
   :mod:`motioncone.sim` phase by phase;
-* :mod:`~motioncone.planning.run`: :func:`run_push` / :func:`push_to_goal`, one
-  closed-loop push of the paper's box (what ``motioncone push`` runs).
+* :mod:`~motioncone.planning.run`: :func:`run_push`, one closed-loop push of a box to
+  a goal (what ``motioncone push`` runs).
+
+Every function here that takes a push takes it first, as a
+:class:`~motioncone.PushConfiguration`; every search, plan and run reports a
+:class:`~motioncone.outcome.Status` and ``success``; every controller is called with a
+:class:`~motioncone.sim.SimState` and returns a :class:`~motioncone.sim.Command`.
 
 ``import motioncone.planning`` needs only NumPy: CasADi is imported when an MPC is built.
 """
@@ -35,14 +44,8 @@ from motioncone.planning.execute import (
     execute_plan,
     path_tracking_controller,
 )
-from motioncone.planning.mpc import (
-    EllipticalObstacle,
-    MPCSolution,
-    RobotLimits,
-    StablePushingMPC,
-    import_casadi,
-    planning_bounds,
-)
+from motioncone.planning.limits import RobotLimits, planning_bounds
+from motioncone.planning.mpc import MPCSolution, StablePushingMPC, import_casadi
 from motioncone.planning.paths import (
     PathSegment,
     PushPath,
@@ -59,23 +62,15 @@ from motioncone.planning.reposition import (
     plan_repositioning_push,
     repositioning_path,
 )
-from motioncone.planning.run import (
-    PAPER_PUSH,
-    PAPER_WORKSPACE,
-    NMPCPhaseTracking,
-    PushRun,
-    push_to_goal,
-    run_push,
-)
+from motioncone.planning.run import NMPCPhaseTracking, PushRun, run_push
 from motioncone.planning.search import PathSearchResult, plan_push_path
+from motioncone.planning.world import EllipticalObstacle
 
 __all__ = [
     "EllipticalObstacle",
     "MPCController",
     "MPCSolution",
     "NMPCPhaseTracking",
-    "PAPER_PUSH",
-    "PAPER_WORKSPACE",
     "PathSearchResult",
     "PathSegment",
     "PlanExecution",
@@ -100,7 +95,6 @@ __all__ = [
     "plan_repositioning_push",
     "planning_bounds",
     "push_metrics",
-    "push_to_goal",
     "reactive_push",
     "repositioning_path",
     "run_push",

@@ -39,8 +39,9 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .._checks import FloatArray, as_float_array
+from ..poses import QUARTER_TURN, wrap_angle
 from ..push import PushConfiguration
-from ..sim import PushTrajectory, RobotBody, SimState, simulate_push
+from ..sim import Command, PushTrajectory, RobotBody, SimState, simulate_push
 from ..sim.body import BoxExtent, overlaps
 from ..sim.contact_geometry import rotate, se2_displacement
 from ..sim.modes import MODES
@@ -61,10 +62,6 @@ BACK_TIME, CLEARANCE, HEADING_TOL, ARRIVE_TOL = 1.5, 0.3, 0.05, 0.05
 ORBIT_GAIN, ORBIT_MARGIN = 5.0, 0.05
 
 
-def _wrap(a: Any) -> Any:
-    return (a + np.pi) % (2 * np.pi) - np.pi
-
-
 def _segment_distance(p: FloatArray, a: FloatArray, b: FloatArray) -> float:
     """Distance from point ``p`` to the segment ``a``-``b``."""
     ab = b - a
@@ -83,7 +80,7 @@ def facing_face(robot_heading: float, box_yaw: float) -> int:
     >>> facing_face(0.0, 0.0), facing_face(np.pi / 2, 0.0), facing_face(-0.2, np.pi)
     (0, 1, 2)
     """
-    return int(np.round(_wrap(robot_heading - box_yaw) / (np.pi / 2))) % 4
+    return int(np.round(wrap_angle(robot_heading - box_yaw) / QUARTER_TURN)) % 4
 
 
 def face_push(push: PushConfiguration, face: int) -> PushConfiguration:
@@ -127,10 +124,10 @@ class _State:
 class ReactivePushController:
     """The reactive pushing baseline as a controller for :func:`~motioncone.sim.simulate_push`.
 
-    Called as ``controller(state)`` with a :class:`~motioncone.sim.SimState` (it then
-    sees the body's ``blocked`` events, returns ``(v, omega, stop)``
-    and asks to stop a configuration that reached its goal or is repositioning) or, as before,
-    ``controller(t, robot_W, object_W)`` with flat world poses (returns ``(v, omega)``).
+    Called as ``controller(state)`` with a :class:`~motioncone.sim.SimState` (it sees
+    the body's ``blocked`` events), it returns ``Command(v, omega, stop)`` and asks to
+    stop a configuration that reached its goal or is repositioning
+    (:func:`reactive_push` drives the repositioning and starts the next push phase).
 
     Parameters
     ----------
@@ -162,10 +159,11 @@ class ReactivePushController:
 
     Examples
     --------
+    >>> from motioncone.cases import PAPER_PUSH
     >>> ctrl = ReactivePushController([2.0, 0.0], d_ro=0.66, bumper_half_width=0.335)
-    >>> v, w = ctrl(0.0, np.zeros((1, 3)), np.array([[0.66, 0.0, 0.0]]))
-    >>> float(v[0]), float(w[0])
-    (0.2, 0.0)
+    >>> v, w, stop = ctrl(SimState.flush(PAPER_PUSH, robot_W=np.zeros((1, 3))))
+    >>> float(v[0]), float(w[0]), bool(stop[0])
+    (0.2, 0.0, False)
     """
 
     def __init__(self, goals: ArrayLike, *, d_ro: float, bumper_half_width: float,
@@ -195,18 +193,12 @@ class ReactivePushController:
         self.records = [PlanRecord() for _ in self.goals]
         self._states = [_State() for _ in self.goals]
 
-    def __call__(self, state: SimState | float, robot_W: FloatArray | None = None,
-                 object_W: FloatArray | None = None) -> tuple[FloatArray, ...]:
-        """Commands ``(v, omega[, stop])``, shape (B,), for the batch's current state."""
-        if isinstance(state, SimState):
-            t, faces = state.t, state.face.reshape(-1)
-            rob_W, obj_W = state.robot_W.reshape(-1, 3), state.object_W.reshape(-1, 3)
-            blocked = state.blocked.reshape(-1)
-        elif robot_W is None or object_W is None:
-            raise ValueError("call with a SimState, or with (t, robot_W, object_W)")
-        else:
-            t, rob_W, obj_W = float(state), np.asarray(robot_W), np.asarray(object_W)
-            faces, blocked = None, np.zeros(len(self.goals), dtype=bool)
+    def __call__(self, state: SimState) -> Command:
+        """Commands ``(v, omega)`` and ``stop``, shape (B,), for the batch's current state."""
+        t = float(state.t)
+        rob_W = np.asarray(state.robot_W, dtype=float).reshape(-1, 3)
+        obj_W = np.asarray(state.object_W, dtype=float).reshape(-1, 3)
+        blocked = np.asarray(state.blocked).reshape(-1)
         robot, obj = to_task_frame(self.start, rob_W), to_task_frame(self.start, obj_W)
         out = np.zeros((len(self.goals), 2))
         stop = np.zeros(len(self.goals), dtype=bool)
@@ -221,9 +213,7 @@ class ReactivePushController:
                 out[i] = self._command(t, st, robot[i], obj[i], goal)
             stop[i] = rec.reached is not None or st.phase != PUSH
             rec.commands.append((t, *out[i]))
-        if faces is None:
-            return out[:, 0].copy(), out[:, 1].copy()
-        return out[:, 0].copy(), out[:, 1].copy(), stop
+        return Command(out[:, 0].copy(), out[:, 1].copy(), stop)
 
     @property
     def contacts_lost(self) -> list[int]:
@@ -248,7 +238,7 @@ class ReactivePushController:
             return -self.speed, 0.0
         if st.phase == APPROACH:
             return self._approach(t, st, robot, obj[:2], line)
-        err = float(_wrap(line - robot[2]))  # ALIGN: turn in place along the goal line
+        err = float(wrap_angle(line - robot[2]))  # ALIGN: turn in place along the goal line
         if abs(err) < HEADING_TOL:
             st.phase, st.since, st.integral, st.last_error = PUSH, t, 0.0, None
         return 0.0, float(np.clip(2.0 * err, -self.omega_max, self.omega_max))
@@ -267,7 +257,7 @@ class ReactivePushController:
             if _segment_distance(obj, robot[:2], target) < self.keep_out:
                 bearing = float(np.arctan2(rel[1], rel[0]))
                 if st.sense == 0.0:  # the shorter way round, kept for the whole approach
-                    st.sense = 1.0 if _wrap(line + np.pi - bearing) > 0 else -1.0
+                    st.sense = 1.0 if wrap_angle(line + np.pi - bearing) > 0 else -1.0
                 # along the circle, turned towards it when off it (a guiding field)
                 tilt = float(np.arctan(ORBIT_GAIN * (self.orbit - d)))
                 return self._drive_to(robot, bearing + st.sense * (0.5 * np.pi - tilt))
@@ -278,7 +268,7 @@ class ReactivePushController:
         return self._drive_to(robot, float(np.arctan2(gap[1], gap[0])))
 
     def _drive_to(self, robot: FloatArray, heading: float) -> tuple[float, float]:
-        err = float(_wrap(heading - robot[2]))
+        err = float(wrap_angle(heading - robot[2]))
         w = float(np.clip(2.0 * err, -self.omega_max, self.omega_max))
         return (self.speed if abs(err) < 0.3 else 0.0), w
 
@@ -287,7 +277,7 @@ class ReactivePushController:
         c, s = np.cos(robot[2]), np.sin(robot[2])
         rel = obj - robot[:2]
         x_r, y_r = c * rel[0] + s * rel[1], -s * rel[0] + c * rel[1]
-        err = float(_wrap(line - np.arctan2(rel[1], rel[0])))
+        err = float(wrap_angle(line - np.arctan2(rel[1], rel[0])))
         lost = abs(y_r) > self.bumper_half_width or x_r > self.orbit + 2 * ARRIVE_TOL
         if lost or abs(err) > self.realign:
             st.phase, st.since = BACK, t
@@ -447,7 +437,7 @@ def _free_drive(ctrl: ReactivePushController, state: SimState, box: BoxExtent,
         now = dataclasses.replace(state, t=t, robot_W=rob[None].copy(),
                                   contact=np.zeros(1, dtype=np.intp),
                                   blocked=np.array([hit]))
-        v, w, stop = ctrl(now)
+        v, w, stop = (np.asarray(a) for a in ctrl(now))
         if not stop[0] or ctrl.records[0].reached is not None:
             break
         dx, dy, dth = se2_displacement(v[:1], np.zeros(1), w[:1], h)

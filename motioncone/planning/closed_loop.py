@@ -1,10 +1,11 @@
 """Closed loops against :func:`motioncone.sim.simulate_push`, and what a run measured.
 
-:class:`MPCController` turns a :class:`~motioncone.planning.StablePushingMPC` into the
-simulator's ``controller(t, robot_W, object_W) -> (v, omega)``, one plan per
-configuration of the batch, warm-started from the previous plan shifted by the control
-period. The command held over a period is the plan's velocity after its first
-acceleration for that period, projected into the bounds
+:class:`MPCController` turns a :class:`~motioncone.planning.StablePushingMPC` into a
+controller of the library's protocol, ``controller(state) -> Command(v, omega, stop)``
+(:mod:`motioncone.sim.controller`), one plan per configuration of the batch,
+warm-started from the previous plan shifted by the control period; a configuration
+whose box is delivered asks to stop. The command held over a period is the plan's
+velocity after its first acceleration for that period, projected into the bounds
 (:meth:`~motioncone.CurvatureBounds.project`) so that rounding never commands the
 simulator outside them. A failed solve is not applied: the shifted previous plan is
 used instead, and counted.
@@ -31,7 +32,7 @@ from numpy.typing import ArrayLike
 
 from .._checks import FloatArray, as_float_array
 from ..bounds import CurvatureBounds
-from ..sim import PushTrajectory
+from ..sim import Command, PushTrajectory, SimState
 from ..sim.modes import MODES
 from .mpc import MPCSolution, StablePushingMPC
 
@@ -260,9 +261,11 @@ class MPCController:
         self._velocity = np.zeros((n, 2))
         self._progress = np.zeros(n)
 
-    def __call__(self, t: float, robot_W: FloatArray,
-                 object_W: FloatArray) -> tuple[FloatArray, FloatArray]:
-        """Commands ``(v, omega)``, shape (B,), for the batch's current poses."""
+    def __call__(self, state: SimState) -> Command:
+        """Commands ``(v, omega)`` and ``stop`` (delivered), shape (B,), for the batch's state."""
+        t = float(state.t)
+        robot_W = np.asarray(state.robot_W, dtype=float).reshape(-1, 3)
+        object_W = np.asarray(state.object_W, dtype=float).reshape(-1, 3)
         if len(robot_W) != len(self.goals):
             raise ValueError(f"the batch has {len(robot_W)} configurations but "
                              f"{len(self.goals)} goals were given")
@@ -280,7 +283,8 @@ class MPCController:
             else:
                 self._velocity[i] = self._command(i, robot[i], ref)
             rec.commands.append((t, *self._velocity[i]))
-        return self._velocity[:, 0].copy(), self._velocity[:, 1].copy()
+        stop = np.array([r.reached is not None for r in self.records])
+        return Command(self._velocity[:, 0].copy(), self._velocity[:, 1].copy(), stop)
 
     def _track(self, i: int, obj: FloatArray) -> FloatArray | None:
         """The stage 1..N reference of configuration ``i`` ahead of its progress (or None)."""

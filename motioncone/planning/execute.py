@@ -25,10 +25,12 @@ import numpy as np
 
 from .._checks import FloatArray, as_float_array
 from ..bounds import compute_curvature_bounds
+from ..cases import HUSKY_BODY
+from ..outcome import Status
+from ..poses import wrap_angle
 from ..push import PushConfiguration
-from ..sim import PushTrajectory, RobotBody, SimState, simulate_push
+from ..sim import Command, PushTrajectory, RobotBody, SimState, simulate_push
 from .closed_loop import push_metrics
-from .mpc import EllipticalObstacle
 from .paths import PushPath
 from .reposition import (
     PushPhase,
@@ -38,14 +40,14 @@ from .reposition import (
     face_pushes,
     repositioning_path,
 )
+from .world import EllipticalObstacle, clear_of_obstacles, inside_workspace
 
 __all__ = ["PlanExecution", "StepResult", "execute_plan", "path_tracking_controller"]
 
-#: The robot's footprint of the paper (a Husky): 0.985 m behind the bumper line, 0.67 m
-#: wide (as in examples/paper_experiments.py).
-HUSKY_BODY = RobotBody.rectangle(0.985, 0.67)
 #: Lateral (1/m^2) and heading (1/m) gains of :func:`path_tracking_controller`.
 TRACKING_GAINS = (4.0, 2.0)
+#: Slack of the simulated discs' workspace and obstacle checks (metres; the ellipse's level).
+CHECK_TOL = 1e-9
 #: Extra simulated seconds a phase may take beyond its length at the speed.
 SLACK = 5.0
 
@@ -82,8 +84,8 @@ def path_tracking_controller(path: PushPath, bounds: tuple[float, float], *,
     Returns
     -------
     callable
-        ``controller(state) -> (v, omega, stop)`` for :func:`~motioncone.sim.simulate_push`
-        (batch of one).
+        ``controller(state) -> Command(v, omega, stop)`` for
+        :func:`~motioncone.sim.simulate_push` (batch of one).
 
     Examples
     --------
@@ -91,7 +93,7 @@ def path_tracking_controller(path: PushPath, bounds: tuple[float, float], *,
     >>> p = PushPath((0.0, 0.0, 0.0), (PathSegment("L", 0.3, 1.0),))
     >>> c = path_tracking_controller(p, (-0.3, 0.3))
     >>> from motioncone.sim import SimState
-    >>> from motioncone.planning.run import PAPER_PUSH
+    >>> from motioncone.cases import PAPER_PUSH
     >>> v, w, stop = c(SimState.flush(PAPER_PUSH))
     >>> float(v), round(float(w / v), 6), bool(stop)
     (0.5, 0.3, False)
@@ -106,7 +108,7 @@ def path_tracking_controller(path: PushPath, bounds: tuple[float, float], *,
     window = int(np.ceil(0.5 / step))
     state = {"i": 0}
 
-    def controller(sim: SimState) -> tuple[FloatArray, FloatArray, FloatArray]:
+    def controller(sim: SimState) -> Command:
         r = np.asarray(sim.robot_W, float).reshape(-1, 3)[0]
         i0 = state["i"]
         near = poses[i0:i0 + window]
@@ -115,14 +117,14 @@ def path_tracking_controller(path: PushPath, bounds: tuple[float, float], *,
         p = poses[i]
         c, s = np.cos(p[2]), np.sin(p[2])
         ex, ey = c * (r[0] - p[0]) + s * (r[1] - p[1]), -s * (r[0] - p[0]) + c * (r[1] - p[1])
-        eth = float(np.remainder(r[2] - p[2] + np.pi, 2 * np.pi) - np.pi)
+        eth = float(wrap_angle(r[2] - p[2]))
         remaining = arc[-1] - arc[i] - ex
         k = float(np.clip(curv[i] - gains[0] * ey - gains[1] * eth, lo, hi))
         v = float(np.clip(remaining / period, 0.0, speed))
         stop = remaining <= 1e-4
         shape = np.shape(sim.robot_W)[:-1]
-        return (np.full(shape, 0.0 if stop else v), np.full(shape, 0.0 if stop else k * v),
-                np.full(shape, stop))
+        return Command(np.full(shape, 0.0 if stop else v),
+                       np.full(shape, 0.0 if stop else k * v), np.full(shape, stop))
 
     return controller
 
@@ -205,9 +207,14 @@ class PlanExecution:
         return float(np.hypot(*(self.steps[-1].box_W[:2] - self.goal[:2])))
 
     @property
+    def status(self) -> Status:
+        """``DELIVERED`` (the box ended within ``tolerance`` of its goal) or ``NOT_DELIVERED``."""
+        return Status.DELIVERED if self.final_distance < self.tolerance else Status.NOT_DELIVERED
+
+    @property
     def success(self) -> bool:
         """Whether the box ended within ``tolerance`` of its goal."""
-        return self.final_distance < self.tolerance
+        return self.status.success
 
     @property
     def distance(self) -> float:
@@ -243,21 +250,6 @@ class PlanExecution:
     def clear_of_obstacles(self) -> bool:
         """Whether every step stayed clear of the obstacles."""
         return all(s.clear_of_obstacles for s in self.steps)
-
-
-def _inside(points: FloatArray, radius: float, workspace: Any) -> bool:
-    if workspace is None:
-        return True
-    x0, x1, y0, y1 = workspace
-    tol = 1e-9
-    return bool(points[:, 0].min() >= x0 + radius - tol and points[:, 0].max() <= x1 - radius
-                + tol and points[:, 1].min() >= y0 + radius - tol
-                and points[:, 1].max() <= y1 - radius + tol)
-
-
-def _clear(points: FloatArray, radius: float, obstacles: Sequence[EllipticalObstacle]) -> bool:
-    return all(float(np.min(o.level(points[:, 0], points[:, 1], radius))) >= 1.0 - 1e-9
-               for o in obstacles)
 
 
 def rectangle_gap(centre_a: FloatArray, half_a: tuple[float, float], angle_a: FloatArray,
@@ -313,17 +305,17 @@ def _run_push(phase: PushPhase, box_W: FloatArray, setup: _Setup) -> StepResult:
     return StepResult(
         "push", phase.face, row["distance"], float(tr.t[-1] - tr.t[0]), row["max_slide"],
         row["max_violation"], row["max_k_ratio"], float("nan"),
-        _inside(rob, setup.radii[0], setup.workspace)
-        and _inside(box, setup.radii[1], setup.workspace),
-        _clear(rob, setup.radii[0], setup.obstacles)
-        and _clear(box, setup.radii[1], setup.obstacles),
+        inside_workspace(rob, setup.radii[0], setup.workspace, CHECK_TOL)
+        and inside_workspace(box, setup.radii[1], setup.workspace, CHECK_TOL),
+        clear_of_obstacles(rob, setup.radii[0], setup.obstacles, CHECK_TOL)
+        and clear_of_obstacles(box, setup.radii[1], setup.obstacles, CHECK_TOL),
         float(np.hypot(*(end[:2] - phase.box_pose[:2]))), end.copy(), tr, rob.copy())
 
 
 def _run_reposition(rep: Repositioning, box_W: FloatArray, setup: _Setup) -> StepResult:
     """A repositioning round the box where it really lies, checked."""
     again = repositioning_path(
-        box_W, rep.from_face, rep.to_face, setup.pushes,
+        setup.pushes, box_W, rep.from_face, rep.to_face,
         workspace=(-1e9, 1e9, -1e9, 1e9) if setup.workspace is None else setup.workspace,
         obstacles=setup.obstacles, robot_radius=setup.radii[0],
         object_radius=setup.radii[1], clearance=setup.clearance)
@@ -343,13 +335,13 @@ def _run_reposition(rep: Repositioning, box_W: FloatArray, setup: _Setup) -> Ste
     return StepResult(
         "reposition", rep.to_face, way.length, way.duration(*setup.speeds[1:]), 0.0, 0.0,
         0.0, float(inner.min()) if inner.size else float("inf"),
-        _inside(poses, setup.radii[0], setup.workspace),
-        _clear(poses, setup.radii[0], setup.obstacles), float("nan"), box_W.copy(), None,
-        poses, again is not None)
+        inside_workspace(poses, setup.radii[0], setup.workspace, CHECK_TOL),
+        clear_of_obstacles(poses, setup.radii[0], setup.obstacles, CHECK_TOL), float("nan"),
+        box_W.copy(), None, poses, again is not None)
 
 
 def execute_plan(
-    plan: PushPlan, push: PushConfiguration | Sequence[PushConfiguration], *,
+    push: PushConfiguration | Sequence[PushConfiguration], plan: PushPlan, *,
     controller: Callable[[PushPhase, PushConfiguration], Any] | None = None,
     workspace: Any = None, obstacles: Sequence[EllipticalObstacle] = (),
     robot_radius: float = 0.59, object_radius: float = 0.29, clearance: float = 0.05,
@@ -361,11 +353,11 @@ def execute_plan(
 
     Parameters
     ----------
+    push : PushConfiguration or sequence of four
+        As given to :func:`~motioncone.planning.reposition.plan_repositioning_push` (the
+        simulator runs each face's push).
     plan : PushPlan
         A found plan.
-    push : PushConfiguration or sequence of four
-        As given to :func:`~motioncone.planning.reposition.plan_repositioning_push` (the simulator
-        runs each face's push).
     controller : callable, optional
         ``controller(phase, push) -> controller`` for :func:`~motioncone.sim.simulate_push`
         (called once per phase); default :func:`path_tracking_controller` of the phase's
@@ -398,15 +390,15 @@ def execute_plan(
 
     Examples
     --------
-    >>> from motioncone.planning.run import PAPER_PUSH
+    >>> from motioncone.cases import PAPER_PUSH, PAPER_WORKSPACE
     >>> from motioncone.planning.reposition import plan_repositioning_push
-    >>> plan = plan_repositioning_push((-2, 1, 0), (2, 1), PAPER_PUSH,
-    ...                                workspace=(-3, 3, -3, 3))
-    >>> run = execute_plan(plan, PAPER_PUSH, workspace=(-3, 3, -3, 3))
-    >>> run.success, round(run.distance, 2), run.max_slide < 1e-9
-    (True, 3.34, True)
+    >>> plan = plan_repositioning_push(PAPER_PUSH, (-2, 1, 0), (2, 1),
+    ...                                workspace=PAPER_WORKSPACE)
+    >>> run = execute_plan(PAPER_PUSH, plan, workspace=PAPER_WORKSPACE)
+    >>> str(run.status), round(run.distance, 2), run.max_slide < 1e-9
+    ('delivered', 3.34, True)
     """
-    if not isinstance(plan, PushPlan) or not plan.found:
+    if not isinstance(plan, PushPlan) or not plan.success:
         raise ValueError(f"plan must be a found PushPlan, got "
                          f"{getattr(plan, 'status', type(plan).__name__)!r}")
     pushes = face_pushes(push) if isinstance(push, PushConfiguration) else tuple(push)

@@ -28,25 +28,19 @@ CasADi is imported on first use (the ``plan`` extra):
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from .._checks import FloatArray, as_float_array
-from ..bounds import CurvatureBounds, compute_curvature_bounds
+from ..bounds import CurvatureBounds
 from ..push import PushConfiguration
-from ..steady_turn import steady_turn_bounds
+from .limits import RobotLimits, planning_bounds
+from .world import EllipticalObstacle
 
-__all__ = [
-    "EllipticalObstacle",
-    "MPCSolution",
-    "RobotLimits",
-    "StablePushingMPC",
-    "import_casadi",
-    "planning_bounds",
-]
+__all__ = ["MPCSolution", "StablePushingMPC", "import_casadi"]
 
 #: Number of state and input components.
 NX, NU = 5, 2
@@ -92,161 +86,6 @@ def import_casadi() -> Any:
             "motioncone.planning's MPC needs CasADi: pip install \"motioncone[plan]\""
         ) from err
     return casadi
-
-
-@dataclass(frozen=True)
-class RobotLimits:
-    """Speed and acceleration limits of the robot (a Husky-sized base).
-
-    Parameters
-    ----------
-    v_max : float
-        Largest forward speed, m/s (default 0.5; ``v >= 0`` always).
-    omega_max : float
-        Largest yaw rate magnitude, rad/s (default 1.0).
-    a_max : float
-        Largest linear acceleration magnitude, m/s^2 (default 0.5).
-    alpha_max : float
-        Largest angular acceleration magnitude, rad/s^2 (default 1.0).
-
-    Examples
-    --------
-    >>> RobotLimits(v_max=0.3).v_max
-    0.3
-    """
-
-    v_max: float = 0.5
-    omega_max: float = 1.0
-    a_max: float = 0.5
-    alpha_max: float = 1.0
-
-    def __post_init__(self) -> None:
-        for name in ("v_max", "omega_max", "a_max", "alpha_max"):
-            value = as_float_array(name, getattr(self, name), lower=0.0, strict=True)
-            if value.ndim:
-                raise ValueError(f"{name} must be one number, got {getattr(self, name)!r}")
-            object.__setattr__(self, name, float(value))
-
-
-@dataclass(frozen=True)
-class EllipticalObstacle:
-    """An obstacle in W: an ellipse at ``(x, y)`` with semi-axes ``(a, b)``, turned by ``theta``.
-
-    Parameters
-    ----------
-    x, y : float
-        Centre in W, metres.
-    a, b : float
-        Semi-axes along the ellipse's own x and y, metres, > 0.
-    theta : float, optional
-        Orientation of the ellipse's x axis in W, radians (default 0).
-
-    Examples
-    --------
-    >>> bool(EllipticalObstacle(0.0, 1.0, 0.3, 0.2).contains(0.0, 1.1))
-    True
-    """
-
-    x: float
-    y: float
-    a: float
-    b: float
-    theta: float = 0.0
-
-    def __post_init__(self) -> None:
-        for name in ("x", "y", "a", "b", "theta"):
-            strict = name in ("a", "b")
-            value = as_float_array(name, getattr(self, name), lower=0.0 if strict else None,
-                                   strict=strict, meaning="metres" if name != "theta" else
-                                   "radians")
-            if value.ndim:
-                raise ValueError(f"{name} must be one number, got {getattr(self, name)!r}")
-            object.__setattr__(self, name, float(value))
-
-    def level(self, px: Any, py: Any, radius: float = 0.0) -> Any:
-        """``d^T R diag(1/(a+r)^2, 1/(b+r)^2) R^T d``: >= 1 outside the grown ellipse.
-
-        Works on floats, NumPy arrays and CasADi expressions alike.
-        """
-        c, s = np.cos(self.theta), np.sin(self.theta)
-        dx, dy = px - self.x, py - self.y
-        ex, ey = c * dx + s * dy, -s * dx + c * dy
-        return (ex / (self.a + radius)) ** 2 + (ey / (self.b + radius)) ** 2
-
-    def contains(self, px: ArrayLike, py: ArrayLike, radius: float = 0.0) -> Any:
-        """Whether points (or discs of ``radius``) overlap the ellipse."""
-        return np.asarray(self.level(np.asarray(px, float), np.asarray(py, float), radius)) < 1
-
-
-def planning_bounds(push: PushConfiguration, *, speed: float | None = None,
-                    floor_friction: float | None = None) -> CurvatureBounds:
-    """The bounds a planner holds: under the exact limit surface when the contact is short.
-
-    With the default limit surface (``None``, the paper's ellipsoid) and a contact too
-    short for the closed form (regime ``"contact_limited"`` or ``"single_curvature"``),
-    the bounds are recomputed under the exact surface of the same uniform footprint
-    (``limit_surface="exact"``), which is where the ellipsoid errs; otherwise they are
-    the push's own bounds.
-
-    These are quasi-static. Given ``speed`` and ``floor_friction`` (both or neither),
-    they are instead the bounds of a steady turn at ``speed`` under the same surface
-    (:func:`motioncone.steady_turn.steady_turn_bounds`): the bumper also supplies the
-    box's centripetal force, which narrows the bounds by about
-    ``v^2 |k'| / (mu mu_g g)`` for a full face (7.6 % at 0.5 m/s, ``mu_g = 0.5``). The
-    narrowing grows with ``v^2``, so bounds at a speed limit are safe at every lower
-    speed. Their ``regime`` and limit fields stay the quasi-static bounds'.
-
-    Parameters
-    ----------
-    push : PushConfiguration
-        One push (shape ``()``), with its footprint.
-    speed : float, optional
-        The fastest forward speed planned, m/s, >= 0 (with ``floor_friction``).
-    floor_friction : float, optional
-        The floor's friction coefficient ``mu_g``, > 0 (with ``speed``).
-
-    Returns
-    -------
-    CurvatureBounds
-        Scalar bounds.
-
-    Raises
-    ------
-    ValueError
-        For a batch, a push without footprint, bounds where nothing sticks, a bad
-        ``speed`` or ``floor_friction``, or one of the two without the other.
-
-    Examples
-    --------
-    >>> p = PushConfiguration(np.tan(np.radians(12)), 0.66, depth=0.32, width=0.48)
-    >>> round(float(planning_bounds(p).k_max), 4)
-    0.3221
-    >>> round(float(planning_bounds(p, speed=0.5, floor_friction=0.5).k_max), 4)
-    0.2976
-    """
-    if not isinstance(push, PushConfiguration):
-        raise ValueError(f"push must be a PushConfiguration, got {type(push).__name__}")
-    if push.shape != ():
-        raise ValueError(f"push must describe one configuration, got shape {push.shape}")
-    if not push.has_geometry:
-        raise ValueError("push needs its footprint (depth and width) for planning bounds")
-    if (speed is None) != (floor_friction is None):
-        missing = "floor_friction" if floor_friction is None else "speed"
-        raise ValueError(f"{missing} is missing: steady-turn bounds need both speed and "
-                         f"floor_friction, got speed={speed!r}, "
-                         f"floor_friction={floor_friction!r}")
-    b = compute_curvature_bounds(push)
-    if push.limit_surface is None and str(b.regime) in ("contact_limited", "single_curvature"):
-        push = PushConfiguration(push.mu, **dict(push.geometry, limit_surface="exact"))
-        b = compute_curvature_bounds(push)
-    if speed is not None and floor_friction is not None:
-        k_min, k_max = steady_turn_bounds(push, speed, floor_friction=floor_friction)
-        b = replace(b, k_min=np.float64(k_min), k_max=np.float64(k_max),
-                    feasible=np.bool_(bool(b.feasible) and not np.isnan(k_max)))
-    if not bool(b.feasible):
-        raise ValueError(f"push admits no sticking motion (bounds {b.k_min}, {b.k_max}"
-                         + ("" if speed is None else f" at speed {speed!r}") + ")")
-    return b
 
 
 @dataclass

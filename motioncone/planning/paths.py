@@ -36,6 +36,8 @@ from scipy.optimize import minimize_scalar
 
 from .._checks import FloatArray, as_float_array
 from ..bounds import CurvatureBounds
+from ..push import PushConfiguration
+from .limits import one_push, planning_bounds
 
 __all__ = [
     "PathSegment",
@@ -576,23 +578,25 @@ def _heading_free(s: FloatArray, g: FloatArray, k_min: float, k_max: float,
     return w, lengths1[w, 0], th
 
 
-def shortest_push_path(start: ArrayLike, goal: ArrayLike, bounds: CurvatureBounds | ArrayLike,
-                       *, d_ro: float = 0.0, y_o: float = 0.0,
+def shortest_push_path(push: PushConfiguration, start: ArrayLike, goal: ArrayLike, *,
+                       bounds: CurvatureBounds | ArrayLike | None = None,
                        heading_samples: int = HEADING_SAMPLES) -> PushPath:
-    """Shortest forward stable-pushing path that brings the *object* to a goal.
+    """Shortest forward stable-pushing path that brings the *object* of ``push`` to a goal.
 
     Parameters
     ----------
+    push : PushConfiguration
+        One push: its ``d_ro`` and ``y_o`` place the object on the robot, and, unless
+        ``bounds`` is given, :func:`~motioncone.planning.planning_bounds` of it bound the
+        curvature.
     start : array_like, shape (3,)
         The robot's start pose ``(x, y, theta)`` in W.
     goal : array_like, shape (3,) or (2,)
         The object's goal pose ``(x, y, theta)`` (exact: one robot goal pose) or goal
         position ``(x, y)`` (heading free: the robot's final heading is searched on
         ``heading_samples`` values and refined, see the module docstring).
-    bounds : CurvatureBounds or array_like, shape (2,)
-        ``(k_min, k_max)`` of the push, ``k_min < 0 < k_max``.
-    d_ro, y_o : float, optional
-        The object's centre in R, metres (default 0: the robot's own goal).
+    bounds : CurvatureBounds or array_like, shape (2,), optional
+        ``(k_min, k_max)`` to hold instead, ``k_min < 0 < k_max``.
     heading_samples : int, optional
         Final headings tried for a goal position (default 720), >= 8.
 
@@ -609,17 +613,27 @@ def shortest_push_path(start: ArrayLike, goal: ArrayLike, bounds: CurvatureBound
 
     Examples
     --------
-    >>> p = shortest_push_path((-2, 1, 0), (2, 1), (-0.322, 0.322), d_ro=0.66)
+    >>> from motioncone.cases import PAPER_PUSH
+    >>> p = shortest_push_path(PAPER_PUSH, (-2, 1, 0), (2, 1), bounds=(-0.322, 0.322))
     >>> p.word, round(p.length, 6), np.round(p.object_poses(0.1)[-1, :2], 6).tolist()
     ('S', 3.34, [2.0, 1.0])
     """
-    k_min, k_max = curvature_limits(bounds)
+    one_push(push)
+    k_range = curvature_limits(planning_bounds(push) if bounds is None else bounds)
+    return offset_push_path(start, goal, k_range, (float(push.d_ro), float(push.y_o)),
+                            heading_samples)
+
+
+def offset_push_path(start: ArrayLike, goal: ArrayLike, k_range: tuple[float, float],
+                     offset: tuple[float, float],
+                     heading_samples: int = HEADING_SAMPLES) -> PushPath:
+    """:func:`shortest_push_path` for the object at ``offset`` ``(d_ro, y_o)`` in R (kernel)."""
+    k_min, k_max = k_range
     s = _as_pose("start", start, 3)
     g = as_float_array("goal", goal, meaning="object goal (x, y[, theta])")
     if g.shape not in ((2,), (3,)):
         raise ValueError(f"goal must have shape (2,) or (3,), got shape {g.shape}")
-    off = (float(as_float_array("d_ro", d_ro, meaning="metres")),
-           float(as_float_array("y_o", y_o, meaning="metres")))
+    off = offset
     if int(heading_samples) != heading_samples or heading_samples < 8:
         raise ValueError(f"heading_samples must be an integer >= 8, got {heading_samples!r}")
     if g.shape == (3,):

@@ -67,8 +67,10 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import dijkstra
 
 from .._checks import FloatArray, as_float_array
+from ..outcome import Status
+from ..poses import QUARTER_TURN, wrap_angle
 from ..push import PushConfiguration
-from .mpc import EllipticalObstacle, planning_bounds
+from .limits import planning_bounds
 from .paths import PathSegment, PushPath, curvature_limits, object_from_robot, robot_goals
 from .search import (
     MoveGrid,
@@ -77,7 +79,7 @@ from .search import (
     ShotTable,
     bounded_shot,
     coarse_passed,
-    discs_free,
+    end_status,
     free_shortest,
     join_path,
     make_scene,
@@ -86,6 +88,7 @@ from .search import (
     positive,
     shot_tables,
 )
+from .world import EllipticalObstacle, discs_free, discs_free_each
 
 __all__ = [
     "PushPhase",
@@ -98,11 +101,10 @@ __all__ = [
 
 #: The faces of the box, :class:`~motioncone.sim.SimState`'s convention.
 FACES = (0, 1, 2, 3)
-#: A quarter turn, radians: face ``k``'s frame is the box frame turned by ``k * QUARTER``.
-QUARTER = 0.5 * np.pi
 #: What :attr:`PushPlan.status` may say.
-STATUSES = ("found", "no_plan_at_resolution", "expansion_limit", "start_in_collision",
-            "goal_in_collision")
+STATUSES = (Status.FOUND, Status.NO_PLAN, Status.EXPANSION_LIMIT, Status.START_IN_COLLISION,
+            Status.GOAL_IN_COLLISION, Status.START_OUTSIDE_WORKSPACE,
+            Status.GOAL_OUTSIDE_WORKSPACE)
 #: A move's cost must beat a cell's best by this much (metres) to reopen it.
 COST_TOL = 1e-9
 #: A piece of a repositioning shorter than this (metres, radians) is no motion.
@@ -196,11 +198,12 @@ class PushPlan:
 
     Parameters
     ----------
-    status : str
-        ``"found"``; ``"no_plan_at_resolution"`` (every reachable cell expanded, no
-        plan at this resolution); ``"expansion_limit"`` (undecided);
-        ``"start_in_collision"``; ``"goal_in_collision"`` (no free placement at the
-        goal on any face).
+    status : Status
+        :attr:`~motioncone.outcome.Status.FOUND`; ``NO_PLAN`` (every reachable cell
+        expanded, no plan at this resolution); ``EXPANSION_LIMIT`` (undecided);
+        ``START_OUTSIDE_WORKSPACE`` (the robot's or the box's disc);
+        ``START_IN_COLLISION``; ``GOAL_OUTSIDE_WORKSPACE`` (the box's disc);
+        ``GOAL_IN_COLLISION`` (no free placement at the goal on any face).
     steps : tuple of PushPhase and Repositioning
         In order (empty without a plan).
     goal : tuple of float
@@ -216,11 +219,11 @@ class PushPlan:
 
     Examples
     --------
-    >>> PushPlan("no_plan_at_resolution", (), (0.0, 0.0), np.inf, np.inf, 12, 0.01).found
+    >>> PushPlan(Status.NO_PLAN, (), (0.0, 0.0), np.inf, np.inf, 12, 0.01).success
     False
     """
 
-    status: str
+    status: Status
     steps: tuple[PushPhase | Repositioning, ...]
     goal: tuple[float, ...]
     cost: float
@@ -230,12 +233,14 @@ class PushPlan:
 
     def __post_init__(self) -> None:
         if self.status not in STATUSES:
-            raise ValueError(f"status must be one of {STATUSES}, got {self.status!r}")
+            raise ValueError(f"status must be one of {[str(s) for s in STATUSES]}, got "
+                             f"{self.status!r}")
+        object.__setattr__(self, "status", Status(self.status))
 
     @property
-    def found(self) -> bool:
+    def success(self) -> bool:
         """Whether a plan was found."""
-        return self.status == "found"
+        return self.status.success
 
     @property
     def phases(self) -> tuple[PushPhase, ...]:
@@ -283,14 +288,14 @@ def box_from_robot(robot: FloatArray, face: int, offset: tuple[float, float]) ->
     """The box frame's poses ``(..., 3)`` of robot poses pushing ``face`` (kernel)."""
     obj = object_from_robot(np.asarray(robot, float), offset)
     if obj.shape == (3,):
-        obj[2] -= face * QUARTER
+        obj[2] -= face * QUARTER_TURN
         return obj
-    return np.concatenate([obj[..., :2], obj[..., 2:] - face * QUARTER], axis=-1)
+    return np.concatenate([obj[..., :2], obj[..., 2:] - face * QUARTER_TURN], axis=-1)
 
 
 def robot_from_box(box: FloatArray, face: int, offset: tuple[float, float]) -> FloatArray:
     """The robot's pose ``(3,)`` in contact with ``face`` of a box at ``box`` (kernel)."""
-    th = float(box[2]) + face * QUARTER
+    th = float(box[2]) + face * QUARTER_TURN
     return robot_goals(np.asarray(box[:2], float), np.array([th]), offset)[0]
 
 
@@ -320,7 +325,7 @@ def face_pushes(push: PushConfiguration) -> tuple[PushConfiguration, ...]:
 
     Examples
     --------
-    >>> from motioncone.planning.run import PAPER_PUSH
+    >>> from motioncone.cases import PAPER_PUSH
     >>> p = face_pushes(PAPER_PUSH)[1]
     >>> float(p.d_ro), float(p.depth), float(p.width), p.contact.tolist()
     (0.74, 0.48, 0.32, [-0.16, 0.16])
@@ -369,8 +374,7 @@ def _straight(pose: FloatArray, s: float, step: float) -> FloatArray:
 
 def _turned(from_heading: float, to_heading: float) -> float:
     """``to_heading`` shifted by whole turns to within pi of ``from_heading``."""
-    return from_heading + float(np.remainder(to_heading - from_heading + np.pi, 2 * np.pi)
-                                - np.pi)
+    return from_heading + float(wrap_angle(to_heading - from_heading))
 
 
 @functools.lru_cache(maxsize=256)
@@ -391,7 +395,7 @@ def _round(a: FloatArray, b: FloatArray, centre: FloatArray, sense: int,
     t = _unit_steps(max(1, int(np.ceil(sweep * max(ra, rb) / step))))
     phi, rho = phi_a + sense * sweep * t, ra + (rb - ra) * t
     return np.stack([centre[0] + rho * np.cos(phi), centre[1] + rho * np.sin(phi),
-                     phi + sense * QUARTER], -1)
+                     phi + sense * QUARTER_TURN], -1)
 
 
 def _onto(poses: FloatArray, start_heading: float, end_heading: float) -> FloatArray:
@@ -436,9 +440,8 @@ def _grid_route(a: FloatArray, b: FloatArray, centre: FloatArray,
     if xs.size == 0 or ys.size == 0:
         return None
     gx, gy = np.meshgrid(xs, ys, indexing="ij")
-    free = np.hypot(gx - centre[0], gy - centre[1]) >= tr.standoff
-    for o in tr.obstacles:
-        free &= o.level(gx, gy, tr.radius) >= 1.0
+    free = ((np.hypot(gx - centre[0], gy - centre[1]) >= tr.standoff)
+            & discs_free_each(np.stack([gx, gy], -1), tr.radius, tr.obstacles, None))
     idx = np.arange(gx.size).reshape(gx.shape)
     nx, ny = gx.shape
     rows, cols, wts = [], [], []
@@ -607,8 +610,7 @@ def _switch_costs(faces: dict[int, _Face], tr: _Transit, fixed: float) -> dict[i
                 continue
             (ba, a), (bb, b) = ends[k], ends[j]
             on_circle = max(abs(np.hypot(*a) - tr.standoff), abs(np.hypot(*b) - tr.standoff))
-            sweep = abs(float(np.remainder(np.arctan2(b[1], b[0]) - np.arctan2(a[1], a[0])
-                                           + np.pi, 2 * np.pi) - np.pi))
+            sweep = abs(float(wrap_angle(np.arctan2(b[1], b[0]) - np.arctan2(a[1], a[0]))))
             way = tr.standoff * sweep if on_circle < 1e-9 else float(np.hypot(*(b - a)))
             best = min(best, ba + bb + way)
         out[k] = fixed + best
@@ -691,7 +693,7 @@ def _exact_first(start: FloatArray, face: int, prob: _Problem) -> tuple[Any, flo
     f = prob.faces[face]
     goal = f.goal.goal
     if goal.shape == (3,):
-        goal = np.array([goal[0], goal[1], goal[2] + face * QUARTER])
+        goal = np.array([goal[0], goal[1], goal[2] + face * QUARTER_TURN])
     path = free_shortest(start, goal, f.k_range, f.scene, f.goal.collision_step)
     if path is None:
         return (), np.inf
@@ -699,7 +701,7 @@ def _exact_first(start: FloatArray, face: int, prob: _Problem) -> tuple[Any, flo
 
 
 def _search(start: FloatArray, start_face: int, prob: _Problem,
-            limits: tuple[int, int]) -> tuple[str, tuple[Any, ...], float, int]:
+            limits: tuple[int, int]) -> tuple[Status, tuple[Any, ...], float, int]:
     """The hybrid A* over box poses and faces: status, steps, cost and expansions."""
     max_expansions, improve = limits
     nodes: list[_Node] = [(start, start_face, -1, None)]
@@ -728,7 +730,7 @@ def _search(start: FloatArray, start_face: int, prob: _Problem,
         closed.add(cell)
         found_at = expansions if found_at < 0 and steps else found_at
         if expansions >= max_expansions:
-            return ("found" if steps else "expansion_limit"), steps, cost, expansions
+            return (Status.FOUND if steps else Status.EXPANSION_LIMIT), steps, cost, expansions
         expansions += 1
         kids = [(k, prob.cell(k[0], k[1]), g + k[3], prob.heuristic(k[0], k[1]))
                 for k in _children(pose, face, move, prob, cost - g)]
@@ -747,7 +749,7 @@ def _search(start: FloatArray, start_face: int, prob: _Problem,
             elif table is not None:
                 tables[len(nodes) - 1] = table
             heapq.heappush(heap, (g_new + h, g_new, len(nodes) - 1))
-    return ("found" if steps else "no_plan_at_resolution"), steps, cost, expansions
+    return (Status.FOUND if steps else Status.NO_PLAN), steps, cost, expansions
 
 
 def _pushes(push: Any) -> tuple[PushConfiguration, ...]:
@@ -788,7 +790,7 @@ def _shot_goal(goal: FloatArray, face: int, k_range: tuple[float, float], headin
                candidates: int, collision_step: float, scene: Scene) -> ShotGoal:
     """The robot's free final headings on ``face`` for the box's goal."""
     if goal.shape == (3,):
-        heads = np.array([goal[2] + face * QUARTER])
+        heads = np.array([goal[2] + face * QUARTER_TURN])
     else:
         heads = np.linspace(-np.pi, np.pi, headings, endpoint=False)
     rg = robot_goals(goal[:2], heads, scene.offset)
@@ -797,7 +799,7 @@ def _shot_goal(goal: FloatArray, face: int, k_range: tuple[float, float], headin
 
 
 def plan_repositioning_push(
-    start: ArrayLike, goal: ArrayLike, push: PushConfiguration | Sequence[PushConfiguration],
+    push: PushConfiguration | Sequence[PushConfiguration], start: ArrayLike, goal: ArrayLike,
     *, workspace: ArrayLike, obstacles: Sequence[EllipticalObstacle] = (),
     faces: Sequence[int] = FACES, start_face: int = 0, bounds: Any = None,
     robot_radius: float = 0.59, object_radius: float = 0.29, clearance: float = 0.05,
@@ -812,13 +814,13 @@ def plan_repositioning_push(
 
     Parameters
     ----------
+    push : PushConfiguration or sequence of four
+        Face 0's push (the others by :func:`face_pushes`) or one push per face.
     start : array_like, shape (3,)
         The robot's start pose ``(x, y, theta)`` in W, the box on its bumper on
         ``start_face``.
     goal : array_like, shape (2,) or (3,)
         The box's goal position (heading free) or the pose of its frame B, in W.
-    push : PushConfiguration or sequence of four
-        Face 0's push (the others by :func:`face_pushes`) or one push per face.
     workspace : array_like, shape (4,)
         ``(x_min, x_max, y_min, y_max)``: both discs stay inside, metres.
     obstacles : sequence of EllipticalObstacle, optional
@@ -845,7 +847,7 @@ def plan_repositioning_push(
     transit_resolution : float, optional
         Cell of the repositioning's fallback grid, metres (default 0.1).
     max_expansions : int, optional
-        Give up (status ``"expansion_limit"``) after this many expansions (default 20000).
+        Give up (status ``EXPANSION_LIMIT``) after this many expansions (default 20000).
     improve_expansions : int, optional
         After the first plan, expand at most this many more nodes looking for a cheaper
         one (default 100; the search stops earlier when no open node can beat it under
@@ -863,10 +865,10 @@ def plan_repositioning_push(
 
     Examples
     --------
-    >>> from motioncone.planning.run import PAPER_PUSH
-    >>> plan = plan_repositioning_push((-2, 1, 0), (0, 0), PAPER_PUSH,
-    ...                                workspace=(-3, 3, -3, 3))
-    >>> plan.status, [p.face for p in plan.phases], len(plan.repositionings)
+    >>> from motioncone.cases import PAPER_PUSH, PAPER_WORKSPACE
+    >>> plan = plan_repositioning_push(PAPER_PUSH, (-2, 1, 0), (0, 0),
+    ...                                workspace=PAPER_WORKSPACE)
+    >>> str(plan.status), [p.face for p in plan.phases], len(plan.repositionings)
     ('found', [0, 3], 1)
     """
     t0 = time.perf_counter()
@@ -907,10 +909,11 @@ def plan_repositioning_push(
     prob = _Problem(table, tr, num["xy_resolution"], ints["heading_bins"],
                     extra["reposition_cost"], extra["heuristic_weight"], g[:2],
                     _switch_costs(table, tr, extra["reposition_cost"]))
-    if not table[f0].scene.free(s[None]):
-        status, steps, cost, n = "start_in_collision", (), np.inf, 0
+    status = end_status(s, g, table[f0].scene)
+    if status is not None:
+        steps, cost, n = (), np.inf, 0
     elif not any(f.goal.headings.size for f in table.values()):
-        status, steps, cost, n = "goal_in_collision", (), np.inf, 0
+        status, steps, cost, n = Status.GOAL_IN_COLLISION, (), np.inf, 0
     else:
         status, steps, cost, n = _search(s, f0, prob, (ints["max_expansions"],
                                                        int(extra["improve_expansions"])))
@@ -922,8 +925,8 @@ def plan_repositioning_push(
 
 
 def repositioning_path(
-    box: ArrayLike, from_face: int, to_face: int,
-    push: PushConfiguration | Sequence[PushConfiguration], *, workspace: ArrayLike,
+    push: PushConfiguration | Sequence[PushConfiguration], box: ArrayLike, from_face: int,
+    to_face: int, *, workspace: ArrayLike,
     obstacles: Sequence[EllipticalObstacle] = (), robot_radius: float = 0.59,
     object_radius: float = 0.29, clearance: float = 0.05, step: float = 0.05,
     transit_resolution: float = 0.1,
@@ -935,12 +938,12 @@ def repositioning_path(
 
     Parameters
     ----------
+    push : PushConfiguration or sequence of four
+        As in :func:`plan_repositioning_push` (only each face's ``d_ro``, ``y_o`` matter).
     box : array_like, shape (3,)
         The box frame's pose in W.
     from_face, to_face : int
         Faces, 0 to 3.
-    push : PushConfiguration or sequence of four
-        As in :func:`plan_repositioning_push` (only each face's ``d_ro``, ``y_o`` matter).
     workspace, obstacles, robot_radius, object_radius, clearance, transit_resolution
         As in :func:`plan_repositioning_push`.
     step : float, optional
@@ -954,8 +957,8 @@ def repositioning_path(
 
     Examples
     --------
-    >>> from motioncone.planning.run import PAPER_PUSH
-    >>> r = repositioning_path((0, 0, 0), 0, 2, PAPER_PUSH, workspace=(-3, 3, -3, 3))
+    >>> from motioncone.cases import PAPER_PUSH, PAPER_WORKSPACE
+    >>> r = repositioning_path(PAPER_PUSH, (0, 0, 0), 0, 2, workspace=PAPER_WORKSPACE)
     >>> round(r.length, 3), round(float(r.poses[-1, 2] % (2 * np.pi)), 6)
     (3.461, 3.141593)
     """

@@ -1,22 +1,22 @@
-"""One closed-loop push of the paper's box to a goal: what ``motioncone push`` runs.
+"""One closed-loop push of a box to a goal: what ``motioncone push`` runs.
 
-The paper's setup (theta_mu = 12 deg, the box 0.32 x 0.48 m with its centre 0.66 m ahead
-of the wheel axis, a 0.67 m bumper), in closed loop at 20 Hz with
-:func:`motioncone.sim.simulate_push`, by one of two planners:
+A push (the paper's, :data:`motioncone.cases.PAPER_PUSH`, by default on the command line)
+in closed loop at 20 Hz with :func:`motioncone.sim.simulate_push`, by one of two planners:
 
 * ``"global"`` (the default): :func:`~motioncone.planning.reposition.plan_repositioning_push`
   plans pushes from several faces and repositionings round the box inside the workspace
-  (default :data:`PAPER_WORKSPACE`), and :func:`~motioncone.planning.execute.execute_plan`
-  runs it, every push phase under the paper's NMPC tracking the phase's box path
+  (default :data:`motioncone.cases.PAPER_WORKSPACE`), and
+  :func:`~motioncone.planning.execute.execute_plan` runs it, every push phase under the
+  paper's NMPC tracking the phase's box path
   (:class:`~motioncone.planning.closed_loop.MPCController` with a reference) with the
-  robot's body (:data:`~motioncone.planning.execute.HUSKY_BODY`) in the simulator;
+  robot's body (:data:`motioncone.cases.HUSKY_BODY`) in the simulator;
 * ``"local"``: the paper's local NMPC
   (:class:`~motioncone.planning.mpc.StablePushingMPC`) alone, pulled by the goal.
 
-The report holds what the simulator measured
-(:func:`~motioncone.planning.closed_loop.push_metrics`). :func:`run_push` keeps the
-trajectories (for :func:`motioncone.plot.plot_push_run`); :func:`push_to_goal` returns
-only the report.
+:func:`run_push` returns a :class:`PushRun`: its :class:`~motioncone.outcome.Status`,
+the report of what the simulator measured
+(:func:`~motioncone.planning.closed_loop.push_metrics`) and the trajectories (for
+:func:`motioncone.plot.plot_push_run`).
 """
 
 from __future__ import annotations
@@ -30,21 +30,15 @@ from numpy.typing import ArrayLike
 
 from motioncone._checks import FloatArray, as_float_array
 from motioncone.bounds import compute_curvature_bounds
+from motioncone.cases import PAPER_WORKSPACE
+from motioncone.outcome import Status
 from motioncone.push import PushConfiguration
-from motioncone.sim import SimState, simulate_push
+from motioncone.sim import Command, SimState, simulate_push
 
-__all__ = ["PAPER_PUSH", "PAPER_WORKSPACE", "NMPCPhaseTracking", "PushRun", "push_to_goal",
-           "run_push"]
+from .limits import one_push
+from .world import EllipticalObstacle, as_obstacles, as_workspace
 
-#: The paper's push: friction angle 12 deg, d_ro = 0.66 m, the 0.32 x 0.48 m box, a
-#: bumper as wide as the Husky's (0.67 m).
-PAPER_PUSH = PushConfiguration(float(np.tan(np.radians(12.0))), 0.66, depth=0.32,
-                               width=0.48, bumper=(-0.335, 0.335))
-
-#: The paper's workspace (its motion-capture area), ``(x_min, x_max, y_min, y_max)`` in W,
-#: metres: the 4 m square about the start (-2, 1) and the goals (x in [-2, 2], y in
-#: [-1, 1]) with a 1 m margin, both discs (robot and box) inside it.
-PAPER_WORKSPACE = (-3.0, 3.0, -3.0, 3.0)
+__all__ = ["NMPCPhaseTracking", "PushRun", "run_push"]
 
 #: Control period of the closed loop, seconds (the paper's 20 Hz).
 CONTROL_PERIOD = 0.05
@@ -53,14 +47,12 @@ CONTROL_PERIOD = 0.05
 #: the next phase starts where it was planned.
 PHASE_TOLERANCE = 0.03
 PLANNERS = ("global", "local")
-#: The discs bounding the robot and the box in the global plan (the planner's defaults).
-ROBOT_RADIUS, OBJECT_RADIUS = 0.59, 0.29
 #: The box within this distance (metres) of its goal is delivered (the report's success).
 TOLERANCE = 0.1
 
 #: The report's keys, in the order ``motioncone push`` prints them.
-REPORT_KEYS = ("success", "time", "distance", "final_distance", "max_constraint_violation",
-               "max_slide", "solver_failures", "solve_time_median")
+REPORT_KEYS = ("status", "success", "time", "distance", "final_distance",
+               "max_constraint_violation", "max_slide", "solver_failures", "solve_time_median")
 
 
 @dataclass(frozen=True, eq=False)
@@ -69,8 +61,13 @@ class PushRun:
 
     Parameters
     ----------
+    status : Status
+        ``DELIVERED`` (the box within 0.1 m of its goal), ``DELIVERED_AT_START``,
+        ``NOT_DELIVERED``, or for a global run without a plan the planner's
+        :attr:`~motioncone.planning.PushPlan.status`.
     report : dict
-        What :func:`push_to_goal` returns (keys :data:`REPORT_KEYS`).
+        What the simulator measured (keys :data:`REPORT_KEYS`, then the planner's own:
+        :func:`run_push`); JSON-serialisable.
     t : numpy.ndarray, shape (T,)
         Time, seconds.
     robot_W, object_W : numpy.ndarray, shape (T, 3)
@@ -93,6 +90,7 @@ class PushRun:
         ``(x_min, x_max, y_min, y_max)`` of a global run.
     """
 
+    status: Status
     report: dict[str, Any]
     t: FloatArray
     robot_W: FloatArray
@@ -106,6 +104,11 @@ class PushRun:
     segments: tuple[tuple[str, int], ...] = (("push", 0),)
     workspace: tuple[float, ...] | None = None
 
+    @property
+    def success(self) -> bool:
+        """Whether the box was delivered."""
+        return self.status.success
+
 
 class _Watch:
     """The controller, reporting progress and stopping the run once the box is there."""
@@ -116,21 +119,17 @@ class _Watch:
         self.inner, self.duration, self.progress = inner, duration, progress
         self.share = share
 
-    def __call__(self, state: SimState) -> tuple[FloatArray, FloatArray, np.ndarray]:
-        t = float(state.t)
-        v, w = self.inner(t, state.robot_W.reshape(-1, 3), state.object_W.reshape(-1, 3))
-        done = np.array([r.reached is not None for r in self.inner.records])
+    def __call__(self, state: SimState) -> Command:
+        v, w, done = self.inner(state)
         if self.progress is not None:
-            part = 1.0 if done.all() else min(t / self.duration, 1.0)
+            part = 1.0 if np.all(done) else min(float(state.t) / self.duration, 1.0)
             self.progress(self.share[0] + part * (self.share[1] - self.share[0]))
-        return v, w, done
+        return Command(v, w, done)
 
 
 def _inputs(start: ArrayLike, goal: ArrayLike, obstacles: Any,
-            duration: float) -> tuple[FloatArray, FloatArray, list[Any], float]:
+            duration: float) -> tuple[FloatArray, FloatArray, list[EllipticalObstacle], float]:
     """Validated start, goal, obstacles and duration."""
-    from motioncone.planning.mpc import EllipticalObstacle
-
     s = as_float_array("start", start, meaning="robot start pose (x, y, theta)")
     g = as_float_array("goal", goal, meaning="the box's goal (x, y), metres")
     if s.shape != (3,) or g.shape != (2,):
@@ -138,30 +137,38 @@ def _inputs(start: ArrayLike, goal: ArrayLike, obstacles: Any,
                          f"and {g.shape}")
     dur = float(as_float_array("duration", duration, lower=0.0, strict=True,
                                meaning="seconds"))
-    obs = []
-    for o in obstacles:
-        if isinstance(o, EllipticalObstacle):
-            obs.append(o)
-            continue
-        row = np.asarray(o, dtype=float).ravel()
-        if row.shape != (5,):
-            raise ValueError(f"obstacles must hold (x, y, a, b, theta) rows or "
-                             f"EllipticalObstacle, got {o!r}")
-        obs.append(EllipticalObstacle(*map(float, row)))
-    return s, g, obs, dur
+    return s, g, list(as_obstacles(obstacles)), dur
 
 
 def run_push(
-    start: ArrayLike, goal: ArrayLike, *, obstacles: Any = (), duration: float = 30.0,
-    push: PushConfiguration = PAPER_PUSH, planner: str = "global",
-    workspace: ArrayLike = PAPER_WORKSPACE, progress: Callable[[float], None] | None = None,
+    push: PushConfiguration, start: ArrayLike, goal: ArrayLike, *, obstacles: Any = (),
+    duration: float = 30.0, planner: str = "global", workspace: ArrayLike = PAPER_WORKSPACE,
+    progress: Callable[[float], None] | None = None,
 ) -> PushRun:
-    """Push the box from a robot start pose to an object goal, keeping the trajectories.
+    """Push the box of ``push`` from a robot start pose to a goal; what the simulator measured.
 
     Parameters
     ----------
-    start, goal, obstacles, duration, push, planner, workspace
-        As in :func:`push_to_goal`.
+    push : PushConfiguration
+        The push (e.g. :data:`motioncone.cases.PAPER_PUSH`), with its footprint; a global
+        plan pushes the other faces with
+        :func:`~motioncone.planning.reposition.face_pushes` of it.
+    start : array_like, shape (3,)
+        The robot's start pose ``(x, y, theta)`` in W (metres, radians).
+    goal : array_like, shape (2,)
+        The box's goal in W, metres.
+    obstacles : sequence of (x, y, a, b, theta) or EllipticalObstacle, optional
+        Elliptical obstacles (centre, semi-axes, orientation).
+    duration : float, optional
+        The local planner's simulated seconds at most (default 30); the run ends when the
+        box is delivered. A global plan's push phase may take its path's length at the
+        robot's top speed plus 5 s.
+    planner : {"global", "local"}, optional
+        Pushes and repositionings tracked by the NMPC (default), or the paper's local
+        NMPC alone (module docs).
+    workspace : array_like, shape (4,), optional
+        ``(x_min, x_max, y_min, y_max)`` the global plan keeps both discs in (default
+        :data:`motioncone.cases.PAPER_WORKSPACE`).
     progress : callable, optional
         Called at every control instant with the fraction of the run done, in
         ``[0, 1]`` (1 when the box is delivered).
@@ -169,32 +176,46 @@ def run_push(
     Returns
     -------
     PushRun
-        The report and the trajectories in W.
+        Its :attr:`~PushRun.status` and ``success``, the trajectories in W and the
+        report: ``status`` (its value), ``success`` (the box within 0.1 m of the goal:
+        for ``"local"`` at any moment of the run, for ``"global"`` at its end, the last
+        phase delivered within 3 cm of the plan's end), ``time`` (s, NaN if not
+        delivered: ``"local"`` the first moment within 0.1 m; ``"global"`` the whole
+        plan's, its repositionings counted at 0.5 m/s and 1 rad/s), ``distance`` (robot,
+        m), ``final_distance`` (m), ``max_constraint_violation`` (of
+        ``k_min v <= omega <= k_max v`` by the driven commands while the box touched),
+        ``max_slide`` (m), ``solver_failures``, ``solve_time_median`` (s), ``planner``;
+        a global run adds ``plan_status`` (the planner's
+        :attr:`~motioncone.planning.PushPlan.status`, e.g.
+        ``"start_outside_workspace"`` when the robot's or the box's disc does not fit
+        there, or ``"delivered_at_start"``), ``planning_time`` (s), ``repositionings``,
+        ``faces`` (pushed, in order), ``touched_box`` (the robot's footprint while
+        repositioning) and ``in_workspace`` (both ``None`` when no plan was found),
+        ``repositionings_not_replanned`` (driven as planned because no way round the box
+        where it really lay was found: :attr:`StepResult.replanned
+        <motioncone.planning.StepResult.replanned>`).
 
     Raises
     ------
     ValueError
-        For a bad start, goal, obstacle, duration, planner or workspace.
+        For a bad push, start, goal, obstacle, duration, planner or workspace.
     ImportError
         Without the ``plan`` extra (CasADi).
 
     Examples
     --------
-    >>> run = run_push([-2, 1, 0], [0, 0])  # doctest: +SKIP
-    >>> run.report["success"], run.report["repositionings"]  # doctest: +SKIP
-    (True, 1)
+    >>> from motioncone.cases import PAPER_PUSH, PAPER_START
+    >>> run = run_push(PAPER_PUSH, PAPER_START, [0, 0])  # doctest: +SKIP
+    >>> str(run.status), run.report["repositionings"]  # doctest: +SKIP
+    ('delivered', 1)
     """
+    one_push(push)
     s, g, obs, dur = _inputs(start, goal, obstacles, duration)
     if planner not in PLANNERS:
         raise ValueError(f"planner must be one of {PLANNERS}, got {planner!r}")
     if planner == "local":
         return _run_local(s, g, obs, dur, push, progress)
-    ws = as_float_array("workspace", workspace, meaning="(x_min, x_max, y_min, y_max), metres")
-    if ws.shape != (4,) or not (ws[0] < ws[1] and ws[2] < ws[3]):
-        raise ValueError(f"workspace must be (x_min, x_max, y_min, y_max) with x_min < x_max "
-                         f"and y_min < y_max, got {workspace!r}")
-    x0, x1, y0, y1 = (float(v) for v in ws)
-    return _run_global(s, g, obs, push, (x0, x1, y0, y1), progress)
+    return _run_global(s, g, obs, push, as_workspace(workspace), progress)
 
 
 def _report(*values: Any, **extra: Any) -> dict[str, Any]:
@@ -214,18 +235,19 @@ def _run_local(s: FloatArray, g: FloatArray, obs: list[Any], dur: float,
                        start=SimState.flush(push, robot_W=s[None, :]),
                        controller=_Watch(ctrl, dur, progress))
     row = push_metrics(tr, g, bounds=compute_curvature_bounds(push), records=ctrl.records)[0]
-    report = _report(row["success"], row["time"], row["distance"], row["final_distance"],
-                     row["max_violation"], row["max_slide"], row["failures"],
-                     row["solve_time_median"], planner="local")
-    return PushRun(report, tr.t.copy(), tr.robot_W[0].copy(), tr.object_W[0].copy(),
+    status = Status.DELIVERED if row["success"] else Status.NOT_DELIVERED
+    report = _report(status, status.success, row["time"], row["distance"],
+                     row["final_distance"], row["max_violation"], row["max_slide"],
+                     row["failures"], row["solve_time_median"], planner="local")
+    return PushRun(status, report, tr.t.copy(), tr.robot_W[0].copy(), tr.object_W[0].copy(),
                    tr.contact[0] > 0, g, tuple(obs), push)
 
 
 class _Stopped:
     """A controller that stops the simulation at once (a phase with nothing to push)."""
 
-    def __call__(self, state: SimState) -> tuple[float, float, bool]:
-        return 0.0, 0.0, True
+    def __call__(self, state: SimState) -> Command:
+        return Command(0.0, 0.0, True)
 
 
 class NMPCPhaseTracking:
@@ -251,10 +273,11 @@ class NMPCPhaseTracking:
     --------
     >>> from motioncone.planning.reposition import plan_repositioning_push
     >>> from motioncone.planning.execute import execute_plan
-    >>> plan = plan_repositioning_push((-2, 1, 0), (0, 1), PAPER_PUSH,
+    >>> from motioncone.cases import PAPER_PUSH, PAPER_WORKSPACE
+    >>> plan = plan_repositioning_push(PAPER_PUSH, (-2, 1, 0), (0, 1),
     ...                                workspace=PAPER_WORKSPACE)
     >>> tracking = NMPCPhaseTracking(plan)
-    >>> run = execute_plan(plan, PAPER_PUSH, controller=tracking)  # doctest: +SKIP
+    >>> run = execute_plan(PAPER_PUSH, plan, controller=tracking)  # doctest: +SKIP
     >>> run.success, tracking.solver_stats()[0]  # doctest: +SKIP
     (True, 0)
     """
@@ -292,41 +315,33 @@ def _run_global(s: FloatArray, g: FloatArray, obs: list[Any], push: PushConfigur
     """Plan pushes and repositionings, run the plan with the NMPC tracking each push."""
     from motioncone.planning.execute import execute_plan
     from motioncone.planning.reposition import PushPhase, box_from_robot, plan_repositioning_push
-    from motioncone.planning.search import discs_free
 
     box0 = box_from_robot(s, 0, (float(push.d_ro), float(push.y_o)))
     left = float(np.hypot(*(box0[:2] - g)))
     if left < TOLERANCE:  # delivered before anything moves: nothing to plan
-        plan = None
-        base: dict[str, Any] = {"planner": "global", "plan_status": "delivered_at_start",
+        plan, status = None, Status.DELIVERED_AT_START
+        base: dict[str, Any] = {"planner": "global", "plan_status": status,
                                 "planning_time": 0.0}
     else:
-        plan = plan_repositioning_push(s, g, push, workspace=ws, obstacles=obs)
+        plan = plan_repositioning_push(push, s, g, workspace=ws, obstacles=obs)
         status = plan.status
-        if not plan.found:  # say which end leaves the workspace, if one does
-            for where, centre, radius in (("start", s[:2], ROBOT_RADIUS),
-                                          ("start", box0[:2], OBJECT_RADIUS),
-                                          ("goal", g, OBJECT_RADIUS)):
-                if not discs_free(np.asarray(centre)[None], radius, (), ws):
-                    status = f"{where}_outside_workspace"
-                    break
         base = {"planner": "global", "plan_status": status,
                 "planning_time": plan.planning_time}
-    if plan is None or not plan.found:
+    if plan is None or not plan.success:
         done = plan is None
-        report = _report(done, 0.0 if done else float("nan"), 0.0, left, 0.0, 0.0, 0,
+        report = _report(status, done, 0.0 if done else float("nan"), 0.0, left, 0.0, 0.0, 0,
                          float("nan"), **base, repositionings=0, faces=[],
                          touched_box=False if done else None,  # None: no plan ran
                          in_workspace=None, repositionings_not_replanned=0)
-        return PushRun(report, np.zeros(1), s[None, :].copy(), box0[None, :].copy(),
+        return PushRun(status, report, np.zeros(1), s[None, :].copy(), box0[None, :].copy(),
                        np.ones(1, bool), g, tuple(obs), push, "global", np.zeros(1, int),
                        (("push", 0),), ws)
     tracking = NMPCPhaseTracking(plan, obs, progress)
-    run = execute_plan(plan, push, controller=tracking, workspace=ws, obstacles=obs,
+    run = execute_plan(push, plan, controller=tracking, workspace=ws, obstacles=obs,
                        control_period=CONTROL_PERIOD)
     fails, median = tracking.solver_stats()
     report = _report(
-        run.success, run.time if run.success else float("nan"), run.distance,
+        run.status, run.success, run.time if run.success else float("nan"), run.distance,
         run.final_distance, run.max_violation, run.max_slide, fails, median, **base,
         repositionings=len(plan.repositionings),
         faces=[int(st.face) for st in plan.steps if isinstance(st, PushPhase)],
@@ -334,10 +349,10 @@ def _run_global(s: FloatArray, g: FloatArray, obs: list[Any], push: PushConfigur
         repositionings_not_replanned=sum(not st.replanned for st in run.steps))
     if progress is not None:
         progress(1.0)
-    return _stitched(report, run, g, obs, push, ws)
+    return _stitched(run.status, report, run, g, obs, push, ws)
 
 
-def _stitched(report: dict[str, Any], run: Any, g: FloatArray, obs: list[Any],
+def _stitched(status: Status, report: dict[str, Any], run: Any, g: FloatArray, obs: list[Any],
               push: PushConfiguration, ws: tuple[float, ...]) -> PushRun:
     """One time line of the plan's steps: simulated pushes, repositionings at their pace."""
     t, rob, box, touch, seg = [], [], [], [], []
@@ -357,68 +372,6 @@ def _stitched(report: dict[str, Any], run: Any, g: FloatArray, obs: list[Any],
         seg.append(np.full(len(tt), i))
         now += float(tt[-1]) if len(tt) else 0.0
     segments = tuple((str(st.kind), int(st.face)) for st in run.steps)
-    return PushRun(report, np.concatenate(t), np.concatenate(rob), np.concatenate(box),
+    return PushRun(status, report, np.concatenate(t), np.concatenate(rob), np.concatenate(box),
                    np.concatenate(touch), g, tuple(obs), push, "global", np.concatenate(seg),
                    segments, ws)
-
-
-def push_to_goal(
-    start: ArrayLike, goal: ArrayLike, *, obstacles: Any = (), duration: float = 30.0,
-    push: PushConfiguration = PAPER_PUSH, planner: str = "global",
-    workspace: ArrayLike = PAPER_WORKSPACE,
-) -> dict[str, Any]:
-    """Push the box from a robot start pose to an object goal; what the simulator measured.
-
-    Parameters
-    ----------
-    start : array_like, shape (3,)
-        The robot's start pose ``(x, y, theta)`` in W (metres, radians).
-    goal : array_like, shape (2,)
-        The box's goal in W, metres.
-    obstacles : sequence of (x, y, a, b, theta) or EllipticalObstacle, optional
-        Elliptical obstacles (centre, semi-axes, orientation).
-    duration : float, optional
-        The local planner's simulated seconds at most (default 30); the run ends when the
-        box is delivered. A global plan's push phase may take its path's length at the
-        robot's top speed plus 5 s.
-    push : PushConfiguration, optional
-        The push (default :data:`PAPER_PUSH`); a global plan pushes the other faces with
-        :func:`~motioncone.planning.reposition.face_pushes` of it.
-    planner : {"global", "local"}, optional
-        Pushes and repositionings tracked by the NMPC (default), or the paper's local
-        NMPC alone (module docs).
-    workspace : array_like, shape (4,), optional
-        ``(x_min, x_max, y_min, y_max)`` the global plan keeps both discs in (default
-        :data:`PAPER_WORKSPACE`).
-
-    Returns
-    -------
-    dict
-        ``success`` (the box within 0.1 m of the goal: for ``"local"`` at any moment of
-        the run, for ``"global"`` at its end, the last phase delivered within 3 cm of the
-        plan's end), ``time`` (s, NaN if not reached: ``"local"`` the first moment within
-        0.1 m; ``"global"`` the whole plan's, its repositionings counted at 0.5 m/s and
-        1 rad/s), ``distance``
-        (robot, m), ``final_distance`` (m), ``max_constraint_violation`` (of
-        ``k_min v <= omega <= k_max v`` by the driven commands while the box touched),
-        ``max_slide`` (m), ``solver_failures``, ``solve_time_median`` (s), ``planner``;
-        a global run adds ``plan_status`` (the planner's
-        :attr:`~motioncone.planning.PushPlan.status`, ``"delivered_at_start"``, or
-        ``"start_outside_workspace"`` / ``"goal_outside_workspace"`` when no plan was
-        found because the robot's or the box's disc does not fit there),
-        ``planning_time`` (s), ``repositionings``, ``faces`` (pushed, in order),
-        ``touched_box`` (the robot's footprint while repositioning) and
-        ``in_workspace`` (both ``None`` when no plan was found),
-        ``repositionings_not_replanned`` (driven as planned because no way round the box
-        where it really lay was found: :attr:`StepResult.replanned
-        <motioncone.planning.StepResult.replanned>`).
-
-    Raises
-    ------
-    ValueError
-        For a bad start, goal, obstacle, duration, planner or workspace.
-    ImportError
-        Without the ``plan`` extra (CasADi).
-    """
-    return run_push(start, goal, obstacles=obstacles, duration=duration, push=push,
-                    planner=planner, workspace=workspace).report

@@ -34,7 +34,9 @@ from numpy.typing import ArrayLike, NDArray
 
 from .._checks import FloatArray, as_float_array
 from ..bounds import CurvatureBounds
-from .mpc import EllipticalObstacle
+from ..outcome import Status
+from ..push import PushConfiguration
+from .limits import one_push, planning_bounds
 from .paths import (
     POSE_WORDS,
     PathSegment,
@@ -43,17 +45,25 @@ from .paths import (
     curvature_limits,
     goal_centres,
     object_from_robot,
+    offset_push_path,
     pose_word_lengths,
     robot_goals,
     sample_paths,
-    shortest_push_path,
+)
+from .world import (
+    EllipticalObstacle,
+    as_workspace,
+    discs_free,
+    discs_free_each,
+    inside_workspace,
 )
 
 __all__ = ["PathSearchResult", "plan_push_path"]
 
 #: What :attr:`PathSearchResult.status` may say.
-STATUSES = ("found", "no_path_at_resolution", "expansion_limit", "start_in_collision",
-            "goal_in_collision")
+STATUSES = (Status.FOUND, Status.NO_PLAN, Status.EXPANSION_LIMIT, Status.START_IN_COLLISION,
+            Status.GOAL_IN_COLLISION, Status.START_OUTSIDE_WORKSPACE,
+            Status.GOAL_OUTSIDE_WORKSPACE)
 #: A move's cost must beat a cell's best by this much (metres) to reopen it.
 COST_TOL = 1e-9
 BoolArray = NDArray[np.bool_]
@@ -67,12 +77,14 @@ class PathSearchResult:
 
     Parameters
     ----------
-    status : str
-        ``"found"``; ``"no_path_at_resolution"`` (every reachable cell expanded, no free
-        shot: no path at this resolution); ``"expansion_limit"`` (undecided: the search
-        stopped at ``max_expansions``); ``"start_in_collision"``; ``"goal_in_collision"``
-        (no free placement of the robot and object at the goal; for a goal position,
-        at none of the ``shot_headings`` final headings).
+    status : Status
+        :attr:`~motioncone.outcome.Status.FOUND`; ``NO_PLAN`` (every reachable cell
+        expanded, no free shot: no path at this resolution); ``EXPANSION_LIMIT``
+        (undecided: the search stopped at ``max_expansions``); ``START_OUTSIDE_WORKSPACE``
+        (the robot's or the object's disc at the start); ``START_IN_COLLISION``;
+        ``GOAL_OUTSIDE_WORKSPACE`` (the object's disc at the goal);
+        ``GOAL_IN_COLLISION`` (no free placement of the robot and object at the goal;
+        for a goal position, at none of the ``shot_headings`` final headings).
     path : PushPath or None
         The collision-free path when found.
     expansions : int
@@ -82,23 +94,26 @@ class PathSearchResult:
 
     Examples
     --------
-    >>> PathSearchResult("expansion_limit", None, 10, 0.1).found
-    False
+    >>> r = PathSearchResult(Status.EXPANSION_LIMIT, None, 10, 0.1)
+    >>> r.success, str(r.status)
+    (False, 'expansion_limit')
     """
 
-    status: str
+    status: Status
     path: PushPath | None
     expansions: int
     planning_time: float
 
     def __post_init__(self) -> None:
         if self.status not in STATUSES:
-            raise ValueError(f"status must be one of {STATUSES}, got {self.status!r}")
+            raise ValueError(f"status must be one of {[str(s) for s in STATUSES]}, got "
+                             f"{self.status!r}")
+        object.__setattr__(self, "status", Status(self.status))
 
     @property
-    def found(self) -> bool:
+    def success(self) -> bool:
         """Whether a path was found."""
-        return self.status == "found"
+        return self.status.success
 
 
 @dataclass(frozen=True)
@@ -125,28 +140,6 @@ class Scene:
     def paths_free(self, poses: FloatArray, sizes: NDArray[np.int_]) -> BoolArray:
         """Whether each of several sampled paths is free, poses ``(n, 3)`` in runs of ``sizes``."""
         return np.logical_and.reduceat(self.free_each(poses), np.cumsum(sizes) - sizes)
-
-
-def discs_free(points: FloatArray, radius: float, obstacles: Sequence[EllipticalObstacle],
-               box: tuple[float, float, float, float]) -> bool:
-    """Whether discs at ``points`` ``(n, >=2)`` are inside ``box``, clear of obstacles (kernel)."""
-    x0, x1, y0, y1 = box
-    if (points[:, 0].min() < x0 + radius or points[:, 0].max() > x1 - radius
-            or points[:, 1].min() < y0 + radius or points[:, 1].max() > y1 - radius):
-        return False
-    return all(np.min(o.level(points[:, 0], points[:, 1], radius)) >= 1.0 for o in obstacles)
-
-
-def discs_free_each(points: FloatArray, radius: float,
-                    obstacles: Sequence[EllipticalObstacle],
-                    box: tuple[float, float, float, float]) -> BoolArray:
-    """:func:`discs_free` of each point ``(n, >=2)`` on its own: booleans ``(n,)`` (kernel)."""
-    x0, x1, y0, y1 = box
-    x, y = points[:, 0], points[:, 1]
-    ok = (x >= x0 + radius) & (x <= x1 - radius) & (y >= y0 + radius) & (y <= y1 - radius)
-    for o in obstacles:
-        ok &= o.level(x, y, radius) >= 1.0
-    return ok
 
 
 @dataclass(frozen=True)
@@ -358,7 +351,7 @@ def _moves(nodes: list[tuple[FloatArray, int, PathSegment | None]], i: int) -> l
 
 
 def _search(start: FloatArray, goal: ShotGoal, scene: Scene, grid: MoveGrid,
-            limits: tuple[int, int, float, int]) -> tuple[str, PushPath | None, int]:
+            limits: tuple[int, int, float, int]) -> tuple[Status, PushPath | None, int]:
     """The hybrid A* loop: status, path and expansions.
 
     After the first free shot the search goes on for at most ``improve`` expansions, while
@@ -385,7 +378,8 @@ def _search(start: FloatArray, goal: ShotGoal, scene: Scene, grid: MoveGrid,
                 path, cost = join_path(start, _moves(nodes, i), tail, scene.offset), g + tail.length
                 found_at = expansions if found_at < 0 else found_at
         if expansions >= max_expansions:
-            return ("found", path, expansions) if path else ("expansion_limit", None, expansions)
+            return ((Status.FOUND, path, expansions) if path
+                    else (Status.EXPANSION_LIMIT, None, expansions))
         expansions += 1
         for m, move in enumerate(grid.moves):
             poses = grid.after(pose, m)
@@ -397,21 +391,16 @@ def _search(start: FloatArray, goal: ShotGoal, scene: Scene, grid: MoveGrid,
             nodes.append((child, i, move))
             h = np.hypot(*(object_from_robot(child, scene.offset)[:2] - goal.goal[:2]))
             heapq.heappush(heap, (g_new + weight * h, g_new, len(nodes) - 1))
-    return ("found", path, expansions) if path else ("no_path_at_resolution", None, expansions)
+    return (Status.FOUND, path, expansions) if path else (Status.NO_PLAN, None, expansions)
 
 
 def make_scene(obstacles: Sequence[EllipticalObstacle], workspace: ArrayLike,
-           radii: tuple[float, float], offset: tuple[float, float]) -> Scene:
+               radii: tuple[float, float], offset: tuple[float, float]) -> Scene:
     """The checked scene."""
     obs = tuple(obstacles)
     if not all(isinstance(o, EllipticalObstacle) for o in obs):
         raise ValueError("obstacles must be EllipticalObstacle instances")
-    box = as_float_array("workspace", workspace, meaning="(x_min, x_max, y_min, y_max), m")
-    if box.shape != (4,) or box[0] >= box[1] or box[2] >= box[3]:
-        raise ValueError(f"workspace must be (x_min, x_max, y_min, y_max) with min < max, "
-                         f"got {workspace!r}")
-    x0, x1, y0, y1 = (float(v) for v in box)
-    return Scene(obs, (x0, x1, y0, y1), radii, offset)
+    return Scene(obs, as_workspace(workspace), radii, offset)
 
 
 def positive(name: str, value: float, integer: bool = False) -> float:
@@ -424,8 +413,8 @@ def positive(name: str, value: float, integer: bool = False) -> float:
 
 
 def plan_push_path(
-    start: ArrayLike, goal: ArrayLike, bounds: CurvatureBounds | ArrayLike, *,
-    workspace: ArrayLike, d_ro: float = 0.0, y_o: float = 0.0,
+    push: PushConfiguration, start: ArrayLike, goal: ArrayLike, *, workspace: ArrayLike,
+    bounds: CurvatureBounds | ArrayLike | None = None,
     obstacles: Sequence[EllipticalObstacle] = (), robot_radius: float = 0.59,
     object_radius: float = 0.29, step: float = 0.4, xy_resolution: float = 0.2,
     heading_bins: int = 48, shot_headings: int = 36, shot_candidates: int = 4,
@@ -436,16 +425,18 @@ def plan_push_path(
 
     Parameters
     ----------
+    push : PushConfiguration
+        One push: its ``d_ro`` and ``y_o`` place the object on the robot, and, unless
+        ``bounds`` is given, :func:`~motioncone.planning.planning_bounds` of it bound the
+        curvature.
     start : array_like, shape (3,)
         The robot's start pose ``(x, y, theta)`` in W.
     goal : array_like, shape (2,) or (3,)
         The object's goal position (heading free) or pose in W.
-    bounds : CurvatureBounds or array_like, shape (2,)
-        ``(k_min, k_max)``, ``k_min < 0 < k_max``.
     workspace : array_like, shape (4,)
         ``(x_min, x_max, y_min, y_max)``: both discs stay inside, metres.
-    d_ro, y_o : float, optional
-        The object's centre in R, metres.
+    bounds : CurvatureBounds or array_like, shape (2,), optional
+        ``(k_min, k_max)`` to hold instead, ``k_min < 0 < k_max``.
     obstacles : sequence of EllipticalObstacle, optional
         Ellipses both discs avoid (grown by each disc's radius).
     robot_radius, object_radius : float, optional
@@ -469,7 +460,7 @@ def plan_push_path(
     collision_step : float, optional
         Spacing of the collision checks along moves and shots, metres (default 0.05).
     max_expansions : int, optional
-        Give up (status ``"expansion_limit"``) after this many expansions.
+        Give up (status ``EXPANSION_LIMIT``) after this many expansions.
     improve_expansions : int, optional
         After the first free path, expand at most this many more poses looking for a
         shorter one (default 300; 0 returns the first). The search stops earlier when no
@@ -483,20 +474,21 @@ def plan_push_path(
 
     Examples
     --------
-    >>> r = plan_push_path((-2, 1, 0), (2, 1), (-0.322, 0.322), d_ro=0.66,
-    ...                    workspace=(-8, 8, -8, 8))
-    >>> r.status, r.path.word, round(r.path.length, 3)
+    >>> from motioncone.cases import PAPER_PUSH
+    >>> r = plan_push_path(PAPER_PUSH, (-2, 1, 0), (2, 1), workspace=(-8, 8, -8, 8))
+    >>> str(r.status), r.path.word, round(r.path.length, 3)
     ('found', 'S', 3.34)
     """
     t0 = time.perf_counter()
-    k_range = curvature_limits(bounds)
+    one_push(push)
+    k_range = curvature_limits(planning_bounds(push) if bounds is None else bounds)
     s = as_float_array("start", start, meaning="robot pose (x, y, theta)")
     g = as_float_array("goal", goal, meaning="object goal (x, y[, theta])")
     if s.shape != (3,):
         raise ValueError(f"start must have shape (3,), got shape {s.shape}")
     if g.shape not in ((2,), (3,)):
         raise ValueError(f"goal must have shape (2,) or (3,), got shape {g.shape}")
-    offset = (float(as_float_array("d_ro", d_ro)), float(as_float_array("y_o", y_o)))
+    offset = (float(push.d_ro), float(push.y_o))
     radii = (positive("robot_radius", robot_radius), positive("object_radius", object_radius))
     scene = make_scene(obstacles, workspace, radii, offset)
     ints = {n: int(positive(n, v, True)) for n, v in (
@@ -513,7 +505,7 @@ def plan_push_path(
     if status is None:
         path = free_shortest(s, g, k_range, scene, h_step)
         if path is not None:
-            status = "found"
+            status = Status.FOUND
         else:
             grid = move_grid(positive("step", step), positive("xy_resolution", xy_resolution),
                          ints["heading_bins"], k_range, h_step)
@@ -536,22 +528,41 @@ def move_grid(step: float, resolution: float, bins: int, k_range: tuple[float, f
 
 
 def first_checks(start: FloatArray, goal: ShotGoal,
-                  scene: Scene) -> tuple[str | None, ShotGoal]:
-    """A collision at either end (else None), and the goal with its free headings only.
+                 scene: Scene) -> tuple[Status | None, ShotGoal]:
+    """What stops a search at either end (else None), and the goal with its free headings.
 
     Shots to a final heading whose placement collides cannot succeed.
     """
-    if not scene.free(start[None]):
-        return "start_in_collision", goal
+    status = end_status(start, goal.goal, scene)
+    if status is not None:
+        return status, goal
     rg = robot_goals(goal.goal[:2], goal.headings, scene.offset)
     free = scene.free_each(rg)
     if not free.any():
-        return "goal_in_collision", goal
+        return Status.GOAL_IN_COLLISION, goal
     return None, placed(replace(goal, headings=goal.headings[free]), scene)
+
+
+def end_status(start: FloatArray, goal: FloatArray, scene: Scene) -> Status | None:
+    """The robot's and the object's discs at the start, the object's at the goal: None if fit.
+
+    A start disc outside the workspace, then a start disc on an obstacle, then the
+    object's disc at the goal outside the workspace (kernel).
+    """
+    robot = start[None]
+    obj = object_from_robot(robot, scene.offset)
+    if not (inside_workspace(robot, scene.radii[0], scene.box)
+            and inside_workspace(obj, scene.radii[1], scene.box)):
+        return Status.START_OUTSIDE_WORKSPACE
+    if not scene.free(robot):
+        return Status.START_IN_COLLISION
+    if not inside_workspace(np.asarray(goal, float)[None, :2], scene.radii[1], scene.box):
+        return Status.GOAL_OUTSIDE_WORKSPACE
+    return None
 
 
 def free_shortest(start: FloatArray, goal: FloatArray, k_range: tuple[float, float],
                    scene: Scene, h_step: float) -> PushPath | None:
     """The analytic shortest path when it is collision-free."""
-    path = shortest_push_path(start, goal, k_range, d_ro=scene.offset[0], y_o=scene.offset[1])
+    path = offset_push_path(start, goal, k_range, scene.offset)
     return path if scene.free(path.sample(h_step)) else None
