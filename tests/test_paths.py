@@ -1,4 +1,4 @@
-"""Shortest forward stable-pushing paths (issue #16, items 1 and 2)."""
+"""Shortest forward stable-pushing paths and the hybrid A* search around obstacles."""
 
 import itertools
 
@@ -6,12 +6,14 @@ import numpy as np
 import pytest
 from scipy.optimize import least_squares
 
-from motioncone import compute_curvature_bounds
+from motioncone import PushConfiguration, compute_curvature_bounds
+from motioncone.cases import PAPER_GOALS, PAPER_MU, PAPER_PUSH, PAPER_START
 from motioncone.planning.paths import (
     PathSegment,
     PushPath,
     advance,
     curvature_limits,
+    offset_push_path,
     point_word_lengths,
     pose_word_lengths,
     sample_paths,
@@ -21,6 +23,11 @@ from motioncone.planning.paths import (
 )
 
 ASYM = (-1.0 / 0.7, 1.0 / 1.3)  # right radius 0.7, left radius 1.3
+
+
+def push_at(d_ro, y_o=0.0):
+    """A push placing the object at ``(d_ro, y_o)`` in R (the bounds are given apart)."""
+    return PushConfiguration(PAPER_MU, d_ro, y_o=y_o)
 
 
 def wrap(a):
@@ -192,8 +199,9 @@ def test_mirroring_the_problem_and_swapping_the_bounds_mirrors_the_path():
         assert b.length == pytest.approx(a.length, abs=1e-9)
         assert b.word == a.word.translate(swap)
         assert np.allclose(b.sample(0.05), np.array([mirror(q) for q in a.sample(0.05)]))
-        c = shortest_push_path(start, goal[:2], ASYM, d_ro=0.4, y_o=0.1)
-        d = shortest_push_path(mirror(start), mirror(goal[:2]), swapped, d_ro=0.4, y_o=-0.1)
+        c = shortest_push_path(push_at(0.4, 0.1), start, goal[:2], bounds=ASYM)
+        d = shortest_push_path(push_at(0.4, -0.1), mirror(start), mirror(goal[:2]),
+                               bounds=swapped)
         assert d.length == pytest.approx(c.length, abs=1e-7)
 
 
@@ -217,31 +225,30 @@ def test_the_path_respects_the_curvature_bounds():
 
 # --- object goals ----------------------------------------------------------------------
 
-HUSKY = compute_curvature_bounds(np.tan(np.radians(12)), 0.66, depth=0.32, width=0.48)
-PAPER_GOALS = [(2, 1), (2, 0), (2, -1), (0, 1), (0, 0), (0, -1)]
+HUSKY = compute_curvature_bounds(PAPER_MU, 0.66, depth=0.32, width=0.48)
 
 
 @pytest.mark.parametrize("goal", PAPER_GOALS)
 def test_paper_goals_put_the_object_on_its_goal(goal):
-    path = shortest_push_path((-2, 1, 0), goal, HUSKY, d_ro=0.66)
+    path = shortest_push_path(push_at(0.66), (-2, 1, 0), goal, bounds=HUSKY)
     assert np.allclose(path.object_poses(0.05)[-1, :2], goal, atol=1e-7)
     # the heading search is the minimum over a much finer brute grid of final headings
     heads = np.linspace(-np.pi, np.pi, 7201)
-    lengths = [shortest_push_path((-2, 1, 0), (*goal, h), HUSKY, d_ro=0.66).length
+    lengths = [shortest_push_path(push_at(0.66), (-2, 1, 0), (*goal, h), bounds=HUSKY).length
                for h in heads[::20]]
     assert path.length <= min(lengths) + 1e-9
 
 
 def test_object_goal_pose_fixes_the_robot_pose():
     goal = np.array([1.0, -0.5, 0.7])
-    path = shortest_push_path((0, 0, 0), goal, ASYM, d_ro=0.5, y_o=-0.1)
+    path = shortest_push_path(push_at(0.5, -0.1), (0, 0, 0), goal, bounds=ASYM)
     end = path.object_poses(0.1)[-1]
     assert np.allclose(end[:2], goal[:2], atol=1e-8) and abs(wrap(end[2] - goal[2])) < 1e-8
 
 
 def test_heading_free_object_goal_with_no_offset_is_the_point_problem():
     for start, goal in random_problems(6, 8):
-        a = shortest_push_path(start, goal[:2], ASYM)
+        a = offset_push_path(start, goal[:2], ASYM, (0.0, 0.0))
         b = shortest_path_to_point(start, goal[:2], ASYM)
         assert a.length == pytest.approx(b.length, abs=1e-7)
 
@@ -258,9 +265,11 @@ def test_bad_input_names_the_parameter():
     with pytest.raises(ValueError, match="start"):
         shortest_path_to_pose((0, 0), (1, 1, 0), ASYM)
     with pytest.raises(ValueError, match="goal"):
-        shortest_push_path((0, 0, 0), (1, 1, 0, 0), ASYM)
+        shortest_push_path(push_at(0.4), (0, 0, 0), (1, 1, 0, 0), bounds=ASYM)
     with pytest.raises(ValueError, match="heading_samples"):
-        shortest_push_path((0, 0, 0), (1, 1), ASYM, heading_samples=3)
+        shortest_push_path(push_at(0.4), (0, 0, 0), (1, 1), bounds=ASYM, heading_samples=3)
+    with pytest.raises(ValueError, match="push must be a PushConfiguration"):
+        shortest_push_path(0.66, (0, 0, 0), (1, 1), bounds=ASYM)
     with pytest.raises(ValueError, match="step"):
         shortest_path_to_pose((0, 0, 0), (1, 0, 0), ASYM).sample(0.0)
     with pytest.raises(ValueError, match="kind"):
@@ -277,11 +286,12 @@ from motioncone.planning import EllipticalObstacle  # noqa: E402
 from motioncone.planning.search import PathSearchResult, plan_push_path  # noqa: E402
 
 UNIT = (-1.0, 1.0)
-SMALL = dict(d_ro=0.4, robot_radius=0.3, object_radius=0.2)
+SMALL = dict(robot_radius=0.3, object_radius=0.2)
+SMALL_PUSH = push_at(0.4)
 
 
 def assert_valid(result, goal, bounds, obstacles, workspace, radii=(0.3, 0.2), offset=0.4):
-    assert result.found and result.path is not None
+    assert result.success and result.path is not None
     path = result.path
     assert all(bounds[0] <= s.curvature <= bounds[1] for s in path.segments)
     robot, box = path.sample(0.01), path.object_poses(0.01)
@@ -297,32 +307,35 @@ def assert_valid(result, goal, bounds, obstacles, workspace, radii=(0.3, 0.2), o
 
 
 def test_without_obstacles_the_search_returns_the_analytic_shortest_path():
-    r = plan_push_path((0, 0, 0), (3, 2), UNIT, workspace=(-5, 8, -5, 8), **SMALL)
-    assert r.found and r.expansions == 0
-    best = shortest_push_path((0, 0, 0), (3, 2), UNIT, d_ro=0.4)
+    r = plan_push_path(SMALL_PUSH, (0, 0, 0), (3, 2), bounds=UNIT, workspace=(-5, 8, -5, 8),
+                       **SMALL)
+    assert r.success and r.expansions == 0
+    best = shortest_push_path(push_at(0.4), (0, 0, 0), (3, 2), bounds=UNIT)
     assert r.path.length == pytest.approx(best.length)
 
 
 @pytest.mark.parametrize("goal", [(5.0, 0.0), (5.0, 0.0, 0.0), (4.0, 1.5)])
 def test_the_search_goes_around_an_obstacle(goal):
     ws, obs = (-1.5, 7, -2.5, 2.5), [EllipticalObstacle(2.5, 0.0, 0.4, 0.6)]
-    r = plan_push_path((0, 0, 0), goal, UNIT, workspace=ws, obstacles=obs, **SMALL)
+    r = plan_push_path(SMALL_PUSH, (0, 0, 0), goal, bounds=UNIT, workspace=ws, obstacles=obs,
+                       **SMALL)
     assert_valid(r, np.array(goal), UNIT, obs, ws)
-    assert r.path.length > shortest_push_path((0, 0, 0), goal, UNIT, d_ro=0.4).length
+    assert r.path.length > shortest_push_path(push_at(0.4), (0, 0, 0), goal, bounds=UNIT).length
 
 
 def test_a_blocked_corridor_has_no_path_at_this_resolution():
     # the goal lies behind the robot in a corridor too narrow to turn round in
-    r = plan_push_path((0, 0, 0), (-2, 0), UNIT, workspace=(-3, 6, -1, 1), **SMALL)
-    assert r.status == "no_path_at_resolution" and r.path is None and r.expansions > 0
+    r = plan_push_path(SMALL_PUSH, (0, 0, 0), (-2, 0), bounds=UNIT, workspace=(-3, 6, -1, 1),
+                       **SMALL)
+    assert r.status == "no_plan_at_resolution" and r.path is None and r.expansions > 0
 
 
 def test_the_nmpc_obstacle_blocks_every_forward_path_of_the_paper_scene():
     # both sharpest turns (radius 3.1 m) already hit the ellipse grown by the discs
     obs = [EllipticalObstacle(0.2, 1.1, 0.3, 0.2)]
-    r = plan_push_path((-2, 1, 0), (2, 1), HUSKY, d_ro=0.66, workspace=(-8, 8, -8, 8),
-                       obstacles=obs)
-    assert r.status == "no_path_at_resolution"
+    r = plan_push_path(push_at(0.66), (-2, 1, 0), (2, 1), bounds=HUSKY,
+                       workspace=(-8, 8, -8, 8), obstacles=obs)
+    assert r.status == "no_plan_at_resolution"
     for k in (float(HUSKY.k_min), float(HUSKY.k_max)):
         arc = PushPath((-2.0, 1.0, 0.0), (PathSegment("L" if k > 0 else "R", k, 3.0),))
         pts = arc.sample(0.01)
@@ -331,37 +344,67 @@ def test_the_nmpc_obstacle_blocks_every_forward_path_of_the_paper_scene():
 
 def test_collisions_at_the_ends_and_the_expansion_limit():
     ws, obs = (-1.5, 7, -2.5, 2.5), [EllipticalObstacle(2.5, 0.0, 0.4, 0.6)]
-    r = plan_push_path((2.5, 0, 0), (5, 0), UNIT, workspace=ws, obstacles=obs, **SMALL)
+    r = plan_push_path(SMALL_PUSH, (2.5, 0, 0), (5, 0), bounds=UNIT, workspace=ws,
+                       obstacles=obs, **SMALL)
     assert r.status == "start_in_collision"
-    r = plan_push_path((0, 0, 0), (2.5, 0), UNIT, workspace=ws, obstacles=obs, **SMALL)
+    r = plan_push_path(SMALL_PUSH, (0, 0, 0), (2.5, 0), bounds=UNIT, workspace=ws,
+                       obstacles=obs, **SMALL)
     assert r.status == "goal_in_collision"
-    r = plan_push_path((0, 0, 0), (5, 0), UNIT, workspace=ws, obstacles=obs,
+    r = plan_push_path(SMALL_PUSH, (0, 0, 0), (5, 0), bounds=UNIT, workspace=ws, obstacles=obs,
                        max_expansions=1, **SMALL)
-    assert r.status == "expansion_limit" and not r.found
+    assert r.status == "expansion_limit" and not r.success
+
+
+def test_the_push_gives_the_bounds_unless_they_are_given():
+    from motioncone.planning import planning_bounds
+    own = plan_push_path(PAPER_PUSH, PAPER_START, (2, -1), workspace=(-8, 8, -8, 8))
+    given = plan_push_path(PAPER_PUSH, PAPER_START, (2, -1), workspace=(-8, 8, -8, 8),
+                           bounds=planning_bounds(PAPER_PUSH))
+    assert own.success and own.path == given.path
+    assert own.path.offset == (0.66, 0.0)
+    k = planning_bounds(PAPER_PUSH)
+    assert all(float(k.k_min) <= s.curvature <= float(k.k_max) for s in own.path.segments)
+    assert own.path == shortest_push_path(PAPER_PUSH, PAPER_START, (2, -1))
+
+
+@pytest.mark.parametrize("start, goal, status", [
+    ((-4.8, 0.0, 0.0), (2.0, 0.0), "start_outside_workspace"),  # the robot's disc
+    ((-4.0, 0.0, 0.0), (4.9, 0.0), "goal_outside_workspace"),  # the box's disc
+    ((-4.0, 0.0, np.pi / 2), (2.0, 0.0), "start_in_collision"),
+])
+def test_an_end_outside_the_workspace_is_said_apart_from_a_collision(start, goal, status):
+    obs = [EllipticalObstacle(-4.0, 0.9, 0.3, 0.3)]
+    r = plan_push_path(PAPER_PUSH, start, goal, workspace=(-5, 5, -5, 5), obstacles=obs)
+    assert r.status == status and not r.success and r.path is None
 
 
 def test_search_bad_input_names_the_parameter():
     kw = dict(workspace=(-5, 5, -5, 5), **SMALL)
     with pytest.raises(ValueError, match="workspace"):
-        plan_push_path((0, 0, 0), (1, 1), UNIT, **dict(kw, workspace=(1, 0, 0, 1)))
+        plan_push_path(SMALL_PUSH, (0, 0, 0), (1, 1), bounds=UNIT,
+                       **dict(kw, workspace=(1, 0, 0, 1)))
     with pytest.raises(ValueError, match="obstacles"):
-        plan_push_path((0, 0, 0), (1, 1), UNIT, obstacles=[(0, 0, 1, 1)], **kw)
+        plan_push_path(SMALL_PUSH, (0, 0, 0), (1, 1), bounds=UNIT, obstacles=[(0, 0, 1, 1)], **kw)
     with pytest.raises(ValueError, match="heading_bins"):
-        plan_push_path((0, 0, 0), (1, 1), UNIT, heading_bins=2.5, **kw)
+        plan_push_path(SMALL_PUSH, (0, 0, 0), (1, 1), bounds=UNIT, heading_bins=2.5, **kw)
     with pytest.raises(ValueError, match="robot_radius"):
-        plan_push_path((0, 0, 0), (1, 1), UNIT, **dict(kw, robot_radius=0.0))
+        plan_push_path(SMALL_PUSH, (0, 0, 0), (1, 1), bounds=UNIT, **dict(kw, robot_radius=0.0))
     with pytest.raises(ValueError, match="goal"):
-        plan_push_path((0, 0, 0), (1, 1, 1, 1), UNIT, **kw)
+        plan_push_path(SMALL_PUSH, (0, 0, 0), (1, 1, 1, 1), bounds=UNIT, **kw)
     with pytest.raises(ValueError, match="status"):
         PathSearchResult("maybe", None, 0, 0.0)
+    with pytest.raises(ValueError, match="push must describe one configuration"):
+        plan_push_path(PushConfiguration([0.2, 0.3], 0.4), (0, 0, 0), (1, 1), bounds=UNIT,
+                       **kw)
 
 
 def test_searching_on_after_the_first_shot_shortens_the_path():
     # the first shot from the start is a 19 m loop; a detour of 3.5 m exists
     obs = [EllipticalObstacle(0.8, 1.1, 0.3, 0.2)]
-    kw = dict(d_ro=0.66, workspace=(-8, 8, -8, 8), obstacles=obs)
-    first = plan_push_path((-2, 1, 0), (2, 0), HUSKY, improve_expansions=0, **kw)
-    better = plan_push_path((-2, 1, 0), (2, 0), HUSKY, **kw)
-    assert first.found and better.found and better.path.length < 0.5 * first.path.length
+    kw = dict(workspace=(-8, 8, -8, 8), obstacles=obs)
+    first = plan_push_path(push_at(0.66), (-2, 1, 0), (2, 0), bounds=HUSKY, improve_expansions=0,
+                           **kw)
+    better = plan_push_path(push_at(0.66), (-2, 1, 0), (2, 0), bounds=HUSKY, **kw)
+    assert first.success and better.success and better.path.length < 0.5 * first.path.length
     assert_valid(better, np.array([2.0, 0.0]), (float(HUSKY.k_min), float(HUSKY.k_max)), obs,
                  kw["workspace"], radii=(0.59, 0.29), offset=0.66)

@@ -1,9 +1,10 @@
-"""Push plans with repositionings and their execution in the simulator (issue #16, item 3)."""
+"""Push plans with repositionings and their execution in the simulator."""
 
 import numpy as np
 import pytest
 
 from motioncone import compute_curvature_bounds
+from motioncone.cases import PAPER_PUSH, PAPER_START, PAPER_WORKSPACE
 from motioncone.planning import EllipticalObstacle
 from motioncone.planning.execute import execute_plan, path_tracking_controller
 from motioncone.planning.paths import PathSegment, PushPath, shortest_push_path
@@ -16,7 +17,6 @@ from motioncone.planning.reposition import (
     repositioning_path,
     robot_from_box,
 )
-from motioncone.planning.run import PAPER_PUSH
 from motioncone.planning.search import (
     ShotGoal,
     bounded_shot,
@@ -28,8 +28,8 @@ from motioncone.planning.search import (
 )
 from motioncone.sim import SimState
 
-START = (-2.0, 1.0, 0.0)
-SQUARE = (-3.0, 3.0, -3.0, 3.0)  # the goals' and start's 4 m square plus 1 m
+START = PAPER_START
+SQUARE = PAPER_WORKSPACE  # the goals' and start's 4 m square plus 1 m
 OBSTACLE = EllipticalObstacle(0.2, 1.1, 0.3, 0.2)
 R_ROBOT, R_BOX = 0.59, 0.29
 BOUNDS = compute_curvature_bounds(PAPER_PUSH)
@@ -37,7 +37,7 @@ BOUNDS = compute_curvature_bounds(PAPER_PUSH)
 
 def plan(goal, **kw):
     kw.setdefault("workspace", SQUARE)
-    return plan_repositioning_push(START, goal, PAPER_PUSH, **kw)
+    return plan_repositioning_push(PAPER_PUSH, START, goal, **kw)
 
 
 # --- independent geometric checks ------------------------------------------------------
@@ -131,19 +131,19 @@ def test_face_pushes_see_the_box_turned_and_match_the_simulators_placement():
 @pytest.mark.parametrize("goal", [(2, 1), (2, 0), (2, -1), (0, 1)])
 def test_forward_reachable_goals_are_one_shortest_push(goal):
     p = plan(goal)
-    assert p.found and len(p.steps) == 1 and p.phases[0].face == 0
-    best = shortest_push_path(START, goal, BOUNDS, d_ro=0.66)
+    assert p.success and len(p.steps) == 1 and p.phases[0].face == 0
+    best = shortest_push_path(PAPER_PUSH, START, goal, bounds=BOUNDS)
     assert p.distance == pytest.approx(best.length, abs=1e-6)
     assert np.allclose(p.box_poses(0.01)[-1, :2], goal, atol=1e-7)
 
 
 @pytest.mark.parametrize("goal", [(0, 0), (0, -1)])
 def test_a_goal_unreachable_forward_is_reached_with_a_repositioning(goal):
-    forward = plan_push_path(START, goal, BOUNDS, d_ro=0.66, workspace=SQUARE)
-    assert forward.status == "no_path_at_resolution"
+    forward = plan_push_path(PAPER_PUSH, START, goal, bounds=BOUNDS, workspace=SQUARE)
+    assert forward.status == "no_plan_at_resolution"
     assert plan(goal, faces=(0,)).status == "no_plan_at_resolution"
     p = plan(goal)
-    assert p.found and len(p.repositionings) >= 1
+    assert p.success and len(p.repositionings) >= 1
     assert np.allclose(p.box_poses(0.01)[-1, :2], goal, atol=1e-7)
     assert_pushes_valid(p, (), SQUARE)
     for rep in p.repositionings:
@@ -164,7 +164,7 @@ def test_a_goal_unreachable_forward_is_reached_with_a_repositioning(goal):
 
 def test_the_obstacle_case_goes_round_the_obstacle_with_repositionings():
     p = plan((2, 1), obstacles=[OBSTACLE])
-    assert p.found and len(p.repositionings) >= 1
+    assert p.success and len(p.repositionings) >= 1
     assert_pushes_valid(p, [OBSTACLE], SQUARE)
     for rep in p.repositionings:
         assert_repositioning_is_clear(rep, [OBSTACLE], SQUARE)
@@ -180,16 +180,16 @@ def test_no_plan_is_reported_for_an_impossible_case():
     # a corridor too narrow to turn in or to drive round the box: the goal is behind
     kw = dict(workspace=(-3, 6, -0.5, 0.5), robot_radius=0.3, object_radius=0.2)
     push = face_pushes(PAPER_PUSH)
-    p = plan_repositioning_push((0, 0, 0), (-2, 0), push, **kw)
-    assert p.status == "no_plan_at_resolution" and not p.found and p.steps == ()
+    p = plan_repositioning_push(push, (0, 0, 0), (-2, 0), **kw)
+    assert p.status == "no_plan_at_resolution" and not p.success and p.steps == ()
     assert p.cost == np.inf and p.expansions > 0
-    assert repositioning_path((0.66, 0, 0), 0, 2, PAPER_PUSH, workspace=kw["workspace"],
+    assert repositioning_path(PAPER_PUSH, (0.66, 0, 0), 0, 2, workspace=kw["workspace"],
                               robot_radius=0.3, object_radius=0.2) is None
     # undecided is not "no plan": the obstacle case needs a repositioning first (its
     # planner expands far more than 5 nodes), so 5 expansions stop it short
-    p = plan_repositioning_push(START, (2, 1), PAPER_PUSH, workspace=SQUARE,
+    p = plan_repositioning_push(PAPER_PUSH, START, (2, 1), workspace=SQUARE,
                                 obstacles=[OBSTACLE], max_expansions=5)
-    assert p.status == "expansion_limit" and not p.found and p.expansions == 5
+    assert p.status == "expansion_limit" and not p.success and p.expansions == 5
 
 
 def test_collisions_at_the_ends():
@@ -201,7 +201,7 @@ def test_collisions_at_the_ends():
 
 def test_repositioning_to_the_opposite_face_is_a_half_circle():
     # back off to the standoff circle, half a turn round it, approach: closed form
-    r = repositioning_path((0, 0, 0), 0, 2, PAPER_PUSH, workspace=SQUARE, step=0.01)
+    r = repositioning_path(PAPER_PUSH, (0, 0, 0), 0, 2, workspace=SQUARE, step=0.01)
     standoff = R_ROBOT + R_BOX + 0.05
     exact = 2 * (standoff - 0.66) + np.pi * standoff
     assert r.length == pytest.approx(exact, rel=1e-4)
@@ -214,14 +214,14 @@ def test_repositioning_to_the_opposite_face_is_a_half_circle():
 def test_a_blocked_way_round_takes_the_other_or_the_grid():
     # an obstacle on the short way forces the long way round (or a grid detour)
     box = np.array([0.0, 0.0, 0.0])
-    short = repositioning_path(box, 0, 1, PAPER_PUSH, workspace=SQUARE)
+    short = repositioning_path(PAPER_PUSH, box, 0, 1, workspace=SQUARE)
     obs = [EllipticalObstacle(-0.9, -0.9, 0.2, 0.2)]
-    long = repositioning_path(box, 0, 1, PAPER_PUSH, workspace=SQUARE, obstacles=obs)
+    long = repositioning_path(PAPER_PUSH, box, 0, 1, workspace=SQUARE, obstacles=obs)
     assert long is not None and long.length > short.length
     assert_repositioning_is_clear(long, obs, SQUARE)
     # both ways round blocked near the circle, a way further out exists: the grid finds it
     obs = [EllipticalObstacle(-0.9, 1.25, 0.15, 0.15), EllipticalObstacle(0.2, -1.25, 0.15, 0.15)]
-    grid = repositioning_path(box, 0, 2, PAPER_PUSH, workspace=SQUARE, obstacles=obs)
+    grid = repositioning_path(PAPER_PUSH, box, 0, 2, workspace=SQUARE, obstacles=obs)
     assert grid is not None and np.hypot(*grid.poses[:, :2].T).max() > 1.2
     assert_repositioning_is_clear(grid, obs, SQUARE)
 
@@ -232,7 +232,7 @@ def test_a_blocked_way_round_takes_the_other_or_the_grid():
                                             ((2, 1), (OBSTACLE,))])
 def test_the_executed_plan_reaches_the_goal_without_sliding(goal, obstacles):
     p = plan(goal, obstacles=list(obstacles))
-    run = execute_plan(p, PAPER_PUSH, workspace=SQUARE, obstacles=list(obstacles))
+    run = execute_plan(PAPER_PUSH, p, workspace=SQUARE, obstacles=list(obstacles))
     assert run.success and run.final_distance < 0.02
     assert run.max_slide < 1e-9 and run.max_violation < 1e-9
     assert not run.touched and run.in_workspace and run.clear_of_obstacles
@@ -257,11 +257,11 @@ def test_a_controller_passed_in_is_used():
         return path_tracking_controller(phase.path, phase.bounds, speed=0.25)
 
     p = plan((0, -1))
-    run = execute_plan(p, PAPER_PUSH, controller=factory)
+    run = execute_plan(PAPER_PUSH, p, controller=factory)
     assert [c[0] for c in calls] == [ph.face for ph in p.phases]
     assert calls[-1][1] == pytest.approx(0.74)
     assert run.success
-    fast = execute_plan(p, PAPER_PUSH)
+    fast = execute_plan(PAPER_PUSH, p)
     push_time = sum(s.time for s in run.steps if s.kind == "push")
     assert push_time > 1.8 * sum(s.time for s in fast.steps if s.kind == "push")
 
@@ -279,33 +279,32 @@ def test_the_tracking_controller_stays_in_its_bounds_off_the_path():
 
 def test_bad_input_names_the_parameter():
     with pytest.raises(ValueError, match="start"):
-        plan_repositioning_push((0, 0), (1, 1), PAPER_PUSH, workspace=SQUARE)
+        plan_repositioning_push(PAPER_PUSH, (0, 0), (1, 1), workspace=SQUARE)
     with pytest.raises(ValueError, match="goal"):
-        plan_repositioning_push(START, (1, 1, 1, 1), PAPER_PUSH, workspace=SQUARE)
+        plan_repositioning_push(PAPER_PUSH, START, (1, 1, 1, 1), workspace=SQUARE)
     with pytest.raises(ValueError, match="push"):
-        plan_repositioning_push(START, (1, 1), [PAPER_PUSH] * 3, workspace=SQUARE)
+        plan_repositioning_push([PAPER_PUSH] * 3, START, (1, 1), workspace=SQUARE)
     with pytest.raises(ValueError, match="faces"):
-        plan_repositioning_push(START, (1, 1), PAPER_PUSH, workspace=SQUARE, faces=(0, 4))
+        plan_repositioning_push(PAPER_PUSH, START, (1, 1), workspace=SQUARE, faces=(0, 4))
     with pytest.raises(ValueError, match="start_face"):
-        plan_repositioning_push(START, (1, 1), PAPER_PUSH, workspace=SQUARE, faces=(1, 2))
+        plan_repositioning_push(PAPER_PUSH, START, (1, 1), workspace=SQUARE, faces=(1, 2))
     with pytest.raises(ValueError, match="bounds"):
-        plan_repositioning_push(START, (1, 1), PAPER_PUSH, workspace=SQUARE, bounds=[1])
+        plan_repositioning_push(PAPER_PUSH, START, (1, 1), workspace=SQUARE, bounds=[1])
     with pytest.raises(ValueError, match="reposition_cost"):
-        plan_repositioning_push(START, (1, 1), PAPER_PUSH, workspace=SQUARE,
-                                reposition_cost=-1)
+        plan_repositioning_push(PAPER_PUSH, START, (1, 1), workspace=SQUARE, reposition_cost=-1)
     with pytest.raises(ValueError, match="workspace"):
-        plan_repositioning_push(START, (1, 1), PAPER_PUSH, workspace=(1, 0, 0, 1))
+        plan_repositioning_push(PAPER_PUSH, START, (1, 1), workspace=(1, 0, 0, 1))
     with pytest.raises(ValueError, match="limit surface"):
         face_pushes(PAPER_PUSH.__class__(0.2, 0.66, depth=0.32, width=0.48,
                                          limit_surface="exact"))
     with pytest.raises(ValueError, match="status"):
         PushPlan("maybe", (), (0.0, 0.0), 0.0, 0.0, 0, 0.0)
     with pytest.raises(ValueError, match="plan"):
-        execute_plan(plan((0, 0), workspace=(-3, 6, -0.5, 0.5)), PAPER_PUSH)
+        execute_plan(PAPER_PUSH, plan((0, 0), workspace=(-3, 6, -0.5, 0.5)))
     with pytest.raises(ValueError, match="controller"):
-        execute_plan(plan((2, 1)), PAPER_PUSH, controller=3)
+        execute_plan(PAPER_PUSH, plan((2, 1)), controller=3)
     with pytest.raises(ValueError, match="box"):
-        repositioning_path((0, 0), 0, 1, PAPER_PUSH, workspace=SQUARE)
+        repositioning_path(PAPER_PUSH, (0, 0), 0, 1, workspace=SQUARE)
     # a 3-4-5 drive and a turn in place of 1 rad: length 5 m, rotation 1 rad
     rep = Repositioning(0, 1, np.array([[0, 0, 0], [3, 4, 0], [3, 4, 1.0]]), np.zeros(3))
     assert rep.length == pytest.approx(5.0) and rep.rotation == pytest.approx(1.0)
@@ -314,7 +313,7 @@ def test_bad_input_names_the_parameter():
 @pytest.mark.parametrize("goal", [(2.0, 0.0, -0.3), (0.0, 0.0, 0.0)])
 def test_a_goal_pose_puts_the_box_frame_on_it(goal):
     p = plan(goal)
-    assert p.found
+    assert p.success
     end = p.box_poses(0.01)[-1]
     assert np.allclose(end[:2], goal[:2], atol=1e-7)
     assert np.isclose(np.remainder(end[2] - goal[2] + np.pi, 2 * np.pi) - np.pi, 0.0,

@@ -157,7 +157,7 @@ def clear_of_obstacles(points: FloatArray, radius: float,
 
     Examples
     --------
-    >>> clear_of_obstacles(np.array([[0.0, 0.0]]), 0.5, [EllipticalObstacle(1, 0, 0.4, 0.4)])
+    >>> clear_of_obstacles(np.array([[0.0, 0.0]]), 0.7, [EllipticalObstacle(1, 0, 0.4, 0.4)])
     False
     """
     return all(float(np.min(o.level(points[:, 0], points[:, 1], radius))) >= 1.0 - tol
