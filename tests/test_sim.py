@@ -1,12 +1,14 @@
 """The quasi-static simulator against the curvature bounds and against itself."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from motioncone import compute_curvature_bounds
-from motioncone.sim import MODES, simulate_push, slide_after_arc
+from motioncone import PushConfiguration, compute_curvature_bounds
+from motioncone.sim import MODES, SimState, simulate_push, slide_after_arc
 from motioncone.sim.contact_geometry import POINT_SEGMENT
 
 MU = float(np.tan(np.radians(12.0)))
@@ -46,7 +48,7 @@ def test_inside_the_bounds_the_object_sticks(cfg, u):
     if not b.feasible or not np.isfinite(b.k_min) or not np.isfinite(b.k_max):
         return
     k = float(b.k_min) + u * (float(b.k_max) - float(b.k_min))
-    tr = simulate_push(**cfg, v=0.1, omega=0.1 * k, duration=2.0)
+    tr = simulate_push(PushConfiguration(**cfg), v=0.1, omega=0.1 * k, duration=2.0)
     assert tr.slid_distance < 1e-9
     assert np.abs(tr.object_R[..., 2]).max() < 1e-9
     assert set(tr.mode_names.tolist()) == {"stick"}
@@ -66,7 +68,7 @@ def test_outside_the_bounds_it_slides_the_way_the_mechanics_says(cfg, excess, ab
         if not np.isfinite(b.k_min):
             return
         k = float(b.k_min) - excess * (1 + abs(float(b.k_min)))
-    tr = simulate_push(**cfg, v=0.1, omega=0.1 * k, duration=1.0)
+    tr = simulate_push(PushConfiguration(**cfg), v=0.1, omega=0.1 * k, duration=1.0)
     first = MODES[tr.mode[0]]
     assert first != "stick"
     assert tr.slid_distance > 1e-6 or np.abs(tr.object_R[-1, 2]) > 1e-6
@@ -90,7 +92,8 @@ def test_outside_the_bounds_it_slides_the_way_the_mechanics_says(cfg, excess, ab
 def test_step_size_convergence():
     out = []
     for dt in (0.02, 0.01, 0.005):
-        out.append(slide_after_arc(**HUSKY, k=[0.4, -0.2, 0.0], dt=dt, contact=(0.0, 0.0)))
+        out.append(slide_after_arc(PushConfiguration(**HUSKY, contact=(0.0, 0.0)),
+                                   k=[0.4, -0.2, 0.0], dt=dt))
     out = np.array(out)
     d1, d2 = np.abs(out[0] - out[1]), np.abs(out[1] - out[2])
     assert np.all(d2 < 1e-3)  # dt = 0.01 is converged to a millimetre
@@ -99,14 +102,15 @@ def test_step_size_convergence():
 
 def test_sensitivity_claim_of_the_paper():
     k_prime = float(compute_curvature_bounds(MU, 0.66, depth=0.32, width=0.48).k_max)
-    s = slide_after_arc(**HUSKY, k=np.array([0.8, 1.0, 1.2]) * k_prime)
+    s = slide_after_arc(PushConfiguration(**HUSKY),
+                        k=np.array([0.8, 1.0, 1.2]) * k_prime)
     assert s[0] < 1e-12 and s[1] < 1e-12
     assert 0.0 < s[2] < 0.05  # the paper: within 0.05 m at +20 %
 
 
 def test_robot_follows_its_arc_and_a_stuck_object_rides_along():
     v, w, T = 0.1, 0.02, 4.0  # k = 0.2, inside the Husky bounds
-    tr = simulate_push(**HUSKY, v=v, omega=w, duration=T)
+    tr = simulate_push(PushConfiguration(**HUSKY), v=v, omega=w, duration=T)
     x, y, th = tr.robot_W[-1]
     np.testing.assert_allclose([x, y, th], [v / w * np.sin(w * T), v / w * (1 - np.cos(w * T)),
                                             w * T], atol=1e-12)
@@ -118,23 +122,25 @@ def test_robot_follows_its_arc_and_a_stuck_object_rides_along():
 
 def test_batch_equals_loop():
     k = np.array([[-0.5, 0.1], [0.35, 0.0]])
-    s = slide_after_arc(**HUSKY, k=k, contact=(-0.2, 0.05), duration=1.0)
+    s = slide_after_arc(PushConfiguration(**HUSKY, contact=(-0.2, 0.05)),
+                        k=k, duration=1.0)
     assert s.shape == (2, 2)
     for i in np.ndindex(2, 2):
-        one = slide_after_arc(**HUSKY, k=k[i], contact=(-0.2, 0.05), duration=1.0)
+        one = slide_after_arc(PushConfiguration(**HUSKY, contact=(-0.2, 0.05)),
+                              k=k[i], duration=1.0)
         assert float(one) == pytest.approx(float(s[i]), rel=1e-12, abs=1e-15)
 
 
 def test_controller_is_called_with_poses():
     calls = []
 
-    def ctrl(t, robot, obj):
-        calls.append(t)
-        assert robot.shape == (3, 3) and obj.shape == (3, 3)
+    def ctrl(state):
+        calls.append(state.t)
+        assert state.robot_W.shape == (3, 3) and state.object_W.shape == (3, 3)
         return np.full(3, 0.1), np.array([0.0, 0.01, -0.01])
 
-    tr = simulate_push(**HUSKY, v=np.zeros(3), omega=np.zeros(3), duration=0.5,
-                       controller=ctrl)
+    tr = simulate_push(PushConfiguration(**HUSKY),
+                       v=np.zeros(3), omega=np.zeros(3), duration=0.5, controller=ctrl)
     assert len(calls) == 50 and tr.slid_distance.max() < 1e-12
     assert tr.robot_W[1, -1, 2] > 0 > tr.robot_W[2, -1, 2]
 
@@ -149,19 +155,25 @@ def test_controller_is_called_with_poses():
         (dict(duration=1.0, gap=-0.01), "gap must be finite and >= 0.0"),
         (dict(duration=[1.0, 2.0]), "duration must be a single number of seconds"),
         (dict(duration=1.0, dt=np.array([0.1, 0.2])), "dt must be a single number of seconds"),
-        (dict(duration=1.0, contact=(0.1, 0.3)), "contact must lie on the pushed face"),
     ],
 )
 def test_bad_input(kwargs, match):
     with pytest.raises(ValueError, match=match):
-        simulate_push(**HUSKY, v=0.1, **kwargs)
+        simulate_push(PushConfiguration(**HUSKY), v=0.1, **kwargs)
+
+
+def test_bad_push():
+    with pytest.raises(ValueError, match="contact must lie on the pushed face"):
+        simulate_push(PushConfiguration(**HUSKY, contact=(0.1, 0.3)), v=0.1, duration=1.0)
+    with pytest.raises(ValueError, match="push must be a PushConfiguration, got dict"):
+        simulate_push(HUSKY, v=0.1, duration=1.0)
 
 
 def test_bad_speed():
     with pytest.raises(ValueError, match="speed must be finite"):
-        slide_after_arc(**HUSKY, k=0.1, speed=np.nan)
+        slide_after_arc(PushConfiguration(**HUSKY), k=0.1, speed=np.nan)
     with pytest.raises(ValueError, match="v must be finite"):
-        simulate_push(**HUSKY, v=np.inf, duration=1.0)
+        simulate_push(PushConfiguration(**HUSKY), v=np.inf, duration=1.0)
 
 
 @given(pushes(), st.floats(0.05, 0.95, **finite), st.floats(0.05, 0.4, **finite))
@@ -175,8 +187,8 @@ def test_exact_limit_surface_sim_agrees_with_the_exact_bounds(cfg, u, excess):
     lo, hi = float(b.k_min), float(b.k_max)
     inside = lo + u * (hi - lo)
     outside = hi + excess * (1 + abs(hi))
-    tr = simulate_push(**cfg, v=0.1, omega=0.1 * np.array([inside, outside]), duration=0.5,
-                       dt=0.02, limit_surface="exact")
+    tr = simulate_push(PushConfiguration(**cfg, limit_surface="exact"),
+                       v=0.1, omega=0.1 * np.array([inside, outside]), duration=0.5, dt=0.02)
     if hi > lo:  # a point contact's single curvature is not hit by a random u
         assert tr.slid_distance[0] < 1e-9
         c = cfg["contact"]
@@ -194,10 +206,10 @@ def test_exact_sim_keyword_equals_the_rectangle_surface_object():
 
     ls = ExactLimitSurface(PressureDistribution.uniform_rectangle_of(0.32, 0.48))
     k = np.array([0.4, -0.25])
-    a = slide_after_arc(**HUSKY, k=k, duration=1.0, dt=0.02, contact=(-0.24, 0.0),
-                        limit_surface="exact")
-    b = slide_after_arc(**HUSKY, k=k, duration=1.0, dt=0.02, contact=(-0.24, 0.0),
-                        limit_surface=ls)
+    a = slide_after_arc(PushConfiguration(**HUSKY, contact=(-0.24, 0.0), limit_surface="exact"),
+                        k=k, duration=1.0, dt=0.02)
+    b = slide_after_arc(PushConfiguration(**HUSKY, contact=(-0.24, 0.0), limit_surface=ls),
+                        k=k, duration=1.0, dt=0.02)
     np.testing.assert_allclose(a, b, rtol=1e-9, atol=1e-12)
     assert np.all(a > 1e-4)
 
@@ -207,8 +219,11 @@ def test_pursuit_controller_clips_to_the_bounds_and_stops_at_the_goal():
 
     b = compute_curvature_bounds(MU, 0.66, depth=0.32, width=0.48)
     ctrl = pursuit_controller([[0.0, 3.0], [5.0, 0.0]], d_ro=0.66, k_min=b.k_min, k_max=b.k_max)
-    robot = np.zeros((2, 3))
-    v, w = ctrl(0.0, robot, np.array([[0.66, 0, 0], [5.0, 0.01, 0]]))
+    push = PushConfiguration(**HUSKY)
+    state = dataclasses.replace(SimState.flush(push, robot_W=np.zeros((2, 3))),
+                                object_W=np.array([[0.66, 0, 0], [5.0, 0.01, 0]]))
+    v, w, stop = ctrl(state)
+    assert not np.any(stop)
     assert v[0] == 0.1 and w[0] / v[0] == pytest.approx(float(b.k_max))  # clipped sharp turn
     assert v[1] == 0.0  # the box is within 5 cm of its goal
     with pytest.raises(ValueError, match=r"goals must have shape \(B, 2\)"):
@@ -228,7 +243,7 @@ def test_full_face_slide_matches_the_analytic_solution(k):
     y_exact = c / a * (1 - np.exp(-a * T))
     errors = []
     for dt in (0.01, 0.001):
-        tr = simulate_push(**HUSKY, v=v, omega=w, duration=T, dt=dt)
+        tr = simulate_push(PushConfiguration(**HUSKY), v=v, omega=w, duration=T, dt=dt)
         assert set(tr.mode_names.tolist()) == {"slide_right" if k > 0 else "slide_left"}
         np.testing.assert_allclose(tr.object_R[:, 0], 0.66, atol=1e-12)  # stays flush
         errors.append(abs(tr.object_R[-1, 1] / y_exact - 1))

@@ -1,5 +1,5 @@
-"""The simulator as a plant (issue #18): start states, pieces, a control period, stops,
-errors with the trajectory so far, contact events, the robot's body."""
+"""The simulator as a plant: start states, pieces, a control period, stops, errors with
+the trajectory so far, contact events, the robot's body, the controller protocol."""
 
 import numpy as np
 import pytest
@@ -167,11 +167,10 @@ def test_the_box_does_not_pass_through_the_robots_body():
     free = simulate_push(SHORT, v=0.1, omega=-0.3, duration=8.0)
     held = simulate_push(SHORT, v=0.1, omega=-0.3, duration=8.0, body=body)
     box = held_box = None
-    from motioncone.sim.integrator import _plant  # the box and bumper of the simulator
+    from motioncone.sim.plant import plant_from_push  # the box and bumper of the simulator
 
-    fields = {f: getattr(SHORT, f) for f in ("mu", "d_ro", "y_o", "depth", "width",
-                                             "contact", "limit_surface", "bumper")}
-    box = _plant(fields, np.zeros(()), dict(v=np.zeros(()), omega=np.zeros(())), ()).box
+    box = plant_from_push(SHORT, np.zeros(()), dict(v=np.zeros(()), omega=np.zeros(())),
+                          ()).box
     held_box = np.array([overlaps(body, box, p[None])[0] for p in held.object_R])
     free_box = np.array([overlaps(body, box, p[None])[0] for p in free.object_R])
     assert free_box.any() and not held_box.any()
@@ -181,7 +180,7 @@ def test_the_box_does_not_pass_through_the_robots_body():
     assert BODY_TOL > 0
 
 
-def test_the_old_controller_form_still_works():
+def test_the_pursuit_controller_takes_a_state_and_keeps_the_box_stuck():
     b = compute_curvature_bounds(PUSH)
     ctrl = pursuit_controller([[3.0, 1.0]], d_ro=0.66, k_min=b.k_min, k_max=b.k_max)
     tr = simulate_push(PUSH, v=np.zeros(1), duration=20.0, dt=0.05, controller=ctrl)

@@ -1,26 +1,33 @@
-"""Closed-loop control of a simulated push: the controller protocol and its schedule.
+"""The one controller protocol of motioncone, and its schedule.
 
-A controller is called at the **control instants**, the multiples of ``control_period``
-(counted in steps of ``dt`` from ``t = 0``, so a simulation split into pieces calls it
-at the same times), and its command is held until the next one (zero-order hold). It is
-given a :class:`~motioncone.sim.state.SimState` and returns ``(v, omega)`` or
-``(v, omega, stop)``:
+A **controller** is any callable ``controller(state) -> Command``: it is given a
+:class:`~motioncone.sim.state.SimState` (time, world poses of the robot and the box, the
+pushed face, the contact, the mode of the last step, the command in force, the contact
+events since the last call) and returns a :class:`Command` ``(v, omega, stop)``, or a
+plain ``(v, omega)`` or ``(v, omega, stop)`` tuple:
 
-* ``v``, ``omega``: the commands, broadcasting to the batch shape;
-* ``stop`` (bool, broadcasting to the batch shape): a configuration that asks to stop
-  is held at rest, ``(0, 0)``, until the next call; the simulation ends at the first
-  call at which every configuration asks to stop.
+* ``v``, ``omega``: the robot's forward speed (m/s) and yaw rate (rad/s), broadcasting
+  to the state's batch shape;
+* ``stop`` (bool, broadcasting to the batch shape, default False): a configuration that
+  asks to stop is held at rest, ``(0, 0)``, until the next call; the run ends at the
+  first call at which every configuration asks to stop.
 
-The form of earlier versions, ``controller(t, robot_W, object_W) -> (v, omega)`` with
-flat (B, 3) world poses, called at every step, is still accepted: a callable with
-three or more positional parameters is taken for it.
+The same object drives every plant: the simulator
+(:func:`~motioncone.sim.simulate_push` ``(push, controller=...)``), the MuJoCo engine
+(:func:`motioncone.validation.engine_closed_loop`), and a robot (its driver builds a
+:class:`~motioncone.sim.state.SimState` from the measured poses, calls the controller
+and sends ``(v, omega)``).
+
+**The schedule.** A controller is called at the **control instants**, the multiples of
+``control_period`` (counted in steps of ``dt`` from ``t = 0``, so a simulation split
+into pieces calls it at the same times; every step without a period), and its command
+is held until the next one (zero-order hold). A start state without a command (a fresh
+:meth:`~motioncone.sim.state.SimState.flush`) has it called at the start as well.
 """
 
 from __future__ import annotations
 
-import inspect
-from collections.abc import Callable
-from typing import Any, NamedTuple
+from typing import Any, NamedTuple, Protocol, runtime_checkable
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -28,15 +35,11 @@ from numpy.typing import ArrayLike
 from .._checks import FloatArray, as_float_array
 from .state import SimState
 
-__all__ = ["PERIOD_RTOL", "Command", "Controller", "LegacyController"]
+__all__ = ["PERIOD_RTOL", "Command", "Controller"]
 
 #: ``control_period`` counts as a whole number ``m`` of steps when
 #: ``|control_period / dt - m| <= PERIOD_RTOL * m``.
 PERIOD_RTOL = 1e-9
-
-Controller = Callable[[SimState], Any]
-LegacyController = Callable[[float, FloatArray, FloatArray], tuple[ArrayLike, ArrayLike]]
-AnyController = Controller | LegacyController
 
 
 class Command(NamedTuple):
@@ -62,18 +65,24 @@ class Command(NamedTuple):
     stop: ArrayLike = False
 
 
-def is_legacy(controller: Any) -> bool:
-    """Whether ``controller`` has the old form ``(t, robot_W, object_W)``.
+@runtime_checkable
+class Controller(Protocol):
+    """A controller: ``controller(state) -> Command`` (module docs).
 
-    A signature that cannot be read (some builtins) is taken for the old form.
+    Any callable of one argument satisfies it, a function as well as an object with a
+    ``__call__``.
+
+    Examples
+    --------
+    >>> def forward(state):
+    ...     return Command(0.1, 0.0)
+    >>> isinstance(forward, Controller)
+    True
     """
-    try:
-        params = inspect.signature(controller).parameters.values()
-    except (TypeError, ValueError):
-        return True
-    positional = [p for p in params if p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD)
-                  and p.default is p.empty]
-    return len(positional) >= 3 or any(p.kind == p.VAR_POSITIONAL for p in params)
+
+    def __call__(self, state: SimState) -> Command | tuple[Any, ...]:
+        """The command for ``state``."""
+        ...
 
 
 def steps_per_call(control_period: float | None, dt: float) -> int:

@@ -1,4 +1,4 @@
-"""Time integration of a push: :func:`simulate_push`, its trajectory, the slide of an arc.
+"""Time integration of a push: :func:`simulate_push`.
 
 Every step resolves the contact mode at the current state
 (:func:`~motioncone.sim.modes.select_mode`), holds the mode's relative twist and
@@ -12,23 +12,25 @@ projected back onto the bumper (the ``O(h^2)`` drift of a sliding corner), an ob
 that reaches the bumper while separated is stopped on it rather than inside it, and a
 tilted object that comes back flush is snapped flush. The scheme is first order in the
 mode switches.
+
+The plant (the push's arrays) is built by :mod:`~motioncone.sim.plant`, the record is a
+:class:`~motioncone.sim.trajectory.PushTrajectory`, the controller's protocol and
+schedule are :mod:`~motioncone.sim.controller`'s.
 """
 
 from __future__ import annotations
 
 import warnings
-from dataclasses import dataclass
-from typing import Any, NamedTuple, cast
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._checks import FloatArray, as_d_ro, as_float_array, broadcast_named
-from ..exact_limit_surface import ExactLimitSurface
-from ..limit_surface import gamma_rectangle
+from .._checks import FloatArray, as_float_array
 from ..motion_cone import robot_twist
-from ..push import LimitSurfaceLike, PushConfiguration, as_push, resolve_limit_surface
-from .body import BoxExtent, RobotBody, overlaps
+from ..poses import QUARTER_TURN, compose, relative_pose
+from ..push import PushConfiguration
+from .body import RobotBody, overlaps
 from .contact_geometry import (
     FLUSH_YAW,
     Contact,
@@ -37,38 +39,18 @@ from .contact_geometry import (
     rotate,
     se2_displacement,
 )
-from .controller import (
-    AnyController,
-    Controller,
-    LegacyController,
-    control_instants,
-    is_legacy,
-    parse_command,
-    steps_per_call,
-)
-from .mode_solvers import ExactModeSolver, LinearModeSolver
-from .modes import MODES, SEPARATED, STICK, select_mode
-from .state import (
-    QUARTER_TURN,
-    UNKNOWN,
-    SimState,
-    SimulationError,
-    check_face,
-    compose,
-    relative_pose,
-)
+from .controller import Controller, control_instants, parse_command, steps_per_call
+from .modes import SEPARATED, STICK, select_mode
+from .plant import Plant, plant_from_push
+from .state import UNKNOWN, SimState, SimulationError, check_face
+from .trajectory import PushTrajectory
 
 __all__ = [
     "MAX_STEP_TRAVEL",
     "MAX_STEP_YAW",
     "MAX_SUBSTEPS",
     "STEP_ROUNDING",
-    "PushTrajectory",
-    "SimState",
-    "SimulationError",
-    "pursuit_controller",
     "simulate_push",
-    "slide_after_arc",
 ]
 
 #: Largest relative rotation of the object per (sub)step, radians.
@@ -81,88 +63,6 @@ MAX_SUBSTEPS = 1000
 #: A duration within this fraction of a step of a whole number of steps is that number
 #: of steps (the rounding of ``duration / dt``); otherwise the last step is shortened.
 STEP_ROUNDING = 1e-9
-
-
-@dataclass(frozen=True)
-class PushTrajectory:
-    """A simulated push (batched).
-
-    Parameters
-    ----------
-    t : numpy.ndarray, shape (T,)
-        Times, seconds, from the start's time; ``t[-1]`` is where the simulation
-        ended (the start's time plus ``duration``, or the controller's stop).
-    object_R : numpy.ndarray, shape (..., T, 3)
-        Object pose relative to the robot: centre of friction ``(x, y)`` in R
-        and relative yaw.
-    robot_W : numpy.ndarray, shape (..., T, 3)
-        Robot pose in the world ``(x, y, theta)``.
-    object_W : numpy.ndarray, shape (..., T, 3)
-        Object pose in the world.
-    mode : numpy.ndarray of int8, shape (..., T - 1)
-        Contact mode at the start of each step (index into :data:`MODES`).
-    violation : numpy.ndarray, shape (..., T - 1)
-        How far the chosen mode is from consistent (largest over the step's
-        substeps; at most :data:`~motioncone.sim.modes.MODE_TOL` unless no mode
-        was consistent, see :func:`~motioncone.sim.modes.select_mode`).
-    contact : numpy.ndarray of int, shape (..., T)
-        Touching points of the face on the bumper at each state (2, 1 or 0):
-        where it drops to 0 contact is lost, where it rises again re-made.
-    command : numpy.ndarray, shape (..., T - 1, 2)
-        The command ``(v, omega)`` held over each step.
-    blocked : numpy.ndarray of bool, shape (..., T - 1)
-        Steps undone because they would have carried the box into the robot's
-        body (``simulate_push(body=...)``).
-    final_state : SimState
-        The state at ``t[-1]``: the start of the next piece.
-    stopped : bool
-        Whether the controller stopped the simulation (before ``duration``).
-
-    Notes
-    -----
-    ``object_W`` is the pose of the box frame B (:mod:`motioncone.sim.state`),
-    ``object_R`` that of the pushed face's frame O in R: the two agree for
-    face 0.
-    """
-
-    t: FloatArray
-    object_R: FloatArray
-    robot_W: FloatArray
-    object_W: FloatArray
-    mode: NDArray[np.int8]
-    violation: FloatArray
-    contact: NDArray[np.intp]
-    command: FloatArray
-    blocked: NDArray[np.bool_]
-    final_state: SimState
-    stopped: bool
-
-    @property
-    def slid_distance(self) -> FloatArray:
-        """Displacement of the object in the robot frame at the end, metres."""
-        d = self.object_R[..., -1, :2] - self.object_R[..., 0, :2]
-        return np.hypot(d[..., 0], d[..., 1])
-
-    @property
-    def mode_names(self) -> NDArray[np.str_]:
-        """Mode names of each step."""
-        return np.array(MODES)[self.mode]
-
-
-class _Plant(NamedTuple):
-    """The flattened batch a simulation runs on (B configurations)."""
-
-    geometry: PushGeometry
-    mu: FloatArray
-    solver: LinearModeSolver | ExactModeSolver
-    start_R: FloatArray  # (B, 3) the initial relative pose
-    v: FloatArray  # (B,) the constant commands (or the batch shape for a controller)
-    omega: FloatArray
-    shape: tuple[int, ...]  # the broadcast shape of the batch
-    box: BoxExtent  # the box rectangle in O, for the robot's body
-
-    def take(self, rows: NDArray[np.intp]) -> tuple[PushGeometry, FloatArray, Any]:
-        return self.geometry.take(rows), self.mu[rows], self.solver.take(rows)
 
 
 def _time_grid(duration: Any, dt: Any, t0: float) -> tuple[FloatArray, float]:
@@ -183,66 +83,6 @@ def _time_grid(duration: Any, dt: Any, t0: float) -> tuple[FloatArray, float]:
     t = t0 + np.arange(n_steps + 1, dtype=np.float64) * step
     t[-1] = t0 + dur
     return t, step
-
-
-def _bumper_R(fields: dict[str, Any], face: tuple[FloatArray, FloatArray]) -> FloatArray:
-    """The bumper's extent in R: ``bumper``, else the contact segment, else unbounded.
-
-    A contact covering the whole face (the default) says nothing about the bumper's
-    ends: the bumper is then unbounded.
-    """
-    if fields["bumper"] is not None:
-        return np.asarray(fields["bumper"], dtype=float)
-    contact, y_o = fields["contact"], fields["y_o"]
-    covers = (contact[..., 0] <= face[0]) & (contact[..., 1] >= face[1])
-    lo = np.where(covers, -np.inf, y_o + contact[..., 0])
-    hi = np.where(covers, np.inf, y_o + contact[..., 1])
-    return np.stack(np.broadcast_arrays(lo, hi), axis=-1)
-
-
-def _plant(fields: dict[str, Any], gap: FloatArray, commands: dict[str, FloatArray],
-           start_shape: tuple[int, ...]) -> _Plant:
-    """Broadcast and flatten a validated push into the arrays the integrator steps."""
-    dep, wid = fields["depth"], fields["width"]
-    if dep is None:
-        raise ValueError("simulate_push needs the object's footprint: pass depth and width")
-    surface = resolve_limit_surface(fields["limit_surface"], dep, wid)
-    if isinstance(surface, ExactLimitSurface) and surface.pressure is not None:
-        face_lo, face_hi = surface.face_O
-        face = (np.asarray(face_lo, dtype=float), np.asarray(face_hi, dtype=float))
-        gam = np.asarray(surface.gamma, dtype=float)
-        box_depth = np.asarray(surface.footprint[0], dtype=float)
-    else:
-        face = (-0.5 * wid, 0.5 * wid)
-        box_depth = dep
-        gam = (gamma_rectangle(dep, wid) if isinstance(surface, ExactLimitSurface)
-               else np.asarray(surface.gamma, dtype=float))
-    bumper = _bumper_R(fields, face)
-    named = dict(mu=fields["mu"], d_ro=fields["d_ro"], y_o=fields["y_o"], depth=dep,
-                 width=wid, contact=fields["contact"][..., 0], bumper=bumper[..., 0],
-                 limit_surface=gam, gap=gap, box_depth=box_depth,
-                 start=np.zeros(start_shape), **commands)
-    shape = broadcast_named(**named)
-    flat = {k: np.broadcast_to(v, shape).ravel().astype(float) for k, v in named.items()}
-    half_depth = 0.5 * flat["depth"]
-    face_lo, face_hi = (np.broadcast_to(f, shape).ravel().astype(float) for f in face)
-    bumper_lo, bumper_hi = (np.broadcast_to(bumper[..., i], shape).ravel().astype(float)
-                            for i in (0, 1))
-    geometry = PushGeometry(
-        half_depth, face_lo, face_hi, flat["d_ro"] - half_depth, bumper_lo, bumper_hi,
-        np.minimum(flat["depth"], flat["width"]),
-        np.hypot(half_depth, np.maximum(np.abs(face_lo), np.abs(face_hi))))
-    gamma2 = flat["limit_surface"] ** 2
-    solver: LinearModeSolver | ExactModeSolver
-    if isinstance(surface, ExactLimitSurface):
-        sides = (half_depth, 0.5 * flat["width"]) if surface.pressure is None else None
-        solver = ExactModeSolver(surface, gamma2, sides)
-    else:
-        solver = LinearModeSolver(gamma2)
-    start = np.stack([flat["d_ro"] + flat["gap"], flat["y_o"], np.zeros_like(half_depth)], -1)
-    box = BoxExtent(-half_depth, flat["box_depth"] - half_depth, face_lo, face_hi,
-                    geometry.bumper_x)
-    return _Plant(geometry, flat["mu"], solver, start, flat["v"], flat["omega"], shape, box)
 
 
 def _move_robot(rob_W: FloatArray, v: FloatArray, omega: FloatArray, h: FloatArray) -> FloatArray:
@@ -287,7 +127,7 @@ def _substep(rel: FloatArray, remaining: FloatArray, shortest: FloatArray,
     return np.minimum(remaining, np.maximum(limit, shortest)), floored
 
 
-def _step(plant: _Plant, obj_R: FloatArray, rob_W: FloatArray, v: FloatArray,
+def _step(plant: Plant, obj_R: FloatArray, rob_W: FloatArray, v: FloatArray,
           omega: FloatArray, h: float, contact: Contact) -> tuple[
               FloatArray, FloatArray, NDArray[np.int8], FloatArray]:
     """Advance every configuration by ``h``, in substeps where the motion is fast.
@@ -333,21 +173,14 @@ def _step(plant: _Plant, obj_R: FloatArray, rob_W: FloatArray, v: FloatArray,
 
 
 def simulate_push(
-    mu: ArrayLike | PushConfiguration,
-    d_ro: ArrayLike | None = None,
+    push: PushConfiguration,
     *,
-    y_o: ArrayLike = 0.0,
-    depth: ArrayLike | None = None,
-    width: ArrayLike | None = None,
-    contact: ArrayLike | None = None,
-    limit_surface: LimitSurfaceLike = None,
-    bumper: ArrayLike | None = None,
     v: ArrayLike = 0.0,
     omega: ArrayLike = 0.0,
     duration: float,
     dt: float = 0.01,
     gap: ArrayLike = 0.0,
-    controller: AnyController | None = None,
+    controller: Controller | None = None,
     start: SimState | None = None,
     control_period: float | None = None,
     body: RobotBody | None = None,
@@ -356,28 +189,15 @@ def simulate_push(
 
     Parameters
     ----------
-    mu : PushConfiguration or array_like
-        The push (then no geometry keywords), or the bumper-object friction
-        coefficient of the keyword form.
-    d_ro, y_o : array_like
-        Object centre (centre of friction) in R, metres: where it sits on the
-        bumper (``theta = 0``).
-    depth, width : array_like
-        The object's extent in O, metres (required).
-    contact : array_like, shape (..., 2), optional
-        Initial contact segment ``(y_1, y_2)`` in O; without ``bumper`` the
-        bumper is exactly this segment, except that a contact covering the whole
-        face (the default) leaves the bumper unbounded.
-    limit_surface : optional
-        ``None`` (the ellipsoid of a uniform footprint), ``"ellipsoid"``,
-        ``"exact"`` (that footprint's exact surface, closed form), an
-        :class:`~motioncone.EllipsoidalLimitSurface` or an
-        :class:`~motioncone.ExactLimitSurface` (any load; its extent in O must be
-        ``depth x width``, its pushed face is ``face_O``). Exact surfaces solve each
-        mode by root finding (much slower: see ``docs/simulator.md``).
-    bumper : array_like, shape (..., 2), optional
-        The bumper's extent ``(y_lo, y_hi)`` in R, metres (a push description's
-        ``bumper``, e.g. from :meth:`~motioncone.PushConfiguration.from_bumper`).
+    push : PushConfiguration
+        The push, with its footprint (``depth``, ``width``): the object centre
+        (centre of friction) at ``(d_ro, y_o)`` in R, the contact segment (without
+        a ``bumper`` the bumper is exactly this segment, except that a contact
+        covering the whole face, the default, leaves the bumper unbounded), the
+        bumper, and the limit surface: an ellipsoid (``surface.matrix`` given)
+        solves each mode by a linear system, any other surface (``"exact"``, an
+        :class:`~motioncone.ExactLimitSurface` of any load, its pushed face that of
+        its footprint) by root finding (much slower: see ``docs/simulator.md``).
     v, omega : array_like, optional
         Robot forward speed (m/s) and yaw rate (rad/s), held for the push
         (default 0); with a ``controller`` they only set the batch shape.
@@ -391,11 +211,10 @@ def simulate_push(
         Initial gap between the face and the bumper, metres, >= 0 (default 0),
         of the default start: the object starts ``gap`` ahead of where it would
         touch, and the robot drives into it.
-    controller : callable, optional
-        Closed-loop commands, ``controller(state) -> (v, omega)`` or ``(v, omega,
-        stop)`` with ``state`` a :class:`SimState` of the batch's shape, called at
-        the control instants (:mod:`motioncone.sim.controller`); the old form
-        ``controller(t, robot_W, object_W)`` (flat (B, 3) poses) is accepted.
+    controller : Controller, optional
+        Closed-loop commands, ``controller(state) -> Command(v, omega, stop)`` (or
+        a 2- or 3-tuple) with ``state`` a :class:`SimState` of the batch's shape,
+        called at the control instants (:mod:`motioncone.sim.controller`).
     start : SimState, optional
         Where to start (default: the robot at the origin facing +x, the box on
         its bumper, ``gap`` ahead; :meth:`SimState.flush`,
@@ -421,27 +240,28 @@ def simulate_push(
         For a ``duration``, ``dt`` or ``control_period`` that is not one positive
         finite number, ``dt > duration``, a period that is not a whole number of
         steps, non-finite commands, a negative ``gap`` or one given with
-        ``start``, a missing footprint, any invalid geometry, or a limit surface
-        that does not fit it.
+        ``start``, a ``push`` that is not a :class:`~motioncone.PushConfiguration`
+        or has no footprint.
     SimulationError
         When the controller or a step fails: it says at which time, and holds
         the trajectory up to there and the state it failed in.
 
     Examples
     --------
-    >>> tr = simulate_push(np.tan(np.radians(12)), 0.66, depth=0.32, width=0.48,
-    ...                    v=0.1, omega=0.1 * 0.3, duration=4.0)
+    >>> from motioncone import PushConfiguration
+    >>> from motioncone.cases import PAPER_MU
+    >>> push = PushConfiguration(PAPER_MU, 0.66, depth=0.32, width=0.48)
+    >>> tr = simulate_push(push, v=0.1, omega=0.1 * 0.3, duration=4.0)
     >>> bool(tr.slid_distance < 1e-12), str(tr.mode_names[0])
     (True, 'stick')
 
     Two pieces give the trajectory of one call:
 
-    >>> one = simulate_push(0.2, 0.66, depth=0.32, width=0.48, v=0.1, omega=0.05,
-    ...                     duration=2.0)
-    >>> first = simulate_push(0.2, 0.66, depth=0.32, width=0.48, v=0.1, omega=0.05,
-    ...                       duration=1.0)
-    >>> second = simulate_push(0.2, 0.66, depth=0.32, width=0.48, v=0.1, omega=0.05,
-    ...                        duration=1.0, start=first.final_state)
+    >>> push = PushConfiguration(0.2, 0.66, depth=0.32, width=0.48)
+    >>> one = simulate_push(push, v=0.1, omega=0.05, duration=2.0)
+    >>> first = simulate_push(push, v=0.1, omega=0.05, duration=1.0)
+    >>> second = simulate_push(push, v=0.1, omega=0.05, duration=1.0,
+    ...                        start=first.final_state)
     >>> bool(np.allclose(second.object_W[-1], one.object_W[-1], atol=1e-12))
     True
     """
@@ -454,9 +274,7 @@ def simulate_push(
         raise ValueError(f"controller must be callable, got {controller!r}")
     if body is not None and not isinstance(body, RobotBody):
         raise ValueError(f"body must be a RobotBody, got {body!r}")
-    fields, _ = as_push(mu, d_ro, y_o=y_o, depth=depth, width=width, contact=contact,
-                        limit_surface=limit_surface, bumper=bumper)
-    plant = _plant(fields, gap_, commands, () if start is None else start.shape)
+    plant = plant_from_push(push, gap_, commands, () if start is None else start.shape)
     run = _Run(plant, t, step, start, controller, body, steps_per_call(control_period, step))
     run.advance()
     return run.trajectory()
@@ -480,8 +298,8 @@ def _check_start(start: Any, gap: ArrayLike) -> float:
 class _Run:
     """One simulation: the loop over steps, the record, the controller's schedule."""
 
-    def __init__(self, plant: _Plant, t: FloatArray, dt: float, start: SimState | None,
-                 controller: AnyController | None, body: RobotBody | None, every: int) -> None:
+    def __init__(self, plant: Plant, t: FloatArray, dt: float, start: SimState | None,
+                 controller: Controller | None, body: RobotBody | None, every: int) -> None:
         self.plant, self.t, self.dt, self.body, self.controller = plant, t, dt, body, controller
         n, n_steps = len(plant.mu), len(t) - 1
         self.obj = np.zeros((n, n_steps + 1, 3))
@@ -492,7 +310,6 @@ class _Run:
         self.command = np.zeros((n, n_steps, 2))
         self.blocked = np.zeros((n, n_steps), dtype=bool)
         self.obj[:, 0], self.rob[:, 0], self.face, cmd, self.start_mode = _initial(plant, start)
-        self.legacy = controller is not None and is_legacy(controller)
         self.calls: np.ndarray | None = None
         if controller is None:
             cmd = np.stack([plant.v, plant.omega], -1)
@@ -554,15 +371,9 @@ class _Run:
     def _control(self, k: int) -> bool:
         """Call the controller at state ``k``; False when every configuration stops."""
         state = self.state_at(k)
-        if self.legacy:
-            legacy = cast(LegacyController, self.controller)
-            out = legacy(float(self.t[k]), state.robot_W.reshape(-1, 3),
-                         state.object_W.reshape(-1, 3))
-            shape: tuple[int, ...] = (len(self.cmd),)
-        else:
-            out = cast(Controller, self.controller)(state)
-            shape = self.plant.shape
-        v, w, stop = parse_command(out, shape)
+        if self.controller is None:  # no control instants without a controller
+            return True
+        v, w, stop = parse_command(self.controller(state), self.plant.shape)
         if stop.all():
             self.stopped = True
             self.cmd = np.zeros_like(self.cmd)
@@ -602,7 +413,8 @@ class _Run:
             t=self.t[: n + 1], object_R=batch(obj), robot_W=batch(rob), object_W=batch(obj_w),
             mode=batch(self.mode[:, :n]), violation=batch(self.violation[:, :n]),
             contact=batch(self.contact[:, : n + 1]), command=batch(self.command[:, :n]),
-            blocked=batch(self.blocked[:, :n]), final_state=final, stopped=self.stopped)
+            blocked=batch(self.blocked[:, :n]), final_state=final, stopped=self.stopped,
+            face=batch(np.repeat(self.face[:, None], n + 1, axis=1)))
 
 
 def _describe(state: SimState) -> str:
@@ -622,7 +434,7 @@ def _box_W(rob_W: FloatArray, obj_R: FloatArray, face: NDArray[np.intp]) -> Floa
     return np.stack([rob_W[..., 0] + ox, rob_W[..., 1] + oy, yaw], -1)
 
 
-def _initial(plant: _Plant, start: SimState | None) -> tuple[
+def _initial(plant: Plant, start: SimState | None) -> tuple[
         FloatArray, FloatArray, NDArray[np.intp], FloatArray, NDArray[np.int8]]:
     """Relative pose, robot pose, face, held command and mode of the start, flat."""
     n = len(plant.mu)
@@ -643,149 +455,3 @@ def _initial(plant: _Plant, start: SimState | None) -> tuple[
     return obj_R, rob, face, cmd, flat(start.mode).astype(np.int8)
 
 
-def slide_after_arc(
-    mu: ArrayLike | PushConfiguration,
-    d_ro: ArrayLike | None = None,
-    *,
-    k: ArrayLike,
-    speed: float = 0.1,
-    duration: float = 4.0,
-    dt: float = 0.01,
-    y_o: ArrayLike = 0.0,
-    depth: ArrayLike | None = None,
-    width: ArrayLike | None = None,
-    contact: ArrayLike | None = None,
-    limit_surface: LimitSurfaceLike = None,
-    bumper: ArrayLike | None = None,
-) -> FloatArray:
-    """Slid distance of the object after pushing along an arc of curvature ``k``.
-
-    The paper's sensitivity experiment (Sec. V-C): the robot drives at
-    ``speed`` along an arc of curvature ``k`` for ``duration`` seconds; the
-    result is the object's displacement in the robot frame at the end
-    (:attr:`PushTrajectory.slid_distance`).
-
-    Parameters
-    ----------
-    mu : PushConfiguration or array_like
-        The push (then no geometry keywords), or the friction coefficient of the
-        keyword form.
-    d_ro, y_o, depth, width, contact, limit_surface, bumper
-        As in :func:`simulate_push`.
-    k : array_like
-        Curvature(s), 1/m; the result broadcasts over it (and the push).
-    speed : float, optional
-        Forward speed, m/s (default 0.1).
-    duration : float, optional
-        Seconds (default 4).
-    dt : float, optional
-        Integration step, seconds (default 0.01).
-
-    Returns
-    -------
-    numpy.ndarray
-        Slid distance, metres.
-
-    Examples
-    --------
-    >>> mu = np.tan(np.radians(12))
-    >>> s = slide_after_arc(mu, 0.66, depth=0.32, width=0.48, k=[0.0, 0.3, 0.4])
-    >>> (s < 1e-12).tolist()
-    [True, True, False]
-    """
-    sp_ = as_float_array("speed", speed, lower=0.0, meaning="m/s")
-    k_ = as_float_array("k", k, meaning="curvature, 1/m")
-    tr = simulate_push(mu, d_ro, y_o=y_o, depth=depth, width=width, contact=contact,
-                       limit_surface=limit_surface, bumper=bumper, v=sp_, omega=k_ * sp_,
-                       duration=duration, dt=dt)
-    return tr.slid_distance
-
-
-def pursuit_controller(
-    goals: ArrayLike,
-    *,
-    d_ro: float,
-    k_min: ArrayLike = -np.inf,
-    k_max: ArrayLike = np.inf,
-    speed: float = 0.1,
-    tolerance: float = 0.05,
-) -> LegacyController:
-    """A pure-pursuit controller that carries the box to a goal, within curvature limits.
-
-    At every step it takes the arc whose circle carries the box (a point ``d_ro`` ahead of
-    the robot, rigidly attached while it sticks) through the goal -- centre ``(0, 1/k)``
-    in R with ``|goal - c| = |box - c|``, i.e. ``k = 2 g_y / (g_x^2 + g_y^2 - d_ro^2)``
-    for the goal ``g`` seen from the robot -- clipped to ``|k| <= 1 / d_ro`` (sharper,
-    the circle degenerates: a goal ``d_ro`` from the robot asks for a spin in place of
-    unbounded rate) and to ``[k_min, k_max]``, and stops when the box is within
-    ``tolerance`` of the goal.
-
-    Parameters
-    ----------
-    goals : array_like, shape (B, 2) or (2,)
-        Goal of the box in the world frame, per configuration of the batch.
-    d_ro : float
-        Distance of the box centre ahead of the wheel axis, metres.
-    k_min, k_max : array_like, optional
-        Curvature limits, 1/m (default unlimited; infinite values allowed), e.g.
-        from :func:`motioncone.compute_curvature_bounds`; ``k_min <= k_max``.
-    speed : float, optional
-        Forward speed, m/s (default 0.1).
-    tolerance : float, optional
-        Stopping distance of the box from its goal, metres (default 0.05).
-
-    Returns
-    -------
-    callable
-        ``controller(t, robot_W, object_W) -> (v, omega)`` for :func:`simulate_push`.
-
-    Raises
-    ------
-    ValueError
-        For goals of the wrong shape, a NaN bound (no stable curvature: the
-        bounds are infeasible), ``k_min > k_max``, or an invalid number.
-
-    Examples
-    --------
-    >>> ctrl = pursuit_controller([2.0, 1.0], d_ro=0.66, k_max=0.3)
-    >>> v, w = ctrl(0.0, np.zeros((1, 3)), np.array([[0.66, 0.0, 0.0]]))
-    >>> float(v[0]), float(w[0] / v[0])
-    (0.1, 0.3)
-    """
-    g = as_float_array("goals", goals, meaning="box goals in the world, metres")
-    if g.shape[-1:] != (2,):
-        raise ValueError(f"goals must have shape (B, 2) or (2,), got shape {g.shape}")
-    g = g.reshape(-1, 2)
-    lo, hi = (_curvature_limit(name, value) for name, value in (("k_min", k_min),
-                                                                ("k_max", k_max)))
-    if np.any(lo > hi):
-        raise ValueError(f"k_min must not exceed k_max, got k_min={k_min!r}, k_max={k_max!r}")
-    sp_ = float(as_float_array("speed", speed, lower=0.0, meaning="m/s"))
-    tol = float(as_float_array("tolerance", tolerance, lower=0.0, meaning="metres"))
-    d = float(as_d_ro(d_ro))
-
-    def controller(t: float, robot: FloatArray, obj: FloatArray) -> tuple[FloatArray, FloatArray]:
-        dx, dy = g[:, 0] - robot[:, 0], g[:, 1] - robot[:, 1]
-        c, s = np.cos(robot[:, 2]), np.sin(robot[:, 2])
-        gx, gy = c * dx + s * dy, -s * dx + c * dy
-        with np.errstate(divide="ignore", invalid="ignore"):
-            k_circle = 2.0 * gy / (gx**2 + gy**2 - d**2)
-        # beyond |k| = 1/d_ro the circle through box and goal degenerates (at g = d_ro it
-        # is a spin in place of unbounded rate): turn no sharper than that
-        k_circle = np.where(np.isnan(k_circle), 0.0, np.clip(k_circle, -1.0 / d, 1.0 / d))
-        k = np.clip(k_circle, lo, hi)
-        v = np.where(np.hypot(g[:, 0] - obj[:, 0], g[:, 1] - obj[:, 1]) < tol, 0.0, sp_)
-        return v, k * v
-
-    return controller
-
-
-def _curvature_limit(name: str, value: ArrayLike) -> FloatArray:
-    """A curvature bound, infinite allowed; a NaN means the bounds are infeasible."""
-    raw = np.asarray(value)
-    if raw.dtype.kind == "f" and np.isnan(raw).any():
-        raise ValueError(
-            f"{name} is NaN: no stable curvature, the bounds are infeasible (nothing to "
-            f"clip to); got {name}={value!r}"
-        )
-    return as_float_array(name, value, finite=False, meaning="curvature limit, 1/m")

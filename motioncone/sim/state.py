@@ -25,61 +25,15 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .._checks import FloatArray, as_float_array, broadcast_named
+from ..poses import QUARTER_TURN, compose, relative_pose
 from ..push import PushConfiguration
 from .modes import MODES
 
-__all__ = ["SimState", "SimulationError", "compose", "relative_pose"]
+__all__ = ["UNKNOWN", "SimState", "SimulationError"]
 
 #: The value of :attr:`SimState.mode` and :attr:`SimState.contact` of a state that no
 #: simulation has produced yet (they are outputs; a start reads neither).
 UNKNOWN = -1
-QUARTER_TURN = 0.5 * np.pi
-
-
-def compose(a: FloatArray, b: FloatArray) -> FloatArray:
-    """The pose ``a * b``: ``b`` (given in the frame of ``a``) in the frame ``a`` is given in.
-
-    Parameters
-    ----------
-    a, b : numpy.ndarray, shape (..., 3)
-        Poses ``(x, y, theta)``, broadcasting together.
-
-    Returns
-    -------
-    numpy.ndarray, shape (..., 3)
-
-    Examples
-    --------
-    >>> compose(np.array([1.0, 0.0, np.pi / 2]), np.array([1.0, 0.0, 0.0])).round(12)
-    array([1.        , 1.        , 1.57079633])
-    """
-    c, s = np.cos(a[..., 2]), np.sin(a[..., 2])
-    x = a[..., 0] + c * b[..., 0] - s * b[..., 1]
-    y = a[..., 1] + s * b[..., 0] + c * b[..., 1]
-    return np.stack(np.broadcast_arrays(x, y, a[..., 2] + b[..., 2]), axis=-1)
-
-
-def relative_pose(a: FloatArray, c: FloatArray) -> FloatArray:
-    """The pose ``a^-1 * c``: ``c`` seen from ``a``, its yaw wrapped into ``[-pi, pi)``.
-
-    Parameters
-    ----------
-    a, c : numpy.ndarray, shape (..., 3)
-        Poses in a common frame, broadcasting together.
-
-    Returns
-    -------
-    numpy.ndarray, shape (..., 3)
-
-    Examples
-    --------
-    >>> relative_pose(np.array([1.0, 1.0, np.pi / 2]), np.array([2.0, 2.0, np.pi])).round(6)
-    array([ 1.      , -1.      ,  1.570796])
-    """
-    c_, s = np.cos(a[..., 2]), np.sin(a[..., 2])
-    dx, dy = c[..., 0] - a[..., 0], c[..., 1] - a[..., 1]
-    yaw = np.remainder(c[..., 2] - a[..., 2] + np.pi, 2.0 * np.pi) - np.pi
-    return np.stack(np.broadcast_arrays(c_ * dx + s * dy, -s * dx + c_ * dy, yaw), axis=-1)
 
 
 def _face_turn(face: NDArray[np.intp]) -> FloatArray:
@@ -315,12 +269,13 @@ class SimulationError(RuntimeError):
 
     Examples
     --------
+    >>> from motioncone import PushConfiguration
     >>> from motioncone.sim import simulate_push
     >>> def broken(state):
     ...     raise KeyError("no map")
+    >>> push = PushConfiguration(0.2, 0.66, depth=0.32, width=0.48)
     >>> try:
-    ...     simulate_push(0.2, 0.66, depth=0.32, width=0.48, duration=1.0,
-    ...                   controller=broken, control_period=0.05)
+    ...     simulate_push(push, duration=1.0, controller=broken, control_period=0.05)
     ... except SimulationError as err:
     ...     print(err.state.t, err.trajectory.t.shape)
     0.0 (1,)
