@@ -12,6 +12,10 @@ import numpy as np
 import pytest
 
 from motioncone import PushConfiguration, simulate_push
+from motioncone.cases import HUSKY_BODY as HUSKY
+from motioncone.cases import PAPER_MU as MU
+from motioncone.cases import PAPER_PUSH as PUSH
+from motioncone.cases import PAPER_START as START
 from motioncone.planning.baseline import (
     FreeDrive,
     ReactivePushController,
@@ -20,13 +24,8 @@ from motioncone.planning.baseline import (
     keep_out_radius,
     reactive_push,
 )
-from motioncone.sim import RobotBody, SimState
+from motioncone.sim import Command, SimState
 from motioncone.sim.body import BoxExtent, overlaps
-
-MU = float(np.tan(np.radians(12.0)))
-PUSH = PushConfiguration(MU, 0.66, depth=0.32, width=0.48, bumper=(-0.335, 0.335))
-HUSKY = RobotBody.rectangle(0.985, 0.67)
-START = (-2.0, 1.0, 0.0)
 
 
 @pytest.mark.parametrize("face", [0, 1, 2, 3])
@@ -81,7 +80,8 @@ def test_keep_out_is_the_closest_the_body_may_turn_beside_the_box():
 def test_the_pid_steers_towards_the_goal_line_on_the_first_step():
     ctrl = ReactivePushController([2.0, 0.5], d_ro=0.66, bumper_half_width=0.335, kp=1.0,
                                   ki=0.05, kd=0.1, period=0.05)
-    v, w = ctrl(0.0, np.zeros((1, 3)), np.array([[0.66, 0.0, 0.0]]))
+    v, w, stop = ctrl(SimState.flush(PUSH, robot_W=np.zeros((1, 3))))
+    assert not stop[0]
     err = np.arctan2(0.5, 2.0 - 0.66)  # robot -> box is +x; box -> goal turns left
     assert (v[0], w[0]) == (0.2, pytest.approx(1.0 * err + 0.05 * err * 0.05))
 
@@ -96,11 +96,12 @@ def test_a_blocked_body_backs_off_and_is_counted():
     assert v[0] < 0
 
 
-def test_the_legacy_call_needs_the_poses():
+def test_the_controller_is_called_with_the_state_only():
     ctrl = ReactivePushController([2.0, 0.0], d_ro=0.66, bumper_half_width=0.335)
-    with pytest.raises(ValueError, match="SimState"):
-        ctrl(0.0)
-    assert len(ctrl(0.0, np.zeros((1, 3)), np.array([[0.66, 0.0, 0.0]]))) == 2
+    with pytest.raises(TypeError):
+        ctrl(0.0, np.zeros((1, 3)), np.array([[0.66, 0.0, 0.0]]))
+    out = ctrl(SimState.flush(PUSH, robot_W=np.zeros((1, 3))))
+    assert isinstance(out, Command) and out.stop.shape == (1,)
 
 
 @pytest.mark.parametrize("goal", [(-2.5, 0.0), (-2.0, -1.0)])

@@ -2,14 +2,23 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
 from motioncone import PushConfiguration, simulate_push
+from motioncone.cases import PAPER_MU as MU
+from motioncone.cases import PAPER_PUSH as PUSH
 from motioncone.planning import EllipticalObstacle, RobotLimits, planning_bounds
+from motioncone.sim import SimState
 
-MU = float(np.tan(np.radians(12.0)))
-PUSH = PushConfiguration(MU, 0.66, depth=0.32, width=0.48, bumper=(-0.335, 0.335))
+
+def state_at(t, robot_W, object_W):
+    """The simulator's state at ``t`` with these world poses (a batch ``(B, 3)``)."""
+    robot_W = np.asarray(robot_W, float)
+    flush = SimState.flush(PUSH, robot_W=robot_W)
+    return dataclasses.replace(flush, t=t, object_W=np.asarray(object_W, float))
 
 
 def test_planning_bounds_use_the_exact_surface_for_a_short_contact():
@@ -155,9 +164,9 @@ def test_reactive_baseline_pushes_straight_and_repositions_when_the_box_is_lost(
     assert row["success"] and ctrl.contacts_lost == [0]
     # a box off the bumper's end starts a reposition: back off first
     lost = ReactivePushController([2.0, 0.0], d_ro=0.66, bumper_half_width=0.335)
-    v, _ = lost(0.0, np.zeros((1, 3)), np.array([[0.66, 0.5, 0.0]]))
-    assert lost.contacts_lost == [1]
-    v, _ = lost(0.05, np.zeros((1, 3)), np.array([[0.66, 0.5, 0.0]]))
+    v, _, stop = lost(state_at(0.0, np.zeros((1, 3)), [[0.66, 0.5, 0.0]]))
+    assert lost.contacts_lost == [1] and stop[0]  # it stops the push phase to reposition
+    v, _, _ = lost(state_at(0.05, np.zeros((1, 3)), [[0.66, 0.5, 0.0]]))
     assert v[0] < 0
 
 

@@ -1,4 +1,4 @@
-"""Reference tracking: the NMPC's tracking term and the closed loop along a path (#16 item 4).
+"""Reference tracking: the NMPC's tracking term and the closed loop along a path.
 
 Cross-track errors are measured on the simulator's box, against the reference in closed
 form (a line, a circle) or densely sampled. The bound for a reference the pushed box can
@@ -9,16 +9,18 @@ same runs without tracking deviate by decimetres, so the bound can fail.
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
-from motioncone import PushConfiguration, simulate_push
+from motioncone import simulate_push
+from motioncone.cases import PAPER_PUSH as PUSH
 from motioncone.planning import PathSegment, PushPath, push_metrics
 from motioncone.planning.closed_loop import MPCController, ReferencePath
+from motioncone.sim import SimState
 
-MU = float(np.tan(np.radians(12.0)))
 D_RO = 0.66
-PUSH = PushConfiguration(MU, D_RO, depth=0.32, width=0.48, bumper=(-0.335, 0.335))
 TRACK_TOL = 0.01
 
 
@@ -156,10 +158,12 @@ def test_controller_references_per_configuration_and_validation(mpc):
     ctrl = MPCController(mpc, [[3.0, 0.0], [2.0, 1.0]], reference=[line, None])
     assert ctrl.references[1] is None and ctrl.references[0].length == pytest.approx(2.34)
     plain = MPCController(mpc, [[2.0, 1.0]])
-    robot, box = np.zeros((2, 3)), np.array([[D_RO, 0.0, 0.0]] * 2)
-    v, w = ctrl(0.0, robot, box)
-    v1, w1 = plain(0.0, robot[:1], box[:1])
+    state = SimState.flush(PUSH, robot_W=np.zeros((2, 3)))  # the box at (D_RO, 0)
+    v, w, stop = ctrl(state)
+    v1, w1, _ = plain(dataclasses.replace(state, robot_W=state.robot_W[:1],
+                                          object_W=state.object_W[:1]))
     assert (v[1], w[1]) == pytest.approx((v1[0], w1[0]), abs=1e-6)
+    assert stop.tolist() == [False, False]
     np.testing.assert_allclose(MPCController(mpc, None, reference=line).goals, [[3.0, 0.0]])
     with pytest.raises(ValueError, match="goals"):
         MPCController(mpc, None)
