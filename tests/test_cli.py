@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from motioncone import compute_curvature_bounds
+from motioncone.cases import PAPER_MU
 from motioncone.cli import main
 
 
@@ -220,9 +221,9 @@ def test_both_models_side_by_side(capsys):
     """Whenever a footprint is known the table and the JSON carry both limit surfaces."""
     assert main(["bounds", "--contact", "-0.24", "0.02", "--json"]) == 0
     models = json.loads(capsys.readouterr().out)["models"]
-    ell = compute_curvature_bounds(np.tan(np.radians(12)), 0.66, depth=0.32, width=0.48,
+    ell = compute_curvature_bounds(PAPER_MU, 0.66, depth=0.32, width=0.48,
                                    contact=(-0.24, 0.02))
-    exact = compute_curvature_bounds(np.tan(np.radians(12)), 0.66, depth=0.32, width=0.48,
+    exact = compute_curvature_bounds(PAPER_MU, 0.66, depth=0.32, width=0.48,
                                      contact=(-0.24, 0.02), limit_surface="exact")
     assert models["ellipsoid"]["k_min"] == float(ell.k_min)
     assert models["exact"]["k_min"] == float(exact.k_min)
@@ -265,6 +266,7 @@ def test_push_delivers_the_paper_goal_a_and_reports_what_the_simulator_measured(
     assert main(["push", "--json", "--goal", "2", "1", "--duration", "15", "--local"]) == 0
     r = json.loads(capsys.readouterr().out)
     assert r["success"] and r["final_distance"] < 0.1 and 5 < r["time"] < 15
+    assert r["status"] == "delivered"
     assert r["max_slide"] < 1e-9 and r["max_constraint_violation"] <= 1e-9
     assert set(r) >= {"success", "time", "distance", "max_constraint_violation", "max_slide",
                       "solve_time_median"}
@@ -275,7 +277,7 @@ def test_push_local_reports_a_goal_inside_the_turning_circle_as_not_reached(caps
     assert main(["push", "--json", "--goal", "0", "0", "--duration", "8", "--local"]) == 0
     r = json.loads(capsys.readouterr().out)
     assert not r["success"] and r["time"] is None and r["max_slide"] < 1e-9
-    assert r["planner"] == "local"
+    assert r["planner"] == "local" and r["status"] == "not_delivered"
 
 
 def test_push_global_reaches_the_goal_inside_the_turning_circle_by_repositioning(capsys):
@@ -300,6 +302,7 @@ def test_push_global_in_a_workspace_too_small_says_no_plan(capsys):
                  "--workspace", "-1.7", "1.7", "-0.7", "0.7"]) == 0
     r = json.loads(capsys.readouterr().out)
     assert not r["success"] and r["plan_status"] == "no_plan_at_resolution"
+    assert r["status"] == "no_plan_at_resolution"
     assert r["distance"] == 0.0 and r["final_distance"] == pytest.approx(0.96)
     # the same corridor, the goal ahead: a straight push
     assert main(["push", "--json", "--start", "-1", "0", "0", "--goal", "0.9", "0",
@@ -330,7 +333,8 @@ def test_push_plot_and_progress_bar(capsys, tmp_path):
     assert cap.err.rstrip().endswith("100%") and "pushing [" in cap.err
     assert main(["push", "--goal", "0", "1", "--no-progress"]) == 0
     cap = capsys.readouterr()
-    assert cap.err == "" and cap.out.startswith("success")
+    assert cap.err == "" and cap.out.startswith("status ")
+    assert cap.out.splitlines()[1].split() == ["success", "True"]
 
 
 def test_push_plot_to_an_unwritable_place_is_an_error(capsys, tmp_path):
@@ -349,7 +353,7 @@ def test_push_a_goal_where_the_box_already_is_is_delivered_at_once(capsys):
         assert main(["push", "--json", "--goal", *goal]) == 0
         r = json.loads(capsys.readouterr().out)
         assert r["success"] and r["time"] == 0.0 and r["distance"] == 0.0
-        assert r["plan_status"] == "delivered_at_start"
+        assert r["plan_status"] == r["status"] == "delivered_at_start"
 
 
 def test_push_checks_the_plot_file_before_the_run(capsys, tmp_path):
@@ -384,5 +388,5 @@ def test_push_says_which_end_leaves_the_workspace(capsys):
                          (["--goal", "0", "2.9"], "goal_outside_workspace")):
         assert main(["push", "--json", *argv]) == 0
         r = json.loads(capsys.readouterr().out)
-        assert not r["success"] and r["plan_status"] == status
+        assert not r["success"] and r["plan_status"] == r["status"] == status
         assert r["touched_box"] is None and r["in_workspace"] is None
