@@ -43,16 +43,17 @@ import time
 import numpy as np
 
 from motioncone import compute_curvature_bounds
+from motioncone.cases import PAPER_GOALS, PAPER_PUSH, PAPER_START, PAPER_WORKSPACE
 from motioncone.planning import EllipticalObstacle
 from motioncone.planning.reposition import PushPhase, plan_repositioning_push
-from motioncone.planning.run import PAPER_PUSH
 from motioncone.planning.search import plan_push_path
 
-BOUNDS = compute_curvature_bounds(np.tan(np.radians(12.0)), 0.66, depth=0.32, width=0.48)
-START = (-2.0, 1.0, 0.0)
-GOALS = [(2, 1), (2, 0), (2, -1), (0, 1), (0, 0), (0, -1)]
+#: The quasi-static bounds of the paper's push under the ellipsoid (not the exact surface
+#: planning_bounds would use for a short contact: the whole face touches here).
+BOUNDS = compute_curvature_bounds(PAPER_PUSH)
+START = PAPER_START
+GOALS = PAPER_GOALS
 WORKSPACE = (-8.0, 8.0, -8.0, 8.0)
-PAPER_WORKSPACE = (-3.0, 3.0, -3.0, 3.0)
 TIGHT_WORKSPACE = (-3.0, 3.0, -2.0, 2.0)
 PAPER_OBSTACLE = EllipticalObstacle(0.2, 1.1, 0.3, 0.2)
 MOVED_OBSTACLE = EllipticalObstacle(0.8, 1.1, 0.3, 0.2)
@@ -62,7 +63,7 @@ def run(goal, obstacles, repeats, workspace):
     times, result = [], None
     for _ in range(repeats):
         t0 = time.perf_counter()
-        result = plan_push_path(START, goal, BOUNDS, d_ro=0.66, workspace=workspace,
+        result = plan_push_path(PAPER_PUSH, START, goal, bounds=BOUNDS, workspace=workspace,
                                 obstacles=obstacles)
         times.append(time.perf_counter() - t0)
     return float(np.median(times)), result
@@ -99,13 +100,13 @@ def multi_face(name, obstacles, target, repeats, workspace=PAPER_WORKSPACE, **kw
         times, cpu, p = [], [], None
         for _ in range(repeats):
             t0, c0 = time.perf_counter(), time.process_time()
-            p = plan_repositioning_push(START, goal, PAPER_PUSH, workspace=workspace,
+            p = plan_repositioning_push(PAPER_PUSH, START, goal, workspace=workspace,
                                         obstacles=obstacles, **kw)
             times.append(time.perf_counter() - t0)
             cpu.append(time.process_time() - c0)
         t = float(np.median(times))
         worst = max(worst, t)
-        dist = f"{p.distance:7.2f} {p.cost:7.2f} {p.time:6.1f}" if p.found else \
+        dist = f"{p.distance:7.2f} {p.cost:7.2f} {p.time:6.1f}" if p.success else \
             f"{'-':>7} {'-':>7} {'-':>6}"
         print(f"{str(goal):>10} {p.status:>22} {describe(p):>12} {dist} {p.expansions:8d} "
               f"{t * 1e3:8.1f} {np.median(cpu) * 1e3:7.1f}  "
@@ -146,12 +147,13 @@ def compare_old(path, repeats):
             times = {"old": ([], []), "new": ([], [])}
             for _ in range(repeats):
                 plans = {}
-                for tag, fn, push, obs in (("old", old.plan_repositioning_push, old_push,
-                                            old_obstacles),
-                                           ("new", plan_repositioning_push, PAPER_PUSH,
-                                            obstacles)):
+                calls = (("old", lambda g=goal, o=old_obstacles: old.plan_repositioning_push(
+                             START, g, old_push, workspace=PAPER_WORKSPACE, obstacles=o)),
+                         ("new", lambda g=goal, o=obstacles: plan_repositioning_push(
+                             PAPER_PUSH, START, g, workspace=PAPER_WORKSPACE, obstacles=o)))
+                for tag, call in calls:
                     t0, c0 = time.perf_counter(), time.process_time()
-                    plans[tag] = fn(START, goal, push, workspace=PAPER_WORKSPACE, obstacles=obs)
+                    plans[tag] = call()
                     times[tag][0].append(time.perf_counter() - t0)
                     times[tag][1].append(time.process_time() - c0)
                 same_plans(plans["old"], plans["new"])

@@ -33,13 +33,14 @@ import time
 import numpy as np
 
 from motioncone import PushConfiguration
+from motioncone.cases import PAPER_GOALS, PAPER_MU, PAPER_START
 from motioncone.planning import StablePushingMPC, shortest_push_path
 from motioncone.planning.closed_loop import REFERENCE_SPEED_FRACTION, ReferencePath
 
-MU = float(np.tan(np.radians(12.0)))
-PUSH = PushConfiguration(MU, 0.66, depth=0.32, width=0.48)
-START = np.array([-2.0, 1.0, 0.0, 0.0, 0.0])
-GOALS = [(2, 1), (2, 0), (2, -1), (0, 1), (0, 0), (0, -1)]
+#: The paper's push without its bumper (the NMPC's problem does not see the bumper).
+PUSH = PushConfiguration(PAPER_MU, 0.66, depth=0.32, width=0.48)
+START = np.array([*PAPER_START, 0.0, 0.0])
+GOALS = PAPER_GOALS
 REACHABLE = 4  # goals a-d; e and f lie inside the box's minimum turning circle
 PERIOD = 0.05
 TARGET = (2.0, 5.0)  # median, p95, ms
@@ -140,7 +141,7 @@ def measure(specs, steps, rounds):
                 run.update(state=START.copy(), plan=None, goal=gi, s=0.0, path=None)
                 if run["warm"] == "track":  # the global path to the goal, at the bounds
                     run["path"] = ReferencePath.from_path(shortest_push_path(
-                        START[:3], goal, run["mpc"].bounds, d_ro=PUSH.d_ro))
+                        PUSH, START[:3], goal, bounds=run["mpc"].bounds))
             for k in range(steps):
                 for run in runs:
                     step(run, goal, exact, check=k % 10 == 5)

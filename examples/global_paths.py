@@ -30,25 +30,26 @@ import time
 
 import numpy as np
 
+from motioncone.cases import PAPER_GOALS, PAPER_PUSH, PAPER_START, PAPER_WORKSPACE
 from motioncone.planning import EllipticalObstacle
 from motioncone.planning.execute import execute_plan
 from motioncone.planning.reposition import PushPhase, plan_repositioning_push
-from motioncone.planning.run import PAPER_PUSH, NMPCPhaseTracking
+from motioncone.planning.run import NMPCPhaseTracking
 
-START = (-2.0, 1.0, 0.0)
-GOALS = {"a": (2, 1), "b": (2, 0), "c": (2, -1), "d": (0, 1), "e": (0, 0), "f": (0, -1)}
+START = PAPER_START
+GOALS = dict(zip("abcdef", PAPER_GOALS, strict=True))
 OBSTACLE = EllipticalObstacle(0.2, 1.1, 0.3, 0.2)
-WORKSPACE = (-3.0, 3.0, -3.0, 3.0)
+WORKSPACE = PAPER_WORKSPACE
 #: The paper's averages over its three hardest goals (its "d, e, f"): NMPC and reactive.
 PAPER = {"NMPC": (6.53, 13.2), "reactive": (8.53, 58.4)}
 
 
 def run_case(goal, obstacles, workspace, nmpc=False):
-    plan = plan_repositioning_push(START, goal, PAPER_PUSH, workspace=workspace,
+    plan = plan_repositioning_push(PAPER_PUSH, START, goal, workspace=workspace,
                                    obstacles=obstacles)
-    if not plan.found:
+    if not plan.success:
         return plan, None
-    run = execute_plan(plan, PAPER_PUSH, workspace=workspace, obstacles=obstacles,
+    run = execute_plan(PAPER_PUSH, plan, workspace=workspace, obstacles=obstacles,
                        controller=NMPCPhaseTracking(plan, obstacles) if nmpc else None)
     return plan, run
 

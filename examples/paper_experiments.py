@@ -28,7 +28,8 @@ import time
 
 import numpy as np
 
-from motioncone import PushConfiguration, compute_curvature_bounds, simulate_push
+from motioncone import compute_curvature_bounds, simulate_push
+from motioncone.cases import HUSKY_BODY, PAPER_GOALS, PAPER_PUSH, PAPER_START
 from motioncone.sim import RobotBody
 
 try:
@@ -48,15 +49,13 @@ from motioncone.planning.baseline import (
 )
 from motioncone.planning.closed_loop import MPCController, push_metrics, to_task_frame
 
-MU = float(np.tan(np.radians(12.0)))
-PUSH = PushConfiguration(MU, 0.66, depth=0.32, width=0.48, bumper=(-0.335, 0.335))
-START = (-2.0, 1.0, 0.0)
-GOALS = np.array([(2, 1), (2, 0), (2, -1), (0, 1), (0, 0), (0, -1)], dtype=float)
+PUSH = PAPER_PUSH
+START = PAPER_START
+GOALS = np.array(PAPER_GOALS)
 LABELS = "abcdef"
 PERIOD = 0.05  # 20 Hz
 #: The Husky behind its bumper line (module docstring); None with --no-body.
-HUSKY = RobotBody.rectangle(0.985, 0.67)
-BODY: RobotBody | None = HUSKY
+BODY: RobotBody | None = HUSKY_BODY
 
 
 def run(controller, goals, duration):

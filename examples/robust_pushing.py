@@ -45,9 +45,9 @@ from motioncone import (
     compute_robust_curvature_bounds,
     simulate_push,
 )
+from motioncone.cases import HUSKY_BODY, PAPER_FRICTION_ANGLE, PAPER_GOALS, PAPER_START
 from motioncone.loads import compute_unknown_load_bounds
 from motioncone.pressure import PressureDistribution
-from motioncone.sim import RobotBody
 
 try:
     import casadi  # noqa: F401
@@ -58,15 +58,15 @@ except ImportError:
 from motioncone.planning import EllipticalObstacle, StablePushingMPC
 from motioncone.planning.closed_loop import MPCController, push_metrics, to_task_frame
 
-DEG = 12.0
+DEG = PAPER_FRICTION_ANGLE
 BUMPER = (-0.335, 0.335)
 BOX = dict(depth=0.32, width=0.48)
-START = (-2.0, 1.0, 0.0)
-ALL_GOALS = np.array([(2, 1), (2, 0), (2, -1), (0, 1), (0, 0), (0, -1)], dtype=float)
+START = PAPER_START
+ALL_GOALS = np.array(PAPER_GOALS)
 LABELS = "abcdef"
 REACHED = [0, 1, 2, 3]  # goals a-d: e and f lie inside the minimum turning circle
 PERIOD = 0.05  # 20 Hz
-HUSKY = RobotBody.rectangle(0.985, 0.67)  # the robot behind its bumper line
+HUSKY = HUSKY_BODY  # the robot behind its bumper line
 
 
 def mu_of(deg):
@@ -96,8 +96,9 @@ class CentreController:
         self.inner, self.offset = inner, float(offset)
         self.records = inner.records
 
-    def __call__(self, t, robot_W, object_W):
-        return self.inner(t, robot_W, geometric_centre(object_W, self.offset))
+    def __call__(self, state):
+        return self.inner(dataclasses.replace(
+            state, object_W=geometric_centre(state.object_W, self.offset)))
 
 
 def geometric_centre(object_W, offset):
