@@ -233,10 +233,21 @@ def test_a_blocked_way_round_takes_the_other_or_the_grid():
 def test_the_executed_plan_reaches_the_goal_without_sliding(goal, obstacles):
     p = plan(goal, obstacles=list(obstacles))
     run = execute_plan(PAPER_PUSH, p, workspace=SQUARE, obstacles=list(obstacles))
-    assert run.success and run.final_distance < 0.02
+    assert run.success and run.final_distance < 0.02 and run.status == "delivered"
     assert run.max_slide < 1e-9 and run.max_violation < 1e-9
     assert not run.touched and run.in_workspace and run.clear_of_obstacles
     assert run.distance == pytest.approx(p.distance, abs=0.05)
+    # one time line: each step where the last ended, the box still while repositioning
+    tr = run.trajectory
+    assert tr.shape == (1,) and np.all(np.diff(tr.t) >= 0)
+    assert tr.t[-1] == pytest.approx(run.time, abs=1e-9)
+    assert tr.phase[0].tolist() == sorted(tr.phase[0].tolist())
+    assert set(tr.phase[0].tolist()) == set(range(len(run.steps)))
+    np.testing.assert_allclose(tr.object_W[0, -1], run.steps[-1].box_W, atol=1e-12)
+    for i, s in enumerate(run.steps):
+        if s.kind == "reposition":
+            box = tr.object_W[0, tr.phase[0] == i]
+            assert np.ptp(box, axis=0).max() == 0.0 and not tr.contact[0, tr.phase[0] == i].any()
     assert [s.kind for s in run.steps] == ["push" if isinstance(s, PushPhase) else
                                            "reposition" for s in p.steps]
     # the simulator's box ends each push where the plan said, to the tracking error

@@ -396,7 +396,7 @@ def push_metrics(traj: PushTrajectory, goals: ArrayLike, *, start: ArrayLike = (
     obj = to_task_frame(np.broadcast_to(np.asarray(start, float), (len(g), 3)), traj.object_W)
     dist = np.hypot(*np.moveaxis(obj[..., :2] - g[:, None, :], -1, 0))
     dt = np.diff(traj.t)
-    v, w = _driven(traj.robot_W, dt)
+    v, w = driven_commands(traj.robot_W, dt)
     slide = np.hypot(*np.moveaxis(traj.object_R[..., :2] - traj.object_R[..., :1, :2], -1, 0))
     out = []
     for i in range(len(g)):
@@ -418,7 +418,7 @@ def push_metrics(traj: PushTrajectory, goals: ArrayLike, *, start: ArrayLike = (
     return out
 
 
-def _driven(robot_W: FloatArray, dt: FloatArray) -> tuple[FloatArray, FloatArray]:
+def driven_commands(robot_W: FloatArray, dt: FloatArray) -> tuple[FloatArray, FloatArray]:
     """The commands the robot drove, read back from its poses (exact arcs)."""
     d = np.diff(robot_W, axis=-2)
     dth = d[..., 2]

@@ -18,7 +18,7 @@ and out of the obstacles.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -27,10 +27,12 @@ from .._checks import FloatArray, as_float_array
 from ..bounds import compute_curvature_bounds
 from ..cases import HUSKY_BODY
 from ..outcome import Status
-from ..poses import wrap_angle
+from ..poses import QUARTER_TURN, compose, relative_pose, wrap_angle
 from ..push import PushConfiguration
 from ..sim import Command, PushTrajectory, RobotBody, SimState, simulate_push
-from .closed_loop import push_metrics
+from ..sim.controller import Controller
+from ..sim.modes import MODES
+from .closed_loop import driven_commands, push_metrics
 from .paths import PushPath
 from .reposition import (
     PushPhase,
@@ -55,7 +57,7 @@ SLACK = 5.0
 def path_tracking_controller(path: PushPath, bounds: tuple[float, float], *,
                              speed: float = 0.5, period: float = 0.05,
                              gains: tuple[float, float] = TRACKING_GAINS,
-                             step: float = 0.005) -> Callable[[SimState], Any]:
+                             step: float = 0.005) -> Controller:
     r"""A controller that drives the robot along ``path``, never outside ``bounds``.
 
     At each call the nearest point of the path ahead of the last one (within a window of
@@ -106,14 +108,14 @@ def path_tracking_controller(path: PushPath, bounds: tuple[float, float], *,
     curv = kinds[np.minimum(np.searchsorted(lengths, arc + 1e-12), len(kinds) - 1)]
     lo, hi = bounds
     window = int(np.ceil(0.5 / step))
-    state = {"i": 0}
+    track = {"i": 0}
 
-    def controller(sim: SimState) -> Command:
-        r = np.asarray(sim.robot_W, float).reshape(-1, 3)[0]
-        i0 = state["i"]
+    def controller(state: SimState) -> Command:
+        r = np.asarray(state.robot_W, float).reshape(-1, 3)[0]
+        i0 = track["i"]
         near = poses[i0:i0 + window]
         i = i0 + int(np.argmin(np.hypot(near[:, 0] - r[0], near[:, 1] - r[1])))
-        state["i"] = i
+        track["i"] = i
         p = poses[i]
         c, s = np.cos(p[2]), np.sin(p[2])
         ex, ey = c * (r[0] - p[0]) + s * (r[1] - p[1]), -s * (r[0] - p[0]) + c * (r[1] - p[1])
@@ -122,7 +124,7 @@ def path_tracking_controller(path: PushPath, bounds: tuple[float, float], *,
         k = float(np.clip(curv[i] - gains[0] * ey - gains[1] * eth, lo, hi))
         v = float(np.clip(remaining / period, 0.0, speed))
         stop = remaining <= 1e-4
-        shape = np.shape(sim.robot_W)[:-1]
+        shape = np.shape(state.robot_W)[:-1]
         return Command(np.full(shape, 0.0 if stop else v),
                        np.full(shape, 0.0 if stop else k * v), np.full(shape, stop))
 
@@ -156,8 +158,10 @@ class StepResult:
         a repositioning).
     box_W : numpy.ndarray, shape (3,)
         The box frame's pose at the end.
-    trajectory : PushTrajectory or None
-        The simulation (a push), or None.
+    trajectory : PushTrajectory
+        Batch shape ``(1,)``, from ``t = 0``: the simulation (a push), or the robot's
+        drive at the repositioning's pace with the box at rest (separated steps, the
+        commands read back from the poses).
     poses : numpy.ndarray, shape (n, 3)
         The robot's poses (a push: the simulated ones).
     replanned : bool
@@ -178,7 +182,7 @@ class StepResult:
     clear_of_obstacles: bool
     end_error: float
     box_W: FloatArray = field(compare=False)
-    trajectory: PushTrajectory | None = field(compare=False)
+    trajectory: PushTrajectory = field(compare=False)
     poses: FloatArray = field(compare=False)
     replanned: bool = True
 
@@ -200,6 +204,20 @@ class PlanExecution:
     steps: tuple[StepResult, ...]
     goal: FloatArray = field(compare=False)
     tolerance: float = 0.1
+
+    @property
+    def trajectory(self) -> PushTrajectory:
+        """The steps on one time line (batch ``(1,)``): ``phase`` is the step's index.
+
+        Each step's trajectory starts where the previous one ends (repositionings at
+        their estimated pace, :attr:`StepResult.time`).
+        """
+        pieces, now = [], 0.0
+        for step in self.steps:
+            piece = shifted(step.trajectory, now - float(step.trajectory.t[0]))
+            pieces.append(piece)
+            now = float(piece.t[-1])
+        return PushTrajectory.concatenate(pieces)
 
     @property
     def final_distance(self) -> float:
@@ -252,6 +270,35 @@ class PlanExecution:
         return all(s.clear_of_obstacles for s in self.steps)
 
 
+def shifted(traj: PushTrajectory, by: float) -> PushTrajectory:
+    """``traj`` ``by`` seconds later (its times and its final state's)."""
+    return replace(traj, t=traj.t + by,
+                   final_state=replace(traj.final_state, t=float(traj.final_state.t) + by))
+
+
+def driven_trajectory(push: PushConfiguration, t: FloatArray, robot_W: FloatArray,
+                      box_W: FloatArray, face: int, contact: int = 0) -> PushTrajectory:
+    """The robot driving alone by ``robot_W`` ``(n, 3)`` at times ``t``, the box at rest.
+
+    A :class:`~motioncone.sim.PushTrajectory` of batch shape ``(1,)``: the box frame at
+    ``box_W``, ``face`` (the one the robot goes to) pushed, ``contact`` touching points
+    at every state (0: none), separated steps whose commands are read back from the
+    poses (exact arcs); its final state has the robot at its last pose (kernel).
+    """
+    n = len(t)
+    robot = np.asarray(robot_W, float)[None]
+    box = np.broadcast_to(np.asarray(box_W, float), (1, n, 3)).copy()
+    frame_o = compose(box, np.array([0.0, 0.0, face * QUARTER_TURN]))
+    v, w = driven_commands(robot, np.diff(t)) if n > 1 else (np.zeros((1, 0)), np.zeros((1, 0)))
+    start = SimState.against(push, box[:, -1], face=np.array([face]), t=float(t[-1]))
+    final = replace(start, robot_W=robot[:, -1].copy(), contact=np.full(1, contact, np.intp))
+    return PushTrajectory(
+        np.asarray(t, float), relative_pose(robot, frame_o), robot, box,
+        np.full((1, n - 1), MODES.index("separated"), np.int8), np.zeros((1, n - 1)),
+        np.full((1, n), contact, np.intp), np.stack([v, w], -1), np.zeros((1, n - 1), bool),
+        final, False, np.full((1, n), face, np.intp))
+
+
 def rectangle_gap(centre_a: FloatArray, half_a: tuple[float, float], angle_a: FloatArray,
                   centre_b: FloatArray, half_b: tuple[float, float],
                   angle_b: float) -> FloatArray:
@@ -286,7 +333,7 @@ class _Setup:
     speeds: tuple[float, float, float]
     dt: float
     period: float
-    controller: Callable[[PushPhase, PushConfiguration], Any] | None
+    controller: Callable[[PushPhase, PushConfiguration], Controller] | None
 
 
 def _run_push(phase: PushPhase, box_W: FloatArray, setup: _Setup) -> StepResult:
@@ -332,12 +379,15 @@ def _run_reposition(rep: Repositioning, box_W: FloatArray, setup: _Setup) -> Ste
     moving = np.hypot(*(poses[:, :2] - poses[0, :2]).T) > 1e-6
     arriving = np.hypot(*(poses[:, :2] - poses[-1, :2]).T) > 1e-6
     inner = gap[moving & arriving]
+    duration = way.duration(*setup.speeds[1:])
+    times = np.linspace(0.0, duration, len(poses))
     return StepResult(
-        "reposition", rep.to_face, way.length, way.duration(*setup.speeds[1:]), 0.0, 0.0,
+        "reposition", rep.to_face, way.length, duration, 0.0, 0.0,
         0.0, float(inner.min()) if inner.size else float("inf"),
         inside_workspace(poses, setup.radii[0], setup.workspace, CHECK_TOL),
         clear_of_obstacles(poses, setup.radii[0], setup.obstacles, CHECK_TOL), float("nan"),
-        box_W.copy(), None, poses, again is not None)
+        box_W.copy(), driven_trajectory(setup.pushes[rep.to_face], times, poses, box_W,
+                                        rep.to_face), poses, again is not None)
 
 
 def execute_plan(

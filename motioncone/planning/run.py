@@ -26,14 +26,14 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from numpy.typing import ArrayLike
+from numpy.typing import ArrayLike, NDArray
 
 from motioncone._checks import FloatArray, as_float_array
 from motioncone.bounds import compute_curvature_bounds
 from motioncone.cases import PAPER_WORKSPACE
 from motioncone.outcome import Status
 from motioncone.push import PushConfiguration
-from motioncone.sim import Command, SimState, simulate_push
+from motioncone.sim import Command, PushTrajectory, SimState, simulate_push
 
 from .limits import one_push
 from .world import EllipticalObstacle, as_obstacles, as_workspace
@@ -68,12 +68,12 @@ class PushRun:
     report : dict
         What the simulator measured (keys :data:`REPORT_KEYS`, then the planner's own:
         :func:`run_push`); JSON-serialisable.
-    t : numpy.ndarray, shape (T,)
-        Time, seconds.
-    robot_W, object_W : numpy.ndarray, shape (T, 3)
-        Poses in W of the robot (wheel axis) and of the box frame B.
-    touching : numpy.ndarray of bool, shape (T,)
-        Whether the box touched the bumper at each instant.
+    trajectory : PushTrajectory
+        The run in W, batch shape ``(1,)``: a local run's simulation, or a global run's
+        steps on one time line (:attr:`PlanExecution.trajectory
+        <motioncone.planning.PlanExecution.trajectory>`: ``phase`` is the step's
+        index; repositionings at their estimated pace, the box at rest); one state when
+        nothing ran.
     goal : numpy.ndarray, shape (2,)
         The box's goal in W.
     obstacles : tuple of EllipticalObstacle
@@ -82,8 +82,6 @@ class PushRun:
         The push (its ``depth`` and ``width`` draw the box).
     planner : str
         ``"global"`` or ``"local"`` (module docs).
-    segment : numpy.ndarray of int, shape (T,)
-        Which step of the plan each instant belongs to (all 0 for a local run).
     segments : tuple of (str, int)
         Per step: ``"push"`` or ``"reposition"``, and the face pushed (or gone to).
     workspace : tuple of float or None
@@ -92,17 +90,39 @@ class PushRun:
 
     status: Status
     report: dict[str, Any]
-    t: FloatArray
-    robot_W: FloatArray
-    object_W: FloatArray
-    touching: np.ndarray
+    trajectory: PushTrajectory
     goal: FloatArray
     obstacles: tuple[Any, ...]
     push: PushConfiguration
     planner: str = "local"
-    segment: np.ndarray | None = None
     segments: tuple[tuple[str, int], ...] = (("push", 0),)
     workspace: tuple[float, ...] | None = None
+
+    @property
+    def t(self) -> FloatArray:
+        """Time, seconds, shape (T,)."""
+        return self.trajectory.t
+
+    @property
+    def robot_W(self) -> FloatArray:
+        """The robot's (wheel axis) poses in W, shape (T, 3)."""
+        return self.trajectory.robot_W[0]
+
+    @property
+    def object_W(self) -> FloatArray:
+        """The box frame B's poses in W, shape (T, 3)."""
+        return self.trajectory.object_W[0]
+
+    @property
+    def touching(self) -> NDArray[np.bool_]:
+        """Whether the box touched the bumper at each instant, shape (T,)."""
+        return self.trajectory.contact[0] > 0
+
+    @property
+    def segment(self) -> NDArray[np.intp]:
+        """Which step of the plan each instant belongs to (all 0 for a local run), (T,)."""
+        phase = self.trajectory.phase
+        return np.zeros(len(self.t), np.intp) if phase is None else phase[0]
 
     @property
     def success(self) -> bool:
@@ -239,8 +259,7 @@ def _run_local(s: FloatArray, g: FloatArray, obs: list[Any], dur: float,
     report = _report(status, status.success, row["time"], row["distance"],
                      row["final_distance"], row["max_violation"], row["max_slide"],
                      row["failures"], row["solve_time_median"], planner="local")
-    return PushRun(status, report, tr.t.copy(), tr.robot_W[0].copy(), tr.object_W[0].copy(),
-                   tr.contact[0] > 0, g, tuple(obs), push)
+    return PushRun(status, report, tr, g, tuple(obs), push)
 
 
 class _Stopped:
@@ -313,7 +332,7 @@ def _run_global(s: FloatArray, g: FloatArray, obs: list[Any], push: PushConfigur
                 ws: tuple[float, float, float, float],
                 progress: Callable[[float], None] | None) -> PushRun:
     """Plan pushes and repositionings, run the plan with the NMPC tracking each push."""
-    from motioncone.planning.execute import execute_plan
+    from motioncone.planning.execute import driven_trajectory, execute_plan
     from motioncone.planning.reposition import PushPhase, box_from_robot, plan_repositioning_push
 
     box0 = box_from_robot(s, 0, (float(push.d_ro), float(push.y_o)))
@@ -333,9 +352,9 @@ def _run_global(s: FloatArray, g: FloatArray, obs: list[Any], push: PushConfigur
                          float("nan"), **base, repositionings=0, faces=[],
                          touched_box=False if done else None,  # None: no plan ran
                          in_workspace=None, repositionings_not_replanned=0)
-        return PushRun(status, report, np.zeros(1), s[None, :].copy(), box0[None, :].copy(),
-                       np.ones(1, bool), g, tuple(obs), push, "global", np.zeros(1, int),
-                       (("push", 0),), ws)
+        still = driven_trajectory(push, np.zeros(1), s[None], box0, 0, contact=2)
+        return PushRun(status, report, still, g, tuple(obs), push, "global", (("push", 0),),
+                       ws)
     tracking = NMPCPhaseTracking(plan, obs, progress)
     run = execute_plan(push, plan, controller=tracking, workspace=ws, obstacles=obs,
                        control_period=CONTROL_PERIOD)
@@ -352,26 +371,9 @@ def _run_global(s: FloatArray, g: FloatArray, obs: list[Any], push: PushConfigur
     return _stitched(run.status, report, run, g, obs, push, ws)
 
 
-def _stitched(status: Status, report: dict[str, Any], run: Any, g: FloatArray, obs: list[Any],
-              push: PushConfiguration, ws: tuple[float, ...]) -> PushRun:
-    """One time line of the plan's steps: simulated pushes, repositionings at their pace."""
-    t, rob, box, touch, seg = [], [], [], [], []
-    now = 0.0
-    for i, st in enumerate(run.steps):
-        if st.trajectory is not None:
-            tr = st.trajectory
-            tt, r, b, c = tr.t - tr.t[0], tr.robot_W[0], tr.object_W[0], tr.contact[0] > 0
-        else:
-            n = len(st.poses)
-            tt, r = np.linspace(0.0, st.time, n), st.poses
-            b, c = np.broadcast_to(st.box_W, (n, 3)), np.zeros(n, bool)
-        t.append(now + tt)
-        rob.append(r)
-        box.append(b)
-        touch.append(c)
-        seg.append(np.full(len(tt), i))
-        now += float(tt[-1]) if len(tt) else 0.0
+def _stitched(status: Status, report: dict[str, Any], run: Any, g: FloatArray,
+              obs: list[Any], push: PushConfiguration, ws: tuple[float, ...]) -> PushRun:
+    """The run of a plan: its steps on one time line, and what each step was."""
     segments = tuple((str(st.kind), int(st.face)) for st in run.steps)
-    return PushRun(status, report, np.concatenate(t), np.concatenate(rob), np.concatenate(box),
-                   np.concatenate(touch), g, tuple(obs), push, "global", np.concatenate(seg),
-                   segments, ws)
+    return PushRun(status, report, run.trajectory, g, tuple(obs), push, "global", segments,
+                   ws)
