@@ -129,6 +129,12 @@ def test_a_box_turned_on_the_bumper_is_pushed_on_the_face_the_robot_meets():
     turn = second.object_W[0, 0] - first.object_W[0, -1]
     np.testing.assert_allclose([*turn[:2], np.sin(turn[2])], 0.0, atol=1e-12)
     assert second.final_state.face.tolist() == [3]
+    # the run as one trajectory: the three segments in time, the box still while driving
+    tr = run.trajectory
+    assert set(tr.phase[0].tolist()) == {0, 1, 2} and np.all(np.diff(tr.t) > 0)
+    drove = tr.object_W[0, tr.phase[0] == 1]
+    assert np.ptp(drove, axis=0).max() == 0.0 and not tr.contact[0, tr.phase[0] == 1].any()
+    assert len(tr.t) == len(first.t) + len(drive.t) + len(second.t) - 2
     assert run.t[-1] == pytest.approx(m["time"])  # stopped at the delivery
 
 

@@ -45,7 +45,7 @@ from ..sim import Command, PushTrajectory, RobotBody, SimState, simulate_push
 from ..sim.body import BoxExtent, overlaps
 from ..sim.contact_geometry import rotate, se2_displacement
 from ..sim.modes import MODES
-from .closed_loop import PlanRecord, to_task_frame
+from .closed_loop import PlanRecord, driven_trajectory, to_task_frame
 
 __all__ = ["FreeDrive", "ReactivePushController", "ReactiveRun", "face_push",
            "facing_face", "keep_out_radius", "reactive_push"]
@@ -361,31 +361,41 @@ class ReactiveRun:
         """The push phases (simulations)."""
         return [s for s in self.segments if isinstance(s, PushTrajectory)]
 
-    def _joined(self, name: str) -> FloatArray:
-        parts: list[FloatArray] = []
+    @property
+    def trajectory(self) -> PushTrajectory:
+        """The run as one trajectory in the simulator's world, batch shape ``(1,)``.
+
+        The push phases and the free drives between them joined in time
+        (:meth:`~motioncone.sim.PushTrajectory.concatenate`; ``phase`` numbers the
+        segments); a drive's steps are separated, the box at rest.
+        """
+        pieces: list[PushTrajectory] = []
         for seg in self.segments:
-            a = getattr(seg, name)
             if isinstance(seg, PushTrajectory):
-                a = a if name == "t" else a[0]
-            elif name == "object_W":
-                a = np.broadcast_to(a, (len(seg.t), 3))
-            parts.append(a if not parts else a[1:])
-        return np.concatenate(parts)
+                pieces.append(seg)
+                continue
+            before = pieces[-1].final_state
+            final = dataclasses.replace(before, t=float(seg.t[-1]),
+                                        robot_W=seg.robot_W[-1:].copy(),
+                                        contact=np.zeros(1, dtype=np.intp))
+            pieces.append(driven_trajectory(seg.t, seg.robot_W, seg.object_W,
+                                            int(before.face.reshape(-1)[0]), final))
+        return PushTrajectory.concatenate(pieces)
 
     @property
     def t(self) -> FloatArray:
         """Times of every state, seconds."""
-        return self._joined("t")
+        return self.trajectory.t
 
     @property
     def robot(self) -> FloatArray:
         """The robot's poses in the task frame, (T, 3)."""
-        return to_task_frame(self.start, self._joined("robot_W"))
+        return to_task_frame(self.start, self.trajectory.robot_W[0])
 
     @property
     def box(self) -> FloatArray:
         """The box frame's poses in the task frame, (T, 3)."""
-        return to_task_frame(self.start, self._joined("object_W"))
+        return to_task_frame(self.start, self.trajectory.object_W[0])
 
     def metrics(self) -> dict[str, Any]:
         """Success, final distance, time, distance, slid, repositions, bumps, phases.
@@ -396,7 +406,8 @@ class ReactiveRun:
         """
         ctrl = self.controller
         goal = ctrl.goals[0]
-        dist = np.hypot(*(self.box[:, :2] - goal).T)
+        robot, box = self.robot, self.box
+        dist = np.hypot(*(box[:, :2] - goal).T)
         hit = np.flatnonzero(dist < ctrl.tolerance)
         slid, blocked = 0.0, 0
         for seg in self.segments:
@@ -409,8 +420,8 @@ class ReactiveRun:
             blocked += int(seg.blocked.sum())
         return dict(
             success=bool(hit.size), final_distance=float(dist[-1]),
-            time=float(self.t[hit[0]]) if hit.size else float("nan"),
-            distance=float(np.hypot(*np.diff(self.robot[:, :2], axis=0).T).sum()),
+            time=float(self.trajectory.t[hit[0]]) if hit.size else float("nan"),
+            distance=float(np.hypot(*np.diff(robot[:, :2], axis=0).T).sum()),
             slid=slid, repositions=ctrl.contacts_lost[0], bumps=ctrl.bumps[0],
             phases=len(self.pushes), blocked_steps=blocked)
 

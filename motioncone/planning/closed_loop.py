@@ -32,6 +32,7 @@ from numpy.typing import ArrayLike
 
 from .._checks import FloatArray, as_float_array
 from ..bounds import CurvatureBounds
+from ..poses import QUARTER_TURN, compose, relative_pose
 from ..sim import Command, PushTrajectory, SimState
 from ..sim.modes import MODES
 from .mpc import MPCSolution, StablePushingMPC
@@ -416,6 +417,28 @@ def push_metrics(traj: PushTrajectory, goals: ArrayLike, *, start: ArrayLike = (
         row.update(_sticking_violation(v[i][touching], w[i][touching], bounds))
         out.append(row)
     return out
+
+
+def driven_trajectory(t: FloatArray, robot_W: FloatArray, box_W: FloatArray, face: int,
+                      final: SimState, contact: int = 0) -> PushTrajectory:
+    """The robot driving alone by ``robot_W`` ``(n, 3)`` at times ``t``, the box at rest.
+
+    A :class:`~motioncone.sim.PushTrajectory` of batch shape ``(1,)``: the box frame at
+    ``box_W``, ``face`` (the one the robot goes to) pushed, ``contact`` touching points
+    at every state (0: none), separated steps whose commands are read back from the
+    poses (exact arcs), and ``final`` the state at ``t[-1]`` (kernel).
+    """
+    n = len(t)
+    robot = np.asarray(robot_W, float)[None]
+    box = np.broadcast_to(np.asarray(box_W, float), (1, n, 3)).copy()
+    frame_o = compose(box, np.array([0.0, 0.0, face * QUARTER_TURN]))
+    v, w = (driven_commands(robot, np.diff(t)) if n > 1
+            else (np.zeros((1, 0)), np.zeros((1, 0))))
+    return PushTrajectory(
+        np.asarray(t, float), relative_pose(robot, frame_o), robot, box,
+        np.full((1, n - 1), MODES.index("separated"), np.int8), np.zeros((1, n - 1)),
+        np.full((1, n), contact, np.intp), np.stack([v, w], -1), np.zeros((1, n - 1), bool),
+        final, False, np.full((1, n), face, np.intp))
 
 
 def driven_commands(robot_W: FloatArray, dt: FloatArray) -> tuple[FloatArray, FloatArray]:

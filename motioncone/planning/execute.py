@@ -27,12 +27,11 @@ from .._checks import FloatArray, as_float_array
 from ..bounds import compute_curvature_bounds
 from ..cases import HUSKY_BODY
 from ..outcome import Status
-from ..poses import QUARTER_TURN, compose, relative_pose, wrap_angle
+from ..poses import wrap_angle
 from ..push import PushConfiguration
 from ..sim import Command, PushTrajectory, RobotBody, SimState, simulate_push
 from ..sim.controller import Controller
-from ..sim.modes import MODES
-from .closed_loop import driven_commands, push_metrics
+from .closed_loop import driven_trajectory, push_metrics
 from .paths import PushPath
 from .reposition import (
     PushPhase,
@@ -276,29 +275,6 @@ def shifted(traj: PushTrajectory, by: float) -> PushTrajectory:
                    final_state=replace(traj.final_state, t=float(traj.final_state.t) + by))
 
 
-def driven_trajectory(push: PushConfiguration, t: FloatArray, robot_W: FloatArray,
-                      box_W: FloatArray, face: int, contact: int = 0) -> PushTrajectory:
-    """The robot driving alone by ``robot_W`` ``(n, 3)`` at times ``t``, the box at rest.
-
-    A :class:`~motioncone.sim.PushTrajectory` of batch shape ``(1,)``: the box frame at
-    ``box_W``, ``face`` (the one the robot goes to) pushed, ``contact`` touching points
-    at every state (0: none), separated steps whose commands are read back from the
-    poses (exact arcs); its final state has the robot at its last pose (kernel).
-    """
-    n = len(t)
-    robot = np.asarray(robot_W, float)[None]
-    box = np.broadcast_to(np.asarray(box_W, float), (1, n, 3)).copy()
-    frame_o = compose(box, np.array([0.0, 0.0, face * QUARTER_TURN]))
-    v, w = driven_commands(robot, np.diff(t)) if n > 1 else (np.zeros((1, 0)), np.zeros((1, 0)))
-    start = SimState.against(push, box[:, -1], face=np.array([face]), t=float(t[-1]))
-    final = replace(start, robot_W=robot[:, -1].copy(), contact=np.full(1, contact, np.intp))
-    return PushTrajectory(
-        np.asarray(t, float), relative_pose(robot, frame_o), robot, box,
-        np.full((1, n - 1), MODES.index("separated"), np.int8), np.zeros((1, n - 1)),
-        np.full((1, n), contact, np.intp), np.stack([v, w], -1), np.zeros((1, n - 1), bool),
-        final, False, np.full((1, n), face, np.intp))
-
-
 def rectangle_gap(centre_a: FloatArray, half_a: tuple[float, float], angle_a: FloatArray,
                   centre_b: FloatArray, half_b: tuple[float, float],
                   angle_b: float) -> FloatArray:
@@ -381,13 +357,16 @@ def _run_reposition(rep: Repositioning, box_W: FloatArray, setup: _Setup) -> Ste
     inner = gap[moving & arriving]
     duration = way.duration(*setup.speeds[1:])
     times = np.linspace(0.0, duration, len(poses))
+    final = replace(SimState.against(setup.pushes[rep.to_face], box_W[None],
+                                     face=np.array([rep.to_face]), t=duration),
+                    robot_W=poses[-1:].copy(), contact=np.zeros(1, np.intp))
     return StepResult(
         "reposition", rep.to_face, way.length, duration, 0.0, 0.0,
         0.0, float(inner.min()) if inner.size else float("inf"),
         inside_workspace(poses, setup.radii[0], setup.workspace, CHECK_TOL),
         clear_of_obstacles(poses, setup.radii[0], setup.obstacles, CHECK_TOL), float("nan"),
-        box_W.copy(), driven_trajectory(setup.pushes[rep.to_face], times, poses, box_W,
-                                        rep.to_face), poses, again is not None)
+        box_W.copy(), driven_trajectory(times, poses, box_W, rep.to_face, final),
+        poses, again is not None)
 
 
 def execute_plan(

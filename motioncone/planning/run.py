@@ -332,7 +332,8 @@ def _run_global(s: FloatArray, g: FloatArray, obs: list[Any], push: PushConfigur
                 ws: tuple[float, float, float, float],
                 progress: Callable[[float], None] | None) -> PushRun:
     """Plan pushes and repositionings, run the plan with the NMPC tracking each push."""
-    from motioncone.planning.execute import driven_trajectory, execute_plan
+    from motioncone.planning.closed_loop import driven_trajectory
+    from motioncone.planning.execute import execute_plan
     from motioncone.planning.reposition import PushPhase, box_from_robot, plan_repositioning_push
 
     box0 = box_from_robot(s, 0, (float(push.d_ro), float(push.y_o)))
@@ -352,7 +353,8 @@ def _run_global(s: FloatArray, g: FloatArray, obs: list[Any], push: PushConfigur
                          float("nan"), **base, repositionings=0, faces=[],
                          touched_box=False if done else None,  # None: no plan ran
                          in_workspace=None, repositionings_not_replanned=0)
-        still = driven_trajectory(push, np.zeros(1), s[None], box0, 0, contact=2)
+        still = driven_trajectory(np.zeros(1), s[None], box0, 0,
+                                  SimState.flush(push, robot_W=s[None]), contact=2)
         return PushRun(status, report, still, g, tuple(obs), push, "global", (("push", 0),),
                        ws)
     tracking = NMPCPhaseTracking(plan, obs, progress)
