@@ -228,6 +228,19 @@ def test_a_blocked_way_round_takes_the_other_or_the_grid():
 
 # --- execution in the simulator --------------------------------------------------------
 
+def test_the_execution_check_sees_what_the_plan_did_not():
+    p = plan((2, 1))  # a straight push along y = 1, planned without obstacles
+    on_path = EllipticalObstacle(0.0, 1.0, 0.2, 0.2)
+    run = execute_plan(PAPER_PUSH, p, workspace=SQUARE, obstacles=[on_path])
+    assert run.success and not run.clear_of_obstacles and run.in_workspace
+    away = execute_plan(PAPER_PUSH, p, workspace=SQUARE,
+                        obstacles=[EllipticalObstacle(0.0, -2.0, 0.2, 0.2)])
+    assert away.clear_of_obstacles
+    # the robot's disc (0.59 m) about y = 1 leaves a workspace starting at y = 0.5
+    narrow = execute_plan(PAPER_PUSH, p, workspace=(-3.0, 3.0, 0.5, 3.0))
+    assert narrow.success and not narrow.in_workspace and narrow.clear_of_obstacles
+
+
 @pytest.mark.parametrize("goal,obstacles", [((0, 0), ()), ((0, -1), ()),
                                             ((2, 1), (OBSTACLE,))])
 def test_the_executed_plan_reaches_the_goal_without_sliding(goal, obstacles):
