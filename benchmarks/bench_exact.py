@@ -81,7 +81,8 @@ def main() -> None:
     sims = {}
     for surface in (None, "exact"):
         t0 = time.perf_counter()
-        slide_after_arc(MU, 0.66, **HUSKY, contact=contact, k=k, limit_surface=surface)
+        push = PushConfiguration(MU, 0.66, **HUSKY, contact=contact, limit_surface=surface)
+        slide_after_arc(push, k=k)
         sims[surface] = time.perf_counter() - t0
     print(f"simulator, {arcs} arcs x 400 steps: ellipsoid {sims[None]:6.2f} s, "
           f"exact {sims['exact']:6.2f} s")

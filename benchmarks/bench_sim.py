@@ -61,11 +61,13 @@ def main() -> None:
     k = np.linspace(-0.6, 0.6, n)
     contact = np.c_[np.full(n, -0.24), np.linspace(-0.05, 0.24, n)]
     t0 = time.perf_counter()
-    batched = slide_after_arc(MU, 0.66, depth=0.32, width=0.48, contact=contact, k=k)
+    batched = slide_after_arc(PushConfiguration(MU, 0.66, depth=0.32, width=0.48,
+                                                contact=contact), k=k)
     t_batch = time.perf_counter() - t0
     m = min(20, n)
     t0 = time.perf_counter()
-    loop = [slide_after_arc(MU, 0.66, depth=0.32, width=0.48, contact=contact[i], k=k[i])
+    loop = [slide_after_arc(PushConfiguration(MU, 0.66, depth=0.32, width=0.48,
+                                              contact=contact[i]), k=k[i])
             for i in range(m)]
     t_loop = (time.perf_counter() - t0) / m * n
     same = np.allclose(loop, batched[:m], rtol=1e-12, atol=1e-15)

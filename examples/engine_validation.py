@@ -1,4 +1,4 @@
-"""motioncone against the MuJoCo physics engine (issue #15; docs/validation.md).
+"""motioncone against the MuJoCo physics engine (docs/validation.md).
 
 By default (a few seconds): the paper's case in MuJoCo -- the curvature where the box
 starts to slide, bracketed to 4 %, next to the exact-surface bound and motioncone.sim's
@@ -9,7 +9,7 @@ threshold under the same slide criterion, and the slide at 1.25 k'.
     python examples/engine_validation.py --full --plot docs/validation.png
                                                      # the published sweep (minutes)
     python examples/engine_validation.py --full --stiff-bumper   # MuJoCo's default solimp
-    python examples/engine_validation.py --facts     # the issue's "facts learned"
+    python examples/engine_validation.py --facts     # what the engine's settings change
     python examples/engine_validation.py --nmpc      # the NMPC with MuJoCo as the plant
     python examples/engine_validation.py --nmpc-slide   # why the NMPC's box slides there
 
@@ -25,6 +25,7 @@ import sys
 import numpy as np
 
 from motioncone import PushConfiguration
+from motioncone.cases import PAPER_MU, PAPER_PUSH
 
 
 def paper_case() -> None:
@@ -47,14 +48,14 @@ def paper_case() -> None:
 
 
 def facts() -> None:
-    """The issue's "facts learned", measured on the paper's case (about a minute)."""
+    """What the engine's settings change, measured on the paper's case (about a minute)."""
     from dataclasses import replace
 
     from motioncone import PressureDistribution, compute_curvature_bounds
     from motioncone.validation import EngineSettings, run_arc, sim_slide, support_grid
     from motioncone.validation.sweep import exact_push
 
-    push = PushConfiguration(np.tan(np.radians(12)), 0.66, depth=0.32, width=0.48)
+    push = PushConfiguration(PAPER_MU, 0.66, depth=0.32, width=0.48)
     kp = float(compute_curvature_bounds(exact_push(push)).k_max)
     base = EngineSettings()
     sim = {f: float(sim_slide(exact_push(push), f * kp)[0]) for f in (1.1, 1.25)}
@@ -93,7 +94,7 @@ def nmpc() -> None:
     from motioncone import simulate_push
     from motioncone.planning import EllipticalObstacle, StablePushingMPC
     from motioncone.planning.closed_loop import MPCController
-    from motioncone.validation.plant import engine_closed_loop
+    from motioncone.validation import engine_closed_loop
 
     push = _nmpc_push()
     start = (-2.0, 1.0, 0.0)
@@ -107,14 +108,14 @@ def nmpc() -> None:
             mpc = StablePushingMPC(push, obstacles=obstacles)
             ctrl = MPCController(mpc, [goal], start=start, period=0.05)
             t0 = time.perf_counter()
+            # one controller, unchanged, on either plant; both return a PushTrajectory
             if plant == "sim":
                 tr = simulate_push(push, v=np.zeros(1), duration=16.0, dt=0.05,
                                    controller=ctrl)
                 rel, touch, box = tr.object_R[0], tr.contact[0] > 0, tr.object_W[0]
             else:
-                et = engine_closed_loop(push, ctrl, duration=16.0,
-                                        done=lambda c=ctrl: c.records[0].reached is not None)
-                rel, touch, box = et.object_R, et.touching, et.object_W
+                et = engine_closed_loop(push, ctrl, duration=16.0)
+                rel, touch, box = et.object_R, et.contact > 0, et.object_W
             wall = time.perf_counter() - t0
             d = rel - rel[0]
             reached = ctrl.records[0].reached
@@ -126,8 +127,7 @@ def nmpc() -> None:
 
 
 def _nmpc_push() -> PushConfiguration:
-    return PushConfiguration(float(np.tan(np.radians(12.0))), 0.66, depth=0.32, width=0.48,
-                             bumper=(-0.335, 0.335))
+    return PAPER_PUSH
 
 
 def nmpc_slide() -> None:
@@ -135,12 +135,14 @@ def nmpc_slide() -> None:
 
     First steady arcs (the robot accelerates at the NMPC's 0.5 m/s^2 to ``v`` on an arc
     of fixed curvature, then holds it for 1 m), with the box's centripetal inertia and
-    with it cancelled by an external force, next to :func:`steady_turn_bounds`; then
+    with it cancelled by an external force, next to
+    :func:`motioncone.steady_turn.steady_turn_bounds`; then
     the NMPC's goals c and b under lower speed limits, margins, the exact bound, and
     with the centripetal force cancelled.
     """
     from motioncone import compute_curvature_bounds
-    from motioncone.validation.plant import engine_closed_loop, steady_turn_bounds
+    from motioncone.steady_turn import steady_turn_bounds
+    from motioncone.validation import engine_closed_loop
     from motioncone.validation.sweep import exact_push
 
     push = _nmpc_push()
@@ -150,7 +152,7 @@ def nmpc_slide() -> None:
     print(f"{'v m/s':>6} {'model k/k_exact':>15} {'k/k_exact':>9} {'ramp':>6} {'cancelled':>9} "
           f"{'hold':>7} {'cancelled':>9} {'hold - cancelled':>16}")
     for v_top in (0.05, 0.1, 0.25, 0.5):
-        model = steady_turn_bounds(exact_push(push), v_top, mu_g=0.5)[1] / kx
+        model = steady_turn_bounds(exact_push(push), v_top, floor_friction=0.5)[1] / kx
         for f in (0.9, 0.95, 0.975, 1.0):
             (r0, h0), (r1, h1) = (_ramp_hold(engine_closed_loop, push, f * kx, v_top, c)
                                   for c in (False, True))
@@ -161,9 +163,9 @@ def nmpc_slide() -> None:
 
 def _ramp_hold(run, push, k, v_top, cancel, accel=0.5, hold=1.0):
     """(slide during the ramp, slide over the hold) along the bumper, mm."""
-    def ctrl(t, robot_W, object_W):
-        v = min(v_top, accel * (t + 0.05))
-        return np.array([v]), np.array([k * v])
+    def ctrl(state):
+        v = min(v_top, accel * (state.t + 0.05))
+        return v, k * v
 
     t_ramp = v_top / accel
     et = run(push, ctrl, duration=round(t_ramp + hold / v_top + 0.05, 2),
@@ -178,18 +180,19 @@ def _nmpc_variants(push, kx) -> None:
     from motioncone.planning import StablePushingMPC
     from motioncone.planning.closed_loop import MPCController
     from motioncone.planning.mpc import RobotLimits
-    from motioncone.validation.plant import engine_closed_loop, steady_turn_bounds
+    from motioncone.steady_turn import steady_turn_bounds
+    from motioncone.validation import engine_closed_loop
+    from motioncone.validation.sweep import exact_push
 
     k_qs = float(compute_curvature_bounds(push).k_max)
-    dyn = 1.0 - steady_turn_bounds(push, 0.5, mu_g=0.5)[1] / k_qs
+    dyn = 1.0 - steady_turn_bounds(push, 0.5, floor_friction=0.5)[1] / k_qs
     variants = [("v_max 0.5 (the paper's)", {}, False),
                 ("v_max 0.25", {"limits": RobotLimits(v_max=0.25)}, False),
                 ("v_max 0.1", {"limits": RobotLimits(v_max=0.1)}, False),
                 ("margin 0.05", {"margin": 0.05}, False),
                 (f"margin {dyn:.3f} (steady_turn_bounds)", {"margin": dyn}, False),
                 ("margin 0.1", {"margin": 0.1}, False), ("margin 0.2", {"margin": 0.2}, False),
-                ("exact bound", {"bounds": compute_curvature_bounds(
-                    push.mu, **dict(push.geometry, limit_surface="exact"))}, False),
+                ("exact bound", {"bounds": compute_curvature_bounds(exact_push(push))}, False),
                 ("centripetal cancelled", {}, True)]
     print(f"\nthe NMPC in the engine (start (-2, 1, 0)); k' = {k_qs:.4f} (exact {kx:.4f})")
     print(f"{'variant':>34} {'goal':>7} {'reached s':>9} {'along mm':>8} {'max |k|':>7} "
@@ -199,7 +202,6 @@ def _nmpc_variants(push, kx) -> None:
             mpc = StablePushingMPC(push, **kw)
             ctrl = MPCController(mpc, [goal], start=(-2.0, 1.0, 0.0), period=0.05)
             et = engine_closed_loop(push, ctrl, duration=8.0 / mpc.limits.v_max,
-                                    done=lambda c=ctrl: c.records[0].reached is not None,
                                     cancel_centripetal=cancel)
             v, w = et.command[:, 0], et.command[:, 1]
             k = np.abs(w) / np.maximum(v, 1e-9)

@@ -27,26 +27,26 @@ def main() -> None:
     args = p.parse_args()
     k_prime = float(compute_curvature_bounds(**BOX).k_max)
     k = np.linspace(0.0, 0.6, 61)
-    s = slide_after_arc(**BOX, k=k)
+    s = slide_after_arc(PushConfiguration(**BOX), k=k)
     print(f"k' = {k_prime:.5f} 1/m")
     for kk, ss in zip(k[::6], s[::6], strict=True):
         print(f"k = {kk:.2f} 1/m: slid {ss * 100:6.2f} cm")
-    s20 = slide_after_arc(**BOX, k=np.array([0.8, 1.2]) * k_prime)
+    s20 = slide_after_arc(PushConfiguration(**BOX), k=np.array([0.8, 1.2]) * k_prime)
     print(f"at 0.8 k': {s20[0] * 100:.3f} cm, at 1.2 k': {s20[1] * 100:.3f} cm "
           f"(the paper: < 5 cm) -> claim {'holds' if s20.max() < 0.05 else 'FAILS'}")
     assert np.all(s[k < k_prime * (1 - 1e-9)] < 1e-12) and s20.max() < 0.05
-    exact = slide_after_arc(**BOX, k=np.array([0.8, 1.2]) * k_prime, limit_surface="exact")
+    exact = slide_after_arc(PushConfiguration(**BOX, limit_surface="exact"),
+                            k=np.array([0.8, 1.2]) * k_prime)
     print(f"exact limit surface: at 0.8 k': {exact[0] * 100:.3f} cm, at 1.2 k': "
           f"{exact[1] * 100:.3f} cm")
     # a front-heavy box (3:1 on the front legs): its centre of friction is 7 cm forward
     legs = PressureDistribution.point_supports(
         [(-0.13, -0.22), (-0.13, 0.22), (0.13, -0.22), (0.13, 0.22)], [1, 1, 3, 3],
         depth=0.32, width=0.48)
-    cfg = PushConfiguration.from_pressure(legs, MU, 0.66).geometry
+    cfg = PushConfiguration.from_pressure(legs, MU, 0.66)
     cx = legs.centre[0]
-    heavy = slide_after_arc(MU, cfg["d_ro"], depth=cfg["depth"], width=0.48, k=k)
-    k_heavy = float(compute_curvature_bounds(MU, cfg["d_ro"], depth=cfg["depth"],
-                                             width=0.48).k_max)
+    heavy = slide_after_arc(PushConfiguration(MU, cfg.d_ro, depth=cfg.depth, width=0.48), k=k)
+    k_heavy = float(compute_curvature_bounds(MU, cfg.d_ro, depth=cfg.depth, width=0.48).k_max)
     print(f"front-heavy box (centre of friction {cx * 100:.1f} cm forward, ellipsoid): "
           f"k' = {k_heavy:.4f}, slid at 0.32: {np.interp(0.32, k, heavy) * 100:.2f} cm")
     if args.plot:

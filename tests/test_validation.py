@@ -22,13 +22,16 @@ import numpy as np
 import pytest
 
 from motioncone import PressureDistribution, PushConfiguration, compute_curvature_bounds
+from motioncone.cases import PAPER_MU
+from motioncone.sim import Command, PushTrajectory, SimState
+from motioncone.steady_turn import steady_turn_bounds
 from motioncone.validation import EngineSettings, support_grid
 from motioncone.validation.command import CASE_KEYS, add_validate_parser, validate_main
 from motioncone.validation.report import unsafe_error
 from motioncone.validation.run import run_arc, sim_slide
 from motioncone.validation.sweep import beyond, bisect_threshold, run_case
 
-PAPER = PushConfiguration(np.tan(np.radians(12)), 0.66, depth=0.32, width=0.48)
+PAPER = PushConfiguration(PAPER_MU, 0.66, depth=0.32, width=0.48)
 
 #: Engine vs simulator, same criterion (measured <= 1.50 % over the sweep, 1.0 % on the
 #: quick cases).
@@ -194,22 +197,42 @@ def test_the_engine_plant_follows_a_constant_command_and_carries_the_box():
 
     calls = []
 
-    def controller(t, robot_W, object_W):
-        calls.append((t, robot_W.shape, object_W.shape))
-        return np.array([0.1]), np.array([0.0])
+    def controller(state):
+        calls.append(state)
+        return Command(0.1, 0.0)
 
     tr = engine_closed_loop(PAPER, controller, duration=1.0, start_W=(1.0, 2.0, np.pi / 2))
-    assert len(calls) == 20 and calls[0] == (0.0, (1, 3), (1, 3))  # 20 Hz, flat poses
+    assert isinstance(tr, PushTrajectory) and not tr.stopped
+    assert len(calls) == 20 and all(isinstance(s, SimState) for s in calls)  # 20 Hz
+    first, last = calls[0], calls[-1]
+    assert first.t == 0.0 and first.shape == () and np.isnan(first.command).all()
+    np.testing.assert_allclose(first.robot_W, [1.0, 2.0, np.pi / 2], atol=1e-12)
+    np.testing.assert_allclose(first.object_R, [0.66, 0.0, 0.0], atol=1e-3)
+    assert last.t == pytest.approx(0.95) and last.command.tolist() == [0.1, 0.0]
+    assert last.mode_name == "unknown" and last.contact == 2 and not last.contact_lost
     np.testing.assert_allclose(tr.robot_W[-1], [1.0, 2.1, np.pi / 2], atol=1e-9)
     # the box rides 0.66 m ahead, pushed straight: no slide along the bumper
     assert tr.object_W[-1, 1] == pytest.approx(2.1 + 0.66, abs=1e-3)
-    assert tr.max_slide_along < 1e-6 and tr.touching[-1]
+    assert tr.max_slide_along < 1e-6 and tr.contact[-1] == 2
+    assert tr.command.shape == (20, 2) and set(tr.mode_names.tolist()) == {"unknown"}
+
+
+@pytest.mark.mujoco
+def test_the_engine_stops_when_the_controller_asks():
+    pytest.importorskip("mujoco", reason="the mujoco extra is not installed")
+    from motioncone.validation.plant import engine_closed_loop
+
+    def controller(state):
+        return 0.1, 0.0, state.t >= 0.25
+
+    tr = engine_closed_loop(PAPER, controller, duration=1.0)
+    assert tr.stopped and tr.t[-1] == pytest.approx(0.25) and len(tr.command) == len(tr.t) - 1
 
 
 def test_the_engine_plant_rejects_bad_input():
     from motioncone.validation.plant import engine_closed_loop
 
-    def ctrl(t, r, o):
+    def ctrl(state):
         return np.array([np.nan]), np.array([0.0])
 
     with pytest.raises(ValueError, match="duration must be a positive number of seconds"):
@@ -219,7 +242,7 @@ def test_the_engine_plant_rejects_bad_input():
     with pytest.raises(ValueError, match="start_W must be a finite"):
         engine_closed_loop(PAPER, ctrl, duration=1.0, start_W=(0, 0))
     if importlib.util.find_spec("mujoco") is not None:
-        with pytest.raises(ValueError, match="the controller returned a non-finite command"):
+        with pytest.raises(ValueError, match="v must be finite"):
             engine_closed_loop(PAPER, ctrl, duration=1.0)
 
 
@@ -269,18 +292,15 @@ def test_validate_writes_the_table_and_the_figure(tmp_path):
 
 @pytest.mark.parametrize("push", [
     PAPER,
-    PushConfiguration(np.tan(np.radians(12)), 0.66, depth=0.32, width=0.48,
-                      limit_surface="exact"),
+    PushConfiguration(PAPER_MU, 0.66, depth=0.32, width=0.48, limit_surface="exact"),
     PushConfiguration(np.tan(np.radians(20)), 0.5, y_o=0.05, depth=0.32, width=0.48,
                       contact=(-0.1, 0.05)),
 ])
 def test_steady_turn_bounds_at_rest_are_the_quasi_static_bounds(push):
     # a separate formulation (cone membership of the stuck twist's wrench, bisected)
     # against compute_curvature_bounds' closed forms and exact-surface solver
-    from motioncone.validation.plant import steady_turn_bounds
-
     b = compute_curvature_bounds(push)
-    k_min, k_max = steady_turn_bounds(push, 0.0, mu_g=0.5)
+    k_min, k_max = steady_turn_bounds(push, 0.0, floor_friction=0.5)
     assert k_min == pytest.approx(float(b.k_min), rel=1e-5)
     assert k_max == pytest.approx(float(b.k_max), rel=1e-5)
 
@@ -292,7 +312,6 @@ def test_steady_turn_bound_of_a_full_face_solves_the_friction_edge_with_inertia(
     from scipy.optimize import brentq
 
     from motioncone.limit_surface import gamma_rectangle
-    from motioncone.validation.plant import steady_turn_bounds
 
     mu, d, gam = float(PAPER.mu), 0.66, float(gamma_rectangle(0.32, 0.48))
     for v, mu_g in ((0.5, 0.5), (0.3, 0.2)):
@@ -303,12 +322,12 @@ def test_steady_turn_bound_of_a_full_face_solves_the_friction_edge_with_inertia(
             return k * d / n + s * k - mu * (1 / n - s * k * k * d)
 
         expected = brentq(edge, 1e-6, mu / d)
-        k_min, k_max = steady_turn_bounds(PAPER, v, mu_g=mu_g)
+        k_min, k_max = steady_turn_bounds(PAPER, v, floor_friction=mu_g)
         assert k_max == pytest.approx(expected, rel=1e-5) and k_min == pytest.approx(-k_max)
-    with pytest.raises(ValueError, match="mu_g must be a positive finite number, got 0"):
-        steady_turn_bounds(PAPER, 0.5, mu_g=0)
+    with pytest.raises(ValueError, match="floor_friction must be a positive finite number"):
+        steady_turn_bounds(PAPER, 0.5, floor_friction=0)
     with pytest.raises(ValueError, match="speed must be a non-negative finite number"):
-        steady_turn_bounds(PAPER, -0.1, mu_g=0.5)
+        steady_turn_bounds(PAPER, -0.1, floor_friction=0.5)
 
 
 @pytest.mark.mujoco
@@ -322,8 +341,8 @@ def test_a_fast_turn_at_the_bound_slides_by_its_centripetal_inertia():
 
     k = 0.99 * float(compute_curvature_bounds(exact_push(PAPER)).k_max)
 
-    def ctrl(t, robot_W, object_W):
-        return np.array([0.5]), np.array([0.5 * k])
+    def ctrl(state):
+        return Command(0.5, 0.5 * k)
 
     along = []
     for cancel in (False, True):
@@ -331,3 +350,55 @@ def test_a_fast_turn_at_the_bound_slides_by_its_centripetal_inertia():
         i = int(np.searchsorted(tr.t, 0.5))  # after the start's transient
         along.append(abs(tr.object_R[-1, 1] - tr.object_R[i, 1]))
     assert along[0] > 8e-3 and along[1] < 1.5e-3
+
+
+@pytest.mark.mujoco
+def test_one_controller_drives_the_simulator_and_the_engine_alike():
+    """The same controller object, unchanged, on both plants: a pure pursuit carries the
+    box 0.45 m straight ahead to its goal. While both push, the commands agree, the
+    robots' paths agree to rounding and the boxes within 1 mm (the engine's bumper
+    compresses by a fraction of a millimetre); the stop at the goal comes at most one
+    control period apart (5 mm at 0.1 m/s), the engine's box then coasting a few
+    millimetres: the final boxes agree within 1 cm. No slide along the bumper on either."""
+    pytest.importorskip("mujoco", reason="the mujoco extra is not installed")
+    from motioncone.sim import pursuit_controller, simulate_push
+    from motioncone.validation import engine_closed_loop
+
+    b = compute_curvature_bounds(PAPER)
+    ctrl = pursuit_controller([1.16, 0.0], d_ro=0.66, k_min=b.k_min, k_max=b.k_max)
+    sim = simulate_push(PAPER, duration=5.0, dt=0.05, controller=ctrl)
+    engine = engine_closed_loop(PAPER, ctrl, duration=5.0, control_period=0.05)
+    np.testing.assert_allclose(engine.t, sim.t, atol=1e-12)
+    both = (engine.v > 0) & (sim.v > 0)
+    n = int(np.argmin(both))  # instants while both push
+    assert n >= 85 and not both[n:].any()
+    assert abs(int((engine.v > 0).sum()) - int((sim.v > 0).sum())) <= 1
+    np.testing.assert_array_equal(engine.command[:n], sim.command[:n])
+    np.testing.assert_allclose(engine.robot_W[: n + 1], sim.robot_W[: n + 1], atol=1e-9)
+    np.testing.assert_allclose(engine.object_W[: n + 1], sim.object_W[: n + 1], atol=1e-3)
+    assert sim.object_W[-1, 0] == pytest.approx(1.16 - 0.05, abs=5e-3)  # stopped at the goal
+    np.testing.assert_allclose(engine.object_W[-1], sim.object_W[-1], atol=1e-2)
+    assert engine.max_slide_along < 1e-4 and sim.max_slide_along < 1e-12
+    assert np.abs(engine.omega).max() < 1e-9 and np.abs(sim.omega).max() < 1e-12
+    # the engine's box at rest on the bumper carries no force yet at t = 0: not touching
+    assert (engine.contact[1:n] == 2).all() and (sim.contact == 2).all()
+
+
+def test_the_engines_record_is_a_push_trajectory_with_what_the_engine_can_tell():
+    """No engine needed: measured poses become a PushTrajectory and SimStates with the box
+    in the robot frame, the contact from touching and tilt, the mode unknown."""
+    from motioncone.validation.run import ENGINE_FLUSH_YAW, engine_state, engine_trajectory
+
+    t = [0.0, 0.05, 0.1]
+    rob = [[1.0, 2.0, np.pi / 2], [1.0, 2.005, np.pi / 2], [1.0, 2.01, np.pi / 2]]
+    box = [[1.0, 2.66, np.pi / 2], [1.0, 2.665, np.pi / 2 + 2 * ENGINE_FLUSH_YAW],
+           [1.2, 2.67, np.pi / 2]]
+    tr = engine_trajectory(t, rob, box, [True, True, False], [[0.1, 0.0], [0.1, 0.0]])
+    np.testing.assert_allclose(tr.object_R[0], [0.66, 0.0, 0.0], atol=1e-12)
+    np.testing.assert_allclose(tr.object_R[2], [0.66, -0.2, 0.0], atol=1e-12)
+    assert tr.contact.tolist() == [2, 1, 0] and tr.mode_names.tolist() == ["unknown"] * 2
+    assert tr.face.tolist() == [0, 0, 0] and tr.v.tolist() == [0.1, 0.1]
+    assert tr.final_state.contact_lost and not tr.final_state.contact_made
+    s = engine_state(0.0, rob[0], box[0], True, np.full(2, np.nan))
+    assert s.shape == () and s.mode_name == "unknown" and s.in_contact
+    np.testing.assert_allclose(s.object_R, [0.66, 0.0, 0.0], atol=1e-12)

@@ -80,7 +80,7 @@ class Controller(Protocol):
     True
     """
 
-    def __call__(self, state: SimState) -> Command | tuple[Any, ...]:
+    def __call__(self, state: SimState, /) -> Command | tuple[Any, ...]:
         """The command for ``state``."""
         ...
 

@@ -116,6 +116,22 @@ class PushTrajectory:
         return np.hypot(d[..., 0], d[..., 1])
 
     @property
+    def max_slide(self) -> FloatArray:
+        """Largest displacement of the object in the robot frame from the start, metres.
+
+        On the engine it includes the soft bumper contact's compression (x in R, a
+        fraction of a millimetre); :attr:`max_slide_along` is the slide along the
+        bumper alone.
+        """
+        d = self.object_R[..., :2] - self.object_R[..., :1, :2]
+        return np.hypot(d[..., 0], d[..., 1]).max(axis=-1)
+
+    @property
+    def max_slide_along(self) -> FloatArray:
+        """Largest displacement of the object along the bumper (y in R) from the start, m."""
+        return np.abs(self.object_R[..., 1] - self.object_R[..., :1, 1]).max(axis=-1)
+
+    @property
     def mode_names(self) -> NDArray[np.str_]:
         """Mode names of each step (``"unknown"`` where the plant cannot tell)."""
         names = np.array((*MODES, _UNKNOWN_NAME))

@@ -9,7 +9,9 @@ drives arcs (:mod:`~motioncone.validation.run`); the sweep
 slide and compares it and the slides beyond it with the predictions and with
 :mod:`motioncone.sim`; :mod:`~motioncone.validation.report` writes the table and the
 figure, :mod:`~motioncone.validation.command` is ``motioncone validate``, and
-:mod:`~motioncone.validation.plant` makes the engine the plant of a closed loop.
+:mod:`~motioncone.validation.plant` makes the engine the plant of a closed loop: the
+controller of the simulator (:class:`~motioncone.sim.Controller`) runs on it unchanged,
+and every engine run returns a :class:`~motioncone.sim.PushTrajectory`.
 
 ``import motioncone.validation`` works without MuJoCo; building a scene raises an
 :class:`ImportError` that names the extra (``pip install "motioncone[mujoco]"``).
@@ -24,8 +26,7 @@ from typing import TYPE_CHECKING, Any
 #: Where each name lives: ``import motioncone.validation`` (and the command line's
 #: ``validate`` parser) imports none of them; each module loads on first use (PEP 562).
 _LAZY = {
-    **dict.fromkeys(("EngineTrajectory", "centripetal_acceleration", "engine_closed_loop",
-                     "steady_turn_bounds"), "plant"),
+    **dict.fromkeys(("centripetal_acceleration", "engine_closed_loop"), "plant"),
     **dict.fromkeys(("ArcResult", "run_arc", "sim_slide"), "run"),
     **dict.fromkeys(("EngineSettings", "Scene", "build_scene", "support_grid"), "scene"),
     **dict.fromkeys(("Case", "CaseResult", "Threshold", "full_cases", "predictions",
@@ -33,12 +34,7 @@ _LAZY = {
 }
 
 if TYPE_CHECKING:  # the same names, for type checkers and editors
-    from motioncone.validation.plant import (
-        EngineTrajectory,
-        centripetal_acceleration,
-        engine_closed_loop,
-        steady_turn_bounds,
-    )
+    from motioncone.validation.plant import centripetal_acceleration, engine_closed_loop
     from motioncone.validation.run import ArcResult, run_arc, sim_slide
     from motioncone.validation.scene import EngineSettings, Scene, build_scene, support_grid
     from motioncone.validation.sweep import (
@@ -57,7 +53,6 @@ __all__ = [
     "Case",
     "CaseResult",
     "EngineSettings",
-    "EngineTrajectory",
     "Scene",
     "Threshold",
     "build_scene",
@@ -70,7 +65,6 @@ __all__ = [
     "run_case",
     "run_sweep",
     "sim_slide",
-    "steady_turn_bounds",
     "support_grid",
 ]
 

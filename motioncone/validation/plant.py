@@ -1,81 +1,34 @@
 """MuJoCo as the plant of a closed loop: a controller drives the robot, the engine the box.
 
-:func:`engine_closed_loop` takes the simulator-style controller
-``controller(t, robot_W, object_W) -> (v, omega)`` (flat ``(1, 3)`` poses in, arrays of
-shape ``(1,)`` out, as :class:`motioncone.planning.closed_loop.MPCController` answers)
-and runs it at its control period on the engine scene of
-:mod:`~motioncone.validation.scene`: the command is held (zero-order hold) and the
-robot's joints follow its exact arc every engine step; the box is the engine's. The
-result carries what the closed-loop metrics need: the poses in W, the slide of O on
-the bumper, and whether the box touched the bumper.
+:func:`engine_closed_loop` takes a :class:`~motioncone.sim.Controller` -- the protocol
+the simulator takes, ``controller(state) -> Command(v, omega, stop)`` -- and runs it at
+its control period on the engine scene of :mod:`~motioncone.validation.scene`: at every
+control instant it builds a :class:`~motioncone.sim.SimState` from the engine's measured
+poses (:func:`~motioncone.validation.run.engine_state`: the robot, the box, whether the
+bumper touches it; the mode unknown), calls the controller, and holds its command
+(zero-order hold) while the robot's joints follow the command's exact arc every engine
+step; the box is the engine's. The result is a :class:`~motioncone.sim.PushTrajectory`
+recorded at the control instants.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from motioncone import steady_turn
 from motioncone._checks import FloatArray
+from motioncone.poses import compose
 from motioncone.push import PushConfiguration
+from motioncone.sim import Controller, PushTrajectory
+from motioncone.sim.controller import parse_command
 
 from ._engine import load_mujoco
-from .run import SETTLE_TIME, SupportFriction, relative_pose
+from .run import SETTLE_TIME, SupportFriction, engine_state, engine_trajectory
 from .scene import EngineSettings, build_scene
 
-__all__ = ["EngineTrajectory", "centripetal_acceleration", "engine_closed_loop",
-           "steady_turn_bounds"]
-
-
-@dataclass(frozen=True)
-class EngineTrajectory:
-    """A closed-loop push as the engine ran it (recorded at the control instants).
-
-    Parameters
-    ----------
-    t : numpy.ndarray, shape (T,)
-        Seconds from the start.
-    robot_W, object_W : numpy.ndarray, shape (T, 3)
-        Poses in W of the robot (R's origin) and of O (the centre of friction, the
-        box's yaw).
-    object_R : numpy.ndarray, shape (T, 3)
-        O relative to the robot.
-    touching : numpy.ndarray of bool, shape (T,)
-        Whether the bumper touched the box.
-    command : numpy.ndarray, shape (T - 1, 2)
-        The ``(v, omega)`` held after each instant.
-    """
-
-    t: FloatArray
-    robot_W: FloatArray
-    object_W: FloatArray
-    object_R: FloatArray
-    touching: FloatArray
-    command: FloatArray
-
-    @property
-    def max_slide(self) -> float:
-        """Largest displacement of O in the robot frame from the start, metres.
-
-        It includes the soft bumper contact's compression (x in R, a fraction of a
-        millimetre); :attr:`max_slide_along` is the slide along the bumper alone.
-        """
-        d = self.object_R[:, :2] - self.object_R[0, :2]
-        return float(np.hypot(d[:, 0], d[:, 1]).max())
-
-    @property
-    def max_slide_along(self) -> float:
-        """Largest displacement of O along the bumper (y in R) from the start, metres."""
-        return float(np.abs(self.object_R[:, 1] - self.object_R[0, 1]).max())
-
-
-def _compose(a: FloatArray, b: FloatArray) -> FloatArray:
-    c, s = np.cos(a[2]), np.sin(a[2])
-    return np.array([a[0] + c * b[0] - s * b[1], a[1] + s * b[0] + c * b[1], a[2] + b[2]])
+__all__ = ["centripetal_acceleration", "engine_closed_loop"]
 
 
 def _advance(pose: FloatArray, v: float, omega: float, h: float) -> FloatArray:
@@ -122,74 +75,31 @@ def centripetal_acceleration(robot: ArrayLike, v: float, omega: float,
     return np.asarray(-omega**2 * (p - r[:2]) + omega * v * normal, dtype=float)
 
 
-def steady_turn_bounds(push: PushConfiguration, speed: float, *, mu_g: float,
-                       g: float = 9.81, rel_tol: float = 1e-6) -> tuple[float, float]:
-    """The curvature bounds of a steady turn at ``speed`` (the floor's friction ``mu_g``).
-
-    :func:`motioncone.steady_turn.steady_turn_bounds` under the engine's name for the
-    floor's friction: ``floor_friction=mu_g``; see there for the model.
-
-    Parameters
-    ----------
-    push : PushConfiguration
-        One push with its footprint.
-    speed : float
-        Forward speed, m/s, >= 0.
-    mu_g : float
-        The floor's friction coefficient, > 0.
-    g : float, optional
-        Gravity, m/s^2.
-    rel_tol : float, optional
-        Bisection tolerance, a fraction of the quasi-static bound.
-
-    Returns
-    -------
-    k_min, k_max : float
-        1/m.
-
-    Raises
-    ------
-    ValueError
-        For a batch, a push without footprint, or a bad ``speed``, ``mu_g`` or ``g``.
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> push = PushConfiguration(np.tan(np.radians(12)), 0.66, depth=0.32, width=0.48)
-    >>> [round(k, 4) for k in steady_turn_bounds(push, 0.5, mu_g=0.5)]
-    [-0.2976, 0.2976]
-    """
-    try:
-        return steady_turn.steady_turn_bounds(push, speed, floor_friction=mu_g, g=g,
-                                              rel_tol=rel_tol)
-    except ValueError as err:
-        if "floor_friction" in str(err):
-            raise ValueError(str(err).replace("floor_friction", "mu_g", 1)) from None
-        raise
-
-
-def _command(out: Any) -> tuple[float, float]:
-    v, w = out[0], out[1]
-    v_, w_ = float(np.ravel(v)[0]), float(np.ravel(w)[0])
-    if not (np.isfinite(v_) and np.isfinite(w_)):
-        raise ValueError(f"the controller returned a non-finite command ({v_}, {w_})")
-    return v_, w_
+def _one_configuration(out: Any) -> Any:
+    """A reply of one element per quantity (shape ``()`` or ``(1,)``) as scalars."""
+    if isinstance(out, tuple):
+        return tuple(np.asarray(x).reshape(()) if np.size(x) == 1 else x for x in out)
+    return out
 
 
 def engine_closed_loop(
-    push: PushConfiguration, controller: Callable[..., Any], *, duration: float,
+    push: PushConfiguration, controller: Controller, *, duration: float,
     start_W: ArrayLike = (0.0, 0.0, 0.0), control_period: float = 0.05,
-    settings: EngineSettings | None = None, done: Callable[[], bool] | None = None,
-    cancel_centripetal: bool = False,
-) -> EngineTrajectory:
+    settings: EngineSettings | None = None, cancel_centripetal: bool = False,
+) -> PushTrajectory:
     """Run a closed-loop controller with MuJoCo as the plant.
 
     Parameters
     ----------
     push : PushConfiguration
         The push (one configuration); the box starts at rest, flush on the bumper.
-    controller : callable
-        ``controller(t, robot_W, object_W) -> (v, omega)`` with ``(1, 3)`` poses.
+    controller : Controller
+        ``controller(state) -> Command(v, omega, stop)`` (or a 2- or 3-tuple), as
+        :func:`~motioncone.sim.simulate_push` takes it: ``state`` is a
+        :class:`~motioncone.sim.SimState` of one configuration (batch shape ``()``)
+        built from the engine's measurements; it may answer one element per
+        quantity in shape ``()`` or ``(1,)`` (a simulator controller of a batch of
+        one runs unchanged); the run ends when it asks to stop.
     duration : float
         Seconds at most.
     start_W : array_like, shape (3,), optional
@@ -199,8 +109,6 @@ def engine_closed_loop(
         0.05, the paper's 20 Hz).
     settings : EngineSettings, optional
         The scene's settings.
-    done : callable, optional
-        ``done() -> bool``, asked after every controller call: stop when True.
     cancel_centripetal : bool, optional
         A diagnostic (default False): apply to the box's centre of mass the external
         force ``m a_c`` that gives it the centripetal acceleration of the robot's held
@@ -211,13 +119,16 @@ def engine_closed_loop(
 
     Returns
     -------
-    EngineTrajectory
-        Poses at the control instants.
+    PushTrajectory
+        One configuration, recorded at the control instants
+        (:func:`~motioncone.validation.run.engine_trajectory`): up to ``duration``
+        or the controller's stop (``stopped``).
 
     Raises
     ------
     ValueError
-        For a bad duration, period, start pose or push, or a non-finite command.
+        For a bad duration, period, start pose or push, or a non-finite command or
+        one of the wrong shape.
     """
     settings = EngineSettings() if settings is None else settings
     dt = settings.timestep
@@ -240,24 +151,28 @@ def engine_closed_loop(
         data.qvel[:] = 0.0
         mujoco.mj_step(scene.model, data)
     pose = np.zeros(3)  # the robot in the scene's frame; W = start_W o scene
-    rec: dict[str, list[Any]] = {k: [] for k in ("t", "rob", "obj", "rel", "touch", "cmd")}
+    rec: dict[str, list[Any]] = {k: [] for k in ("t", "rob", "obj", "touch", "cmd")}
     n_steps = int(round(duration / dt))
     v = w = 0.0
+    held, stopped = np.full(2, np.nan), False
     for i in range(n_steps + 1):
         if i % every == 0:
             obj = np.array(box.pose_O_W(data, scene.centre))
-            rob_W, obj_W = _compose(s0, pose), _compose(s0, obj)
-            rec["t"].append(i * dt)
-            rec["rob"].append(rob_W)
-            rec["obj"].append(obj_W)
-            rec["rel"].append(relative_pose(tuple(pose), tuple(obj)))
-            rec["touch"].append(box.touches_bumper(data))
+            rob_W, obj_W = compose(s0, pose), compose(s0, obj)
+            touch = box.touches_bumper(data)
+            before = rec["touch"][-1] if rec["touch"] else None
+            for key, value in (("t", i * dt), ("rob", rob_W), ("obj", obj_W), ("touch", touch)):
+                rec[key].append(value)
             if i == n_steps:
                 break
-            v, w = _command(controller(i * dt, rob_W[None, :], obj_W[None, :]))
-            rec["cmd"].append((v, w))
-            if done is not None and done():
+            state = engine_state(i * dt, rob_W, obj_W, touch, held, before)
+            v_, w_, stop = parse_command(_one_configuration(controller(state)), ())
+            if stop.all():
+                stopped = True
                 break
+            v, w = float(v_[0]), float(w_[0])
+            held = np.array([v, w])
+            rec["cmd"].append((v, w))
         data.qpos[:3] = pose
         data.qvel[:3] = (v * np.cos(pose[2]), v * np.sin(pose[2]), w)
         if box.explicit:
@@ -269,6 +184,6 @@ def engine_closed_loop(
             data.xfrc_applied[box.body, :2] += mass * a_c
         mujoco.mj_step(scene.model, data)
         pose = _advance(pose, v, w, dt)
-    return EngineTrajectory(np.array(rec["t"]), np.array(rec["rob"]), np.array(rec["obj"]),
-                            np.array(rec["rel"]), np.array(rec["touch"], dtype=bool),
-                            np.array(rec["cmd"]).reshape(-1, 2))
+    return engine_trajectory(rec["t"], rec["rob"], rec["obj"], rec["touch"],
+                             np.array(rec["cmd"][: len(rec["t"]) - 1]).reshape(-1, 2),
+                             stopped=stopped)

@@ -6,7 +6,8 @@ and velocities are overwritten with the arc's, the floor friction of every suppo
 point is applied as an explicit kinetic Coulomb force ``-mu_g n w_i N_i v_i / |v_i|``
 (``N_i`` the engine's normal force of that support from the previous step, ``w_i`` its
 share of the load, ``n`` the number of supports: for a uniform load ``n w_i = 1``),
-and the pose of O relative to the robot is recorded. The box starts flush on the
+and the poses of the robot and the box are recorded as a
+:class:`~motioncone.sim.PushTrajectory`. The box starts flush on the
 bumper with the velocity it would have if stuck, after the box has settled on the
 floor (:data:`SETTLE_TIME`, robot and box at rest).
 
@@ -24,19 +25,26 @@ from typing import Any
 import numpy as np
 
 from motioncone._checks import FloatArray
+from motioncone.poses import relative_pose
 from motioncone.push import PushConfiguration
-from motioncone.sim import simulate_push
+from motioncone.sim import PushTrajectory, SimState, simulate_push
+from motioncone.sim.state import UNKNOWN
 
 from ._engine import load_mujoco
 from .scene import SUPPORT_RADIUS, EngineSettings, Scene, build_scene
 
-__all__ = ["REFERENCE_TIME", "SETTLE_TIME", "ArcResult", "SupportFriction", "arc_pose",
-           "relative_pose", "run_arc", "sim_slide"]
+__all__ = ["ENGINE_FLUSH_YAW", "REFERENCE_TIME", "SETTLE_TIME", "ArcResult", "SupportFriction",
+           "arc_pose", "engine_contact", "engine_state", "engine_trajectory", "run_arc",
+           "sim_slide"]
 
 #: Seconds the box settles on the floor (robot and box at rest) before the push.
 SETTLE_TIME = 0.2
 #: Seconds into the push from which the slide is measured (bumper compression first).
 REFERENCE_TIME = 0.1
+#: A touching box whose face is within this yaw of the bumper's (radians) is recorded as
+#: a line contact (2 points), a more tilted one as a point contact (1): the engine's soft
+#: contact tells touching, not the contact's shape.
+ENGINE_FLUSH_YAW = 0.01
 
 
 @dataclass(frozen=True)
@@ -45,11 +53,11 @@ class ArcResult:
 
     Parameters
     ----------
-    t : numpy.ndarray, shape (T,)
-        Recorded times, seconds from the start of the push.
-    object_R : numpy.ndarray, shape (T, 3)
-        Pose of O (the centre of friction) relative to the robot: ``(x, y)`` in R
-        and the relative yaw, radians.
+    trajectory : PushTrajectory
+        The recorded states (every ``record_every`` engine steps, and at
+        :data:`REFERENCE_TIME`), one configuration: the robot on its arc, the box as the
+        engine moved it, O relative to the robot, whether the bumper touched the box
+        (:func:`engine_trajectory`); times from the start of the push.
     slid_distance : float
         ``|object_R[-1, :2] - object_R(REFERENCE_TIME)[:2]|``, metres.
     slide : float
@@ -63,13 +71,106 @@ class ArcResult:
         push (fewer than all: the box hopped or tipped).
     """
 
-    t: FloatArray
-    object_R: FloatArray
+    trajectory: PushTrajectory
     slid_distance: float
     slide: float
     yaw: float
     stopped: bool
     floor_contacts: int = -1
+
+    @property
+    def t(self) -> FloatArray:
+        """Recorded times, seconds from the start of the push (the trajectory's)."""
+        return self.trajectory.t
+
+    @property
+    def object_R(self) -> FloatArray:
+        """O relative to the robot at the recorded times (the trajectory's), shape (T, 3)."""
+        return self.trajectory.object_R
+
+
+def engine_contact(touching: Any, object_R: FloatArray) -> Any:
+    """The contact the engine can tell: 0 apart, 2 touching flush, 1 touching tilted.
+
+    Flush is within :data:`ENGINE_FLUSH_YAW` of the bumper's yaw.
+    """
+    tilted = np.abs(np.asarray(object_R)[..., 2]) > ENGINE_FLUSH_YAW
+    return np.where(np.asarray(touching, dtype=bool), np.where(tilted, 1, 2), 0).astype(np.intp)
+
+
+def engine_state(t: float, robot_W: FloatArray, object_W: FloatArray, touching: bool,
+                 command: FloatArray, was_touching: bool | None = None) -> SimState:
+    """A :class:`~motioncone.sim.SimState` from what the engine measured at one instant.
+
+    Parameters
+    ----------
+    t : float
+        Seconds.
+    robot_W, object_W : numpy.ndarray, shape (3,)
+        The robot's pose and the box frame's (its centre of friction, its yaw) in W.
+    touching : bool
+        Whether the bumper pushes on the box.
+    command : numpy.ndarray, shape (2,)
+        The command in force (NaN before any).
+    was_touching : bool, optional
+        Whether it touched at the previous instant (for the contact events; none
+        without it).
+
+    Returns
+    -------
+    SimState
+        One configuration, face 0; the mode is :data:`~motioncone.sim.state.UNKNOWN`
+        (the engine does not tell it), nothing is ``blocked`` (the engine's robot has
+        no body model), and contact is lost or made where ``touching`` changed since
+        ``was_touching``.
+    """
+    rob, box = np.asarray(robot_W, dtype=float), np.asarray(object_W, dtype=float)
+    contact = engine_contact(touching, relative_pose(rob, box))
+    before = touching if was_touching is None else was_touching
+    return SimState(float(t), rob.copy(), box.copy(), np.zeros((), np.intp),
+                    np.full((), UNKNOWN, np.int8), np.asarray(contact),
+                    np.asarray(command, dtype=float).copy(), np.asarray(before and not touching),
+                    np.asarray(touching and not before), np.asarray(False))
+
+
+def engine_trajectory(t: Any, robot_W: Any, object_W: Any, touching: Any, command: Any, *,
+                      stopped: bool = False) -> PushTrajectory:
+    """The :class:`~motioncone.sim.PushTrajectory` of an engine run (one configuration).
+
+    Parameters
+    ----------
+    t : array_like, shape (T,)
+        Seconds.
+    robot_W, object_W : array_like, shape (T, 3)
+        The robot's pose and the box frame's in W.
+    touching : array_like of bool, shape (T,)
+        Whether the bumper touched the box.
+    command : array_like, shape (T - 1, 2)
+        The ``(v, omega)`` held over each recorded step.
+    stopped : bool, optional
+        Whether the run was stopped early.
+
+    Returns
+    -------
+    PushTrajectory
+        Face 0; ``mode`` :data:`~motioncone.sim.state.UNKNOWN` and ``violation`` NaN
+        (the engine has no mode model); ``contact`` as :func:`engine_contact`;
+        ``final_state`` the last instant's (:func:`engine_state`).
+    """
+    t_ = np.asarray(t, dtype=float)
+    rob, box = np.asarray(robot_W, dtype=float), np.asarray(object_W, dtype=float)
+    touch = np.asarray(touching, dtype=bool)
+    cmd = np.asarray(command, dtype=float).reshape(-1, 2)
+    rel = relative_pose(rob, box)
+    n = len(t_)
+    final = engine_state(float(t_[-1]), rob[-1], box[-1], bool(touch[-1]),
+                         cmd[-1] if len(cmd) else np.full(2, np.nan),
+                         bool(touch[-2]) if n > 1 else None)
+    return PushTrajectory(
+        t=t_, object_R=rel, robot_W=rob, object_W=box,
+        mode=np.full(n - 1, UNKNOWN, np.int8), violation=np.full(n - 1, np.nan),
+        contact=engine_contact(touch, rel), command=cmd, blocked=np.zeros(n - 1, bool),
+        final_state=final, stopped=stopped, face=np.zeros(n, np.intp))
 
 
 def arc_pose(k: float, speed: float, t: FloatArray | float) -> tuple[Any, Any, Any, Any, Any]:
@@ -212,30 +313,6 @@ def _start(scene: Scene, k: float, speed: float, mujoco: Any) -> tuple[Any, Supp
     return data, box
 
 
-def relative_pose(robot: tuple[float, ...], obj: tuple[float, ...]) -> FloatArray:
-    """The pose ``obj`` (in W) seen from ``robot`` (in W): ``(x, y)`` in R and the yaw.
-
-    Parameters
-    ----------
-    robot, obj : tuple of float
-        ``(x, y, theta)`` in W.
-
-    Returns
-    -------
-    numpy.ndarray, shape (3,)
-        ``obj`` in R, the relative yaw wrapped to ``[-pi, pi)``.
-
-    Examples
-    --------
-    >>> relative_pose((1.0, 0.0, np.pi / 2), (1.0, 2.0, np.pi / 2)).round(12).tolist()
-    [2.0, 0.0, 0.0]
-    """
-    c, s = np.cos(robot[2]), np.sin(robot[2])
-    dx, dy = obj[0] - robot[0], obj[1] - robot[1]
-    yaw = (obj[2] - robot[2] + np.pi) % (2.0 * np.pi) - np.pi
-    return np.array([c * dx + s * dy, -s * dx + c * dy, yaw])
-
-
 def _check_run(k: Any, speed: Any, duration: Any, stop_slide: Any) -> None:
     for name, value, positive in (("k", k, False), ("speed", speed, True),
                                   ("duration", duration, True)):
@@ -280,7 +357,7 @@ def run_arc(
     Returns
     -------
     ArcResult
-        The recorded relative poses and the slide.
+        The recorded trajectory and the slide.
 
     Raises
     ------
@@ -303,12 +380,17 @@ def run_arc(
     dt = scene.settings.timestep
     n_steps = int(round(duration / dt))
     n_ref = int(round(REFERENCE_TIME / dt))
-    times, poses, ref, stopped, touching = [], [], None, False, box.n
+    rec: dict[str, list[Any]] = {name: [] for name in ("t", "rob", "obj", "touch")}
+    poses, ref, stopped, touching = [], None, False, box.n
     for i in range(n_steps + 1):
         robot = _set_robot(data, float(k), float(speed), i * dt)
         if i % record_every == 0 or i == n_ref or i == n_steps:
-            times.append(i * dt)
-            poses.append(relative_pose(robot, box.pose_O_W(data, scene.centre)))
+            obj_W = box.pose_O_W(data, scene.centre)
+            rec["t"].append(i * dt)
+            rec["rob"].append(robot)
+            rec["obj"].append(obj_W)
+            rec["touch"].append(box.touches_bumper(data))
+            poses.append(relative_pose(np.array(robot), np.array(obj_W)))
             touching = min(touching, box.floor_contacts(data))
             if i == n_ref:
                 ref = poses[-1]
@@ -324,8 +406,11 @@ def run_arc(
     obj = np.array(poses)
     ref = obj[-1] if ref is None else ref
     d = obj[-1] - ref
-    return ArcResult(np.array(times), obj, float(np.hypot(d[0], d[1])), float(d[1]),
-                     float(d[2]), stopped, touching)
+    command = np.tile([float(speed), float(k) * float(speed)], (len(obj) - 1, 1))
+    trajectory = engine_trajectory(rec["t"], rec["rob"], rec["obj"], rec["touch"], command,
+                                   stopped=stopped)
+    return ArcResult(trajectory, float(np.hypot(d[0], d[1])), float(d[1]), float(d[2]),
+                     stopped, touching)
 
 
 def sim_slide(push: PushConfiguration, k: Any, *, speed: float = 0.05,
@@ -353,7 +438,8 @@ def sim_slide(push: PushConfiguration, k: Any, *, speed: float = 0.05,
     Examples
     --------
     >>> from motioncone import PushConfiguration
-    >>> push = PushConfiguration(np.tan(np.radians(12)), 0.66, depth=0.32, width=0.48)
+    >>> from motioncone.cases import PAPER_MU
+    >>> push = PushConfiguration(PAPER_MU, 0.66, depth=0.32, width=0.48)
     >>> s, yaw = sim_slide(push, [0.3, 0.4])
     >>> (s > 1e-3).tolist()
     [False, True]

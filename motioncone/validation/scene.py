@@ -35,7 +35,6 @@ from typing import Any
 import numpy as np
 
 from motioncone._checks import FloatArray
-from motioncone.exact_limit_surface import ExactLimitSurface
 from motioncone.pressure import PressureDistribution
 from motioncone.push import PushConfiguration
 
@@ -155,10 +154,9 @@ class Scene:
 
 
 def _pressure_of(push: PushConfiguration) -> PressureDistribution | None:
+    """The load the push's limit surface comes from (None: uniform over the footprint)."""
     surface = push.limit_surface
-    if isinstance(surface, ExactLimitSurface) and surface.pressure is not None:
-        return surface.pressure
-    return None
+    return None if surface is None else surface.pressure
 
 
 def support_grid(

@@ -230,7 +230,7 @@ def exact_push(push: PushConfiguration) -> PushConfiguration:
     PushConfiguration
         With ``limit_surface`` exact.
     """
-    if isinstance(push.limit_surface, EllipsoidalLimitSurface) or push.limit_surface is None:
+    if push.limit_surface is None or push.limit_surface.matrix is not None:  # an ellipsoid
         return _with_surface(push, "exact")
     return push
 
