@@ -132,27 +132,18 @@ def engine_closed_loop(
     """
     settings = EngineSettings() if settings is None else settings
     dt = settings.timestep
-    every = int(round(control_period / dt))
-    if not (np.isfinite(duration) and duration > 0):
-        raise ValueError(f"duration must be a positive number of seconds, got {duration!r}")
-    if every < 1 or abs(every * dt - control_period) > 1e-9:
-        raise ValueError(f"control_period must be a whole number of {dt} s steps, got "
-                         f"{control_period!r}")
-    s0 = np.asarray(start_W, dtype=float)
-    if s0.shape != (3,) or not np.all(np.isfinite(s0)):
-        raise ValueError(f"start_W must be a finite (x, y, theta), got {start_W!r}")
+    every, n_steps, s0 = _schedule(duration, control_period, dt, start_W)
     scene = build_scene(push, settings)
     mujoco = load_mujoco()
     data = mujoco.MjData(scene.model)
     box = SupportFriction(scene, mujoco)
-    mass = float(scene.model.body_mass[box.body])
+    mass = float(scene.model.body_mass[box.body]) if cancel_centripetal else 0.0
     for _ in range(int(round(SETTLE_TIME / dt))):
         data.qpos[:3] = 0.0
         data.qvel[:] = 0.0
         mujoco.mj_step(scene.model, data)
     pose = np.zeros(3)  # the robot in the scene's frame; W = start_W o scene
     rec: dict[str, list[Any]] = {k: [] for k in ("t", "rob", "obj", "touch", "cmd")}
-    n_steps = int(round(duration / dt))
     v = w = 0.0
     held, stopped = np.full(2, np.nan), False
     for i in range(n_steps + 1):
@@ -173,17 +164,42 @@ def engine_closed_loop(
             v, w = float(v_[0]), float(w_[0])
             held = np.array([v, w])
             rec["cmd"].append((v, w))
-        data.qpos[:3] = pose
-        data.qvel[:3] = (v * np.cos(pose[2]), v * np.sin(pose[2]), w)
-        if box.explicit:
-            box.apply_floor_friction(data)
-        else:
-            data.xfrc_applied[box.body] = 0.0
-        if cancel_centripetal:
-            a_c = centripetal_acceleration(pose, v, w, data.xipos[box.body][:2])
-            data.xfrc_applied[box.body, :2] += mass * a_c
+        _drive(data, box, pose, v, w, mass)
         mujoco.mj_step(scene.model, data)
         pose = _advance(pose, v, w, dt)
     return engine_trajectory(rec["t"], rec["rob"], rec["obj"], rec["touch"],
                              np.array(rec["cmd"][: len(rec["t"]) - 1]).reshape(-1, 2),
                              stopped=stopped)
+
+
+def _schedule(duration: Any, control_period: Any, dt: float,
+              start_W: ArrayLike) -> tuple[int, int, FloatArray]:
+    """Engine steps per control period, engine steps in all, the start pose; checked."""
+    every = int(round(control_period / dt))
+    if not (np.isfinite(duration) and duration > 0):
+        raise ValueError(f"duration must be a positive number of seconds, got {duration!r}")
+    if every < 1 or abs(every * dt - control_period) > 1e-9:
+        raise ValueError(f"control_period must be a whole number of {dt} s steps, got "
+                         f"{control_period!r}")
+    s0 = np.asarray(start_W, dtype=float)
+    if s0.shape != (3,) or not np.all(np.isfinite(s0)):
+        raise ValueError(f"start_W must be a finite (x, y, theta), got {start_W!r}")
+    return every, int(round(duration / dt)), s0
+
+
+def _drive(data: Any, box: SupportFriction, pose: FloatArray, v: float, w: float,
+           mass: float) -> None:
+    """Set the robot's joints and the box's external forces for the next engine step.
+
+    The joints follow the held command; the floor's friction and (with a mass) the
+    cancelled centripetal force act on the box.
+    """
+    data.qpos[:3] = pose
+    data.qvel[:3] = (v * np.cos(pose[2]), v * np.sin(pose[2]), w)
+    if box.explicit:
+        box.apply_floor_friction(data)
+    else:
+        data.xfrc_applied[box.body] = 0.0
+    if mass:
+        a_c = centripetal_acceleration(pose, v, w, data.xipos[box.body][:2])
+        data.xfrc_applied[box.body, :2] += mass * a_c
