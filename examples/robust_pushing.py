@@ -96,8 +96,9 @@ class CentreController:
         self.inner, self.offset = inner, float(offset)
         self.records = inner.records
 
-    def __call__(self, t, robot_W, object_W):
-        return self.inner(t, robot_W, geometric_centre(object_W, self.offset))
+    def __call__(self, state):
+        return self.inner(dataclasses.replace(
+            state, object_W=geometric_centre(state.object_W, self.offset)))
 
 
 def geometric_centre(object_W, offset):
