@@ -19,9 +19,10 @@ import time
 import numpy as np
 
 from motioncone import PressureDistribution, PushConfiguration, compute_curvature_bounds
+from motioncone.cases import PAPER_MU
 from motioncone.sim import slide_after_arc
 
-MU = float(np.tan(np.radians(12.0)))
+MU = PAPER_MU
 HUSKY = dict(depth=0.32, width=0.48)
 
 

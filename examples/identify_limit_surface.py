@@ -9,6 +9,7 @@ and the curvature bounds of the fitted surface are printed beside the true ones.
 import numpy as np
 
 from motioncone import ExactLimitSurface, compute_curvature_bounds, gamma_rectangle
+from motioncone.cases import PAPER_MU
 from motioncone.identification import (
     fit_ellipsoidal_limit_surface,
     fit_pressure_distribution,
@@ -17,7 +18,7 @@ from motioncone.identification import (
 from motioncone.pressure import PressureDistribution
 from motioncone.push import PushConfiguration
 
-DEPTH, WIDTH, MU, D_CENTRE = 0.32, 0.48, np.tan(np.radians(12.0)), 0.66
+DEPTH, WIDTH, MU, D_CENTRE = 0.32, 0.48, PAPER_MU, 0.66
 NOISE, SAMPLES = 0.01, 200
 #: The bounds of the fitted surface are asserted within this of the truth (the test's
 #: grid tolerance |k| (h / 2 rho)^2 is 1.3e-3 to 2.8e-3 here, plus the noise's share).

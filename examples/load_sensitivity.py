@@ -15,10 +15,11 @@ import argparse
 import numpy as np
 
 from motioncone import PressureDistribution, PushConfiguration, compute_curvature_bounds
+from motioncone.cases import PAPER_MU
 from motioncone.loads import compute_unknown_load_bounds
 from motioncone.sim import slide_after_arc
 
-MU = float(np.tan(np.radians(12)))
+MU = PAPER_MU
 BOX = dict(depth=0.32, width=0.48)
 LEGS = [(-0.13, -0.22), (-0.13, 0.22), (0.13, -0.22), (0.13, 0.22)]  # rear-right first
 LOADS = {

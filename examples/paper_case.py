@@ -6,8 +6,9 @@ Run: python examples/paper_case.py
 import numpy as np
 
 from motioncone import compute_curvature_bounds, paper_curvature_bounds
+from motioncone.cases import PAPER_MU
 
-mu = np.tan(np.radians(12.0))
+mu = PAPER_MU
 b = compute_curvature_bounds(mu, 0.66, depth=0.32, width=0.48)
 k_min, k_max = paper_curvature_bounds(mu, 0.66)
 print(f"k'  = {b.k_max:+.5f} 1/m (paper {k_max:+.5f}), set by {b.k_max_limit}")

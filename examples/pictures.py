@@ -18,7 +18,8 @@ matplotlib.use("Agg")
 
 import numpy as np  # noqa: E402
 
-from motioncone import compute_curvature_bounds  # noqa: E402
+from motioncone import PushConfiguration, compute_curvature_bounds  # noqa: E402
+from motioncone.cases import PAPER_MU, PAPER_PUSH  # noqa: E402
 from motioncone.plot import (  # noqa: E402
     plot_construction,
     plot_curvature_map,
@@ -27,7 +28,7 @@ from motioncone.plot import (  # noqa: E402
     plot_stable_arcs,
 )
 
-MU = float(np.tan(np.radians(12.0)))
+MU = PAPER_MU
 
 
 def main() -> None:
@@ -36,14 +37,14 @@ def main() -> None:
     out = Path(p.parse_args().out)
     out.mkdir(parents=True, exist_ok=True)
     figs = {
-        "scene": plot_scene(MU, 0.66, depth=0.32, width=0.48, contact=(-0.2, 0.24)).figure,
-        "construction": plot_construction(MU, 0.66, depth=0.32, width=0.48),
-        "robot_cone": plot_robot_cone(compute_curvature_bounds(MU, 0.66, depth=0.32,
-                                                               width=0.48)).figure,
+        "scene": plot_scene(PushConfiguration(MU, 0.66, depth=0.32, width=0.48,
+                                              contact=(-0.2, 0.24))).figure,
+        "construction": plot_construction(PushConfiguration(MU, 0.66, depth=0.32, width=0.48)),
+        "robot_cone": plot_robot_cone(compute_curvature_bounds(PAPER_PUSH)).figure,
         "curvature_map": plot_curvature_map(np.linspace(0.05, 1.0, 60), np.linspace(0.2, 2.0, 50),
                                             depth=0.32, width=0.48, contact=(-0.1, 0.24)).figure,
-        "stable_arcs": plot_stable_arcs(1.0, 0.66, k_limits=[0.2, 0.32, 0.6, 1.2],
-                                        goal=(2.5, 1.5), depth=0.32, width=0.48,
+        "stable_arcs": plot_stable_arcs(PushConfiguration(1.0, 0.66, depth=0.32, width=0.48),
+                                        k_limits=[0.2, 0.32, 0.6, 1.2], goal=(2.5, 1.5),
                                         duration=40.0).figure,
     }
     for name, fig in figs.items():

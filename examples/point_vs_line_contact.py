@@ -6,8 +6,9 @@ Run: python examples/point_vs_line_contact.py
 import numpy as np
 
 from motioncone import compute_curvature_bounds
+from motioncone.cases import PAPER_MU
 
-mu, d_ro, depth, width = np.tan(np.radians(12.0)), 0.66, 0.32, 0.48
+mu, d_ro, depth, width = PAPER_MU, 0.66, 0.32, 0.48
 y_c = np.linspace(-0.08, 0.08, 9)
 point = compute_curvature_bounds(mu, d_ro, depth=depth, width=width, contact=np.c_[y_c, y_c])
 print("point contact at y_c:")

@@ -126,8 +126,7 @@ def robustness(duration):
     cases = [
         ("(i) friction 9.6 deg, planner 12 deg", TRUE_FRICTION, 0.0, [
             ("nominal", None),
-            ("robust +-20%", compute_robust_curvature_bounds(
-                (lo, hi), 0.66, **BOX, bumper=BUMPER))]),
+            ("robust +-20%", compute_robust_curvature_bounds(NOMINAL, mu_range=(lo, hi)))]),
         ("(ii) 3:1 front-heavy load, planner uniform", TRUE_LOAD,
          float(TRUE_LOAD.d_ro) - 0.66, [
              ("nominal", None),

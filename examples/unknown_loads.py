@@ -12,9 +12,10 @@ import time
 import numpy as np
 
 from motioncone import PressureDistribution, PushConfiguration, compute_curvature_bounds
+from motioncone.cases import PAPER_MU, PAPER_PUSH
 from motioncone.loads import compute_unknown_load_bounds
 
-MU = float(np.tan(np.radians(12)))
+MU = PAPER_MU
 BOX = dict(depth=0.32, width=0.48)
 SQUARE = [(-0.05, -0.05), (0.05, -0.05), (0.05, 0.05), (-0.05, 0.05)]
 
@@ -39,11 +40,11 @@ def main():
     rows = [("uniform, the paper's ellipsoid", compute_curvature_bounds(MU, 0.66, **BOX)),
             ("uniform, exact surface",
              compute_curvature_bounds(MU, 0.66, limit_surface="exact", **BOX)),
-            ("any load, centre at the middle", compute_unknown_load_bounds(MU, 0.66, **BOX)),
+            ("any load, centre at the middle", compute_unknown_load_bounds(PAPER_PUSH)),
             ("any load, centre in a 10 cm square",
-             compute_unknown_load_bounds(MU, 0.66, centre_region=SQUARE, **BOX)),
+             compute_unknown_load_bounds(PAPER_PUSH, centre_region=SQUARE)),
             ("any load, nothing known",
-             compute_unknown_load_bounds(MU, 0.66, centre_region="footprint", **BOX))]
+             compute_unknown_load_bounds(PAPER_PUSH, centre_region="footprint"))]
     legs = PressureDistribution.point_supports(
         [(-0.1, -0.2), (-0.1, 0.2), (0.1, -0.2), (0.1, 0.2)], [1, 1, 3, 3], **BOX)
     push = PushConfiguration.from_pressure(legs, MU, 0.66)

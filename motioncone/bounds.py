@@ -17,9 +17,9 @@ from numpy.typing import ArrayLike, NDArray
 
 from ._checks import FloatArray, as_float_array, scalar_or_array
 from .exact_limit_surface import ExactLimitSurface, rectangle_wrench_scalar
-from .limit_surface import EllipsoidalLimitSurface, mean_radius_of_half_sides
+from .limit_surface import EllipsoidalLimitSurface, LimitSurface, mean_radius_of_half_sides
 from .motion_cone import face_motion_cone_cut, robot_twist
-from .push import LimitSurfaceLike, PushConfiguration, as_push, push_fields_shape
+from .push import LimitSurfaceLike, PushConfiguration
 from .wrench_cone import face_facets
 
 __all__ = ["LIMITS", "REGIMES", "CurvatureBounds", "compute_curvature_bounds"]
@@ -505,13 +505,13 @@ def _bounds_scalar(
 CHUNK = 1 << 14
 
 
-def _pole_free(fields: dict[str, Any]) -> bool:
+def _pole_free(push: PushConfiguration) -> bool:
     """Whether ``max |y_o| max mu / min d_ro < 1 - POLE_BAND`` (from the validation's extremes).
 
     ``|q| <= mu / d_ro`` at both ends of the cut, so then ``1 + y_o q > POLE_BAND``
     everywhere and no end needs the exact fraction.
     """
-    ext = fields.get("extents")
+    ext = push.extents
     if ext is None or not (ext["mu"] and ext["d_ro"] and ext["y_o"]):
         return False
     y_max = max(abs(ext["y_o"][0]), abs(ext["y_o"][1]))
@@ -674,11 +674,11 @@ class _ExactCase:
     divided by ``rho`` (N m -> N), so every facet value is relative to ``mu_g N``.
     """
 
-    def __init__(self, cols: list[FloatArray], surface: ExactLimitSurface) -> None:
+    def __init__(self, cols: list[FloatArray], surface: LimitSurface) -> None:
         mu, d, y, dep, y1, y2, *sides = cols
         self.mu, self.d, self.y, self.dep, self.y1, self.y2 = mu, d, y, dep, y1, y2
         self.surface = surface
-        self.sides = (sides[0], sides[1]) if surface.pressure is None else None
+        self.sides = (sides[0], sides[1]) if sides else None
         rho = np.broadcast_to(np.asarray(surface.mean_radius if self.sides is None else
                                          mean_radius_of_half_sides(*self.sides)), d.shape)
         # a load concentrated at the centre of friction has mean radius 0: the half-depth
@@ -883,7 +883,7 @@ def _exact_thin(case: _ExactCase, rows: NDArray[np.intp],
 
 
 def _exact_scan(
-    cfg: list[FloatArray], surface: ExactLimitSurface
+    cfg: list[FloatArray], surface: LimitSurface
 ) -> tuple[NDArray[Any], ...]:
     """The fallback search: a scan of :data:`EXACT_GRID` angles, golden section, bisection.
 
@@ -892,7 +892,7 @@ def _exact_scan(
     """
     mu, d, y, dep, y1, y2, *sides = (np.asarray(x, float)[:, None] for x in cfg)
     a = 0.5 * dep
-    half_sides = (sides[0], sides[1]) if surface.pressure is None else None
+    half_sides = (sides[0], sides[1]) if sides else None
     rho = np.broadcast_to(np.asarray(surface.mean_radius if half_sides is None else
                                      mean_radius_of_half_sides(*half_sides)), a.shape)
     # the length that turns the contact-end rows (N m) into newtons; a load concentrated
@@ -929,7 +929,7 @@ def _exact_scan(
 
 
 def _exact_chunk(
-    cfg: list[FloatArray], surface: ExactLimitSurface
+    cfg: list[FloatArray], surface: LimitSurface
 ) -> tuple[NDArray[Any], ...]:
     """Bounds and limit codes of flattened configurations under an exact surface.
 
@@ -1143,15 +1143,20 @@ def _angle_to_curvature_scalar(psi: float, toward: float, d: float) -> float:
     return math.nextafter(k, toward) if k != toward else k
 
 
+def _exact_columns(push: PushConfiguration) -> list[Any]:
+    """``mu, d_ro, y_o, depth, y_1, y_2``: the columns of the exact search."""
+    seg = push.contact
+    return [push.mu, push.d_ro, push.y_o, push.depth, seg[..., 0], seg[..., 1]]
+
+
 def _exact_bounds(
-    shape: tuple[int, ...], fields: dict[str, Any], surface: ExactLimitSurface
+    shape: tuple[int, ...], push: PushConfiguration, surface: LimitSurface
 ) -> CurvatureBounds:
-    """Bounds under an exact limit surface, chunked over the flattened batch."""
-    seg = fields["contact"]
-    cols = [fields["mu"], fields["d_ro"], fields["y_o"], fields["depth"], seg[..., 0],
-            seg[..., 1]]
-    if surface.pressure is None:  # a batch of uniform rectangles: their own sizes
-        cols += [0.5 * surface.depth, 0.5 * surface.width]
+    """Bounds under a surface that is no ellipsoid, chunked over the flattened batch."""
+    cols = _exact_columns(push)
+    sides = surface.rectangle_sides
+    if sides is not None:  # a batch of uniform rectangles: their own sizes
+        cols += [0.5 * sides[0], 0.5 * sides[1]]
     flat = [np.broadcast_to(x, shape).ravel() for x in cols]
     size = int(np.prod(shape))
     out = [np.empty(size), np.empty(size), np.empty(size, bool), np.empty(size, np.int8),
@@ -1167,19 +1172,18 @@ def _exact_bounds(
 
 
 def _exact_dispatch(
-    shape: tuple[int, ...], fields: dict[str, Any], surface: ExactLimitSurface
+    shape: tuple[int, ...], push: PushConfiguration, surface: LimitSurface
 ) -> CurvatureBounds:
     """:func:`_exact_bounds`, or :func:`_exact_scalar` for one uniform-rectangle case.
 
-    The scalar path takes the surfaces that :meth:`ExactLimitSurface.unit_wrench`
-    evaluates in closed form: ``"exact"`` and a pressure flagged as a uniform rectangle.
+    The scalar path takes the surfaces whose wrench has the closed form of a uniform
+    rectangle (:attr:`~motioncone.LimitSurface.rectangle_sides`): ``"exact"`` and a
+    pressure flagged as a uniform rectangle.
     """
-    cols = [fields["mu"], fields["d_ro"], fields["y_o"], fields["depth"],
-            fields["contact"][..., 0], fields["contact"][..., 1]]
-    p = surface.pressure
-    if shape == () and (p is None or p.uniform_rectangle):
-        half = ((surface.depth, surface.width) if p is None else (p.depth, p.width))
-        cols += [0.5 * np.asarray(half[0]), 0.5 * np.asarray(half[1]), surface.mean_radius]
+    sides = surface.rectangle_sides
+    if shape == () and sides is not None:
+        cols = _exact_columns(push)
+        cols += [0.5 * np.asarray(sides[0]), 0.5 * np.asarray(sides[1]), surface.mean_radius]
         if all(np.ndim(x) == 0 for x in cols):
             out = _exact_scalar([float(x) for x in cols])
             if out is not None:
@@ -1188,7 +1192,7 @@ def _exact_dispatch(
                 return CurvatureBounds(np.float64(k_min), np.float64(k_max),
                                        np.bool_(feasible), np.int8(regime), np.int8(lim_min),
                                        np.int8(lim_max), np.bool_(True), np.float64(np.nan))
-    return _exact_bounds(shape, fields, surface)
+    return _exact_bounds(shape, push, surface)
 
 
 def _scalar_regime(k_min: float, k_max: float, feasible: bool, lim_min: int,
@@ -1201,25 +1205,22 @@ def _scalar_regime(k_min: float, k_max: float, feasible: bool, lim_min: int,
     return int(_REGIME_OF_WORST_LIMIT[max(lim_min, lim_max)])
 
 
-def _rescaled(fields: dict[str, Any]) -> tuple[dict[str, Any], Any]:
-    """Fields in units of ``d_ro`` when a length is outside :data:`LENGTH_RANGE`.
+def _rescaled(push: PushConfiguration) -> tuple[PushConfiguration, Any]:
+    """The push in units of ``d_ro`` when a length is outside :data:`LENGTH_RANGE`.
 
-    Returns the fields to compute with and the factor ``1/d_ro`` that turns their
+    Returns the push to compute with and the factor ``1/d_ro`` that turns its
     curvatures back into 1/m (``None`` when no rescaling was needed).
     """
     # the positive lengths set the scale. Offsets need no check of their own here: the
     # contact lies on the face (so within the width), and y_o (<= 1e100 by validation)
     # only enters 1 + y_o q and its products with in-range quantities, which stay finite
-    sizes = [fields["d_ro"]] + ([fields["depth"], fields["width"]]
-                                if fields["depth"] is not None else [])
+    has_geometry = push.depth is not None
+    names = ["d_ro"] + (["depth", "width"] if has_geometry else [])
     lo, hi = LENGTH_RANGE
-
-    ext = fields.get("extents")
-    if ext is not None and all(ext[n] for n in ("d_ro", "depth", "width")
-                               if fields[n] is not None):
-        names = [n for n in ("d_ro", "depth", "width") if fields[n] is not None]
+    ext = push.extents
+    if ext is not None and all(ext[n] for n in names):
         if all(lo <= ext[n][0] and ext[n][1] <= hi for n in names):
-            return fields, None  # the validation found the extremes: no pass over them
+            return push, None  # the validation found the extremes: no pass over them
 
     def outside(sizes: list[Any], offsets: list[Any]) -> bool:
         for x in sizes:
@@ -1231,26 +1232,27 @@ def _rescaled(fields: dict[str, Any]) -> tuple[dict[str, Any], Any]:
                 return True
         return False
 
-    if not outside(sizes, []):
-        return fields, None
-    surface = fields["limit_surface"]
-    if isinstance(surface, ExactLimitSurface) and surface.pressure is not None:
+    if not outside([getattr(push, n) for n in names], []):
+        return push, None
+    surface = push.limit_surface
+    if surface is not None and (surface.pressure is not None or (
+            surface.matrix is None and surface.rectangle_sides is None)):
         raise ValueError(
-            f"lengths outside {LENGTH_RANGE} m cannot be used with an ExactLimitSurface of a "
+            f"lengths outside {LENGTH_RANGE} m cannot be used with a limit surface of a "
             "pressure distribution: describe the object in metres of ordinary size"
         )
-    d = fields["d_ro"]
-    out = dict(fields, d_ro=np.ones_like(d), y_o=fields["y_o"] / d)
-    if fields["depth"] is not None:
-        out.update(depth=fields["depth"] / d, width=fields["width"] / d,
-                   contact=fields["contact"] / d[..., None])
-        if isinstance(surface, EllipsoidalLimitSurface):
-            out["limit_surface"] = EllipsoidalLimitSurface(surface.gamma * d)
-        elif isinstance(surface, ExactLimitSurface):
-            out["limit_surface"] = ExactLimitSurface.uniform_rectangle(out["depth"], out["width"])
-    has_geometry = fields["depth"] is not None
-    if outside([out["depth"], out["width"]] if has_geometry else [],
-               [out["y_o"]] + ([out["contact"]] if has_geometry else [])):
+    d = push.d_ro
+    depth = width = contact = None
+    if has_geometry:
+        depth, width, contact = push.depth / d, push.width / d, push.contact / d[..., None]
+        if surface is not None and surface.matrix is not None:
+            surface = EllipsoidalLimitSurface(surface.gamma * d)
+        elif surface is not None:
+            surface = ExactLimitSurface.uniform_rectangle(depth, width)
+    out = PushConfiguration._trusted(push.mu, np.ones_like(d), push.y_o / d, depth, width,
+                                     contact, surface, push.bumper)
+    if outside([out.depth, out.width] if has_geometry else [],
+               [out.y_o] + ([out.contact] if has_geometry else [])):
         raise ValueError(
             "the lengths d_ro, y_o, depth, width and contact span more than "
             f"{LENGTH_RANGE[1] / LENGTH_RANGE[0]:.0e} in ratio: the result cannot be "
@@ -1275,7 +1277,7 @@ def compute_curvature_bounds(
     mu: ArrayLike | PushConfiguration,
     d_ro: ArrayLike | None = None,
     *,
-    y_o: ArrayLike = 0.0,
+    y_o: ArrayLike | None = None,
     depth: ArrayLike | None = None,
     width: ArrayLike | None = None,
     contact: ArrayLike | None = None,
@@ -1294,9 +1296,10 @@ def compute_curvature_bounds(
     Parameters
     ----------
     mu : array_like or PushConfiguration
-        Pusher-object Coulomb friction coefficient ``tan(theta_mu)``, finite,
-        >= 0; or a whole :class:`~motioncone.PushConfiguration` (then no other
-        argument is given).
+        A :class:`~motioncone.PushConfiguration` (the one form of a push: then
+        no other argument is given, not even ``y_o=0``); or, as a keyword
+        convenience that builds one, the pusher-object Coulomb friction
+        coefficient ``tan(theta_mu)``, finite, >= 0.
     d_ro : array_like
         x of the object centre in the robot frame, metres, > 0.
     y_o : array_like, optional
@@ -1310,7 +1313,7 @@ def compute_curvature_bounds(
         Contact segment ``(y_1, y_2)`` on the face in the object frame,
         ``-width/2 <= y_1 <= y_2 <= width/2``; ``y_1 == y_2`` is a point
         contact. Default: where ``bumper`` meets the face, else the whole face.
-    limit_surface : None, "ellipsoid", "exact", EllipsoidalLimitSurface or ExactLimitSurface
+    limit_surface : None, "ellipsoid", "exact" or LimitSurface
         The object's limit surface (:func:`~motioncone.push.resolve_limit_surface`);
         default: the paper's ellipsoid of a uniform pressure over the
         ``depth x width`` footprint (:func:`~motioncone.gamma_rectangle`).
@@ -1334,7 +1337,8 @@ def compute_curvature_bounds(
     Raises
     ------
     ValueError
-        For a non-finite or out-of-range parameter, a contact off the face or
+        For a push given together with any other argument (the message names
+        them), a non-finite or out-of-range parameter, a contact off the face or
         with ``y_1 > y_2``, only one of ``depth``/``width``, a limit surface
         that does not fit the footprint, lengths whose ratio floating point
         cannot represent, or shapes that do not broadcast. The message names
@@ -1373,35 +1377,53 @@ def compute_curvature_bounds(
     >>> compute_curvature_bounds([0.1, 0.2, 0.4], 0.66).k_max.round(4)
     array([0.1515, 0.303 , 0.6061])
     """
-    fields, _ = as_push(mu, d_ro, y_o=y_o, depth=depth, width=width, contact=contact,
-                        limit_surface=limit_surface, bumper=bumper)
-    fields, factor = _rescaled(fields)
-    shape = push_fields_shape(fields)
-    surface = fields["limit_surface"]
-    if isinstance(surface, ExactLimitSurface):
-        if surface.pressure is None:
-            shape = tuple(np.broadcast_shapes(shape, np.shape(surface.depth),
-                                              np.shape(surface.width)))
-        return _scaled(_exact_dispatch(shape, fields, surface), factor, "exact")
-    model = "none" if fields["depth"] is None else "ellipsoid"
-    seg = fields["contact"]
-    inputs: list[FloatArray | None] = [fields["mu"], fields["d_ro"], fields["y_o"], None, None,
-                                       None, None, None]
-    if fields["depth"] is not None:
+    push = _push_of(mu, d_ro, y_o=y_o, depth=depth, width=width, contact=contact,
+                    limit_surface=limit_surface, bumper=bumper)
+    push, factor = _rescaled(push)
+    shape = push.shape
+    surface = push.limit_surface
+    if surface is not None and surface.matrix is None:  # no ellipsoid: the root search
+        sides = surface.rectangle_sides
+        if sides is not None:
+            shape = tuple(np.broadcast_shapes(shape, np.shape(sides[0]), np.shape(sides[1])))
+        return _scaled(_exact_dispatch(shape, push, surface), factor, "exact")
+    model = "none" if push.depth is None else "ellipsoid"
+    seg = push.contact
+    inputs: list[FloatArray | None] = [push.mu, push.d_ro, push.y_o, None, None, None, None,
+                                       None]
+    if push.depth is not None:
         rho = None if surface is None else 1.0 / np.asarray(surface.gamma)
         if rho is not None:
             shape = tuple(np.broadcast_shapes(shape, rho.shape))
-        inputs[3:] = [fields["depth"], fields["width"], seg[..., 0], seg[..., 1], rho]
+        inputs[3:] = [push.depth, push.width, seg[..., 0], seg[..., 1], rho]
     if shape == () and all(x is None or x.ndim == 0 for x in inputs):
         scalars = [None if x is None else float(x) for x in inputs]
         k_min, k_max, feasible, regime, lim_min, lim_max, half_span = _bounds_scalar(
             *cast(list[Any], scalars))
-        checked = np.bool_(fields["depth"] is not None)
+        checked = np.bool_(push.depth is not None)
         b = CurvatureBounds(k_min, k_max, feasible, regime, lim_min, lim_max, checked,
                             half_span, limit_surface_model=model)
         return _scaled(b, factor, model)
     k_min, k_max, feasible, regime, lim_min, lim_max, half_span = _chunked(
-        inputs, shape, _pole_free(fields) if factor is None else False)
+        inputs, shape, _pole_free(push) if factor is None else False)
     b = _result(k_min, k_max, feasible, regime, lim_min, lim_max,
-                _fit(np.asarray(fields["depth"] is not None), shape), half_span)
+                _fit(np.asarray(push.depth is not None), shape), half_span)
     return _scaled(b, factor, model)
+
+
+def _push_of(mu: Any, d_ro: Any, **geometry: Any) -> PushConfiguration:
+    """The push of :func:`compute_curvature_bounds`'s two forms (one push, or keywords)."""
+    if isinstance(mu, PushConfiguration):
+        given = sorted(k for k, v in geometry.items() if v is not None)
+        given = (["d_ro"] if d_ro is not None else []) + given
+        if given:
+            raise ValueError(
+                "pass either a PushConfiguration or the keyword form, not both: got a "
+                f"PushConfiguration and {', '.join(given)} (the push holds its geometry; "
+                "change it with dataclasses.replace(push, ...))"
+            )
+        return mu
+    if d_ro is None:
+        raise ValueError("d_ro must be given (x of the object centre in R, metres, > 0), got None")
+    y_o = geometry.pop("y_o")
+    return PushConfiguration(mu, d_ro, 0.0 if y_o is None else y_o, **geometry)

@@ -435,6 +435,19 @@ class ExactLimitSurface:
         return dep + 2.0 * cx, wid + 2.0 * abs(cy)
 
     @property
+    def rectangle_sides(self) -> tuple[Any, Any] | None:
+        """``(depth, width)`` of the uniform rectangle it is the closed form of, or ``None``.
+
+        The batched rectangle's own sides, or a uniform-rectangle pressure's; ``None``
+        for any other distribution (its wrench is a sum over support points).
+        """
+        if self.pressure is None:
+            return self.depth, self.width
+        if self.pressure.uniform_rectangle:
+            return self.pressure.depth, self.pressure.width
+        return None
+
+    @property
     def face_O(self) -> tuple[Any, Any]:
         """The pushed face's ends ``(y_lo, y_hi)`` in O, metres."""
         _, wid = self.footprint

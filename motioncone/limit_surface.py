@@ -23,7 +23,7 @@ polygon, and a weighted sum for sampled pressure distributions.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Protocol, runtime_checkable
+from typing import Any, Protocol, cast, runtime_checkable
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -46,8 +46,12 @@ class LimitSurface(Protocol):
     """What a limit surface answers; the ellipsoid and the exact surface implement it.
 
     A new limit-surface model plugs in by providing these members (see
-    ``docs/architecture.md``); :func:`motioncone.push.resolve_limit_surface` is the
-    one place that turns a user's choice into such an object.
+    ``docs/architecture.md``); no module asks a surface's type.
+    :func:`motioncone.push.resolve_limit_surface` is the one place that turns a
+    user's choice into such an object. The curvature bounds
+    (:func:`~motioncone.compute_curvature_bounds`) take the ellipsoid's closed form
+    where :attr:`matrix` is not ``None`` (with ``rho = 1 / gamma``), and otherwise the
+    root search over the command angle, which evaluates :meth:`unit_wrench`.
 
     Attributes
     ----------
@@ -59,10 +63,27 @@ class LimitSurface(Protocol):
     footprint : tuple or None
         ``(depth, width)`` of the footprint the surface belongs to, or ``None``
         where it is not tied to one (an ellipsoid given by ``gamma``).
+    extent_O : tuple or None
+        ``(depth, width)`` in O that a push with this surface must have (twice
+        the distance from the centre of friction to the pushed face, twice the
+        farthest face end from O's centre line), or ``None`` where the surface
+        is not tied to a footprint. A push is checked against it.
     centre : numpy.ndarray
         The centre of friction in the footprint frame: the origin of O.
     pressure : PressureDistribution or None
-        The load distribution the surface comes from, where it is known.
+        The load distribution the surface comes from, where it is known. A
+        surface with one is in metres: the bounds do not rescale it.
+    mean_radius : array_like
+        Mean distance of the support from the centre of friction, metres
+        (``1 / gamma``): the length that turns contact-end torques into forces
+        in the bounds' root search.
+    rectangle_sides : tuple or None
+        ``(depth, width)`` when the surface is the closed-form exact surface of
+        a uniform pressure on that rectangle (arrays that broadcast with a push):
+        the bounds then pass each configuration's half-sides to
+        :meth:`unit_wrench` and take a scalar path for one configuration
+        (:func:`~motioncone.exact_limit_surface.rectangle_wrench_scalar`).
+        ``None`` for any other surface.
     """
 
     @property
@@ -78,6 +99,10 @@ class LimitSurface(Protocol):
         """``(depth, width)`` or ``None``."""
 
     @property
+    def extent_O(self) -> tuple[Any, Any] | None:
+        """``(depth, width)`` in O a push with this surface must have, or ``None``."""
+
+    @property
     def centre(self) -> FloatArray:
         """Centre of friction in the footprint frame."""
 
@@ -85,11 +110,28 @@ class LimitSurface(Protocol):
     def pressure(self) -> Any:
         """The :class:`~motioncone.PressureDistribution` the surface comes from, or ``None``."""
 
+    @property
+    def mean_radius(self) -> Any:
+        """Mean distance of the support from the centre of friction, metres."""
+
+    @property
+    def rectangle_sides(self) -> tuple[Any, Any] | None:
+        """``(depth, width)`` of the uniform rectangle of a closed-form surface, or ``None``."""
+
     def wrench_from_twist(self, t_O: ArrayLike) -> FloatArray:
         """The wrench on the surface whose normal is the twist ``t_O``."""
 
     def twist_from_wrench(self, w_O: ArrayLike) -> FloatArray:
         """The twist normal to the surface at the wrench direction ``w_O``."""
+
+    def unit_wrench(self, t_O: FloatArray,
+                    half_sides: tuple[Any, Any] | None = None) -> FloatArray:
+        """:meth:`wrench_from_twist` with ``mu_g N = 1``, batched, without checks.
+
+        ``t_O`` (..., 3) holds non-zero twists; ``half_sides`` are the rectangle's
+        half-sides shaped to broadcast with ``t_O[..., 0]`` (only passed when
+        :attr:`rectangle_sides` is not ``None``).
+        """
 
 
 def ellipsoid_matrix(gamma: Any, force_scale: Any = 1.0) -> FloatArray:
@@ -590,6 +632,33 @@ class EllipsoidalLimitSurface:
     def centre(self) -> FloatArray:
         """The origin of O is the centre of friction: ``(0, 0)``."""
         return np.zeros(2)
+
+    @property
+    def extent_O(self) -> tuple[Any, Any] | None:
+        """``(depth, width)`` in O: the footprint it was built for, or ``None``."""
+        return cast(tuple[Any, Any] | None, self.footprint)
+
+    @property
+    def mean_radius(self) -> FloatArray:
+        """``1 / gamma``, metres."""
+        return 1.0 / self.gamma
+
+    @property
+    def rectangle_sides(self) -> None:
+        """``None``: an ellipsoid is no closed-form exact surface."""
+        return None
+
+    def unit_wrench(self, t_O: FloatArray,
+                    half_sides: tuple[Any, Any] | None = None) -> FloatArray:
+        """The wrench of twists ``t_O`` (..., 3) on the ellipsoid with ``mu_g N = 1``.
+
+        ``w = H_1^{-1} t / sqrt(t^T H_1^{-1} t)`` with ``H_1 = diag(1, 1, gamma^2)``;
+        ``half_sides`` is not used (an ellipsoid has no rectangle).
+        """
+        g2 = np.asarray(self.gamma, dtype=float) ** 2
+        w = np.stack(np.broadcast_arrays(t_O[..., 0], t_O[..., 1], t_O[..., 2] / g2), axis=-1)
+        norm2 = np.einsum("...i,...i->...", w, t_O)
+        return w / np.sqrt(norm2)[..., None]
 
     def twist_from_wrench(self, w_O: ArrayLike) -> FloatArray:
         """Twist direction ``H w`` for a pusher wrench (normality), unnormalised.

@@ -54,10 +54,9 @@ from scipy.optimize import brentq, linprog
 
 from ._checks import FloatArray, as_float_array, scalar_or_array
 from .bounds import LIMITS, CurvatureBounds, regime_codes
-from .exact_limit_surface import ExactLimitSurface
 from .motion_cone import robot_twist
 from .pressure import PressureDistribution
-from .push import PushConfiguration, as_push, push_fields_shape
+from .push import PushConfiguration
 from .wrench_cone import face_facets
 
 __all__ = ["UnknownLoadBounds", "compute_unknown_load_bounds"]
@@ -422,49 +421,27 @@ def _centre_region(
     return v
 
 
-def _footprint_frame(fields: dict[str, Any]) -> tuple[Any, Any, FloatArray]:
-    """``(depth, width, centre)``: the footprint and where the centre of friction sits in it.
-
-    The footprint of the push's exact surface when it has a pressure distribution, else
-    the ``depth x width`` rectangle centred at O (the keyword form's box).
-    """
-    surface = fields["limit_surface"]
-    if isinstance(surface, ExactLimitSurface) and surface.pressure is not None:
-        p = surface.pressure
-        return np.asarray(p.depth), np.asarray(p.width), np.asarray(p.centre, dtype=float)
-    return fields["depth"], fields["width"], np.zeros(2)
-
-
 def compute_unknown_load_bounds(
-    mu: ArrayLike | PushConfiguration,
-    d_ro: ArrayLike | None = None,
-    *,
-    y_o: ArrayLike = 0.0,
-    depth: ArrayLike | None = None,
-    width: ArrayLike | None = None,
-    contact: ArrayLike | None = None,
-    bumper: ArrayLike | None = None,
-    centre_region: ArrayLike | str | None = None,
+    push: PushConfiguration, *, centre_region: ArrayLike | str | None = None
 ) -> UnknownLoadBounds:
     """Curvature bounds that hold for every pressure distribution (load) of the footprint.
 
     Parameters
     ----------
-    mu : array_like or PushConfiguration
-        Bumper-object friction, or a whole push (then no other geometry is given). A
-        push made by :meth:`~motioncone.PushConfiguration.from_pressure` gives its
-        footprint and centre of friction; otherwise the footprint is the ``depth x
-        width`` rectangle centred at O.
-    d_ro, y_o, depth, width, contact, bumper : array_like, optional
-        As in :func:`~motioncone.compute_curvature_bounds` (``depth`` and ``width`` are
-        required): O is the centre of friction. ``d_ro`` must exceed the distance from
-        the centre of friction to the face (the wheel axis lies behind the face).
+    push : PushConfiguration
+        The push, with its footprint (``depth`` and ``width``); O is the centre of
+        friction. A push made by :meth:`~motioncone.PushConfiguration.from_pressure`
+        gives its footprint and centre of friction
+        (:attr:`~motioncone.PushConfiguration.footprint_frame`); otherwise the
+        footprint is the ``depth x width`` rectangle centred at O. ``d_ro`` must
+        exceed the distance from the centre of friction to the face (the wheel axis
+        lies behind the face). Its limit surface is not used: every load counts.
     centre_region : None, "footprint" or array_like, shape (m, 2), optional
         Where the centre of friction may be, in the footprint frame (origin at the
         footprint's middle, axes of O; for the keyword form, O itself): ``None``
-        (default) -- it is where ``d_ro``, ``y_o`` say; vertices of a region (their
-        convex hull: exact for a convex region, conservative otherwise; one vertex is a
-        known centre); ``"footprint"`` -- anywhere (nothing is known).
+        (default) -- it is where the push's ``d_ro``, ``y_o`` say; vertices of a region
+        (their convex hull: exact for a convex region, conservative otherwise; one vertex
+        is a known centre); ``"footprint"`` -- anywhere (nothing is known).
 
     Returns
     -------
@@ -484,36 +461,37 @@ def compute_unknown_load_bounds(
     like the box up to 0.3158; with the centre anywhere in the 10 cm square about the
     middle, 0.2907; with nothing known, only the straight push:
 
-    >>> mu = np.tan(np.radians(12))
-    >>> b = compute_unknown_load_bounds(mu, 0.66, depth=0.32, width=0.48)
+    >>> from motioncone.cases import PAPER_PUSH
+    >>> b = compute_unknown_load_bounds(PAPER_PUSH)
     >>> round(float(b.k_min), 4), round(float(b.k_max), 4), str(b.k_max_limit)
     (-0.3158, 0.3158, 'friction_edge')
     >>> b.k_max_load.points.round(2).tolist(), b.k_max_load.weights.round(3).tolist()
     ([[-0.16, -0.24], [0.16, 0.24]], [0.5, 0.5])
     >>> square = [(-0.05, -0.05), (0.05, -0.05), (0.05, 0.05), (-0.05, 0.05)]
-    >>> b = compute_unknown_load_bounds(mu, 0.66, depth=0.32, width=0.48, centre_region=square)
+    >>> b = compute_unknown_load_bounds(PAPER_PUSH, centre_region=square)
     >>> round(float(b.k_max), 4)
     0.2907
-    >>> b = compute_unknown_load_bounds(mu, 0.66, depth=0.32, width=0.48,
-    ...                                 centre_region="footprint")
+    >>> b = compute_unknown_load_bounds(PAPER_PUSH, centre_region="footprint")
     >>> float(b.k_min), float(b.k_max), str(b.regime)
     (0.0, 0.0, 'single_curvature')
     """
-    fields, _ = as_push(mu, d_ro, y_o=y_o, depth=depth, width=width, contact=contact,
-                        bumper=bumper)
-    if fields["depth"] is None:
-        raise ValueError("unknown-load bounds need the object's footprint: depth and width must "
-                         "be given (metres, > 0), got None")
-    dep, wid, c0 = _footprint_frame(fields)
-    shape = push_fields_shape(fields)
-    seg = fields["contact"]
+    if not isinstance(push, PushConfiguration):
+        raise ValueError("push must be a PushConfiguration, got "
+                         f"{type(push).__name__}")
+    frame = push.footprint_frame
+    if frame is None:
+        raise ValueError("unknown-load bounds need the object's footprint: the push has no "
+                         "depth and width")
+    dep, wid, c0 = frame
+    shape = push.shape
+    seg = push.contact
     cols = [np.broadcast_to(x, shape).ravel() for x in (
-        fields["mu"], fields["d_ro"] - c0[0], fields["y_o"] - c0[1], dep, wid,
+        push.mu, push.d_ro - c0[0], push.y_o - c0[1], dep, wid,
         seg[..., 0] + c0[1], seg[..., 1] + c0[1])]
     if np.any(cols[1] <= 0.5 * cols[3]):
         raise ValueError(
             "d_ro must put the robot's wheel axis behind the pushed face: d_ro > the distance "
-            f"from the centre of friction to the face, got d_ro = {fields['d_ro'].tolist()!r}")
+            f"from the centre of friction to the face, got d_ro = {push.d_ro.tolist()!r}")
     results = []
     for row in zip(*cols, strict=True):
         cfg = _Config(*(float(x) for x in row))

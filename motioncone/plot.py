@@ -2,12 +2,10 @@
 
 Every function draws on matplotlib axes (created if not given) and returns the
 figure or axes; none calls ``show()``. Lengths are drawn to scale in metres.
-A function that draws a configuration takes it as
-:func:`~motioncone.compute_curvature_bounds` does, a
-:class:`~motioncone.PushConfiguration` or ``(mu, d_ro, *, y_o, depth, width,
-...)``, and validates it the same way (:func:`motioncone.push.as_push`): bad
-input is the same ``ValueError``. The mechanics drawn is the library's own
-(the kernels :func:`~motioncone.limit_surface.ellipsoid_matrix`,
+A function that draws a configuration takes it first, as a
+:class:`~motioncone.PushConfiguration` (validated when it was built).
+The mechanics drawn is the library's own (the kernels
+:func:`~motioncone.limit_surface.ellipsoid_matrix`,
 :func:`~motioncone.motion_cone.twist_curvature`,
 :func:`~motioncone.wrench_cone.face_wrench_cone_rays`), never a copy of it.
 
@@ -30,6 +28,7 @@ input is the same ``ValueError``. The mechanics drawn is the library's own
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -50,13 +49,7 @@ from .bounds import CurvatureBounds, compute_curvature_bounds
 from .limit_surface import ellipsoid_matrix
 from .motion_cone import nonholonomic_plane_normal, twist_curvature
 from .polyhedral_cone import cone_from_rays, intersect_cone_with_plane
-from .push import (
-    LimitSurfaceLike,
-    PushConfiguration,
-    as_push,
-    push_fields_shape,
-    resolve_limit_surface,
-)
+from .push import PushConfiguration
 from .sim import pursuit_controller, simulate_push
 from .wrench_cone import face_wrench_cone_rays
 
@@ -69,29 +62,33 @@ __all__ = [
     "plot_stable_arcs",
 ]
 
-_GEOMETRY = ("y_o", "depth", "width", "contact", "limit_surface", "bumper")
+@dataclass(frozen=True)
+class _Drawn:
+    """One configuration with a footprint, its fields as Python floats for drawing."""
+
+    push: PushConfiguration
+    mu: float
+    d_ro: float
+    y_o: float
+    depth: float
+    width: float
+    contact: tuple[float, float]
 
 
-def _one_push(caller: str, mu_or_push: Any, d_ro: Any, **geometry: Any) -> dict[str, Any]:
-    """Validated fields of one configuration with a footprint (scalars as floats)."""
-    fields, _ = as_push(mu_or_push, d_ro, **geometry)
-    shape = push_fields_shape(fields)
-    if shape != ():
+def _one_push(caller: str, push: Any) -> _Drawn:
+    """One push with a footprint, checked, its scalars as floats."""
+    if not isinstance(push, PushConfiguration):
+        raise ValueError(f"{caller} draws a push: push must be a PushConfiguration, got "
+                         f"{type(push).__name__}")
+    if push.shape != ():
         raise ValueError(f"{caller} draws one configuration: its parameters must be numbers, "
-                         f"got a batch of shape {shape}")
-    if fields["depth"] is None:
+                         f"got a batch of shape {push.shape}")
+    if push.depth is None:
         raise ValueError(f"{caller} needs the object's footprint: depth and width must be given "
                          "(metres, > 0), got None")
-    out = dict(fields)
-    for name in ("mu", "d_ro", "y_o", "depth", "width"):
-        out[name] = float(fields[name])
-    out["contact"] = tuple(float(y) for y in fields["contact"])
-    return out
-
-
-def _bounds(f: dict[str, Any]) -> CurvatureBounds:
-    """The bounds of validated fields."""
-    return compute_curvature_bounds(f["mu"], f["d_ro"], **{k: f[k] for k in _GEOMETRY})
+    y1, y2 = (float(y) for y in push.contact)
+    return _Drawn(push, float(push.mu), float(push.d_ro), float(push.y_o), float(push.depth),
+                  float(push.width), (y1, y2))
 
 
 #: Readable names of the regimes, for titles (the codes are in :data:`motioncone.bounds.REGIMES`).
@@ -117,14 +114,8 @@ def _positive(name: str, value: Any) -> float:
 
 
 def plot_scene(
-    mu_or_push: ArrayLike | PushConfiguration,
-    d_ro: ArrayLike | None = None,
+    push: PushConfiguration,
     *,
-    y_o: ArrayLike = 0.0,
-    depth: ArrayLike | None = None,
-    width: ArrayLike | None = None,
-    contact: ArrayLike | None = None,
-    bumper: ArrayLike | None = None,
     robot_length: float = 0.97,
     robot_width: float = 0.67,
     cone_length: float | None = None,
@@ -134,13 +125,9 @@ def plot_scene(
 
     Parameters
     ----------
-    mu_or_push : float or PushConfiguration
-        The friction coefficient, or a whole configuration (then no geometry
-        keyword is given).
-    d_ro, y_o, depth, width, contact, bumper
-        As in :func:`motioncone.compute_curvature_bounds` (``depth`` and
-        ``width`` are required). Without ``bumper`` the bumper is drawn across
-        the robot's front.
+    push : PushConfiguration
+        One configuration with its footprint. Without a ``bumper`` the bumper is
+        drawn across the robot's front.
     robot_length, robot_width : float, optional
         The robot's body, metres, > 0 (default: the paper's Husky, 0.97 x
         0.67 m); its front is the bumper at ``x = d_ro - depth/2``.
@@ -161,25 +148,24 @@ def plot_scene(
         For a configuration :func:`motioncone.compute_curvature_bounds` rejects,
         a batch, a missing footprint or a non-positive length.
     """
-    f = _one_push("plot_scene", mu_or_push, d_ro, y_o=y_o, depth=depth, width=width,
-                  contact=contact, bumper=bumper)
+    f = _one_push("plot_scene", push)
     length, body = _positive("robot_length", robot_length), _positive("robot_width", robot_width)
-    cone = f["depth"] / 3 if cone_length is None else _positive("cone_length", cone_length)
+    cone = f.depth / 3 if cone_length is None else _positive("cone_length", cone_length)
     ax = ax if ax is not None else plt.subplots(figsize=(6.4, 4), layout="constrained")[1]
-    d, y_c, dep, wid = f["d_ro"], f["y_o"], f["depth"], f["width"]
-    (y1, y2), bumper_x = f["contact"], d - dep / 2
+    d, y_c, dep, wid = f.d_ro, f.y_o, f.depth, f.width
+    (y1, y2), bumper_x = f.contact, d - dep / 2
     ax.add_patch(Rectangle((bumper_x - length, -body / 2), length, body, fc="0.85", ec="0.3",
                            label="robot"))
     for side in (-1, 1):  # wheels on the axis through the origin of R
         ax.add_patch(Rectangle((-0.15, side * body / 2 - 0.05), 0.3, 0.1, fc="0.2",
                                ec="0.2", label="wheel"))
-    b_lo, b_hi = (-body / 2, body / 2) if f["bumper"] is None else f["bumper"].tolist()
+    b_lo, b_hi = (-body / 2, body / 2) if push.bumper is None else push.bumper.tolist()
     ax.add_patch(Rectangle((bumper_x - 0.02, b_lo), 0.02, b_hi - b_lo, fc="C1", ec="C1",
                            label="bumper"))
     ax.add_patch(Rectangle((bumper_x, y_c - wid / 2), dep, wid, fc="C0", alpha=0.25, ec="C0",
                            label="box"))
     ax.plot([bumper_x, bumper_x], [y_c + y1, y_c + y2], color="C3", lw=4, label="contact")
-    theta = np.arctan(f["mu"])
+    theta = np.arctan(f.mu)
     for y in sorted({y1, y2}):
         tip = np.array([bumper_x, y_c + y])
         left = tip + cone * np.array([np.cos(theta), np.sin(theta)])
@@ -244,9 +230,9 @@ def _panel_force_motion(ax: Any, rays: FloatArray, h: FloatArray) -> None:
     ax.set_title("(d) force-motion map")
 
 
-def _panel_motion_cone(ax: Any, twist_rays: FloatArray, f: dict[str, Any]) -> None:
+def _panel_motion_cone(ax: Any, twist_rays: FloatArray, f: _Drawn) -> None:
     """(e) the motion cone, the nonholonomic plane and the edges of their intersection."""
-    d = f["d_ro"]
+    d = f.d_ro
     _cone_surface(ax, twist_rays[_AROUND], 1.0, alpha=0.25, fc="C3")
     s = np.linspace(-1, 1, 2)
     pv, pw = np.meshgrid(s, s)  # plane points (v_x, omega) with v_y = d_ro omega
@@ -254,10 +240,10 @@ def _panel_motion_cone(ax: Any, twist_rays: FloatArray, f: dict[str, Any]) -> No
     # the edges of the cut (the paper's v' and v'' when the closed form holds), by the
     # double-description plane cut of polyhedral_cone
     cut = intersect_cone_with_plane(cone_from_rays(twist_rays), nonholonomic_plane_normal(d))
-    ks = [float(twist_curvature(e, f["y_o"])) + 0.0 for e in cut.rays]
+    ks = [float(twist_curvature(e, f.y_o)) + 0.0 for e in cut.rays]
     edges = [ax.plot(*np.c_[np.zeros(3), e], color=color, lw=3, label=f"edge, k = {k:.3g}")[0]
              for e, k, color in zip(cut.rays, ks, ("k", "C9"), strict=False)]
-    b = _bounds(f)
+    b = compute_curvature_bounds(f.push)
     ax.set_xlabel(r"$v_x$ [m/s]")
     ax.set_ylabel(r"$v_y$ [m/s]")
     ax.set_zlabel(r"$\omega$ [rad/s]")
@@ -268,32 +254,16 @@ def _panel_motion_cone(ax: Any, twist_rays: FloatArray, f: dict[str, Any]) -> No
                   ncol=2)
 
 
-def plot_construction(
-    mu_or_push: ArrayLike | PushConfiguration,
-    d_ro: ArrayLike | None = None,
-    *,
-    y_o: ArrayLike = 0.0,
-    depth: ArrayLike | None = None,
-    width: ArrayLike | None = None,
-    contact: ArrayLike | None = None,
-    limit_surface: LimitSurfaceLike = None,
-    bumper: ArrayLike | None = None,
-    fig: Figure | None = None,
-) -> Figure:
+def plot_construction(push: PushConfiguration, *, fig: Figure | None = None) -> Figure:
     """The motion-cone construction, the paper's panels a-e.
 
     Parameters
     ----------
-    mu_or_push : float or PushConfiguration
-        The friction coefficient, or a whole configuration (then no geometry
-        keyword is given).
-    d_ro, y_o, depth, width, contact, bumper
-        As in :func:`motioncone.compute_curvature_bounds` (``depth`` and
-        ``width`` are required).
-    limit_surface : None, "ellipsoid" or EllipsoidalLimitSurface, optional
-        Default: the ellipsoid of a uniform pressure over the footprint. The
-        construction is the ellipsoid's (panels c-e draw ``H``): an exact
-        surface is a ``ValueError``.
+    push : PushConfiguration
+        One configuration with its footprint. Its limit surface must be an
+        ellipsoid (default: that of a uniform pressure over the footprint): the
+        construction is the ellipsoid's (panels c-e draw ``H``), a surface with
+        no matrix is a ``ValueError``.
     fig : matplotlib.figure.Figure, optional
         Figure to draw on (cleared).
 
@@ -310,9 +280,8 @@ def plot_construction(
         For a configuration :func:`motioncone.compute_curvature_bounds` rejects,
         a batch, a missing footprint, or a limit surface that is no ellipsoid.
     """
-    f = _one_push("plot_construction", mu_or_push, d_ro, y_o=y_o, depth=depth, width=width,
-                  contact=contact, limit_surface=limit_surface, bumper=bumper)
-    surface = resolve_limit_surface(f["limit_surface"], f["depth"], f["width"])
+    f = _one_push("plot_construction", push)
+    surface = push.surface()
     if surface.matrix is None:
         raise ValueError(
             "plot_construction draws the ellipsoid's construction (panels c-e show its matrix "
@@ -321,13 +290,12 @@ def plot_construction(
         )
     gamma = float(surface.gamma)
     h = ellipsoid_matrix(gamma)
-    rays = face_wrench_cone_rays(f["mu"], f["depth"], f["contact"])  # 1L, 1R, 2L, 2R
+    rays = face_wrench_cone_rays(f.mu, f.depth, f.contact)  # 1L, 1R, 2L, 2R
     fig = fig if fig is not None else plt.figure(figsize=(13, 8.6))
     fig.clear()
     ax_a = fig.add_subplot(2, 3, 1)
-    plot_scene(f["mu"], f["d_ro"], y_o=f["y_o"], depth=f["depth"], width=f["width"],
-               contact=f["contact"], bumper=f["bumper"], ax=ax_a)
-    ax_a.set_xlim(f["d_ro"] - f["depth"] / 2 - 0.15, f["d_ro"] + f["depth"] / 2 + 0.05)
+    plot_scene(push, ax=ax_a)
+    ax_a.set_xlim(f.d_ro - f.depth / 2 - 0.15, f.d_ro + f.depth / 2 + 0.05)
     ax_a.set_title("(a) friction cones")
     legend = ax_a.get_legend()
     if legend is not None:  # the scene's legend goes to the free sixth cell
@@ -450,16 +418,16 @@ def plot_curvature_map(
     """
     m = _grid("mu", mu, lower=0.0, meaning="a Coulomb friction coefficient")
     d = _grid("d_ro", d_ro, lower=0.0, strict=True, meaning="x of the object centre in R, metres")
-    fields, _ = as_push(m[None, :], d[:, None], depth=depth, width=width, contact=contact)
-    if np.shape(fields["depth"]) != () or fields["contact"].shape != (2,):
+    grid = PushConfiguration(m[None, :], d[:, None], depth=depth, width=width, contact=contact)
+    if np.shape(grid.depth) != () or grid.contact.shape != (2,):
         raise ValueError("plot_curvature_map draws one object: depth, width and contact must "
                          "be one value each")
     ax = ax if ax is not None else plt.subplots(figsize=(5.4, 4), layout="constrained")[1]
-    b = _bounds(fields)
+    b = compute_curvature_bounds(grid)
     mesh = ax.pcolormesh(m, d, b.k_max, shading="auto", cmap="viridis")
     plt.colorbar(mesh, ax=ax, label=r"$k'$ [1/m]")
     # the boundary is where the reach l* of the friction edges meets the nearer contact end
-    y1, y2 = fields["contact"].tolist()
+    y1, y2 = grid.contact.tolist()
     margin = min(-y1, y2) - np.asarray(b.closed_form_half_span)
     if margin.min() < 0 < margin.max():
         cs = ax.contour(m, d, margin, levels=[0.0], colors="w", linewidths=2)
@@ -474,17 +442,10 @@ def plot_curvature_map(
 
 
 def plot_stable_arcs(
-    mu_or_push: ArrayLike | PushConfiguration,
-    d_ro: ArrayLike | None = None,
+    push: PushConfiguration,
     *,
     k_limits: ArrayLike,
     goal: ArrayLike,
-    y_o: ArrayLike = 0.0,
-    depth: ArrayLike | None = None,
-    width: ArrayLike | None = None,
-    contact: ArrayLike | None = None,
-    limit_surface: LimitSurfaceLike = None,
-    bumper: ArrayLike | None = None,
     duration: float = 60.0,
     ax: Axes | None = None,
 ) -> Axes:
@@ -496,12 +457,8 @@ def plot_stable_arcs(
 
     Parameters
     ----------
-    mu_or_push : float or PushConfiguration
-        The friction coefficient, or a whole configuration (then no geometry
-        keyword is given).
-    d_ro, y_o, depth, width, contact, limit_surface, bumper
-        As in :func:`motioncone.compute_curvature_bounds` (``depth`` and
-        ``width`` are required).
+    push : PushConfiguration
+        One configuration with its footprint.
     k_limits : array_like, 1-D
         Curvature limits, 1/m, >= 0.
     goal : array_like, shape (2,)
@@ -522,8 +479,7 @@ def plot_stable_arcs(
         For a configuration :func:`motioncone.compute_curvature_bounds` rejects,
         a batch, a missing footprint, or bad limits, goal or duration.
     """
-    f = _one_push("plot_stable_arcs", mu_or_push, d_ro, y_o=y_o, depth=depth, width=width,
-                  contact=contact, limit_surface=limit_surface, bumper=bumper)
+    f = _one_push("plot_stable_arcs", push)
     lim = as_float_array("k_limits", k_limits, lower=0.0, meaning="curvature limits, 1/m")
     if lim.ndim != 1:
         raise ValueError(f"k_limits must be 1-D, got shape {lim.shape}")
@@ -549,12 +505,12 @@ def plot_stable_arcs(
     return ax
 
 
-def _pursue(f: dict[str, Any], lim: FloatArray, goal: FloatArray, duration: float) -> Any:
+def _pursue(f: _Drawn, lim: FloatArray, goal: FloatArray, duration: float) -> Any:
     """Simulate one pursuit per curvature limit (a batch) from the start pose."""
     n = len(lim)
-    controller = pursuit_controller(np.tile(goal, (n, 1)), d_ro=f["d_ro"], k_min=-lim, k_max=lim)
-    return simulate_push(f["mu"], f["d_ro"], **{k: f[k] for k in _GEOMETRY}, v=np.zeros(n),
-                         omega=np.zeros(n), duration=duration, dt=0.05, controller=controller)
+    controller = pursuit_controller(np.tile(goal, (n, 1)), d_ro=f.d_ro, k_min=-lim, k_max=lim)
+    return simulate_push(f.push, v=np.zeros(n), omega=np.zeros(n), duration=duration, dt=0.05,
+                         controller=controller)
 
 
 def _box_outline(pose: FloatArray, depth: float, width: float) -> FloatArray:

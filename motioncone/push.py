@@ -2,10 +2,12 @@
 
 A :class:`PushConfiguration` holds what a push is made of: the friction at the
 bumper, where the object sits in the robot frame R, its footprint, the bumper or
-the contact segment, and the object's limit surface. The bounds, the robust
-bounds, the simulator and the plots take one as their first argument, next to the
-keyword form (``compute_curvature_bounds(mu, d_ro, depth=..., ...)``), which
-stays. Every field broadcasts (NumPy rules): one description can hold a batch.
+the contact segment, and the object's limit surface, validated once when it is
+built. It is the one form of a push: the bounds, the robust and unknown-load
+bounds, the simulator and the plots take one as their first argument and read
+its attributes (only :func:`~motioncone.compute_curvature_bounds` keeps a keyword
+convenience, ``compute_curvature_bounds(mu, d_ro, depth=..., ...)``, which builds
+one). Every field broadcasts (NumPy rules): one description can hold a batch.
 
 Users describe the bumper by its width and lateral offset on the robot
 (:meth:`PushConfiguration.from_bumper`); the contact segment in O follows from
@@ -14,7 +16,8 @@ it and from where the box sits (:func:`contact_from_bumper`, and back,
 load distribution and where the box sits into the O-frame parameters.
 
 :func:`resolve_limit_surface` is the one place where a user's choice of limit
-surface (``None``, ``"ellipsoid"``, ``"exact"``, an
+surface (``None``, ``"ellipsoid"``, ``"exact"`` or any
+:class:`~motioncone.LimitSurface`, such as an
 :class:`~motioncone.EllipsoidalLimitSurface` or an
 :class:`~motioncone.ExactLimitSurface`) becomes a limit-surface object, with one
 set of checks and messages.
@@ -23,14 +26,14 @@ set of checks and messages.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from ._checks import FloatArray, as_d_ro, as_float_array, as_y_o, broadcast_named, check_contact
 from .exact_limit_surface import ExactLimitSurface
-from .limit_surface import EllipsoidalLimitSurface, gamma_rectangle
+from .limit_surface import EllipsoidalLimitSurface, LimitSurface, gamma_rectangle
 from .pressure import PressureDistribution
 
 __all__ = [
@@ -46,39 +49,39 @@ EXTENT_RTOL = 1e-9
 
 _CHOICES = (
     "limit_surface must be None (the ellipsoid of a uniform pressure on the depth x width "
-    "footprint), 'ellipsoid', 'exact' (the exact surface of that pressure), an "
-    "EllipsoidalLimitSurface or an ExactLimitSurface"
+    "footprint), 'ellipsoid', 'exact' (the exact surface of that pressure), or a "
+    "LimitSurface (an EllipsoidalLimitSurface, an ExactLimitSurface or another model)"
 )
 
-LimitSurfaceLike = EllipsoidalLimitSurface | ExactLimitSurface | str | None
+LimitSurfaceLike = LimitSurface | str | None
 
 
 def resolve_limit_surface(
     limit_surface: LimitSurfaceLike, depth: Any, width: Any
-) -> EllipsoidalLimitSurface | ExactLimitSurface:
+) -> LimitSurface:
     """The limit-surface object of a user's choice, checked against the footprint.
 
     Parameters
     ----------
-    limit_surface : None, "ellipsoid", "exact", EllipsoidalLimitSurface or ExactLimitSurface
+    limit_surface : None, "ellipsoid", "exact" or LimitSurface
         ``None`` and ``"ellipsoid"``: the paper's ellipsoid of a uniform pressure
         on the ``depth x width`` footprint; ``"exact"``: the exact surface of that
-        pressure (closed form, batched over footprints); a surface object is
-        returned as it is, once checked.
+        pressure (closed form, batched over footprints); a surface object (any
+        :class:`~motioncone.LimitSurface`) is returned as it is, once checked.
     depth, width : numpy.ndarray or None
         The object's extent in O (validated), or ``None`` when no geometry is
         known (then only an ellipsoid object can be used).
 
     Returns
     -------
-    EllipsoidalLimitSurface or ExactLimitSurface
+    LimitSurface
         The surface.
 
     Raises
     ------
     ValueError
         For an unknown choice; for a string or ``None`` without a footprint; for
-        an exact surface whose extent in O (:attr:`ExactLimitSurface.extent_O`)
+        a surface whose extent in O (:attr:`~motioncone.LimitSurface.extent_O`)
         differs from ``depth`` and ``width`` (the message names both).
 
     Examples
@@ -89,10 +92,6 @@ def resolve_limit_surface(
     >>> resolve_limit_surface("exact", np.asarray(0.32), np.asarray(0.48)).matrix is None
     True
     """
-    if isinstance(limit_surface, EllipsoidalLimitSurface):
-        if limit_surface.footprint is not None and depth is not None and width is not None:
-            _check_extent(limit_surface, depth, width)
-        return limit_surface
     if limit_surface is None or isinstance(limit_surface, str):
         if limit_surface not in (None, "ellipsoid", "exact"):
             raise ValueError(f"{_CHOICES}, got {limit_surface!r}")
@@ -104,26 +103,22 @@ def resolve_limit_surface(
         if limit_surface == "exact":
             return ExactLimitSurface.uniform_rectangle(depth, width)
         return EllipsoidalLimitSurface(gamma_rectangle(depth, width))
-    if isinstance(limit_surface, ExactLimitSurface):
-        if depth is not None and width is not None:
-            _check_extent(limit_surface, depth, width)
-        return limit_surface
-    raise ValueError(f"{_CHOICES}, got {limit_surface!r}")
+    if not isinstance(limit_surface, LimitSurface):
+        raise ValueError(f"{_CHOICES}, got {limit_surface!r}")
+    if limit_surface.extent_O is not None and depth is not None and width is not None:
+        _check_extent(limit_surface, depth, width)
+    return limit_surface
 
 
-def _check_extent(
-    surface: ExactLimitSurface | EllipsoidalLimitSurface, depth: Any, width: Any
-) -> None:
-    if isinstance(surface, EllipsoidalLimitSurface):  # built for a footprint in O
-        own_depth, own_width = surface.footprint
-    else:
-        own_depth, own_width = surface.extent_O
+def _check_extent(surface: LimitSurface, depth: Any, width: Any) -> None:
+    own_depth, own_width = cast(tuple[Any, Any], surface.extent_O)
+    footprint = surface.footprint if surface.footprint is not None else (own_depth, own_width)
     for name, given, own in (("depth", depth, own_depth), ("width", width, own_width)):
         if not np.allclose(given, own, rtol=EXTENT_RTOL, atol=0.0):
             raise ValueError(
                 f"limit_surface belongs to an object with {name} = {_show(own)} m in O "
-                f"(its footprint is {_show(surface.footprint[0])} x "
-                f"{_show(surface.footprint[1])} m, centre of friction "
+                f"(its footprint is {_show(footprint[0])} x "
+                f"{_show(footprint[1])} m, centre of friction "
                 f"{np.round(surface.centre, 12).tolist()!r}), but {name} = {_show(given)} was "
                 "given; "
                 "build the push with PushConfiguration.from_pressure, or pass the surface's "
@@ -260,11 +255,78 @@ class PushConfiguration:
     bumper: Any = None
 
     def __post_init__(self) -> None:
-        fields = validate_push(self.mu, self.d_ro, self.y_o, self.depth, self.width,
-                               self.contact, self.limit_surface, self.bumper)
-        for name, value in fields.items():
-            if name != "extents":
-                object.__setattr__(self, name, value)
+        # the validation's extremes of mu, d_ro, y_o, depth and width (min, max): the
+        # bounds read them to pick the scale and to skip the pole check
+        ext: dict[str, list[float]] = {n: [] for n in ("mu", "d_ro", "y_o", "depth", "width")}
+        mu = as_float_array("mu", self.mu, lower=0.0, meaning="a Coulomb friction coefficient",
+                            extent=ext["mu"])
+        d = as_d_ro(self.d_ro, ext["d_ro"])
+        y = as_y_o(self.y_o, ext["y_o"])
+        object.__setattr__(self, "mu", mu)
+        object.__setattr__(self, "d_ro", d)
+        object.__setattr__(self, "y_o", y)
+        object.__setattr__(self, "_extents", ext)
+        if (self.depth is None) != (self.width is None):
+            given, missing = ("depth", "width") if self.width is None else ("width", "depth")
+            raise ValueError(
+                f"depth and width must be given together: got {given} but not {missing}")
+        if self.depth is None:
+            for name in ("contact", "limit_surface", "bumper"):
+                value = getattr(self, name)
+                if value is not None:
+                    raise ValueError(
+                        f"{name} needs the object geometry: pass depth and width too, got "
+                        f"{name}={value!r} without them"
+                    )
+            broadcast_named(mu=mu, d_ro=d, y_o=y)
+            return
+        self._validate_geometry(mu, d, y, ext)
+
+    def _validate_geometry(self, mu: FloatArray, d: FloatArray, y: FloatArray,
+                           ext: dict[str, list[float]]) -> None:
+        """Check and store depth, width, bumper, contact and the limit surface."""
+        dep = as_float_array("depth", self.depth, lower=0.0, strict=True, meaning="metres",
+                             extent=ext["depth"])
+        wid = as_float_array("width", self.width, lower=0.0, strict=True, meaning="metres",
+                             extent=ext["width"])
+        broadcast_named(depth=dep, width=wid)
+        bumper, contact = self.bumper, self.contact
+        if bumper is not None:
+            reach = contact_from_bumper(bumper, y, wid)
+            object.__setattr__(self, "bumper", as_float_array("bumper", bumper))
+        if contact is None:
+            seg = reach if bumper is not None else np.stack(
+                np.broadcast_arrays(-0.5 * wid, 0.5 * wid), axis=-1)
+        else:
+            seg = as_float_array("contact", contact,
+                                 meaning="contact endpoints (y_1, y_2) in metres")
+            y1, y2 = check_contact(seg, wid)  # views of seg: no copy of a large batch
+            if bumper is not None and (np.any(y1 < reach[..., 0] - EXTENT_RTOL * wid)
+                                       or np.any(y2 > reach[..., 1] + EXTENT_RTOL * wid)):
+                raise ValueError(
+                    f"contact {contact!r} must lie where the bumper {bumper!r} meets the "
+                    f"face, {reach.tolist()!r} in O"
+                )
+        broadcast_named(mu=mu, d_ro=d, y_o=y, depth=dep, width=wid, contact=seg[..., 0])
+        surface = (None if self.limit_surface is None
+                   else resolve_limit_surface(self.limit_surface, dep, wid))
+        if surface is not None and surface.matrix is not None:  # an ellipsoid's gamma batch
+            broadcast_named(mu=mu, depth=dep, limit_surface=np.asarray(surface.gamma))
+        for name, value in (("depth", dep), ("width", wid), ("contact", seg),
+                            ("limit_surface", surface)):
+            object.__setattr__(self, name, value)
+
+    @classmethod
+    def _trusted(cls, mu: Any, d_ro: Any, y_o: Any, depth: Any, width: Any, contact: Any,
+                 limit_surface: Any, bumper: Any) -> PushConfiguration:
+        """A push of fields known to be valid (a valid push rescaled): no checks."""
+        push = object.__new__(cls)
+        for name, value in (("mu", mu), ("d_ro", d_ro), ("y_o", y_o), ("depth", depth),
+                            ("width", width), ("contact", contact),
+                            ("limit_surface", limit_surface), ("bumper", bumper),
+                            ("_extents", None)):
+            object.__setattr__(push, name, value)
+        return push
 
     @classmethod
     def from_bumper(
@@ -382,134 +444,88 @@ class PushConfiguration:
     @property
     def shape(self) -> tuple[int, ...]:
         """Broadcast shape of the configurations it holds."""
-        return push_fields_shape(vars(self))
+        arrays: list[Any] = [self.mu, self.d_ro, self.y_o]
+        if self.depth is not None:
+            arrays += [self.depth, self.width, self.contact[..., 0]]
+        return tuple(np.broadcast_shapes(*(np.shape(a) for a in arrays)))
 
-    def surface(self) -> EllipsoidalLimitSurface | ExactLimitSurface:
+    @property
+    def footprint_frame(self) -> tuple[Any, Any, FloatArray] | None:
+        """``(depth, width, centre)``: the object's footprint and its centre of friction in it.
+
+        The footprint of the limit surface's load distribution when it has one
+        (:attr:`~motioncone.LimitSurface.pressure`; the centre of friction then sits
+        off the footprint's middle), else the ``depth x width`` rectangle centred at
+        O; ``None`` without geometry. The footprint frame has O's axes, its origin at
+        the footprint's middle.
+
+        Examples
+        --------
+        >>> p = PressureDistribution.point_supports(
+        ...     [(-0.1, 0.0), (0.1, 0.0)], [1, 3], depth=0.32, width=0.48)
+        >>> dep, wid, centre = PushConfiguration.from_pressure(p, 0.2, 0.66).footprint_frame
+        >>> float(dep), float(wid), centre.round(3).tolist()
+        (0.32, 0.48, [0.05, 0.0])
+        """
+        if self.depth is None:
+            return None
+        surface = self.limit_surface
+        if surface is not None and surface.pressure is not None:
+            p = surface.pressure
+            return np.asarray(p.depth), np.asarray(p.width), np.asarray(p.centre, dtype=float)
+        return self.depth, self.width, np.zeros(2)
+
+    @property
+    def face(self) -> tuple[Any, Any] | None:
+        """The pushed face's ends ``(y_lo, y_hi)`` in O, metres (``None`` without geometry).
+
+        ``-+ width/2`` for a footprint centred at O; shifted by the centre of friction's
+        offset for a load distribution (:attr:`footprint_frame`).
+        """
+        frame = self.footprint_frame
+        if frame is None:
+            return None
+        _, wid, centre = frame
+        cy = centre[1]
+        return -0.5 * wid - cy, 0.5 * wid - cy
+
+    @property
+    def extents(self) -> dict[str, list[float]] | None:
+        """``(min, max)`` of ``mu``, ``d_ro``, ``y_o``, ``depth``, ``width``, found by the checks.
+
+        An empty list for a field not given; ``None`` for a push built without checks
+        (a checked push rescaled by the bounds). The bounds read them to pick their
+        length scale without another pass over a large batch.
+        """
+        return cast(dict[str, list[float]] | None, getattr(self, "_extents", None))
+
+    def surface(self) -> LimitSurface:
         """The limit-surface object (``None`` resolved to the footprint's ellipsoid)."""
         return resolve_limit_surface(self.limit_surface, self.depth, self.width)
 
 
-def validate_push(
-    mu: Any, d_ro: Any, y_o: Any = 0.0, depth: Any = None, width: Any = None,
-    contact: Any = None, limit_surface: Any = None, bumper: Any = None,
-) -> dict[str, Any]:
-    """Validate the fields of a push once; the keyword form of every entry point uses it.
+def as_push(mu: Any, d_ro: Any = None, **geometry: Any) -> tuple[dict[str, Any], bool]:
+    """Transitional, for the simulator only: a push's fields as a dict.
 
-    Parameters
-    ----------
-    mu, d_ro, y_o, depth, width, contact, limit_surface, bumper
-        As in :class:`PushConfiguration`.
-
-    Returns
-    -------
-    dict
-        The validated fields: float arrays; ``contact`` resolved to an array of
-        shape ``(..., 2)`` when the geometry is known (``None`` otherwise);
-        ``limit_surface`` ``None`` (the footprint's ellipsoid) or a surface object;
-        ``extents``: the (min, max) of ``mu``, ``d_ro``, ``y_o``, ``depth`` and
-        ``width``, found by the validation (the bounds use them to pick the scale).
-
-    Raises
-    ------
-    ValueError
-        As :class:`PushConfiguration`.
-    """
-    ext: dict[str, list[float]] = {n: [] for n in ("mu", "d_ro", "y_o", "depth", "width")}
-    mu_ = as_float_array("mu", mu, lower=0.0, meaning="a Coulomb friction coefficient",
-                         extent=ext["mu"])
-    d = as_d_ro(d_ro, ext["d_ro"])
-    y = as_y_o(y_o, ext["y_o"])
-    out: dict[str, Any] = dict(mu=mu_, d_ro=d, y_o=y, depth=None, width=None, contact=None,
-                               limit_surface=None, bumper=None, extents=ext)
-    if (depth is None) != (width is None):
-        given, missing = ("depth", "width") if width is None else ("width", "depth")
-        raise ValueError(f"depth and width must be given together: got {given} but not {missing}")
-    if depth is None:
-        for name, value in (("contact", contact), ("limit_surface", limit_surface),
-                            ("bumper", bumper)):
-            if value is not None:
-                raise ValueError(
-                    f"{name} needs the object geometry: pass depth and width too, got "
-                    f"{name}={value!r} without them"
-                )
-        broadcast_named(mu=mu_, d_ro=d, y_o=y)
-        return out
-    dep = as_float_array("depth", depth, lower=0.0, strict=True, meaning="metres",
-                         extent=ext["depth"])
-    wid = as_float_array("width", width, lower=0.0, strict=True, meaning="metres",
-                         extent=ext["width"])
-    broadcast_named(depth=dep, width=wid)
-    if bumper is not None:
-        reach = contact_from_bumper(bumper, y, wid)
-        out["bumper"] = as_float_array("bumper", bumper)
-    if contact is None:
-        seg = reach if bumper is not None else np.stack(
-            np.broadcast_arrays(-0.5 * wid, 0.5 * wid), axis=-1)
-    else:
-        seg = as_float_array("contact", contact,
-                             meaning="contact endpoints (y_1, y_2) in metres")
-        y1, y2 = check_contact(seg, wid)  # views of seg: no copy of a large batch
-        if bumper is not None and (np.any(y1 < reach[..., 0] - EXTENT_RTOL * wid)
-                                   or np.any(y2 > reach[..., 1] + EXTENT_RTOL * wid)):
-            raise ValueError(
-                f"contact {contact!r} must lie where the bumper {bumper!r} meets the face, "
-                f"{reach.tolist()!r} in O"
-            )
-    broadcast_named(mu=mu_, d_ro=d, y_o=y, depth=dep, width=wid, contact=seg[..., 0])
-    surface = None if limit_surface is None else resolve_limit_surface(limit_surface, dep, wid)
-    if isinstance(surface, EllipsoidalLimitSurface):
-        broadcast_named(mu=mu_, depth=dep, limit_surface=np.asarray(surface.gamma))
-    out.update(depth=dep, width=wid, contact=seg, limit_surface=surface)
-    return out
-
-
-def as_push(
-    mu: Any, d_ro: Any = None, **geometry: Any
-) -> tuple[dict[str, Any], bool]:
-    """The validated fields of a push given as a :class:`PushConfiguration` or by keywords.
-
-    Parameters
-    ----------
-    mu : PushConfiguration or array_like
-        A push description, or the friction coefficient of the keyword form.
-    d_ro : array_like, optional
-        The keyword form's ``d_ro`` (must be omitted with a description).
-    **geometry
-        The keyword form's ``y_o``, ``depth``, ``width``, ``contact``,
-        ``limit_surface``, ``bumper`` (each ``None`` or absent with a description).
-
-    Returns
-    -------
-    fields : dict
-        As :func:`validate_push` returns them.
-    described : bool
-        Whether a :class:`PushConfiguration` was given.
-
-    Raises
-    ------
-    ValueError
-        When a description and keyword geometry are both given, or ``d_ro`` is
-        missing from the keyword form.
+    ``motioncone.sim.integrator`` still reads a ``fields`` dict; it moves to the
+    attributes of :class:`PushConfiguration`, and this function then goes. The
+    library's mechanics do not call it.
     """
     if isinstance(mu, PushConfiguration):
-        extra = {k: v for k, v in geometry.items() if v is not None and not
-                 (k == "y_o" and isinstance(v, float) and v == 0.0)}
+        extra = sorted(k for k, v in geometry.items() if v is not None and not
+                       (k == "y_o" and isinstance(v, float) and v == 0.0))
         if d_ro is not None or extra:
-            names = sorted(extra) + (["d_ro"] if d_ro is not None else [])
+            names = extra + (["d_ro"] if d_ro is not None else [])
             raise ValueError(
                 "pass either a PushConfiguration or the keyword form, not both: got a "
                 f"PushConfiguration and {', '.join(names)}"
             )
-        return {f: getattr(mu, f) for f in ("mu", "d_ro", "y_o", "depth", "width", "contact",
-                                             "limit_surface", "bumper")}, True
-    if d_ro is None:
+        push = mu
+    elif d_ro is None:
         raise ValueError("d_ro must be given (x of the object centre in R, metres, > 0), got None")
-    return validate_push(mu, d_ro, **geometry), False
-
-
-def push_fields_shape(fields: dict[str, Any]) -> tuple[int, ...]:
-    """Broadcast shape of validated push fields (see :func:`validate_push`)."""
-    arrays: list[FloatArray] = [fields["mu"], fields["d_ro"], fields["y_o"]]
-    if fields["depth"] is not None:
-        arrays += [fields["depth"], fields["width"], fields["contact"][..., 0]]
-    return tuple(np.broadcast_shapes(*(np.shape(a) for a in arrays)))
+    else:
+        push = PushConfiguration(mu, d_ro, **geometry)
+    fields_of = ("mu", "d_ro", "y_o", "depth", "width", "contact", "limit_surface", "bumper")
+    fields = {f: getattr(push, f) for f in fields_of}
+    fields["extents"] = push.extents
+    return fields, isinstance(mu, PushConfiguration)

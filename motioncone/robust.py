@@ -39,7 +39,7 @@ from numpy.typing import ArrayLike
 
 from ._checks import FloatArray, as_float_array, scalar_or_array
 from .bounds import LIMITS, CurvatureBounds, compute_curvature_bounds, regime_codes
-from .push import LimitSurfaceLike, PushConfiguration, as_push, contact_from_bumper
+from .push import PushConfiguration, contact_from_bumper
 
 __all__ = ["RobustCurvatureBounds", "compute_robust_curvature_bounds"]
 
@@ -139,63 +139,36 @@ def _contact_ranges(
     return (y1_lo, min(y1_hi, y2_hi)), (max(y2_lo, y1_lo), y2_hi)
 
 
-def _scalar(name: str, value: Any) -> float:
-    arr = np.asarray(value)
-    if arr.shape != ():
-        raise ValueError(f"robust bounds take one configuration box: {name} must be a number, "
-                         f"got shape {arr.shape}")
-    return float(arr)
-
-
 def _box(
-    mu_range: Any, d_ro: Any, y_o_range: Any, depth: Any, width: Any, contact_range: Any,
-    limit_surface: LimitSurfaceLike, bumper: Any,
-) -> tuple[dict[str, tuple[float, float]], dict[str, Any]]:
-    """The parameter box and the exact fields (d_ro, depth, width, surface, bumper)."""
-    if isinstance(mu_range, PushConfiguration):
-        if d_ro is not None or any(v is not None for v in (depth, width, limit_surface, bumper)):
-            raise ValueError("with a PushConfiguration only y_o_range and contact_range may be "
-                             "given (its other fields are the exact values)")
-        push = mu_range
-        if not push.has_geometry:
-            raise ValueError("robust bounds need the object's footprint: the "
-                             "PushConfiguration has no depth and width")
-        if push.shape != ():
-            raise ValueError("robust bounds take one configuration box: the PushConfiguration "
-                             f"holds a batch of shape {push.shape}; give ranges instead")
-        fields, _ = as_push(push)
-        if y_o_range is None:
-            y_o_range = push.y_o
-        if contact_range is None and (push.bumper is None or np.ndim(y_o_range) == 0):
-            contact_range = push.contact
-        mu_range = push.mu
-    else:
-        mu_lo = _range("mu_range", mu_range, lower=0.0, meaning="friction coefficients")[0]
-        for name, value in (("depth", depth), ("width", width)):
-            if value is None:
-                raise ValueError(f"robust bounds need the object's footprint: {name} must be "
-                                 "given (metres, > 0), got None")
-        fields, _ = as_push(mu_lo, d_ro, depth=depth, width=width, limit_surface=limit_surface)
-        if bumper is not None:
-            fields["bumper"] = as_float_array("bumper", bumper, meaning="(y_lo, y_hi) in R")
-    exact: dict[str, Any] = {f: _scalar(f, fields[f]) for f in ("d_ro", "depth", "width")}
-    exact["limit_surface"] = fields["limit_surface"]
-    exact["bumper"] = fields["bumper"]
-    box = {"mu": _range("mu_range", mu_range, lower=0.0, meaning="friction coefficients"),
-           "y_o": _range("y_o_range", 0.0 if y_o_range is None else y_o_range,
-                         meaning="y of the object centre in R, metres")}
-    half = 0.5 * exact["width"]
+    push: PushConfiguration, mu_range: Any, y_o_range: Any, contact_range: Any
+) -> tuple[dict[str, tuple[float, float]], Any]:
+    """The parameter box, and the bumper that still ties the contact to ``y_o`` (or None)."""
+    if not isinstance(push, PushConfiguration):
+        raise ValueError("push must be a PushConfiguration (the nominal push; ranges widen "
+                         f"its mu, y_o and contact), got {type(push).__name__}")
+    if not push.has_geometry:
+        raise ValueError("robust bounds need the object's footprint: the "
+                         "PushConfiguration has no depth and width")
+    if push.shape != ():
+        raise ValueError("robust bounds take one configuration box: the PushConfiguration "
+                         f"holds a batch of shape {push.shape}; give ranges instead")
+    bumper = push.bumper
+    if y_o_range is None:
+        y_o_range = push.y_o
+    if contact_range is None and (bumper is None or np.ndim(y_o_range) == 0):
+        contact_range = push.contact
+    box = {"mu": _range("mu_range", push.mu if mu_range is None else mu_range, lower=0.0,
+                        meaning="friction coefficients"),
+           "y_o": _range("y_o_range", y_o_range, meaning="y of the object centre in R, metres")}
+    width = float(push.width)
     if contact_range is not None:
-        box["y_1"], box["y_2"] = _contact_ranges(contact_range, half)
-    elif exact["bumper"] is not None:  # every segment the bumper makes over the y_o range
-        ends = [contact_from_bumper(exact["bumper"], y, exact["width"]).tolist()
-                for y in box["y_o"]]
+        box["y_1"], box["y_2"] = _contact_ranges(contact_range, 0.5 * width)
+    else:  # every segment the bumper makes over the y_o range
+        ends = [contact_from_bumper(bumper, y, width).tolist() for y in box["y_o"]]
         box["y_1"] = (ends[1][0], ends[0][0])  # the segment moves right as y_o drops
         box["y_2"] = (ends[1][1], ends[0][1])
-        exact["bumper"] = None  # the ends are no longer tied to one y_o
-    else:
-        box["y_1"], box["y_2"] = (-half, -half), (half, half)
-    return box, exact
+        bumper = None  # the ends are no longer tied to one y_o
+    return box, bumper
 
 
 def _points(box: dict[str, tuple[float, float]], samples: int, seed: int) -> FloatArray:
@@ -209,55 +182,41 @@ def _points(box: dict[str, tuple[float, float]], samples: int, seed: int) -> Flo
 
 
 def compute_robust_curvature_bounds(
-    mu_range: ArrayLike | PushConfiguration,
-    d_ro: ArrayLike | None = None,
+    push: PushConfiguration,
     *,
+    mu_range: ArrayLike | None = None,
     y_o_range: ArrayLike | None = None,
-    depth: ArrayLike | None = None,
-    width: ArrayLike | None = None,
     contact_range: ArrayLike | None = None,
-    limit_surface: LimitSurfaceLike = None,
-    bumper: ArrayLike | None = None,
     samples: int = 256,
     seed: int = 0,
 ) -> RobustCurvatureBounds:
     """Curvatures that stick for every ``mu``, ``y_o`` and contact in given ranges.
 
-    Two forms, as :func:`~motioncone.compute_curvature_bounds`: the keyword form
-    ``(mu_range, d_ro, depth=..., width=..., ...)``, or a
-    :class:`~motioncone.PushConfiguration` first, whose fields are the exact
-    values; then only ``y_o_range`` and ``contact_range`` may be given, and each
-    one that is given widens (replaces) that field. With a push that has a
-    ``bumper`` and a ``y_o_range`` but no ``contact_range``, the contact is every
-    segment the bumper makes over that range (as in the keyword form).
+    The push holds the exact values (``d_ro``, the footprint, the limit surface,
+    the bumper) and the nominal ``mu``, ``y_o`` and contact; each range that is
+    given widens (replaces) that field. With a push that has a ``bumper`` and a
+    ``y_o_range`` but no ``contact_range``, the contact is every segment the
+    bumper makes over that range (ends taken independently, which is
+    conservative).
 
     Parameters
     ----------
-    mu_range : float, (float, float) or PushConfiguration
-        Friction coefficient, or its range ``(mu_lo, mu_hi)``, >= 0; or a
-        scalar push description.
-    d_ro : float, optional
-        x of the object centre in R, metres, > 0 (keyword form: required).
+    push : PushConfiguration
+        One configuration (no batch) with its footprint.
+    mu_range : float or (float, float), optional
+        Friction coefficient, or its range ``(mu_lo, mu_hi)``, >= 0 (default:
+        the push's ``mu``).
     y_o_range : float or (float, float), optional
-        y of the object centre in R, or its range (default: exactly 0, or the
-        push's ``y_o``).
-    depth, width : float
-        Object footprint, metres, > 0 (keyword form: required).
+        y of the object centre in R, or its range (default: the push's ``y_o``).
     contact_range : array_like, optional
         ``(y_1, y_2)`` or, with uncertainty, ``((y_1_lo, y_1_hi), (y_2_lo,
-        y_2_hi))`` in O; default: where ``bumper`` meets the face over the
-        ``y_o`` range (ends taken independently, which is conservative), else
-        the whole face (or the push's contact).
-    limit_surface : optional
-        As in :func:`~motioncone.compute_curvature_bounds`; a surface that is no
-        ellipsoid (``"exact"``, an :class:`~motioncone.ExactLimitSurface`)
-        switches to corners plus ``samples`` random interior points.
-    bumper : array_like, shape (2,), optional
-        The bumper's extent ``(y_lo, y_hi)`` in R; with a ``contact_range`` the
-        range must lie where the bumper meets the face at every ``y_o``.
+        y_2_hi))`` in O; default: the push's contact, or where its bumper meets
+        the face over the ``y_o`` range. With a bumper the range must lie where
+        the bumper meets the face at every ``y_o``.
     samples : int, optional
-        Interior samples when the surface is no ellipsoid (default 256; unused
-        for the ellipsoid, whose corners suffice).
+        Interior samples when the surface is no ellipsoid (``matrix is None``:
+        ``"exact"``, an :class:`~motioncone.ExactLimitSurface`; default 256;
+        unused for the ellipsoid, whose corners suffice).
     seed : int, optional
         Seed of those samples (default 0).
 
@@ -269,31 +228,36 @@ def compute_robust_curvature_bounds(
     Raises
     ------
     ValueError
-        For a bad range (``lo > hi``, wrong shape, off the face), a missing
-        footprint, ``samples`` or ``seed`` that is not an integer >= 0, or any
-        parameter that :func:`~motioncone.compute_curvature_bounds` rejects; the
+        For a push that is no single :class:`~motioncone.PushConfiguration` with a
+        footprint, a bad range (``lo > hi``, wrong shape, off the face),
+        ``samples`` or ``seed`` that is not an integer >= 0, or any configuration
+        of the box that :class:`~motioncone.PushConfiguration` rejects; the
         message names the parameter.
+
+    Notes
+    -----
+    Only the push form exists: the ranges are keywords beside the nominal push,
+    so the push is validated once by :class:`~motioncone.PushConfiguration` and no
+    second keyword form repeats its fields and checks.
 
     Examples
     --------
-    The Husky case with friction known to +-20 %:
+    The paper's Husky case with friction known to +-20 %:
 
-    >>> mu = np.tan(np.radians(12.0))
-    >>> r = compute_robust_curvature_bounds((0.8 * mu, 1.2 * mu), 0.66, depth=0.32, width=0.48)
+    >>> from motioncone.cases import PAPER_MU, PAPER_PUSH
+    >>> r = compute_robust_curvature_bounds(PAPER_PUSH, mu_range=(0.8 * PAPER_MU, 1.2 * PAPER_MU))
     >>> round(float(r.k_max), 5), str(r.regime), r.proven, bool(r.admits(0.1, 0.02))
     (0.25764, 'closed_form', True, True)
     """
     n = _count("samples", samples)
     rng_seed = _count("seed", seed)
-    box, exact = _box(mu_range, d_ro, y_o_range, depth, width, contact_range, limit_surface,
-                      bumper)
-    surface = exact["limit_surface"]
+    box, bumper = _box(push, mu_range, y_o_range, contact_range)
+    surface = push.limit_surface
     proven = surface is None or surface.matrix is not None
     pts = _points(box, 0 if proven else n, rng_seed)
-    b = compute_curvature_bounds(pts[:, 0], exact["d_ro"], y_o=pts[:, 1], depth=exact["depth"],
-                                 width=exact["width"], contact=pts[:, 2:], limit_surface=surface,
-                                 bumper=exact["bumper"])
-    return _result(b, pts, proven)
+    corners = PushConfiguration(pts[:, 0], push.d_ro, pts[:, 1], push.depth, push.width,
+                                pts[:, 2:], surface, bumper)
+    return _result(compute_curvature_bounds(corners), pts, proven)
 
 
 def _result(b: CurvatureBounds, pts: FloatArray, proven: bool) -> RobustCurvatureBounds:

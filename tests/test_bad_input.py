@@ -33,8 +33,8 @@ GEOM = dict(depth=0.32, width=0.48)
         (dict(mu=[0.1, 0.2, 0.3], d_ro=[0.5, 0.6]),
          r"do not broadcast.*mu with shape \(3,\), d_ro with shape \(2,\)"),
         (dict(mu=0.2, d_ro=0.66, limit_surface="ellipse", **GEOM),
-         r"limit_surface must be None .*'exact' .*an EllipsoidalLimitSurface or an "
-         r"ExactLimitSurface, got 'ellipse'"),
+         r"limit_surface must be None .*'exact' .*or a LimitSurface \(an "
+         r"EllipsoidalLimitSurface, an ExactLimitSurface or another model\), got 'ellipse'"),
         (dict(mu=0.2, d_ro=0.66, limit_surface=3.0, **GEOM), r"limit_surface must be None"),
     ],
 )

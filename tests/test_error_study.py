@@ -13,6 +13,7 @@ from motioncone import (
     compute_curvature_bounds,
     compute_robust_curvature_bounds,
 )
+from motioncone.cases import PAPER_MU, PAPER_PUSH
 
 ROOT = Path(__file__).resolve().parents[1]
 spec = importlib.util.spec_from_file_location("study", ROOT / "examples" /
@@ -54,9 +55,9 @@ def test_exact_bound_at_the_husky_setup_is_close_to_the_paper():
 
 
 def test_robust_bounds_equal_dense_sampling_of_the_box():
-    mu = np.tan(np.radians(12))
-    r = compute_robust_curvature_bounds((0.8 * mu, 1.2 * mu), 0.66, y_o_range=(-0.05, 0.08),
-                                        depth=0.32, width=0.48,
+    mu = PAPER_MU
+    r = compute_robust_curvature_bounds(PAPER_PUSH, mu_range=(0.8 * mu, 1.2 * mu),
+                                        y_o_range=(-0.05, 0.08),
                                         contact_range=((-0.24, -0.01), (0.02, 0.24)))
     assert r.proven and r.feasible
     rng = np.random.default_rng(1)
@@ -75,15 +76,15 @@ def test_robust_bounds_equal_dense_sampling_of_the_box():
 
 
 def test_robust_exact_and_infeasible():
-    mu = np.tan(np.radians(12))
-    r = compute_robust_curvature_bounds((0.8 * mu, 1.2 * mu), 0.66, depth=0.32, width=0.48,
-                                        limit_surface="exact", samples=32)
+    mu = PAPER_MU
+    exact = PushConfiguration(mu, 0.66, depth=0.32, width=0.48, limit_surface="exact")
+    r = compute_robust_curvature_bounds(exact, mu_range=(0.8 * mu, 1.2 * mu), samples=32)
     assert not r.proven and r.feasible and r.k_max < 0.8 * mu / 0.66
-    bad = compute_robust_curvature_bounds(0.2, 0.66, depth=0.32, width=0.48,
-                                          contact_range=((0.1, 0.2), (0.2, 0.24)))
+    push = PushConfiguration(0.2, 0.66, depth=0.32, width=0.48)
+    bad = compute_robust_curvature_bounds(push, contact_range=((0.1, 0.2), (0.2, 0.24)))
     assert not bad.feasible and np.isnan(bad.k_max)
     with pytest.raises(ValueError, match=r"mu_range must be a number or a range"):
-        compute_robust_curvature_bounds((0.3, 0.1), 0.66, depth=0.32, width=0.48)
+        compute_robust_curvature_bounds(push, mu_range=(0.3, 0.1))
 
 
 def test_docs_fit_table_is_current():

@@ -201,12 +201,10 @@ def _ccb_closed(mu=0.2, d_ro=0.66, y_o=0.0):
     return mc.compute_curvature_bounds(mu, d_ro, y_o=y_o)
 
 
-def _robust(mu_range=(0.15, 0.25), d_ro=0.66, y_o_range=None, depth=0.32, width=0.48,
-            contact_range=None, limit_surface=None, bumper=None, samples=16, seed=0):
+def _robust(mu_range=(0.15, 0.25), y_o_range=None, contact_range=None, samples=16, seed=0):
     return mc.compute_robust_curvature_bounds(
-        mu_range, d_ro, y_o_range=y_o_range, depth=depth, width=width,
-        contact_range=contact_range, limit_surface=limit_surface, bumper=bumper,
-        samples=samples, seed=seed)
+        PushConfiguration(0.2, 0.66, depth=0.32, width=0.48), mu_range=mu_range,
+        y_o_range=y_o_range, contact_range=contact_range, samples=samples, seed=seed)
 
 
 def _push(mu=0.2, d_ro=0.66, y_o=0.0, depth=0.32, width=0.48, contact=None,
@@ -287,8 +285,7 @@ API = {
         contact=PAIR, bumper=PAIR, limit_surface=st.one_of(SURFACES, junk))),
     "compute_curvature_bounds/closed_form": Api(_ccb_closed, check_bounds),
     "compute_robust_curvature_bounds": Api(_robust, check_bounds, dict(
-        mu_range=PAIR, y_o_range=PAIR, contact_range=st.one_of(PAIR, anything(2)),
-        bumper=PAIR, limit_surface=st.one_of(SURFACES, junk))),
+        mu_range=PAIR, y_o_range=PAIR, contact_range=st.one_of(PAIR, anything(2)))),
     "PushConfiguration": Api(_push, check_push, dict(
         contact=PAIR, bumper=PAIR, limit_surface=st.one_of(SURFACES, junk))),
     "PushConfiguration.from_bumper": Api(_from_bumper, check_push, dict(

@@ -19,11 +19,18 @@ from motioncone import (
     compute_curvature_bounds,
 )
 from motioncone import loads as L
+from motioncone.cases import PAPER_MU
 from motioncone.loads import compute_unknown_load_bounds
 
-MU = float(np.tan(np.radians(12)))
+MU = PAPER_MU
 HUSKY = dict(depth=0.32, width=0.48)
 SQUARE = [(-0.05, -0.05), (0.05, -0.05), (0.05, 0.05), (-0.05, 0.05)]
+
+
+def _loads(mu, d_ro, *, centre_region=None, **geometry):
+    """The any-load bounds of the push ``(mu, d_ro, **geometry)``."""
+    return compute_unknown_load_bounds(PushConfiguration(mu, d_ro, **geometry),
+                                       centre_region=centre_region)
 
 
 def _exact_bounds(load, d_centre=0.66, y_centre=0.0, mu=MU):
@@ -32,9 +39,9 @@ def _exact_bounds(load, d_centre=0.66, y_centre=0.0, mu=MU):
 
 def test_husky_numbers():
     uniform = compute_curvature_bounds(MU, 0.66, limit_surface="exact", **HUSKY)
-    known = compute_unknown_load_bounds(MU, 0.66, **HUSKY)
-    region = compute_unknown_load_bounds(MU, 0.66, centre_region=SQUARE, **HUSKY)
-    nothing = compute_unknown_load_bounds(MU, 0.66, centre_region="footprint", **HUSKY)
+    known = _loads(MU, 0.66, **HUSKY)
+    region = _loads(MU, 0.66, centre_region=SQUARE, **HUSKY)
+    nothing = _loads(MU, 0.66, centre_region="footprint", **HUSKY)
     assert float(known.k_max) == pytest.approx(0.315767227501, rel=1e-9)
     assert float(known.k_min) == pytest.approx(-float(known.k_max), rel=1e-9)
     assert float(region.k_max) == pytest.approx(0.290668668761, rel=1e-9)
@@ -56,7 +63,7 @@ def test_husky_numbers():
     dict(y_o=0.1),
 ])
 def test_the_worst_loads_attain_the_bounds(kwargs):
-    b = compute_unknown_load_bounds(MU, 0.66, **HUSKY, **kwargs)
+    b = _loads(MU, 0.66, **HUSKY, **kwargs)
     for k, load in ((b.k_min, b.k_min_load), (b.k_max, b.k_max_load)):
         # the keyword form's footprint frame is O: its contact is the same segment
         push = PushConfiguration.from_pressure(load, MU, *b.footprint_centre,
@@ -78,7 +85,7 @@ def _inside(b, e):
 
 
 def test_contained_in_the_uniform_box_and_a_point_load():
-    b = compute_unknown_load_bounds(MU, 0.66, **HUSKY)
+    b = _loads(MU, 0.66, **HUSKY)
     for load in (PressureDistribution.uniform_rectangle_of(0.32, 0.48),
                  PressureDistribution.point_supports([(0.0, 0.0)], [1.0], **HUSKY)):
         e = _exact_bounds(load)
@@ -110,7 +117,7 @@ def test_simplex_matches_scipy_linprog():
 
 def test_the_worst_load_lies_on_the_boundary():
     """Loads on an interior grid are no worse than the boundary's (the ray argument)."""
-    b = compute_unknown_load_bounds(MU, 0.66, **HUSKY)
+    b = _loads(MU, 0.66, **HUSKY)
     cfg = L._Config(MU, 0.66, 0.0, 0.32, 0.48, -0.24, 0.24)
     x, y = np.meshgrid(np.linspace(-0.16, 0.16, 17), np.linspace(-0.24, 0.24, 25))
     grid = np.c_[x.ravel(), y.ravel()]
@@ -129,10 +136,10 @@ def test_the_worst_load_lies_on_the_boundary():
 
 
 def test_the_boundary_sample_has_converged(monkeypatch):
-    base = compute_unknown_load_bounds(MU, 0.66, centre_region=SQUARE, **HUSKY)
+    base = _loads(MU, 0.66, centre_region=SQUARE, **HUSKY)
     monkeypatch.setattr(L, "BOUNDARY_POINTS", 2 * L.BOUNDARY_POINTS + 1)
     monkeypatch.setattr(L, "ZOOM_ROUNDS", L.ZOOM_ROUNDS + 1)
-    fine = compute_unknown_load_bounds(MU, 0.66, centre_region=SQUARE, **HUSKY)
+    fine = _loads(MU, 0.66, centre_region=SQUARE, **HUSKY)
     assert float(fine.k_max) == pytest.approx(float(base.k_max), rel=1e-10)
     assert float(fine.k_min) == pytest.approx(float(base.k_min), rel=1e-10)
 
@@ -140,7 +147,7 @@ def test_the_boundary_sample_has_converged(monkeypatch):
 @pytest.mark.parametrize("kwargs", [dict(), dict(centre_region=SQUARE), dict(y_o=0.15),
                                     dict(contact=(0.05, 0.24))])
 def test_the_stable_set_is_one_interval(kwargs):
-    b = compute_unknown_load_bounds(MU, 0.66, **HUSKY, **kwargs)
+    b = _loads(MU, 0.66, **HUSKY, **kwargs)
     cfg = L._Config(MU, 0.66, kwargs.get("y_o", 0.0), 0.32, 0.48,
                     *kwargs.get("contact", (-0.24, 0.24)))
     region = L._centre_region(kwargs.get("centre_region"), 0.32, 0.48, np.zeros(2))
@@ -156,17 +163,17 @@ def test_the_stable_set_is_one_interval(kwargs):
 
 
 def test_thin_contacts_and_frictionless_bumpers():
-    centre = compute_unknown_load_bounds(MU, 0.66, contact=(0.0, 0.0), **HUSKY)
+    centre = _loads(MU, 0.66, contact=(0.0, 0.0), **HUSKY)
     assert (float(centre.k_min), float(centre.k_max), bool(centre.feasible)) == (0.0, 0.0, True)
-    off = compute_unknown_load_bounds(MU, 0.66, contact=(0.1, 0.1), **HUSKY)
+    off = _loads(MU, 0.66, contact=(0.1, 0.1), **HUSKY)
     assert not off.feasible and off.regime == "infeasible"
-    smooth = compute_unknown_load_bounds(0.0, 0.66, **HUSKY)
+    smooth = _loads(0.0, 0.66, **HUSKY)
     assert (float(smooth.k_min), float(smooth.k_max)) == (0.0, 0.0)
 
 
 def test_a_contact_beside_the_centre_line():
     """The straight push slides; turning towards the contact may still stick."""
-    b = compute_unknown_load_bounds(MU, 0.66, contact=(0.02, 0.24), **HUSKY)
+    b = _loads(MU, 0.66, contact=(0.02, 0.24), **HUSKY)
     e = compute_curvature_bounds(MU, 0.66, contact=(0.02, 0.24), limit_surface="exact", **HUSKY)
     if b.feasible:
         assert _inside(b, e)
@@ -179,7 +186,7 @@ def test_push_form_with_a_pressure_uses_its_footprint_and_centre():
     push = PushConfiguration.from_pressure(legs, MU, 0.66)
     b = compute_unknown_load_bounds(push)
     # the keyword form with a one-vertex region: d_ro locates the footprint's middle
-    same = compute_unknown_load_bounds(MU, 0.66, **HUSKY, centre_region=[(0.05, 0.0)])
+    same = _loads(MU, 0.66, **HUSKY, centre_region=[(0.05, 0.0)])
     assert b.footprint_centre == pytest.approx([0.66, 0.0])
     assert float(same.k_max) == pytest.approx(float(b.k_max), rel=1e-9)
     e = compute_curvature_bounds(push)
@@ -188,26 +195,26 @@ def test_push_form_with_a_pressure_uses_its_footprint_and_centre():
 
 
 def test_a_one_vertex_region_is_a_known_centre():
-    known = compute_unknown_load_bounds(MU, 0.66, **HUSKY)
-    one = compute_unknown_load_bounds(MU, 0.66, centre_region=[(0.0, 0.0)], **HUSKY)
+    known = _loads(MU, 0.66, **HUSKY)
+    one = _loads(MU, 0.66, centre_region=[(0.0, 0.0)], **HUSKY)
     assert float(one.k_max) == float(known.k_max)
 
 
 def test_batch_equals_loop():
     mu = np.array([[0.15], [0.3]])
     d = np.array([0.5, 0.66, 1.0])
-    b = compute_unknown_load_bounds(mu, d, **HUSKY)
+    b = _loads(mu, d, **HUSKY)
     assert b.shape == (2, 3) and b.k_max_load.shape == (2, 3)
     for i in range(2):
         for j in range(3):
-            one = compute_unknown_load_bounds(float(mu[i, 0]), float(d[j]), **HUSKY)
+            one = _loads(float(mu[i, 0]), float(d[j]), **HUSKY)
             assert float(b.k_max[i, j]) == float(one.k_max)
             assert float(b.k_min[i, j]) == float(one.k_min)
-    assert compute_unknown_load_bounds([MU], 0.66, **HUSKY).shape == (1,)
+    assert _loads([MU], 0.66, **HUSKY).shape == (1,)
 
 
 def test_planner_interface():
-    b = compute_unknown_load_bounds(MU, 0.66, **HUSKY)
+    b = _loads(MU, 0.66, **HUSKY)
     assert b.admits(1.0, 0.3).tolist() is True
     assert b.admits(1.0, 0.32).tolist() is False
     v, w = b.project(1.0, 0.5)
@@ -222,13 +229,15 @@ def test_planner_interface():
 ])
 def test_bad_regions(kwargs, match):
     with pytest.raises(ValueError, match=match):
-        compute_unknown_load_bounds(MU, 0.66, **HUSKY, **kwargs)
+        _loads(MU, 0.66, **HUSKY, **kwargs)
 
 
 def test_bad_geometry():
     with pytest.raises(ValueError, match="need the object's footprint"):
-        compute_unknown_load_bounds(MU, 0.66)
+        _loads(MU, 0.66)
     with pytest.raises(ValueError, match="d_ro must put the robot's wheel axis behind"):
-        compute_unknown_load_bounds(MU, 0.1, **HUSKY)
+        _loads(MU, 0.1, **HUSKY)
     with pytest.raises(ValueError, match="mu"):
-        compute_unknown_load_bounds(-1.0, 0.66, **HUSKY)
+        compute_unknown_load_bounds(PushConfiguration(-1.0, 0.66, **HUSKY))
+    with pytest.raises(ValueError, match="push must be a PushConfiguration"):
+        compute_unknown_load_bounds(MU)

@@ -20,6 +20,7 @@ from motioncone import (  # noqa: E402
     face_wrench_cone_rays,
     gamma_rectangle,
 )
+from motioncone.cases import PAPER_MU  # noqa: E402
 from motioncone.plot import (  # noqa: E402
     plot_construction,
     plot_curvature_map,
@@ -29,7 +30,7 @@ from motioncone.plot import (  # noqa: E402
 )
 from motioncone.polyhedral_cone import cone_from_rays, intersect_cone_with_plane  # noqa: E402
 
-MU = float(np.tan(np.radians(12.0)))
+MU = PAPER_MU
 
 
 @pytest.fixture(autouse=True)
@@ -44,7 +45,8 @@ def _patches(ax, label):
 
 @pytest.mark.parametrize("contact, cones", [(None, 2), ((-0.1, 0.2), 2), ((0.05, 0.05), 1)])
 def test_scene_is_to_scale(contact, cones):
-    ax = plot_scene(MU, 0.66, y_o=0.05, depth=0.32, width=0.48, contact=contact)
+    ax = plot_scene(PushConfiguration(MU, 0.66, y_o=0.05, depth=0.32, width=0.48,
+                                      contact=contact))
     (box,) = _patches(ax, "box")
     assert box.get_xy() == pytest.approx((0.66 - 0.16, 0.05 - 0.24))
     assert (box.get_width(), box.get_height()) == pytest.approx((0.32, 0.48))
@@ -59,7 +61,8 @@ def test_scene_is_to_scale(contact, cones):
 
 
 def test_construction_has_five_panels_and_the_cut_edges():
-    fig = plot_construction(MU, 0.66, depth=0.32, width=0.48, contact=(-0.24, 0.02))
+    fig = plot_construction(PushConfiguration(MU, 0.66, depth=0.32, width=0.48,
+                                              contact=(-0.24, 0.02)))
     axes = fig.axes
     assert len(axes) == 5
     assert [a.name for a in axes] == ["rectilinear", "3d", "3d", "3d", "3d"]
@@ -79,7 +82,8 @@ def test_construction_has_five_panels_and_the_cut_edges():
 
 
 def test_construction_of_a_point_contact_has_one_edge():
-    fig = plot_construction(MU, 0.66, depth=0.32, width=0.48, contact=(0.0, 0.0))
+    fig = plot_construction(PushConfiguration(MU, 0.66, depth=0.32, width=0.48,
+                                              contact=(0.0, 0.0)))
     edges = [ln for ln in fig.axes[4].lines if ln.get_label().startswith("edge")]
     assert len(edges) == 1
 
@@ -114,8 +118,8 @@ def test_curvature_map_shows_the_bounds_and_the_boundary():
 
 
 def test_stable_arcs_one_pair_of_paths_per_limit():
-    ax = plot_stable_arcs(0.8, 0.66, k_limits=[0.2, 0.5], goal=(2.5, 1.0), depth=0.32,
-                          width=0.48, duration=40.0)
+    ax = plot_stable_arcs(PushConfiguration(0.8, 0.66, depth=0.32, width=0.48),
+                          k_limits=[0.2, 0.5], goal=(2.5, 1.0), duration=40.0)
     labels = [ln.get_label() for ln in ax.lines]
     assert labels.count(r"robot, $|k| \leq 0.20$ 1/m") == 1
     assert labels.count(r"box, $|k| \leq 0.50$ 1/m") == 1
@@ -135,22 +139,22 @@ def test_scene_draws_a_configuration_and_its_bumper():
     assert contact.get_ydata() == pytest.approx([-0.05, 0.24])
 
 
-def test_construction_of_a_configuration_equals_the_keyword_form():
+def test_construction_draws_the_push_s_own_ellipsoid():
     gamma = EllipsoidalLimitSurface(9.0)
     kw = dict(y_o=0.03, depth=0.32, width=0.48, contact=(-0.2, 0.1), limit_surface=gamma)
-    a = plot_construction(MU, 0.66, **kw)
-    b = plot_construction(PushConfiguration(MU, 0.66, **kw))
-    labels = [[ln.get_label() for ln in f.axes[4].lines] for f in (a, b)]
-    assert labels[0] == labels[1] and len(labels[0]) == 2
+    fig = plot_construction(PushConfiguration(MU, 0.66, **kw))
+    labels = [ln.get_label() for ln in fig.axes[4].lines]
+    assert len(labels) == 2
     # the edges carry the stiffer ellipsoid's bounds, not the footprint's
     want = compute_curvature_bounds(MU, 0.66, **kw)
-    ks = sorted(float(lab.split("=")[1]) for lab in labels[0])
+    ks = sorted(float(lab.split("=")[1]) for lab in labels)
     assert ks == pytest.approx([float(want.k_min), float(want.k_max)], rel=5e-3)
 
 
 def test_construction_needs_an_ellipsoid():
     with pytest.raises(ValueError, match="limit_surface must be an ellipsoid"):
-        plot_construction(MU, 0.66, depth=0.32, width=0.48, limit_surface="exact")
+        plot_construction(PushConfiguration(MU, 0.66, depth=0.32, width=0.48,
+                                            limit_surface="exact"))
 
 
 BAD = [  # (keywords changed from the Husky case, what the message names)
@@ -174,13 +178,10 @@ def _husky(**changes):
 
 @pytest.mark.parametrize("changes, match", BAD)
 @pytest.mark.parametrize("draw", [plot_scene, plot_construction])
-def test_bad_configuration_raises_the_bounds_value_error(draw, changes, match):
+def test_bad_configuration_raises_a_value_error_naming_it(draw, changes, match):
     mu, d_ro, kw = _husky(**changes)
     with pytest.raises(ValueError, match=match):
-        draw(mu, d_ro, **kw)
-    if "draws one" not in match and "footprint" not in match:  # the bounds say the same
-        with pytest.raises(ValueError, match=match):
-            compute_curvature_bounds(mu, d_ro, **kw)
+        draw(PushConfiguration(mu, d_ro, **kw))
 
 
 @pytest.mark.parametrize("changes, match", BAD[:4] + [(dict(goal=(1.0, 2.0, 3.0)), "goal"),
@@ -188,9 +189,10 @@ def test_bad_configuration_raises_the_bounds_value_error(draw, changes, match):
                                                       (dict(duration=0.0), "duration")])
 def test_stable_arcs_validate(changes, match):
     mu, d_ro, kw = _husky(**changes)
-    kw = dict(dict(k_limits=[0.2], goal=(1.0, 0.0), duration=1.0), **kw)
+    drawing = dict(k_limits=[0.2], goal=(1.0, 0.0), duration=1.0)
+    drawing.update({k: kw.pop(k) for k in list(kw) if k in drawing})
     with pytest.raises(ValueError, match=match):
-        plot_stable_arcs(mu, d_ro, **kw)
+        plot_stable_arcs(PushConfiguration(mu, d_ro, **kw), **drawing)
 
 
 def test_other_plots_validate():
@@ -204,24 +206,28 @@ def test_other_plots_validate():
         plot_robot_cone(compute_curvature_bounds([0.1, 0.2], 0.66))
     with pytest.raises(ValueError, match="v_max must be finite and > 0"):
         plot_robot_cone(compute_curvature_bounds(0.1, 0.66), v_max=-1.0)
-    with pytest.raises(ValueError, match="pass either a PushConfiguration or the keyword form"):
-        plot_scene(PushConfiguration(MU, 0.66, depth=0.32, width=0.48), depth=0.32)
+    with pytest.raises(ValueError, match="push must be a PushConfiguration"):
+        plot_scene(MU)
 
 
 # -- figures fit for a paper: nothing clipped, legends, symbols, units, no internal names
 
 FIGURES = {  # the pictures of examples/pictures.py, at the size they are saved
-    "scene": lambda: plot_scene(MU, 0.66, depth=0.32, width=0.48, contact=(-0.2, 0.24)).figure,
-    "construction": lambda: plot_construction(MU, 0.66, depth=0.32, width=0.48),
-    "construction, short contact": lambda: plot_construction(MU, 0.66, depth=0.32, width=0.48,
-                                                             contact=(-0.24, 0.02)),
+    "scene": lambda: plot_scene(PushConfiguration(MU, 0.66, depth=0.32, width=0.48,
+                                                  contact=(-0.2, 0.24))).figure,
+    "construction": lambda: plot_construction(PushConfiguration(MU, 0.66, depth=0.32,
+                                                                width=0.48)),
+    "construction, short contact": lambda: plot_construction(PushConfiguration(
+        MU, 0.66, depth=0.32, width=0.48, contact=(-0.24, 0.02))),
     "robot cone": lambda: plot_robot_cone(compute_curvature_bounds(MU, 0.66, depth=0.32,
                                                                    width=0.48)).figure,
     "curvature map": lambda: plot_curvature_map(np.linspace(0.05, 1.0, 12),
                                                 np.linspace(0.2, 2, 10), depth=0.32,
                                                 width=0.48, contact=(-0.1, 0.24)).figure,
-    "stable arcs": lambda: plot_stable_arcs(1.0, 0.66, k_limits=[0.2, 0.6], goal=(2.5, 1.5),
-                                            depth=0.32, width=0.48, duration=10.0).figure,
+    "stable arcs": lambda: plot_stable_arcs(PushConfiguration(1.0, 0.66, depth=0.32,
+                                                              width=0.48),
+                                            k_limits=[0.2, 0.6], goal=(2.5, 1.5),
+                                            duration=10.0).figure,
 }
 
 

@@ -15,58 +15,65 @@ from motioncone import (
     compute_curvature_bounds,
     compute_robust_curvature_bounds,
 )
+from motioncone.cases import PAPER_MU
 
-MU = float(np.tan(np.radians(12.0)))
+MU = PAPER_MU
 BOX = dict(depth=0.32, width=0.48)
 
 
+PUSH = PushConfiguration(0.2, 0.66, **BOX)
+
+
+def _robust(mu_range, d_ro, **kw):
+    """The robust bounds of the box ``mu_range`` x the ranges in ``kw``, about a nominal push."""
+    geometry = {k: kw.pop(k) for k in ("depth", "width", "limit_surface", "bumper") if k in kw}
+    nominal = float(np.min(mu_range))
+    return compute_robust_curvature_bounds(PushConfiguration(nominal, d_ro, **geometry),
+                                           mu_range=mu_range, **kw)
+
+
 @pytest.mark.parametrize(
-    "args, kwargs, match",
+    "kwargs, match",
     [
-        (((0.3, 0.1), 0.66), {}, r"mu_range must be a number or a range \(lo, hi\) with lo <= hi"),
-        ((-0.1, 0.66), {}, r"mu_range must be finite and >= 0"),
-        (((0.1, 0.2, 0.3), 0.66), {}, r"mu_range must be a number or a range"),
-        ((0.2, 0.66), dict(y_o_range=(0.1, -0.1)), r"y_o_range must be .* lo <= hi"),
-        ((0.2, 0.66), dict(y_o_range=np.nan), r"y_o_range must be finite"),
-        ((0.2, 0.66), dict(contact_range=((0.1, 0.0), (0.1, 0.2))),
+        (dict(mu_range=(0.3, 0.1)),
+         r"mu_range must be a number or a range \(lo, hi\) with lo <= hi"),
+        (dict(mu_range=-0.1), r"mu_range must be finite and >= 0"),
+        (dict(mu_range=(0.1, 0.2, 0.3)), r"mu_range must be a number or a range"),
+        (dict(y_o_range=(0.1, -0.1)), r"y_o_range must be .* lo <= hi"),
+        (dict(y_o_range=np.nan), r"y_o_range must be finite"),
+        (dict(contact_range=((0.1, 0.0), (0.1, 0.2))),
          r"contact_range: the range of y_1 must have lo <= hi"),
-        ((0.2, 0.66), dict(contact_range=((-0.1, 0.0), (0.2, 0.1))),
+        (dict(contact_range=((-0.1, 0.0), (0.2, 0.1))),
          r"contact_range: the range of y_2 must have lo <= hi"),
-        ((0.2, 0.66), dict(contact_range=((0.1, 0.2), (-0.2, 0.0))),
+        (dict(contact_range=((0.1, 0.2), (-0.2, 0.0))),
          r"contact_range holds no segment with y_1 <= y_2"),
-        ((0.2, 0.66), dict(contact_range=((-0.3, 0.0), (0.1, 0.2))),
+        (dict(contact_range=((-0.3, 0.0), (0.1, 0.2))),
          r"contact_range must lie on the pushed face"),
-        ((0.2, 0.66), dict(contact_range=(0.1, 0.2, 0.3)), r"contact_range must be \(y_1, y_2\)"),
-        ((0.2, 0.66), dict(width=None), r"width must be given"),
-        ((0.2, 0.66), dict(depth=None), r"depth must be given"),
-        ((0.2, 0.66), dict(width=-1.0), r"width must be finite and > 0"),
-        ((0.2,), {}, r"d_ro must be given"),
-        ((0.2, 0.0), {}, r"d_ro must be finite and > 0"),
-        ((0.2, [0.6, 0.7]), {}, r"d_ro must be a number"),
-        ((0.2, 0.66), dict(samples=-1), r"samples must be an integer >= 0, got -1"),
-        ((0.2, 0.66), dict(samples=2.5), r"samples must be an integer >= 0, got 2.5"),
-        ((0.2, 0.66), dict(samples=True), r"samples must be an integer >= 0, got True"),
-        ((0.2, 0.66), dict(seed=-3), r"seed must be an integer >= 0"),
-        ((0.2, 0.66), dict(limit_surface="egg"), r"limit_surface must be None"),
-        ((0.2, 0.66), dict(bumper=(0.5, 0.6)), r"bumper .* does not reach the pushed face"),
+        (dict(contact_range=(0.1, 0.2, 0.3)), r"contact_range must be \(y_1, y_2\)"),
+        (dict(samples=-1), r"samples must be an integer >= 0, got -1"),
+        (dict(samples=2.5), r"samples must be an integer >= 0, got 2.5"),
+        (dict(samples=True), r"samples must be an integer >= 0, got True"),
+        (dict(seed=-3), r"seed must be an integer >= 0"),
     ],
 )
-def test_bad_input_is_a_value_error_naming_the_parameter(args, kwargs, match):
-    kw = dict(BOX, **kwargs)
+def test_bad_input_is_a_value_error_naming_the_parameter(kwargs, match):
     with pytest.raises(ValueError, match=match):
-        compute_robust_curvature_bounds(*args, **kw)
+        compute_robust_curvature_bounds(PUSH, **kwargs)
 
 
 def test_bad_input_with_a_configuration():
-    push = PushConfiguration(0.2, 0.66, depth=0.32, width=0.48)
-    with pytest.raises(ValueError, match="only y_o_range and contact_range"):
-        compute_robust_curvature_bounds(push, depth=0.32)
-    with pytest.raises(ValueError, match="only y_o_range and contact_range"):
-        compute_robust_curvature_bounds(push, 0.66)
+    with pytest.raises(TypeError):  # the geometry belongs to the push
+        compute_robust_curvature_bounds(PUSH, depth=0.32)
+    with pytest.raises(TypeError):
+        compute_robust_curvature_bounds(PUSH, 0.66)
+    with pytest.raises(ValueError, match="push must be a PushConfiguration"):
+        compute_robust_curvature_bounds((0.1, 0.2))
     with pytest.raises(ValueError, match="footprint"):
         compute_robust_curvature_bounds(PushConfiguration(0.2, 0.66))
     with pytest.raises(ValueError, match="one configuration box"):
         compute_robust_curvature_bounds(PushConfiguration([0.1, 0.2, 0.3], 0.66, **BOX))
+    with pytest.raises(ValueError, match="bumper .* does not reach the pushed face"):
+        _robust(0.2, 0.66, **BOX, bumper=(0.5, 0.6))
 
 
 def _grid(ranges, n):
@@ -92,7 +99,7 @@ BOXES = [  # (mu, y_o, y_1, y_2) ranges, d_ro
 @pytest.mark.parametrize("ranges, d_ro", BOXES)
 def test_robust_interval_against_dense_sampling_of_the_box(ranges, d_ro):
     """Checked against the bounds of a dense grid and random points, without the corner proof."""
-    r = compute_robust_curvature_bounds(ranges[0], d_ro, y_o_range=ranges[1], **BOX,
+    r = _robust(ranges[0], d_ro, y_o_range=ranges[1], **BOX,
                                         contact_range=(ranges[2], ranges[3]))
     rng = np.random.default_rng(7)
     lo, hi = np.array(ranges).T
@@ -118,7 +125,7 @@ def test_robust_interval_against_dense_sampling_of_the_box(ranges, d_ro):
      (0.2, 0.66, 0.0, (0.2, 0.2)), (0.9, 0.5, -0.7, (-0.2, 0.1)), (0.0, 0.66, 0.1, None)],
 )
 def test_a_box_shrunk_to_a_point_is_compute_curvature_bounds(mu, d_ro, y_o, contact):
-    r = compute_robust_curvature_bounds(mu, d_ro, y_o_range=y_o, **BOX, contact_range=contact)
+    r = _robust(mu, d_ro, y_o_range=y_o, **BOX, contact_range=contact)
     b = compute_curvature_bounds(mu, d_ro, y_o=y_o, **BOX, contact=contact)
     np.testing.assert_array_equal([r.k_min, r.k_max], [b.k_min, b.k_max])
     assert (r.feasible, r.regime, r.k_min_limit, r.k_max_limit) == (
@@ -128,7 +135,7 @@ def test_a_box_shrunk_to_a_point_is_compute_curvature_bounds(mu, d_ro, y_o, cont
 
 @pytest.mark.parametrize("ranges, d_ro", BOXES)
 def test_regime_and_admits_are_consistent(ranges, d_ro):
-    r = compute_robust_curvature_bounds(ranges[0], d_ro, y_o_range=ranges[1], **BOX,
+    r = _robust(ranges[0], d_ro, y_o_range=ranges[1], **BOX,
                                         contact_range=(ranges[2], ranges[3]))
     assert isinstance(r, CurvatureBounds) and isinstance(r, RobustCurvatureBounds)
     assert r.regime in REGIMES and r.k_min_limit in LIMITS and r.k_max_limit in LIMITS
@@ -153,8 +160,8 @@ def test_regime_and_admits_are_consistent(ranges, d_ro):
 
 
 def test_where_the_bounds_are_attained():
-    r = compute_robust_curvature_bounds((0.8 * MU, 1.2 * MU), 0.66, y_o_range=(-0.05, 0.08), **BOX,
-                                        contact_range=((-0.24, -0.01), (0.02, 0.24)))
+    r = _robust((0.8 * MU, 1.2 * MU), 0.66, y_o_range=(-0.05, 0.08), **BOX,
+                contact_range=((-0.24, -0.01), (0.02, 0.24)))
     for at, k in ((r.k_max_at, r.k_max), (r.k_min_at, r.k_min)):
         one = compute_curvature_bounds(at["mu"], 0.66, y_o=at["y_o"], **BOX,
                                        contact=(at["y_1"], at["y_2"]))
@@ -169,8 +176,8 @@ def test_a_configuration_gives_exact_values_and_the_ranges_widen_them():
     assert (exact.k_min, exact.k_max, exact.regime) == (one.k_min, one.k_max, one.regime)
     wide = compute_robust_curvature_bounds(push, y_o_range=(0.0, 0.05),
                                            contact_range=((-0.1, -0.05), (0.15, 0.2)))
-    same = compute_robust_curvature_bounds(0.3, 0.66, y_o_range=(0.0, 0.05), **BOX,
-                                           contact_range=((-0.1, -0.05), (0.15, 0.2)))
+    same = _robust(0.3, 0.66, y_o_range=(0.0, 0.05), **BOX,
+                   contact_range=((-0.1, -0.05), (0.15, 0.2)))
     assert (wide.k_min, wide.k_max) == (same.k_min, same.k_max)
     assert exact.k_min <= wide.k_min <= wide.k_max <= exact.k_max
 
@@ -181,12 +188,11 @@ def test_a_bumper_makes_the_contact_over_the_y_o_range():
     ys = np.linspace(-0.03, 0.03, 61)
     b = compute_curvature_bounds(0.4, 0.66, y_o=ys, **BOX, bumper=push.bumper)
     assert np.all(b.k_min <= r.k_min) and np.all(b.k_max >= r.k_max)  # conservative
-    kw = compute_robust_curvature_bounds(0.4, 0.66, y_o_range=(-0.03, 0.03), **BOX,
-                                         bumper=push.bumper)
+    kw = _robust(0.4, 0.66, y_o_range=(-0.03, 0.03), **BOX, bumper=push.bumper)
     assert (kw.k_min, kw.k_max) == (r.k_min, r.k_max)
     with pytest.raises(ValueError, match="where the bumper"):  # the contact must be reachable
-        compute_robust_curvature_bounds(0.4, 0.66, y_o_range=(-0.03, 0.03), **BOX,
-                                        bumper=(-0.1, 0.2), contact_range=(-0.12, 0.1))
+        _robust(0.4, 0.66, y_o_range=(-0.03, 0.03), **BOX, bumper=(-0.1, 0.2),
+                contact_range=(-0.12, 0.1))
 
 
 def test_exact_surface_is_sampled_and_contained_in_every_sample():

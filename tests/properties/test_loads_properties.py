@@ -86,9 +86,8 @@ def _within(b, e):
 @settings(max_examples=examples(10), deadline=None)
 @given(pushes())
 def test_inside_the_bounds_of_every_sampled_load_and_attained(p):
-    b = compute_unknown_load_bounds(p["mu"], p["d_centre"], y_o=p["y_centre"],
-                                    depth=p["depth"], width=p["width"],
-                                    centre_region=[tuple(p["centre"])])
+    push = PushConfiguration(p["mu"], p["d_centre"], p["y_centre"], p["depth"], p["width"])
+    b = compute_unknown_load_bounds(push, centre_region=[tuple(p["centre"])])
     place = dict(d_centre=p["d_centre"], y_centre=p["y_centre"])
     rng = np.random.default_rng(p["seed"])
     for load in _sample_loads(rng, p["depth"], p["width"], p["centre"], LOADS_PER_DRAW):

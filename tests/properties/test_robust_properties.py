@@ -12,7 +12,11 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from motioncone import compute_curvature_bounds, compute_robust_curvature_bounds
+from motioncone import (
+    PushConfiguration,
+    compute_curvature_bounds,
+    compute_robust_curvature_bounds,
+)
 from tests.properties.strategies import configurations, examples, finite
 from tests.properties.test_bounds_properties import _at_least, _same_k
 
@@ -25,9 +29,10 @@ def robust_bounds(box):
     box: mu, y_o as (lo, hi); contact as ((y1_lo, y1_hi), (y2_lo, y2_hi)); d_ro, depth,
     width as numbers.
     """
-    return compute_robust_curvature_bounds(
-        box["mu"], box["d_ro"], y_o_range=box["y_o"], depth=box["depth"], width=box["width"],
-        contact_range=box["contact"])
+    nominal = PushConfiguration(box["mu"][0], box["d_ro"], depth=box["depth"],
+                                width=box["width"])
+    return compute_robust_curvature_bounds(nominal, mu_range=box["mu"], y_o_range=box["y_o"],
+                                           contact_range=box["contact"])
 
 
 @st.composite
