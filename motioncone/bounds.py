@@ -19,6 +19,7 @@ from ._checks import FloatArray, as_float_array, scalar_or_array
 from .exact_limit_surface import ExactLimitSurface, rectangle_wrench_scalar
 from .limit_surface import EllipsoidalLimitSurface, LimitSurface, mean_radius_of_half_sides
 from .motion_cone import face_motion_cone_cut, robot_twist
+from .numerics import bracket_root, bracket_root_scalar
 from .push import LimitSurfaceLike, PushConfiguration
 from .wrench_cone import face_facets
 
@@ -570,9 +571,6 @@ EXACT_BRACKET = 0.15
 #: Smallest half-interval, in ``psi`` (radians), that :data:`EXACT_BRACKET` scales (the
 #: ellipsoid's interval may be a single curvature where the exact one is not).
 EXACT_MIN_SPAN = 0.02
-#: Steps of the bracketing root search at most (it needs about eight from the
-#: ellipsoid's bracket; a step that fails to halve the bracket is followed by a bisection).
-EXACT_ROOT_STEPS = 100
 
 
 def _exact_margin(
@@ -747,53 +745,11 @@ def _exact_crossing(case: _ExactCase, rows: NDArray[np.intp], lo_e: FloatArray,
     change = (d[:, :-1] >= 0) & (d[:, 1:] < 0)
     j = np.array([1, 0, 2])[np.argmax(change[:, [1, 0, 2]], axis=1)]
     i = np.arange(n)
-    best, _ = bracket_root(diff, pts[i, j], pts[i, j + 1], d[i, j], d[i, j + 1])
+    best, _ = bracket_root(diff, pts[i, j], pts[i, j + 1], d[i, j], d[i, j + 1], EXACT_PSI_TOL)
     g = case.values(best, rows)
     lowest = np.argmin(g, axis=1)
     trusted = change.any(axis=1) & ((lowest == f_hi) | (lowest == f_lo))
     return best, g.min(axis=1), trusted
-
-
-def bracket_root(fun: Any, inner: FloatArray, outer: FloatArray, f_in: FloatArray,
-                  f_out: FloatArray, tol: float = EXACT_PSI_TOL) -> tuple[FloatArray, FloatArray]:
-    """Roots of ``fun(x, idx)`` (elements ``idx``) in brackets ``f(inner) >= 0 > f(outer)``.
-
-    A batched kernel (the exact-surface bounds and the simulator's exact modes use it).
-
-    Chandrupatla's method (inverse quadratic interpolation where the three points allow
-    it, else bisection; steps no smaller than a tenth of the target), vectorised over
-    the elements whose bracket is still wider than ``tol`` (only those are evaluated).
-    Returns the final ``(inner, outer)``: ``inner`` keeps ``f >= 0``.
-    """
-    a, b, fa, fb = inner.copy(), outer.copy(), f_in.copy(), f_out.copy()  # a: the latest
-    c, fc = b.copy(), fb.copy()
-    t = np.full(a.shape, 0.5)
-    live = np.flatnonzero(np.abs(b - a) > tol)
-    for _ in range(EXACT_ROOT_STEPS if live.size else 0):
-        a_, b_, c_, fa_, fb_, fc_ = a[live], b[live], c[live], fa[live], fb[live], fc[live]
-        x = a_ + t[live] * (b_ - a_)
-        fx = fun(x, live)
-        same = (fx >= 0) == (fa_ >= 0)
-        c_, fc_ = np.where(same, a_, b_), np.where(same, fa_, fb_)
-        b_, fb_ = np.where(same, b_, a_), np.where(same, fb_, fa_)
-        a_, fa_ = x, fx
-        a[live], b[live], c[live], fa[live], fb[live], fc[live] = a_, b_, c_, fa_, fb_, fc_
-        width = np.abs(b_ - a_)
-        keep = width > tol
-        live, a_, b_, c_, fa_, fb_, fc_, width = (v[keep] for v in (live, a_, b_, c_, fa_, fb_,
-                                                                   fc_, width))
-        if not live.size:
-            break
-        with np.errstate(invalid="ignore", divide="ignore"):
-            xi = (a_ - b_) / (c_ - b_)
-            phi = (fa_ - fb_) / (fc_ - fb_)
-            iqi = (phi * phi < xi) & ((1.0 - phi) ** 2 < 1.0 - xi)
-            step = (fa_ / (fb_ - fa_) * fc_ / (fb_ - fc_)
-                    + (c_ - a_) / (b_ - a_) * fa_ / (fc_ - fa_) * fb_ / (fc_ - fb_))
-        lim = np.minimum(0.1 * tol / width, 0.5)
-        t[live] = np.clip(np.where(iqi, step, 0.5), lim, 1.0 - lim)
-    a_stable = fa >= 0
-    return np.where(a_stable, a, b), np.where(a_stable, b, a)
 
 
 def _exact_fast(case: _ExactCase, rows: NDArray[np.intp], lo_e: FloatArray,
@@ -832,7 +788,8 @@ def _exact_fast(case: _ExactCase, rows: NDArray[np.intp], lo_e: FloatArray,
     which = np.zeros(run.shape, dtype=np.intp)
     if side_rows.size:
         root_in, root_out = bracket_root(lambda x, i: case.margin(x, side_rows[i]),
-                                          inner[run], outer[run], f_in[run], f_out[run])
+                                          inner[run], outer[run], f_in[run], f_out[run],
+                                          EXACT_PSI_TOL)
         edges[run] = root_in
         which[run] = np.argmin(case.values(root_out, side_rows), axis=1)
     return edges, bounded, which, c, ok
@@ -1021,33 +978,6 @@ class _ExactScalar:
         return psi(q_lo), psi(q_hi), q_lo <= q_hi, psi(-self.y1 / float(cut.end_scale))
 
 
-def _bracket_root_scalar(fun: Any, a: float, b: float, fa: float, fb: float,
-                         tol: float = EXACT_PSI_TOL) -> tuple[float, float]:
-    """:func:`bracket_root` of one element, in Python floats: ``(inner, outer)``."""
-    c, fc, t = b, fb, 0.5
-    for _ in range(EXACT_ROOT_STEPS if abs(b - a) > tol else 0):
-        x = a + t * (b - a)
-        fx = fun(x)
-        if (fx >= 0) == (fa >= 0):
-            c, fc = a, fa
-        else:
-            c, fc, b, fb = b, fb, a, fa
-        a, fa = x, fx
-        width = abs(b - a)
-        if not width > tol:
-            break
-        try:
-            xi, phi = (a - b) / (c - b), (fa - fb) / (fc - fb)
-            iqi = phi * phi < xi and (1.0 - phi) ** 2 < 1.0 - xi
-            step = (fa / (fb - fa) * fc / (fb - fc)
-                    + (c - a) / (b - a) * fa / (fc - fa) * fb / (fc - fb)) if iqi else 0.5
-        except ZeroDivisionError:  # the batched kernel's inf/nan: no interpolation
-            step = 0.5
-        lim = min(0.1 * tol / width, 0.5)
-        t = min(max(step, lim), 1.0 - lim)
-    return (a, b) if fa >= 0 else (b, a)
-
-
 def _exact_fast_scalar(case: _ExactScalar, lo_e: float,
                        hi_e: float) -> tuple[list[float], list[int]] | None:
     """:func:`_exact_fast` of one configuration: edges (k_min's, k_max's) and codes.
@@ -1070,7 +1000,8 @@ def _exact_fast_scalar(case: _ExactScalar, lo_e: float,
         if j is None:  # unbounded: the turn in place
             edges[side] = seq[3]
             continue
-        inner, outer = _bracket_root_scalar(case.margin, seq[j - 1], seq[j], h[j - 1], h[j])
+        inner, outer = bracket_root_scalar(case.margin, seq[j - 1], seq[j], h[j - 1], h[j],
+                                           EXACT_PSI_TOL)
         g = case.values(outer)
         edges[side], lims[side] = inner, code[g.index(min(g))]
     return edges, lims
@@ -1094,7 +1025,7 @@ def _exact_thin_scalar(case: _ExactScalar, psi_end: float) -> tuple[float, bool]
         def pinned(x: float) -> float:
             return orient * case.values(x)[3]
 
-        ends = _bracket_root_scalar(pinned, pts[j], pts[j + 1], abs(g[j]), -abs(g[j + 1]),
+        ends = bracket_root_scalar(pinned, pts[j], pts[j + 1], abs(g[j]), -abs(g[j + 1]),
                                     EXACT_PIN_TOL)
         psi = ends[0] if abs(pinned(ends[0])) <= abs(pinned(ends[1])) else ends[1]
     g = case.values(psi)

@@ -17,7 +17,8 @@ from scipy.optimize import nnls
 
 from ._checks import FloatArray
 from .bounds import compute_curvature_bounds
-from .push import PushConfiguration, resolve_limit_surface
+from .numerics import bisect_last_true
+from .push import PushConfiguration
 from .wrench_cone import face_wrench_cone_rays
 
 __all__ = ["steady_turn_bounds"]
@@ -93,15 +94,15 @@ def steady_turn_bounds(push: PushConfiguration, speed: float, *, floor_friction:
 
     Examples
     --------
-    >>> import numpy as np
-    >>> push = PushConfiguration(np.tan(np.radians(12)), 0.66, depth=0.32, width=0.48)
+    >>> from motioncone.cases import PAPER_MU
+    >>> push = PushConfiguration(PAPER_MU, 0.66, depth=0.32, width=0.48)
     >>> [round(k, 4) for k in steady_turn_bounds(push, 0.0, floor_friction=0.5)]
     [-0.3221, 0.3221]
     >>> [round(k, 4) for k in steady_turn_bounds(push, 0.5, floor_friction=0.5)]
     [-0.2976, 0.2976]
     """
     _check(push, speed, floor_friction, g)
-    surface = resolve_limit_surface(push.limit_surface, push.depth, push.width)
+    surface = push.surface()
     rays = np.asarray(face_wrench_cone_rays(push.mu, push.depth, push.contact), dtype=float)
     inertia = float(speed) ** 2 / (float(floor_friction) * float(g))
     qs = compute_curvature_bounds(push)
@@ -118,9 +119,8 @@ def steady_turn_bounds(push: PushConfiguration, speed: float, *, floor_friction:
         if hi > 100.0 * scale:
             out.append(side * float("inf"))
             continue
-        while hi - lo > rel_tol * scale:
-            mid = 0.5 * (lo + hi)
-            lo, hi = (mid, hi) if _sticks_in_turn(push, rays, surface, side * mid,
-                                                   inertia) else (lo, mid)
-        out.append(side * lo)
+        edge = bisect_last_true(
+            lambda k, s=side: _sticks_in_turn(push, rays, surface, s * k, inertia), lo, hi,
+            rel_tol * scale)
+        out.append(side * edge)
     return out[0], out[1]
