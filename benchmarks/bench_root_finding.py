@@ -26,9 +26,12 @@ import time
 import numpy as np
 from scipy.optimize.elementwise import find_root
 
-from motioncone import bounds as B
+from motioncone import ExactLimitSurface
+from motioncone import exact_bounds as B
 from motioncone.cases import PAPER_MU
+from motioncone.limit_surface import mean_radius_of_half_sides
 from motioncone.numerics import bracket_root, bracket_root_scalar
+from motioncone.scalar_bounds import _ExactScalar
 
 TOL = B.EXACT_PSI_TOL
 HUSKY = dict(depth=0.32, width=0.48)
@@ -50,7 +53,7 @@ def batch_workload(n):
     cols = [rng.uniform(0.05, 1.0, n), rng.uniform(0.3, 2.0, n), rng.uniform(-0.1, 0.1, n),
             np.full(n, 0.32), y1, rng.uniform(y1 + 0.02, 0.24),
             np.full(n, 0.16), np.full(n, 0.24)]
-    case = B._ExactCase(cols, B.ExactLimitSurface.uniform_rectangle(0.32, 0.48))
+    case = B._ExactCase(cols, ExactLimitSurface.uniform_rectangle(0.32, 0.48))
     lo_e, hi_e, *_ = B._ellipsoid_guess(case)
     c = 0.5 * (lo_e + hi_e)
     rows = np.arange(n)
@@ -101,14 +104,14 @@ def main() -> None:
     print(f"batch of {m} edges     hand-written {t_ours * 1e3:8.2f} ms   "
           f"scipy find_root {t_scipy * 1e3:8.2f} ms   ratio {t_ours / t_scipy:5.2f}   "
           f"max |root difference| {diff:.1e} rad")
-    one = B._ExactScalar(PAPER_MU, 0.66, 0.0, 0.32, -0.24, 0.24, 0.16, 0.24,
-                         float(B.mean_radius_of_half_sides(np.float64(0.16), np.float64(0.24))))
+    one = _ExactScalar(PAPER_MU, 0.66, 0.0, 0.32, -0.24, 0.24, 0.16, 0.24,
+                         float(mean_radius_of_half_sides(np.float64(0.16), np.float64(0.24))))
     lo_e, hi_e, _, _ = one.guess()
     a, b = hi_e - 0.1 * hi_e, hi_e + 0.1 * hi_e
     fa, fb = one.margin(a), one.margin(b)
     single = B._ExactCase([np.array([x]) for x in (PAPER_MU, 0.66, 0.0, 0.32, -0.24, 0.24,
                                                     0.16, 0.24)],
-                          B.ExactLimitSurface.uniform_rectangle(0.32, 0.48))
+                          ExactLimitSurface.uniform_rectangle(0.32, 0.48))
     calls = 200
 
     def ours_one():

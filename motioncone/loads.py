@@ -53,8 +53,15 @@ from numpy.typing import ArrayLike
 from scipy.optimize import brentq, linprog
 
 from ._checks import FloatArray, as_float_array, scalar_or_array
-from .bounds import LIMITS, CurvatureBounds, regime_codes
-from .motion_cone import robot_twist
+from .bounds_result import (
+    FACET_LIMIT,
+    LIMIT_END,
+    LIMIT_FRICTION,
+    LIMIT_NONE,
+    CurvatureBounds,
+    regime_codes,
+)
+from .motion_cone import curvature_of_command_angle_scalar, robot_twist
 from .pressure import PressureDistribution
 from .push import PushConfiguration
 from .wrench_cone import face_facets
@@ -80,8 +87,7 @@ WEIGHT_TOL = 1e-9
 #: Relative slack of the check that a centre region lies in the footprint.
 REGION_RTOL = 1e-9
 
-_FRICTION, _END, _NONE = (LIMITS.index(n) for n in ("friction_edge", "contact_end", "none"))
-_FACET_LIMIT = np.array([_FRICTION, _FRICTION, _END, _END, _FRICTION], dtype=np.int8)
+_FRICTION, _END, _NONE = LIMIT_FRICTION, LIMIT_END, LIMIT_NONE
 #: The worst-load simplex: reduced costs below ``-SIMPLEX_TOL`` (of the largest cost)
 #: improve; Dantzig's rule for the first pivots, Bland's after; a limit on pivots.
 SIMPLEX_TOL = 1e-12
@@ -369,14 +375,6 @@ def _start(cfg: _Config, region: FloatArray | None, thin: bool) -> float | None:
     return float(scan[best]) if values[best] >= 0 else None
 
 
-def _angle_to_curvature(psi: float, toward: float, d: float) -> float:
-    """``k = tan(psi) / d``, +-inf at +-pi/2, rounded one step towards ``toward``."""
-    if abs(psi) >= np.pi / 2:
-        return float(np.copysign(np.inf, psi))
-    k = float(np.tan(psi) / d)
-    return float(np.nextafter(k, toward)) if k != toward else k
-
-
 def _one(cfg: _Config, region: FloatArray | None) -> tuple[Any, ...]:
     """``(k_min, k_max, feasible, lim_min, lim_max, load_min, load_max)`` of one configuration."""
     thin = cfg.mu == 0 or cfg.y1 == cfg.y2
@@ -392,8 +390,8 @@ def _one(cfg: _Config, region: FloatArray | None) -> tuple[Any, ...]:
         psi, facet, load, pts = _edge(cfg, region, start, side)
         worst = None if load is None or pts is None else PressureDistribution.point_supports(
             pts, load, depth=cfg.depth, width=cfg.width)
-        out.append((_angle_to_curvature(psi, toward, cfg.d),
-                    _NONE if facet < 0 else int(_FACET_LIMIT[facet]), worst))
+        out.append((curvature_of_command_angle_scalar(psi, toward, cfg.d),
+                    _NONE if facet < 0 else FACET_LIMIT[facet], worst))
     (k_lo, lim_lo, load_lo), (k_hi, lim_hi, load_hi) = out
     return k_lo, k_hi, True, lim_lo, lim_hi, load_lo, load_hi
 

@@ -23,6 +23,7 @@ half-planes, a linear program) are in :mod:`motioncone.reference`.
 
 from __future__ import annotations
 
+import math
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -32,6 +33,8 @@ from ._checks import FloatArray, as_d_ro, as_float_array, as_y_o, broadcast_name
 
 __all__ = [
     "FaceMotionConeCut",
+    "curvature_of_command_angle",
+    "curvature_of_command_angle_scalar",
     "nonholonomic_plane_normal",
     "robot_command_from_twist",
     "twist_from_robot_command",
@@ -264,3 +267,51 @@ def face_motion_cone_cut(
         half_span=m * c,  # == closed_form.reach(...), fewer operations (tested equal)
         end_scale=c,
     )
+
+
+#: Distance in ``psi`` (radians) from ``+-pi/2`` within which a command angle is the turn in
+#: place (``k = +-inf``).
+TURN_IN_PLACE_BAND = 1e-15
+
+
+def curvature_of_command_angle(psi: FloatArray, toward: FloatArray, d: FloatArray) -> FloatArray:
+    """The curvature of command angles ``psi = atan(k d_ro)``, rounded inwards: the one home.
+
+    ``k = tan(psi) / d_ro``; ``+-inf`` within :data:`TURN_IN_PLACE_BAND` of ``+-pi/2``;
+    every finite ``k`` moved one ulp towards ``toward`` (a bound rounded into the stable
+    set). The searches over the command angle (the exact-surface and the unknown-load
+    bounds) return their edges through it; :func:`curvature_of_command_angle_scalar` is
+    the same on floats.
+
+    Parameters
+    ----------
+    psi, toward, d : numpy.ndarray
+        Angles (radians, in ``[-pi/2, pi/2]``), the curvature to round towards (1/m)
+        and ``d_ro`` (metres, > 0); they broadcast. No validation.
+
+    Returns
+    -------
+    numpy.ndarray
+        The curvatures, 1/m.
+
+    Examples
+    --------
+    >>> k = curvature_of_command_angle(np.array([0.0, 0.2, np.pi / 2]), 0.0, 0.66)
+    >>> k[1] < np.tan(0.2) / 0.66, k[2]
+    (np.True_, np.float64(inf))
+    """
+    k = np.tan(psi) / d
+    k = np.where(psi >= np.pi / 2 - TURN_IN_PLACE_BAND, np.inf, k)
+    k = np.where(psi <= -np.pi / 2 + TURN_IN_PLACE_BAND, -np.inf, k)
+    inward = np.isfinite(k) & (k != toward)
+    return np.where(inward, np.nextafter(k, toward), k)
+
+
+def curvature_of_command_angle_scalar(psi: float, toward: float, d: float) -> float:
+    """:func:`curvature_of_command_angle` of one angle, in Python floats."""
+    if psi >= math.pi / 2 - TURN_IN_PLACE_BAND:
+        return math.inf
+    if psi <= -math.pi / 2 + TURN_IN_PLACE_BAND:
+        return -math.inf
+    k = math.tan(psi) / d
+    return math.nextafter(k, toward) if k != toward else k

@@ -38,7 +38,8 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ._checks import FloatArray, as_float_array, scalar_or_array
-from .bounds import LIMITS, CurvatureBounds, compute_curvature_bounds, regime_codes
+from .bounds import compute_curvature_bounds
+from .bounds_result import LIMITS, CurvatureBounds, regime_codes
 from .push import PushConfiguration, contact_from_bumper
 
 __all__ = ["RobustCurvatureBounds", "compute_robust_curvature_bounds"]

@@ -34,7 +34,7 @@ from motioncone import (
     PushConfiguration,
     compute_curvature_bounds,
 )
-from motioncone.bounds import EXACT_SLACK
+from motioncone.exact_bounds import EXACT_SLACK
 from motioncone.motion_cone import robot_twist
 from motioncone.wrench_cone import face_facets
 from tests.properties.strategies import EPS, configurations, examples, finite

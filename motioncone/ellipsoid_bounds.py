@@ -1,0 +1,181 @@
+"""The curvature bounds under an ellipsoidal limit surface: the cut of the motion cone.
+
+Each facet of the contact's wrench cone, mapped through the ellipsoid onto the
+nonholonomic plane, is a half-plane of commands; in ``q = omega / v_x`` they cut an
+interval (:func:`~motioncone.motion_cone.face_motion_cone_cut`), which the monotone map
+``k = q / (1 + y_o q)`` turns into the bounds. :func:`ellipsoid_bounds_chunked` is the
+batched path (chunks of :data:`CHUNK` configurations); one configuration takes the
+scalar path of :mod:`motioncone.scalar_bounds`.
+"""
+
+from __future__ import annotations
+
+from typing import Any, cast
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ._checks import FloatArray
+from .bounds_result import LIMIT_NONE, REGIME_UNCHECKED, fit_shape, regime_codes
+from .limit_surface import mean_radius_of_half_sides
+from .motion_cone import face_motion_cone_cut
+from .push import PushConfiguration
+
+__all__ = ["CHUNK", "POLE_BAND", "ellipsoid_bounds_chunked", "pole_free"]
+
+#: ``|1 + y_o q|`` below which an end of the cut is re-evaluated as an exact fraction
+#: (near the pole the two roundings of ``1 + y_o (num / den)`` could put it on the wrong
+#: side; ``den + y_o num`` has one).
+POLE_BAND = 1e-6
+
+
+def _curvature_from_q(
+    q_lo: FloatArray, q_hi: FloatArray, y: FloatArray, feasible: Any, ends: Any,
+    pole_free: bool = False,
+) -> tuple[FloatArray, FloatArray, NDArray[np.bool_], Any, Any]:
+    """Map the interval ``[q_lo, q_hi]`` of ``q = omega / v_x`` to curvatures ``k``.
+
+    ``v = v_x h(q)`` with ``h = 1 + y_o q``, so ``k = q / h``. Near the pole (``|h| <
+    POLE_BAND``) an end ``q = num / den`` (``den > 0``; ``ends(mask)`` gives them) is
+    recomputed as ``k = num / (den + y_o num)``: the pole is decided by one rounded sum
+    (``d_ro + mu y_o`` at a friction edge), so ``k``, the regime and
+    :meth:`CurvatureBounds.admits` agree to the last bit. Only the part of the interval
+    with ``h >= 0`` keeps ``v >= 0`` (non-empty iff that holds at an end; ``k`` increases
+    with ``q`` there); an end beyond is clipped to the turn in place, ``k = -sign(y_o)
+    inf``. Returns the clipped ends as masks, or ``None`` twice. ``pole_free``: the caller
+    knows ``|y_o| mu / d_ro < 1 - POLE_BAND`` everywhere (``|q| <= mu / d_ro``), so no end
+    is near the pole or beyond it.
+    """
+    if not y.any():  # y_o == 0 everywhere: k == q
+        return q_lo, q_hi, feasible, None, None
+    h_lo = y * q_lo
+    h_lo += 1.0
+    h_hi = y * q_hi
+    h_hi += 1.0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        k_lo = q_lo / h_lo
+        k_hi = q_hi / h_hi
+    if pole_free or (h_lo.min() > POLE_BAND and h_hi.min() > POLE_BAND):  # the common case
+        return k_lo, k_hi, feasible, None, None
+    near_lo, near_hi = np.abs(h_lo) < POLE_BAND, np.abs(h_hi) < POLE_BAND
+    for near, h, k, side in ((near_lo, h_lo, k_lo, 0), (near_hi, h_hi, k_hi, 1)):
+        if near.any():  # rare
+            num, den = ends(near, side)
+            y_near = np.broadcast_to(y, near.shape)[near]
+            exact = den + y_near * num
+            with np.errstate(divide="ignore", invalid="ignore"):
+                k[near] = num / exact
+            h[near] = exact
+    clip_lo, clip_hi = h_lo <= 0, h_hi <= 0
+    if not (clip_lo.any() or clip_hi.any()):
+        return k_lo, k_hi, feasible, None, None
+    # rare: part of the interval would need the robot to reverse
+    feasible = feasible & (np.maximum(h_lo, h_hi) >= 0)
+    turn = np.where(y > 0, -np.inf, np.inf)  # y_o == 0 never clips
+    k_lo = np.where(clip_lo, turn, k_lo)
+    k_hi = np.where(clip_hi, turn, k_hi)
+    return k_lo, k_hi, feasible, clip_lo, clip_hi
+
+
+def _bounds_core(
+    mu: FloatArray, d: FloatArray, y: FloatArray, depth: FloatArray | None,
+    width: FloatArray | None, y1: FloatArray | None, y2: FloatArray | None,
+    rho: FloatArray | None, pole_free: bool = False,
+) -> tuple[Any, ...]:
+    """Bounds and codes under the ellipsoid for validated, broadcastable arrays (one chunk)."""
+    if depth is None:  # friction edges only: the paper's closed form
+        q_hi = mu / d
+        q_lo = -q_hi
+        lo_friction: Any = np.True_
+        hi_friction: Any = np.True_
+        half_span: Any = np.nan
+        feasible: Any = np.True_
+        c: Any = None
+    else:
+        if rho is None:
+            rho = mean_radius_of_half_sides(0.5 * depth, 0.5 * cast(FloatArray, width))
+        y1_, y2_ = cast(FloatArray, y1), cast(FloatArray, y2)
+        cut = face_motion_cone_cut(mu, d, depth, rho, y1_, y2_)
+        q_lo, q_hi, lo_friction, hi_friction, half_span, c = cut
+        feasible = q_lo <= q_hi
+
+    def ends(mask: NDArray[np.bool_], side: int) -> tuple[FloatArray, FloatArray]:
+        """The ends ``num / den`` under ``mask``: ``+-mu / d_ro`` or ``-y / c``."""
+        friction = np.broadcast_to(lo_friction if side == 0 else hi_friction, mask.shape)[mask]
+        pick = (lambda x: np.broadcast_to(x, mask.shape)[mask])  # noqa: E731
+        sign = -1.0 if side == 0 else 1.0
+        if c is None:
+            return sign * pick(mu), pick(d)
+        end = pick(y2_ if side == 0 else y1_)
+        return (np.where(friction, sign * pick(mu), -end),
+                np.where(friction, pick(d), pick(c)))
+
+    k_min, k_max, feasible, clip_lo, clip_hi = _curvature_from_q(q_lo, q_hi, y, feasible, ends,
+                                                                 pole_free)
+    shapes = tuple(getattr(x, "shape", ()) for x in (k_min, k_max, half_span))
+    shape = shapes[0] if shapes[0] == shapes[1] == shapes[2] else np.broadcast_shapes(*shapes)
+    # fresh arrays (edited in place below); an interval narrower than the rounding of its
+    # ends is one curvature (NaN, only where infeasible, is overwritten below)
+    k_max = np.array(fit_shape(k_max, shape))
+    k_min = np.minimum(fit_shape(k_min, shape), k_max)
+    k_min += 0.0  # -0.0 (from 0 / -c) reads as 0.0
+    k_max += 0.0
+    feasible = np.array(fit_shape(feasible, shape))
+    infeasible = ~feasible
+    # LIMIT_FRICTION == 0 and LIMIT_END == 1: the limit code is "not set by a friction edge"
+    lim_min = np.array(fit_shape(~lo_friction, shape), dtype=np.int8)
+    lim_max = np.array(fit_shape(~hi_friction, shape), dtype=np.int8)
+    if clip_lo is not None:
+        lim_min[fit_shape(clip_lo, shape)] = LIMIT_NONE
+        lim_max[fit_shape(clip_hi, shape)] = LIMIT_NONE
+    if infeasible.any():
+        k_min[infeasible] = np.nan
+        k_max[infeasible] = np.nan
+        lim_min[infeasible] = LIMIT_NONE
+        lim_max[infeasible] = LIMIT_NONE
+    if depth is not None:
+        regime = regime_codes(lim_min, lim_max, k_min, k_max, feasible)
+    else:
+        regime = np.full(shape, REGIME_UNCHECKED, dtype=np.int8)
+    return k_min, k_max, feasible, regime, lim_min, lim_max, half_span
+
+
+#: Configurations evaluated per chunk: temporaries stay in cache, and no array of the
+#: full batch is allocated per intermediate step (allocation dominates elementwise work).
+CHUNK = 1 << 14
+
+
+def pole_free(push: PushConfiguration) -> bool:
+    """Whether ``max |y_o| max mu / min d_ro < 1 - POLE_BAND`` (from the validation's extremes).
+
+    ``|q| <= mu / d_ro`` at both ends of the cut, so then ``1 + y_o q > POLE_BAND``
+    everywhere and no end needs the exact fraction.
+    """
+    ext = push.extents
+    if ext is None or not (ext["mu"] and ext["d_ro"] and ext["y_o"]):
+        return False
+    y_max = max(abs(ext["y_o"][0]), abs(ext["y_o"][1]))
+    return y_max * ext["mu"][1] < (1.0 - POLE_BAND) * ext["d_ro"][0]
+
+
+def ellipsoid_bounds_chunked(
+    inputs: list[FloatArray | None], shape: tuple[int, ...], pole_free: bool = False
+) -> tuple[NDArray[Any], ...]:
+    """Evaluate :func:`_bounds_core` over chunks of the flattened broadcast batch."""
+    size = int(np.prod(shape))
+    if size <= CHUNK:
+        *outs, half_span = _bounds_core(*inputs, pole_free=pole_free)  # type: ignore[arg-type, misc]
+        return (*(fit_shape(o, shape) for o in outs), fit_shape(np.asarray(half_span), shape))
+    flat = [
+        None if x is None else (x.reshape(()) if x.size == 1 else np.broadcast_to(x, shape).ravel())
+        for x in inputs
+    ]
+    dtypes = (np.float64, np.float64, np.bool_, np.int8, np.int8, np.int8, np.float64)
+    result = tuple(np.empty(size, dtype=t) for t in dtypes)
+    for start in range(0, size, CHUNK):
+        sl = slice(start, start + CHUNK)
+        part = [None if x is None else (x if x.ndim == 0 else x[sl]) for x in flat]
+        core = _bounds_core(*part, pole_free=pole_free)  # type: ignore[arg-type, misc]
+        for out, value in zip(result, core, strict=True):
+            out[sl] = value
+    return tuple(r.reshape(shape) for r in result)
