@@ -14,11 +14,16 @@ units are in ``docs/conventions.md``; the layers in ``docs/architecture.md``.
 
 Examples
 --------
->>> import numpy as np
 >>> from motioncone import compute_curvature_bounds
->>> b = compute_curvature_bounds(mu=np.tan(np.radians(12)), d_ro=0.66, depth=0.32, width=0.48)
+>>> from motioncone.cases import PAPER_MU, PAPER_PUSH
+>>> b = compute_curvature_bounds(mu=PAPER_MU, d_ro=0.66, depth=0.32, width=0.48)
 >>> round(float(b.k_max), 5)
 0.32206
+>>> float(compute_curvature_bounds(PAPER_PUSH).k_max) == float(b.k_max)
+True
+>>> import motioncone
+>>> "importlib" in dir(motioncone) or "Any" in dir(motioncone)
+False
 """
 
 from __future__ import annotations
@@ -53,7 +58,8 @@ _LAZY = {
                     "motioncone.wrench_cone"),
     **dict.fromkeys(("simulate_push", "PushTrajectory"), "motioncone.sim"),
 }
-_SUBMODULES = ("sim", "plot", "symbolic", "reference")
+_SUBMODULES = ("sim", "plot", "symbolic", "reference", "cases", "outcome", "poses",
+               "numerics")
 
 if TYPE_CHECKING:  # the same names, for type checkers and editors
     from .bounds import LIMITS, REGIMES, CurvatureBounds, compute_curvature_bounds
@@ -125,4 +131,6 @@ def __getattr__(name: str) -> Any:
 
 
 def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(__all__) | set(_SUBMODULES))
+    """The public names, the subpackages and the module's dunders (no import helpers)."""
+    dunders = {n for n in globals() if n.startswith("__") and n.endswith("__")}
+    return sorted(set(__all__) | set(_SUBMODULES) | dunders)

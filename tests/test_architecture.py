@@ -124,3 +124,11 @@ def test_the_top_level_is_curated():
     for n in ("lp_curvature_bounds", "robot_half_planes", "object_motion_cone"):
         assert n not in motioncone.__all__
         assert hasattr(motioncone.reference, n)
+
+
+def test_dir_lists_the_public_names_and_no_import_helpers():
+    names = dir(motioncone)
+    for helper in ("Any", "TYPE_CHECKING", "annotations", "importlib"):
+        assert helper not in names
+    assert set(motioncone.__all__) <= set(names)
+    assert {"sim", "cases", "numerics"} <= set(names)
