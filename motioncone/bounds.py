@@ -219,9 +219,20 @@ def compute_curvature_bounds(
     --------
     The paper's Husky setup (theta_mu = 12 deg):
 
-    >>> b = compute_curvature_bounds(np.tan(np.radians(12)), 0.66, depth=0.32, width=0.48)
+    >>> from motioncone.cases import PAPER_MU, PAPER_PUSH
+    >>> b = compute_curvature_bounds(PAPER_MU, 0.66, depth=0.32, width=0.48)
     >>> round(float(b.k_min), 5), round(float(b.k_max), 5), bool(b.feasible), str(b.regime)
     (-0.32206, 0.32206, True, 'closed_form')
+
+    The same push as a :class:`~motioncone.PushConfiguration` (the paper's, with its bumper);
+    a push with any geometry keyword is refused:
+
+    >>> bool(compute_curvature_bounds(PAPER_PUSH).k_max == b.k_max)
+    True
+    >>> compute_curvature_bounds(PAPER_PUSH, y_o=0.0)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    ValueError: pass either a PushConfiguration or the keyword form, not both: got a ...
 
     A point contact at the centre of the face admits straight pushing only:
 

@@ -98,7 +98,8 @@ def paper_curvature_bounds(
 
     Examples
     --------
-    >>> k_min, k_max = paper_curvature_bounds(np.tan(np.radians(12.0)), 0.66)
+    >>> from motioncone.cases import PAPER_MU
+    >>> k_min, k_max = paper_curvature_bounds(PAPER_MU, 0.66)
     >>> round(float(k_min), 5), round(float(k_max), 5)
     (-0.32206, 0.32206)
     """

@@ -37,7 +37,8 @@ def friction_half_angle(mu: ArrayLike) -> FloatArray:
 
     Examples
     --------
-    >>> float(np.degrees(friction_half_angle(np.tan(np.radians(12.0)))))
+    >>> from motioncone.cases import PAPER_MU
+    >>> float(np.degrees(friction_half_angle(PAPER_MU)))
     12.0
     """
     mu_ = as_float_array("mu", mu, lower=0.0, meaning="a Coulomb friction coefficient")

@@ -50,7 +50,7 @@ def test_claims(rows):
 def test_exact_bound_at_the_husky_setup_is_close_to_the_paper():
     dist = PressureDistribution.uniform_rectangle_of(0.32, 0.48)
     cfg = PushConfiguration.from_pressure(dist, 0.0, 0.66).geometry
-    e = compute_curvature_bounds(np.tan(np.radians(12)), **cfg)
+    e = compute_curvature_bounds(PAPER_MU, **cfg)
     assert float(e.k_max) == pytest.approx(0.32206, rel=2e-3)
 
 

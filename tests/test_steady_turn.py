@@ -6,19 +6,20 @@ import numpy as np
 import pytest
 
 from motioncone import PushConfiguration, compute_curvature_bounds
+from motioncone.cases import PAPER_MU
 from motioncone.limit_surface import gamma_rectangle
 from motioncone.planning.mpc import RobotLimits, StablePushingMPC, planning_bounds
 from motioncone.steady_turn import steady_turn_bounds
 from motioncone.validation import plant
 
-PAPER = PushConfiguration(np.tan(np.radians(12)), 0.66, depth=0.32, width=0.48)
+PAPER = PushConfiguration(PAPER_MU, 0.66, depth=0.32, width=0.48)
 SHORT = PushConfiguration(np.tan(np.radians(20)), 0.5, y_o=0.05, depth=0.32, width=0.48,
                           contact=(-0.1, 0.05))
 
 
 @pytest.mark.parametrize("push", [
     PAPER,
-    PushConfiguration(np.tan(np.radians(12)), 0.66, depth=0.32, width=0.48,
+    PushConfiguration(PAPER_MU, 0.66, depth=0.32, width=0.48,
                       limit_surface="exact"),
     SHORT,
     PushConfiguration(np.tan(np.radians(20)), 0.5, y_o=0.05, depth=0.32, width=0.48,
@@ -133,7 +134,7 @@ def test_the_nmpc_with_the_floor_friction_only_creeps_on_goal_c_in_the_engine():
     from motioncone.validation.plant import engine_closed_loop
     from motioncone.validation.scene import EngineSettings
 
-    push = PushConfiguration(float(np.tan(np.radians(12.0))), 0.66, depth=0.32, width=0.48,
+    push = PushConfiguration(PAPER_MU, 0.66, depth=0.32, width=0.48,
                              bumper=(-0.335, 0.335))  # examples/engine_validation.py's
     mu_g = EngineSettings().mu_g
     assert mu_g == 0.5  # the floor the measurements were made on
