@@ -177,9 +177,8 @@ def _ramp_hold(run, push, k, v_top, cancel, accel=0.5, hold=1.0):
 
 def _nmpc_variants(push, kx) -> None:
     from motioncone import compute_curvature_bounds
-    from motioncone.planning import StablePushingMPC
+    from motioncone.planning import RobotLimits, StablePushingMPC
     from motioncone.planning.closed_loop import MPCController
-    from motioncone.planning.mpc import RobotLimits
     from motioncone.steady_turn import steady_turn_bounds
     from motioncone.validation import engine_closed_loop
     from motioncone.validation.sweep import exact_push

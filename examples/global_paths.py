@@ -31,10 +31,9 @@ import time
 import numpy as np
 
 from motioncone.cases import PAPER_GOALS, PAPER_PUSH, PAPER_START, PAPER_WORKSPACE
-from motioncone.planning import EllipticalObstacle
+from motioncone.planning import EllipticalObstacle, NMPCPhaseTracking
 from motioncone.planning.execute import execute_plan
 from motioncone.planning.reposition import PushPhase, plan_repositioning_push
-from motioncone.planning.run import NMPCPhaseTracking
 
 START = PAPER_START
 GOALS = dict(zip("abcdef", PAPER_GOALS, strict=True))

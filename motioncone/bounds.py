@@ -24,7 +24,6 @@ from .ellipsoid_bounds import ellipsoid_bounds_chunked, pole_free
 from .exact_bounds import exact_bounds, exact_columns
 from .exact_limit_surface import ExactLimitSurface
 from .limit_surface import EllipsoidalLimitSurface, LimitSurface
-from .numerics import bracket_root  # noqa: F401  (transitional: motioncone.sim.mode_solvers)
 from .push import LimitSurfaceLike, PushConfiguration
 from .scalar_bounds import ellipsoid_bounds_scalar, exact_bounds_scalar
 

@@ -312,7 +312,7 @@ def test_robot_cone_title_names_the_regime_in_words(figures):
 def test_plot_push_run_draws_the_run_it_is_given():
     from types import SimpleNamespace
 
-    from motioncone.planning.mpc import EllipticalObstacle
+    from motioncone.planning import EllipticalObstacle
     from motioncone.plot import plot_push_run
 
     t = np.linspace(0.0, 5.0, 51)

@@ -13,7 +13,7 @@ from motioncone import (
     PushConfiguration,
     compute_curvature_bounds,
 )
-from motioncone.planning.run import PAPER_PUSH
+from motioncone.cases import PAPER_PUSH
 from motioncone.push import bumper_from_contact
 from motioncone.sim import MODES, SimState, pursuit_controller, simulate_push, slide_after_arc
 from motioncone.sim.contact_geometry import (

@@ -8,9 +8,8 @@ import pytest
 from motioncone import PushConfiguration, compute_curvature_bounds
 from motioncone.cases import PAPER_MU
 from motioncone.limit_surface import gamma_rectangle
-from motioncone.planning.mpc import RobotLimits, StablePushingMPC, planning_bounds
+from motioncone.planning import RobotLimits, StablePushingMPC, planning_bounds
 from motioncone.steady_turn import steady_turn_bounds
-from motioncone.validation import plant
 
 PAPER = PushConfiguration(PAPER_MU, 0.66, depth=0.32, width=0.48)
 SHORT = PushConfiguration(np.tan(np.radians(20)), 0.5, y_o=0.05, depth=0.32, width=0.48,
@@ -69,14 +68,6 @@ def test_the_small_speed_deficit_is_quadratic_with_the_full_face_coefficient():
             assert abs(deficit / (rough * (1 + mu * mu) * n0) - 1) < 2.5 * s + 5e-4
             # the rough form alone is 7 % low for the paper's box, (1 + mu^2) n' = 1.07
             assert deficit / rough == pytest.approx(1.07, abs=0.01)
-
-
-def test_the_validation_name_is_the_core_model_under_mu_g():
-    for v in (0.0, 0.3, 0.5):
-        assert plant.steady_turn_bounds(SHORT, v, mu_g=0.4) == steady_turn_bounds(
-            SHORT, v, floor_friction=0.4)
-    with pytest.raises(ValueError, match="mu_g must be a positive finite number, got -1"):
-        plant.steady_turn_bounds(PAPER, 0.5, mu_g=-1)
 
 
 @pytest.mark.parametrize(("kw", "match"), [
@@ -140,8 +131,7 @@ def test_the_nmpc_with_the_floor_friction_only_creeps_on_goal_c_in_the_engine():
     assert mu_g == 0.5  # the floor the measurements were made on
     mpc = StablePushingMPC(push, floor_friction=mu_g)
     ctrl = MPCController(mpc, [(2, -1)], start=(-2.0, 1.0, 0.0), period=0.05)
-    et = engine_closed_loop(push, ctrl, duration=8.0 / mpc.limits.v_max,
-                            done=lambda: ctrl.records[0].reached is not None)
+    et = engine_closed_loop(push, ctrl, duration=8.0 / mpc.limits.v_max)
     assert ctrl.records[0].reached is not None
     along = np.abs(et.object_R[:, 1] - et.object_R[0, 1]).max()
     assert along < 2.0e-3, along

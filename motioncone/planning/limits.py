@@ -132,7 +132,7 @@ def planning_bounds(push: PushConfiguration, *, speed: float | None = None,
                          f"floor_friction={floor_friction!r}")
     b = compute_curvature_bounds(push)
     if push.limit_surface is None and str(b.regime) in ("contact_limited", "single_curvature"):
-        push = PushConfiguration(push.mu, **dict(push.geometry, limit_surface="exact"))
+        push = replace(push, limit_surface="exact")
         b = compute_curvature_bounds(push)
     if speed is not None and floor_friction is not None:
         k_min, k_max = steady_turn_bounds(push, speed, floor_friction=floor_friction)

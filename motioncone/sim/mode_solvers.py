@@ -22,8 +22,9 @@ from __future__ import annotations
 import numpy as np
 
 from .._checks import FloatArray
-from ..bounds import bracket_root
-from ..exact_limit_surface import ExactLimitSurface, twist_from_wrench_direction
+from ..exact_limit_surface import twist_from_wrench_direction
+from ..limit_surface import LimitSurface
+from ..numerics import bracket_root
 
 __all__ = ["PIVOT_SCAN_SPAN", "SINGULAR_RTOL", "ExactModeSolver", "LinearModeSolver"]
 
@@ -116,7 +117,7 @@ class ExactModeSolver:
 
     Parameters
     ----------
-    surface : ExactLimitSurface
+    surface : LimitSurface
         The surface (its ``unit_wrench`` kernel).
     gamma2 : numpy.ndarray, shape (B,)
         ``gamma^2`` of the paper's ellipsoid of every configuration (the start of
@@ -126,7 +127,7 @@ class ExactModeSolver:
         half-sides of every configuration's footprint.
     """
 
-    def __init__(self, surface: ExactLimitSurface, gamma2: FloatArray,
+    def __init__(self, surface: LimitSurface, gamma2: FloatArray,
                  half_sides: tuple[FloatArray, FloatArray] | None = None) -> None:
         self.surface = surface
         self.gamma2 = gamma2
