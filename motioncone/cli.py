@@ -4,25 +4,42 @@ Exit codes: 0 success (an infeasible configuration is an answer, not an
 error); 1 the output pipe closed early (``motioncone bounds | head -1``; quietly);
 2 bad options, bad parameter values, a result floating point cannot represent,
 or a bare ``motioncone`` (one line on stderr, printed before any result).
+``motioncone push``: 0 delivered, 1 not delivered (the report, and one line on stderr
+naming the reason with a hint), 2 as above; a closed pipe keeps the run's code
+(:data:`PUSH_EXIT_CODES`).
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import math
 import os
 import sys
 import warnings
 from collections.abc import Sequence
-from typing import Any, NoReturn
+from typing import Any, NamedTuple, NoReturn
 
 import numpy as np
 
 from . import __version__
+from ._checks import FloatArray
 from ._terminal import ProgressBar, print_result
 from .bounds import CurvatureBounds, compute_curvature_bounds
-from .cases import PAPER_FRICTION_ANGLE, PAPER_GOALS, PAPER_PUSH, PAPER_START, PAPER_WORKSPACE
+from .cases import (
+    BOXER,
+    HUSKY,
+    PAPER_BOX,
+    PAPER_FRICTION_ANGLE,
+    PAPER_GOALS,
+    PAPER_LARGE_BOX,
+    PAPER_PUSH,
+    PAPER_START,
+    PAPER_WORKSPACE,
+    ROBOTS,
+    Robot,
+)
 from .closed_form import paper_curvature_bounds
 from .limit_surface import EllipsoidalLimitSurface
 from .push import PushConfiguration
@@ -75,8 +92,8 @@ def build_parser() -> argparse.ArgumentParser:
             "Stable-pushing curvature bounds for a differential-drive robot with a flat "
             "bumper. SI units (metres, 1/m) except --friction-angle, in degrees."
         ),
-        epilog="Exit codes: 0 success, 1 output pipe closed early, 2 bad options or "
-               "values (also a bare 'motioncone').",
+        epilog="Exit codes: 0 success, 1 output pipe closed early (push: the box not "
+               "delivered), 2 bad options or values (also a bare 'motioncone').",
     )
     parser.add_argument("--version", action="version", version=f"motioncone {__version__}")
     sub = parser.add_subparsers(dest="command", parser_class=_Parser)
@@ -138,46 +155,532 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+#: ``motioncone push``'s exit codes.
+PUSH_EXIT_CODES = (
+    "Exit codes: 0 delivered (also when the box starts at its goal); 1 not delivered (no "
+    "plan, or the run ended short of the goal: the report is printed and one line on "
+    "stderr says why, with a hint); 2 bad options or values, options that do not apply "
+    "to the chosen planner, a --plot or --save file that cannot be written (checked "
+    "before the run) or a missing extra ('plan', 'mujoco'). A closed output pipe does not "
+    "change the code."
+)
+
+#: What ``motioncone push --help`` ends with.
+PUSH_EPILOG = (
+    "Units: metres, seconds, radians (degrees with --degrees for the THETA of --start, "
+    "--goal and --obstacle; --friction-angle, --true-friction-angle, --friction-range and "
+    "the DEG of --pose-noise always in degrees). Poses are in the world frame W; a goal "
+    "is the box's centre, with THETA the box's heading. The text report gives each number "
+    "with its unit (3 significant figures); --json keeps SI units and full precision, "
+    "null standing for a number JSON cannot hold (not a number: e.g. 'time' of a push "
+    "not delivered). --save FILE writes the run's trajectory (.npz: every array; .csv: "
+    "t, robot_x, robot_y, robot_theta, box_x, box_y, box_theta, v, omega, mode, contact, "
+    "face, phase). " + PUSH_EXIT_CODES
+)
+
+#: A slide of the box on the bumper, metres, that the not-delivered line mentions.
+SLIDE_REPORTED = 1e-6
+
+#: ``--goal-symmetry``'s choices and what each means to the planner.
+GOAL_SYMMETRIES = {"none": None, "pi": "pi", "half_pi": "half_pi"}
+
+
+class _PushHelp(argparse.HelpFormatter):
+    """Help that shows an option's own usage string (``--goal X Y [THETA]``)."""
+
+    def _format_args(self, action: argparse.Action, default_metavar: str) -> str:
+        usage = getattr(action, "usage", None)
+        return usage if usage else super()._format_args(action, default_metavar)
+
+
+class _Numbers(argparse.Action):
+    """A list of numbers, checked for its count when the options are read."""
+
+    def __init__(self, *args: Any, usage: str = "", counts: tuple[int, ...] = (),
+                 **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        self.usage, self.counts = usage, counts
+
+    def __call__(self, parser: argparse.ArgumentParser, namespace: argparse.Namespace,
+                 values: Any, option_string: str | None = None) -> None:
+        if self.counts and len(values) not in self.counts:
+            parser.error(f"argument {option_string}: expected {self.usage}, got "
+                         f"{len(values)} numbers")
+        if self.default is not None and isinstance(self.default, list):
+            items = list(getattr(namespace, self.dest) or [])
+            items.append(list(values))
+            setattr(namespace, self.dest, items)
+        else:
+            setattr(namespace, self.dest, list(values))
+
+
+def _robot(text: str) -> Robot:
+    """``--robot``: a preset's name or ``LENGTH,WIDTH`` (metres)."""
+    name = text.strip().lower()
+    if name in ROBOTS:
+        return ROBOTS[name]
+    parts = name.split(",")
+    try:
+        length, width = (float(p) for p in parts)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected {' or '.join(ROBOTS)} or LENGTH,WIDTH in metres, got {text!r}") from None
+    try:  # a bumper as wide as the robot, the wheel axis in its middle
+        return Robot(f"{length:g} x {width:g} m", length, width, bumper_width=width)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
+_robot.__name__ = "robot"
+
+
 def _add_push_parser(sub: Any) -> None:
-    """``motioncone push``: the paper's NMPC in closed loop with the simulator."""
+    """``motioncone push``: a delivery of a box by a robot in closed loop with a plant."""
+    from .planning.run import CONTROL_PERIOD
+
     p = sub.add_parser(
         "push",
-        help="push the paper's box to a goal without sliding it (extra 'plan')",
+        help="push a box to a goal without sliding it (extra 'plan')",
+        formatter_class=_PushHelp,
         description=(
-            "Push the paper's box (theta_mu = 12 deg, d_ro = 0.66 m, 0.32 x 0.48 m, a "
-            "0.67 m bumper) from --start to --goal and report what the quasi-static "
-            "simulator measured. By default a global plan of pushes from any face and "
-            "repositionings round the box, inside --workspace and clear of the obstacles, "
-            "each push tracked by the paper's NMPC (the sticking constraint from the "
-            "curvature bounds) at 20 Hz; --local: the paper's local NMPC alone."
+            "Push a box (default: the paper's, 0.32 x 0.48 m at theta_mu = 12 deg) with a "
+            "differential-drive robot and its flat bumper (default: the Husky, 0.67 m "
+            "bumper) from --start to --goal, and report what the plant measured. By default "
+            "a global plan of pushes from any face and repositionings round the box, inside "
+            "--workspace and clear of the obstacles (the robot's footprint and the box as "
+            "the rectangles they are), each push tracked by the paper's NMPC (the sticking "
+            "constraint from the curvature bounds) at 20 Hz; --local: the paper's local "
+            "NMPC alone, pulled by the goal."
         ),
-        epilog=JSON_NULL + " Exit codes: 0 the run finished (reached or not: see 'success'), "
-               "1 the output pipe closed, 2 bad options, a --plot that cannot be written "
-               "(checked before the run) or the 'plan' extra missing.",
+        epilog=PUSH_EPILOG,
     )
-    p.add_argument("--start", type=_real, nargs=3, metavar=("X", "Y", "THETA"),
-                   default=PAPER_START, help="robot start pose in W (default -2 1 0)")
-    p.add_argument("--goal", type=_real, nargs=2, metavar=("X", "Y"), default=PAPER_GOALS[0],
-                   help="the box's goal in W (default 2 1)")
-    p.add_argument("--obstacle", type=_real, nargs=5, action="append", default=[],
+    g = p.add_argument_group("the push and the robot")
+    g.add_argument("--friction-angle", type=_real, metavar="DEG",
+                   help="bumper-box friction cone half-angle, degrees, in [0, 90) (default "
+                        f"{PAPER_FRICTION_ANGLE:g})")
+    g.add_argument("--depth", type=_real, metavar="M",
+                   help=f"the box's extent along the push, metres (default {PAPER_BOX.depth}; "
+                        f"the paper's larger box: {PAPER_LARGE_BOX.depth})")
+    g.add_argument("--width", type=_real, metavar="M",
+                   help=f"the box's extent across the pushed face, metres (default "
+                        f"{PAPER_BOX.width}; the larger box: {PAPER_LARGE_BOX.width})")
+    g.add_argument("--d-ro", type=_real, metavar="M",
+                   help="x of the box's centre ahead of the wheel axis, metres (default: the "
+                        "box flush on the robot's bumper, the robot's axle-to-bumper distance "
+                        "+ depth/2; given, it moves the bumper line to d_ro - depth/2)")
+    g.add_argument("--bumper-width", type=_real, metavar="M",
+                   help="the bumper's width, metres (default: the robot's)")
+    g.add_argument("--bumper-offset", type=_real, metavar="M",
+                   help="y of the bumper's middle in the robot frame, metres, left positive "
+                        "(default: the robot's, 0)")
+    g.add_argument("--robot", type=_robot, default=HUSKY, metavar="husky|boxer|LENGTH,WIDTH",
+                   help=f"the robot: the Husky ({HUSKY.length:g} x {HUSKY.width:g} m, a "
+                        f"{HUSKY.bumper_width:g} m bumper {HUSKY.axle_to_bumper:g} m ahead "
+                        f"of the wheel axis; default), the Boxer ({BOXER.length:g} x "
+                        f"{BOXER.width:g} m, a {BOXER.bumper_width:g} m bumper, the axis "
+                        "assumed in its middle) or a rectangle LENGTH,WIDTH metres (a bumper "
+                        "as wide, the axis in its middle)")
+    s = p.add_argument_group("the scene")
+    s.add_argument("--start", type=_real, nargs=3, metavar=("X", "Y", "THETA"),
+                   help="the robot's start pose in W, metres and radians (default -2 1 0)")
+    s.add_argument("--goal", type=_real, nargs="+", action=_Numbers, usage="X Y [THETA]",
+                   counts=(2, 3),
+                   help="the box's goal in W: its centre, metres, and optionally its heading, "
+                        "radians (default 2 1, no heading)")
+    s.add_argument("--degrees", action="store_true",
+                   help="every THETA (of --start, --goal, --obstacle) in degrees")
+    s.add_argument("--goal-symmetry", choices=tuple(GOAL_SYMMETRIES),
+                   help="with a goal heading: the box's headings that count as the goal's: "
+                        "none (the heading as given; the default), pi (modulo pi: opposite "
+                        "faces alike) or half_pi (modulo pi/2: a square box)")
+    s.add_argument("--obstacle", type=_real, nargs=5, action="append", default=[],
                    metavar=("X", "Y", "A", "B", "THETA"),
-                   help="an elliptical obstacle (centre, semi-axes, orientation); repeatable")
-    p.add_argument("--local", action="store_true",
-                   help="the paper's local NMPC alone, pulled by the goal (no global plan, "
-                        "no repositioning)")
-    p.add_argument("--workspace", type=_real, nargs=4, metavar=("X0", "X1", "Y0", "Y1"),
-                   default=PAPER_WORKSPACE,
-                   help="the rectangle the global plan keeps robot and box in (default: "
+                   help="an elliptical obstacle: centre, semi-axes (metres), orientation; "
+                        "repeatable")
+    s.add_argument("--obstacle-polygon", type=_real, nargs="+", action=_Numbers, default=[],
+                   usage="X1 Y1 X2 Y2 X3 Y3 ...",
+                   help="a convex polygonal obstacle: its corners in W, metres, in either "
+                        "order round it (clockwise ones are reversed); repeatable")
+    s.add_argument("--workspace", type=_real, nargs=4, metavar=("X0", "X1", "Y0", "Y1"),
+                   help="global plan: the rectangle robot and box stay in, metres (default "
                         "the paper's, -3 3 -3 3)")
-    p.add_argument("--duration", type=_real, default=30.0, metavar="S",
-                   help="--local: simulated seconds at most (default %(default)s)")
-    p.add_argument("--plot", metavar="FILE",
+    m = p.add_argument_group("the planner")
+    m.add_argument("--local", action="store_true",
+                   help="the paper's local NMPC alone, pulled by the goal (no global plan, "
+                        "no repositioning, no workspace, no goal heading, ellipses only)")
+    m.add_argument("--duration", type=_real, metavar="S",
+                   help="--local only: simulated seconds at most (default 30)")
+    w = p.add_argument_group("the real world")
+    w.add_argument("--plant", choices=("sim", "mujoco"), default="sim",
+                   help="what runs the robot and the box: the quasi-static simulator "
+                        "(default) or the MuJoCo engine (extra 'mujoco')")
+    w.add_argument("--pose-noise", type=_real, nargs=2, metavar=("M", "DEG"),
+                   help="standard deviations of the measured robot and box poses: metres on "
+                        "x and y, degrees on the heading")
+    w.add_argument("--latency", type=_real, metavar="S",
+                   help="seconds from a measurement to its command reaching the robot, a "
+                        f"whole number of {CONTROL_PERIOD:g} s control periods (default 0)")
+    w.add_argument("--seed", type=int, metavar="N",
+                   help="the seed of --pose-noise's generator (default 0)")
+    w.add_argument("--true-friction-angle", type=_real, metavar="DEG",
+                   help="the true bumper-box friction angle, degrees, in (0, 90) (default: "
+                        "--friction-angle, what the planner assumes)")
+    w.add_argument("--box-offset", type=_real, metavar="M",
+                   help="the true box's offset along the bumper at the start, metres, left "
+                        "positive (default 0: where the planner puts it)")
+    w.add_argument("--friction-range", type=_real, nargs=2, metavar=("LO", "HI"),
+                   help="the friction angle is only known to lie in [LO, HI] degrees: "
+                        "bounds that stick over the whole range (robust bounds)")
+    w.add_argument("--floor-friction", type=_real, metavar="MU",
+                   help="the floor-box friction coefficient: bounds that stick at the speed "
+                        "limit with the box's inertia (steady-turn bounds); also the MuJoCo "
+                        "floor's")
+    w.add_argument("--speed", type=_real, metavar="M/S",
+                   help="the robot's top speed while pushing, m/s (default: the planner's)")
+    o = p.add_argument_group("output")
+    o.add_argument("--json", action="store_true", help="print the report as JSON")
+    o.add_argument("--save", metavar="FILE",
+                   help="write the run's trajectory to FILE, .npz or .csv (columns below)")
+    o.add_argument("--plot", metavar="FILE",
                    help="draw the robot and box paths over time (pushes and repositionings), "
                         "the goal, the obstacles and the workspace to scale (PNG, PDF, SVG: by "
                         "the extension; needs the 'plot' extra)")
-    p.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
+    o.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
                    help="a progress bar on stderr (default: when stderr is a terminal)")
-    p.add_argument("--json", action="store_true", help="print the result as JSON")
+
+
+class _PushOptions(NamedTuple):
+    """What ``motioncone push``'s options ask for: run_push's arguments, and the robot."""
+
+    push: PushConfiguration
+    start: tuple[float, float, float]
+    goal: tuple[float, ...]
+    keywords: dict[str, Any]
+    robot: Robot
+
+
+def _angle(value: float, degrees: bool) -> float:
+    return math.radians(value) if degrees else value
+
+
+def _polygon(numbers: list[float]) -> FloatArray:
+    """``--obstacle-polygon``'s corners, counter-clockwise; a ValueError if not convex."""
+    shown = " ".join(f"{x:g}" for x in numbers)
+    if len(numbers) % 2 or len(numbers) < 6:
+        raise ValueError(f"--obstacle-polygon takes the x y of 3 corners or more, got "
+                         f"{len(numbers)} numbers: {shown}")
+    v = np.asarray(numbers, float).reshape(-1, 2)
+    x, y = v[:, 0], v[:, 1]
+    area = 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
+    scale = max(float(np.ptp(v, axis=0).max()), 1e-300)
+    if not abs(area) > 1e-12 * scale * scale:
+        raise ValueError(f"--obstacle-polygon {shown}: the corners must make a convex "
+                         "polygon, and these enclose no area")
+    if area < 0:  # clockwise: the planner takes them counter-clockwise
+        v = v[::-1].copy()
+    edges = np.roll(v, -1, axis=0) - v
+    nxt = np.roll(edges, -1, axis=0)
+    cross = edges[:, 0] * nxt[:, 1] - edges[:, 1] * nxt[:, 0]
+    turn = np.arctan2(cross, np.sum(edges * nxt, axis=1))
+    if np.any(cross < -1e-9 * scale * scale) or abs(float(turn.sum()) - 2 * np.pi) > 1e-6:
+        raise ValueError(f"--obstacle-polygon {shown}: the corners must make a convex polygon "
+                         "(split a concave obstacle into convex ones)")
+    return v
+
+
+def _robot_and_push(args: argparse.Namespace) -> tuple[Robot, PushConfiguration, float]:
+    """The robot with the options' bumper, the push of the box on it, and mu."""
+    angle = PAPER_FRICTION_ANGLE if args.friction_angle is None else args.friction_angle
+    if not 0.0 <= angle < 90.0:
+        raise ValueError(f"--friction-angle must be in [0, 90) degrees, got {angle:g}")
+    mu = math.tan(math.radians(angle))
+    depth = PAPER_BOX.depth if args.depth is None else args.depth
+    width = PAPER_BOX.width if args.width is None else args.width
+    for option, value in (("--depth", depth), ("--width", width)):
+        if not (math.isfinite(value) and value > 0):
+            raise ValueError(f"{option} must be a positive number of metres, got {value:g}")
+    robot: Robot = args.robot
+    changes: dict[str, Any] = {}
+    if args.bumper_width is not None:
+        changes["bumper_width"] = args.bumper_width
+    if args.bumper_offset is not None:
+        changes["bumper_offset"] = args.bumper_offset
+    if args.d_ro is not None:
+        line = args.d_ro - 0.5 * depth
+        body = float(robot.body_length or robot.length)
+        if not (math.isfinite(line) and 0.0 < line < body):
+            where = ("behind the wheel axis" if line <= 0 else
+                     f"beyond the robot's {body:g} m body")
+            raise ValueError(
+                f"--d-ro {args.d_ro:g} with --depth {depth:g} puts the box's face (the bumper "
+                f"line) at x = {line:g} m, {where}: expected d_ro between "
+                f"{0.5 * depth:g} and {body + 0.5 * depth:g} m")
+        changes["axle_to_bumper"] = line
+    if changes:
+        try:
+            robot = dataclasses.replace(robot, **changes)
+        except ValueError as exc:
+            given = ", ".join(f"--{k.replace('_', '-')} {v:g}" for k, v in changes.items()
+                              if k != "axle_to_bumper")
+            raise ValueError(f"{given or '--d-ro'}: {exc}") from None
+    try:
+        push = robot.push(depth, width, mu)
+    except ValueError as exc:
+        raise ValueError(f"the box {depth:g} x {width:g} m on the {robot.name}'s bumper: "
+                         f"{exc}") from None
+    return robot, push, mu
+
+
+def _push_options(args: argparse.Namespace) -> _PushOptions:
+    """Check ``motioncone push``'s options; a ValueError (one line) names the bad one."""
+    global_plan = not args.local
+    if global_plan and args.duration is not None:
+        raise ValueError("--duration applies to --local only: a global plan's push phases "
+                         "take their path's length at the top speed plus 5 s")
+    if args.local:
+        for option, given in (("--workspace", args.workspace is not None),
+                              ("--obstacle-polygon", bool(args.obstacle_polygon)),
+                              ("a goal heading (--goal X Y THETA)",
+                               args.goal is not None and len(args.goal) == 3)):
+            if given:
+                raise ValueError(f"{option} needs the global planner: the local NMPC does not "
+                                 "honour it (drop --local)")
+    if args.goal_symmetry is not None and (args.goal is None or len(args.goal) != 3):
+        raise ValueError("--goal-symmetry needs a goal heading: --goal X Y THETA")
+    if args.seed is not None and args.pose_noise is None:
+        raise ValueError("--seed seeds --pose-noise: give --pose-noise M DEG too")
+    robot, push, mu = _robot_and_push(args)
+    deg = args.degrees
+    sx, sy, st = PAPER_START if args.start is None else args.start
+    start = (sx, sy, _angle(st, deg))
+    goal: tuple[float, ...] = tuple(PAPER_GOALS[0]) if args.goal is None else tuple(args.goal)
+    if len(goal) == 3:
+        goal = (goal[0], goal[1], _angle(goal[2], deg))
+    obstacles: list[Any] = [(x, y, a, b, _angle(th, deg)) for x, y, a, b, th in args.obstacle]
+    obstacles += [_polygon(v) for v in args.obstacle_polygon]
+    kw: dict[str, Any] = {"obstacles": obstacles, "planner": "local" if args.local else "global"}
+    if args.duration is not None:
+        kw["duration"] = args.duration
+    if args.workspace is not None:
+        kw["workspace"] = tuple(args.workspace)
+    if robot != HUSKY:
+        kw["robot"] = robot
+    if args.goal_symmetry is not None:
+        kw["goal_symmetry"] = GOAL_SYMMETRIES[args.goal_symmetry]
+    kw.update(_real_world(args))
+    return _PushOptions(push, start, goal, kw, robot)
+
+
+def _real_world(args: argparse.Namespace) -> dict[str, Any]:
+    """run_push's keywords of the real world's options (only those given)."""
+    kw: dict[str, Any] = {}
+    if args.plant != "sim":
+        kw["plant"] = args.plant
+    if args.speed is not None:
+        if not (math.isfinite(args.speed) and args.speed > 0):
+            raise ValueError(f"--speed must be a positive number of m/s, got {args.speed:g}")
+        kw["speed"] = args.speed
+    if args.floor_friction is not None:
+        if not (math.isfinite(args.floor_friction) and args.floor_friction > 0):
+            raise ValueError(f"--floor-friction must be a friction coefficient > 0, got "
+                             f"{args.floor_friction:g}")
+        kw["floor_friction"] = args.floor_friction
+    if args.friction_range is not None:
+        lo, hi = args.friction_range
+        if not 0.0 < lo <= hi < 90.0:
+            raise ValueError(f"--friction-range must be LO <= HI in (0, 90) degrees, got "
+                             f"{lo:g} {hi:g}")
+        kw["friction_range"] = (lo, hi)
+    if args.pose_noise is not None or args.latency is not None:
+        from .planning.plants import Noise, RealWorld
+
+        m, deg = (0.0, 0.0) if args.pose_noise is None else args.pose_noise
+        if not (m >= 0 and deg >= 0 and math.isfinite(m) and math.isfinite(deg)):
+            raise ValueError(f"--pose-noise takes standard deviations >= 0, metres and "
+                             f"degrees, got {m:g} {deg:g}")
+        latency = 0.0 if args.latency is None else args.latency
+        from .planning.run import CONTROL_PERIOD
+
+        periods = latency / CONTROL_PERIOD
+        if not (math.isfinite(periods) and periods >= 0
+                and abs(periods - round(periods)) <= 1e-6):
+            raise ValueError(f"--latency must be a whole number of {CONTROL_PERIOD:g} s "
+                             f"control periods >= 0, got {latency:g} s")
+        kw["noise"] = RealWorld(Noise(pose=(m, deg), latency=round(periods)),
+                                seed=0 if args.seed is None else args.seed)
+    if args.true_friction_angle is not None or args.box_offset is not None:
+        from .planning.plants import TruePush
+
+        true = args.true_friction_angle
+        if true is not None and not 0.0 < true < 90.0:
+            raise ValueError(f"--true-friction-angle must be in (0, 90) degrees, got {true:g}")
+        offset = 0.0 if args.box_offset is None else args.box_offset
+        if not math.isfinite(offset):
+            raise ValueError(f"--box-offset must be a number of metres, got {offset:g}")
+        kw["true_push"] = TruePush(friction_angle=true, box_offset=offset)
+    return kw
+
+
+def _show_workspace(ws: Any) -> str:
+    return " ".join(f"{float(v):g}" for v in ws)
+
+
+def _why_not_delivered(run: Any, options: _PushOptions) -> str:
+    """The one stderr line of a push that was not delivered: the reason and a hint."""
+    report, status = run.report, str(run.status)
+    ws = _show_workspace(options.keywords.get("workspace", PAPER_WORKSPACE))
+    goal = " ".join(f"{v:g}" for v in options.goal)
+    reasons = {
+        "no_plan_at_resolution": f"no plan inside the workspace {ws} at the planner's "
+                                 "resolution: try --workspace, another --start or fewer "
+                                 "obstacles",
+        "expansion_limit": "the planner stopped at its expansion limit without a plan: try "
+                           "another --start or a nearer --goal",
+        "start_in_collision": "the robot or the box at the start overlaps an obstacle: move "
+                              "--start or the obstacle",
+        "goal_in_collision": f"the box at its goal {goal} overlaps an obstacle: move --goal "
+                             "or the obstacle",
+        "start_outside_workspace": f"the robot or the box at the start is not inside the "
+                                   f"workspace {ws}: try --workspace or another --start",
+        "goal_outside_workspace": f"the box at its goal {goal} is not inside the workspace "
+                                  f"{ws}: try --workspace",
+    }
+    if status in reasons:
+        return reasons[status]
+    from .planning.run import TOLERANCE
+
+    left = report.get("final_distance")
+    where = (f"the box ended {_sig(left)} m from its goal (delivered within "
+             f"{TOLERANCE:g} m)" if isinstance(left, float) and math.isfinite(left)
+             else f"status {status}")
+    heading = report.get("goal_heading_error")
+    if isinstance(heading, float) and math.isfinite(heading) and len(options.goal) == 3:
+        where += f", its heading {_sig(math.degrees(heading))} deg off"
+    slide = report.get("max_slide")
+    slid = isinstance(slide, float) and slide > SLIDE_REPORTED
+    if slid:
+        where += f" after sliding {_sig(slide)} m on the bumper"
+    if slid:
+        hint = "try --friction-range LO HI (bounds robust to the friction) or a lower --speed"
+    elif options.keywords.get("planner") == "local":
+        hint = "try a longer --duration or the global planner (drop --local)"
+    else:
+        hint = "see the report, or draw the run with --plot FILE"
+    return f"not delivered: {where}: {hint}"
+
+
+def _sig(x: float, digits: int = 3) -> str:
+    """``x`` to ``digits`` significant figures, never ``-0``."""
+    return f"{x + 0.0:.{digits}g}"
+
+
+#: The unit of each number of the push report, as the text report prints it (the JSON
+#: keeps SI units: seconds, metres, radians, 1/m).
+REPORT_UNITS = {
+    "time": "s", "distance": "m", "robot_distance": "m", "final_distance": "m",
+    "box_distance": "m", "max_constraint_violation": "rad/s", "max_slide": "m",
+    "solve_time_median": "s", "planning_time": "s", "goal_heading_error": "rad",
+    "k_min": "1/m", "k_max": "1/m",
+}
+#: Report keys that count things (printed as integers, no unit).
+REPORT_COUNTS = {"solver_failures", "repositionings", "repositionings_not_replanned",
+                 "replans"}
+
+
+def _value_text(key: str, value: Any) -> str:
+    """One value of the report for the text table: a number with its unit."""
+    if isinstance(value, dict):
+        return ", ".join(f"{k} = {_value_text(k, v)}" for k, v in value.items())
+    if isinstance(value, (list, tuple)):
+        return ", ".join(_value_text(key, v) for v in value) if value else "none"
+    if value is None:
+        return "n/a"
+    if isinstance(value, (bool, np.bool_, str)):
+        return str(value)
+    if isinstance(value, (int, np.integer)) or key in REPORT_COUNTS:
+        return f"{int(value)}" if math.isfinite(float(value)) else "n/a"
+    x = float(value)
+    if math.isnan(x):
+        return "n/a"
+    unit = REPORT_UNITS.get(key, "")
+    if unit == "s" and 0 < abs(x) < 1:
+        return f"{_sig(1000 * x)} ms"
+    if unit == "rad":
+        return f"{_sig(x)} rad ({_sig(math.degrees(x))} deg)"
+    return f"{_sig(x)} {unit}".rstrip()
+
+
+def _push_text(report: dict[str, Any]) -> str:
+    """The text report: one row per key, its value with its unit."""
+    width = max(map(len, report))  # the longest key sets the column
+    return "\n".join(f"{k:{width}s}  {_value_text(k, v)}" for k, v in report.items())
+
+
+def _push_main(args: argparse.Namespace) -> int:
+    """Run ``motioncone push``, print its report (text or JSON); the exit code."""
+    try:
+        options = _push_options(args)
+    except (ValueError, ImportError) as exc:
+        print(f"motioncone: error: {exc}", file=sys.stderr)
+        return 2
+    for option, path, types in (("--plot", args.plot, PLOT_TYPES),
+                                ("--save", args.save, SAVE_TYPES)):
+        problem = _unwritable(path, types) if path else ""
+        if problem:  # before a long run: a file that cannot be written is an error now
+            print(f"motioncone: error: cannot write {option} {path}: {problem}",
+                  file=sys.stderr)
+            return 2
+    show = sys.stderr.isatty() if args.progress is None else args.progress
+    bar = _PushProgress(sys.stderr) if show else None
+    try:
+        from .planning.run import run_push
+
+        run = run_push(options.push, options.start, options.goal, **options.keywords,
+                       progress=bar)
+    except (ValueError, ImportError) as exc:
+        if bar is not None:
+            bar.close()
+        print(f"motioncone: error: {exc}", file=sys.stderr)
+        return 2
+    if bar is not None:
+        bar.close()
+    for option, path, write in (("--save", args.save, _save_run),
+                                ("--plot", args.plot, _plot_run)):
+        if path:
+            try:
+                write(run, path, options)
+            except (OSError, ValueError, ImportError) as exc:
+                print(f"motioncone: error: cannot write {option} {path}: {exc}",
+                      file=sys.stderr)
+                return 2
+    report = run.report
+    if args.json:
+        text = json.dumps(_jsonable(report), indent=2)
+    else:
+        text = _push_text(report)
+        text += "".join(f"\nwrote {path}" for path in (args.save, args.plot) if path)
+    code = 0 if run.success else 1
+    if code:
+        print(f"motioncone: {_why_not_delivered(run, options)}", file=sys.stderr)
+    print_result(text)  # a closed pipe: quietly, the run's code
+    return code
+
+
+def _save_run(run: Any, path: str, options: _PushOptions) -> None:
+    """``--save``: the run's trajectory (:meth:`PushRun.save` where there is one)."""
+    save = getattr(run, "save", None) or run.trajectory.save
+    save(path)
+
+
+def _plot_run(run: Any, path: str, options: _PushOptions) -> None:
+    """``--plot``: the run to scale, with the robot's body."""
+    from .plot import plot_push_run, plt
+
+    plt.switch_backend("Agg")
+    robot = options.robot
+    fig: Any = plot_push_run(run, robot_length=float(robot.body_length or robot.length),
+                             robot_width=robot.width).figure
+    fig.savefig(path, dpi=110)
 
 
 def _json_number(x: float) -> float | None:
@@ -451,58 +954,20 @@ def _write_plot(args: argparse.Namespace, report: dict[str, Any]) -> None:
 
 
 
-def _push_main(args: argparse.Namespace) -> int:
-    """Run ``motioncone push`` and print its report (text or JSON)."""
-    if args.plot:  # before a long run: a plot that cannot be written is an error now
-        problem = _unwritable(args.plot)
-        if problem:
-            print(f"motioncone: error: cannot write --plot {args.plot}: {problem}",
-                  file=sys.stderr)
-            return 2
-    show = sys.stderr.isatty() if args.progress is None else args.progress
-    bar = _PushProgress(sys.stderr) if show else None
-    try:
-        from .planning.run import run_push
-
-        run = run_push(PAPER_PUSH, args.start, args.goal, obstacles=args.obstacle,
-                       duration=args.duration, planner="local" if args.local else "global",
-                       workspace=args.workspace, progress=bar)
-    except (ValueError, ImportError) as exc:
-        print(f"motioncone: error: {exc}", file=sys.stderr)
-        return 2
-    finally:
-        if bar is not None:
-            bar.close()
-    if args.plot:
-        try:
-            from .plot import plot_push_run, plt
-
-            plt.switch_backend("Agg")
-            fig: Any = plot_push_run(run).figure  # the figure plot_push_run made
-            fig.savefig(args.plot, dpi=110)
-        except (OSError, ValueError, ImportError) as exc:
-            print(f"motioncone: error: cannot write --plot {args.plot}: {exc}", file=sys.stderr)
-            return 2
-    report = run.report
-    if args.json:
-        text = json.dumps(_jsonable(report), indent=2)
-    else:
-        width = max(map(len, report))  # the longest key sets the column
-        text = "\n".join(f"{k:{width}s}  {v}" for k, v in report.items())
-        text += f"\nwrote {args.plot}" if args.plot else ""
-    return print_result(text)
-
-
 #: File types ``--plot`` writes (matplotlib's Agg and vector back ends).
 PLOT_TYPES = (".png", ".pdf", ".svg", ".jpg", ".jpeg", ".eps", ".ps", ".tif", ".tiff",
               ".webp")
 
 
-def _unwritable(path: str) -> str:
-    """Why ``path`` cannot take a figure (an empty string when it can)."""
+#: File types ``motioncone push --save`` writes (:meth:`motioncone.PushTrajectory.save`).
+SAVE_TYPES = (".npz", ".csv")
+
+
+def _unwritable(path: str, types: tuple[str, ...] = PLOT_TYPES) -> str:
+    """Why ``path`` cannot take a file of one of ``types`` (an empty string when it can)."""
     ext = os.path.splitext(path)[1].lower()
-    if ext not in PLOT_TYPES:
-        return f"the extension {ext or '(none)'!r} is not one of {', '.join(PLOT_TYPES)}"
+    if ext not in types:
+        return f"the extension {ext or '(none)'!r} is not one of {', '.join(types)}"
     folder = os.path.dirname(os.path.abspath(path))
     if not os.path.isdir(folder):
         return f"no such directory {folder!r}"
