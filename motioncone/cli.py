@@ -492,31 +492,31 @@ def _real_world(args: argparse.Namespace) -> dict[str, Any]:
                              f"{lo:g} {hi:g}")
         kw["friction_range"] = (lo, hi)
     if args.pose_noise is not None or args.latency is not None:
-        from .planning.plants import Noise, RealWorld
-
         m, deg = (0.0, 0.0) if args.pose_noise is None else args.pose_noise
         if not (m >= 0 and deg >= 0 and math.isfinite(m) and math.isfinite(deg)):
             raise ValueError(f"--pose-noise takes standard deviations >= 0, metres and "
                              f"degrees, got {m:g} {deg:g}")
-        latency = 0.0 if args.latency is None else args.latency
         from .planning.run import CONTROL_PERIOD
 
+        latency = 0.0 if args.latency is None else args.latency
         periods = latency / CONTROL_PERIOD
         if not (math.isfinite(periods) and periods >= 0
                 and abs(periods - round(periods)) <= 1e-6):
             raise ValueError(f"--latency must be a whole number of {CONTROL_PERIOD:g} s "
                              f"control periods >= 0, got {latency:g} s")
+        from .planning.plants import Noise, RealWorld
+
         kw["noise"] = RealWorld(Noise(pose=(m, deg), latency=round(periods)),
                                 seed=0 if args.seed is None else args.seed)
     if args.true_friction_angle is not None or args.box_offset is not None:
-        from .planning.plants import TruePush
-
         true = args.true_friction_angle
         if true is not None and not 0.0 < true < 90.0:
             raise ValueError(f"--true-friction-angle must be in (0, 90) degrees, got {true:g}")
         offset = 0.0 if args.box_offset is None else args.box_offset
         if not math.isfinite(offset):
             raise ValueError(f"--box-offset must be a number of metres, got {offset:g}")
+        from .planning.plants import TruePush
+
         kw["true_push"] = TruePush(friction_angle=true, box_offset=offset)
     return kw
 

@@ -1,4 +1,5 @@
 import json
+import math
 import subprocess
 import sys
 
@@ -274,8 +275,10 @@ def test_push_delivers_the_paper_goal_a_and_reports_what_the_simulator_measured(
 
 def test_push_local_reports_a_goal_inside_the_turning_circle_as_not_reached(capsys):
     pytest.importorskip("casadi")
-    assert main(["push", "--json", "--goal", "0", "0", "--duration", "8", "--local"]) == 0
-    r = json.loads(capsys.readouterr().out)
+    assert main(["push", "--json", "--goal", "0", "0", "--duration", "8", "--local"]) == 1
+    cap = capsys.readouterr()
+    r = json.loads(cap.out)
+    assert cap.err.count("\n") == 1 and "not delivered" in cap.err and "--duration" in cap.err
     assert not r["success"] and r["time"] is None and r["max_slide"] < 1e-9
     assert r["planner"] == "local" and r["status"] == "not_delivered"
 
@@ -299,8 +302,12 @@ def test_push_global_in_a_workspace_too_small_says_no_plan(capsys):
     # a corridor 1.4 m wide: the robot's disc (0.59 m) cannot pass the box's (0.29 m) to
     # push it back the way it came, and no forward arc turns it round: no plan, not an error
     assert main(["push", "--json", "--start", "-0.5", "0", "0", "--goal", "-0.8", "0",
-                 "--workspace", "-1.7", "1.7", "-0.7", "0.7"]) == 0
-    r = json.loads(capsys.readouterr().out)
+                 "--workspace", "-1.7", "1.7", "-0.7", "0.7"]) == 1
+    cap = capsys.readouterr()
+    r = json.loads(cap.out)
+    assert cap.err == ("motioncone: no plan inside the workspace -1.7 1.7 -0.7 0.7 at the "
+                       "planner's resolution: try --workspace, another --start or fewer "
+                       "obstacles\n")
     assert not r["success"] and r["plan_status"] == "no_plan_at_resolution"
     assert r["status"] == "no_plan_at_resolution"
     assert r["distance"] == 0.0 and r["final_distance"] == pytest.approx(0.96)
@@ -341,7 +348,7 @@ def test_push_plot_to_an_unwritable_place_is_an_error(capsys, tmp_path):
     pytest.importorskip("casadi")
     pytest.importorskip("matplotlib")
     bad = tmp_path / "no" / "such" / "dir" / "run.png"
-    assert main(["push", "--goal", "0", "1", "--duration", "2", "--plot", str(bad)]) == 2
+    assert main(["push", "--goal", "0", "1", "--plot", str(bad)]) == 2
     assert "cannot write --plot" in capsys.readouterr().err
 
 
@@ -386,7 +393,373 @@ def test_push_says_which_end_leaves_the_workspace(capsys):
     for argv, status in ((["--start", "2.8", "1", "0", "--goal", "0", "0"],
                           "start_outside_workspace"),
                          (["--goal", "0", "2.9"], "goal_outside_workspace")):
-        assert main(["push", "--json", *argv]) == 0
-        r = json.loads(capsys.readouterr().out)
+        assert main(["push", "--json", *argv]) == 1
+        cap = capsys.readouterr()
+        r = json.loads(cap.out)
+        assert cap.err.count("\n") == 1 and "workspace -3 3 -3 3: try --workspace" in cap.err
         assert not r["success"] and r["plan_status"] == r["status"] == status
         assert r["touched_box"] is None and r["in_workspace"] is None
+
+
+# --- motioncone push: the box, the robot, the scene and the outcome ---------------------
+
+def _run_push_takes(keyword):
+    """Skip unless run_push takes ``keyword`` (the option cannot reach the run otherwise)."""
+    import inspect
+
+    from motioncone.planning.run import run_push
+
+    if keyword not in inspect.signature(run_push).parameters:
+        pytest.skip(f"run_push takes no {keyword!r} keyword in this tree")
+
+
+def _true_geometry():
+    """Skip unless the planner tests the true shapes (robot footprint and box rectangles)."""
+    from motioncone.planning import world
+
+    if not hasattr(world, "footprint_of"):
+        pytest.skip("the planner models robot and box as discs in this tree")
+
+
+def _push_json(argv, capsys, code=0):
+    """``motioncone push --json ARGV``: its exit code checked, the report and stderr."""
+    assert main(["push", "--json", *argv]) == code
+    cap = capsys.readouterr()
+    return json.loads(cap.out), cap.err
+
+
+def _csv(path):
+    """A saved run's table: column name -> array (numbers; empty cells NaN)."""
+    rows = path.read_text().splitlines()
+    head = [h.removesuffix("[0]") for h in rows[0].split(",")]  # one run: batch index 0
+    cells = [r.split(",") for r in rows[1:]]
+    out = {}
+    for j, name in enumerate(head):
+        try:
+            out[name] = np.array([float(c[j]) if c[j] else np.nan for c in cells])
+        except ValueError:
+            out[name] = np.array([c[j] for c in cells])
+    return out
+
+
+def _npz(path):
+    """A saved run's arrays, one run: the batch axis (of size 1, if any) dropped."""
+    with np.load(path) as z:
+        out = {k: z[k] for k in z.files}
+    if out["robot_W"].ndim == 3:
+        out = {k: v[0] if v.ndim and v.shape[0] == 1 and k != "t" else v
+               for k, v in out.items()}
+    return out
+
+
+def _corners(poses, centre, half):
+    """Corners in W, (T, 4, 2), of a rectangle fixed in a frame at ``poses`` (T, 3)."""
+    x, y, th = poses[:, 0], poses[:, 1], poses[:, 2]
+    local = np.array([[1, 1], [-1, 1], [-1, -1], [1, -1]]) * half + centre  # (4, 2), CCW
+    c, s = np.cos(th)[:, None], np.sin(th)[:, None]
+    return np.stack([x[:, None] + c * local[:, 0] - s * local[:, 1],
+                     y[:, None] + s * local[:, 0] + c * local[:, 1]], axis=-1)
+
+
+def _gap_to_ellipse(corners, x0, y0, a, b, theta):
+    """Per rectangle, the distance from the ellipse to it in the ellipse's unit-circle
+    coordinates less 1: < 0 where they overlap (an affine map keeps convexity and
+    overlap)."""
+    c, s = np.cos(theta), np.sin(theta)
+    dx, dy = corners[..., 0] - x0, corners[..., 1] - y0
+    p = np.stack([(c * dx + s * dy) / a, (-s * dx + c * dy) / b], axis=-1)  # (T, 4, 2)
+    q = np.roll(p, -1, axis=1)
+    e = q - p
+    # the origin inside the (counter-clockwise) parallelogram: on the left of every edge
+    inside = np.all(e[..., 0] * (-p[..., 1]) - e[..., 1] * (-p[..., 0]) >= 0, axis=1)
+    t = np.clip(-np.sum(p * e, axis=-1) / np.sum(e * e, axis=-1), 0, 1)
+    dist = np.hypot(*np.moveaxis(p + t[..., None] * e, -1, 0)).min(axis=1)
+    return np.where(inside, -1.0, dist - 1.0)
+
+
+def test_the_independent_geometry_check_sees_an_overlap():
+    """The checks of the saved runs below: a unit square against a unit circle."""
+    square = _corners(np.array([[1.4, 0, 0], [1.6, 0, 0], [0, 0, 0.3]]), (0, 0), (0.5, 0.5))
+    gap = _gap_to_ellipse(square, 0, 0, 1, 1, 0)
+    assert gap[0] < 0 < gap[1] and gap[2] == -1.0
+    assert gap[1] == pytest.approx(0.1)
+    assert _gap_to_ellipse(square, 0, 0, 2, 0.5, np.pi / 2)[0] == pytest.approx(0.9 / 2 - 1)
+
+
+@pytest.mark.parametrize("argv, match", [
+    (["--duration", "3"], "--duration applies to --local only"),
+    (["--local", "--workspace", "-4", "4", "-4", "4"], "--workspace needs the global planner"),
+    (["--local", "--goal", "1", "1", "0"], "a goal heading (--goal X Y THETA) needs the global"),
+    (["--local", "--obstacle-polygon", "0", "0", "1", "0", "0", "1"],
+     "--obstacle-polygon needs the global planner"),
+    (["--goal-symmetry", "pi"], "--goal-symmetry needs a goal heading"),
+    (["--seed", "3"], "--seed seeds --pose-noise"),
+    (["--goal", "1", "2", "3", "4"], "--goal: expected X Y [THETA], got 4 numbers"),
+    (["--goal", "1"], "--goal: expected X Y [THETA], got 1 numbers"),
+    (["--robot", "tank"], "expected husky or boxer or LENGTH,WIDTH"),
+    (["--robot", "0.8,0"], "width must be a positive number of metres"),
+    (["--friction-angle", "90"], "--friction-angle must be in [0, 90)"),
+    (["--depth", "0"], "--depth must be a positive number of metres"),
+    (["--width", "-0.4"], "--width must be a positive number of metres"),
+    # the box's face behind the axle, beyond the body; a bumper wider than reason; off the face
+    (["--d-ro", "0.1"], "at x = -0.06 m, behind the wheel axis"),
+    (["--d-ro", "1.2"], "beyond the robot's 0.985 m body"),
+    (["--bumper-width", "2.1"], "--bumper-width 2.1: bumper_width = 2.1"),
+    (["--bumper-offset", "0.6", "--bumper-width", "0.1"], "does not reach the pushed face"),
+    (["--obstacle-polygon", "0", "0", "2", "0", "1", "0.5", "2", "2", "0", "2"],
+     "must make a convex polygon"),
+    (["--obstacle-polygon", "0", "0", "1", "1", "1", "0", "0", "1"], "must make a convex"),
+    (["--obstacle-polygon", "0", "0", "1", "0", "1"], "3 corners or more, got 5 numbers"),
+    (["--latency", "0.07"], "--latency must be a whole number of 0.05 s control periods"),
+    (["--friction-range", "14", "9"], "--friction-range must be LO <= HI"),
+    (["--true-friction-angle", "95"], "--true-friction-angle must be in (0, 90)"),
+    (["--speed", "0"], "--speed must be a positive number of m/s"),
+    (["--floor-friction", "-1"], "--floor-friction must be a friction coefficient > 0"),
+    (["--pose-noise", "-0.01", "1"], "--pose-noise takes standard deviations >= 0"),
+    (["--plant", "gazebo"], "invalid choice: 'gazebo'"),
+    (["--save", "run.txt"], "cannot write --save run.txt: the extension '.txt' is not one of "
+                            ".npz, .csv"),
+    (["--save", "/no/such/dir/run.npz"], "no such directory"),
+])
+def test_push_bad_or_inapplicable_options_exit_2_with_one_line(argv, match, capsys):
+    with pytest.raises(SystemExit) as exc:
+        raise SystemExit(main(["push", *argv]))
+    assert exc.value.code == 2
+    cap = capsys.readouterr()
+    assert cap.out == "" and len(cap.err.strip().splitlines()) == 1, cap.err
+    assert match in cap.err
+
+
+def test_push_options_make_the_push_the_robot_and_the_scene():
+    """What the options give run_push, against hand-computed values."""
+    from motioncone.cases import BOXER, HUSKY
+    from motioncone.cli import _push_options, build_parser
+
+    def options(*argv):
+        return _push_options(build_parser().parse_args(["push", *argv]))
+
+    o = options()  # the paper's case
+    assert float(o.push.d_ro) == 0.66 and o.push.contact.tolist() == [-0.24, 0.24]
+    assert float(o.push.mu) == PAPER_MU and o.robot is HUSKY and "robot" not in o.keywords
+    assert o.start == (-2.0, 1.0, 0.0) and o.goal == (2.0, 1.0)
+    o = options("--robot", "boxer", "--depth", "0.39", "--width", "0.59",
+                "--friction-angle", "20")
+    assert o.keywords["robot"] is BOXER and float(o.push.d_ro) == pytest.approx(0.375 + 0.195)
+    assert o.push.contact.tolist() == pytest.approx([-0.275, 0.275])  # the 0.55 m bumper
+    assert float(o.push.mu) == pytest.approx(np.tan(np.radians(20)))
+    o = options("--depth", "1.0", "--width", "0.6", "--d-ro", "1.2", "--bumper-width", "0.5",
+                "--bumper-offset", "0.1")
+    assert o.robot.axle_to_bumper == pytest.approx(0.7)  # the bumper line at d_ro - depth/2
+    assert float(o.push.d_ro) == pytest.approx(1.2)
+    assert o.push.bumper.tolist() == pytest.approx([-0.15, 0.35])
+    assert o.push.contact.tolist() == pytest.approx([-0.15, 0.3])  # bumper cut by the face
+    o = options("--robot", "0.8,0.5")
+    assert (o.robot.length, o.robot.width, o.robot.bumper_width) == (0.8, 0.5, 0.5)
+    assert float(o.push.d_ro) == pytest.approx(0.4 + 0.16)
+    o = options("--degrees", "--start", "0", "0", "90", "--goal", "1", "2", "-45",
+                "--obstacle", "1", "1", "0.3", "0.2", "30", "--goal-symmetry", "half_pi")
+    assert o.start[2] == pytest.approx(np.pi / 2) and o.goal[2] == pytest.approx(-np.pi / 4)
+    assert o.keywords["obstacles"][0][4] == pytest.approx(np.pi / 6)
+    assert o.keywords["goal_symmetry"] == "half_pi"
+    assert options("--goal", "1", "2", "3").goal == (1.0, 2.0, 3.0)  # radians by default
+    assert options("--goal", "1", "2", "3", "--goal-symmetry", "none").keywords[
+        "goal_symmetry"] is None
+    # a clockwise square is reversed, a counter-clockwise one kept
+    cw = options("--obstacle-polygon", "0", "0", "0", "1", "1", "1", "1", "0")
+    ccw = options("--obstacle-polygon", "0", "0", "1", "0", "1", "1", "0", "1")
+    v = cw.keywords["obstacles"][0]
+    assert v.tolist() == [[1, 0], [1, 1], [0, 1], [0, 0]]
+    assert ccw.keywords["obstacles"][0].tolist() == [[0, 0], [1, 0], [1, 1], [0, 1]]
+    two = options("--obstacle-polygon", "0", "0", "1", "0", "0", "1",
+                  "--obstacle-polygon", "5", "5", "6", "5", "5", "6")
+    assert len(two.keywords["obstacles"]) == 2
+    o = options("--local", "--duration", "4")
+    assert o.keywords["planner"] == "local" and o.keywords["duration"] == 4.0
+
+
+def test_push_real_world_options_become_run_push_keywords():
+    pytest.importorskip("motioncone.planning.plants")
+    from motioncone.cli import _push_options, build_parser
+
+    kw = _push_options(build_parser().parse_args([
+        "push", "--plant", "mujoco", "--pose-noise", "0.01", "1", "--latency", "0.1",
+        "--seed", "7", "--true-friction-angle", "9.6", "--box-offset", "0.09",
+        "--friction-range", "9.6", "14.4", "--floor-friction", "0.5", "--speed", "0.3"])).keywords
+    assert kw["plant"] == "mujoco" and kw["speed"] == 0.3 and kw["floor_friction"] == 0.5
+    assert kw["friction_range"] == (9.6, 14.4)
+    assert kw["noise"].noise.pose == (0.01, 1.0) and kw["noise"].noise.latency == 2
+    assert kw["true_push"].friction_angle == 9.6 and kw["true_push"].box_offset == 0.09
+
+
+def test_push_goal_outside_the_workspace_exits_1_with_one_line(capsys):
+    r, err = _push_json(["--goal", "10", "10"], capsys, code=1)
+    assert r["status"] == "goal_outside_workspace" and not r["success"]
+    assert err == ("motioncone: the box at its goal 10 10 is not inside the workspace "
+                   "-3 3 -3 3: try --workspace\n")
+    res = subprocess.run([sys.executable, "-m", "motioncone.cli", "push", "--goal", "10", "10"],
+                         capture_output=True, text=True, timeout=120)
+    assert res.returncode == 1 and res.stderr.count("\n") == 1
+    assert res.stdout.startswith("status ")
+
+
+def test_push_start_outside_or_on_an_obstacle_exits_1_naming_why(capsys):
+    r, err = _push_json(["--start", "5", "5", "0"], capsys, code=1)
+    assert r["status"] == "start_outside_workspace"
+    assert "the robot or the box at the start is not inside the workspace" in err
+    r, err = _push_json(["--obstacle", "-2", "1", "0.3", "0.3", "0"], capsys, code=1)
+    assert r["status"] == "start_in_collision" and err.count("\n") == 1
+    assert "overlaps an obstacle: move --start or the obstacle" in err
+
+
+def test_push_polygon_obstacle_on_the_start_exits_1(capsys):
+    """A square round the robot's start, given clockwise: the start collides."""
+    _true_geometry()
+    square = ["-2.2", "0.8", "-2.2", "1.2", "-1.8", "1.2", "-1.8", "0.8"]
+    r, err = _push_json(["--obstacle-polygon", *square], capsys, code=1)
+    assert r["status"] == "start_in_collision" and "overlaps an obstacle" in err
+
+
+def test_push_saves_its_run_and_the_box_sits_where_its_size_puts_it(capsys, tmp_path):
+    """--depth 0.4: the box's centre starts 0.50 + 0.2 m ahead of the wheel axis."""
+    pytest.importorskip("casadi")
+    out = tmp_path / "run.csv"
+    r, _ = _push_json(["--depth", "0.4", "--goal", "-0.9", "1", "--save", str(out)], capsys)
+    assert r["success"]
+    t = _csv(out)
+    assert t["t"][0] == 0 and np.all(np.diff(t["t"]) > 0)
+    assert (t["robot_x"][0], t["robot_y"][0], t["robot_theta"][0]) == (-2.0, 1.0, 0.0)
+    assert t["box_x"][0] == pytest.approx(-2 + 0.7, abs=1e-12)
+    assert np.hypot(t["box_x"][-1] + 0.9, t["box_y"][-1] - 1) == pytest.approx(
+        r["final_distance"], abs=1e-9)
+
+
+def test_push_d_ro_moves_the_bumper_line_and_the_box_with_it(capsys, tmp_path):
+    """--d-ro 0.8: the box's centre starts 0.8 m ahead of the wheel axis, in R and in W."""
+    pytest.importorskip("casadi")
+    _run_push_takes("robot")
+    npz = tmp_path / "run.npz"
+    r, _ = _push_json(["--d-ro", "0.8", "--goal", "-0.9", "1", "--save", str(npz)], capsys)
+    assert r["success"]
+    z = _npz(npz)
+    assert z["object_W"][0].tolist() == pytest.approx([-1.2, 1.0, 0.0])
+    assert z["object_R"][0, :2].tolist() == pytest.approx([0.8, 0.0])
+    assert len(z["t"]) == len(z["robot_W"]) > 10
+
+
+def test_push_degrees_turn_the_start(capsys, tmp_path):
+    """Facing +y (90 degrees): the box starts 0.66 m north of the robot and goes north."""
+    pytest.importorskip("casadi")
+    out = tmp_path / "run.csv"
+    r, _ = _push_json(["--degrees", "--start", "-2", "0", "90", "--goal", "-2", "1",
+                       "--save", str(out)], capsys)
+    t = _csv(out)
+    assert r["success"] and t["robot_theta"][0] == pytest.approx(np.pi / 2, abs=1e-12)
+    assert (t["box_x"][0], t["box_y"][0]) == pytest.approx((-2, 0.66), abs=1e-12)
+    assert t["box_y"][-1] > 0.9
+
+
+def test_push_text_report_gives_each_number_its_unit(capsys):
+    """Every number of the JSON report appears in the text with its unit (3 figures)."""
+    pytest.importorskip("casadi")
+    from motioncone.cli import REPORT_COUNTS, REPORT_UNITS, _push_text
+
+    for argv, code in ((["--goal", "10", "10"], 1), (["--goal", "-0.9", "1"], 0)):
+        r, _ = _push_json(argv, capsys, code)
+        assert main(["push", *argv]) == code
+        printed = dict(line.split(None, 1) for line in capsys.readouterr().out.splitlines())
+        assert list(printed) == list(r)  # the same names as the JSON, in its order
+        rows = dict(line.split(None, 1) for line in _push_text(r).splitlines())
+        for key, value in r.items():
+            if isinstance(value, float) and key not in REPORT_COUNTS:
+                assert key in REPORT_UNITS, f"no unit for {key}"
+                unit, text = REPORT_UNITS[key], rows[key]
+                if math.isnan(value):
+                    assert text == printed[key] == "n/a"
+                elif unit == "s" and 0 < abs(value) < 1:
+                    assert text == f"{1000 * value:.3g} ms"
+                    assert printed[key].endswith(" ms")
+                elif unit == "rad":
+                    assert text.startswith(f"{value:.3g} rad (")
+                else:
+                    assert text == f"{value:.3g} {unit}"
+                    assert printed[key].endswith(f" {unit}")
+            elif value is None:
+                assert rows[key] == printed[key] == "n/a"
+    # JSON keeps the full precision the text rounds
+    assert r["final_distance"] != float(f"{r['final_distance']:.3g}")
+
+
+def test_push_closed_pipe_keeps_the_runs_exit_code():
+    """stdout closed before the report: a delivered push still exits 0, quietly."""
+    for goal, code in ((["-1.34", "1"], 0), (["10", "10"], 1)):
+        p = subprocess.Popen([sys.executable, "-m", "motioncone.cli", "push", "--goal", *goal],
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        p.stdout.close()  # the reader is gone before the report is printed
+        err = p.stderr.read()
+        assert p.wait(timeout=120) == code
+        assert err.count("\n") == code and "Traceback" not in err
+
+
+def test_push_help_states_units_exit_codes_and_save_columns(capsys):
+    with pytest.raises(SystemExit):
+        main(["push", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert "0 delivered" in text and "1 not delivered" in text and "2 bad options" in text
+    assert "--goal X Y [THETA]" in text and "radians" in text
+    assert "t, robot_x, robot_y, robot_theta, box_x, box_y, box_theta, v, omega" in text
+
+
+def test_docs_command_line_synopsis_lists_every_push_option():
+    """docs/index.md's synopsis of motioncone push names exactly the parser's options."""
+    import pathlib
+    import re
+
+    from motioncone.cli import build_parser
+
+    text = (pathlib.Path(__file__).parents[1] / "docs" / "index.md").read_text()
+    block = re.search(r"```text\n(motioncone push .*?)\nmotioncone validate", text, re.S)
+    assert block is not None
+    synopsis = block.group(1)
+    documented = set(re.findall(r"--[a-z][a-z-]*", synopsis))
+    push = build_parser()._subparsers._group_actions[0].choices["push"]
+    options = {s for a in push._actions for s in a.option_strings if s.startswith("--")}
+    assert documented == options - {"--help"}
+    for action in push._actions:  # each option's arguments as the help shows them
+        if action.option_strings and action.option_strings[0] != "-h" and action.nargs != 0:
+            shown = push._get_formatter()._format_args(action, action.dest.upper())
+            assert f"{action.option_strings[0]} {shown}" in " ".join(synopsis.split()), shown
+
+
+def test_push_boxer_delivers_the_large_box(capsys, tmp_path):
+    """The issue's Boxer run: the 0.39 x 0.59 m box on its 0.55 m bumper to (1.5, 0.5)."""
+    pytest.importorskip("casadi")
+    _run_push_takes("robot")
+    out = tmp_path / "run.npz"
+    r, _ = _push_json(["--robot", "boxer", "--depth", "0.39", "--width", "0.59", "--goal",
+                       "1.5", "0.5", "--save", str(out)], capsys)
+    assert r["success"] and r["final_distance"] < 0.1 and r["max_slide"] < 1e-6
+    # the box flush on the Boxer's bumper, 0.375 m ahead of its axle
+    assert _npz(out)["object_R"][0, :2].tolist() == pytest.approx([0.375 + 0.195, 0.0])
+
+
+def test_push_big_box_delivered_inside_the_workspace_at_every_instant(capsys, tmp_path):
+    """A 1.0 x 0.6 m box at 19.3 deg past an obstacle near its goal: delivered, and at
+    every saved instant the box's and the robot's rectangles inside the workspace and
+    clear of the obstacle (checked here on the saved poses, not by the planner)."""
+    pytest.importorskip("casadi")
+    _true_geometry()
+    out = tmp_path / "run.npz"
+    r, err = _push_json(["--depth", "1.0", "--width", "0.6", "--d-ro", "1.0",
+                         "--bumper-width", "0.67", "--friction-angle", "19.3", "--start",
+                         "-2.5", "1", "0", "--goal", "2", "1", "--obstacle", "2.7", "1", "0.3",
+                         "0.3", "0", "--workspace", "-4", "4", "-4", "4", "--save", str(out)],
+                        capsys)
+    assert r["success"] and r["final_distance"] < 0.1 and err == ""
+    z = _npz(out)
+    box_W, robot_W = z["object_W"], z["robot_W"]
+    box = _corners(box_W, (0, 0), (0.5, 0.3))
+    robot = _corners(robot_W, (0.5 - 0.985 / 2, 0), (0.985 / 2, 0.335))
+    for corners in (box, robot):
+        assert np.all(np.abs(corners) <= 4 + 1e-9)
+        assert _gap_to_ellipse(corners, 2.7, 1, 0.3, 0.3, 0).min() > -1e-9
+    assert len(box_W) > 50
