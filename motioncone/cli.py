@@ -580,7 +580,8 @@ REPORT_UNITS = {
     "time": "s", "distance": "m", "robot_distance": "m", "final_distance": "m",
     "box_distance": "m", "max_constraint_violation": "rad/s", "max_slide": "m",
     "solve_time_median": "s", "planning_time": "s", "goal_heading_error": "rad",
-    "k_min": "1/m", "k_max": "1/m",
+    "k_min": "1/m", "k_max": "1/m", "length": "m", "width": "m", "bumper_width": "m",
+    "bumper_offset": "m", "axle_to_bumper": "m", "body_length": "m", "depth": "m",
 }
 #: Report keys that count things (printed as integers, no unit).
 REPORT_COUNTS = {"solver_failures", "repositionings", "repositionings_not_replanned",

@@ -422,8 +422,10 @@ def _true_geometry():
 
 
 def _push_json(argv, capsys, code=0):
-    """``motioncone push --json ARGV``: its exit code checked, the report and stderr."""
-    assert main(["push", "--json", *argv]) == code
+    """``motioncone push --json ARGV``: its exit code checked (unless None), the report and
+    stderr."""
+    result = main(["push", "--json", *argv])
+    assert code is None or result == code
     cap = capsys.readouterr()
     return json.loads(cap.out), cap.err
 
@@ -763,3 +765,122 @@ def test_push_big_box_delivered_inside_the_workspace_at_every_instant(capsys, tm
         assert np.all(np.abs(corners) <= 4 + 1e-9)
         assert _gap_to_ellipse(corners, 2.7, 1, 0.3, 0.3, 0).min() > -1e-9
     assert len(box_W) > 50
+
+
+# --- the real world's options, each seen in the run it changes --------------------------
+
+SHORT = ["--goal", "-0.9", "1"]  # a straight push of 0.44 m from the paper's start
+
+
+def _bounds_of(angle_deg):
+    from motioncone.cases import HUSKY, PAPER_BOX
+
+    b = compute_curvature_bounds(HUSKY.push(*PAPER_BOX, np.tan(np.radians(angle_deg))))
+    return float(b.k_min), float(b.k_max)
+
+
+def test_push_box_offset_is_where_the_true_box_starts_and_is_corrected(capsys, tmp_path):
+    """The true box 0.09 m off the bumper's centre: delivered within 3 cm all the same."""
+    pytest.importorskip("casadi")
+    _run_push_takes("true_push")
+    out = tmp_path / "run.npz"
+    r, _ = _push_json(["--goal", "0", "1", "--box-offset", "0.09", "--save", str(out)], capsys)
+    assert _npz(out)["object_R"][0, :2].tolist() == pytest.approx([0.66, 0.09])
+    assert r["success"] and r["final_distance"] <= 0.03
+
+
+def test_push_speed_caps_the_commands(capsys, tmp_path):
+    pytest.importorskip("casadi")
+    _run_push_takes("speed")
+    fast, slow = tmp_path / "fast.npz", tmp_path / "slow.npz"
+    r, _ = _push_json([*SHORT, "--save", str(fast)], capsys)
+    r_slow, _ = _push_json([*SHORT, "--speed", "0.2", "--save", str(slow)], capsys)
+    assert r["success"] and r_slow["success"]
+    v_fast = np.abs(_npz(fast)["command"][..., 0]).max()
+    v_slow = np.abs(_npz(slow)["command"][..., 0]).max()
+    assert v_fast > 0.25 and v_slow <= 0.2 + 1e-9
+
+
+def test_push_latency_holds_the_robot_until_the_first_command_arrives(capsys, tmp_path):
+    """Two 0.05 s periods of latency: no motion for the first 0.1 s, then the push."""
+    pytest.importorskip("casadi")
+    _run_push_takes("noise")
+    late, now = tmp_path / "late.npz", tmp_path / "now.npz"
+    r, _ = _push_json([*SHORT, "--latency", "0.1", "--save", str(late)], capsys)
+    _push_json([*SHORT, "--save", str(now)], capsys)
+    z, z0 = _npz(late), _npz(now)
+    first = z["t"][:-1] < 0.1 - 1e-9
+    assert r["success"] and first.any() and np.all(z["command"][first] == 0)
+    assert np.all(z0["command"][z0["t"][:-1] < 0.1 - 1e-9][:, 0] > 0)
+
+
+def test_push_pose_noise_is_seeded(capsys, tmp_path):
+    """The same seed, the same run to the bit; another seed, another run."""
+    pytest.importorskip("casadi")
+    _run_push_takes("noise")
+    runs = []
+    for i, seed in enumerate(("3", "3", "4")):
+        out = tmp_path / f"run{i}.npz"
+        r, _ = _push_json([*SHORT, "--pose-noise", "0.01", "1", "--seed", seed,
+                           "--save", str(out)], capsys)
+        assert r["success"]
+        runs.append(_npz(out)["robot_W"])
+    assert np.array_equal(runs[0], runs[1])
+    assert runs[0].shape != runs[2].shape or not np.array_equal(runs[0], runs[2])
+
+
+def test_push_friction_range_and_floor_friction_narrow_the_planners_bounds(capsys):
+    """Robust bounds over 9.6-14.4 deg lie inside those at 9.6 deg; the steady-turn
+    bounds of a 0.5 floor friction inside the quasi-static ones at 12 deg."""
+    pytest.importorskip("casadi")
+    _run_push_takes("friction_range")
+    _run_push_takes("floor_friction")
+    nominal = _bounds_of(12.0)
+    r, _ = _push_json(SHORT, capsys)
+    assert (r["bounds"]["k_min"], r["bounds"]["k_max"]) == pytest.approx(nominal, rel=1e-9)
+    low = _bounds_of(9.6)
+    r, _ = _push_json([*SHORT, "--friction-range", "9.6", "14.4"], capsys)
+    assert r["success"]
+    assert low[0] - 1e-12 <= r["bounds"]["k_min"] and r["bounds"]["k_max"] <= low[1] + 1e-12
+    r, _ = _push_json([*SHORT, "--floor-friction", "0.5"], capsys)
+    assert r["success"]
+    assert nominal[0] <= r["bounds"]["k_min"] and r["bounds"]["k_max"] <= nominal[1]
+    assert r["bounds"]["k_max"] - r["bounds"]["k_min"] < nominal[1] - nominal[0]
+
+
+@pytest.mark.slow
+def test_push_true_friction_slides_unless_the_range_covers_it(capsys):
+    """Goal b (2, 0): at a true 9.6 deg the 12 deg bounds slide; robust bounds over
+    9.6-14.4 deg deliver with no slide above 1 mm."""
+    pytest.importorskip("casadi")
+    _run_push_takes("true_push")
+    _run_push_takes("friction_range")
+    slid, _ = _push_json(["--goal", "2", "0", "--true-friction-angle", "9.6"], capsys,
+                         code=None)
+    safe, _ = _push_json(["--goal", "2", "0", "--true-friction-angle", "9.6",
+                          "--friction-range", "9.6", "14.4"], capsys)
+    assert slid["max_slide"] > 1e-3
+    assert safe["success"] and safe["max_slide"] <= 1e-3
+
+
+@pytest.mark.mujoco
+def test_push_in_mujoco(capsys):
+    pytest.importorskip("casadi")
+    pytest.importorskip("mujoco")
+    _run_push_takes("plant")
+    r, _ = _push_json([*SHORT, "--plant", "mujoco"], capsys)
+    assert r["plant"] == "mujoco" and r["success"]
+    r, _ = _push_json(SHORT, capsys)
+    assert r["plant"] == "sim"
+
+
+def test_push_goal_pose_and_its_symmetry(capsys):
+    """A straight push to (-0.6, 1) facing +x: the heading 0 is met; asked for pi, the
+    symmetry modulo pi makes the same straight push a delivery."""
+    pytest.importorskip("casadi")
+    _run_push_takes("goal_symmetry")
+    r, _ = _push_json(["--goal", "-0.6", "1", "0"], capsys)
+    assert r["success"] and abs(r["goal_heading_error"]) < 0.05
+    r, _ = _push_json(["--goal", "-0.6", "1", "180", "--degrees", "--goal-symmetry", "pi"],
+                      capsys)
+    assert r["success"] and abs(r["goal_heading_error"]) < 0.05
