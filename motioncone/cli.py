@@ -504,10 +504,11 @@ def _real_world(args: argparse.Namespace) -> dict[str, Any]:
                 and abs(periods - round(periods)) <= 1e-6):
             raise ValueError(f"--latency must be a whole number of {CONTROL_PERIOD:g} s "
                              f"control periods >= 0, got {latency:g} s")
-        from .planning.plants import Noise, RealWorld
+        from .planning.plants import Noise
 
-        kw["noise"] = RealWorld(Noise(pose=(m, deg), latency=round(periods)),
-                                seed=0 if args.seed is None else args.seed)
+        kw["noise"] = Noise(pose=(m, deg), latency=round(periods))
+        if args.seed is not None:
+            kw["seed"] = args.seed
     if args.true_friction_angle is not None or args.box_offset is not None:
         true = args.true_friction_angle
         if true is not None and not 0.0 < true < 90.0:

@@ -589,7 +589,7 @@ def test_push_real_world_options_become_run_push_keywords():
         "--friction-range", "9.6", "14.4", "--floor-friction", "0.5", "--speed", "0.3"])).keywords
     assert kw["plant"] == "mujoco" and kw["speed"] == 0.3 and kw["floor_friction"] == 0.5
     assert kw["friction_range"] == (9.6, 14.4)
-    assert kw["noise"].noise.pose == (0.01, 1.0) and kw["noise"].noise.latency == 2
+    assert kw["noise"].pose == (0.01, 1.0) and kw["noise"].latency == 2 and kw["seed"] == 7
     assert kw["true_push"].friction_angle == 9.6 and kw["true_push"].box_offset == 0.09
 
 
