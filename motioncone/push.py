@@ -502,30 +502,3 @@ class PushConfiguration:
     def surface(self) -> LimitSurface:
         """The limit-surface object (``None`` resolved to the footprint's ellipsoid)."""
         return resolve_limit_surface(self.limit_surface, self.depth, self.width)
-
-
-def as_push(mu: Any, d_ro: Any = None, **geometry: Any) -> tuple[dict[str, Any], bool]:
-    """Transitional, for the simulator only: a push's fields as a dict.
-
-    ``motioncone.sim.integrator`` still reads a ``fields`` dict; it moves to the
-    attributes of :class:`PushConfiguration`, and this function then goes. The
-    library's mechanics do not call it.
-    """
-    if isinstance(mu, PushConfiguration):
-        extra = sorted(k for k, v in geometry.items() if v is not None and not
-                       (k == "y_o" and isinstance(v, float) and v == 0.0))
-        if d_ro is not None or extra:
-            names = extra + (["d_ro"] if d_ro is not None else [])
-            raise ValueError(
-                "pass either a PushConfiguration or the keyword form, not both: got a "
-                f"PushConfiguration and {', '.join(names)}"
-            )
-        push = mu
-    elif d_ro is None:
-        raise ValueError("d_ro must be given (x of the object centre in R, metres, > 0), got None")
-    else:
-        push = PushConfiguration(mu, d_ro, **geometry)
-    fields_of = ("mu", "d_ro", "y_o", "depth", "width", "contact", "limit_surface", "bumper")
-    fields = {f: getattr(push, f) for f in fields_of}
-    fields["extents"] = push.extents
-    return fields, isinstance(mu, PushConfiguration)

@@ -137,7 +137,12 @@ def check_push(p: Any) -> None:
         c = np.asarray(p.contact)
         assert (c[..., 0] <= c[..., 1]).all()
         assert (np.abs(c) <= 0.5 * np.asarray(p.width)[..., None] * (1 + 1e-12)).all()
-    check_bounds(mc.compute_curvature_bounds(p))
+    try:
+        b = mc.compute_curvature_bounds(p)
+    except ValueError as exc:  # a valid push whose lengths no float can rescale
+        assert "span more than" in str(exc), exc
+        return
+    check_bounds(b)
 
 
 def check_finite(x: Any) -> None:

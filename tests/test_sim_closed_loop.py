@@ -167,9 +167,9 @@ def test_the_box_does_not_pass_through_the_robots_body():
     free = simulate_push(SHORT, v=0.1, omega=-0.3, duration=8.0)
     held = simulate_push(SHORT, v=0.1, omega=-0.3, duration=8.0, body=body)
     box = held_box = None
-    from motioncone.sim.plant import plant_from_push  # the box and bumper of the simulator
+    from motioncone.sim.model import model_from_push  # the box and bumper of the simulator
 
-    box = plant_from_push(SHORT, np.zeros(()), dict(v=np.zeros(()), omega=np.zeros(())),
+    box = model_from_push(SHORT, np.zeros(()), dict(v=np.zeros(()), omega=np.zeros(())),
                           ()).box
     held_box = np.array([overlaps(body, box, p[None])[0] for p in held.object_R])
     free_box = np.array([overlaps(body, box, p[None])[0] for p in free.object_R])

@@ -13,7 +13,7 @@ The package reads in layers:
 * :mod:`~motioncone.sim.modes` (with :mod:`~motioncone.sim.mode_solvers`): one
   function per mode family (stick, slide, pivot, pivot-slide, separation) and the total
   choice among them;
-* :mod:`~motioncone.sim.plant`: the push's arrays, broadcast and flattened, and its mode
+* :mod:`~motioncone.sim.model`: the push's arrays, broadcast and flattened, and its mode
   solver (asked of the limit surface's protocol);
 * :mod:`~motioncone.sim.integrator`: :func:`simulate_push`, the stepping and the
   closed-loop schedule;

@@ -13,7 +13,7 @@ that reaches the bumper while separated is stopped on it rather than inside it, 
 tilted object that comes back flush is snapped flush. The scheme is first order in the
 mode switches.
 
-The plant (the push's arrays) is built by :mod:`~motioncone.sim.plant`, the record is a
+The model (the push's arrays) is built by :mod:`~motioncone.sim.model`, the record is a
 :class:`~motioncone.sim.trajectory.PushTrajectory`, the controller's protocol and
 schedule are :mod:`~motioncone.sim.controller`'s.
 """
@@ -40,8 +40,8 @@ from .contact_geometry import (
     se2_displacement,
 )
 from .controller import Controller, control_instants, parse_command, steps_per_call
+from .model import PushModel, model_from_push
 from .modes import SEPARATED, STICK, select_mode
-from .plant import Plant, plant_from_push
 from .state import UNKNOWN, SimState, SimulationError, check_face
 from .trajectory import PushTrajectory
 
@@ -127,7 +127,7 @@ def _substep(rel: FloatArray, remaining: FloatArray, shortest: FloatArray,
     return np.minimum(remaining, np.maximum(limit, shortest)), floored
 
 
-def _step(plant: Plant, obj_R: FloatArray, rob_W: FloatArray, v: FloatArray,
+def _step(model: PushModel, obj_R: FloatArray, rob_W: FloatArray, v: FloatArray,
           omega: FloatArray, h: float, contact: Contact) -> tuple[
               FloatArray, FloatArray, NDArray[np.int8], FloatArray]:
     """Advance every configuration by ``h``, in substeps where the motion is fast.
@@ -141,13 +141,13 @@ def _step(plant: Plant, obj_R: FloatArray, rob_W: FloatArray, v: FloatArray,
     remaining = np.full(n_cfg, h)
     shortest = np.full(n_cfg, h / MAX_SUBSTEPS)
     rows = np.arange(n_cfg)
-    geo, mu, solver = plant.geometry, plant.mu, plant.solver
+    geo, mu, solver = model.geometry, model.mu, model.solver
     mode = np.zeros(n_cfg, dtype=np.int8)
     violation = np.zeros(n_cfg)
     first = True
     while rows.size:
         if not first:
-            geo, mu, solver = plant.take(rows)
+            geo, mu, solver = model.take(rows)
         pose = obj_R[rows]
         t_R = robot_twist(v[rows], omega[rows], pose[:, 0], pose[:, 1])  # at O, R axes
         tx, ty = rotate(-pose[:, 2], t_R[:, 0], t_R[:, 1])
@@ -274,8 +274,8 @@ def simulate_push(
         raise ValueError(f"controller must be callable, got {controller!r}")
     if body is not None and not isinstance(body, RobotBody):
         raise ValueError(f"body must be a RobotBody, got {body!r}")
-    plant = plant_from_push(push, gap_, commands, () if start is None else start.shape)
-    run = _Run(plant, t, step, start, controller, body, steps_per_call(control_period, step))
+    model = model_from_push(push, gap_, commands, () if start is None else start.shape)
+    run = _Run(model, t, step, start, controller, body, steps_per_call(control_period, step))
     run.advance()
     return run.trajectory()
 
@@ -298,10 +298,10 @@ def _check_start(start: Any, gap: ArrayLike) -> float:
 class _Run:
     """One simulation: the loop over steps, the record, the controller's schedule."""
 
-    def __init__(self, plant: Plant, t: FloatArray, dt: float, start: SimState | None,
+    def __init__(self, model: PushModel, t: FloatArray, dt: float, start: SimState | None,
                  controller: Controller | None, body: RobotBody | None, every: int) -> None:
-        self.plant, self.t, self.dt, self.body, self.controller = plant, t, dt, body, controller
-        n, n_steps = len(plant.mu), len(t) - 1
+        self.model, self.t, self.dt, self.body, self.controller = model, t, dt, body, controller
+        n, n_steps = len(model.mu), len(t) - 1
         self.obj = np.zeros((n, n_steps + 1, 3))
         self.rob = np.zeros((n, n_steps + 1, 3))
         self.mode = np.zeros((n, n_steps), dtype=np.int8)
@@ -309,10 +309,10 @@ class _Run:
         self.contact = np.full((n, n_steps + 1), UNKNOWN, dtype=np.intp)
         self.command = np.zeros((n, n_steps, 2))
         self.blocked = np.zeros((n, n_steps), dtype=bool)
-        self.obj[:, 0], self.rob[:, 0], self.face, cmd, self.start_mode = _initial(plant, start)
+        self.obj[:, 0], self.rob[:, 0], self.face, cmd, self.start_mode = _initial(model, start)
         self.calls: np.ndarray | None = None
         if controller is None:
-            cmd = np.stack([plant.v, plant.omega], -1)
+            cmd = np.stack([model.v, model.omega], -1)
         else:
             first = bool(np.isnan(cmd).any())
             self.calls = control_instants(float(t[0]), dt, n_steps, every, first)
@@ -337,7 +337,7 @@ class _Run:
 
     def _see_contact(self, k: int) -> Contact:
         """The contact at state ``k``, recorded, and the events it makes."""
-        con = contact_of(self.obj[:, k], self.plant.geometry)
+        con = contact_of(self.obj[:, k], self.model.geometry)
         touching = con.n_points > 0
         self.contact[:, k] = con.n_points
         if self.touching is not None:
@@ -354,9 +354,9 @@ class _Run:
         obj_R, rob_W = self.obj[:, k].copy(), self.rob[:, k].copy()
         h = float(self.t[k + 1] - self.t[k]) if k == len(self.t) - 2 else self.dt
         v, w = self.cmd[:, 0], self.cmd[:, 1]
-        obj_R, rob_W, mode, viol = _step(self.plant, obj_R, rob_W, v, w, h, con)
+        obj_R, rob_W, mode, viol = _step(self.model, obj_R, rob_W, v, w, h, con)
         if self.body is not None:
-            hit = overlaps(self.body, self.plant.box, obj_R)
+            hit = overlaps(self.body, self.model.box, obj_R)
             if hit.any():  # undo the step: the box may not enter the robot's body
                 obj_R[hit], rob_W[hit] = self.obj[hit, k], self.rob[hit, k]
                 mode[hit] = np.where(con.n_points[hit] > 0, STICK, SEPARATED)
@@ -373,7 +373,7 @@ class _Run:
         state = self.state_at(k)
         if self.controller is None:  # no control instants without a controller
             return True
-        v, w, stop = parse_command(self.controller(state), self.plant.shape)
+        v, w, stop = parse_command(self.controller(state), self.model.shape)
         if stop.all():
             self.stopped = True
             self.cmd = np.zeros_like(self.cmd)
@@ -386,7 +386,7 @@ class _Run:
         """The state at the recorded time ``t[k]`` (the events since the last call)."""
         if self.contact[0, k] == UNKNOWN:
             self._see_contact(k)
-        shape = self.plant.shape
+        shape = self.model.shape
         rob = self.rob[:, k]
         box = _box_W(rob, self.obj[:, k], self.face)
         mode = self.start_mode if k == 0 else self.mode[:, k - 1]
@@ -402,7 +402,7 @@ class _Run:
         """The record up to the last step taken."""
         n = self.steps
         final = self.state_at(n)
-        shape = self.plant.shape
+        shape = self.model.shape
         rob, obj = self.rob[:, : n + 1], self.obj[:, : n + 1]
         obj_w = _box_W(rob, obj, self.face[:, None])
 
@@ -434,14 +434,14 @@ def _box_W(rob_W: FloatArray, obj_R: FloatArray, face: NDArray[np.intp]) -> Floa
     return np.stack([rob_W[..., 0] + ox, rob_W[..., 1] + oy, yaw], -1)
 
 
-def _initial(plant: Plant, start: SimState | None) -> tuple[
+def _initial(model: PushModel, start: SimState | None) -> tuple[
         FloatArray, FloatArray, NDArray[np.intp], FloatArray, NDArray[np.int8]]:
     """Relative pose, robot pose, face, held command and mode of the start, flat."""
-    n = len(plant.mu)
+    n = len(model.mu)
     if start is None:
-        return (plant.start_R.copy(), np.zeros((n, 3)), np.zeros(n, dtype=np.intp),
+        return (model.start_R.copy(), np.zeros((n, 3)), np.zeros(n, dtype=np.intp),
                 np.full((n, 2), np.nan), np.full(n, UNKNOWN, dtype=np.int8))
-    shape = plant.shape
+    shape = model.shape
 
     def flat(a: Any, *tail: int) -> Any:
         return np.broadcast_to(a, (*shape, *tail)).reshape(n, *tail).copy()

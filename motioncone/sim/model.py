@@ -1,6 +1,6 @@
-"""The plant of a simulation: a push's arrays, broadcast and flattened for the integrator.
+"""The model of a simulated push: its arrays, broadcast and flattened for the integrator.
 
-:func:`plant_from_push` reads a :class:`~motioncone.PushConfiguration` (its friction,
+:func:`model_from_push` reads a :class:`~motioncone.PushConfiguration` (its friction,
 placement, footprint, contact, bumper and limit surface) and builds the batch the
 integrator steps: the bumper and face geometry (:class:`PushGeometry`), the mode solver
 (a linear system per mode where the limit surface is an ellipsoid, ``surface.matrix``
@@ -23,10 +23,10 @@ from .body import BoxExtent
 from .contact_geometry import PushGeometry
 from .mode_solvers import ExactModeSolver, LinearModeSolver
 
-__all__ = ["Plant", "plant_from_push"]
+__all__ = ["PushModel", "model_from_push"]
 
 
-class Plant(NamedTuple):
+class PushModel(NamedTuple):
     """The flattened batch a simulation runs on (B configurations)."""
 
     geometry: PushGeometry
@@ -70,8 +70,8 @@ def _face_and_depth(surface: Any, dep: FloatArray, wid: FloatArray) -> tuple[
     return face, np.asarray(f_depth, dtype=float)
 
 
-def plant_from_push(push: PushConfiguration, gap: FloatArray, commands: dict[str, FloatArray],
-                    start_shape: tuple[int, ...]) -> Plant:
+def model_from_push(push: PushConfiguration, gap: FloatArray, commands: dict[str, FloatArray],
+                    start_shape: tuple[int, ...]) -> PushModel:
     """Broadcast and flatten a push into the arrays the integrator steps.
 
     Parameters
@@ -87,7 +87,7 @@ def plant_from_push(push: PushConfiguration, gap: FloatArray, commands: dict[str
 
     Returns
     -------
-    Plant
+    PushModel
 
     Raises
     ------
@@ -128,4 +128,4 @@ def plant_from_push(push: PushConfiguration, gap: FloatArray, commands: dict[str
     start = np.stack([flat["d_ro"] + flat["gap"], flat["y_o"], np.zeros_like(half_depth)], -1)
     box = BoxExtent(-half_depth, flat["box_depth"] - half_depth, face_lo, face_hi,
                     geometry.bumper_x)
-    return Plant(geometry, flat["mu"], solver, start, flat["v"], flat["omega"], shape, box)
+    return PushModel(geometry, flat["mu"], solver, start, flat["v"], flat["omega"], shape, box)
