@@ -1,0 +1,1 @@
+"""The test suite of motioncone: a package, so modules share tests.helpers."""

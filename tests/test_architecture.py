@@ -37,9 +37,8 @@ def _imports(name: str, tree: ast.Module) -> list[tuple[str, list[str]]]:
 
 _PACKAGES = {"motioncone", "motioncone.sim", "motioncone.planning", "motioncone.validation"}
 
-#: The simulator is being split into a package (issue #10 item 5, not landed yet): its
-#: long functions and its private import of the exact surface's rectangle kernel are the
-#: known remaining violations, listed here so that nothing else can join them.
+#: Known violations of the simulator package (long functions, private imports), listed
+#: here so that nothing else can join them; empty: there are none.
 _SIM_PENDING: set[str] = set()
 
 

@@ -1,3 +1,7 @@
+"""Bad input to compute_curvature_bounds: a ValueError naming the parameter, its value and
+what was expected; a contact within rounding of the face edge, float32 and ints accepted.
+"""
+
 import numpy as np
 import pytest
 

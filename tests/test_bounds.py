@@ -1,4 +1,10 @@
-"""The results issue #2 asks for, each against an independent source."""
+"""compute_curvature_bounds, each result against an independent source.
+
+The paper's Husky case to five significant figures and by the LP; point, one-sided and
+frictionless contacts; the closed form exact where valid and strictly inside otherwise,
+its reach independent of y_o; far offsets unbounded on one side; invariance to the limit
+surface's scale; batches equal to loops; ``admits`` and the projection of commands.
+"""
 
 import numpy as np
 import pytest

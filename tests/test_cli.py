@@ -1,3 +1,10 @@
+"""The ``motioncone`` command line: ``bounds`` prints the paper's case as compute_curvature_bounds
+computes it (text, RFC 8259 JSON, plots, both limit-surface models, unknown loads); bad
+options and unwritable files exit 2 with one line and no traceback; ``push`` delivers the
+paper's goals and reports what the simulator measured; ``validate`` checks its output
+first; the console script and ``python -m`` run every command.
+"""
+
 import json
 import subprocess
 import sys

@@ -122,7 +122,7 @@ def test_leaving_the_workspace_is_reported(plan, name):
     x0, x1, y0, y1 = workspace
     margins = [min(c[:, 0].min() - x0, x1 - c[:, 0].max(), c[:, 1].min() - y0,
                    y1 - c[:, 1].max()) - r
-               for c, r in zip(discs(execution), (ROBOT_RADIUS, OBJECT_RADIUS))]
+               for c, r in zip(discs(execution), (ROBOT_RADIUS, OBJECT_RADIUS), strict=True)]
     assert (min(margins) > 0.02) if stays else (min(margins) < -0.02), margins
     assert execution.in_workspace is stays
     assert [s.in_workspace for s in execution.steps] == [stays]

@@ -1,3 +1,8 @@
+"""Contact kinematics: the torque of a contact force (against the cross product), the
+contact Jacobian as the wrench of the rotated force (the paper's torque row has the
+opposite sign), the points of a face contact, bad input.
+"""
+
 import numpy as np
 import pytest
 

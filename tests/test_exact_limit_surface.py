@@ -312,7 +312,7 @@ def test_exact_scalar_path_matches_batched(cfg):
 
 @pytest.mark.parametrize("mu", [1e-300, 1e-15, 1e-12, 1e-9, 1e-6])
 def test_small_friction_bounds_stick_under_the_exact_surface(mu):
-    """mu -> 0+: the bounds stay inside the (tiny) stable set (issue #11 defect 3)."""
+    """mu -> 0+: the bounds stay inside the (tiny) stable set."""
     from motioncone import face_wrench_cone_facets, twist_from_robot_command
 
     b = compute_curvature_bounds(mu, 0.66, y_o=0.05, depth=0.32, width=0.48,

@@ -1,3 +1,7 @@
+"""Coulomb friction cones: the half angle is arctan mu, the edges are unit vectors on the
+facets, shapes broadcast, a bad mu is a ValueError.
+"""
+
 import numpy as np
 import pytest
 

@@ -1,4 +1,4 @@
-"""Fuzz every public callable of the top level with hostile arguments (issue #11, "Also").
+"""Fuzz every public callable of the top level with hostile arguments.
 
 Each public callable of ``motioncone.__all__`` (the simulator aside: it is being
 rewritten) is called with good arguments in which one or more parameters are replaced
@@ -14,7 +14,7 @@ with no warning escaping (every call runs under ``warnings.simplefilter("error")
 NumPy warning raised anywhere counts) and never a ``TypeError``, ``OverflowError``,
 ``ZeroDivisionError``, ``IndexError`` or an error from deep inside NumPy.
 
-The defects this suite found (issue #11: huge ints, extreme magnitudes, empty arrays,
+The defects this suite found (huge ints, extreme magnitudes, empty arrays,
 unvalidated and misnamed parameters) are fixed; their minimal reproducers stay below as
 regression tests. A new defect gets a strict xfail with its reproducer until it is fixed.
 """
@@ -411,7 +411,7 @@ RELATED = {
 #: today (defects, each with an xfail test below).
 UNVALIDATED: set[tuple[str, str]] = set()
 
-#: (api, parameter) pairs that went unvalidated before issue #11 was fixed: regressions.
+#: (api, parameter) pairs that once went unvalidated: regressions.
 ONCE_UNVALIDATED = [
     ('CurvatureBounds.admits', 'rtol'),
     ('ExactLimitSurface', 'mu_g'),
@@ -512,7 +512,7 @@ def test_every_public_callable_is_fuzzed():
     assert "CurvatureBounds.admits" in API
 
 
-# ----------------------------------------------------------- known defects (issue #11)
+# ------------------------------------------------------------------------ known defects
 #
 # Each test below states the contract of the fuzz for one defect, on a minimal input, and
 # fails today (strict xfail). Fixing the library makes it pass: then drop the xfail and
@@ -529,7 +529,7 @@ def _cases(failing: dict[str, str]):
 
 @pytest.mark.parametrize("name", sorted(API))
 def test_huge_python_int_is_a_value_error(name):
-    """Fixed (#11 defect 6): a ValueError naming the parameter."""
+    """A ValueError naming the parameter."""
     for p in _fuzzed_params(name):
         for v in (10**400, -10**400):
             run(name, {p: v})
@@ -541,7 +541,7 @@ EXTREMES = (5e-324, 1e-300, 1e300, 1.7976931348623157e308, -1e300)
 
 @pytest.mark.parametrize("name", sorted(API))
 def test_extreme_magnitudes(name):
-    """#11 defect 6 ("silent garbage at extreme scales"): a clear ValueError or a result."""
+    """No silent garbage at extreme scales: a clear ValueError or a result."""
     for p in _fuzzed_params(name):
         for v in EXTREMES:
             run(name, {p: v})

@@ -1,4 +1,4 @@
-"""Limit surfaces identified from data (motioncone.identification, issue 17 item 3).
+"""Limit surfaces identified from data (motioncone.identification).
 
 The data are generated from known distributions by ``ExactLimitSurface.wrench_from_twist``
 on random twists, and the fitted surfaces' curvature bounds are compared with the known

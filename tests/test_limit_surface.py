@@ -1,3 +1,8 @@
+"""Ellipsoidal limit surfaces: gamma of rectangles, discs, polygons and point sets against
+quadrature and sampling (symmetry, scaling, translation invariance, the weighted
+centroid, batches), the twist-wrench round trip of the normality rule, bad input.
+"""
+
 import numpy as np
 import pytest
 from scipy import integrate

@@ -1,4 +1,4 @@
-"""Unknown loads (issue 17): bounds for every pressure distribution of a footprint.
+"""Unknown loads: bounds for every pressure distribution of a footprint.
 
 The any-load interval is checked against independent routes: scipy's linear program for
 the worst-load problem, an interior grid (the worst load lies on the boundary), a finer

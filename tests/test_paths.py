@@ -1,4 +1,7 @@
-"""Shortest forward stable-pushing paths (issue #16, items 1 and 2)."""
+"""Shortest forward stable-pushing paths: the analytic words (Dubins-like arcs and lines
+within the curvature bounds) against a brute-force search, known paths, symmetries and
+scaling, the object's goal; the lattice search around obstacles, its failures, bad input.
+"""
 
 import itertools
 

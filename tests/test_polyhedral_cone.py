@@ -1,3 +1,8 @@
+"""Polyhedral cones: rays and facets convert both ways (membership kept, interior and
+duplicate rays dropped, a point contact's fan keeps its equality), the dual of the dual is
+the cone, a plane cut agrees with a linear program, nearly parallel rays, bad input.
+"""
+
 import numpy as np
 import pytest
 from hypothesis import given, settings

@@ -1,4 +1,4 @@
-"""Push plans with repositionings and their execution in the simulator (issue #16, item 3)."""
+"""Push plans with repositionings and their execution in the simulator."""
 
 import numpy as np
 import pytest

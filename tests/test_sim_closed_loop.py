@@ -1,4 +1,4 @@
-"""The simulator as a plant (issue #18): start states, pieces, a control period, stops,
+"""The simulator as a plant: start states, pieces, a control period, stops,
 errors with the trajectory so far, contact events, the robot's body."""
 
 import numpy as np

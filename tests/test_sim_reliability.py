@@ -1,4 +1,4 @@
-"""The simulator at the edges (issue #11, defects 1 and 5): total mode choice, step limits,
+"""The simulator at the edges: total mode choice, step limits,
 a duration that lands on time, re-contact without penetration, a real initial gap; a box
 beside or behind the bumper is not touching it."""
 

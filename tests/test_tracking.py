@@ -1,4 +1,4 @@
-"""Reference tracking: the NMPC's tracking term and the closed loop along a path (#16 item 4).
+"""Reference tracking: the NMPC's tracking term and the closed loop along a path.
 
 Cross-track errors are measured on the simulator's box, against the reference in closed
 form (a line, a circle) or densely sampled. The bound for a reference the pushed box can

@@ -1,0 +1,1 @@
+"""Property tests (hypothesis) of the mechanics: bounds, exact surface, robust and unknown loads."""

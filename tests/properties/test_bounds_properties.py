@@ -31,7 +31,7 @@ from tests.properties.strategies import configurations, examples, finite, half_s
 
 try:
     from tests.helpers import lp_curvature_bounds
-except ImportError:  # the LP oracle is moving to the reference module (issue #10)
+except ImportError:  # the LP oracle lives in the reference module
     from motioncone.reference import lp_curvature_bounds
 
 def _bounds(cfg, **over):
@@ -296,7 +296,7 @@ def _assert_admits_its_bounds(b, max_k=np.inf):
             assert not b.admits(1.0, k + outward * 1e-9 * (1 + abs(k))), k
 
 
-# issue #11 defect 2 (fixed in 0002ab4), found by the strategies' pole kind:
+# Regressions found by the strategies' pole kind:
 # mu |y_o| / d_ro - 1 = -5.9e-17 (half an ulp); a point contact at -l* exactly at the pole
 # (a lone turn in place, k_min = k_max = +inf); mu |y_o| < d_ro by an ulp where the
 # library's k_min was -4e14 and the paper's k'' = +inf

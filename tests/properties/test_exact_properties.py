@@ -1,4 +1,4 @@
-"""Property tests of the exact limit surface and of the bounds under it (issue #10, item 7).
+"""Property tests of the exact limit surface and of the bounds under it.
 
 Drawn from the mechanics, with the degenerate cases on purpose: the strategies of
 ``tests/properties/strategies.py`` (point contacts, mu = 0, one-sided segments, contact

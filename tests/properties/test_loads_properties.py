@@ -1,4 +1,4 @@
-"""Property tests of the unknown-load bounds (issue 17).
+"""Property tests of the unknown-load bounds.
 
 For a drawn footprint, friction, offset and centre of friction, the any-load interval must
 lie inside the exact-surface bounds of every sampled load with that centre -- legs,
