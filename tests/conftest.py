@@ -10,6 +10,13 @@ Profiles, chosen by environment variables:
 
 A test that sets its own ``max_examples`` should scale it with
 :func:`tests.properties.strategies.examples`, or the profile does not reach it.
+
+Parallel runs: with pytest-xdist installed (the ``test`` extra has it) and no ``-n`` on
+the command line, the suite runs on one worker per CPU (``-n auto``) with
+``--dist loadgroup``; ``-n 0`` runs it in one process, and plain pytest without the
+plugin still works (no plugin option is in ``addopts``). The tests of the documentation
+site share one build (a session fixture of ``tests/test_docs.py``), so they form one
+xdist group and the site is built once, on one worker.
 """
 
 import os
@@ -19,6 +26,9 @@ from hypothesis import settings
 
 from tests.helpers import HUSKY
 
+#: Test files whose tests share a session fixture too costly to make once per worker.
+ONE_WORKER = {"test_docs.py": "docs-site"}
+
 settings.register_profile("ci", derandomize=True, print_blob=True)
 settings.register_profile(
     "thorough", max_examples=50 * settings.default.max_examples, deadline=None, print_blob=True
@@ -27,6 +37,26 @@ if os.environ.get("HYPOTHESIS_PROFILE"):
     settings.load_profile(os.environ["HYPOTHESIS_PROFILE"])  # unknown names raise
 elif os.environ.get("CI"):
     settings.load_profile("ci")
+
+
+@pytest.hookimpl(tryfirst=True)
+def pytest_cmdline_main(config):
+    """``-n auto --dist loadgroup`` when pytest-xdist is there and no ``-n`` was given."""
+    # xdist's workers run this hook too (numprocesses None): they must not spawn workers
+    if "PYTEST_XDIST_WORKER" in os.environ or hasattr(config, "workerinput"):
+        return
+    if getattr(config.option, "numprocesses", 0) is None and config.pluginmanager.hasplugin(
+            "xdist") and not config.getoption("usepdb", False):
+        config.option.numprocesses = "auto"
+        if config.option.dist == "no":
+            config.option.dist = "loadgroup"
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        group = ONE_WORKER.get(item.path.name)
+        if group is not None:
+            item.add_marker(pytest.mark.xdist_group(group))
 
 
 @pytest.fixture
