@@ -28,6 +28,10 @@ from tests.helpers import HUSKY
 
 #: Test files whose tests share a session fixture too costly to make once per worker.
 ONE_WORKER = {"test_docs.py": "docs-site"}
+#: Files whose tests are ``slow`` (still run by default and in CI; ``-m "not slow"`` skips
+#: them for a quick loop): the example scripts run as subprocesses, the MuJoCo engine's
+#: checks and sweeps, the documentation site, and the notebooks.
+SLOW_FILES = {"test_examples.py", "test_validation.py", "test_docs.py"}
 
 settings.register_profile("ci", derandomize=True, print_blob=True)
 settings.register_profile(
@@ -54,6 +58,8 @@ def pytest_cmdline_main(config):
 
 def pytest_collection_modifyitems(config, items):
     for item in items:
+        if item.path.name in SLOW_FILES or item.path.suffix == ".ipynb":
+            item.add_marker(pytest.mark.slow)
         group = ONE_WORKER.get(item.path.name)
         if group is not None:
             item.add_marker(pytest.mark.xdist_group(group))
