@@ -37,3 +37,11 @@ def test_broadcast_shapes():
 def test_bad_mu(bad):
     with pytest.raises(ValueError, match="mu must be"):
         friction_cone_edges(bad)
+
+
+@pytest.mark.parametrize("f", [friction_cone_edges, friction_cone_facets, friction_half_angle])
+def test_bad_mu_message_names_the_parameter_the_bound_and_the_meaning(f):
+    with pytest.raises(ValueError) as err:
+        f(-0.1)
+    assert str(err.value) == ("mu must be finite and >= 0.0 (a Coulomb friction coefficient), "
+                              "got -0.1")

@@ -119,3 +119,41 @@ def test_batched_cut_equals_the_facet_half_planes():
         clear = finite & (np.abs(other - k_max) > 1e-9 * (1 + np.abs(k_max)))
     np.testing.assert_array_equal(b.k_max_limit[clear], lim[clear])
     assert clear.sum() > n / 2
+
+
+def test_robot_commands_and_twists_default_to_a_centred_object():
+    """``y_o`` defaults to 0: the command ``(v, omega)`` is the twist ``(v, omega d_ro, omega)``."""
+    from motioncone.motion_cone import robot_command_from_twist, twist_from_robot_command
+    np.testing.assert_array_equal(twist_from_robot_command(0.1, 0.2, 0.66), [0.1, 0.132, 0.2])
+    np.testing.assert_array_equal(robot_command_from_twist(np.array([0.1, 0.132, 0.2])),
+                                  [0.1, 0.2])
+
+
+@pytest.mark.parametrize("args, message", [
+    (("x", 0.2, 0.66), "v must be a real number or array of them, got 'x'"),
+    ((np.nan, 0.2, 0.66), "v must be finite (m/s), got nan"),
+    ((0.1, np.nan, 0.66), "omega must be finite (rad/s), got nan"),
+    (([1.0, 2.0], [1.0, 2.0, 3.0], 0.66), "v with shape (2,), omega with shape (3,), d_ro "
+     "with shape (), y_o with shape ()"),
+    ((1.0, [1.0, 2.0, 3.0], [0.5, 0.6]), "v with shape (), omega with shape (3,), d_ro "
+     "with shape (2,), y_o with shape ()"),
+    ((1.0, 1.0, [0.5, 0.6], [0.0, 0.1, 0.2]), "v with shape (), omega with shape (), d_ro "
+     "with shape (2,), y_o with shape (3,)"),
+])
+def test_twist_from_robot_command_bad_input_names_the_parameter(args, message):
+    from motioncone.motion_cone import twist_from_robot_command
+    with pytest.raises(ValueError) as err:
+        twist_from_robot_command(*args)
+    assert message in str(err.value)
+
+
+@pytest.mark.parametrize("args, message", [
+    (("x",), "t_O must be a real number or array of them, got 'x'"),
+    ((np.zeros(2),), "t_O must have shape (..., 3), got shape (2,)"),
+    ((np.zeros((2, 3)), [0.0, 0.1, 0.2]), "t_O with shape (2,), y_o with shape (3,)"),
+])
+def test_robot_command_from_twist_bad_input_names_the_parameter(args, message):
+    from motioncone.motion_cone import robot_command_from_twist
+    with pytest.raises(ValueError) as err:
+        robot_command_from_twist(*args)
+    assert message in str(err.value)

@@ -181,3 +181,20 @@ def test_wrap_angle_keeps_arrays_arrays(t):
 
 def test_quarter_turn():
     assert QUARTER_TURN == np.pi / 2
+
+
+def test_batches_keep_the_pose_axis_last():
+    a = np.array([[0.0, 0.0, 0.0], [1.0, 2.0, QUARTER_TURN]])
+    b = np.array([1.0, 0.0, 4.0])
+    c = compose(a, b)
+    assert c.shape == (2, 3)
+    np.testing.assert_allclose(c, [[1.0, 0.0, 4.0], [1.0, 3.0, QUARTER_TURN + 4.0]], atol=1e-12)
+    r = relative_pose(a, c)
+    assert r.shape == (2, 3)
+    np.testing.assert_allclose(r, np.broadcast_to([1.0, 0.0, 4.0 - TWO_PI], (2, 3)), atol=1e-12)
+
+
+def test_wrap_angle_of_a_list_is_an_array():
+    w = wrap_angle([1.0, 7.0])
+    assert isinstance(w, np.ndarray)
+    np.testing.assert_allclose(w, [1.0, 7.0 - TWO_PI], atol=1e-15)
