@@ -59,6 +59,7 @@ False
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any, NamedTuple
@@ -214,10 +215,11 @@ def _rects(centres: ArrayLike, headings: ArrayLike, half_sizes: ArrayLike) -> _R
                          f"half_sizes (shape {s.shape}) do not broadcast to one batch "
                          f"(..., 2), (...), (..., 2)") from None
     n = int(np.prod(shape))
-    c2 = np.broadcast_to(c, (*shape, 2)).reshape(n, 2)
-    s2 = np.broadcast_to(s, (*shape, 2)).reshape(n, 2)
-    h1 = np.broadcast_to(h, shape).reshape(n)
-    return _Rects(shape, c2[:, 0], c2[:, 1], np.cos(h1), np.sin(h1), s2[:, 0], s2[:, 1])
+    cos, sin = np.cos(h), np.sin(h)
+    cx, cy, hx, hy = c[..., 0], c[..., 1], s[..., 0], s[..., 1]
+    out = [a if a.shape == shape else np.broadcast_to(a, shape)
+           for a in (cx, cy, cos, sin, hx, hy)]
+    return _Rects(shape, *(a.reshape(n) for a in out))
 
 
 def _clearance(clearance: float) -> float:
@@ -449,17 +451,53 @@ def _polygons(polygons: Sequence[Any]) -> list[ConvexPolygon]:
     return out
 
 
-def _polygon_gaps(r: _Rects, poly: ConvexPolygon) -> FloatArray:
-    """The largest separating-axis gap, (n,): < 0 is minus the penetration depth."""
-    vx, vy = poly.vertices[:, 0], poly.vertices[:, 1]
+class _Polygons(NamedTuple):
+    """Polygons stacked, (k, M) each, so that one pass tests them all.
+
+    Each is padded to M vertices by repeating its last vertex (zero-length edges) and its
+    first edge's normal and offset (a repeated separating axis).
+    """
+
+    vx: FloatArray
+    vy: FloatArray
+    nx: FloatArray
+    ny: FloatArray
+    offsets: FloatArray
+    centres: FloatArray  # (k, 2): the mean of the vertices
+    radii: FloatArray  # (k,): the farthest vertex from it
+
+    def take(self, ks: NDArray[np.intp]) -> _Polygons:
+        return _Polygons(*(a[ks] for a in self))
+
+
+@functools.lru_cache(maxsize=64)
+def _stack(polygons: tuple[ConvexPolygon, ...]) -> _Polygons:
+    m = max((len(p.vertices) for p in polygons), default=3)
+    k = len(polygons)
+    vx, vy, nx, ny, off = (np.empty((k, m)) for _ in range(5))
+    centres, radii = np.empty((k, 2)), np.empty(k)
+    for i, p in enumerate(polygons):
+        v, n = p.vertices, p.normals
+        last, first = np.arange(m).clip(max=len(v) - 1), np.r_[np.arange(len(v)),
+                                                                np.zeros(m - len(v), int)]
+        vx[i], vy[i] = v[last, 0], v[last, 1]
+        nx[i], ny[i], off[i] = n[first, 0], n[first, 1], p.offsets[first]
+        centres[i] = v.mean(axis=0)
+        radii[i] = np.sqrt(((v - centres[i]) ** 2).sum(axis=1)).max()
+    return _Polygons(vx, vy, nx, ny, off, centres, radii)
+
+
+def _polygon_gaps(r: _Rects, poly: _Polygons) -> FloatArray:
+    """The largest separating-axis gap of pairs, (p,): < 0 is minus the penetration depth."""
+    vx, vy = poly.vx, poly.vy
     c, s = r.cos[:, None], r.sin[:, None]
-    pu = vx * c + vy * s  # (n, m) along the rectangle's x
+    pu = vx * c + vy * s  # (p, M) along the rectangle's x
     pv = -vx * s + vy * c
     cu = r.cx * r.cos + r.cy * r.sin
     cv = -r.cx * r.sin + r.cy * r.cos
     gap_u = np.maximum(pu.min(axis=1) - cu - r.hx, cu - r.hx - pu.max(axis=1))
     gap_v = np.maximum(pv.min(axis=1) - cv - r.hy, cv - r.hy - pv.max(axis=1))
-    nx, ny = poly.normals[:, 0], poly.normals[:, 1]
+    nx, ny = poly.nx, poly.ny
     reach = r.hx[:, None] * np.abs(nx * c + ny * s) + r.hy[:, None] * np.abs(-nx * s + ny * c)
     gap_n = (r.cx[:, None] * nx + r.cy[:, None] * ny - reach - poly.offsets).max(axis=1)
     return np.asarray(np.maximum(np.maximum(gap_u, gap_v), gap_n))
@@ -473,25 +511,19 @@ def _point_segment_distances(px: FloatArray, py: FloatArray, ax: FloatArray, ay:
     return np.asarray(np.hypot(dx - t * ex, dy - t * ey))
 
 
-def _polygon_distances_apart(r: _Rects, poly: ConvexPolygon) -> FloatArray:
-    """Exact distances of rectangles apart from the polygon, (n,)."""
-    x, y = _corners(r)  # (n, 4)
-    v = poly.vertices
-    e = np.roll(v, -1, axis=0) - v
-    corner = _point_segment_distances(x[:, :, None], y[:, :, None], v[:, 0], v[:, 1],
-                                      e[:, 0], e[:, 1]).min(axis=(1, 2))
-    dx, dy = v[:, 0] - r.cx[:, None], v[:, 1] - r.cy[:, None]  # (n, m)
+def _polygon_distances_apart(r: _Rects, poly: _Polygons) -> FloatArray:
+    """Exact distances of pairs apart, (p,)."""
+    x, y = _corners(r)  # (p, 4)
+    vx, vy = poly.vx, poly.vy  # (p, M)
+    nxt = np.r_[1:vx.shape[1], 0]
+    ex, ey = vx[:, nxt] - vx, vy[:, nxt] - vy
+    corner = _point_segment_distances(x[:, :, None], y[:, :, None], vx[:, None], vy[:, None],
+                                      ex[:, None], ey[:, None]).min(axis=(1, 2))
+    dx, dy = vx - r.cx[:, None], vy - r.cy[:, None]  # (p, M)
     c, s = r.cos[:, None], r.sin[:, None]
     lx = np.maximum(np.abs(dx * c + dy * s) - r.hx[:, None], 0.0)
     ly = np.maximum(np.abs(-dx * s + dy * c) - r.hy[:, None], 0.0)
     return np.asarray(np.minimum(corner, np.hypot(lx, ly).min(axis=1)))
-
-
-def _near(r: _Rects, centre: FloatArray, radius: float, c: float) -> NDArray[np.intp]:
-    """Rows whose bounding disc comes within ``c`` of an obstacle's bounding disc."""
-    reach = np.sqrt(r.hx * r.hx + r.hy * r.hy) + (radius + c)
-    dx, dy = r.cx - centre[0], r.cy - centre[1]
-    return np.flatnonzero(dx * dx + dy * dy < reach * reach)
 
 
 def rectangle_polygon_distances(centres: ArrayLike, headings: ArrayLike,
@@ -525,13 +557,14 @@ def rectangle_polygon_distances(centres: ArrayLike, headings: ArrayLike,
     [[0.5], [-1.0]]
     """
     r = _rects(centres, headings, half_sizes)
-    out = np.empty((r.cx.size, len(polygons)))
-    for k, poly in enumerate(_polygons(polygons)):
-        gap = _polygon_gaps(r, poly)
-        apart = np.flatnonzero(gap > 0.0)
-        gap[apart] = _polygon_distances_apart(r.take(apart), poly)
-        out[:, k] = gap
-    return out.reshape(*r.shape, len(polygons))
+    polys = _stack(tuple(_polygons(polygons)))
+    n, k = r.cx.size, len(polys.radii)
+    rows, ks = np.repeat(np.arange(n), k), np.tile(np.arange(k), n)
+    sub, pairs = r.take(rows), polys.take(ks)
+    gap = _polygon_gaps(sub, pairs)
+    apart = np.flatnonzero(gap > 0.0)
+    gap[apart] = _polygon_distances_apart(sub.take(apart), pairs.take(apart))
+    return gap.reshape(*r.shape, k)
 
 
 def rectangles_clear_of_polygons(centres: ArrayLike, headings: ArrayLike,
@@ -568,19 +601,17 @@ def rectangles_clear_of_polygons(centres: ArrayLike, headings: ArrayLike,
     """
     r = _rects(centres, headings, half_sizes)
     c = _clearance(clearance)
+    polys = _stack(tuple(_polygons(polygons)))
     ok = np.ones(r.cx.size, dtype=bool)
-    for poly in _polygons(polygons):
-        centre = poly.vertices.mean(axis=0)
-        radius = float(np.hypot(*(poly.vertices - centre).T).max())
-        rows = _near(r, centre, radius, c)
-        rows = rows[ok[rows]]
-        if not rows.size:
-            continue
-        sub = r.take(rows)
-        gap = _polygon_gaps(sub, poly)
-        check = np.flatnonzero((gap >= 0.0) & (gap < c))  # apart, nearer than c?
-        gap[check] = _polygon_distances_apart(sub.take(check), poly)
-        ok[rows] = gap >= c
+    # pairs whose bounding discs come within c
+    reach = np.sqrt(r.hx * r.hx + r.hy * r.hy)[:, None] + (polys.radii + c)
+    dx, dy = polys.centres[:, 0] - r.cx[:, None], polys.centres[:, 1] - r.cy[:, None]
+    rows, ks = np.nonzero(dx * dx + dy * dy < reach * reach)
+    sub, pairs = r.take(rows), polys.take(ks)
+    gap = _polygon_gaps(sub, pairs)
+    check = np.flatnonzero((gap >= 0.0) & (gap < c))  # apart, nearer than c?
+    gap[check] = _polygon_distances_apart(sub.take(check), pairs.take(check))
+    ok[rows[gap < c]] = False
     return ok.reshape(r.shape)
 
 
