@@ -467,5 +467,5 @@ def test_the_benchmark_runs_and_the_module_is_never_wrong():
                          cwd=bench.parents[1])
     assert res.returncode == 0, res.stderr
     ours = [line.split() for line in res.stdout.splitlines()
-            if line.startswith("motioncone.planning.collision") and len(line.split()) == 6]
+            if line.startswith("motioncone.planning.collision") and len(line.split()) == 5]
     assert len(ours) == 2 and all(row[-2:] == ["0", "0"] for row in ours), res.stdout
