@@ -462,9 +462,9 @@ def test_the_benchmark_runs_and_the_module_is_never_wrong():
     from pathlib import Path
 
     bench = Path(__file__).resolve().parents[1] / "benchmarks" / "bench_collision.py"
-    res = subprocess.run([sys.executable, str(bench), "--poses", "300", "--fcl-poses", "20",
-                          "--repeat", "1", "--calls", "5"], capture_output=True, text=True, timeout=600,
-                         cwd=bench.parents[1])
+    args = ["--poses", "300", "--fcl-poses", "20", "--repeat", "1", "--calls", "5"]
+    res = subprocess.run([sys.executable, str(bench), *args], capture_output=True, text=True,
+                         timeout=600, cwd=bench.parents[1])
     assert res.returncode == 0, res.stderr
     ours = [line.split() for line in res.stdout.splitlines()
             if line.startswith("motioncone.planning.collision") and len(line.split()) == 5]
