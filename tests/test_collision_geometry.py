@@ -173,6 +173,21 @@ def test_polygon_distance_and_clearance_agree_with_shapely(rects, poly, c):
     assert not np.any(clear[overlap])
 
 
+@SETTINGS
+@given(rectangles(), convex_polygons(), convex_polygons(), st.floats(0.0, 0.6))
+def test_several_polygons_at_once_agree_with_shapely(rects, p, q, c):
+    centres, headings, half = rects
+    polys = rectangles_as_polygons(centres, headings, half)
+    sd = rectangle_polygon_distances(centres, headings, half, [p, q])
+    clear = rectangles_clear_of_polygons(centres, headings, half, [p, q], clearance=c)
+    ref = np.stack([shapely.distance(polys, Polygon(o.vertices)) for o in (p, q)], axis=1)
+    apart = ref > 0.0
+    np.testing.assert_allclose(sd[apart], ref[apart], atol=FP)
+    assert np.all(sd[~apart] <= FP)
+    near = ref.min(axis=1)
+    assert np.all(clear[near >= c + FP]) and not np.any(clear[near < c - FP])
+
+
 def penetration_depth(a: np.ndarray, b: np.ndarray) -> float:
     """The shortest translation separating two convex polygons: from their Minkowski
     difference (shapely's convex hull of the vertex differences)."""
