@@ -90,7 +90,7 @@ _NEXT = np.array([1, 2, 3, 0])
 #: distance (and never above it).
 ELLIPSE_DISTANCE_TOL = 1e-9
 #: Newton steps after which a corner's distance stops improving (its lower bound stays
-#: valid: the test stays conservative). 12 reach 1e-14 m on ellipses 1000:1.
+#: valid: the test stays conservative). Measured: 12 reach 1e-9 m on ellipses 1000:1.
 ELLIPSE_MAX_STEPS = 60
 #: Relative rounding below which an edge's gap to an ellipse counts as touching.
 ROUNDING = 1e-12
