@@ -20,9 +20,10 @@ import time
 import numpy as np
 
 from motioncone import PushConfiguration, compute_curvature_bounds
+from motioncone.cases import PAPER_MU
 from motioncone.sim import SimState, simulate_push, slide_after_arc
 
-MU = float(np.tan(np.radians(12.0)))
+MU = PAPER_MU
 PUSH = PushConfiguration.from_bumper(MU, 0.66, depth=0.32, width=0.48, bumper_width=0.48)
 
 

@@ -15,9 +15,10 @@ from __future__ import annotations
 import numpy as np
 
 from motioncone import PushConfiguration, compute_curvature_bounds
+from motioncone.cases import PAPER_MU
 from motioncone.sim import Command, RobotBody, SimState, simulate_push
 
-MU = float(np.tan(np.radians(12.0)))
+MU = PAPER_MU
 BODY = RobotBody.rectangle(0.99, 0.67)
 MARGIN = 0.1  # give up a tenth of the bounds' half-width on each side
 

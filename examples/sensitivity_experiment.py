@@ -15,9 +15,10 @@ import argparse
 import numpy as np
 
 from motioncone import PressureDistribution, PushConfiguration, compute_curvature_bounds
+from motioncone.cases import PAPER_MU
 from motioncone.sim import slide_after_arc
 
-MU = float(np.tan(np.radians(12.0)))
+MU = PAPER_MU
 BOX = dict(mu=MU, d_ro=0.66, depth=0.32, width=0.48)
 
 

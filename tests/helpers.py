@@ -2,14 +2,13 @@
 
 from __future__ import annotations
 
-import numpy as np
-
 from motioncone import gamma_rectangle
+from motioncone.cases import PAPER_MU
 from motioncone.reference import lp_curvature_bounds
 
 __all__ = ["HUSKY", "husky_gamma", "lp_curvature_bounds"]
 
-HUSKY = dict(mu=float(np.tan(np.radians(12.0))), d_ro=0.66, depth=0.32, width=0.48)
+HUSKY = dict(mu=PAPER_MU, d_ro=0.66, depth=0.32, width=0.48)
 
 
 def husky_gamma():

@@ -8,10 +8,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from motioncone import PushConfiguration, compute_curvature_bounds
+from motioncone.cases import PAPER_MU
 from motioncone.sim import MODES, SimState, simulate_push, slide_after_arc
 from motioncone.sim.contact_geometry import POINT_SEGMENT
 
-MU = float(np.tan(np.radians(12.0)))
+MU = PAPER_MU
 HUSKY = dict(mu=MU, d_ro=0.66, depth=0.32, width=0.48)
 finite = dict(allow_nan=False, allow_infinity=False)
 

@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 from motioncone import PushConfiguration, compute_curvature_bounds
+from motioncone.cases import PAPER_MU
 from motioncone.sim import (
     Command,
     RobotBody,
@@ -15,7 +16,7 @@ from motioncone.sim import (
 )
 from motioncone.sim.body import BODY_TOL, overlaps
 
-MU = float(np.tan(np.radians(12.0)))
+MU = PAPER_MU
 PUSH = PushConfiguration(MU, 0.66, depth=0.32, width=0.48)
 SHORT = PushConfiguration.from_bumper(MU, 0.66, depth=0.32, width=0.48, bumper_width=0.2,
                                       bumper_offset=0.1)

@@ -13,7 +13,7 @@ from motioncone import (
     PushConfiguration,
     compute_curvature_bounds,
 )
-from motioncone.cases import PAPER_PUSH
+from motioncone.cases import PAPER_MU, PAPER_PUSH
 from motioncone.push import bumper_from_contact
 from motioncone.sim import MODES, SimState, pursuit_controller, simulate_push, slide_after_arc
 from motioncone.sim.contact_geometry import (
@@ -25,7 +25,7 @@ from motioncone.sim.contact_geometry import (
 )
 from motioncone.sim.modes import MODE_TOL
 
-MU = float(np.tan(np.radians(12.0)))
+MU = PAPER_MU
 BOX = dict(d_ro=0.66, depth=0.32, width=0.48)
 
 
