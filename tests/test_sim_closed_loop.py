@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 from motioncone import PushConfiguration, compute_curvature_bounds
+from motioncone.cases import PAPER_MU
 from motioncone.sim import (
     Command,
     RobotBody,
@@ -15,7 +16,7 @@ from motioncone.sim import (
 )
 from motioncone.sim.body import BODY_TOL, overlaps
 
-MU = float(np.tan(np.radians(12.0)))
+MU = PAPER_MU
 PUSH = PushConfiguration(MU, 0.66, depth=0.32, width=0.48)
 SHORT = PushConfiguration.from_bumper(MU, 0.66, depth=0.32, width=0.48, bumper_width=0.2,
                                       bumper_offset=0.1)
@@ -167,9 +168,9 @@ def test_the_box_does_not_pass_through_the_robots_body():
     free = simulate_push(SHORT, v=0.1, omega=-0.3, duration=8.0)
     held = simulate_push(SHORT, v=0.1, omega=-0.3, duration=8.0, body=body)
     box = held_box = None
-    from motioncone.sim.plant import plant_from_push  # the box and bumper of the simulator
+    from motioncone.sim.model import model_from_push  # the box and bumper of the simulator
 
-    box = plant_from_push(SHORT, np.zeros(()), dict(v=np.zeros(()), omega=np.zeros(())),
+    box = model_from_push(SHORT, np.zeros(()), dict(v=np.zeros(()), omega=np.zeros(())),
                           ()).box
     held_box = np.array([overlaps(body, box, p[None])[0] for p in held.object_R])
     free_box = np.array([overlaps(body, box, p[None])[0] for p in free.object_R])
