@@ -13,22 +13,30 @@ recorded at the control instants.
 
 from __future__ import annotations
 
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from motioncone._checks import FloatArray
-from motioncone.poses import compose
+from motioncone.poses import QUARTER_TURN, compose, relative_pose, wrap_angle
 from motioncone.push import PushConfiguration
-from motioncone.sim import Controller, PushTrajectory
+from motioncone.sim import Controller, PushTrajectory, SimState
 from motioncone.sim.controller import parse_command
+from motioncone.sim.state import UNKNOWN
 
 from ._engine import load_mujoco
-from .run import SETTLE_TIME, SupportFriction, engine_state, engine_trajectory
+from .run import (
+    SETTLE_TIME,
+    SupportFriction,
+    engine_contact,
+    engine_state,
+    engine_trajectory,
+)
 from .scene import EngineSettings, build_scene
 
-__all__ = ["centripetal_acceleration", "engine_closed_loop"]
+__all__ = ["TELEPORT_TOL", "EngineWorld", "centripetal_acceleration", "engine_closed_loop"]
 
 
 def _advance(pose: FloatArray, v: float, omega: float, h: float) -> FloatArray:
@@ -203,3 +211,167 @@ def _drive(data: Any, box: SupportFriction, pose: FloatArray, v: float, w: float
     if mass:
         a_c = centripetal_acceleration(pose, v, w, data.xipos[box.body][:2])
         data.xfrc_applied[box.body, :2] += mass * a_c
+
+
+class EngineWorld:
+    """One MuJoCo scene kept for a whole delivery: runs a controller from any state.
+
+    The scene is built from ``push`` turned to face 0 (``face`` is the face that
+    ``push`` pushes: for faces 1 and 3 the footprint's depth and width swap; the bumper
+    line and the bumper stay), so the box body's frame is the box frame B. Each
+    :meth:`run` starts from the engine's state as the previous run left it, velocities
+    included, unless ``start``'s poses differ from it (by more than
+    :data:`TELEPORT_TOL`): then they are put into the engine, the box at rest. The
+    first run settles the box on the floor at the start's poses for
+    :data:`~motioncone.validation.run.SETTLE_TIME`.
+
+    Parameters
+    ----------
+    push : PushConfiguration
+        The (true) push of the first step.
+    face : int
+        The face ``push`` pushes (0 to 3).
+    settings : EngineSettings, optional
+        The scene's settings.
+    """
+
+    def __init__(self, push: PushConfiguration, face: int = 0,
+                 settings: EngineSettings | None = None) -> None:
+        if face % 2:
+            line = float(push.d_ro) - 0.5 * float(push.depth)
+            push = replace(push, depth=push.width, width=push.depth,
+                           d_ro=line + 0.5 * float(push.width), y_o=0.0, contact=None)
+        else:
+            push = replace(push, y_o=0.0, contact=None)
+        self.settings = EngineSettings() if settings is None else settings
+        self.scene = build_scene(push, self.settings)
+        self.mujoco = load_mujoco()
+        self.data: Any = None
+        self.box = SupportFriction(self.scene, self.mujoco)
+        self.robot = np.zeros(3)  # the robot's pose in W (the scene's frame is W)
+        self.last: tuple[FloatArray, FloatArray] | None = None
+        self.held = np.zeros(2)
+
+    def _place(self, robot_W: FloatArray, object_W: FloatArray, settle: bool) -> None:
+        """Put the robot and the box (B) at these poses, the box at rest."""
+        m, d, sc = self.scene.model, self.data, self.scene
+        th = float(object_W[2])
+        c, s = np.cos(th), np.sin(th)
+        body = object_W[:2] - np.array([c * sc.centre[0] - s * sc.centre[1],
+                                        s * sc.centre[0] + c * sc.centre[1]])
+        planar = self.settings.planar
+
+        def put() -> None:
+            d.qpos[:3] = robot_W
+            d.qvel[:] = 0.0
+            if planar:
+                d.qpos[3] = body[0] - sc.box_start_R[0]
+                d.qpos[4] = body[1] - sc.box_start_R[1]
+                d.qpos[6] = th
+            else:
+                d.qpos[3:5] = body
+                d.qpos[6:10] = (np.cos(th / 2), 0.0, 0.0, np.sin(th / 2))
+
+        if settle:
+            for _ in range(int(round(SETTLE_TIME / self.settings.timestep))):
+                put()
+                self.mujoco.mj_step(m, d)
+        put()
+        self.mujoco.mj_forward(m, d)
+        self.robot = np.array(robot_W, dtype=float)
+        self.held = np.zeros(2)
+
+    def _measure(self) -> tuple[FloatArray, FloatArray, bool]:
+        obj = np.array(self.box.pose_O_W(self.data, self.scene.centre))
+        return self.robot.copy(), obj, self.box.touches_bumper(self.data)
+
+    def run(self, start: SimState, controller: Controller, *, duration: float,
+            control_period: float) -> PushTrajectory:
+        """Drive ``controller`` from ``start`` (batch shape ``()`` or ``(1,)``).
+
+        Returns
+        -------
+        PushTrajectory
+            Batch shape ``(1,)``, recorded at the control instants from ``start.t``, the
+            start's face throughout; ``mode`` unknown.
+        """
+        dt = self.settings.timestep
+        rob0 = np.asarray(start.robot_W, float).reshape(3)
+        obj0 = np.asarray(start.object_W, float).reshape(3)
+        face = int(np.asarray(start.face).reshape(-1)[0])
+        every, n_steps, _ = _schedule(duration, control_period, dt, rob0)
+        if self.data is None:
+            self.data = self.mujoco.MjData(self.scene.model)
+            self._place(rob0, obj0, settle=True)
+        else:
+            rob, obj, _ = self._measure()
+            moved = max(np.abs(rob - rob0).max(), np.abs(wrap_angle(rob[2] - rob0[2])),
+                        np.abs(obj[:2] - obj0[:2]).max(), np.abs(wrap_angle(obj[2] - obj0[2])))
+            if moved > TELEPORT_TOL:
+                self._place(rob0, obj0, settle=False)
+        t0 = float(start.t)
+        rec: dict[str, list[Any]] = {k: [] for k in ("t", "rob", "obj", "touch", "cmd")}
+        held = np.asarray(start.command, float).reshape(2).copy()
+        v, w = (float(x) for x in self.held)
+        stopped = False
+        for i in range(n_steps + 1):
+            if i % every == 0:
+                rob, obj, touch = self._measure()
+                before = rec["touch"][-1] if rec["touch"] else None
+                for key, value in (("t", t0 + i * dt), ("rob", rob), ("obj", obj),
+                                   ("touch", touch)):
+                    rec[key].append(value)
+                if i == n_steps:
+                    break
+                state = _world_state(t0 + i * dt, rob, obj, face, touch, held, before)
+                v_, w_, stop = parse_command(controller(state), (1,))
+                if stop.all():
+                    stopped = True
+                    break
+                v, w = float(v_[0]), float(w_[0])
+                held = np.array([v, w])
+                rec["cmd"].append((v, w))
+            _drive(self.data, self.box, self.robot, v, w, 0.0)
+            self.mujoco.mj_step(self.scene.model, self.data)
+            self.robot = _advance(self.robot, v, w, dt)
+        self.held = np.array([v, w])
+        return _world_trajectory(rec, face, stopped)
+
+
+#: A run's start whose poses differ from the engine's by more than this (metres or
+#: radians) is put into the engine (:class:`EngineWorld`).
+TELEPORT_TOL = 1e-9
+
+
+def _world_state(t: float, rob: FloatArray, obj: FloatArray, face: int, touch: bool,
+                 held: FloatArray, before: bool | None) -> SimState:
+    """The state of batch shape (1,) the controller sees (its face's contact)."""
+    one = engine_state(t, rob, obj, touch, held, before)
+    rel = relative_pose(rob, compose(obj, np.array([0.0, 0.0, face * QUARTER_TURN])))
+    contact = engine_contact(touch, rel)
+    return SimState(one.t, rob[None].copy(), obj[None].copy(), np.full(1, face, np.intp),
+                    np.full(1, UNKNOWN, np.int8), np.asarray(contact).reshape(1),
+                    np.asarray(held, float).reshape(1, 2).copy(),
+                    np.asarray(one.contact_lost).reshape(1),
+                    np.asarray(one.contact_made).reshape(1), np.zeros(1, bool))
+
+
+def _world_trajectory(rec: dict[str, list[Any]], face: int, stopped: bool) -> PushTrajectory:
+    """An :class:`EngineWorld` run as a :class:`~motioncone.sim.PushTrajectory` (batch (1,))."""
+    t = np.asarray(rec["t"], float)
+    rob, obj = np.asarray(rec["rob"], float), np.asarray(rec["obj"], float)
+    touch = np.asarray(rec["touch"], bool)
+    n = len(t)
+    cmd = np.asarray(rec["cmd"][: n - 1], float).reshape(-1, 2)
+    turn = np.zeros((n, 3))
+    turn[:, 2] = face * QUARTER_TURN
+    rel = relative_pose(rob, compose(obj, turn))
+    contact = engine_contact(touch, rel)
+    final = _world_state(float(t[-1]), rob[-1], obj[-1], face, bool(touch[-1]),
+                         cmd[-1] if len(cmd) else np.full(2, np.nan),
+                         bool(touch[-2]) if n > 1 else None)
+    return PushTrajectory(
+        t=t, object_R=rel[None], robot_W=rob[None], object_W=obj[None],
+        mode=np.full((1, n - 1), UNKNOWN, np.int8), violation=np.full((1, n - 1), np.nan),
+        contact=contact[None], command=cmd[None], blocked=np.zeros((1, n - 1), bool),
+        final_state=final, stopped=stopped, face=np.full((1, n), face, np.intp))
