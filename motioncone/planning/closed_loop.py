@@ -10,6 +10,21 @@ velocity after its first acceleration for that period, projected into the bounds
 simulator outside them. A failed solve is not applied: the shifted previous plan is
 used instead, and counted.
 
+The loop is closed on the box. At every control instant the controller measures, from
+the state it is given (the robot's pose and the box's, :class:`~motioncone.sim.SimState`),
+where the box sits on the bumper: the pushed face's pose in R,
+:attr:`~motioncone.sim.SimState.object_R`, whose ``(x, y)`` are the contact's true
+``(d_ro, y_o)`` and whose yaw is the box's yaw on the bumper (recorded in
+:attr:`PlanRecord.contacts`). The NMPC's model of the box is that contact (its
+``offset``), and its sticking bounds are the ones of that contact: the bounds of the
+push with the measured ``d_ro`` and ``y_o`` and the contact segment where the bumper
+meets the face (:func:`~motioncone.planning.limits.planning_bounds`, recomputed when the
+offset moves by more than :data:`CONTACT_RESOLUTION`; an MPC built with given bounds
+keeps them). The goal and the reference are the box's, so a box off the bumper's centre
+is steered to its goal, not the point ahead of the robot's axle where the plan thought
+it was. While the face is off the bumper (a contact of 0 points) the last measured
+contact is kept.
+
 The simulator's robot starts at the origin of its world facing +x; ``start`` places that
 origin in the task's frame (the paper's start is ``(-2, 1, 0)``), so goals, obstacles and
 results are in the task's frame. :func:`push_metrics` reads a trajectory back.
@@ -33,11 +48,14 @@ from numpy.typing import ArrayLike
 from .._checks import FloatArray, as_float_array
 from ..bounds import CurvatureBounds
 from ..poses import QUARTER_TURN, compose, relative_pose
+from ..push import PushConfiguration
 from ..sim import Command, PushTrajectory, SimState
 from ..sim.modes import MODES
+from .limits import planning_bounds
 from .mpc import MPCSolution, StablePushingMPC
 
-__all__ = ["MPCController", "PlanRecord", "ReferencePath", "push_metrics", "to_task_frame"]
+__all__ = ["MPCController", "PlanRecord", "ReferencePath", "contact_bounds", "push_metrics",
+           "to_task_frame"]
 
 #: Spacing (metres, along the robot's path) at which a path object is sampled.
 REFERENCE_STEP = 0.01
@@ -45,6 +63,9 @@ REFERENCE_STEP = 0.01
 #: curvature ``k`` the object moves ``sqrt((1 - k y_o)^2 + (k d_ro)^2)`` times faster than
 #: the robot (1.02 at the paper's bounds), and the rest is room to catch up.
 REFERENCE_SPEED_FRACTION = 0.8
+#: The measured contact's bounds are recomputed when its ``(d_ro, y_o)`` moves by more
+#: than this, metres.
+CONTACT_RESOLUTION = 1e-3
 
 
 def to_task_frame(start: ArrayLike, pose: ArrayLike) -> FloatArray:
@@ -181,6 +202,9 @@ class PlanRecord:
         Time the object first came within the tolerance of its goal, seconds.
     progress : list of float
         With a reference: the object's progress along it at every step, metres.
+    contacts : list of tuple
+        ``(t, d_ro, y_o, yaw, k_min, k_max)`` measured at every step: the pushed face's
+        pose in R (metres, radians) and the bounds held for it (1/m).
     """
 
     solve_times: list[float] = field(default_factory=list)
@@ -188,6 +212,7 @@ class PlanRecord:
     commands: list[tuple[float, float, float]] = field(default_factory=list)
     reached: float | None = None
     progress: list[float] = field(default_factory=list)
+    contacts: list[tuple[float, ...]] = field(default_factory=list)
 
 
 class MPCController:
@@ -220,6 +245,9 @@ class MPCController:
         Speed of the reference points ahead of the object's progress, m/s, > 0: the
         stage ``k`` point is ``k * reference_speed * dt`` ahead along the polyline
         (default ``REFERENCE_SPEED_FRACTION * v_max``, 0.4 m/s).
+    measure_contact : bool, optional
+        Model the box where it is measured on the bumper, with that contact's bounds
+        (default True, module docs); False models it where the MPC's push puts it.
 
     Examples
     --------
@@ -237,7 +265,8 @@ class MPCController:
     def __init__(self, mpc: StablePushingMPC, goals: ArrayLike | None, *,
                  start: ArrayLike = (0, 0, 0), period: float = 0.05,
                  tolerance: float = 0.1, project: bool | None = None,
-                 reference: Any = None, reference_speed: float | None = None) -> None:
+                 reference: Any = None, reference_speed: float | None = None,
+                 measure_contact: bool = True) -> None:
         if not isinstance(mpc, StablePushingMPC):
             raise ValueError(f"mpc must be a StablePushingMPC, got {type(mpc).__name__}")
         refs = _references(reference, None if goals is None else
@@ -261,6 +290,11 @@ class MPCController:
         self._plans: list[MPCSolution | None] = [None] * n
         self._velocity = np.zeros((n, 2))
         self._progress = np.zeros(n)
+        self.measure_contact = bool(measure_contact)
+        nominal = (float(mpc.push.d_ro), float(mpc.push.y_o))
+        #: Per configuration: the contact ``(d_ro, y_o)`` modelled and its bounds.
+        self._offsets = np.tile(nominal, (n, 1))
+        self._bounds: list[CurvatureBounds] = [mpc.bounds] * n
 
     def __call__(self, state: SimState) -> Command:
         """Commands ``(v, omega)`` and ``stop`` (delivered), shape (B,), for the batch's state."""
@@ -272,8 +306,15 @@ class MPCController:
                              f"{len(self.goals)} goals were given")
         robot = to_task_frame(self.start, robot_W)
         obj = to_task_frame(self.start, object_W)
+        on_bumper = np.asarray(state.object_R, dtype=float).reshape(-1, 3)
+        touching = np.asarray(state.contact).reshape(-1) != 0  # UNKNOWN: a start, flush
         for i in range(len(self.goals)):
             rec = self.records[i]
+            if self.measure_contact and touching[i]:
+                self._measure(i, on_bumper[i])
+            b = self._bounds[i]
+            rec.contacts.append((t, *self._offsets[i], float(on_bumper[i, 2]),
+                                 float(b.k_min), float(b.k_max)))
             ref, path = self._track(i, obj[i, :2]), self.references[i]
             if (rec.reached is None and np.hypot(*(obj[i, :2] - self.goals[i])) < self.tolerance
                     and (path is None or self._progress[i] >= path.length
@@ -286,6 +327,19 @@ class MPCController:
             rec.commands.append((t, *self._velocity[i]))
         stop = np.array([r.reached is not None for r in self.records])
         return Command(self._velocity[:, 0].copy(), self._velocity[:, 1].copy(), stop)
+
+    def _measure(self, i: int, on_bumper: FloatArray) -> None:
+        """Model configuration ``i``'s box at its measured contact, with its bounds."""
+        offset = on_bumper[:2]
+        if np.max(np.abs(offset - self._offsets[i])) <= CONTACT_RESOLUTION:
+            return
+        self._offsets[i] = offset
+        if not (self.mpc.own_bounds and self.mpc.sticking):
+            return
+        try:
+            self._bounds[i] = contact_bounds(self.mpc, offset)
+        except ValueError:  # the face barely on the bumper: no sticking there; keep the last
+            pass
 
     def _track(self, i: int, obj: FloatArray) -> FloatArray | None:
         """The stage 1..N reference of configuration ``i`` ahead of its progress (or None)."""
@@ -304,7 +358,11 @@ class MPCController:
         """One configuration's command: solve, fall back on failure, ramp, project."""
         prev = self._plans[i]
         warm = None if prev is None else prev.shifted(self.period, self.mpc.problem.dt)
-        fresh = self.mpc.solve(np.r_[pose, self._velocity[i]], self.goals[i], warm, ref)
+        b = self._bounds[i]
+        k_range = (None if b is self.mpc.bounds
+                   else np.asarray(b.shrunk(self.mpc.margin), dtype=float))
+        fresh = self.mpc.solve(np.r_[pose, self._velocity[i]], self.goals[i], warm, ref,
+                               offset=self._offsets[i], k_range=k_range)
         rec = self.records[i]
         rec.solve_times.append(fresh.solve_time)
         sol: MPCSolution | None = fresh
@@ -322,9 +380,37 @@ class MPCController:
         w = float(np.clip(self._velocity[i, 1] + accel[1] * self.period, -lim.omega_max,
                           lim.omega_max))
         if self.project:
-            v_p, w_p = self.mpc.bounds.project(v, w)
+            v_p, w_p = b.project(v, w)
             v, w = float(v_p), float(w_p)
         return np.array([v, w])
+
+
+def contact_bounds(mpc: StablePushingMPC, offset: ArrayLike) -> CurvatureBounds:
+    """The bounds of ``mpc``'s push with the object's centre at ``offset`` ``(d_ro, y_o)`` in R.
+
+    The contact segment is where the bumper meets the face there (the whole face without
+    a bumper); the bounds are :func:`~motioncone.planning.limits.planning_bounds`' (the
+    steady turn's at ``v_max`` when the MPC has a ``floor_friction``).
+
+    Raises
+    ------
+    ValueError
+        When the face does not meet the bumper there or nothing sticks.
+
+    Examples
+    --------
+    >>> from motioncone.cases import PAPER_PUSH
+    >>> mpc = StablePushingMPC(PAPER_PUSH)  # doctest: +SKIP
+    >>> round(float(contact_bounds(mpc, (0.66, 0.11)).k_max), 4)  # doctest: +SKIP
+    0.311
+    """
+    push = mpc.push
+    geometry = {k: v for k, v in push.geometry.items() if k != "contact"}
+    d, y = (float(c) for c in np.asarray(offset, dtype=float))
+    moved = PushConfiguration(push.mu, **dict(geometry, d_ro=d, y_o=y))
+    extra = ({} if mpc.floor_friction is None else
+             dict(speed=mpc.limits.v_max, floor_friction=mpc.floor_friction))
+    return planning_bounds(moved, **extra)
 
 
 def _references(reference: Any, batch: int | None) -> list[ReferencePath | None]:

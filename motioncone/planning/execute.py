@@ -1,18 +1,43 @@
-"""A push plan run in the simulator, phase by phase, and what the simulator measured.
+"""A push plan run on a plant, step by step, in closed loop on the measured world.
 
-Each :class:`~motioncone.planning.reposition.PushPhase` of a
-:class:`~motioncone.planning.reposition.PushPlan` is one
-:func:`~motioncone.sim.simulate_push` of that face's push, started with the robot flush
-on that face of the box where the previous phase left it
-(:meth:`~motioncone.sim.SimState.against`), under a controller: by default
-:func:`path_tracking_controller`, which follows the phase's robot path (its curvature
-fed forward, lateral and heading errors fed back) with every command projected into
-the face's bounds. Each repositioning is kinematic: the box does not move, the robot's
-way is planned again from where the box really is
-(:func:`~motioncone.planning.reposition.repositioning_path`) and checked: the robot's
-footprint (a rectangle behind the bumper line) must not touch the box's rectangle
-between leaving one face and reaching the next, and its disc must stay in the workspace
-and out of the obstacles.
+The world carries over from step to step: each step starts in the true state the previous
+one left (:attr:`~motioncone.sim.PushTrajectory.final_state`: the robot's pose, the box's
+pose, the face), never re-seated. By default the plant is the quasi-static simulator
+(:func:`~motioncone.sim.simulate_push` with the robot's body); any object with the
+``run(push, start, controller, *, duration, control_period) -> PushTrajectory`` of a
+plant runs the steps instead.
+
+* A :class:`~motioncone.planning.reposition.PushPhase` runs its face's push under a
+  controller: by default :func:`path_tracking_controller`, which follows the phase's
+  robot path (its curvature fed forward, lateral and heading errors fed back) with every
+  command projected into the face's bounds; ``run_push`` gives the NMPC tracking the
+  phase's box path, modelling the box where it is measured on the bumper
+  (:class:`~motioncone.planning.closed_loop.MPCController`).
+* A :class:`~motioncone.planning.reposition.Repositioning` is driven by the robot: its
+  way is planned again round the box where it really lies
+  (:func:`~motioncone.planning.reposition.repositioning_path`) and followed by
+  :func:`repositioning_controller` (within the robot's speed and acceleration limits,
+  :class:`~motioncone.planning.limits.RobotLimits`) on the plant, the robot's body
+  against the box at rest where it lies. It is checked: the robot's footprint (a
+  rectangle behind the bumper line) must not touch the box's rectangle between leaving
+  one face and reaching the next, and its disc must stay in the workspace and out of the
+  obstacles.
+
+**Replanning** (``replan=True``, the default). During a push phase the measured box is
+compared with the phase's box path every control period: farther than
+:data:`REPLAN_DISTANCE` (0.10 m) from it, turned more than :data:`REPLAN_HEADING`
+(10 deg) from its heading there, or moved on the bumper by more than
+:data:`SLIDE_THRESHOLD` (2 cm, a slide) since the phase began, the phase stops and the
+rest of the plan is planned again globally
+(:func:`~motioncone.planning.reposition.plan_repositioning_push`) from the measured
+world: the box where it is, the face on the bumper. At most :data:`MAX_REPLANS` times;
+:attr:`PlanExecution.replans` counts them and each :class:`StepResult` says which plan
+it came from (:attr:`StepResult.plan_index`) and why it left its plan
+(:attr:`StepResult.left_plan`).
+
+**Disturbances** (``disturbances=[(t, dx, dy, dtheta), ...]``): at ``t`` seconds of the
+execution's clock the box is moved by ``(dx, dy, dtheta)`` in W between two pieces of the
+plant's run (a knock); the step's controller carries on from the moved world.
 """
 
 from __future__ import annotations
@@ -22,6 +47,7 @@ from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .._checks import FloatArray, as_float_array
 from ..bounds import compute_curvature_bounds
@@ -31,7 +57,8 @@ from ..poses import wrap_angle
 from ..push import PushConfiguration
 from ..sim import Command, PushTrajectory, RobotBody, SimState, simulate_push
 from ..sim.controller import Controller
-from .closed_loop import driven_trajectory, push_metrics
+from .closed_loop import push_metrics
+from .limits import RobotLimits
 from .paths import PushPath
 from .reposition import (
     PushPhase,
@@ -39,11 +66,14 @@ from .reposition import (
     Repositioning,
     box_from_robot,
     face_pushes,
+    plan_repositioning_push,
     repositioning_path,
+    robot_from_box,
 )
 from .world import EllipticalObstacle, clear_of_obstacles, inside_workspace
 
-__all__ = ["PlanExecution", "StepResult", "execute_plan", "path_tracking_controller"]
+__all__ = ["PlanExecution", "StepResult", "execute_plan", "path_tracking_controller",
+           "repositioning_controller"]
 
 #: Lateral (1/m^2) and heading (1/m) gains of :func:`path_tracking_controller`.
 TRACKING_GAINS = (4.0, 2.0)
@@ -130,6 +160,161 @@ def path_tracking_controller(path: PushPath, bounds: tuple[float, float], *,
     return controller
 
 
+#: The box farther than this from its phase's path (metres) has left the plan.
+REPLAN_DISTANCE = 0.10
+#: The box turned more than this from its phase's path (radians, 10 deg) has left it.
+REPLAN_HEADING = float(np.radians(10.0))
+#: The box moved on the bumper by more than this since its phase began (metres) slid.
+SLIDE_THRESHOLD = 0.02
+#: Plans made again at most in one execution.
+MAX_REPLANS = 3
+#: Without a workspace, plans made again keep within the plan's poses grown by this, m.
+REPLAN_MARGIN = 3.0
+
+
+#: Gains of :func:`repositioning_controller`: along (1/s), across (1/m^2), heading (1/s).
+FOLLOW_GAINS = (2.0, 4.0, 3.0)
+#: Fraction of the robot's limits a repositioning's reference uses (the rest is for the
+#: feedback).
+FOLLOW_FRACTION = 0.8
+#: A repositioning ends when its reference has ended and the robot is this close to its
+#: last pose (metres, radians), or this many seconds after the reference ended.
+FOLLOW_TOLERANCE = (2e-3, np.radians(0.5), 3.0)
+
+
+def _primitives(poses: FloatArray, limits: RobotLimits) -> tuple[FloatArray, FloatArray,
+                                                                  FloatArray, FloatArray]:
+    """The reference schedule of a pose sequence: sample times and velocities.
+
+    The sequence is cut where the robot's direction of travel changes (forward, back, a
+    turn in place); each piece is run at :data:`FOLLOW_FRACTION` of the speed limits
+    along a trapezoidal profile that starts and ends at rest and keeps within the
+    acceleration limits (at the same fraction).
+    """
+    d = np.diff(poses, axis=0)
+    ds = np.cos(poses[:-1, 2] + 0.5 * d[:, 2]) * d[:, 0] + np.sin(
+        poses[:-1, 2] + 0.5 * d[:, 2]) * d[:, 1]
+    dth = wrap_angle(d[:, 2])
+    v_c, w_c = FOLLOW_FRACTION * limits.v_max, FOLLOW_FRACTION * limits.omega_max
+    sig = np.maximum(np.abs(ds) / v_c, np.abs(dth) / w_c)  # seconds at cruise
+    rate_acc = FOLLOW_FRACTION * min(limits.a_max / v_c, limits.alpha_max / w_c)
+    kind = np.where(np.abs(ds) > 1e-9, np.sign(ds), 0.0)
+    times = np.zeros(len(poses))
+    edges = np.flatnonzero(np.r_[True, kind[1:] != kind[:-1], True])
+    now = 0.0
+    for a, b in zip(edges[:-1], edges[1:], strict=True):
+        s_cum = np.r_[0.0, np.cumsum(sig[a:b])]
+        total = s_cum[-1]
+        # trapezoid of the rate r in [0, 1], r' = +-rate_acc: s(t) and its inverse t(s)
+        t_ramp = min(1.0 / rate_acc, np.sqrt(total / rate_acc))
+        r_top = rate_acc * t_ramp
+        s_ramp = 0.5 * rate_acc * t_ramp**2
+        t_flat = max(total - 2 * s_ramp, 0.0) / r_top if r_top > 0 else 0.0
+
+        def t_of(sv: FloatArray, s_ramp: float = s_ramp, t_ramp: float = t_ramp,
+                 t_flat: float = t_flat, r_top: float = r_top,
+                 total: float = total) -> FloatArray:
+            up = np.sqrt(2 * np.minimum(sv, s_ramp) / rate_acc)
+            flat = np.clip(sv - s_ramp, 0.0, total - 2 * s_ramp) / r_top
+            down_s = np.clip(sv - (total - s_ramp), 0.0, s_ramp)
+            down = t_ramp - np.sqrt(np.maximum(t_ramp**2 - 2 * down_s / rate_acc, 0.0))
+            return up + flat + down
+
+        times[a:b + 1] = now + (t_of(s_cum) if total > 0 else 0.0 * s_cum)
+        now = float(times[b])
+    dt = np.diff(times)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        v = np.where(dt > 0, ds / np.where(dt > 0, dt, 1.0), 0.0)
+        w = np.where(dt > 0, dth / np.where(dt > 0, dt, 1.0), 0.0)
+    return times, v, w, ds
+
+
+def repositioning_controller(poses: ArrayLike, *, limits: RobotLimits | None = None,
+                             period: float = 0.05,
+                             gains: tuple[float, float, float] = FOLLOW_GAINS) -> Controller:
+    r"""A controller that drives the robot along a repositioning's poses, within limits.
+
+    The poses (a :class:`~motioncone.planning.reposition.Repositioning`'s: drives
+    forward or back, arcs, turns in place) are timed as a reference: cut where the
+    direction of travel changes, each piece at :data:`FOLLOW_FRACTION` of the speed
+    limits with a trapezoidal profile from rest to rest. Each period the robot's error to
+    the reference pose, in its own frame ``(e_x, e_y, e_theta)``, is fed back to the
+    reference's ``(v_r, omega_r)``:
+    :math:`v = v_r \cos e_\theta + g_x e_x`,
+    :math:`\omega = \omega_r + g_y v_r e_y + g_\theta \sin e_\theta`, clipped to the
+    speed limits and rate-limited by the acceleration limits of ``limits`` over the
+    period. It asks to stop when the reference has ended and the robot is within
+    :data:`FOLLOW_TOLERANCE` of the last pose (or that many seconds later).
+
+    Parameters
+    ----------
+    poses : array_like, shape (n, 3)
+        The robot's poses in W, in order.
+    limits : RobotLimits, optional
+        Speed and acceleration limits (default :class:`RobotLimits`).
+    period : float, optional
+        The control period, seconds (default 0.05).
+    gains : tuple of float, optional
+        ``(g_x, g_y, g_theta)``, default :data:`FOLLOW_GAINS`.
+
+    Returns
+    -------
+    callable
+        ``controller(state) -> Command(v, omega, stop)`` (batch of one); its
+        ``duration`` attribute is the reference's length in seconds.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> c = repositioning_controller(np.array([[0, 0, 0], [-1, 0, 0], [-1, 0, np.pi]]))
+    >>> round(c.duration, 2)
+    10.08
+    """
+    lim = RobotLimits() if limits is None else limits
+    p = as_float_array("poses", poses, meaning="robot poses (x, y, theta)")
+    if p.ndim != 2 or p.shape[1] != 3 or len(p) < 1:
+        raise ValueError(f"poses must have shape (n, 3), n >= 1, got shape {p.shape}")
+    if len(p) == 1:
+        p = np.vstack([p, p])
+    times, v_ref, w_ref, _ = _primitives(p, lim)
+    unwrapped = p.copy()
+    unwrapped[:, 2] = p[0, 2] + np.r_[0.0, np.cumsum(wrap_angle(np.diff(p[:, 2])))]
+    t_end = float(times[-1])
+    memory = {"v": 0.0, "w": 0.0, "t0": None}
+
+    def controller(state: SimState) -> Command:
+        r = np.asarray(state.robot_W, float).reshape(-1, 3)[0]
+        if memory["t0"] is None:
+            memory["t0"] = float(state.t)
+        t = float(state.t) - memory["t0"]
+        ref = np.array([np.interp(t, times, unwrapped[:, j]) for j in range(3)])
+        i = int(np.clip(np.searchsorted(times, t, side="right") - 1, 0, len(v_ref) - 1))
+        moving = t < t_end
+        vr, wr = (float(v_ref[i]), float(w_ref[i])) if moving else (0.0, 0.0)
+        c, s = np.cos(r[2]), np.sin(r[2])
+        ex = c * (ref[0] - r[0]) + s * (ref[1] - r[1])
+        ey = -s * (ref[0] - r[0]) + c * (ref[1] - r[1])
+        eth = float(wrap_angle(ref[2] - r[2]))
+        done = not moving and ((np.hypot(ex, ey) < FOLLOW_TOLERANCE[0]
+                                and abs(eth) < FOLLOW_TOLERANCE[1])
+                               or t > t_end + FOLLOW_TOLERANCE[2])
+        v_des = vr * np.cos(eth) + gains[0] * ex
+        w_des = wr + gains[1] * vr * ey + gains[2] * np.sin(eth)
+        v_des = float(np.clip(v_des, -lim.v_max, lim.v_max))
+        w_des = float(np.clip(w_des, -lim.omega_max, lim.omega_max))
+        dv, dw = lim.a_max * period, lim.alpha_max * period
+        v = memory["v"] + float(np.clip(v_des - memory["v"], -dv, dv))
+        w = memory["w"] + float(np.clip(w_des - memory["w"], -dw, dw))
+        if done:
+            v = w = 0.0
+        memory["v"], memory["w"] = v, w
+        shape = np.shape(state.robot_W)[:-1]
+        return Command(np.full(shape, v), np.full(shape, w), np.full(shape, done))
+
+    controller.duration = t_end  # type: ignore[attr-defined]
+    return controller
+
+
 @dataclass(frozen=True)
 class StepResult:
     """What one step of a plan measured.
@@ -141,12 +326,12 @@ class StepResult:
     face : int
         The face pushed (a repositioning: the face it goes to).
     distance, time : float
-        The robot's distance (m) and the step's duration (s; simulated for a push,
-        estimated at the speeds for a repositioning).
+        The robot's distance (m) and the step's duration on the plant (s).
     max_slide, max_violation, max_k_ratio : float
         A push: the box's largest slide on the bumper (m), the largest violation of
         ``k_min v <= omega <= k_max v`` and of ``|k| / bound`` by what the robot drove
-        while touching (0 for a repositioning).
+        while touching (0 for a repositioning). A knock (``disturbances``) is no
+        slide: the slide is measured within the pieces between knocks.
     min_gap : float
         A repositioning: the smallest separation of the robot's footprint from the box
         between leaving and reaching it, metres (> 0: never touches); NaN for a push.
@@ -158,15 +343,21 @@ class StepResult:
     box_W : numpy.ndarray, shape (3,)
         The box frame's pose at the end.
     trajectory : PushTrajectory
-        Batch shape ``(1,)``, from ``t = 0``: the simulation (a push), or the robot's
-        drive at the repositioning's pace with the box at rest (separated steps, the
-        commands read back from the poses).
+        Batch shape ``(1,)``, from ``t = 0``: the plant's run of the step (its first
+        state the previous step's last).
     poses : numpy.ndarray, shape (n, 3)
-        The robot's poses (a push: the simulated ones).
+        The robot's poses.
     replanned : bool
-        A repositioning: whether it was planned again round the box where it really
-        lay; False when that failed and the plan's own way was driven (its end may then
-        miss the face: the next push starts flush on it all the same). True for a push.
+        A repositioning: whether its way was planned again round the box where it
+        really lay; False when that failed and the plan's own way was followed. True
+        for a push.
+    plan_index : int
+        Which plan the step is from: 0 the one given, ``n`` the ``n``-th plan made again
+        (:attr:`PlanExecution.plans`).
+    left_plan : str
+        Why the step was cut short and the rest planned again ("the box 0.151 m off its
+        path", "... turned ... deg ...", "... slid ... on the bumper"); "" when it ran
+        to its end.
     """
 
     kind: str
@@ -184,32 +375,42 @@ class StepResult:
     trajectory: PushTrajectory = field(compare=False)
     poses: FloatArray = field(compare=False)
     replanned: bool = True
+    plan_index: int = 0
+    left_plan: str = ""
 
 
 @dataclass(frozen=True)
 class PlanExecution:
-    """A plan run in the simulator.
+    """A plan run on a plant.
 
     Parameters
     ----------
     steps : tuple of StepResult
-        One per step of the plan.
+        One per step run, in order (the given plan's, then those of the plans made
+        again).
     goal : numpy.ndarray, shape (2,)
         The box's goal.
     tolerance : float
         Delivery distance, metres.
+    plans : tuple of PushPlan
+        The plan given, then every plan made again from the measured world.
     """
 
     steps: tuple[StepResult, ...]
     goal: FloatArray = field(compare=False)
     tolerance: float = 0.1
+    plans: tuple[PushPlan, ...] = field(default=(), compare=False)
+
+    @property
+    def replans(self) -> int:
+        """How many times the rest of the plan was planned again."""
+        return max(len(self.plans) - 1, 0)
 
     @property
     def trajectory(self) -> PushTrajectory:
         """The steps on one time line (batch ``(1,)``): ``phase`` is the step's index.
 
-        Each step's trajectory starts where the previous one ends (repositionings at
-        their estimated pace, :attr:`StepResult.time`).
+        Each step's trajectory starts where the previous one ends.
         """
         pieces, now = [], 0.0
         for step in self.steps:
@@ -296,6 +497,66 @@ def rectangle_gap(centre_a: FloatArray, half_a: tuple[float, float], angle_a: Fl
     return np.max(np.stack(gaps), axis=0)
 
 
+class _SimPlant:
+    """The quasi-static simulator as a plant: ``run`` is one :func:`simulate_push`."""
+
+    name = "sim"
+
+    def __init__(self, body: RobotBody | None = HUSKY_BODY, dt: float = 0.01) -> None:
+        self.body, self.dt = body, dt
+
+    def run(self, push: PushConfiguration, start: SimState, controller: Controller, *,
+            duration: float, control_period: float) -> PushTrajectory:
+        """Drive ``controller`` from ``start`` for ``duration`` s at most (module docs)."""
+        return simulate_push(push, v=np.zeros(start.shape), duration=duration, dt=self.dt,
+                             controller=controller, start=start,
+                             control_period=control_period, body=self.body)
+
+
+class _Guard:
+    """A push phase's controller, stopping the phase when the box leaves its plan.
+
+    Each call compares the measured box with the phase's box path (the nearest of its
+    samples): farther than ``distance`` or turned more than ``heading`` from it, or
+    moved on the bumper by more than ``slide`` since the phase began, the guard asks to
+    stop and says why (:attr:`reason`).
+    """
+
+    def __init__(self, inner: Controller, phase: PushPhase, thresholds: tuple[float, ...]) -> None:
+        self.inner, self.thresholds = inner, thresholds
+        self.path = phase.path.object_poses(0.01)
+        self.reason = ""
+        self._seat: FloatArray | None = None
+
+    def __call__(self, state: SimState) -> Command:
+        pushed = np.asarray(state.pushed_W, float).reshape(-1, 3)[0]
+        seat = np.asarray(state.object_R, float).reshape(-1, 3)[0]
+        if self._seat is None:
+            self._seat = seat
+        self.reason = _deviation(pushed, self.path, seat - self._seat, self.thresholds)
+        if self.reason:
+            shape = np.shape(state.robot_W)[:-1]
+            return Command(np.zeros(shape), np.zeros(shape), np.ones(shape, bool))
+        return self.inner(state)
+
+
+def _deviation(pushed: FloatArray, path: FloatArray, moved: FloatArray,
+               thresholds: tuple[float, ...]) -> str:
+    """Why the pushed face's pose ``pushed`` has left a path of its poses ("" if not)."""
+    far, turned, slide = thresholds
+    gaps = np.hypot(path[:, 0] - pushed[0], path[:, 1] - pushed[1])
+    i = int(np.argmin(gaps))
+    if gaps[i] > far:
+        return f"the box {gaps[i]:.3f} m off its path"
+    yaw = abs(float(wrap_angle(pushed[2] - path[i, 2])))
+    if yaw > turned:
+        return f"the box turned {np.degrees(yaw):.1f} deg off its path"
+    shift = float(np.hypot(moved[0], moved[1]))
+    if shift > slide:
+        return f"the box slid {shift:.3f} m on the bumper"
+    return ""
+
+
 @dataclass(frozen=True)
 class _Setup:
     """What every step of an execution needs."""
@@ -307,43 +568,94 @@ class _Setup:
     clearance: float
     body: RobotBody
     speeds: tuple[float, float, float]
-    dt: float
     period: float
     controller: Callable[[PushPhase, PushConfiguration], Controller] | None
+    plant: Any
+    limits: RobotLimits
+    thresholds: tuple[float, float, float] | None  # None: no replanning
+    disturbances: list[tuple[float, float, float, float]]  # pending, in time order
 
 
-def _run_push(phase: PushPhase, box_W: FloatArray, setup: _Setup) -> StepResult:
-    """One push phase in the simulator, from the box's actual pose."""
+def _drive(push: PushConfiguration, state: SimState, ctrl: Controller, duration: float,
+           clock: float, setup: _Setup) -> tuple[PushTrajectory, float]:
+    """``ctrl`` on the plant from ``state`` (its time the step's, from 0), knocks applied.
+
+    A disturbance due within the run splits it: the plant runs up to its time, the box is
+    moved by it, and the same controller carries on from there. Returns the trajectory
+    (one phase) and the largest slide of the box on the bumper within a piece (a knock
+    is no slide).
+    """
+    pieces: list[PushTrajectory] = []
+    now, left = state, duration
+    while True:
+        knock = setup.disturbances[0] if setup.disturbances else None
+        until = float("inf") if knock is None else knock[0] - clock - float(now.t)
+        if until > left:
+            knock, until = None, left
+        if until >= setup.period or (knock is None and not pieces):
+            tr = setup.plant.run(push, now, ctrl, duration=max(until, setup.period),
+                                 control_period=setup.period)
+            pieces.append(tr)
+            now = tr.final_state
+            ran = float(tr.t[-1] - tr.t[0])
+            left -= ran
+            if ran < until - 1e-6:  # the controller stopped
+                break
+        if knock is None:
+            break
+        setup.disturbances.pop(0)
+        now = replace(now, object_W=np.asarray(now.object_W, float)
+                      + np.asarray(knock[1:], float))
+    slide = max(float(np.max(p.max_slide)) for p in pieces)
+    if len(pieces) == 1:
+        return pieces[0], slide
+    joined = PushTrajectory.concatenate(pieces)
+    return replace(joined, phase=None, final_state=now), slide
+
+
+def _run_push(phase: PushPhase, state: SimState, clock: float,
+              setup: _Setup) -> tuple[StepResult, SimState, str]:
+    """One push phase on the plant from the world as it is; why it left its plan ("")."""
     push = setup.pushes[phase.face]
-    start = SimState.against(push, box_W[None], face=np.array([phase.face]))
+    start = replace(state, t=0.0, face=np.full(state.shape, phase.face, np.intp))
     ctrl = (path_tracking_controller(phase.path, phase.bounds, speed=setup.speeds[0],
                                      period=setup.period)
             if setup.controller is None else setup.controller(phase, push))
+    guard = None if setup.thresholds is None else _Guard(ctrl, phase, setup.thresholds)
     duration = phase.length / setup.speeds[0] + SLACK
-    tr = simulate_push(push, v=np.zeros(1), duration=duration, dt=setup.dt, controller=ctrl,
-                       start=start, control_period=setup.period, body=setup.body)
+    tr, slide = _drive(push, start, ctrl if guard is None else guard, duration, clock, setup)
     end = tr.object_W[0, -1]
     row = push_metrics(tr, end[None, :2], bounds=compute_curvature_bounds(push))[0]
     rob, box = tr.robot_W[0], tr.object_W[0]
-    return StepResult(
-        "push", phase.face, row["distance"], float(tr.t[-1] - tr.t[0]), row["max_slide"],
+    res = StepResult(
+        "push", phase.face, row["distance"], float(tr.t[-1] - tr.t[0]), slide,
         row["max_violation"], row["max_k_ratio"], float("nan"),
         inside_workspace(rob, setup.radii[0], setup.workspace, CHECK_TOL)
         and inside_workspace(box, setup.radii[1], setup.workspace, CHECK_TOL),
         clear_of_obstacles(rob, setup.radii[0], setup.obstacles, CHECK_TOL)
         and clear_of_obstacles(box, setup.radii[1], setup.obstacles, CHECK_TOL),
         float(np.hypot(*(end[:2] - phase.box_pose[:2]))), end.copy(), tr, rob.copy())
+    return res, tr.final_state, "" if guard is None else guard.reason
 
 
-def _run_reposition(rep: Repositioning, box_W: FloatArray, setup: _Setup) -> StepResult:
-    """A repositioning round the box where it really lies, checked."""
+def _run_reposition(rep: Repositioning, state: SimState, clock: float,
+                    setup: _Setup) -> tuple[StepResult, SimState]:
+    """A repositioning round the box where it really lies, driven on the plant, checked."""
+    box_W = np.asarray(state.object_W, float).reshape(-1, 3)[0]
     again = repositioning_path(
         setup.pushes, box_W, rep.from_face, rep.to_face,
         workspace=(-1e9, 1e9, -1e9, 1e9) if setup.workspace is None else setup.workspace,
         obstacles=setup.obstacles, robot_radius=setup.radii[0],
         object_radius=setup.radii[1], clearance=setup.clearance)
     way = rep if again is None else again
-    poses = way.poses
+    robot0 = np.asarray(state.robot_W, float).reshape(-1, 3)[0]
+    ctrl = repositioning_controller(np.vstack([robot0, way.poses]), limits=setup.limits,
+                                    period=setup.period)
+    start = replace(state, t=0.0, face=np.full(state.shape, rep.to_face, np.intp))
+    tr, _ = _drive(setup.pushes[rep.to_face], start, ctrl,
+                float(ctrl.duration) + FOLLOW_TOLERANCE[2] + setup.period,  # type: ignore[attr-defined]
+                clock, setup)
+    poses, boxes = tr.robot_W[0], tr.object_W[0]
     line = float(setup.pushes[0].d_ro) - 0.5 * float(setup.pushes[0].depth)
     back = np.array([line - 0.5 * setup.body.length, setup.body.offset])
     c, s = np.cos(poses[:, 2]), np.sin(poses[:, 2])
@@ -352,21 +664,16 @@ def _run_reposition(rep: Repositioning, box_W: FloatArray, setup: _Setup) -> Ste
     half_box = (0.5 * float(setup.pushes[0].depth), 0.5 * float(setup.pushes[0].width))
     gap = rectangle_gap(centre, (0.5 * setup.body.length, 0.5 * setup.body.width),
                         poses[:, 2], box_W[:2], half_box, float(box_W[2]))
-    moving = np.hypot(*(poses[:, :2] - poses[0, :2]).T) > 1e-6
-    arriving = np.hypot(*(poses[:, :2] - poses[-1, :2]).T) > 1e-6
+    moving = np.hypot(*(poses[:, :2] - poses[0, :2]).T) > 1e-3
+    arriving = np.hypot(*(poses[:, :2] - poses[-1, :2]).T) > 1e-3
     inner = gap[moving & arriving]
-    duration = way.duration(*setup.speeds[1:])
-    times = np.linspace(0.0, duration, len(poses))
-    final = replace(SimState.against(setup.pushes[rep.to_face], box_W[None],
-                                     face=np.array([rep.to_face]), t=duration),
-                    robot_W=poses[-1:].copy(), contact=np.zeros(1, np.intp))
     return StepResult(
-        "reposition", rep.to_face, way.length, duration, 0.0, 0.0,
-        0.0, float(inner.min()) if inner.size else float("inf"),
+        "reposition", rep.to_face, float(np.hypot(*np.diff(poses[:, :2], axis=0).T).sum()),
+        float(tr.t[-1] - tr.t[0]), 0.0, 0.0, 0.0,
+        float(inner.min()) if inner.size else float("inf"),
         inside_workspace(poses, setup.radii[0], setup.workspace, CHECK_TOL),
         clear_of_obstacles(poses, setup.radii[0], setup.obstacles, CHECK_TOL), float("nan"),
-        box_W.copy(), driven_trajectory(times, poses, box_W, rep.to_face, final),
-        poses, again is not None)
+        boxes[-1].copy(), tr, poses.copy(), again is not None), tr.final_state
 
 
 def execute_plan(
@@ -376,37 +683,75 @@ def execute_plan(
     robot_radius: float = 0.59, object_radius: float = 0.29, clearance: float = 0.05,
     body: RobotBody = HUSKY_BODY, push_speed: float = 0.5, travel_speed: float = 0.5,
     turn_rate: float = 1.0, dt: float = 0.01, control_period: float = 0.05,
-    tolerance: float = 0.1,
+    tolerance: float = 0.1, start: SimState | None = None, plant: Any = None,
+    limits: RobotLimits | None = None, replan: bool = True,
+    replan_distance: float = REPLAN_DISTANCE, replan_heading: float = REPLAN_HEADING,
+    slide_threshold: float = SLIDE_THRESHOLD, max_replans: int = MAX_REPLANS,
+    planner_options: dict[str, Any] | None = None,
+    disturbances: Sequence[ArrayLike] = (),
 ) -> PlanExecution:
-    """Run a plan in :mod:`motioncone.sim`, phase by phase (module docs).
+    """Run a plan on a plant (the simulator by default), step by step (module docs).
 
     Parameters
     ----------
     push : PushConfiguration or sequence of four
-        As given to :func:`~motioncone.planning.reposition.plan_repositioning_push` (the
-        simulator runs each face's push).
+        As given to :func:`~motioncone.planning.reposition.plan_repositioning_push` (each
+        phase runs its face's push).
     plan : PushPlan
         A found plan.
     controller : callable, optional
-        ``controller(phase, push) -> controller`` for :func:`~motioncone.sim.simulate_push`
-        (called once per phase); default :func:`path_tracking_controller` of the phase's
-        path and bounds at ``push_speed``.
+        ``controller(phase, push) -> controller`` of one push phase (called once per
+        phase); default :func:`path_tracking_controller` of the phase's path and bounds
+        at ``push_speed``.
     workspace : array_like, shape (4,), optional
-        ``(x_min, x_max, y_min, y_max)`` to check the discs against (default unchecked).
+        ``(x_min, x_max, y_min, y_max)`` to check the discs against (default unchecked)
+        and to plan again in (default: the plan's box and robot poses grown by
+        :data:`REPLAN_MARGIN`).
     obstacles : sequence of EllipticalObstacle, optional
-        Ellipses the discs are checked against.
+        Ellipses the discs are checked against (and planned round when planning again).
     robot_radius, object_radius, clearance : float, optional
         As given to the planner (the repositionings are planned again with them).
     body : RobotBody, optional
         The robot's footprint behind the bumper (default a Husky's, 0.985 x 0.67 m): the
         simulator's body, and the rectangle checked against the box while repositioning.
-    push_speed, travel_speed, turn_rate : float, optional
-        m/s pushing (the default controller's), m/s and rad/s of the repositionings'
-        time estimate.
+    push_speed : float, optional
+        m/s of the default push controller.
+    travel_speed, turn_rate : float, optional
+        Unused by the execution (the repositionings are driven within ``limits``); kept
+        for the planner's options.
     dt, control_period : float, optional
-        The simulator's step and the control period, seconds.
+        The simulator's step (of the default plant) and the control period, seconds.
     tolerance : float, optional
         Delivery distance, metres (default 0.1).
+    start : SimState, optional
+        The true world at the start (shape ``(1,)``): the robot's and the box's poses
+        and the face on the bumper, e.g. a box off the bumper's centre. Default: the
+        plan's start, the box flush and centred on its first face.
+    plant : optional
+        What runs a step: an object with ``run(push, start, controller, *, duration,
+        control_period) -> PushTrajectory`` (default the quasi-static simulator with
+        ``body`` and ``dt``).
+    limits : RobotLimits, optional
+        The robot's speed and acceleration limits the repositionings are driven within
+        (default :class:`RobotLimits`).
+    replan : bool, optional
+        Plan again from the measured world when the box leaves the plan (default True;
+        module docs).
+    replan_distance, replan_heading, slide_threshold : float, optional
+        When the box leaves the plan: farther than ``replan_distance`` from its path
+        (metres, default :data:`REPLAN_DISTANCE`), turned more than ``replan_heading``
+        from it (radians, default :data:`REPLAN_HEADING`), or moved on the bumper by more
+        than ``slide_threshold`` since the phase began (metres, default
+        :data:`SLIDE_THRESHOLD`).
+    max_replans : int, optional
+        Plans made again at most (default :data:`MAX_REPLANS`).
+    planner_options : dict, optional
+        Keywords for :func:`~motioncone.planning.reposition.plan_repositioning_push` when
+        planning again (besides the world's: workspace, obstacles, radii, clearance).
+    disturbances : sequence of (t, dx, dy, dtheta), optional
+        Knocks: at ``t`` seconds of the execution (its clock: every step's time), the
+        box's pose in W is moved by ``(dx, dy, dtheta)`` (metres, radians), between two
+        pieces of the plant's run; the same step's controller carries on from there.
 
     Returns
     -------
@@ -424,8 +769,8 @@ def execute_plan(
     >>> plan = plan_repositioning_push(PAPER_PUSH, (-2, 1, 0), (2, 1),
     ...                                workspace=PAPER_WORKSPACE)
     >>> run = execute_plan(PAPER_PUSH, plan, workspace=PAPER_WORKSPACE)
-    >>> str(run.status), round(run.distance, 2), run.max_slide < 1e-9
-    ('delivered', 3.34, True)
+    >>> str(run.status), round(run.distance, 2), run.max_slide < 1e-9, run.replans
+    ('delivered', 3.34, True, 0)
     """
     if not isinstance(plan, PushPlan) or not plan.success:
         raise ValueError(f"plan must be a found PushPlan, got "
@@ -438,24 +783,89 @@ def execute_plan(
                          f"{controller!r}")
     if not isinstance(body, RobotBody):
         raise ValueError(f"body must be a RobotBody, got {body!r}")
+    if plant is not None and not callable(getattr(plant, "run", None)):
+        raise ValueError(f"plant must have run(push, start, controller, *, duration, "
+                         f"control_period), got {plant!r}")
+    if start is not None and (not isinstance(start, SimState) or start.shape != (1,)):
+        raise ValueError(f"start must be a SimState of shape (1,), got {start!r}")
+    if limits is not None and not isinstance(limits, RobotLimits):
+        raise ValueError(f"limits must be RobotLimits, got {limits!r}")
+    if not isinstance(max_replans, int | np.integer) or max_replans < 0:
+        raise ValueError(f"max_replans must be an integer >= 0, got {max_replans!r}")
     ws = None if workspace is None else tuple(float(v) for v in as_float_array(
         "workspace", workspace, meaning="(x_min, x_max, y_min, y_max), metres"))
     nums = [float(as_float_array(n, v, lower=0.0, strict=True)) for n, v in (
         ("robot_radius", robot_radius), ("object_radius", object_radius),
         ("push_speed", push_speed), ("travel_speed", travel_speed), ("turn_rate", turn_rate),
-        ("dt", dt), ("control_period", control_period))]
+        ("dt", dt), ("control_period", control_period), ("replan_distance", replan_distance),
+        ("replan_heading", replan_heading), ("slide_threshold", slide_threshold))]
+    knocks = sorted(_disturbance(d) for d in disturbances)
     setup = _Setup(pushes, ws, tuple(obstacles), (nums[0], nums[1]),
                    float(as_float_array("clearance", clearance, lower=0.0)), body,
-                   (nums[2], nums[3], nums[4]), nums[5], nums[6], controller)
-    box = _box_at_start(plan)
-    results: list[StepResult] = []
-    for step in plan.steps:
-        res = (_run_push(step, box, setup) if isinstance(step, PushPhase)
-               else _run_reposition(step, box, setup))
-        results.append(res)
-        box = res.box_W
+                   (nums[2], nums[3], nums[4]), nums[6], controller,
+                   _SimPlant(body, nums[5]) if plant is None else plant,
+                   RobotLimits() if limits is None else limits,
+                   (nums[7], nums[8], nums[9]) if replan else None, knocks)
     tol = float(as_float_array("tolerance", tolerance, lower=0.0, strict=True))
-    return PlanExecution(tuple(results), np.array(plan.goal[:2]), tol)
+    state = _start_state(plan, pushes) if start is None else start
+    steps: list[Any] = list(plan.steps)
+    origin = [0] * len(steps)  # which plan each step is from: 0 the given one
+    plans, results, clock, i = [plan], [], 0.0, 0
+    while i < len(steps):
+        step = steps[i]
+        if isinstance(step, PushPhase):
+            res, state, reason = _run_push(step, state, clock, setup)
+        else:
+            (res, state), reason = _run_reposition(step, state, clock, setup), ""
+        res = replace(res, plan_index=origin[i], left_plan=reason)
+        results.append(res)
+        clock += res.time
+        i += 1
+        if reason and len(plans) <= max_replans:
+            again = _plan_again(state, plan, setup, planner_options or {})
+            if again is not None:
+                plans.append(again)
+                steps = steps[:i] + list(again.steps)
+                origin = origin[:i] + [len(plans) - 1] * len(again.steps)
+    return PlanExecution(tuple(results), np.array(plan.goal[:2]), tol, tuple(plans))
+
+
+def _disturbance(d: ArrayLike) -> tuple[float, float, float, float]:
+    """One knock ``(t, dx, dy, dtheta)``."""
+    k = as_float_array("disturbances", d, meaning="(t, dx, dy, dtheta)")
+    if k.shape != (4,):
+        raise ValueError(f"disturbances must hold (t, dx, dy, dtheta) each, got {d!r}")
+    return float(k[0]), float(k[1]), float(k[2]), float(k[3])
+
+
+def _start_state(plan: PushPlan, pushes: tuple[PushConfiguration, ...]) -> SimState:
+    """The plan's start: the box flush and centred on the face of its first step."""
+    step = plan.steps[0]
+    face = step.face if isinstance(step, PushPhase) else step.from_face
+    return SimState.against(pushes[face], _box_at_start(plan)[None], face=np.array([face]))
+
+
+def _plan_again(state: SimState, plan: PushPlan, setup: _Setup,
+                options: dict[str, Any]) -> PushPlan | None:
+    """A plan from the measured world: the box where it is, on the face it is pushed by.
+
+    The planner's start is the robot's pose that would hold the box flush and centred on
+    that face; the push controller's measured contact absorbs the difference.
+    """
+    box = np.asarray(state.object_W, float).reshape(-1, 3)[0]
+    face = int(np.asarray(state.face).reshape(-1)[0])
+    p = setup.pushes[face]
+    robot = robot_from_box(box, face, (float(p.d_ro), float(p.y_o)))
+    ws = setup.workspace
+    if ws is None:
+        pts = np.vstack([plan.box_poses(0.1)[:, :2], box[None, :2], robot[None, :2]])
+        lo, hi = pts.min(axis=0) - REPLAN_MARGIN, pts.max(axis=0) + REPLAN_MARGIN
+        ws = (float(lo[0]), float(hi[0]), float(lo[1]), float(hi[1]))
+    again = plan_repositioning_push(
+        setup.pushes, robot, plan.goal, workspace=ws, obstacles=setup.obstacles,
+        start_face=face, robot_radius=setup.radii[0], object_radius=setup.radii[1],
+        clearance=setup.clearance, **options)
+    return again if again.success else None
 
 
 def _box_at_start(plan: PushPlan) -> FloatArray:

@@ -16,7 +16,11 @@ subject to ``v >= 0``, ``k_min v <= omega <= k_max v`` (the sticking constraint 
 acceleration limits (:class:`RobotLimits`) and, for every elliptical obstacle, the
 robot's disc and the object's disc outside the obstacle's ellipse grown by the disc's
 radius. ``p_o = p_r + R(theta) (d_ro, y_o)`` is the object's centre while the contact
-sticks. The smoothed norm (``eps = smoothing``) replaces the paper's Euclidean norm,
+sticks. The contact ``(d_ro, y_o)`` and the bounds ``(k_min, k_max)`` are parameters of
+the NLP, not constants: :meth:`StablePushingMPC.solve` takes the measured ones
+(``offset``, ``k_range``) at every solve, so a closed loop models the box where it
+really sits on the bumper (:class:`~motioncone.planning.MPCController`); by default they
+are the push's. The smoothed norm (``eps = smoothing``) replaces the paper's Euclidean norm,
 whose gradient is undefined at the goal. The tracking term is on only when a reference
 ``r_1..r_N`` of object positions is passed to :meth:`StablePushingMPC.solve` (its weight
 is a parameter of the NLP: without a reference it is 0 and the problem is the paper's).
@@ -179,24 +183,29 @@ class _Problem:
     q_track: float = 0.0  # weight of the reference tracking term when a reference is given
 
 
-def _path(ca: Any, s: Any, prob: _Problem) -> tuple[list[Any], list[float]]:
-    """Path constraints ``g <= 0`` of one state: sticking, then obstacles."""
+def _path(ca: Any, s: Any, prob: _Problem, offset: Any,
+          k_par: Any) -> tuple[list[Any], list[float]]:
+    """Path constraints ``g <= 0`` of one state: sticking, then obstacles.
+
+    ``offset`` and ``k_par`` are the NLP's parameters ``(d_ro, y_o)`` and
+    ``(k_min, k_max)``; a bound infinite in ``prob.k_range`` has no constraint.
+    """
     g: list[Any] = []
     k_lo, k_hi = prob.k_range
     if np.isfinite(k_lo):
-        g.append(k_lo * s[3] - s[4])
+        g.append(k_par[0] * s[3] - s[4])
     if np.isfinite(k_hi):
-        g.append(s[4] - k_hi * s[3])
-    po = _object_position(ca, s, prob.offset)
+        g.append(s[4] - k_par[1] * s[3])
+    po = _object_position(ca, s, offset)
     for obs in prob.obstacles:
         g.append(1.0 - obs.level(s[0], s[1], prob.radii[0]))
         g.append(1.0 - obs.level(po[0], po[1], prob.radii[1]))
     return g, [0.0] * len(g)
 
 
-def _object_position(ca: Any, s: Any, offset: tuple[float, float]) -> Any:
+def _object_position(ca: Any, s: Any, offset: Any) -> Any:
     """``p_r + R(theta) (d_ro, y_o)``."""
-    d, y = offset
+    d, y = offset[0], offset[1]
     c, sn = ca.cos(s[2]), ca.sin(s[2])
     return ca.vertcat(s[0] + c * d - sn * y, s[1] + sn * d + c * y)
 
@@ -205,12 +214,16 @@ def _build_nlp(ca: Any, prob: _Problem) -> tuple[dict[str, Any], dict[str, Any]]
     """The NLP in fatrop's stage order: per stage, dynamics, then (stage 0) x0, then path.
 
     Returns the problem (``x``, ``p``, ``f``, ``g``) and its constraint data
-    (``lbg``, ``ubg``, ``equality``). The parameter is ``(x0, goal, w, r_1, ..., r_N)``:
-    ``w`` weighs the tracking of the reference object positions ``r_k`` (0: off).
+    (``lbg``, ``ubg``, ``equality``). The parameter is
+    ``(x0, goal, w, r_1, ..., r_N, d_ro, y_o, k_min, k_max)``: ``w`` weighs the tracking
+    of the reference object positions ``r_k`` (0: off); ``(d_ro, y_o)`` places the object
+    in R and ``(k_min, k_max)`` are the sticking bounds held.
     """
     n = prob.horizon
     step = _rk4(ca, prob.dt)
-    p = ca.SX.sym("p", NX + 3 + 2 * n)
+    p = ca.SX.sym("p", NX + 3 + 2 * n + 4)
+    offset = p[NX + 3 + 2 * n: NX + 5 + 2 * n]
+    k_par = p[NX + 5 + 2 * n: NX + 7 + 2 * n]
     xs = [ca.SX.sym(f"x{k}", NX) for k in range(n + 1)]
     us = [ca.SX.sym(f"u{k}", NU) for k in range(n)]
     g: list[Any] = []
@@ -235,11 +248,11 @@ def _build_nlp(ca: Any, prob: _Problem) -> tuple[dict[str, Any], dict[str, Any]]
             init = xs[0] - p[:NX]
             add([init[i] for i in range(NX)], [0.0] * NX, [0.0] * NX, True)
         else:  # the first state is measured: no path constraint on it
-            rows, hi = _path(ca, xs[k], prob)
+            rows, hi = _path(ca, xs[k], prob, offset, k_par)
             add(rows, [-np.inf] * len(rows), hi, False)
             ref = p[NX + 3 + 2 * (k - 1): NX + 5 + 2 * (k - 1)]
-            cost += p[NX + 2] * ca.sumsqr(_object_position(ca, xs[k], prob.offset) - ref)
-    err = _object_position(ca, xs[n], prob.offset) - p[NX:NX + 2]
+            cost += p[NX + 2] * ca.sumsqr(_object_position(ca, xs[k], offset) - ref)
+    err = _object_position(ca, xs[n], offset) - p[NX:NX + 2]
     cost += q_goal * ca.sqrt(ca.sumsqr(err) + prob.smoothing**2)
     w = ca.vertcat(*[v for k in range(n) for v in (xs[k], us[k])], xs[n])
     return (dict(x=w, p=p, f=cost, g=ca.vertcat(*g)),
@@ -341,6 +354,7 @@ class StablePushingMPC:
             _positive("floor_friction", floor_friction, True)
         self.floor_friction = None if floor_friction is None else float(floor_friction)
         lim = RobotLimits() if limits is None else limits
+        own_bounds = bounds is None
         if bounds is None:  # the steady turn's at v_max when the floor's friction is known
             bounds = planning_bounds(push, **({} if floor_friction is None else dict(
                 speed=lim.v_max, floor_friction=floor_friction)))
@@ -382,17 +396,28 @@ class StablePushingMPC:
         #: Solves SQP handed to the fallback (``solver="sqp"`` only).
         self.fallbacks = 0
         self._lbx, self._ubx = _box(self.problem.horizon, self.limits)
-        self._p = np.zeros(NX + 3 + 2 * self.problem.horizon)
+        #: The push the MPC was built for (its nominal contact).
+        self.push = push
+        #: Whether the bounds are the push's own (:func:`planning_bounds`), not given.
+        self.own_bounds = own_bounds
+        n = self.problem.horizon
+        self._p = np.zeros(NX + 3 + 2 * n + 4)
+        self._p[NX + 3 + 2 * n:] = [*self.problem.offset, k_lo, k_hi]
 
-    def object_position(self, state: ArrayLike) -> FloatArray:
-        """The object's centre in W of robot states ``(..., >= 3)`` while it sticks."""
+    def object_position(self, state: ArrayLike,
+                        offset: ArrayLike | None = None) -> FloatArray:
+        """The object's centre in W of robot states ``(..., >= 3)`` while it sticks.
+
+        ``offset`` is ``(d_ro, y_o)`` in R (default the push's).
+        """
         s = np.asarray(state, dtype=float)
-        d, y = self.problem.offset
+        d, y = self.problem.offset if offset is None else np.asarray(offset, float)
         c, sn = np.cos(s[..., 2]), np.sin(s[..., 2])
         return np.stack([s[..., 0] + c * d - sn * y, s[..., 1] + sn * d + c * y], -1)
 
     def solve(self, state: ArrayLike, goal: ArrayLike, warm: MPCSolution | None = None,
-              reference: ArrayLike | None = None) -> MPCSolution:
+              reference: ArrayLike | None = None, *, offset: ArrayLike | None = None,
+              k_range: ArrayLike | None = None) -> MPCSolution:
         """Plan from a robot state towards an object goal, optionally tracking a reference.
 
         Parameters
@@ -407,6 +432,13 @@ class StablePushingMPC:
         reference : array_like, shape (N, 2), optional
             Object positions in W to track at stages ``1..N`` (weight ``q_track``);
             default None: no tracking term, the paper's problem.
+        offset : array_like, shape (2,), optional
+            ``(d_ro, y_o)``: where the object's centre sits in R now (measured), metres;
+            default the push's.
+        k_range : array_like, shape (2,), optional
+            ``(k_min, k_max)`` to hold at this solve, 1/m (the bounds of the measured
+            contact, shrunk by ``margin`` as the MPC's own are); default the MPC's.
+            Ignored without the sticking constraint.
 
         Returns
         -------
@@ -426,7 +458,19 @@ class StablePushingMPC:
             if r.shape != (n, 2):
                 raise ValueError(f"reference must have shape ({n}, 2) (one object position "
                                  f"per stage 1..N), got shape {r.shape}")
-            p[NX + 2], p[NX + 3:] = self.problem.q_track, r.ravel()
+            p[NX + 2], p[NX + 3:NX + 3 + 2 * n] = self.problem.q_track, r.ravel()
+        if offset is not None:
+            o = as_float_array("offset", offset, meaning="(d_ro, y_o), metres")
+            if o.shape != (2,):
+                raise ValueError(f"offset must have shape (2,) holding (d_ro, y_o), got "
+                                 f"shape {o.shape}")
+            p[NX + 3 + 2 * n:NX + 5 + 2 * n] = o
+        if k_range is not None:
+            k = as_float_array("k_range", k_range, meaning="(k_min, k_max), 1/m")
+            if k.shape != (2,) or not k[0] <= 0.0 <= k[1]:
+                raise ValueError(f"k_range must be (k_min, k_max) with k_min <= 0 <= k_max, "
+                                 f"got {k_range!r}")
+            p[NX + 5 + 2 * n:] = k
         args = dict(p=p, lbx=self._lbx, ubx=self._ubx, lbg=self._data["lbg"],
                     ubg=self._data["ubg"])
         if warm is None:
