@@ -484,7 +484,7 @@ def push_metrics(traj: PushTrajectory, goals: ArrayLike, *, start: ArrayLike = (
     dist = np.hypot(*np.moveaxis(obj[..., :2] - g[:, None, :], -1, 0))
     dt = np.diff(traj.t)
     v, w = driven_commands(traj.robot_W, dt)
-    slide = np.hypot(*np.moveaxis(traj.object_R[..., :2] - traj.object_R[..., :1, :2], -1, 0))
+    slide = bumper_slide(traj)
     out = []
     for i in range(len(g)):
         hit = np.flatnonzero(dist[i] < tolerance)
@@ -503,6 +503,19 @@ def push_metrics(traj: PushTrajectory, goals: ArrayLike, *, start: ArrayLike = (
         row.update(_sticking_violation(v[i][touching], w[i][touching], bounds))
         out.append(row)
     return out
+
+
+def bumper_slide(traj: PushTrajectory) -> FloatArray:
+    """The box's displacement on the bumper ``(B, T)`` from its first touching state.
+
+    Before the face first touches the bumper (a gap closing) nothing slides: 0.
+    """
+    rel = traj.object_R[..., :2]
+    touching = np.asarray(traj.contact) > 0
+    first = np.where(touching.any(axis=-1), np.argmax(touching, axis=-1), 0)
+    seat = np.take_along_axis(rel, first[..., None, None], axis=-2)
+    slide = np.hypot(*np.moveaxis(rel - seat, -1, 0))
+    return np.where(np.arange(rel.shape[-2]) >= first[..., None], slide, 0.0)
 
 
 def driven_trajectory(t: FloatArray, robot_W: FloatArray, box_W: FloatArray, face: int,

@@ -57,7 +57,7 @@ from ..poses import wrap_angle
 from ..push import PushConfiguration
 from ..sim import Command, PushTrajectory, RobotBody, SimState, simulate_push
 from ..sim.controller import Controller
-from .closed_loop import push_metrics
+from .closed_loop import bumper_slide, push_metrics
 from .limits import RobotLimits
 from .paths import PushPath
 from .reposition import (
@@ -177,9 +177,13 @@ FOLLOW_GAINS = (2.0, 4.0, 3.0)
 #: Fraction of the robot's limits a repositioning's reference uses (the rest is for the
 #: feedback).
 FOLLOW_FRACTION = 0.8
+#: Fraction of the robot's acceleration limits a repositioning's reference uses: the
+#: feedback catching up a lag needs the rest, or the robot overshoots its arrival.
+FOLLOW_ACCELERATION = 0.8
 #: A repositioning ends when its reference has ended and the robot is this close to its
-#: last pose (metres, radians), or this many seconds after the reference ended.
-FOLLOW_TOLERANCE = (2e-3, np.radians(0.5), 3.0)
+#: last pose along its heading and in heading (metres, radians; across, a robot at rest
+#: cannot correct), or this many seconds after the reference ended.
+FOLLOW_TOLERANCE = (1e-3, np.radians(0.5), 3.0)
 
 
 def _primitives(poses: FloatArray, limits: RobotLimits) -> tuple[FloatArray, FloatArray,
@@ -188,8 +192,8 @@ def _primitives(poses: FloatArray, limits: RobotLimits) -> tuple[FloatArray, Flo
 
     The sequence is cut where the robot's direction of travel changes (forward, back, a
     turn in place); each piece is run at :data:`FOLLOW_FRACTION` of the speed limits
-    along a trapezoidal profile that starts and ends at rest and keeps within the
-    acceleration limits (at the same fraction).
+    along a trapezoidal profile that starts and ends at rest and keeps within
+    :data:`FOLLOW_ACCELERATION` of the acceleration limits.
     """
     d = np.diff(poses, axis=0)
     ds = np.cos(poses[:-1, 2] + 0.5 * d[:, 2]) * d[:, 0] + np.sin(
@@ -197,7 +201,7 @@ def _primitives(poses: FloatArray, limits: RobotLimits) -> tuple[FloatArray, Flo
     dth = wrap_angle(d[:, 2])
     v_c, w_c = FOLLOW_FRACTION * limits.v_max, FOLLOW_FRACTION * limits.omega_max
     sig = np.maximum(np.abs(ds) / v_c, np.abs(dth) / w_c)  # seconds at cruise
-    rate_acc = FOLLOW_FRACTION * min(limits.a_max / v_c, limits.alpha_max / w_c)
+    rate_acc = FOLLOW_ACCELERATION * min(limits.a_max / v_c, limits.alpha_max / w_c)
     kind = np.where(np.abs(ds) > 1e-9, np.sign(ds), 0.0)
     times = np.zeros(len(poses))
     edges = np.flatnonzero(np.r_[True, kind[1:] != kind[:-1], True])
@@ -243,8 +247,11 @@ def repositioning_controller(poses: ArrayLike, *, limits: RobotLimits | None = N
     :math:`v = v_r \cos e_\theta + g_x e_x`,
     :math:`\omega = \omega_r + g_y v_r e_y + g_\theta \sin e_\theta`, clipped to the
     speed limits and rate-limited by the acceleration limits of ``limits`` over the
-    period. It asks to stop when the reference has ended and the robot is within
-    :data:`FOLLOW_TOLERANCE` of the last pose (or that many seconds later).
+    period; arriving forward (the last second of the last drive on), ``v`` is held to
+    what braking at half ``a_max`` allows before the last pose, so the bumper does not
+    run into the face it arrives at. It asks to stop when the reference has ended and
+    the robot is within :data:`FOLLOW_TOLERANCE` of the last pose (or that many
+    seconds later).
 
     Parameters
     ----------
@@ -280,7 +287,11 @@ def repositioning_controller(poses: ArrayLike, *, limits: RobotLimits | None = N
     unwrapped = p.copy()
     unwrapped[:, 2] = p[0, 2] + np.r_[0.0, np.cumsum(wrap_angle(np.diff(p[:, 2])))]
     t_end = float(times[-1])
-    memory = {"v": 0.0, "w": 0.0, "t0": None}
+    moves = np.flatnonzero(np.abs(v_ref) > 1e-9)
+    # the last drive, if forward: braked to arrive at the last pose without overshoot
+    t_last = float(times[moves[-1]]) if moves.size and v_ref[moves[-1]] > 0 else np.inf
+    last = unwrapped[-1]
+    memory: dict[str, Any] = {"v": 0.0, "w": 0.0, "t0": None}
 
     def controller(state: SimState) -> Command:
         r = np.asarray(state.robot_W, float).reshape(-1, 3)[0]
@@ -295,11 +306,14 @@ def repositioning_controller(poses: ArrayLike, *, limits: RobotLimits | None = N
         ex = c * (ref[0] - r[0]) + s * (ref[1] - r[1])
         ey = -s * (ref[0] - r[0]) + c * (ref[1] - r[1])
         eth = float(wrap_angle(ref[2] - r[2]))
-        done = not moving and ((np.hypot(ex, ey) < FOLLOW_TOLERANCE[0]
+        done = not moving and ((abs(ex) < FOLLOW_TOLERANCE[0]
                                 and abs(eth) < FOLLOW_TOLERANCE[1])
                                or t > t_end + FOLLOW_TOLERANCE[2])
         v_des = vr * np.cos(eth) + gains[0] * ex
         w_des = wr + gains[1] * vr * ey + gains[2] * np.sin(eth)
+        if t >= t_last - 1.0:  # arriving: never faster than braking at a_max / 2 allows
+            ahead = c * (last[0] - r[0]) + s * (last[1] - r[1])
+            v_des = min(v_des, float(np.sqrt(lim.a_max * max(ahead, 0.0))))
         v_des = float(np.clip(v_des, -lim.v_max, lim.v_max))
         w_des = float(np.clip(w_des, -lim.omega_max, lim.omega_max))
         dv, dw = lim.a_max * period, lim.alpha_max * period
@@ -518,8 +532,8 @@ class _Guard:
 
     Each call compares the measured box with the phase's box path (the nearest of its
     samples): farther than ``distance`` or turned more than ``heading`` from it, or
-    moved on the bumper by more than ``slide`` since the phase began, the guard asks to
-    stop and says why (:attr:`reason`).
+    moved on the bumper by more than ``slide`` since it first touched in the phase, the
+    guard asks to stop and says why (:attr:`reason`).
     """
 
     def __init__(self, inner: Controller, phase: PushPhase, thresholds: tuple[float, ...]) -> None:
@@ -531,13 +545,14 @@ class _Guard:
     def __call__(self, state: SimState) -> Command:
         pushed = np.asarray(state.pushed_W, float).reshape(-1, 3)[0]
         seat = np.asarray(state.object_R, float).reshape(-1, 3)[0]
-        if self._seat is None:
-            self._seat = seat
-        self.reason = _deviation(pushed, self.path, seat - self._seat, self.thresholds)
+        if self._seat is None and np.all(np.asarray(state.contact) > 0):
+            self._seat = seat  # the box's seat on the bumper, once it touches
+        moved = np.zeros(3) if self._seat is None else seat - self._seat
+        self.reason = _deviation(pushed, self.path, moved, self.thresholds)
         if self.reason:
             shape = np.shape(state.robot_W)[:-1]
             return Command(np.zeros(shape), np.zeros(shape), np.ones(shape, bool))
-        return self.inner(state)
+        return Command(*self.inner(state))
 
 
 def _deviation(pushed: FloatArray, path: FloatArray, moved: FloatArray,
@@ -606,7 +621,7 @@ def _drive(push: PushConfiguration, state: SimState, ctrl: Controller, duration:
         setup.disturbances.pop(0)
         now = replace(now, object_W=np.asarray(now.object_W, float)
                       + np.asarray(knock[1:], float))
-    slide = max(float(np.max(p.max_slide)) for p in pieces)
+    slide = max(float(bumper_slide(p).max()) for p in pieces)
     if len(pieces) == 1:
         return pieces[0], slide
     joined = PushTrajectory.concatenate(pieces)
