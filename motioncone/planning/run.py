@@ -22,23 +22,24 @@ the report of what the simulator measured
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from motioncone._checks import FloatArray, as_float_array
-from motioncone.bounds import compute_curvature_bounds
-from motioncone.cases import PAPER_WORKSPACE
+from motioncone.bounds import CurvatureBounds, compute_curvature_bounds
+from motioncone.cases import HUSKY_BODY, PAPER_WORKSPACE
 from motioncone.outcome import Status
+from motioncone.poses import wrap_angle
 from motioncone.push import PushConfiguration
-from motioncone.sim import Command, PushTrajectory, SimState, simulate_push
+from motioncone.sim import Command, PushTrajectory, SimState
 
-from .limits import one_push
+from .limits import RobotLimits, one_push, planning_bounds
 from .world import EllipticalObstacle, as_obstacles, as_workspace
 
-__all__ = ["NMPCPhaseTracking", "PushRun", "run_push"]
+__all__ = ["NMPCPhaseTracking", "PushRun", "delivery_bounds", "run_push"]
 
 #: Control period of the closed loop, seconds (the paper's 20 Hz).
 CONTROL_PERIOD = 0.05
@@ -151,37 +152,173 @@ def _inputs(start: ArrayLike, goal: ArrayLike, obstacles: Any,
             duration: float) -> tuple[FloatArray, FloatArray, list[EllipticalObstacle], float]:
     """Validated start, goal, obstacles and duration."""
     s = as_float_array("start", start, meaning="robot start pose (x, y, theta)")
-    g = as_float_array("goal", goal, meaning="the box's goal (x, y), metres")
-    if s.shape != (3,) or g.shape != (2,):
-        raise ValueError(f"start must have shape (3,) and goal shape (2,), got {s.shape} "
-                         f"and {g.shape}")
+    g = as_float_array("goal", goal, meaning="the box's goal (x, y) or pose (x, y, theta)")
+    if s.shape != (3,) or g.shape not in ((2,), (3,)):
+        raise ValueError(f"start must have shape (3,) and goal shape (2,) or (3,), got "
+                         f"{s.shape} and {g.shape}")
     dur = float(as_float_array("duration", duration, lower=0.0, strict=True,
                                meaning="seconds"))
     return s, g, list(as_obstacles(obstacles)), dur
 
 
-def run_push(
-    push: PushConfiguration, start: ArrayLike, goal: ArrayLike, *, obstacles: Any = (),
-    duration: float = 30.0, planner: str = "global", workspace: ArrayLike = PAPER_WORKSPACE,
-    progress: Callable[[float], None] | None = None,
-) -> PushRun:
-    """Push the box of ``push`` from a robot start pose to a goal; what the simulator measured.
+def delivery_bounds(push: PushConfiguration, *, friction_range: ArrayLike | None = None,
+                    floor_friction: float | None = None,
+                    speed: float | None = None) -> CurvatureBounds:
+    """The sticking bounds a delivery plans and tracks with, safe for what is uncertain.
+
+    * Nothing said: :func:`~motioncone.planning.limits.planning_bounds` of ``push``
+      (quasi-static, the nominal friction).
+    * ``friction_range=(lo, hi)`` (degrees): the robust bounds over that range of the
+      bumper's friction angle
+      (:func:`motioncone.robust.compute_robust_curvature_bounds` with ``mu_range``),
+      which stick for every friction in it (under the exact limit surface where
+      :func:`~motioncone.planning.limits.planning_bounds` would use it).
+    * ``floor_friction=mu_g``: the bounds of a steady turn at ``speed`` (default the
+      robot's top speed, :class:`~motioncone.planning.limits.RobotLimits`' 0.5 m/s),
+      the box's centripetal force included, safe at every lower speed; with a friction
+      range too, the intersection with the steady turns at both ends of the range.
 
     Parameters
     ----------
     push : PushConfiguration
-        The push (e.g. :data:`motioncone.cases.PAPER_PUSH`), with its footprint; a global
-        plan pushes the other faces with
+        One push with its footprint.
+    friction_range : (float, float), optional
+        ``(lo, hi)``, degrees, ``0 < lo <= hi < 90``.
+    floor_friction : float, optional
+        The floor's friction coefficient, > 0.
+    speed : float, optional
+        m/s, > 0 (only with ``floor_friction``).
+
+    Returns
+    -------
+    CurvatureBounds
+        Scalar bounds.
+
+    Raises
+    ------
+    ValueError
+        For a bad range, friction or speed, ``speed`` without ``floor_friction``, or
+        bounds where nothing sticks.
+
+    Examples
+    --------
+    >>> from motioncone.cases import PAPER_PUSH
+    >>> nominal = delivery_bounds(PAPER_PUSH)
+    >>> safe = delivery_bounds(PAPER_PUSH, friction_range=(9.6, 14.4))
+    >>> bool(nominal.k_min < safe.k_min < 0 < safe.k_max < nominal.k_max)
+    True
+    """
+    from dataclasses import replace
+
+    from motioncone.robust import compute_robust_curvature_bounds
+
+    if speed is not None and floor_friction is None:
+        raise ValueError(f"speed needs floor_friction (steady-turn bounds), got "
+                         f"speed={speed!r} without floor_friction")
+    turn: dict[str, float] = {}
+    if floor_friction is not None:
+        mu_g = float(as_float_array("floor_friction", floor_friction, lower=0.0, strict=True))
+        v = RobotLimits().v_max if speed is None else float(
+            as_float_array("speed", speed, lower=0.0, strict=True, meaning="m/s"))
+        turn = dict(speed=v, floor_friction=mu_g)
+    if friction_range is None:
+        return planning_bounds(push, **turn)
+    rng = as_float_array("friction_range", friction_range, meaning="(lo, hi) degrees")
+    if rng.shape != (2,) or not 0.0 < rng[0] <= rng[1] < 90.0:
+        raise ValueError(f"friction_range must be (lo, hi) degrees with 0 < lo <= hi < 90, "
+                         f"got {friction_range!r}")
+    mus = np.tan(np.radians(rng))
+    nominal = compute_curvature_bounds(push)
+    if push.limit_surface is None and str(nominal.regime) in ("contact_limited",
+                                                              "single_curvature"):
+        push = replace(push, limit_surface="exact")
+    b = compute_robust_curvature_bounds(push, mu_range=(float(mus[0]), float(mus[1])))
+    if turn:
+        ends = [planning_bounds(replace(push, mu=float(m)), **turn)
+                for m in mus]
+        b = replace(b, k_min=np.float64(max(float(b.k_min), *(float(e.k_min) for e in ends))),
+                    k_max=np.float64(min(float(b.k_max), *(float(e.k_max) for e in ends))))
+    if not bool(b.feasible) or not float(b.k_min) <= float(b.k_max):
+        raise ValueError(f"push admits no sticking motion over friction_range "
+                         f"{friction_range!r} (bounds {b.k_min}, {b.k_max})")
+    return b
+
+
+@dataclass(frozen=True)
+class _Setting:
+    """What a run's planner, controller and plant take from ``run_push``'s keywords."""
+
+    plant: Any
+    world: Any  # a RealWorld, or None
+    start: SimState  # the true world at the start
+    bounds: tuple[CurvatureBounds, ...] | None  # per face, None: the planner's own
+    reported: CurvatureBounds  # face 0's, for the report
+    floor_friction: float | None
+    body: Any
+    robot: str
+
+
+def _setting(push: PushConfiguration, s: FloatArray, *, robot: Any, plant: Any,
+             friction_range: Any, floor_friction: Any, speed: Any, noise: Any,
+             true_push: Any, seed: Any) -> _Setting:
+    """The plant, the noise, the true start and the bounds of a run (``run_push``)."""
+    from dataclasses import replace
+
+    from .plants import Noise, RealWorld, TruePush, make_plant
+    from .reposition import face_pushes
+
+    if noise is not None and not isinstance(noise, Noise):
+        raise ValueError(f"noise must be a motioncone.planning.plants.Noise, got {noise!r}")
+    if true_push is not None and not isinstance(true_push, TruePush):
+        raise ValueError(f"true_push must be a motioncone.planning.plants.TruePush, got "
+                         f"{true_push!r}")
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise ValueError(f"seed must be an integer >= 0, got {seed!r}")
+    body = HUSKY_BODY if robot is None else robot.body
+    name = "husky" if robot is None else str(robot.name).lower()
+    if floor_friction is None and plant == "mujoco":
+        from motioncone.validation.scene import EngineSettings
+        floor_friction = EngineSettings().mu_g  # the engine's floor: the box's inertia counts
+    the_plant = make_plant(plant, body=body, true_push=true_push, floor_friction=floor_friction)
+    offset = 0.0 if true_push is None else true_push.box_offset
+    start = SimState.flush(replace(push, y_o=float(push.y_o) + offset) if offset else push,
+                           robot_W=s[None])
+    world = None if noise is None or noise.none else RealWorld(noise, int(seed))
+    kw = dict(friction_range=friction_range, floor_friction=floor_friction, speed=speed)
+    reported = delivery_bounds(push, **kw)
+    faces = face_pushes(push) if push.limit_surface is None else (push,) * 4
+    bounds = (None if friction_range is None and floor_friction is None else
+              (reported, *(delivery_bounds(p, **kw) for p in faces[1:])))
+    mu_g = None if floor_friction is None else float(floor_friction)
+    return _Setting(the_plant, world, start, bounds, reported, mu_g, body, name)
+
+
+def run_push(
+    push: PushConfiguration, start: ArrayLike, goal: ArrayLike, *, obstacles: Any = (),
+    duration: float = 30.0, planner: str = "global", workspace: ArrayLike = PAPER_WORKSPACE,
+    robot: Any = None, plant: Any = "sim", friction_range: ArrayLike | None = None,
+    floor_friction: float | None = None, speed: float | None = None, noise: Any = None,
+    true_push: Any = None, replan: bool = True, goal_symmetry: str | None = None,
+    progress: Callable[[float], None] | None = None, seed: int = 0,
+) -> PushRun:
+    """Push the box of ``push`` from a robot start pose to a goal; what the plant measured.
+
+    Parameters
+    ----------
+    push : PushConfiguration
+        The planner's push (e.g. :data:`motioncone.cases.PAPER_PUSH`), with its
+        footprint; a global plan pushes the other faces with
         :func:`~motioncone.planning.reposition.face_pushes` of it.
     start : array_like, shape (3,)
         The robot's start pose ``(x, y, theta)`` in W (metres, radians).
-    goal : array_like, shape (2,)
-        The box's goal in W, metres.
+    goal : array_like, shape (2,) or (3,)
+        The box's goal in W, metres, or its pose (the heading of its frame B, radians;
+        global planner).
     obstacles : sequence of (x, y, a, b, theta) or EllipticalObstacle, optional
         Elliptical obstacles (centre, semi-axes, orientation).
     duration : float, optional
-        The local planner's simulated seconds at most (default 30); the run ends when the
-        box is delivered. A global plan's push phase may take its path's length at the
+        The local planner's seconds at most (default 30); the run ends when the box is
+        delivered. A global plan's push phase may take its path's length at the
         robot's top speed plus 5 s.
     planner : {"global", "local"}, optional
         Pushes and repositionings tracked by the NMPC (default), or the paper's local
@@ -189,9 +326,41 @@ def run_push(
     workspace : array_like, shape (4,), optional
         ``(x_min, x_max, y_min, y_max)`` the global plan keeps both discs in (default
         :data:`motioncone.cases.PAPER_WORKSPACE`).
+    robot : motioncone.cases.Robot, optional
+        The robot (its body behind the bumper, its name in the report; default the
+        Husky, :data:`motioncone.cases.HUSKY_BODY`).
+    plant : {"sim", "mujoco"} or Plant, optional
+        What runs the delivery (default ``"sim"``, the quasi-static simulator with the
+        robot's body; ``"mujoco"``: one MuJoCo scene for the whole delivery, extra
+        ``mujoco``; or any :class:`~motioncone.planning.plants.Plant`).
+    friction_range : (float, float), optional
+        The bumper's friction angle is only known to lie in ``(lo, hi)`` degrees: the
+        planner and the NMPC hold the robust bounds over it (:func:`delivery_bounds`).
+        Default: the push's friction is trusted.
+    floor_friction : float, optional
+        The floor's friction coefficient: the bounds are a steady turn's at ``speed``
+        (:func:`delivery_bounds`). Default: quasi-static bounds with ``plant="sim"``
+        (the simulator has no inertia); with ``plant="mujoco"`` the engine's floor
+        friction (0.5), so the box's centripetal inertia is planned for.
+    speed : float, optional
+        The speed of the steady-turn bounds, m/s (default the robot's top speed, 0.5).
+    noise : motioncone.planning.plants.Noise, optional
+        Measurement noise on the robot's and the box's poses, latency and actuation
+        noise (:class:`~motioncone.planning.plants.RealWorld`, seeded by ``seed``),
+        round every controller of the run (default none).
+    true_push : motioncone.planning.plants.TruePush, optional
+        How the true push differs from the planner's: friction, the box's offset along
+        the bumper at the start, limit surface (default none).
+    replan : bool, optional
+        Plan again from the measured world when the box leaves the plan (default True;
+        :func:`~motioncone.planning.execute.execute_plan`).
+    goal_symmetry : {None, "pi", "half_pi"}, optional
+        A goal pose's heading holds modulo this symmetry of the box (global planner).
     progress : callable, optional
         Called at every control instant with the fraction of the run done, in
         ``[0, 1]`` (1 when the box is delivered).
+    seed : int, optional
+        The seed of the noise (default 0): a run is reproduced by it.
 
     Returns
     -------
@@ -200,11 +369,14 @@ def run_push(
         report: ``status`` (its value), ``success`` (the box within 0.1 m of the goal:
         for ``"local"`` at any moment of the run, for ``"global"`` at its end, the last
         phase delivered within 3 cm of the plan's end), ``time`` (s, NaN if not
-        delivered: ``"local"`` the first moment within 0.1 m; ``"global"`` the whole
-        plan's, its repositionings counted at 0.5 m/s and 1 rad/s), ``distance`` (robot,
-        m), ``final_distance`` (m), ``max_constraint_violation`` (of
-        ``k_min v <= omega <= k_max v`` by the driven commands while the box touched),
-        ``max_slide`` (m), ``solver_failures``, ``solve_time_median`` (s), ``planner``;
+        delivered: ``"local"`` the first moment within 0.1 m; ``"global"`` every step
+        as the plant ran it), ``distance`` (robot, m), ``final_distance`` (m),
+        ``max_constraint_violation`` (of ``k_min v <= omega <= k_max v`` by the driven
+        commands while the box touched, against the true push's quasi-static bounds),
+        ``max_slide`` (m), ``solver_failures``, ``solve_time_median`` (s), ``planner``,
+        ``plant`` (its name), ``robot``, ``bounds`` (``{"k_min", "k_max"}``, 1/m, of face
+        0 as the planner held them), ``replans`` (plans made again from the measured
+        world), ``goal_heading_error`` (rad, of a goal pose; else ``None``);
         a global run adds ``plan_status`` (the planner's
         :attr:`~motioncone.planning.PushPlan.status`, e.g.
         ``"start_outside_workspace"`` when the robot's or the box's disc does not fit
@@ -218,9 +390,10 @@ def run_push(
     Raises
     ------
     ValueError
-        For a bad push, start, goal, obstacle, duration, planner or workspace.
+        For a bad push, start, goal, obstacle, duration, planner, workspace, plant,
+        friction range, floor friction, speed, noise, true push or seed.
     ImportError
-        Without the ``plan`` extra (CasADi).
+        Without the ``plan`` extra (CasADi), or the ``mujoco`` extra for that plant.
 
     Examples
     --------
@@ -233,9 +406,36 @@ def run_push(
     s, g, obs, dur = _inputs(start, goal, obstacles, duration)
     if planner not in PLANNERS:
         raise ValueError(f"planner must be one of {PLANNERS}, got {planner!r}")
+    setting = _setting(push, s, robot=robot, plant=plant, friction_range=friction_range,
+                       floor_friction=floor_friction, speed=speed, noise=noise,
+                       true_push=true_push, seed=seed)
+    true = push if true_push is None else true_push.apply(push)
     if planner == "local":
-        return _run_local(s, g, obs, dur, push, progress)
-    return _run_global(s, g, obs, push, as_workspace(workspace), progress)
+        if g.shape != (2,):
+            raise ValueError(f"goal must have shape (2,) for the local planner, got {g.shape}")
+        run = _run_local(g, obs, dur, push, progress, setting, true)
+    else:
+        run = _run_global(s, g, obs, push, as_workspace(workspace), progress, setting, replan,
+                          goal_symmetry, true)
+    return _completed(run, g, setting, goal_symmetry)
+
+
+def _completed(run: PushRun, g: FloatArray, setting: _Setting,
+               goal_symmetry: str | None) -> PushRun:
+    """The run with the report's keys every run has: plant, robot, bounds, heading error."""
+    report = dict(run.report)
+    report.setdefault("replans", 0)
+    heading = None
+    if g.shape == (3,):
+        n = {None: 1, "pi": 2, "half_pi": 4}.get(goal_symmetry, 1)
+        err = float(run.object_W[-1, 2] - g[2])
+        heading = abs(float(wrap_angle(n * err)) / n)
+    report.update(plant=str(getattr(setting.plant, "name", type(setting.plant).__name__)),
+                  robot=setting.robot,
+                  bounds={"k_min": float(setting.reported.k_min),
+                          "k_max": float(setting.reported.k_max)},
+                  goal_heading_error=heading)
+    return replace(run, report=report, goal=g[:2].copy())
 
 
 def _report(*values: Any, **extra: Any) -> dict[str, Any]:
@@ -243,18 +443,20 @@ def _report(*values: Any, **extra: Any) -> dict[str, Any]:
     return dict(zip(REPORT_KEYS, values, strict=True), **extra)
 
 
-def _run_local(s: FloatArray, g: FloatArray, obs: list[Any], dur: float,
-               push: PushConfiguration, progress: Callable[[float], None] | None) -> PushRun:
-    """The paper's local NMPC alone, pulled by the goal."""
+def _run_local(g: FloatArray, obs: list[Any], dur: float, push: PushConfiguration,
+               progress: Callable[[float], None] | None, setting: _Setting,
+               true: PushConfiguration) -> PushRun:
+    """The paper's local NMPC alone, pulled by the goal, on the plant."""
     from motioncone.planning.closed_loop import MPCController, push_metrics
     from motioncone.planning.mpc import StablePushingMPC
 
-    mpc = StablePushingMPC(push, obstacles=obs)
-    ctrl = MPCController(mpc, g, period=CONTROL_PERIOD)  # the simulator runs in W
-    tr = simulate_push(push, duration=dur, dt=CONTROL_PERIOD,
-                       start=SimState.flush(push, robot_W=s[None, :]),
-                       controller=_Watch(ctrl, dur, progress))
-    row = push_metrics(tr, g, bounds=compute_curvature_bounds(push), records=ctrl.records)[0]
+    mpc = StablePushingMPC(push, obstacles=obs, floor_friction=setting.floor_friction,
+                           bounds=None if setting.bounds is None else setting.bounds[0])
+    ctrl = MPCController(mpc, g, period=CONTROL_PERIOD)  # the plant runs in W
+    inner = ctrl if setting.world is None else setting.world.wrap(ctrl)
+    tr = setting.plant.run(push, setting.start, _Watch(inner, dur, progress), duration=dur,
+                           control_period=CONTROL_PERIOD)
+    row = push_metrics(tr, g, bounds=compute_curvature_bounds(true), records=ctrl.records)[0]
     status = Status.DELIVERED if row["success"] else Status.NOT_DELIVERED
     report = _report(status, status.success, row["time"], row["distance"],
                      row["final_distance"], row["max_violation"], row["max_slide"],
@@ -302,8 +504,11 @@ class NMPCPhaseTracking:
     """
 
     def __init__(self, plan: Any, obstacles: Any = (),
-                 progress: Callable[[float], None] | None = None) -> None:
+                 progress: Callable[[float], None] | None = None, *,
+                 bounds: Any = None, floor_friction: float | None = None,
+                 world: Any = None) -> None:
         self.plan, self.obstacles, self.progress = plan, list(obstacles), progress
+        self.bounds, self.floor_friction, self.world = bounds, floor_friction, world
         self.controllers: list[Any] = []
 
     def __call__(self, phase: Any, push: PushConfiguration) -> _Watch | _Stopped:
@@ -313,13 +518,18 @@ class NMPCPhaseTracking:
 
         if phase.length <= 0.0:  # nothing to push: stop at once
             return _Stopped()
-        ctrl = MPCController(StablePushingMPC(push, obstacles=self.obstacles),
-                             phase.box_pose[:2], reference=phase.path,
+        mpc = StablePushingMPC(
+            push, obstacles=self.obstacles, floor_friction=self.floor_friction,
+            bounds=None if self.bounds is None else self.bounds[phase.face])
+        ctrl = MPCController(mpc, phase.box_pose[:2], reference=phase.path,
                              tolerance=PHASE_TOLERANCE, period=CONTROL_PERIOD)
         self.controllers.append(ctrl)
-        i, n = next(j for j, st in enumerate(self.plan.steps) if st is phase), len(self.plan.steps)
-        return _Watch(ctrl, phase.length / max(float(ctrl.mpc.limits.v_max), 1e-9),
-                      self.progress, (i / n, (i + 1) / n))
+        n = len(self.plan.steps)
+        i = next((j for j, st in enumerate(self.plan.steps) if st is phase), None)
+        share = (0.0, 1.0) if i is None else (i / n, (i + 1) / n)  # a phase planned again
+        inner = ctrl if self.world is None else self.world.wrap(ctrl)
+        return _Watch(inner, phase.length / max(float(ctrl.mpc.limits.v_max), 1e-9),
+                      self.progress, share)
 
     def solver_stats(self) -> tuple[int, float]:
         """Failures and the median solve time over every phase."""
@@ -330,20 +540,26 @@ class NMPCPhaseTracking:
 
 def _run_global(s: FloatArray, g: FloatArray, obs: list[Any], push: PushConfiguration,
                 ws: tuple[float, float, float, float],
-                progress: Callable[[float], None] | None) -> PushRun:
+                progress: Callable[[float], None] | None, setting: _Setting, replan: bool,
+                goal_symmetry: str | None, true: PushConfiguration) -> PushRun:
     """Plan pushes and repositionings, run the plan with the NMPC tracking each push."""
     from motioncone.planning.closed_loop import driven_trajectory
     from motioncone.planning.execute import execute_plan
     from motioncone.planning.reposition import PushPhase, box_from_robot, plan_repositioning_push
 
     box0 = box_from_robot(s, 0, (float(push.d_ro), float(push.y_o)))
-    left = float(np.hypot(*(box0[:2] - g)))
-    if left < TOLERANCE:  # delivered before anything moves: nothing to plan
+    left = float(np.hypot(*(box0[:2] - g[:2])))
+    options: dict[str, Any] = {}
+    if setting.bounds is not None:
+        options["bounds"] = list(setting.bounds)
+    if goal_symmetry is not None:
+        options["goal_symmetry"] = goal_symmetry
+    if left < TOLERANCE and g.shape == (2,):  # delivered before anything moves
         plan, status = None, Status.DELIVERED_AT_START
         base: dict[str, Any] = {"planner": "global", "plan_status": status,
                                 "planning_time": 0.0}
     else:
-        plan = plan_repositioning_push(push, s, g, workspace=ws, obstacles=obs)
+        plan = plan_repositioning_push(push, s, g, workspace=ws, obstacles=obs, **options)
         status = plan.status
         base = {"planner": "global", "plan_status": status,
                 "planning_time": plan.planning_time}
@@ -352,14 +568,17 @@ def _run_global(s: FloatArray, g: FloatArray, obs: list[Any], push: PushConfigur
         report = _report(status, done, 0.0 if done else float("nan"), 0.0, left, 0.0, 0.0, 0,
                          float("nan"), **base, repositionings=0, faces=[],
                          touched_box=False if done else None,  # None: no plan ran
-                         in_workspace=None, repositionings_not_replanned=0)
+                         in_workspace=None, repositionings_not_replanned=0, replans=0)
         still = driven_trajectory(np.zeros(1), s[None], box0, 0,
                                   SimState.flush(push, robot_W=s[None]), contact=2)
         return PushRun(status, report, still, g, tuple(obs), push, "global", (("push", 0),),
                        ws)
-    tracking = NMPCPhaseTracking(plan, obs, progress)
+    tracking = NMPCPhaseTracking(plan, obs, progress, bounds=setting.bounds,
+                                 floor_friction=setting.floor_friction, world=setting.world)
     run = execute_plan(push, plan, controller=tracking, workspace=ws, obstacles=obs,
-                       control_period=CONTROL_PERIOD)
+                       control_period=CONTROL_PERIOD, start=setting.start,
+                       plant=setting.plant, body=setting.body, replan=replan,
+                       planner_options=options or None)
     fails, median = tracking.solver_stats()
     report = _report(
         run.status, run.success, run.time if run.success else float("nan"), run.distance,
@@ -367,7 +586,8 @@ def _run_global(s: FloatArray, g: FloatArray, obs: list[Any], push: PushConfigur
         repositionings=len(plan.repositionings),
         faces=[int(st.face) for st in plan.steps if isinstance(st, PushPhase)],
         touched_box=run.touched, in_workspace=run.in_workspace,
-        repositionings_not_replanned=sum(not st.replanned for st in run.steps))
+        repositionings_not_replanned=sum(not st.replanned for st in run.steps),
+        replans=run.replans)
     if progress is not None:
         progress(1.0)
     return _stitched(run.status, report, run, g, obs, push, ws)
