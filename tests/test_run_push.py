@@ -1,0 +1,110 @@
+"""run_push in the real world: safe bounds from what is uncertain, noise, plants, the report."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from motioncone.bounds import compute_curvature_bounds
+from motioncone.cases import PAPER_PUSH, PAPER_START
+from motioncone.planning.limits import planning_bounds
+from motioncone.planning.plants import Noise, TruePush
+from motioncone.planning.run import delivery_bounds, run_push
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _mu(deg):
+    return float(np.tan(np.radians(deg)))
+
+
+def test_robust_bounds_are_inside_the_nominal_ones_and_the_low_frictions():
+    """Over a friction range the bounds are those of its lowest friction (they grow with mu)."""
+    nominal = delivery_bounds(PAPER_PUSH)
+    safe = delivery_bounds(PAPER_PUSH, friction_range=(9.6, 14.4))
+    low = compute_curvature_bounds(replace(PAPER_PUSH, mu=_mu(9.6)))
+    assert nominal.k_min < safe.k_min < 0.0 < safe.k_max < nominal.k_max
+    assert float(safe.k_max) == pytest.approx(float(low.k_max), rel=1e-9)
+    assert float(safe.k_min) == pytest.approx(float(low.k_min), rel=1e-9)
+    assert float(nominal.k_max) == pytest.approx(float(planning_bounds(PAPER_PUSH).k_max))
+
+
+def test_floor_friction_gives_the_steady_turn_at_the_speed_limit():
+    turn = delivery_bounds(PAPER_PUSH, floor_friction=0.5)
+    assert float(turn.k_max) == pytest.approx(
+        float(planning_bounds(PAPER_PUSH, speed=0.5, floor_friction=0.5).k_max))
+    slow = delivery_bounds(PAPER_PUSH, floor_friction=0.5, speed=0.2)
+    assert turn.k_max < slow.k_max < delivery_bounds(PAPER_PUSH).k_max
+    both = delivery_bounds(PAPER_PUSH, friction_range=(9.6, 14.4), floor_friction=0.5)
+    assert both.k_max < min(turn.k_max, delivery_bounds(
+        PAPER_PUSH, friction_range=(9.6, 14.4)).k_max)
+
+
+@pytest.mark.parametrize("kw, name", [
+    (dict(friction_range=(14.0, 9.0)), "friction_range"),
+    (dict(friction_range=(5.0,)), "friction_range"),
+    (dict(speed=0.3), "speed"),
+    (dict(floor_friction=-1.0), "floor_friction"),
+])
+def test_delivery_bounds_reject_bad_input(kw, name):
+    with pytest.raises(ValueError, match=name):
+        delivery_bounds(PAPER_PUSH, **kw)
+
+
+@pytest.mark.parametrize("kw, name", [
+    (dict(plant="gazebo"), "plant"), (dict(noise=(0.01, 1.0)), "noise"),
+    (dict(true_push=9.6), "true_push"), (dict(seed=-1), "seed"),
+])
+def test_run_push_rejects_bad_knobs(kw, name):
+    with pytest.raises(ValueError, match=name):
+        run_push(PAPER_PUSH, PAPER_START, (0.0, 1.0), **kw)
+
+
+@pytest.fixture(scope="module")
+def casadi():
+    return pytest.importorskip("casadi")
+
+
+@pytest.mark.slow
+def test_robust_bounds_deliver_a_box_on_lower_friction_without_a_slide(casadi):
+    """True friction 9.6 deg, planned as 9.6-14.4 deg: goal b delivered, the box never slides."""
+    run = run_push(PAPER_PUSH, PAPER_START, (2.0, 0.0), friction_range=(9.6, 14.4),
+                   true_push=TruePush(friction_angle=9.6))
+    rep = run.report
+    assert run.success and rep["max_slide"] <= 1e-3
+    safe = delivery_bounds(PAPER_PUSH, friction_range=(9.6, 14.4))
+    assert rep["bounds"] == {"k_min": float(safe.k_min), "k_max": float(safe.k_max)}
+    for key in ("replans", "plant", "bounds", "robot", "goal_heading_error"):
+        assert key in rep
+    assert rep["plant"] == "sim" and rep["robot"] == "husky" and rep["replans"] == 0
+    json.dumps({k: str(v) if hasattr(v, "value") else v for k, v in rep.items()})
+
+
+@pytest.mark.slow
+def test_noise_and_latency_runs_are_reproduced_by_their_seed(casadi):
+    """A straight delivery (goal d) under 1 cm / 1 deg noise and one period of latency."""
+    noise = Noise(pose=(0.01, 1.0), latency=1)
+    a, b, c = (run_push(PAPER_PUSH, PAPER_START, (0.0, 1.0), noise=noise, seed=s)
+               for s in (5, 5, 6))
+    assert a.success and c.success
+    assert np.array_equal(a.object_W, b.object_W)
+    assert not np.array_equal(a.object_W, c.object_W)
+    # the first command reaches the robot one period late
+    v = a.trajectory.command[0, :, 0]
+    assert np.all(v[:5] == 0.0) and v[5] > 0.0
+
+
+@pytest.mark.slow
+def test_success_rate_quick_study_runs(casadi):
+    out = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "success_rate.py"),
+                          "--quick", "--json"], capture_output=True, text=True, check=True,
+                         timeout=300)
+    rows = json.loads(out.stdout)
+    assert [r["level"] for r in rows] == ["none", "1cm"]
+    assert all(r["success_rate"] == 1.0 and r["max_slide"] < 5e-3 for r in rows)
