@@ -169,7 +169,7 @@ def test_mujoco_plant_starts_anywhere_on_any_face(mujoco):
 
 
 def test_mujoco_plant_is_one_continuous_world(mujoco):
-    """Two runs carrying the engine's state equal one run of their length; a moved start is put in."""
+    """Two runs carrying the engine's state equal one run; a moved start is put in."""
     start = SimState.flush(PAPER_PUSH, robot_W=np.zeros((1, 3)))
 
     def ctrl(s):

@@ -108,3 +108,31 @@ def test_success_rate_quick_study_runs(casadi):
     rows = json.loads(out.stdout)
     assert [r["level"] for r in rows] == ["none", "1cm"]
     assert all(r["success_rate"] == 1.0 and r["max_slide"] < 5e-3 for r in rows)
+
+
+@pytest.mark.parametrize("kw, name", [
+    (dict(goal=(0.0, 1.0, 0.0)), "goal"), (dict(goal_symmetry="pi"), "goal_symmetry"),
+    (dict(workspace=(-5, 5, -5, 5)), "workspace"),
+])
+def test_the_local_planner_refuses_what_it_cannot_honour(kw, name):
+    kw = {"goal": (0.0, 1.0), **kw}
+    with pytest.raises(ValueError, match=name):
+        run_push(PAPER_PUSH, PAPER_START, kw.pop("goal"), planner="local", **kw)
+
+
+def test_a_saved_run_reads_back_without_its_batch_axis(tmp_path):
+    """A run delivered at its start (nothing planned) saved as csv and npz with its scene."""
+    box = (PAPER_START[0] + 0.66, PAPER_START[1])
+    run = run_push(PAPER_PUSH, PAPER_START, box)
+    assert str(run.status) == "delivered_at_start"
+    assert run.report["bounds"]["k_max"] == pytest.approx(
+        float(planning_bounds(PAPER_PUSH).k_max))
+    header = run.save(tmp_path / "run.csv").read_text().splitlines()[0]
+    assert header == ("t,robot_x,robot_y,robot_theta,box_x,box_y,box_theta,v,omega,mode,"
+                      "contact,face,phase")
+    with np.load(run.save(tmp_path / "run.npz")) as z:
+        assert z["robot_W"].shape == (len(run.t), 3)
+        assert np.allclose(z["robot_W"][0], PAPER_START)
+        assert float(z["depth"]) == 0.32 and float(z["width"]) == 0.48
+        assert z["goal"].tolist() == list(box) and z["workspace"].tolist() == [-3, 3, -3, 3]
+        assert json.loads(str(z["report"]))["plant"] == "sim"

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, replace
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -129,6 +130,57 @@ class PushRun:
     def success(self) -> bool:
         """Whether the box was delivered."""
         return self.status.success
+
+    def save(self, path: str | Path) -> Path:
+        """Write the run to ``path``: ``.csv`` (a table) or ``.npz`` (arrays and the scene).
+
+        The trajectory without its batch axis (:meth:`PushTrajectory.save
+        <motioncone.sim.PushTrajectory.save>`: the csv columns ``t, robot_x, robot_y,
+        robot_theta, box_x, box_y, box_theta, v, omega, mode, contact, face, phase``, the
+        npz arrays ``robot_W`` of shape (T, 3), ...); the ``.npz`` adds the scene: ``depth``
+        and ``width`` (the box, m), ``goal`` (m), ``workspace`` (``x_min, x_max, y_min,
+        y_max``, NaN for a local run), ``status`` and ``report`` (the report as JSON).
+
+        Parameters
+        ----------
+        path : str or pathlib.Path
+            Ends in ``.npz`` or ``.csv``.
+
+        Returns
+        -------
+        pathlib.Path
+            The path written.
+
+        Raises
+        ------
+        ValueError
+            For another suffix.
+        """
+        import json
+
+        tr = self.trajectory
+        flat = replace(tr, **{name: getattr(tr, name)[0] for name in (
+            "object_R", "robot_W", "object_W", "mode", "violation", "contact", "command",
+            "blocked", "face")}, phase=None if tr.phase is None else tr.phase[0])
+        out = flat.save(path)
+        if out.suffix.lower() == ".npz":
+            with np.load(out) as saved:
+                arrays = dict(saved)
+            ws = np.full(4, np.nan) if self.workspace is None else np.asarray(self.workspace)
+            np.savez(out, **arrays, depth=float(self.push.depth), width=float(self.push.width),
+                     goal=np.asarray(self.goal, float), workspace=ws.astype(float),
+                     status=str(self.status.value),
+                     report=json.dumps(self.report, default=_jsonable))
+        return out
+
+
+def _jsonable(value: Any) -> Any:
+    """A report value JSON cannot write by itself (a Status, a NumPy number)."""
+    if hasattr(value, "value"):
+        return value.value
+    if isinstance(value, np.generic):
+        return value.item()
+    return str(value)
 
 
 class _Watch:
@@ -412,7 +464,15 @@ def run_push(
     true = push if true_push is None else true_push.apply(push)
     if planner == "local":
         if g.shape != (2,):
-            raise ValueError(f"goal must have shape (2,) for the local planner, got {g.shape}")
+            raise ValueError(f"goal must have shape (2,) for the local planner (it takes no "
+                             f"heading), got {g.shape}")
+        if goal_symmetry is not None:
+            raise ValueError(f"goal_symmetry needs the global planner, got "
+                             f"goal_symmetry={goal_symmetry!r} with planner='local'")
+        if not np.array_equal(np.asarray(workspace, float), np.asarray(PAPER_WORKSPACE)):
+            raise ValueError(f"workspace needs the global planner (the local NMPC keeps to "
+                             f"no workspace), got workspace={workspace!r} with "
+                             f"planner='local'")
         run = _run_local(g, obs, dur, push, progress, setting, true)
     else:
         run = _run_global(s, g, obs, push, as_workspace(workspace), progress, setting, replan,
