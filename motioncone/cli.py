@@ -310,6 +310,9 @@ def _add_push_parser(sub: Any) -> None:
                         "no repositioning, no workspace, no goal heading, ellipses only)")
     m.add_argument("--duration", type=_real, metavar="S",
                    help="--local only: simulated seconds at most (default 30)")
+    m.add_argument("--no-replan", action="store_true",
+                   help="global plan only: do not plan again when the measured box leaves the "
+                        "plan (by default it does, and the report counts the replans)")
     w = p.add_argument_group("the real world")
     w.add_argument("--plant", choices=("sim", "mujoco"), default="sim",
                    help="what runs the robot and the box: the quasi-static simulator "
@@ -320,8 +323,11 @@ def _add_push_parser(sub: Any) -> None:
     w.add_argument("--latency", type=_real, metavar="S",
                    help="seconds from a measurement to its command reaching the robot, a "
                         f"whole number of {CONTROL_PERIOD:g} s control periods (default 0)")
+    w.add_argument("--actuation-noise", type=_real, metavar="F",
+                   help="relative standard deviation of each command reaching the robot: v "
+                        "and omega each scaled by 1 + N(0, F) (default 0)")
     w.add_argument("--seed", type=int, metavar="N",
-                   help="the seed of --pose-noise's generator (default 0)")
+                   help="the seed of the noises' generator (default 0)")
     w.add_argument("--true-friction-angle", type=_real, metavar="DEG",
                    help="the true bumper-box friction angle, degrees, in (0, 90) (default: "
                         "--friction-angle, what the planner assumes)")
@@ -448,8 +454,12 @@ def _push_options(args: argparse.Namespace) -> _PushOptions:
                                  "honour it (drop --local)")
     if args.goal_symmetry is not None and (args.goal is None or len(args.goal) != 3):
         raise ValueError("--goal-symmetry needs a goal heading: --goal X Y THETA")
-    if args.seed is not None and args.pose_noise is None:
-        raise ValueError("--seed seeds --pose-noise: give --pose-noise M DEG too")
+    if args.seed is not None and args.pose_noise is None and args.actuation_noise is None:
+        raise ValueError("--seed seeds the noises: give --pose-noise M DEG or "
+                         "--actuation-noise F too")
+    if args.local and args.no_replan:
+        raise ValueError("--no-replan needs the global planner: the local NMPC has no plan "
+                         "to make again (drop --local)")
     robot, push, mu = _robot_and_push(args)
     deg = args.degrees
     sx, sy, st = PAPER_START if args.start is None else args.start
@@ -468,6 +478,8 @@ def _push_options(args: argparse.Namespace) -> _PushOptions:
         kw["robot"] = robot
     if args.goal_symmetry is not None:
         kw["goal_symmetry"] = GOAL_SYMMETRIES[args.goal_symmetry]
+    if args.no_replan:
+        kw["replan"] = False
     kw.update(_real_world(args))
     return _PushOptions(push, start, goal, kw, robot)
 
@@ -495,7 +507,8 @@ def _real_world(args: argparse.Namespace) -> dict[str, Any]:
             raise ValueError(f"--friction-range must be LO <= HI in (0, 90) degrees, got "
                              f"{lo:g} {hi:g}")
         kw["friction_range"] = (lo, hi)
-    if args.pose_noise is not None or args.latency is not None:
+    if args.pose_noise is not None or args.latency is not None \
+            or args.actuation_noise is not None:
         m, deg = (0.0, 0.0) if args.pose_noise is None else args.pose_noise
         if not (m >= 0 and deg >= 0 and math.isfinite(m) and math.isfinite(deg)):
             raise ValueError(f"--pose-noise takes standard deviations >= 0, metres and "
@@ -508,9 +521,13 @@ def _real_world(args: argparse.Namespace) -> dict[str, Any]:
                 and abs(periods - round(periods)) <= 1e-6):
             raise ValueError(f"--latency must be a whole number of {CONTROL_PERIOD:g} s "
                              f"control periods >= 0, got {latency:g} s")
+        act = 0.0 if args.actuation_noise is None else args.actuation_noise
+        if not (math.isfinite(act) and act >= 0):
+            raise ValueError(f"--actuation-noise must be a relative standard deviation >= 0, "
+                             f"got {act:g}")
         from .planning.plants import Noise
 
-        kw["noise"] = Noise(pose=(m, deg), latency=round(periods))
+        kw["noise"] = Noise(pose=(m, deg), latency=round(periods), actuation=act)
         if args.seed is not None:
             kw["seed"] = args.seed
     if args.true_friction_angle is not None or args.box_offset is not None:

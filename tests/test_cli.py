@@ -504,7 +504,9 @@ def test_the_independent_geometry_check_sees_an_overlap():
     (["--local", "--obstacle-polygon", "0", "0", "1", "0", "0", "1"],
      "--obstacle-polygon needs the global planner"),
     (["--goal-symmetry", "pi"], "--goal-symmetry needs a goal heading"),
-    (["--seed", "3"], "--seed seeds --pose-noise"),
+    (["--seed", "3"], "--seed seeds the noises"),
+    (["--local", "--no-replan"], "--no-replan needs the global planner"),
+    (["--actuation-noise", "-0.1"], "--actuation-noise must be a relative standard deviation"),
     (["--goal", "1", "2", "3", "4"], "--goal: expected X Y [THETA], got 4 numbers"),
     (["--goal", "1"], "--goal: expected X Y [THETA], got 1 numbers"),
     (["--robot", "tank"], "expected husky or boxer or LENGTH,WIDTH"),
@@ -595,11 +597,13 @@ def test_push_real_world_options_become_run_push_keywords():
 
     kw = _push_options(build_parser().parse_args([
         "push", "--plant", "mujoco", "--pose-noise", "0.01", "1", "--latency", "0.1",
-        "--seed", "7", "--true-friction-angle", "9.6", "--box-offset", "0.09",
+        "--seed", "7", "--actuation-noise", "0.05", "--no-replan",
+        "--true-friction-angle", "9.6", "--box-offset", "0.09",
         "--friction-range", "9.6", "14.4", "--floor-friction", "0.5", "--speed", "0.3"])).keywords
     assert kw["plant"] == "mujoco" and kw["speed"] == 0.3 and kw["floor_friction"] == 0.5
     assert kw["friction_range"] == (9.6, 14.4)
     assert kw["noise"].pose == (0.01, 1.0) and kw["noise"].latency == 2 and kw["seed"] == 7
+    assert kw["noise"].actuation == 0.05 and kw["replan"] is False
     assert kw["true_push"].friction_angle == 9.6 and kw["true_push"].box_offset == 0.09
 
 
