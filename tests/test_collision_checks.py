@@ -21,8 +21,8 @@ import pytest
 
 from motioncone.cases import PAPER_PUSH
 from motioncone.planning.execute import execute_plan
-from motioncone.planning.mpc import EllipticalObstacle
 from motioncone.planning.reposition import plan_repositioning_push
+from motioncone.planning.world import EllipticalObstacle
 
 ROBOT_RADIUS, OBJECT_RADIUS = 0.59, 0.29  # execute_plan's defaults, given explicitly
 ROOM = (-3.0, 3.0, -3.0, 3.0)
@@ -30,7 +30,7 @@ ROOM = (-3.0, 3.0, -3.0, 3.0)
 
 @pytest.fixture(scope="module")
 def plan():
-    return plan_repositioning_push((-2.0, 1.0, 0.0), (2.0, 1.0), PAPER_PUSH, workspace=ROOM)
+    return plan_repositioning_push(PAPER_PUSH, (-2.0, 1.0, 0.0), (2.0, 1.0), workspace=ROOM)
 
 
 def run(plan, **kw):
