@@ -20,7 +20,8 @@ Noise ``none`` is deterministic: it runs one seed. A run succeeds when the box e
 within 0.1 m of its goal. Columns: success rate, the largest slide of the box on the
 bumper over the cell's runs, the median final error and the median time of the
 delivered runs. ``--quick`` runs two deliveries (goal a, no noise and 1 cm), for the
-tests; ``--json`` prints the rows as JSON.
+tests; ``--json`` prints the rows as JSON, ``--progress`` each run as a JSON line on
+stderr.
 """
 
 from __future__ import annotations
@@ -49,7 +50,7 @@ GOALS = dict(zip("abcdef", PAPER_GOALS, strict=True))
 
 
 def cell(goals: list[str], level: str, mismatch: float, seeds: int, plant: str,
-         robust: bool) -> dict[str, Any]:
+         robust: bool, progress: bool = False) -> dict[str, Any]:
     """One row: the runs of every goal and seed at one noise level and friction mismatch."""
     angle = PAPER_FRICTION_ANGLE * (1.0 + mismatch / 100.0)
     true = TruePush(friction_angle=angle) if mismatch else None
@@ -67,6 +68,9 @@ def cell(goals: list[str], level: str, mismatch: float, seeds: int, plant: str,
                              final_distance=float(rep["final_distance"]),
                              time=float(rep["time"]), replans=int(rep["replans"]),
                              wall=time.perf_counter() - t0))
+            if progress:
+                print(json.dumps(dict(level=level, mismatch=mismatch, robust=robust,
+                                      **runs[-1])), file=sys.stderr, flush=True)
     ok = [r for r in runs if r["success"]]
     return dict(
         plant=plant, level=level, mismatch=mismatch, robust=robust, runs=len(runs),
@@ -88,10 +92,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--robust", action="store_true")
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--progress", action="store_true", help="each run as a JSON line on stderr")
     args = ap.parse_args(argv)
     if args.quick:
         args.goals, args.levels, args.mismatch, args.seeds = ["a"], ["none", "1cm"], [0.0], 1
-    rows = [cell(args.goals, level, m, args.seeds, args.plant, args.robust)
+    rows = [cell(args.goals, level, m, args.seeds, args.plant, args.robust, args.progress)
             for m in args.mismatch for level in args.levels]
     if args.json:
         json.dump(rows, sys.stdout, indent=1)
