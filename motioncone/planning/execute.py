@@ -233,6 +233,19 @@ def _primitives(poses: FloatArray, limits: RobotLimits) -> tuple[FloatArray, Flo
     return times, v, w, ds
 
 
+def _fine(poses: FloatArray, step: float = 0.01, turn: float = np.radians(1.0)) -> FloatArray:
+    """The poses with every step split into pieces of at most ``step`` m and ``turn`` rad."""
+    d = np.diff(poses, axis=0)
+    d[:, 2] = wrap_angle(d[:, 2])
+    n = np.maximum(np.ceil(np.maximum(np.hypot(d[:, 0], d[:, 1]) / step,
+                                      np.abs(d[:, 2]) / turn)), 1).astype(int)
+    out = [poses[:1]]
+    for k in range(len(d)):
+        f = (np.arange(1, n[k] + 1) / n[k])[:, None]
+        out.append(poses[k] + f * d[k])
+    return np.vstack(out)
+
+
 def repositioning_controller(poses: ArrayLike, *, limits: RobotLimits | None = None,
                              period: float = 0.05,
                              gains: tuple[float, float, float] = FOLLOW_GAINS) -> Controller:
@@ -283,14 +296,15 @@ def repositioning_controller(poses: ArrayLike, *, limits: RobotLimits | None = N
         raise ValueError(f"poses must have shape (n, 3), n >= 1, got shape {p.shape}")
     if len(p) == 1:
         p = np.vstack([p, p])
-    times, v_ref, w_ref, _ = _primitives(p, lim)
+    p = _fine(p)
+    times, v_ref, w_ref, ds = _primitives(p, lim)
     unwrapped = p.copy()
     unwrapped[:, 2] = p[0, 2] + np.r_[0.0, np.cumsum(wrap_angle(np.diff(p[:, 2])))]
     t_end = float(times[-1])
-    moves = np.flatnonzero(np.abs(v_ref) > 1e-9)
-    # the last drive, if forward: braked to arrive at the last pose without overshoot
-    t_last = float(times[moves[-1]]) if moves.size and v_ref[moves[-1]] > 0 else np.inf
-    last = unwrapped[-1]
+    # each drive's end: (its end time, its end pose, its direction), to brake on arrival
+    kind = np.where(np.abs(ds) > 1e-9, np.sign(ds), 0.0)
+    cuts = np.flatnonzero(np.r_[kind[1:] != kind[:-1], True])
+    arrivals = [(float(times[j + 1]), unwrapped[j + 1], float(kind[j])) for j in cuts]
     memory: dict[str, Any] = {"v": 0.0, "w": 0.0, "t0": None}
 
     def controller(state: SimState) -> Command:
@@ -311,9 +325,11 @@ def repositioning_controller(poses: ArrayLike, *, limits: RobotLimits | None = N
                                or t > t_end + FOLLOW_TOLERANCE[2])
         v_des = vr * np.cos(eth) + gains[0] * ex
         w_des = wr + gains[1] * vr * ey + gains[2] * np.sin(eth)
-        if t >= t_last - 1.0:  # arriving: never faster than braking at a_max / 2 allows
-            ahead = c * (last[0] - r[0]) + s * (last[1] - r[1])
-            v_des = min(v_des, float(np.sqrt(lim.a_max * max(ahead, 0.0))))
+        end = next((a for a in arrivals if a[0] >= t), arrivals[-1])
+        if end[2] != 0.0 and t >= end[0] - 1.0:  # arriving: brake at a_max / 2 at most
+            ahead = end[2] * (c * (end[1][0] - r[0]) + s * (end[1][1] - r[1]))
+            cap = float(np.sqrt(lim.a_max * max(ahead, 0.0)))
+            v_des = float(np.clip(v_des, -cap, cap))
         v_des = float(np.clip(v_des, -lim.v_max, lim.v_max))
         w_des = float(np.clip(w_des, -lim.omega_max, lim.omega_max))
         dv, dw = lim.a_max * period, lim.alpha_max * period
