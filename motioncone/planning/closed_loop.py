@@ -337,7 +337,9 @@ class MPCController:
         if not (self.mpc.own_bounds and self.mpc.sticking):
             return
         try:
-            self._bounds[i] = contact_bounds(self.mpc, offset)
+            self._bounds[i] = contact_bounds(
+                self.mpc.push, offset, speed=self.mpc.limits.v_max,
+                floor_friction=self.mpc.floor_friction)
         except ValueError:  # the face barely on the bumper: no sticking there; keep the last
             pass
 
@@ -385,12 +387,13 @@ class MPCController:
         return np.array([v, w])
 
 
-def contact_bounds(mpc: StablePushingMPC, offset: ArrayLike) -> CurvatureBounds:
-    """The bounds of ``mpc``'s push with the object's centre at ``offset`` ``(d_ro, y_o)`` in R.
+def contact_bounds(push: PushConfiguration, offset: ArrayLike, *, speed: float | None = None,
+                   floor_friction: float | None = None) -> CurvatureBounds:
+    """The bounds of ``push`` with the object's centre at ``offset`` ``(d_ro, y_o)`` in R.
 
     The contact segment is where the bumper meets the face there (the whole face without
     a bumper); the bounds are :func:`~motioncone.planning.limits.planning_bounds`' (the
-    steady turn's at ``v_max`` when the MPC has a ``floor_friction``).
+    steady turn's at ``speed`` on ``floor_friction`` when both are given).
 
     Raises
     ------
@@ -400,16 +403,14 @@ def contact_bounds(mpc: StablePushingMPC, offset: ArrayLike) -> CurvatureBounds:
     Examples
     --------
     >>> from motioncone.cases import PAPER_PUSH
-    >>> mpc = StablePushingMPC(PAPER_PUSH)  # doctest: +SKIP
-    >>> round(float(contact_bounds(mpc, (0.66, 0.11)).k_max), 4)  # doctest: +SKIP
+    >>> round(float(contact_bounds(PAPER_PUSH, (0.66, 0.11)).k_max), 4)
     0.311
     """
-    push = mpc.push
     geometry = {k: v for k, v in push.geometry.items() if k != "contact"}
     d, y = (float(c) for c in np.asarray(offset, dtype=float))
     moved = PushConfiguration(push.mu, **dict(geometry, d_ro=d, y_o=y))
-    extra = ({} if mpc.floor_friction is None else
-             dict(speed=mpc.limits.v_max, floor_friction=mpc.floor_friction))
+    extra = ({} if speed is None or floor_friction is None else
+             dict(speed=speed, floor_friction=floor_friction))
     return planning_bounds(moved, **extra)
 
 

@@ -57,7 +57,7 @@ from ..poses import wrap_angle
 from ..push import PushConfiguration
 from ..sim import Command, PushTrajectory, RobotBody, SimState, simulate_push
 from ..sim.controller import Controller
-from .closed_loop import bumper_slide, push_metrics
+from .closed_loop import bumper_slide, contact_bounds, push_metrics
 from .limits import RobotLimits
 from .paths import PushPath
 from .reposition import (
@@ -86,7 +86,8 @@ SLACK = 5.0
 def path_tracking_controller(path: PushPath, bounds: tuple[float, float], *,
                              speed: float = 0.5, period: float = 0.05,
                              gains: tuple[float, float] = TRACKING_GAINS,
-                             step: float = 0.005) -> Controller:
+                             step: float = 0.005,
+                             push: PushConfiguration | None = None) -> Controller:
     r"""A controller that drives the robot along ``path``, never outside ``bounds``.
 
     At each call the nearest point of the path ahead of the last one (within a window of
@@ -95,7 +96,10 @@ def path_tracking_controller(path: PushPath, bounds: tuple[float, float], *,
     the robot; the command is :math:`v` = ``speed`` (slowed to arrive at the path's end
     within one period) and :math:`\omega = k v`, with
     :math:`k = \mathrm{clip}(k_p - g_y e_y - g_\theta e_\theta, k_{min}, k_{max})`.
-    It asks to stop at the end of the path.
+    With the face's ``push`` the bounds are those of the contact measured that period
+    (the box's offset on the bumper, :func:`~motioncone.planning.closed_loop.contact_bounds`,
+    kept within ``bounds``) while the box touches. It asks to stop at the end of the
+    path.
 
     Parameters
     ----------
@@ -111,6 +115,9 @@ def path_tracking_controller(path: PushPath, bounds: tuple[float, float], *,
         ``(g_y, g_theta)``, default :data:`TRACKING_GAINS`.
     step : float, optional
         Spacing of the path's samples, metres (default 0.005).
+    push : PushConfiguration, optional
+        The pushed face's push: hold the measured contact's bounds (default None: hold
+        ``bounds`` only).
 
     Returns
     -------
@@ -137,7 +144,21 @@ def path_tracking_controller(path: PushPath, bounds: tuple[float, float], *,
     curv = kinds[np.minimum(np.searchsorted(lengths, arc + 1e-12), len(kinds) - 1)]
     lo, hi = bounds
     window = int(np.ceil(0.5 / step))
-    track = {"i": 0}
+    track: dict[str, Any] = {"i": 0, "seat": None, "k": (lo, hi)}
+
+    def held(state: SimState) -> tuple[float, float]:
+        """The bounds of the contact measured now (cached to 1 mm)."""
+        if push is None or not np.all(np.asarray(state.contact) != 0):
+            return track["k"]
+        seat = np.asarray(state.object_R, float).reshape(-1, 3)[0, :2]
+        if track["seat"] is None or np.max(np.abs(seat - track["seat"])) > 1e-3:
+            track["seat"] = seat
+            try:
+                b = contact_bounds(push, seat)
+                track["k"] = (max(lo, float(b.k_min)), min(hi, float(b.k_max)))
+            except ValueError:  # the face barely on the bumper: keep the last
+                pass
+        return track["k"]
 
     def controller(state: SimState) -> Command:
         r = np.asarray(state.robot_W, float).reshape(-1, 3)[0]
@@ -150,7 +171,8 @@ def path_tracking_controller(path: PushPath, bounds: tuple[float, float], *,
         ex, ey = c * (r[0] - p[0]) + s * (r[1] - p[1]), -s * (r[0] - p[0]) + c * (r[1] - p[1])
         eth = float(wrap_angle(r[2] - p[2]))
         remaining = arc[-1] - arc[i] - ex
-        k = float(np.clip(curv[i] - gains[0] * ey - gains[1] * eth, lo, hi))
+        k_lo, k_hi = held(state)
+        k = float(np.clip(curv[i] - gains[0] * ey - gains[1] * eth, k_lo, k_hi))
         v = float(np.clip(remaining / period, 0.0, speed))
         stop = remaining <= 1e-4
         shape = np.shape(state.robot_W)[:-1]
@@ -174,6 +196,8 @@ REPLAN_MARGIN = 3.0
 
 #: Gains of :func:`repositioning_controller`: along (1/s), across (1/m^2), heading (1/s).
 FOLLOW_GAINS = (2.0, 4.0, 3.0)
+#: Speed (m/s) and reach (m) of the creep that docks the bumper flush on the face.
+DOCK_SPEED, DOCK_REACH = 0.02, 0.02
 #: Fraction of the robot's limits a repositioning's reference uses (the rest is for the
 #: feedback).
 FOLLOW_FRACTION = 0.8
@@ -183,7 +207,7 @@ FOLLOW_ACCELERATION = 0.8
 #: A repositioning ends when its reference has ended and the robot is this close to its
 #: last pose along its heading and in heading (metres, radians; across, a robot at rest
 #: cannot correct), or this many seconds after the reference ended.
-FOLLOW_TOLERANCE = (1e-3, np.radians(0.5), 3.0)
+FOLLOW_TOLERANCE = (1e-3, np.radians(0.05), 3.0)
 
 
 def _primitives(poses: FloatArray, limits: RobotLimits) -> tuple[FloatArray, FloatArray,
@@ -248,7 +272,8 @@ def _fine(poses: FloatArray, step: float = 0.01, turn: float = np.radians(1.0)) 
 
 def repositioning_controller(poses: ArrayLike, *, limits: RobotLimits | None = None,
                              period: float = 0.05,
-                             gains: tuple[float, float, float] = FOLLOW_GAINS) -> Controller:
+                             gains: tuple[float, float, float] = FOLLOW_GAINS,
+                             docking: bool = True) -> Controller:
     r"""A controller that drives the robot along a repositioning's poses, within limits.
 
     The poses (a :class:`~motioncone.planning.reposition.Repositioning`'s: drives
@@ -276,6 +301,11 @@ def repositioning_controller(poses: ArrayLike, *, limits: RobotLimits | None = N
         The control period, seconds (default 0.05).
     gains : tuple of float, optional
         ``(g_x, g_y, g_theta)``, default :data:`FOLLOW_GAINS`.
+    docking : bool, optional
+        When the poses end driving forward (arriving at a face): on arrival creep on
+        straight at :data:`DOCK_SPEED` until the face lies flush on the bumper (a line
+        contact, ``state.contact == 2``) or :data:`DOCK_REACH` further (default True),
+        so the push that follows starts flush, not on a corner.
 
     Returns
     -------
@@ -305,7 +335,9 @@ def repositioning_controller(poses: ArrayLike, *, limits: RobotLimits | None = N
     kind = np.where(np.abs(ds) > 1e-9, np.sign(ds), 0.0)
     cuts = np.flatnonzero(np.r_[kind[1:] != kind[:-1], True])
     arrivals = [(float(times[j + 1]), unwrapped[j + 1], float(kind[j])) for j in cuts]
-    memory: dict[str, Any] = {"v": 0.0, "w": 0.0, "t0": None}
+    memory: dict[str, Any] = {"v": 0.0, "w": 0.0, "t0": None, "docking": False}
+    last = unwrapped[-1]
+    dock = bool(docking and arrivals[-1][2] > 0)
 
     def controller(state: SimState) -> Command:
         r = np.asarray(state.robot_W, float).reshape(-1, 3)[0]
@@ -320,9 +352,18 @@ def repositioning_controller(poses: ArrayLike, *, limits: RobotLimits | None = N
         ex = c * (ref[0] - r[0]) + s * (ref[1] - r[1])
         ey = -s * (ref[0] - r[0]) + c * (ref[1] - r[1])
         eth = float(wrap_angle(ref[2] - r[2]))
-        done = not moving and ((abs(ex) < FOLLOW_TOLERANCE[0]
-                                and abs(eth) < FOLLOW_TOLERANCE[1])
-                               or t > t_end + FOLLOW_TOLERANCE[2])
+        arrived = abs(ex) < FOLLOW_TOLERANCE[0] and abs(eth) < FOLLOW_TOLERANCE[1]
+        if dock and not moving and (arrived or memory["docking"]):
+            # creep straight on until the face lies flush on the bumper (a line contact)
+            memory["docking"] = True
+            flush = bool(np.all(np.asarray(state.contact) == 2))
+            crept = float(np.hypot(*(r[:2] - last[:2])))
+            done = flush or crept > DOCK_REACH or t > t_end + FOLLOW_TOLERANCE[2]
+            shape = np.shape(state.robot_W)[:-1]
+            v = 0.0 if done else DOCK_SPEED
+            memory["v"], memory["w"] = v, 0.0
+            return Command(np.full(shape, v), np.zeros(shape), np.full(shape, done))
+        done = not moving and (arrived or t > t_end + FOLLOW_TOLERANCE[2])
         v_des = vr * np.cos(eth) + gains[0] * ex
         w_des = wr + gains[1] * vr * ey + gains[2] * np.sin(eth)
         end = next((a for a in arrivals if a[0] >= t), arrivals[-1])
@@ -650,7 +691,7 @@ def _run_push(phase: PushPhase, state: SimState, clock: float,
     push = setup.pushes[phase.face]
     start = replace(state, t=0.0, face=np.full(state.shape, phase.face, np.intp))
     ctrl = (path_tracking_controller(phase.path, phase.bounds, speed=setup.speeds[0],
-                                     period=setup.period)
+                                     period=setup.period, push=push)
             if setup.controller is None else setup.controller(phase, push))
     guard = None if setup.thresholds is None else _Guard(ctrl, phase, setup.thresholds)
     duration = phase.length / setup.speeds[0] + SLACK
@@ -696,7 +737,8 @@ def _run_reposition(rep: Repositioning, state: SimState, clock: float,
     gap = rectangle_gap(centre, (0.5 * setup.body.length, 0.5 * setup.body.width),
                         poses[:, 2], box_W[:2], half_box, float(box_W[2]))
     moving = np.hypot(*(poses[:, :2] - poses[0, :2]).T) > 1e-3
-    arriving = np.hypot(*(poses[:, :2] - poses[-1, :2]).T) > 1e-3
+    # the last DOCK_REACH is the docking: the bumper meets the face there by design
+    arriving = np.hypot(*(poses[:, :2] - poses[-1, :2]).T) > DOCK_REACH + 1e-3
     inner = gap[moving & arriving]
     return StepResult(
         "reposition", rep.to_face, float(np.hypot(*np.diff(poses[:, :2], axis=0).T).sum()),
