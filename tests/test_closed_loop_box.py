@@ -152,8 +152,9 @@ def test_a_repositioning_is_driven_within_the_robots_limits(two_phases):
     assert np.max(np.abs(w)) <= lim.omega_max + 1e-3
     assert np.max(np.abs(np.diff(v))) / period <= lim.a_max + 0.05
     assert np.max(np.abs(np.diff(w))) / period <= lim.alpha_max + 0.05
-    # the box stayed at rest where the push left it
-    np.testing.assert_allclose(tr.object_W[0, -1], tr.object_W[0, 0], atol=1e-12)
+    # the box stayed where the push left it, but for the docking's nudge (under 2 mm)
+    assert np.hypot(*(tr.object_W[0, -1, :2] - tr.object_W[0, 0, :2])) < 2e-3
+    assert tr.contact[0, -1] == 2  # docked: the face flush on the bumper
     assert run.success and run.max_slide < 1e-3
 
 
@@ -161,7 +162,7 @@ def test_repositioning_controller_arrives_at_its_last_pose():
     """Backing off, turning in place: the robot ends on the last pose, at rest."""
     poses = np.array([[0.0, 0.0, 0.0], [-0.5, 0.0, 0.0], [-0.5, 0.0, np.pi / 2],
                       [-0.5, 0.5, np.pi / 2]])
-    ctrl = repositioning_controller(poses)
+    ctrl = repositioning_controller(poses, docking=False)
     push = PAPER_PUSH
     start = SimState.against(push, (5.0, 5.0, 0.0))  # a box far away: nothing touched
     start = SimState(0.0, np.zeros((1, 3)), start.object_W, start.face, start.mode,

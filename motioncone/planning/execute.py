@@ -318,7 +318,7 @@ def repositioning_controller(poses: ArrayLike, *, limits: RobotLimits | None = N
     >>> import numpy as np
     >>> c = repositioning_controller(np.array([[0, 0, 0], [-1, 0, 0], [-1, 0, np.pi]]))
     >>> round(c.duration, 2)
-    10.08
+    8.43
     """
     lim = RobotLimits() if limits is None else limits
     p = as_float_array("poses", poses, meaning="robot poses (x, y, theta)")
