@@ -1,4 +1,4 @@
-"""Fuzz every public callable of the top level with hostile arguments (issue #11, "Also").
+"""Fuzz every public callable of the top level with hostile arguments.
 
 Each public callable of ``motioncone.__all__`` (the simulator aside: it is being
 rewritten) is called with good arguments in which one or more parameters are replaced
@@ -14,7 +14,7 @@ with no warning escaping (every call runs under ``warnings.simplefilter("error")
 NumPy warning raised anywhere counts) and never a ``TypeError``, ``OverflowError``,
 ``ZeroDivisionError``, ``IndexError`` or an error from deep inside NumPy.
 
-The defects this suite found (issue #11: huge ints, extreme magnitudes, empty arrays,
+The defects this suite found (huge ints, extreme magnitudes, empty arrays,
 unvalidated and misnamed parameters) are fixed; their minimal reproducers stay below as
 regression tests. A new defect gets a strict xfail with its reproducer until it is fixed.
 """
@@ -137,7 +137,12 @@ def check_push(p: Any) -> None:
         c = np.asarray(p.contact)
         assert (c[..., 0] <= c[..., 1]).all()
         assert (np.abs(c) <= 0.5 * np.asarray(p.width)[..., None] * (1 + 1e-12)).all()
-    check_bounds(mc.compute_curvature_bounds(p))
+    try:
+        b = mc.compute_curvature_bounds(p)
+    except ValueError as exc:  # a valid push whose lengths no float can rescale
+        assert "span more than" in str(exc), exc
+        return
+    check_bounds(b)
 
 
 def check_finite(x: Any) -> None:
@@ -201,12 +206,10 @@ def _ccb_closed(mu=0.2, d_ro=0.66, y_o=0.0):
     return mc.compute_curvature_bounds(mu, d_ro, y_o=y_o)
 
 
-def _robust(mu_range=(0.15, 0.25), d_ro=0.66, y_o_range=None, depth=0.32, width=0.48,
-            contact_range=None, limit_surface=None, bumper=None, samples=16, seed=0):
+def _robust(mu_range=(0.15, 0.25), y_o_range=None, contact_range=None, samples=16, seed=0):
     return mc.compute_robust_curvature_bounds(
-        mu_range, d_ro, y_o_range=y_o_range, depth=depth, width=width,
-        contact_range=contact_range, limit_surface=limit_surface, bumper=bumper,
-        samples=samples, seed=seed)
+        PushConfiguration(0.2, 0.66, depth=0.32, width=0.48), mu_range=mu_range,
+        y_o_range=y_o_range, contact_range=contact_range, samples=samples, seed=seed)
 
 
 def _push(mu=0.2, d_ro=0.66, y_o=0.0, depth=0.32, width=0.48, contact=None,
@@ -287,8 +290,7 @@ API = {
         contact=PAIR, bumper=PAIR, limit_surface=st.one_of(SURFACES, junk))),
     "compute_curvature_bounds/closed_form": Api(_ccb_closed, check_bounds),
     "compute_robust_curvature_bounds": Api(_robust, check_bounds, dict(
-        mu_range=PAIR, y_o_range=PAIR, contact_range=st.one_of(PAIR, anything(2)),
-        bumper=PAIR, limit_surface=st.one_of(SURFACES, junk))),
+        mu_range=PAIR, y_o_range=PAIR, contact_range=st.one_of(PAIR, anything(2)))),
     "PushConfiguration": Api(_push, check_push, dict(
         contact=PAIR, bumper=PAIR, limit_surface=st.one_of(SURFACES, junk))),
     "PushConfiguration.from_bumper": Api(_from_bumper, check_push, dict(
@@ -411,7 +413,7 @@ RELATED = {
 #: today (defects, each with an xfail test below).
 UNVALIDATED: set[tuple[str, str]] = set()
 
-#: (api, parameter) pairs that went unvalidated before issue #11 was fixed: regressions.
+#: (api, parameter) pairs that once went unvalidated: regressions.
 ONCE_UNVALIDATED = [
     ('CurvatureBounds.admits', 'rtol'),
     ('ExactLimitSurface', 'mu_g'),
@@ -512,7 +514,7 @@ def test_every_public_callable_is_fuzzed():
     assert "CurvatureBounds.admits" in API
 
 
-# ----------------------------------------------------------- known defects (issue #11)
+# ------------------------------------------------------------------------ known defects
 #
 # Each test below states the contract of the fuzz for one defect, on a minimal input, and
 # fails today (strict xfail). Fixing the library makes it pass: then drop the xfail and
@@ -529,7 +531,7 @@ def _cases(failing: dict[str, str]):
 
 @pytest.mark.parametrize("name", sorted(API))
 def test_huge_python_int_is_a_value_error(name):
-    """Fixed (#11 defect 6): a ValueError naming the parameter."""
+    """A ValueError naming the parameter."""
     for p in _fuzzed_params(name):
         for v in (10**400, -10**400):
             run(name, {p: v})
@@ -541,7 +543,7 @@ EXTREMES = (5e-324, 1e-300, 1e300, 1.7976931348623157e308, -1e300)
 
 @pytest.mark.parametrize("name", sorted(API))
 def test_extreme_magnitudes(name):
-    """#11 defect 6 ("silent garbage at extreme scales"): a clear ValueError or a result."""
+    """No silent garbage at extreme scales: a clear ValueError or a result."""
     for p in _fuzzed_params(name):
         for v in EXTREMES:
             run(name, {p: v})
