@@ -308,6 +308,7 @@ class _Setting:
     floor_friction: float | None
     body: Any
     robot: str
+    limits: RobotLimits | None  # the NMPC's, its top speed capped at ``speed``
 
 
 def _setting(push: PushConfiguration, s: FloatArray, *, robot: Any, plant: Any,
@@ -336,13 +337,15 @@ def _setting(push: PushConfiguration, s: FloatArray, *, robot: Any, plant: Any,
     start = SimState.flush(replace(push, y_o=float(push.y_o) + offset) if offset else push,
                            robot_W=s[None])
     world = None if noise is None or noise.none else RealWorld(noise, int(seed))
-    kw = dict(friction_range=friction_range, floor_friction=floor_friction, speed=speed)
+    kw = dict(friction_range=friction_range, floor_friction=floor_friction,
+              speed=None if floor_friction is None else speed)  # alone it caps the speed
     reported = delivery_bounds(push, **kw)
     faces = face_pushes(push) if push.limit_surface is None else (push,) * 4
     bounds = (None if friction_range is None and floor_friction is None else
               (reported, *(delivery_bounds(p, **kw) for p in faces[1:])))
     mu_g = None if floor_friction is None else float(floor_friction)
-    return _Setting(the_plant, world, start, bounds, reported, mu_g, body, name)
+    limits = None if speed is None else RobotLimits(v_max=float(speed))
+    return _Setting(the_plant, world, start, bounds, reported, mu_g, body, name, limits)
 
 
 def run_push(
@@ -395,7 +398,9 @@ def run_push(
         (the simulator has no inertia); with ``plant="mujoco"`` the engine's floor
         friction (0.5), so the box's centripetal inertia is planned for.
     speed : float, optional
-        The speed of the steady-turn bounds, m/s (default the robot's top speed, 0.5).
+        The robot's top speed while pushing, m/s (default
+        :class:`~motioncone.planning.limits.RobotLimits`' 0.5): the NMPC's speed limit,
+        and with ``floor_friction`` the speed of the steady-turn bounds.
     noise : motioncone.planning.plants.Noise, optional
         Measurement noise on the robot's and the box's poses, latency and actuation
         noise (:class:`~motioncone.planning.plants.RealWorld`, seeded by ``seed``),
@@ -476,7 +481,7 @@ def run_push(
         run = _run_local(g, obs, dur, push, progress, setting, true)
     else:
         run = _run_global(s, g, obs, push, as_workspace(workspace), progress, setting, replan,
-                          goal_symmetry, true)
+                          goal_symmetry, true, robot)
     return _completed(run, g, setting, goal_symmetry)
 
 
@@ -511,7 +516,8 @@ def _run_local(g: FloatArray, obs: list[Any], dur: float, push: PushConfiguratio
     from motioncone.planning.mpc import StablePushingMPC
 
     mpc = StablePushingMPC(push, obstacles=obs, floor_friction=setting.floor_friction,
-                           bounds=None if setting.bounds is None else setting.bounds[0])
+                           bounds=None if setting.bounds is None else setting.bounds[0],
+                           limits=setting.limits)
     ctrl = MPCController(mpc, g, period=CONTROL_PERIOD)  # the plant runs in W
     inner = ctrl if setting.world is None else setting.world.wrap(ctrl)
     tr = setting.plant.run(push, setting.start, _Watch(inner, dur, progress), duration=dur,
@@ -566,9 +572,10 @@ class NMPCPhaseTracking:
     def __init__(self, plan: Any, obstacles: Any = (),
                  progress: Callable[[float], None] | None = None, *,
                  bounds: Any = None, floor_friction: float | None = None,
-                 world: Any = None) -> None:
+                 world: Any = None, limits: RobotLimits | None = None) -> None:
         self.plan, self.obstacles, self.progress = plan, list(obstacles), progress
         self.bounds, self.floor_friction, self.world = bounds, floor_friction, world
+        self.limits = limits
         self.controllers: list[Any] = []
 
     def __call__(self, phase: Any, push: PushConfiguration) -> _Watch | _Stopped:
@@ -580,7 +587,8 @@ class NMPCPhaseTracking:
             return _Stopped()
         mpc = StablePushingMPC(
             push, obstacles=self.obstacles, floor_friction=self.floor_friction,
-            bounds=None if self.bounds is None else self.bounds[phase.face])
+            bounds=None if self.bounds is None else self.bounds[phase.face],
+            limits=self.limits)
         ctrl = MPCController(mpc, phase.box_pose[:2], reference=phase.path,
                              tolerance=PHASE_TOLERANCE, period=CONTROL_PERIOD)
         self.controllers.append(ctrl)
@@ -601,7 +609,7 @@ class NMPCPhaseTracking:
 def _run_global(s: FloatArray, g: FloatArray, obs: list[Any], push: PushConfiguration,
                 ws: tuple[float, float, float, float],
                 progress: Callable[[float], None] | None, setting: _Setting, replan: bool,
-                goal_symmetry: str | None, true: PushConfiguration) -> PushRun:
+                goal_symmetry: str | None, true: PushConfiguration, robot: Any) -> PushRun:
     """Plan pushes and repositionings, run the plan with the NMPC tracking each push."""
     from motioncone.planning.closed_loop import driven_trajectory
     from motioncone.planning.execute import execute_plan
@@ -614,6 +622,8 @@ def _run_global(s: FloatArray, g: FloatArray, obs: list[Any], push: PushConfigur
         options["bounds"] = list(setting.bounds)
     if goal_symmetry is not None:
         options["goal_symmetry"] = goal_symmetry
+    if robot is not None:  # its footprint for the planner's collision tests
+        options["robot"] = robot
     if left < TOLERANCE and g.shape == (2,):  # delivered before anything moves
         plan, status = None, Status.DELIVERED_AT_START
         base: dict[str, Any] = {"planner": "global", "plan_status": status,
@@ -634,7 +644,8 @@ def _run_global(s: FloatArray, g: FloatArray, obs: list[Any], push: PushConfigur
         return PushRun(status, report, still, g, tuple(obs), push, "global", (("push", 0),),
                        ws)
     tracking = NMPCPhaseTracking(plan, obs, progress, bounds=setting.bounds,
-                                 floor_friction=setting.floor_friction, world=setting.world)
+                                 floor_friction=setting.floor_friction, world=setting.world,
+                                 limits=setting.limits)
     run = execute_plan(push, plan, controller=tracking, workspace=ws, obstacles=obs,
                        control_period=CONTROL_PERIOD, start=setting.start,
                        plant=setting.plant, body=setting.body, replan=replan,
