@@ -342,8 +342,8 @@ def _add_push_parser(sub: Any) -> None:
                         "limit with the box's inertia (steady-turn bounds); also the MuJoCo "
                         "floor's")
     w.add_argument("--speed", type=_real, metavar="M/S",
-                   help="with --floor-friction: the speed the steady-turn bounds hold at, m/s "
-                        "(default the robot's top speed, 0.5)")
+                   help="the robot's top speed while pushing (the NMPC's limit), m/s (default "
+                        "0.5); with --floor-friction also the speed of the steady-turn bounds")
     o = p.add_argument_group("output")
     o.add_argument("--json", action="store_true", help="print the report as JSON")
     o.add_argument("--save", metavar="FILE",
@@ -490,9 +490,6 @@ def _real_world(args: argparse.Namespace) -> dict[str, Any]:
     if args.plant != "sim":
         kw["plant"] = args.plant
     if args.speed is not None:
-        if args.floor_friction is None:
-            raise ValueError("--speed applies with --floor-friction only: it is the speed of "
-                             "the steady-turn bounds")
         if not (math.isfinite(args.speed) and args.speed > 0):
             raise ValueError(f"--speed must be a positive number of m/s, got {args.speed:g}")
         kw["speed"] = args.speed

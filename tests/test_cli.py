@@ -527,7 +527,6 @@ def test_the_independent_geometry_check_sees_an_overlap():
     (["--friction-range", "14", "9"], "--friction-range must be LO <= HI"),
     (["--true-friction-angle", "95"], "--true-friction-angle must be in (0, 90)"),
     (["--speed", "0", "--floor-friction", "0.5"], "--speed must be a positive number of m/s"),
-    (["--speed", "0.3"], "--speed applies with --floor-friction only"),
     (["--floor-friction", "-1"], "--floor-friction must be a friction coefficient > 0"),
     (["--pose-noise", "-0.01", "1"], "--pose-noise takes standard deviations >= 0"),
     (["--plant", "gazebo"], "invalid choice: 'gazebo'"),
@@ -801,6 +800,18 @@ def test_push_box_offset_is_where_the_true_box_starts_and_is_corrected(capsys, t
     r, _ = _push_json(["--goal", "0", "1", "--box-offset", "0.09", "--save", str(out)], capsys)
     assert _npz(out)["object_R"][0, :2].tolist() == pytest.approx([0.66, 0.09])
     assert r["success"] and r["final_distance"] <= 0.03
+
+
+def test_push_speed_caps_the_commands(capsys, tmp_path):
+    pytest.importorskip("casadi")
+    _run_push_takes("speed")
+    fast, slow = tmp_path / "fast.npz", tmp_path / "slow.npz"
+    r, _ = _push_json([*SHORT, "--save", str(fast)], capsys)
+    r_slow, _ = _push_json([*SHORT, "--speed", "0.2", "--save", str(slow)], capsys)
+    assert r["success"] and r_slow["success"]
+    v_fast = np.abs(_npz(fast)["command"][..., 0]).max()
+    v_slow = np.abs(_npz(slow)["command"][..., 0]).max()
+    assert v_fast > 0.25 and v_slow <= 0.2 + 1e-9
 
 
 def test_push_speed_sets_the_steady_turn_bounds(capsys):
