@@ -254,7 +254,32 @@ def _add_push_parser(sub: Any) -> None:
         ),
         epilog=PUSH_EPILOG,
     )
-    g = p.add_argument_group("the push and the robot")
+    _add_push_geometry(p.add_argument_group("the push and the robot"))
+    _add_push_scene(p.add_argument_group("the scene"))
+    m = p.add_argument_group("the planner")
+    m.add_argument("--local", action="store_true",
+                   help="the paper's local NMPC alone, pulled by the goal (no global plan, "
+                        "no repositioning, no workspace, no goal heading, ellipses only)")
+    m.add_argument("--duration", type=_real, metavar="S",
+                   help="--local only: simulated seconds at most (default 30)")
+    m.add_argument("--no-replan", action="store_true",
+                   help="global plan only: do not plan again when the measured box leaves the "
+                        "plan (by default it does, and the report counts the replans)")
+    _add_push_world(p.add_argument_group("the real world"), CONTROL_PERIOD)
+    o = p.add_argument_group("output")
+    o.add_argument("--json", action="store_true", help="print the report as JSON")
+    o.add_argument("--save", metavar="FILE",
+                   help="write the run's trajectory to FILE, .npz or .csv (columns below)")
+    o.add_argument("--plot", metavar="FILE",
+                   help="draw the robot and box paths over time (pushes and repositionings), "
+                        "the goal, the obstacles and the workspace to scale (PNG, PDF, SVG: by "
+                        "the extension; needs the 'plot' extra)")
+    o.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
+                   help="a progress bar on stderr (default: when stderr is a terminal)")
+
+
+def _add_push_geometry(g: Any) -> None:
+    """``motioncone push``'s box, friction and robot."""
     g.add_argument("--friction-angle", type=_real, metavar="DEG",
                    help="bumper-box friction cone half-angle, degrees, in [0, 90) (default "
                         f"{PAPER_FRICTION_ANGLE:g})")
@@ -280,7 +305,10 @@ def _add_push_parser(sub: Any) -> None:
                         f"{BOXER.width:g} m, a {BOXER.bumper_width:g} m bumper, the axis "
                         "assumed in its middle) or a rectangle LENGTH,WIDTH metres (a bumper "
                         "as wide, the axis in its middle)")
-    s = p.add_argument_group("the scene")
+
+
+def _add_push_scene(s: Any) -> None:
+    """``motioncone push``'s start, goal, obstacles and workspace."""
     s.add_argument("--start", type=_real, nargs=3, metavar=("X", "Y", "THETA"),
                    help="the robot's start pose in W, metres and radians (default -2 1 0)")
     s.add_argument("--goal", type=_real, nargs="+", action=_Numbers, usage="X Y [THETA]",
@@ -304,16 +332,10 @@ def _add_push_parser(sub: Any) -> None:
     s.add_argument("--workspace", type=_real, nargs=4, metavar=("X0", "X1", "Y0", "Y1"),
                    help="global plan: the rectangle robot and box stay in, metres (default "
                         "the paper's, -3 3 -3 3)")
-    m = p.add_argument_group("the planner")
-    m.add_argument("--local", action="store_true",
-                   help="the paper's local NMPC alone, pulled by the goal (no global plan, "
-                        "no repositioning, no workspace, no goal heading, ellipses only)")
-    m.add_argument("--duration", type=_real, metavar="S",
-                   help="--local only: simulated seconds at most (default 30)")
-    m.add_argument("--no-replan", action="store_true",
-                   help="global plan only: do not plan again when the measured box leaves the "
-                        "plan (by default it does, and the report counts the replans)")
-    w = p.add_argument_group("the real world")
+
+
+def _add_push_world(w: Any, period: float) -> None:
+    """``motioncone push``'s plant, noises, true push and what is uncertain."""
     w.add_argument("--plant", choices=("sim", "mujoco"), default="sim",
                    help="what runs the robot and the box: the quasi-static simulator "
                         "(default) or the MuJoCo engine (extra 'mujoco')")
@@ -322,7 +344,7 @@ def _add_push_parser(sub: Any) -> None:
                         "x and y, degrees on the heading")
     w.add_argument("--latency", type=_real, metavar="S",
                    help="seconds from a measurement to its command reaching the robot, a "
-                        f"whole number of {CONTROL_PERIOD:g} s control periods (default 0)")
+                        f"whole number of {period:g} s control periods (default 0)")
     w.add_argument("--actuation-noise", type=_real, metavar="F",
                    help="relative standard deviation of each command reaching the robot: v "
                         "and omega each scaled by 1 + N(0, F) (default 0)")
@@ -344,16 +366,7 @@ def _add_push_parser(sub: Any) -> None:
     w.add_argument("--speed", type=_real, metavar="M/S",
                    help="the robot's top speed while pushing (the NMPC's limit), m/s (default "
                         "0.5); with --floor-friction also the speed of the steady-turn bounds")
-    o = p.add_argument_group("output")
-    o.add_argument("--json", action="store_true", help="print the report as JSON")
-    o.add_argument("--save", metavar="FILE",
-                   help="write the run's trajectory to FILE, .npz or .csv (columns below)")
-    o.add_argument("--plot", metavar="FILE",
-                   help="draw the robot and box paths over time (pushes and repositionings), "
-                        "the goal, the obstacles and the workspace to scale (PNG, PDF, SVG: by "
-                        "the extension; needs the 'plot' extra)")
-    o.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
-                   help="a progress bar on stderr (default: when stderr is a terminal)")
+
 
 
 class _PushOptions(NamedTuple):
