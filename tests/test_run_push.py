@@ -136,3 +136,24 @@ def test_a_saved_run_reads_back_without_its_batch_axis(tmp_path):
         assert float(z["depth"]) == 0.32 and float(z["width"]) == 0.48
         assert z["goal"].tolist() == list(box) and z["workspace"].tolist() == [-3, 3, -3, 3]
         assert json.loads(str(z["report"]))["plant"] == "sim"
+
+
+@pytest.mark.slow
+def test_a_box_off_the_bumpers_centre_is_delivered(casadi):
+    """The true box 9 cm off the bumper's centre at the start: delivered within 3 cm."""
+    run = run_push(PAPER_PUSH, PAPER_START, (0.0, 1.0), true_push=TruePush(box_offset=0.09))
+    start_R = run.trajectory.object_R[0, 0]
+    assert start_R[1] == pytest.approx(0.09)
+    assert run.success and run.report["final_distance"] <= 0.03
+
+
+@pytest.mark.slow
+def test_a_delivery_on_mujoco_plans_for_the_engines_floor(casadi):
+    """On MuJoCo the bounds default to the steady turn on the engine's floor (0.5)."""
+    pytest.importorskip("mujoco")
+    run = run_push(PAPER_PUSH, PAPER_START, (0.0, 1.0), plant="mujoco")
+    rep = run.report
+    assert rep["plant"] == "mujoco" and run.success
+    turn = planning_bounds(PAPER_PUSH, speed=0.5, floor_friction=0.5)
+    assert rep["bounds"]["k_max"] == pytest.approx(float(turn.k_max))
+    assert rep["max_slide"] <= 2e-3
