@@ -11,7 +11,9 @@ slide and compares it and the slides beyond it with the predictions and with
 figure, :mod:`~motioncone.validation.command` is ``motioncone validate``, and
 :mod:`~motioncone.validation.plant` makes the engine the plant of a closed loop: the
 controller of the simulator (:class:`~motioncone.sim.Controller`) runs on it unchanged,
-and every engine run returns a :class:`~motioncone.sim.PushTrajectory`.
+and every engine run returns a :class:`~motioncone.sim.PushTrajectory`;
+:class:`~motioncone.validation.plant.EngineWorld` keeps one scene for a whole delivery
+(:class:`motioncone.planning.plants.MujocoPlant`).
 
 ``import motioncone.validation`` works without MuJoCo; building a scene raises an
 :class:`ImportError` that names the extra (``pip install "motioncone[mujoco]"``).
@@ -26,7 +28,7 @@ from typing import TYPE_CHECKING, Any
 #: Where each name lives: ``import motioncone.validation`` (and the command line's
 #: ``validate`` parser) imports none of them; each module loads on first use (PEP 562).
 _LAZY = {
-    **dict.fromkeys(("centripetal_acceleration", "engine_closed_loop"), "plant"),
+    **dict.fromkeys(("EngineWorld", "centripetal_acceleration", "engine_closed_loop"), "plant"),
     **dict.fromkeys(("ArcResult", "run_arc", "sim_slide"), "run"),
     **dict.fromkeys(("EngineSettings", "Scene", "build_scene", "support_grid"), "scene"),
     **dict.fromkeys(("Case", "CaseResult", "Threshold", "full_cases", "predictions",
@@ -34,7 +36,11 @@ _LAZY = {
 }
 
 if TYPE_CHECKING:  # the same names, for type checkers and editors
-    from motioncone.validation.plant import centripetal_acceleration, engine_closed_loop
+    from motioncone.validation.plant import (
+        EngineWorld,
+        centripetal_acceleration,
+        engine_closed_loop,
+    )
     from motioncone.validation.run import ArcResult, run_arc, sim_slide
     from motioncone.validation.scene import EngineSettings, Scene, build_scene, support_grid
     from motioncone.validation.sweep import (
@@ -53,6 +59,7 @@ __all__ = [
     "Case",
     "CaseResult",
     "EngineSettings",
+    "EngineWorld",
     "Scene",
     "Threshold",
     "build_scene",
