@@ -1,14 +1,23 @@
-"""The world a planner plans in: obstacles, a workspace, which discs are free (NumPy only).
+"""The world a planner plans in: obstacles, a workspace, which poses are free (NumPy only).
 
-Planners bound the robot and the box by discs (the robot's of ``robot_radius`` about its
-wheel axis, the box's of ``object_radius`` about its centre). A disc is **free** when it
-lies inside the workspace ``(x_min, x_max, y_min, y_max)`` and outside every
-:class:`EllipticalObstacle` (the obstacle's ellipse grown by the disc's radius: a test
-of the disc's centre against a larger ellipse, as in the NMPC's constraints). The
-search (:func:`~motioncone.planning.plan_push_path`), the repositioning planner
-(:func:`~motioncone.planning.plan_repositioning_push`) and the check of a plan run in
-the simulator (:func:`~motioncone.planning.execute_plan`) all ask the functions here;
-the last one allows a slack ``tol`` for rounding of the simulated poses.
+Obstacles are ellipses (:class:`EllipticalObstacle`) and convex polygons
+(:class:`PolygonalObstacle`); the workspace is the rectangle ``(x_min, x_max, y_min,
+y_max)``. The planners test the true shapes (:mod:`~motioncone.planning.collision`): the
+robot's footprint and the box are the rectangles they are at the pose's heading
+(:class:`Footprint`, :func:`poses_free`). A pose is **free** when both rectangles lie
+inside the workspace and overlap no obstacle.
+
+The disc tests (:func:`discs_free`, :func:`inside_workspace`,
+:func:`clear_of_obstacles`) are exact as well: a disc is clear of an ellipse when its
+centre's distance to the ellipse is at least its radius (the true ellipse-plus-disc set,
+not the ellipse with its semi-axes grown by the radius, which is smaller). A disc that
+contains a footprint at every heading (:attr:`Footprint.robot_reach` about the wheel
+axis) is what a turn in place sweeps.
+
+Headings of goal poses: :func:`heading_error` measures a box's heading against a goal
+heading modulo the box's symmetry (``goal_symmetry``: ``None``, ``"pi"`` or
+``"half_pi"``); a goal pose is reached when that error is at most
+:data:`GOAL_HEADING_TOL`.
 """
 
 from __future__ import annotations
@@ -21,17 +30,40 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .._checks import FloatArray, as_float_array
+from ..poses import wrap_angle
+from .collision import (
+    ConvexPolygon,
+    _point_ellipse_distances,
+    rectangles_clear_of_ellipses,
+    rectangles_clear_of_polygons,
+    rectangles_inside_workspace,
+)
 
 __all__ = [
+    "GOAL_HEADING_TOL",
+    "GOAL_SYMMETRIES",
     "EllipticalObstacle",
+    "Footprint",
+    "PolygonalObstacle",
     "Workspace",
     "as_obstacles",
     "as_workspace",
     "clear_of_obstacles",
     "discs_free",
     "discs_free_each",
+    "footprint_of",
+    "goal_headings",
+    "heading_error",
     "inside_workspace",
+    "poses_free",
 ]
+
+#: Radians: a goal pose is reached when the box's heading is this close to the goal's
+#: (modulo the goal's symmetry): 5 degrees.
+GOAL_HEADING_TOL = float(np.radians(5.0))
+#: The symmetries a goal heading may be taken modulo: None (as given), "pi" (a box whose
+#: opposite faces are alike), "half_pi" (a square box).
+GOAL_SYMMETRIES = (None, "pi", "half_pi")
 
 #: A workspace: ``(x_min, x_max, y_min, y_max)`` in W, metres.
 Workspace = tuple[float, float, float, float]
@@ -109,25 +141,76 @@ def as_workspace(workspace: ArrayLike) -> Workspace:
     return x0, x1, y0, y1
 
 
-def as_obstacles(obstacles: Iterable[Any]) -> tuple[EllipticalObstacle, ...]:
-    """Obstacles from :class:`EllipticalObstacle` or ``(x, y, a, b, theta)`` rows, checked.
+class PolygonalObstacle(ConvexPolygon):
+    """An obstacle in W: a convex polygon, vertices counter-clockwise (metres).
+
+    The collision tests of :mod:`~motioncone.planning.collision` treat it exactly.
+
+    Parameters
+    ----------
+    vertices : array_like, shape (m, 2)
+        The corners in W, counter-clockwise, m >= 3, convex.
+
+    Examples
+    --------
+    >>> square = PolygonalObstacle([[0, 0], [1, 0], [1, 1], [0, 1]])
+    >>> square.contains([0.5, 2.0], [0.5, 0.5]).tolist()
+    [True, False]
+    """
+
+    def contains(self, px: ArrayLike, py: ArrayLike) -> BoolArray:
+        """Whether points are inside the polygon (its boundary included)."""
+        x, y = np.asarray(px, float), np.asarray(py, float)
+        n, o = self.normals, self.offsets
+        return np.all(x[..., None] * n[:, 0] + y[..., None] * n[:, 1] <= o, axis=-1)
+
+    def __repr__(self) -> str:
+        return f"PolygonalObstacle({self.vertices.tolist()!r})"
+
+
+#: What an obstacle may be.
+Obstacle = EllipticalObstacle | PolygonalObstacle
+
+
+def as_obstacles(obstacles: Iterable[Any]) -> tuple[Obstacle, ...]:
+    """Obstacles from :class:`EllipticalObstacle`, :class:`PolygonalObstacle` or rows, checked.
+
+    A row of five numbers is an ellipse ``(x, y, a, b, theta)``; an ``(m, 2)`` array
+    (m >= 3) is a convex polygon's vertices.
 
     Examples
     --------
     >>> as_obstacles([(0.0, 1.0, 0.3, 0.2, 0.0)])[0].a
     0.3
+    >>> type(as_obstacles([[[0, 0], [1, 0], [0, 1]]])[0]).__name__
+    'PolygonalObstacle'
     """
-    out = []
+    out: list[Obstacle] = []
     for o in obstacles:
-        if isinstance(o, EllipticalObstacle):
+        if isinstance(o, (EllipticalObstacle, PolygonalObstacle)):
             out.append(o)
             continue
-        row = np.asarray(o, dtype=float).ravel()
+        if isinstance(o, ConvexPolygon):
+            out.append(PolygonalObstacle(o.vertices))
+            continue
+        row = np.asarray(o, dtype=float)
+        if row.ndim == 2 and row.shape[1] == 2:
+            out.append(PolygonalObstacle(row))
+            continue
+        row = row.ravel()
         if row.shape != (5,):
-            raise ValueError(f"obstacles must hold (x, y, a, b, theta) rows or "
-                             f"EllipticalObstacle, got {o!r}")
+            raise ValueError(f"obstacles must hold (x, y, a, b, theta) rows, (m, 2) polygon "
+                             f"vertices, EllipticalObstacle or PolygonalObstacle, got {o!r}")
         out.append(EllipticalObstacle(*map(float, row)))
     return tuple(out)
+
+
+def split_obstacles(obstacles: Iterable[Any]) -> tuple[tuple[EllipticalObstacle, ...],
+                                                       tuple[PolygonalObstacle, ...]]:
+    """The ellipses and the polygons of a checked sequence of obstacles."""
+    obs = as_obstacles(obstacles)
+    return (tuple(o for o in obs if isinstance(o, EllipticalObstacle)),
+            tuple(o for o in obs if isinstance(o, PolygonalObstacle)))
 
 
 def inside_workspace(points: FloatArray, radius: float, workspace: Workspace | None,
@@ -138,7 +221,7 @@ def inside_workspace(points: FloatArray, radius: float, workspace: Workspace | N
 
     Examples
     --------
-    >>> inside_workspace(np.array([[2.5, 0.0]]), 0.59, (-3.0, 3.0, -3.0, 3.0))
+    >>> inside_workspace(np.array([[2.5, 0.0]]), 0.6, (-3.0, 3.0, -3.0, 3.0))
     False
     """
     if workspace is None:
@@ -149,36 +232,75 @@ def inside_workspace(points: FloatArray, radius: float, workspace: Workspace | N
                 and y.min() >= y0 + radius - tol and y.max() <= y1 - radius + tol)
 
 
-def clear_of_obstacles(points: FloatArray, radius: float,
-                       obstacles: Sequence[EllipticalObstacle], tol: float = 0.0) -> bool:
+def _disc_clear(x: FloatArray, y: FloatArray, radius: float, o: Any,
+                tol: float = 0.0) -> BoolArray:
+    """Whether discs at ``(x, y)`` keep ``radius - tol`` from an obstacle (exact)."""
+    need = radius - tol
+    if isinstance(o, PolygonalObstacle):
+        inside = o.contains(x, y)
+        if need <= 0.0:
+            return np.asarray(~inside if need == 0.0 else np.ones(np.shape(x), bool))
+        v = o.vertices
+        e = np.roll(v, -1, axis=0) - v
+        dx, dy = x[..., None] - v[:, 0], y[..., None] - v[:, 1]
+        t = np.clip((dx * e[:, 0] + dy * e[:, 1]) / (e * e).sum(axis=1), 0.0, 1.0)
+        d = np.hypot(dx - t * e[:, 0], dy - t * e[:, 1]).min(axis=-1)
+        return np.asarray(~inside & (d >= need))
+    c, s = np.cos(o.theta), np.sin(o.theta)
+    dx, dy = x - o.x, y - o.y
+    ex, ey = c * dx + s * dy, -s * dx + c * dy
+    inside = (ex / o.a) ** 2 + (ey / o.b) ** 2 < 1.0
+    ok = ~inside
+    if need <= 0.0:
+        return np.asarray(ok if need == 0.0 else np.ones(np.shape(x), bool))
+    # only discs whose centre is within the grown bounding box need the distance
+    near = ok & (np.abs(ex) < o.a + need) & (np.abs(ey) < o.b + need)
+    if near.any():
+        idx = np.flatnonzero(near)
+        qx, qy = ex.ravel()[idx][:, None], ey.ravel()[idx][:, None]
+        n = idx.size
+        d = _point_ellipse_distances(qx, qy, np.full(n, o.a), np.full(n, o.b),
+                                     decide=need)[:, 0]
+        flat = ok.ravel().copy()
+        flat[idx] = d >= need
+        ok = flat.reshape(np.shape(x))
+    return np.asarray(ok)
+
+
+def clear_of_obstacles(points: FloatArray, radius: float, obstacles: Sequence[Any],
+                       tol: float = 0.0) -> bool:
     """Whether discs of ``radius`` at ``points`` ``(n, >=2)`` all miss every obstacle.
 
-    ``tol`` is the slack allowed on the grown ellipse's level (1 on its boundary).
+    Exact: a disc misses an ellipse or a polygon when its centre is outside it and at
+    least ``radius`` from it; ``tol`` (metres) is the slack allowed.
 
     Examples
     --------
     >>> clear_of_obstacles(np.array([[0.0, 0.0]]), 0.7, [EllipticalObstacle(1, 0, 0.4, 0.4)])
     False
     """
-    return all(float(np.min(o.level(points[:, 0], points[:, 1], radius))) >= 1.0 - tol
-               for o in obstacles)
+    pts = np.asarray(points, float)
+    return all(bool(_disc_clear(pts[:, 0], pts[:, 1], radius, o, tol).all())
+               for o in as_obstacles(obstacles))
 
 
-def discs_free(points: FloatArray, radius: float, obstacles: Sequence[EllipticalObstacle],
+def discs_free(points: FloatArray, radius: float, obstacles: Sequence[Any],
                workspace: Workspace | None, tol: float = 0.0) -> bool:
-    """Whether discs at ``points`` ``(n, >=2)`` are all inside ``workspace`` and clear.
+    """Whether discs at ``points`` ``(n, >=2)`` are all inside ``workspace`` and clear (exact).
 
     Examples
     --------
     >>> discs_free(np.array([[0.0, 0.0], [1.0, 0.0]]), 0.3, (), (-3.0, 3.0, -3.0, 3.0))
     True
+    >>> discs_free(np.array([[0.7707, 0.5233]]), 0.59, [EllipticalObstacle(0, 0, 0.5, 0.15)],
+    ...            None)
+    False
     """
     return (inside_workspace(points, radius, workspace, tol)
             and clear_of_obstacles(points, radius, obstacles, tol))
 
 
-def discs_free_each(points: FloatArray, radius: float,
-                    obstacles: Sequence[EllipticalObstacle],
+def discs_free_each(points: FloatArray, radius: float, obstacles: Sequence[Any],
                     workspace: Workspace | None) -> BoolArray:
     """:func:`discs_free` of each point ``(..., >=2)`` on its own: booleans ``(...)``.
 
@@ -187,12 +309,201 @@ def discs_free_each(points: FloatArray, radius: float,
     >>> discs_free_each(np.array([[0.0, 0.0], [2.9, 0.0]]), 0.3, (), (-3.0, 3.0, -3.0, 3.0))
     array([ True, False])
     """
-    x, y = points[..., 0], points[..., 1]
+    x, y = np.asarray(points[..., 0], float), np.asarray(points[..., 1], float)
     if workspace is None:
         ok = np.ones(np.shape(x), dtype=bool)
     else:
         x0, x1, y0, y1 = workspace
         ok = (x >= x0 + radius) & (x <= x1 - radius) & (y >= y0 + radius) & (y <= y1 - radius)
-    for o in obstacles:
-        ok &= o.level(x, y, radius) >= 1.0
+    for o in as_obstacles(obstacles):
+        ok &= _disc_clear(x, y, radius, o)
     return ok
+
+
+@dataclass(frozen=True)
+class Footprint:
+    """The robot's footprint and the box, rectangles fixed in the robot's frame R.
+
+    Parameters
+    ----------
+    robot_centre, robot_half : tuple of float
+        The robot's footprint: centre ``(x, y)`` in R (the wheel axis is R's origin) and
+        half sizes along R's x and y, metres.
+    box_centre, box_half : tuple of float
+        The box on the bumper: its centre ``(d_ro, y_o)`` in R and half sizes along R's x
+        and y (half the depth and half the width seen from the pushed face), metres.
+
+    Examples
+    --------
+    >>> from motioncone.cases import PAPER_PUSH
+    >>> f = footprint_of(PAPER_PUSH)
+    >>> np.round(f.robot_centre, 4).tolist(), f.robot_half, round(f.robot_reach, 4)
+    ([0.0075, 0.0], (0.4925, 0.335), 0.6019)
+    """
+
+    robot_centre: tuple[float, float]
+    robot_half: tuple[float, float]
+    box_centre: tuple[float, float]
+    box_half: tuple[float, float]
+
+    @property
+    def robot_reach(self) -> float:
+        """The farthest corner of the robot's footprint from its wheel axis, metres."""
+        (cx, cy), (hx, hy) = self.robot_centre, self.robot_half
+        return float(np.hypot(abs(cx) + hx, abs(cy) + hy))
+
+    @property
+    def box_reach(self) -> float:
+        """The farthest corner of the box from the wheel axis, metres."""
+        (cx, cy), (hx, hy) = self.box_centre, self.box_half
+        return float(np.hypot(abs(cx) + hx, abs(cy) + hy))
+
+    @property
+    def box_radius(self) -> float:
+        """Half the box's diagonal: its corners' distance from its centre, metres."""
+        return float(np.hypot(*self.box_half))
+
+
+def footprint_of(push: Any, robot: Any = None) -> Footprint:
+    """The :class:`Footprint` of a push and a robot.
+
+    Parameters
+    ----------
+    push : PushConfiguration
+        One push with its footprint (``depth``, ``width``): the box, centred at
+        ``(d_ro, y_o)`` in R; its face on the bumper line ``d_ro - depth / 2``.
+    robot : optional
+        The robot's footprint in R: an object with a ``footprint`` attribute (a
+        ``Robot``), or four numbers ``(x, y, half_x, half_y)`` (its centre and half
+        sizes in R), or a :class:`~motioncone.sim.RobotBody` rectangle (behind the bumper
+        line). Default: the Husky's body (:data:`~motioncone.cases.HUSKY_BODY`, 0.985 m
+        behind the bumper line, 0.67 m wide).
+
+    Raises
+    ------
+    ValueError
+        For a push without its footprint or a robot footprint that is not four finite
+        numbers with half sizes > 0.
+    """
+    from ..cases import HUSKY_BODY
+    from .collision import body_rectangle
+
+    if getattr(push, "depth", None) is None or getattr(push, "width", None) is None:
+        raise ValueError(f"push must have its footprint (depth and width) for the "
+                         f"collision tests, got {push!r}")
+    depth, width = float(push.depth), float(push.width)
+    d_ro, y_o = float(push.d_ro), float(push.y_o)
+    if robot is None:
+        robot = HUSKY_BODY
+    if getattr(robot, "kind", None) == "rectangle":
+        centre, half = body_rectangle(robot, d_ro - 0.5 * depth)
+        values = np.concatenate([centre, half])
+    else:
+        given = getattr(robot, "footprint", robot)
+        try:
+            values = np.concatenate([np.ravel(np.asarray(v, float)) for v in given]) \
+                if isinstance(given, (tuple, list)) else np.ravel(np.asarray(given, float))
+        except (TypeError, ValueError):
+            values = np.array([])
+    if values.shape != (4,) or not np.isfinite(values).all() or not (values[2:] > 0).all():
+        raise ValueError(f"robot must give its footprint as (x, y, half_x, half_y) in R, "
+                         f"metres, half sizes > 0, got {robot!r}")
+    return Footprint((float(values[0]), float(values[1])), (float(values[2]),
+                                                            float(values[3])),
+                     (d_ro, y_o), (0.5 * depth, 0.5 * width))
+
+
+def poses_free(poses: ArrayLike, footprint: Footprint, obstacles: Sequence[Any],
+               workspace: Workspace | None, clearance: float = 0.0,
+               box: bool = True) -> BoolArray:
+    """Whether the robot's footprint (and the box) at each robot pose is free: ``(...)``.
+
+    Exact: each rectangle at the pose's heading inside the workspace and ``clearance``
+    (metres) from every ellipse (conservative by at most 1e-9 m) and polygon.
+
+    Parameters
+    ----------
+    poses : array_like, shape (..., 3)
+        Robot poses ``(x, y, theta)`` in W.
+    footprint : Footprint
+        The rectangles in R.
+    obstacles : sequence of EllipticalObstacle or PolygonalObstacle
+        The obstacles.
+    workspace : tuple or None
+        ``(x_min, x_max, y_min, y_max)``; None: no walls.
+    clearance : float, optional
+        Metres >= 0 each rectangle keeps from obstacles and walls (default 0).
+    box : bool, optional
+        Test the box too (default True).
+
+    Examples
+    --------
+    >>> from motioncone.cases import PAPER_PUSH
+    >>> f = footprint_of(PAPER_PUSH)
+    >>> e = [EllipticalObstacle(0, 0, 0.5, 0.15)]
+    >>> poses_free([[0.7707, 0.5233, -np.pi / 2], [0.0, 1.5, 0.0]], f, e, None).tolist()
+    [False, True]
+    """
+    from .collision import centres_from_poses
+
+    p = np.asarray(poses, float)
+    ells, polys = split_obstacles(obstacles)
+    ok = np.ones(p.shape[:-1], dtype=bool)
+    bodies = [(footprint.robot_centre, footprint.robot_half)]
+    if box:
+        bodies.append((footprint.box_centre, footprint.box_half))
+    for centre_R, half in bodies:
+        centres = centres_from_poses(p, centre_R)
+        if workspace is not None:
+            ok &= rectangles_inside_workspace(centres, p[..., 2], half, workspace, clearance)
+        if ells:
+            ok &= rectangles_clear_of_ellipses(centres, p[..., 2], half, ells, clearance)
+        if polys:
+            ok &= rectangles_clear_of_polygons(centres, p[..., 2], half, polys, clearance)
+    return ok
+
+
+def _symmetry(goal_symmetry: Any) -> int:
+    """How many headings a goal heading stands for: 1, 2 or 4, checked."""
+    if goal_symmetry not in GOAL_SYMMETRIES:
+        raise ValueError(f"goal_symmetry must be None, 'pi' or 'half_pi', got "
+                         f"{goal_symmetry!r}")
+    return {None: 1, "pi": 2, "half_pi": 4}[goal_symmetry]
+
+
+def goal_headings(theta: float, goal_symmetry: str | None = None) -> FloatArray:
+    """The box headings a goal heading stands for under ``goal_symmetry``.
+
+    Examples
+    --------
+    >>> goal_headings(0.5, "pi").round(4).tolist()
+    [0.5, 3.6416]
+    """
+    n = _symmetry(goal_symmetry)
+    return float(theta) + 2.0 * np.pi / n * np.arange(n)
+
+
+def heading_error(theta: ArrayLike, goal_theta: float,
+                  goal_symmetry: str | None = None) -> FloatArray:
+    """``|theta - goal_theta|`` wrapped, modulo the symmetry: radians in ``[0, pi]``.
+
+    Parameters
+    ----------
+    theta : array_like
+        The box's headings, radians.
+    goal_theta : float
+        The goal heading, radians.
+    goal_symmetry : None, "pi" or "half_pi"
+        None: the heading as given; ``"pi"``: modulo pi (a box whose opposite faces are
+        alike); ``"half_pi"``: modulo pi / 2 (a square box).
+
+    Examples
+    --------
+    >>> float(heading_error(np.pi - 0.1, 0.0, "pi")).__round__(4)
+    0.1
+    >>> float(heading_error(np.pi - 0.1, 0.0)).__round__(4)
+    3.0416
+    """
+    n = _symmetry(goal_symmetry)
+    d = np.asarray(theta, float) - float(goal_theta)
+    return np.abs(wrap_angle(n * d)) / n
