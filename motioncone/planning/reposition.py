@@ -70,8 +70,21 @@ from .._checks import FloatArray, as_float_array
 from ..outcome import Status
 from ..poses import QUARTER_TURN, wrap_angle
 from ..push import PushConfiguration
+from .collision import (
+    ConvexPolygon,
+    centres_from_poses,
+    rectangle_corners,
+    rectangles_clear_of_polygons,
+)
 from .limits import planning_bounds
-from .paths import PathSegment, PushPath, curvature_limits, object_from_robot, robot_goals
+from .paths import (
+    PathSegment,
+    PushPath,
+    advance,
+    curvature_limits,
+    object_from_robot,
+    robot_goals,
+)
 from .search import (
     MoveGrid,
     Scene,
@@ -87,8 +100,9 @@ from .search import (
     placed,
     positive,
     shot_tables,
+    sweep_step,
 )
-from .world import EllipticalObstacle, discs_free, discs_free_each
+from .world import Footprint, discs_free_each, footprint_of, goal_headings
 
 __all__ = [
     "PushPhase",
@@ -347,14 +361,61 @@ def face_pushes(push: PushConfiguration) -> tuple[PushConfiguration, ...]:
 
 @dataclass(frozen=True)
 class _Transit:
-    """How repositionings are planned: the discs, the scene, the sampling."""
+    """How repositionings are planned: the robot's footprint, the scene, the sampling.
+
+    ``scene`` tests the robot alone (its ``box=False`` poses) against the obstacles and
+    the walls; ``standoff`` is the distance from the box's centre at which the robot may
+    turn in place without touching the box (its reach plus the box's half diagonal plus
+    the clearance); ``reach`` the robot's footprint's farthest corner from its axis.
+    """
 
     standoff: float
-    radius: float
-    obstacles: tuple[EllipticalObstacle, ...]
-    workspace: tuple[float, float, float, float]
+    reach: float
+    scene: Scene
     step: float
     resolution: float
+    box_half: tuple[float, float]
+
+    @property
+    def pad(self) -> float:
+        """The clearance kept at the samples, metres."""
+        return self.scene.pad
+
+    def dense(self, poses: FloatArray) -> FloatArray:
+        """``poses`` with poses between neighbours so that no point moves more than 2 pad.
+
+        Between two neighbours a point of the footprint moves at most the step's length
+        plus ``reach`` times its turn; the samples split that into pieces of at most
+        1.8 pad (a tenth kept for the arc between two poses of a round being no chord).
+        """
+        d = np.diff(poses, axis=0)
+        move = np.hypot(d[:, 0], d[:, 1]) + self.reach * np.abs(d[:, 2])
+        n = np.maximum(1, np.ceil(move / (1.8 * max(self.pad, 1e-3))).astype(int))
+        if (n == 1).all():
+            return poses
+        first = np.repeat(np.arange(d.shape[0]), n)
+        t = (np.arange(first.size) - np.repeat(np.cumsum(n) - n, n)) / np.repeat(n, n)
+        out = poses[first] + t[:, None] * d[first]
+        return np.vstack([out, poses[-1:]])
+
+    def free(self, poses: FloatArray, box: FloatArray | None = None) -> bool:
+        """Whether the robot's footprint along ``poses`` is free (and clear of ``box``)."""
+        dense = self.dense(poses)
+        if not self.scene.free_each(dense, box=False).all():
+            return False
+        if box is None:
+            return True
+        # an axis farther from the box's centre than reach + half diagonal + pad is clear
+        near = np.hypot(dense[:, 0] - box[0], dense[:, 1] - box[1]) < (
+            self.reach + float(np.hypot(*self.box_half)) + self.pad)
+        if not near.any():
+            return True
+        dense = dense[near]
+        corners = rectangle_corners(box[:2], box[2], self.box_half)
+        f = self.scene.footprint
+        centres = centres_from_poses(dense, f.robot_centre)
+        return bool(rectangles_clear_of_polygons(centres, dense[:, 2], f.robot_half,
+                                                 [ConvexPolygon(corners)], self.pad).all())
 
 
 def _backoff(robot: FloatArray, centre: FloatArray, standoff: float) -> float:
@@ -423,25 +484,30 @@ def _drive(points: FloatArray, start_heading: float, end_heading: float) -> Floa
 
 
 def _segment_free(a: FloatArray, b: FloatArray, tr: _Transit, centre: FloatArray) -> bool:
-    """Whether the robot's disc can drive straight from ``a`` to ``b``."""
+    """Whether the robot's turning disc can drive straight from ``a`` to ``b``.
+
+    The disc of radius ``reach`` about the wheel axis holds the footprint at every
+    heading (a conservative pre-test; the route's poses get the exact test after).
+    """
     n = max(1, int(np.ceil(np.hypot(*(b - a)) / tr.step)))
     pts = a + np.linspace(0.0, 1.0, n + 1)[:, None] * (b - a)
-    return bool(discs_free(pts, tr.radius, tr.obstacles, tr.workspace)
+    return bool(discs_free_each(pts, tr.reach + tr.pad, tr.scene.obstacles,
+                                tr.scene.box).all()
                 and np.hypot(*(pts - centre).T).min() >= tr.standoff - 1e-9)
 
 
 def _grid_route(a: FloatArray, b: FloatArray, centre: FloatArray,
                 tr: _Transit) -> FloatArray | None:
-    """A shortest grid route ``(n, 2)`` for the disc from ``a`` to ``b``, or None."""
-    x0, x1, y0, y1 = tr.workspace
+    """A shortest grid route ``(n, 2)`` for the turning disc from ``a`` to ``b``, or None."""
+    x0, x1, y0, y1 = tr.scene.box
     h = tr.resolution
-    xs, ys = np.arange(x0 + tr.radius, x1 - tr.radius + 1e-12, h), \
-        np.arange(y0 + tr.radius, y1 - tr.radius + 1e-12, h)
+    r = tr.reach + tr.pad
+    xs, ys = np.arange(x0 + r, x1 - r + 1e-12, h), np.arange(y0 + r, y1 - r + 1e-12, h)
     if xs.size == 0 or ys.size == 0:
         return None
     gx, gy = np.meshgrid(xs, ys, indexing="ij")
     free = ((np.hypot(gx - centre[0], gy - centre[1]) >= tr.standoff)
-            & discs_free_each(np.stack([gx, gy], -1), tr.radius, tr.obstacles, None))
+            & discs_free_each(np.stack([gx, gy], -1), r, tr.scene.obstacles, None))
     idx = np.arange(gx.size).reshape(gx.shape)
     nx, ny = gx.shape
     rows, cols, wts = [], [], []
@@ -486,32 +552,77 @@ def _shortcut(route: FloatArray, tr: _Transit, centre: FloatArray) -> FloatArray
     return np.array(out)
 
 
+#: The manoeuvres a repositioning may add after backing off (or before the approach):
+#: reverse arcs of this radius (metres) turning either way by these angles (radians).
+MANOEUVRE_RADIUS = 1.0
+MANOEUVRE_TURNS = (np.pi / 6, np.pi / 3, np.pi / 2)
+
+
+def _leave(robot: FloatArray, c: FloatArray, tr: _Transit,
+           box: FloatArray) -> FloatArray | None:
+    """The robot's poses leaving contact to where it may turn in place, or None.
+
+    First straight back along its heading to the standoff circle; where its turning disc
+    there is not free (a wall or an obstacle behind or beside it), a reverse arc of
+    :data:`MANOEUVRE_RADIUS` turning either way after it (the shortest free one): a
+    reverse-then-turn manoeuvre. Read backwards, the same poses are an approach.
+    """
+    back = _straight(robot, -_backoff(robot, c, tr.standoff), tr.step)
+    if not tr.free(back):
+        return None
+    if _turn_free(back[-1], c, tr):
+        return back
+    for turn in MANOEUVRE_TURNS:
+        for side in (1.0, -1.0):
+            k = side / MANOEUVRE_RADIUS
+            s = np.linspace(0.0, -turn * MANOEUVRE_RADIUS,
+                            max(2, int(np.ceil(turn * MANOEUVRE_RADIUS / tr.step)) + 1))
+            arc = advance(back[-1], k, s)
+            if _turn_free(arc[-1], c, tr) and tr.free(arc, box):
+                return np.vstack([back, arc[1:]])
+    return None
+
+
+def _turn_free(pose: FloatArray, c: FloatArray, tr: _Transit) -> bool:
+    """Whether the robot may turn in place at ``pose``: its turning disc free, off the box."""
+    return bool(np.hypot(*(pose[:2] - c)) >= tr.standoff - 1e-9
+                and discs_free_each(pose[None, :2], tr.reach + tr.pad, tr.scene.obstacles,
+                                    tr.scene.box).all())
+
+
 def _transit(box: FloatArray, robot_from: FloatArray, robot_to: FloatArray,
-             tr: _Transit) -> FloatArray | None:
-    """The robot's poses of a repositioning (module docs), or None if none is free."""
+             tr: _Transit, back: FloatArray | None = None) -> FloatArray | None:
+    """The robot's poses of a repositioning (module docs), or None if none is free.
+
+    ``back``: :func:`_leave` of ``robot_from``, when already known.
+    """
     c = np.asarray(box[:2], float)
-    back = _straight(robot_from, -_backoff(robot_from, c, tr.standoff), tr.step)
-    ahead = _straight(robot_to, -_backoff(robot_to, c, tr.standoff), tr.step)[::-1]
-    for piece in (back, ahead):
-        if not discs_free(piece, tr.radius, tr.obstacles, tr.workspace):
-            return None
+    back = _leave(robot_from, c, tr, box) if back is None else back
+    if back is None:
+        return None
+    ahead = _leave(robot_to, c, tr, box)
+    if ahead is None:
+        return None
+    ahead = ahead[::-1]
     a, b = back[-1, :2], ahead[0, :2]
     best: FloatArray | None = None
     best_length = np.inf
     for sense in (1, -1):
-        route = _round(a, b, c, sense, tr.step)
-        if discs_free(route, tr.radius, tr.obstacles, tr.workspace):
-            length = _length(route[:, :2])
-            if length < best_length:  # the first free one, then only a shorter one
-                best, best_length = route, length
+        route = _onto(_round(a, b, c, sense, tr.step), float(back[-1, 2]),
+                      float(ahead[0, 2]))
+        length = _length(route[:, :2])
+        if length < best_length and tr.free(route, box):
+            best, best_length = route, length  # the first free one, then a shorter one
     if best is not None:
-        middle = _onto(best, float(robot_from[2]), float(robot_to[2]))
+        middle = best
     else:
         grid = _grid_route(a, b, c, tr)
         if grid is None:
             return None
-        middle = _drive(grid, float(robot_from[2]), float(robot_to[2]))
-    shift = middle[-1, 2] - robot_to[2]
+        middle = _drive(grid, float(back[-1, 2]), float(ahead[0, 2]))
+        if not tr.free(middle, box):
+            return None
+    shift = middle[-1, 2] - ahead[0, 2]
     return np.vstack([back, middle[1:], ahead[1:] + np.array([0.0, 0.0, shift])])
 
 
@@ -626,21 +737,27 @@ def _children(pose: FloatArray, face: int, move: _Move, prob: _Problem,
     """
     f = prob.faces[face]
     out: list[tuple[FloatArray, int, _Move, float]] = []
-    for m, seg in enumerate(f.grid.moves):
-        arc = f.grid.after(pose, m)
-        if f.scene.free(arc):
+    arcs = [f.grid.after(pose, m) for m in range(len(f.grid.moves))]
+    ok = f.scene.free_each(np.stack(arcs)).all(axis=1)
+    for seg, arc, free in zip(f.grid.moves, arcs, ok.tolist(), strict=True):
+        if free:
             out.append((arc[-1], face, seg, f.grid.step))
     if isinstance(move, Repositioning) or (
             prob.switch_cost[face] + prob.heuristic(pose, face) >= budget):
         return out  # two repositionings in a row are one; or no switch can pay
     box = box_from_robot(pose, face, f.offset)
+    back: FloatArray | None = None
     for j, other in prob.faces.items():
         if j == face:
             continue
         target = robot_from_box(box, j, other.offset)
         if not other.scene.free(target[None]):
             continue
-        way = _transit(box, pose, target, prob.transit)
+        if back is None:
+            back = _leave(pose, box[:2], prob.transit, box)
+            if back is None:
+                break
+        way = _transit(box, pose, target, prob.transit, back)
         if way is not None:
             rep = Repositioning(face, j, way, box)
             out.append((target, j, rep, rep.length + prob.reposition_cost))
@@ -689,14 +806,19 @@ def _child_tables(kids: list[Any], prob: _Problem) -> list[ShotTable | None]:
 
 
 def _exact_first(start: FloatArray, face: int, prob: _Problem) -> tuple[Any, float]:
-    """The exact shortest forward push on the start face when it is free, as a plan."""
+    """The exact shortest forward push on the start face when it is free, as a plan.
+
+    For a goal pose, the shortest free one to any of the headings it stands for.
+    """
     f = prob.faces[face]
     goal = f.goal.goal
-    if goal.shape == (3,):
-        goal = np.array([goal[0], goal[1], goal[2] + face * QUARTER_TURN])
-    path = free_shortest(start, goal, f.k_range, f.scene, f.goal.collision_step)
-    if path is None:
+    targets = ([np.array([goal[0], goal[1], th]) for th in f.goal.headings]
+               if goal.shape == (3,) else [goal])
+    paths = [p for p in (free_shortest(start, t, f.k_range, f.scene, f.goal.collision_step)
+                         for t in targets) if p is not None]
+    if not paths:
         return (), np.inf
+    path = min(paths, key=lambda p: p.length)
     return (PushPhase(face, path, f.k_range),), path.length
 
 
@@ -787,10 +909,14 @@ def _faces(faces: Any, start_face: Any) -> tuple[tuple[int, ...], int]:
 
 
 def _shot_goal(goal: FloatArray, face: int, k_range: tuple[float, float], headings: int,
-               candidates: int, collision_step: float, scene: Scene) -> ShotGoal:
-    """The robot's free final headings on ``face`` for the box's goal."""
+               candidates: int, collision_step: float, scene: Scene,
+               goal_symmetry: str | None) -> ShotGoal:
+    """The robot's free final headings on ``face`` for the box's goal.
+
+    A goal pose stands for one box heading or, under ``goal_symmetry``, two or four.
+    """
     if goal.shape == (3,):
-        heads = np.array([goal[2] + face * QUARTER_TURN])
+        heads = goal_headings(float(goal[2]), goal_symmetry) + face * QUARTER_TURN
     else:
         heads = np.linspace(-np.pi, np.pi, headings, endpoint=False)
     rg = robot_goals(goal[:2], heads, scene.offset)
@@ -800,13 +926,13 @@ def _shot_goal(goal: FloatArray, face: int, k_range: tuple[float, float], headin
 
 def plan_repositioning_push(
     push: PushConfiguration | Sequence[PushConfiguration], start: ArrayLike, goal: ArrayLike,
-    *, workspace: ArrayLike, obstacles: Sequence[EllipticalObstacle] = (),
+    *, workspace: ArrayLike, obstacles: Sequence[Any] = (),
     faces: Sequence[int] = FACES, start_face: int = 0, bounds: Any = None,
-    robot_radius: float = 0.59, object_radius: float = 0.29, clearance: float = 0.05,
+    robot: Any = None, goal_symmetry: str | None = None, clearance: float = 0.05,
     reposition_cost: float = 1.0, push_speed: float = 0.5, travel_speed: float = 0.5,
     turn_rate: float = 1.0, step: float = 0.4, xy_resolution: float = 0.2,
     heading_bins: int = 48, shot_headings: int = 36, shot_candidates: int = 4,
-    heuristic_weight: float = 1.0, collision_step: float = 0.05,
+    heuristic_weight: float = 1.0, collision_step: float | None = None,
     transit_resolution: float = 0.1, max_expansions: int = 20_000,
     improve_expansions: int = 100,
 ) -> PushPlan:
@@ -832,10 +958,17 @@ def plan_repositioning_push(
     bounds : sequence of four, optional
         ``(k_min, k_max)`` or :class:`~motioncone.CurvatureBounds` per face (default
         :func:`~motioncone.planning.planning_bounds` of each face's push).
-    robot_radius, object_radius : float, optional
-        The discs bounding the robot and the box, metres (defaults 0.59 and 0.29).
+    robot : optional
+        The robot's footprint in R (:func:`~motioncone.planning.world.footprint_of`: a
+        ``Robot``, ``(x, y, half_x, half_y)`` or a rectangular ``RobotBody``; default the
+        Husky's body behind the bumper line). The box is each face's push's ``depth x
+        width``. Both are tested as the rectangles they are (module docs).
+    goal_symmetry : None, "pi" or "half_pi", optional
+        For a goal pose: the box's heading as given (None, the default), modulo pi (a box
+        whose opposite faces are alike) or modulo pi / 2 (a square box).
     clearance : float, optional
-        Gap between the two discs while the robot drives round the box, metres.
+        Gap between the robot's turning disc and the box's corners while the robot drives
+        round the box, metres.
     reposition_cost : float, optional
         Fixed cost of a repositioning, metres (default 1), >= 0.
     push_speed, travel_speed, turn_rate : float, optional
@@ -843,7 +976,9 @@ def plan_repositioning_push(
     step, xy_resolution, heading_bins, shot_headings, shot_candidates, heuristic_weight
         As in :func:`~motioncone.planning.plan_push_path`.
     collision_step : float, optional
-        Spacing of the collision checks, metres (default 0.05).
+        Spacing of the collision checks, metres; default None: as in
+        :func:`~motioncone.planning.plan_push_path` (the tests conservative by at most
+        :data:`~motioncone.planning.search.SWEEP_EXCESS`, 1 cm).
     transit_resolution : float, optional
         Cell of the repositioning's fallback grid, metres (default 0.1).
     max_expansions : int, optional
@@ -881,9 +1016,13 @@ def plan_repositioning_push(
     pushes = _pushes(push)
     ks = _face_bounds(pushes, bounds)
     fs, f0 = _faces(faces, start_face)
-    radii = (positive("robot_radius", robot_radius), positive("object_radius", object_radius))
+    prints = [footprint_of(p, robot) for p in pushes]
+    k_abs = max(max(-k[0], k[1]) for k in ks)
+    h_step, pad = sweep_step(max(prints, key=lambda f: f.box_reach), k_abs,
+                             None if collision_step is None
+                             else positive("collision_step", collision_step))
     num = {n: positive(n, v) for n, v in (
-        ("step", step), ("xy_resolution", xy_resolution), ("collision_step", collision_step),
+        ("step", step), ("xy_resolution", xy_resolution), ("collision_step", h_step),
         ("transit_resolution", transit_resolution), ("push_speed", push_speed),
         ("travel_speed", travel_speed), ("turn_rate", turn_rate))}
     ints = {n: int(positive(n, v, True)) for n, v in (
@@ -897,19 +1036,19 @@ def plan_repositioning_push(
         off = (float(pushes[k].d_ro), float(pushes[k].y_o))
         key = (off, ks[k], k if g.shape == (3,) else None)  # faces that shoot alike share
         if key not in shared:
-            scene = make_scene(obstacles, workspace, radii, off)
+            scene = make_scene(obstacles, workspace, prints[k], pad)
             shared[key] = scene, _shot_goal(g, k, ks[k], ints["shot_headings"],
                                             ints["shot_candidates"], num["collision_step"],
-                                            scene)
+                                            scene, goal_symmetry)
         table[k] = _Face(k, off, ks[k], shared[key][0],
                          move_grid(num["step"], num["xy_resolution"], ints["heading_bins"],
                                    ks[k], num["collision_step"]), shared[key][1])
-    tr = _Transit(sum(radii) + extra["clearance"], radii[0], table[f0].scene.obstacles,
-                  table[f0].scene.box, num["collision_step"], num["transit_resolution"])
+    tr = _transit_of(table[f0].scene, prints[0], extra["clearance"], num["transit_resolution"])
     prob = _Problem(table, tr, num["xy_resolution"], ints["heading_bins"],
                     extra["reposition_cost"], extra["heuristic_weight"], g[:2],
                     _switch_costs(table, tr, extra["reposition_cost"]))
-    status = end_status(s, g, table[f0].scene)
+    status = end_status(s, g if g.shape == (2,) else
+                        np.array([g[0], g[1], g[2] + f0 * QUARTER_TURN]), table[f0].scene)
     if status is not None:
         steps, cost, n = (), np.inf, 0
     elif not any(f.goal.headings.size for f in table.values()):
@@ -927,8 +1066,7 @@ def plan_repositioning_push(
 def repositioning_path(
     push: PushConfiguration | Sequence[PushConfiguration], box: ArrayLike, from_face: int,
     to_face: int, *, workspace: ArrayLike,
-    obstacles: Sequence[EllipticalObstacle] = (), robot_radius: float = 0.59,
-    object_radius: float = 0.29, clearance: float = 0.05, step: float = 0.05,
+    obstacles: Sequence[Any] = (), robot: Any = None, clearance: float = 0.05,
     transit_resolution: float = 0.1,
 ) -> Repositioning | None:
     """The robot's way from contact on one face of a still box to contact on another.
@@ -944,10 +1082,8 @@ def repositioning_path(
         The box frame's pose in W.
     from_face, to_face : int
         Faces, 0 to 3.
-    workspace, obstacles, robot_radius, object_radius, clearance, transit_resolution
+    workspace, obstacles, robot, clearance, transit_resolution
         As in :func:`plan_repositioning_push`.
-    step : float, optional
-        Largest distance between the poses, metres (default 0.05).
 
     Returns
     -------
@@ -967,14 +1103,21 @@ def repositioning_path(
         raise ValueError(f"box must have shape (3,), got shape {b.shape}")
     _faces((from_face, to_face), from_face)
     pushes = _pushes(push)
-    radii = (positive("robot_radius", robot_radius), positive("object_radius", object_radius))
-    scene = make_scene(obstacles, workspace, radii, (0.0, 0.0))
-    tr = _Transit(sum(radii) + float(as_float_array("clearance", clearance, lower=0.0)),
-                  radii[0], scene.obstacles, scene.box, positive("step", step),
-                  positive("transit_resolution", transit_resolution))
-    ends = [robot_from_box(b, f, (float(pushes[f].d_ro), float(pushes[f].y_o)))
-            for f in (from_face, to_face)]
-    if not all(discs_free(e[None], tr.radius, tr.obstacles, tr.workspace) for e in ends):
+    prints = [footprint_of(p, robot) for p in pushes]
+    _, pad = sweep_step(prints[0], 0.0, None)
+    scene = make_scene(obstacles, workspace, prints[0], pad)
+    tr = _transit_of(scene, prints[0], float(as_float_array("clearance", clearance, lower=0.0)),
+                     positive("transit_resolution", transit_resolution))
+    ends = [robot_from_box(b, f, prints[f].box_centre) for f in (from_face, to_face)]
+    if not all(scene.free_each(e[None], pad=0.0, box=False).all() for e in ends):
         return None
     poses = _transit(b, ends[0], ends[1], tr)
     return None if poses is None else Repositioning(int(from_face), int(to_face), poses, b)
+
+
+def _transit_of(scene: Scene, face0: Footprint, clearance: float,
+                resolution: float) -> _Transit:
+    """How to reposition in ``scene`` round the box of face 0's footprint."""
+    reach = scene.footprint.robot_reach
+    return _Transit(reach + face0.box_radius + clearance, reach, scene, 0.05, resolution,
+                    face0.box_half)

@@ -23,6 +23,7 @@ the result says that no path exists at this resolution.
 
 from __future__ import annotations
 
+import functools
 import heapq
 import time
 from collections.abc import Sequence
@@ -36,6 +37,11 @@ from .._checks import FloatArray, as_float_array
 from ..bounds import CurvatureBounds
 from ..outcome import Status
 from ..push import PushConfiguration
+from .collision import (
+    rectangle_corners,
+    rectangles_clear_of_ellipses,
+    rectangles_clear_of_polygons,
+)
 from .limits import one_push, planning_bounds
 from .paths import (
     POSE_WORDS,
@@ -52,10 +58,12 @@ from .paths import (
 )
 from .world import (
     EllipticalObstacle,
+    Footprint,
+    PolygonalObstacle,
     as_workspace,
-    discs_free,
-    discs_free_each,
-    inside_workspace,
+    footprint_of,
+    goal_headings,
+    split_obstacles,
 )
 
 __all__ = ["PathSearchResult", "plan_push_path"]
@@ -118,24 +126,96 @@ class PathSearchResult:
 
 @dataclass(frozen=True)
 class Scene:
-    """Obstacles, workspace, discs and offset: which robot poses are free."""
+    """Obstacles, workspace and the robot's and box's rectangles: which robot poses are free.
 
-    obstacles: tuple[EllipticalObstacle, ...]
+    ``pad`` (metres) is the clearance every rectangle keeps from obstacles and walls at
+    the sampled poses: at least the farthest any point of either rectangle moves between
+    two neighbouring samples (half their spacing times ``1 + |k| reach``), so the motion
+    between samples is free too.
+    """
+
+    obstacles: tuple[Any, ...]
     box: tuple[float, float, float, float]
-    radii: tuple[float, float]
-    offset: tuple[float, float]
+    footprint: Footprint
+    pad: float = 0.0
+    ellipses: tuple[EllipticalObstacle, ...] = field(default=(), compare=False)
+    polygons: tuple[PolygonalObstacle, ...] = field(default=(), compare=False)
+
+    @property
+    def offset(self) -> tuple[float, float]:
+        """The box's centre in R, ``(d_ro, y_o)``."""
+        return self.footprint.box_centre
 
     def free(self, poses: FloatArray) -> bool:
-        """Whether every robot pose ``(n, 3)`` is free (both discs)."""
-        obj = object_from_robot(poses, self.offset)
-        return (discs_free(poses, self.radii[0], self.obstacles, self.box)
-                and discs_free(obj, self.radii[1], self.obstacles, self.box))
+        """Whether every robot pose ``(n, 3)`` is free (robot and box)."""
+        return bool(self.free_each(poses).all())
 
-    def free_each(self, poses: FloatArray) -> BoolArray:
-        """Whether each robot pose ``(n, 3)`` is free (both discs): booleans ``(n,)``."""
-        obj = object_from_robot(poses, self.offset)
-        return (discs_free_each(poses, self.radii[0], self.obstacles, self.box)
-                & discs_free_each(obj, self.radii[1], self.obstacles, self.box))
+    def free_each(self, poses: FloatArray, pad: float | None = None,
+                  box: bool = True) -> BoolArray:
+        """Whether each robot pose ``(..., 3)`` is free: booleans ``(...)``.
+
+        ``pad`` overrides the scene's clearance; ``box=False`` tests the robot alone. The
+        walls are tested exactly here; a rectangle whose bounding disc keeps ``pad`` from
+        an obstacle's bounding disc is clear of it (a conservative pre-test), the others
+        go to the exact tests of :mod:`~motioncone.planning.collision`.
+        """
+        c = self.pad if pad is None else pad
+        f = self.footprint
+        p = np.asarray(poses, float)
+        shape = p.shape[:-1]
+        p = p.reshape(-1, 3)
+        th = p[:, 2]
+        cos, sin = np.cos(th), np.sin(th)
+        bodies = [(f.robot_centre, f.robot_half)]
+        if box:
+            bodies.append((f.box_centre, f.box_half))
+        n = th.size
+        ok = np.ones(n, dtype=bool)
+        x0, x1, y0, y1 = self.box
+        parts = []
+        for (ox, oy), (hx, hy) in bodies:
+            cx = p[:, 0] + cos * ox - sin * oy
+            cy = p[:, 1] + sin * ox + cos * oy
+            ac, as_ = np.abs(cos), np.abs(sin)
+            ex, ey = hx * ac + hy * as_, hx * as_ + hy * ac
+            ok &= ((cx - ex >= x0 + c) & (cx + ex <= x1 - c)
+                   & (cy - ey >= y0 + c) & (cy + ey <= y1 - c))
+            parts.append((cx, cy, hx, hy))
+        if not (self.ellipses or self.polygons) or not ok.any():
+            return ok.reshape(shape)
+        rows, centres, heads, halves = [], [], [], []
+        for cx, cy, hx, hy in parts:
+            near = np.zeros(n, dtype=bool)
+            reach = float(np.hypot(hx, hy)) + c
+            for ocx, ocy, orad in self._bounds:
+                near |= (cx - ocx) ** 2 + (cy - ocy) ** 2 < (reach + orad) ** 2
+            idx = np.flatnonzero(ok & near)
+            if idx.size:
+                rows.append(idx)
+                centres.append(np.stack([cx[idx], cy[idx]], axis=-1))
+                heads.append(th[idx])
+                halves.append(np.broadcast_to([hx, hy], (idx.size, 2)))
+        if rows:
+            idx = np.concatenate(rows)
+            cs, hs, hv = np.concatenate(centres), np.concatenate(heads), np.concatenate(halves)
+            free = np.ones(idx.size, dtype=bool)
+            if self.ellipses:
+                free &= rectangles_clear_of_ellipses(cs, hs, hv, self.ellipses, c)
+            if self.polygons:
+                free &= rectangles_clear_of_polygons(cs, hs, hv, self.polygons, c)
+            bad = idx[~free]
+            ok[bad] = False
+        return ok.reshape(shape)
+
+    @functools.cached_property
+    def _bounds(self) -> tuple[tuple[float, float, float], ...]:
+        """Each obstacle's bounding disc: centre and radius."""
+        out = [(o.x, o.y, max(o.a, o.b)) for o in self.ellipses]
+        for q in self.polygons:
+            centre = q.vertices.mean(axis=0)
+            out.append((float(centre[0]), float(centre[1]),
+                        float(np.hypot(*(q.vertices - centre).T).max())))
+        return tuple(out)
 
     def paths_free(self, poses: FloatArray, sizes: NDArray[np.int_]) -> BoolArray:
         """Whether each of several sampled paths is free, poses ``(n, 3)`` in runs of ``sizes``."""
@@ -394,13 +474,32 @@ def _search(start: FloatArray, goal: ShotGoal, scene: Scene, grid: MoveGrid,
     return (Status.FOUND, path, expansions) if path else (Status.NO_PLAN, None, expansions)
 
 
-def make_scene(obstacles: Sequence[EllipticalObstacle], workspace: ArrayLike,
-               radii: tuple[float, float], offset: tuple[float, float]) -> Scene:
+def make_scene(obstacles: Sequence[Any], workspace: ArrayLike, footprint: Footprint,
+               pad: float = 0.0) -> Scene:
     """The checked scene."""
-    obs = tuple(obstacles)
-    if not all(isinstance(o, EllipticalObstacle) for o in obs):
-        raise ValueError("obstacles must be EllipticalObstacle instances")
-    return Scene(obs, as_workspace(workspace), radii, offset)
+    ells, polys = split_obstacles(obstacles)
+    return Scene((*ells, *polys), as_workspace(workspace), footprint, float(pad), ells, polys)
+
+
+#: Metres: the most the planners' sampled collision tests may be conservative by (the
+#: clearance kept at the samples, which covers the motion between them).
+SWEEP_EXCESS = 0.01
+
+
+def sweep_step(footprint: Footprint, k_abs: float, collision_step: float | None
+               ) -> tuple[float, float]:
+    """The spacing of the samples along a motion and the clearance that covers it.
+
+    Between two samples ``h`` apart along the wheel axis's path at curvature up to
+    ``k_abs``, a point of a rectangle at distance ``rho`` from the axis moves at most
+    ``h (1 + k_abs rho)``; the pose between them nearest a sample is within half that.
+    ``collision_step`` None: the spacing for which that is :data:`SWEEP_EXCESS`.
+    """
+    reach = max(footprint.robot_reach, footprint.box_reach)
+    gain = 1.0 + k_abs * reach
+    if collision_step is None:
+        return 2.0 * SWEEP_EXCESS / gain, SWEEP_EXCESS
+    return collision_step, 0.5 * collision_step * gain
 
 
 def positive(name: str, value: float, integer: bool = False) -> float:
@@ -415,10 +514,10 @@ def positive(name: str, value: float, integer: bool = False) -> float:
 def plan_push_path(
     push: PushConfiguration, start: ArrayLike, goal: ArrayLike, *, workspace: ArrayLike,
     bounds: CurvatureBounds | ArrayLike | None = None,
-    obstacles: Sequence[EllipticalObstacle] = (), robot_radius: float = 0.59,
-    object_radius: float = 0.29, step: float = 0.4, xy_resolution: float = 0.2,
+    obstacles: Sequence[Any] = (), robot: Any = None, goal_symmetry: str | None = None,
+    step: float = 0.4, xy_resolution: float = 0.2,
     heading_bins: int = 48, shot_headings: int = 36, shot_candidates: int = 4,
-    shot_every: int = 1, heuristic_weight: float = 1.0, collision_step: float = 0.05,
+    shot_every: int = 1, heuristic_weight: float = 1.0, collision_step: float | None = None,
     max_expansions: int = 50_000, improve_expansions: int = 300,
 ) -> PathSearchResult:
     """A collision-free forward stable-pushing path to the object's goal (hybrid A*).
@@ -432,16 +531,23 @@ def plan_push_path(
     start : array_like, shape (3,)
         The robot's start pose ``(x, y, theta)`` in W.
     goal : array_like, shape (2,) or (3,)
-        The object's goal position (heading free) or pose in W.
+        The object's goal position (heading free) or pose ``(x, y, theta)`` in W (the
+        plan ends on it exactly: heading error 0, within the
+        :data:`~motioncone.planning.world.GOAL_HEADING_TOL` an execution is held to).
     workspace : array_like, shape (4,)
-        ``(x_min, x_max, y_min, y_max)``: both discs stay inside, metres.
+        ``(x_min, x_max, y_min, y_max)``: the robot's footprint and the box stay inside,
+        metres.
     bounds : CurvatureBounds or array_like, shape (2,), optional
         ``(k_min, k_max)`` to hold instead, ``k_min < 0 < k_max``.
-    obstacles : sequence of EllipticalObstacle, optional
-        Ellipses both discs avoid (grown by each disc's radius).
-    robot_radius, object_radius : float, optional
-        Radii of the discs bounding the robot and the object, metres (defaults: a Husky,
-        0.59, and the paper's 0.32 x 0.48 box, 0.29).
+    obstacles : sequence of EllipticalObstacle or PolygonalObstacle, optional
+        Obstacles the robot's footprint and the box avoid (true shapes).
+    robot : optional
+        The robot's footprint in R (:func:`~motioncone.planning.world.footprint_of`: a
+        ``Robot``, ``(x, y, half_x, half_y)`` or a rectangular ``RobotBody``); default the
+        Husky's body behind the bumper line. The box is the push's ``depth x width``.
+    goal_symmetry : None, "pi" or "half_pi", optional
+        For a goal pose: the box's heading as given (None, the default), modulo pi (a box
+        whose opposite faces are alike) or modulo pi / 2 (a square box).
     step : float, optional
         Length of one move, metres (default 0.4).
     xy_resolution : float, optional
@@ -458,7 +564,10 @@ def plan_push_path(
         Weight of the heuristic (the object's straight-line distance to its goal; 1 by
         default, > 1 trades length for speed).
     collision_step : float, optional
-        Spacing of the collision checks along moves and shots, metres (default 0.05).
+        Spacing of the collision checks along moves and shots, metres. Default None: the
+        spacing whose between-sample motion the clearance of
+        :data:`SWEEP_EXCESS` (1 cm) covers; given, the clearance is half of it times
+        ``1 + |k| reach`` (:func:`sweep_step`), the bound on the tests' excess.
     max_expansions : int, optional
         Give up (status ``EXPANSION_LIMIT``) after this many expansions.
     improve_expansions : int, optional
@@ -488,22 +597,25 @@ def plan_push_path(
         raise ValueError(f"start must have shape (3,), got shape {s.shape}")
     if g.shape not in ((2,), (3,)):
         raise ValueError(f"goal must have shape (2,) or (3,), got shape {g.shape}")
-    offset = (float(push.d_ro), float(push.y_o))
-    radii = (positive("robot_radius", robot_radius), positive("object_radius", object_radius))
-    scene = make_scene(obstacles, workspace, radii, offset)
+    footprint = footprint_of(push, robot)
+    h_step, pad = sweep_step(footprint, max(-k_range[0], k_range[1]), None if
+                             collision_step is None else positive("collision_step",
+                                                                  collision_step))
+    scene = make_scene(obstacles, workspace, footprint, pad)
     ints = {n: int(positive(n, v, True)) for n, v in (
         ("heading_bins", heading_bins), ("shot_headings", shot_headings),
         ("shot_candidates", shot_candidates), ("shot_every", shot_every),
         ("max_expansions", max_expansions))}
     improve = int(as_float_array("improve_expansions", improve_expansions, lower=0.0))
-    h_step = positive("collision_step", collision_step)
-    heads = g[2:] if g.shape == (3,) else np.linspace(-np.pi, np.pi, ints["shot_headings"],
-                                                      endpoint=False)
+    heads = goal_headings(g[2], goal_symmetry) if g.shape == (3,) else \
+        np.linspace(-np.pi, np.pi, ints["shot_headings"], endpoint=False)
     target = ShotGoal(g, k_range, heads, ints["shot_candidates"], h_step)
     status, target = first_checks(s, target, scene)
     path, n = None, 0
     if status is None:
-        path = free_shortest(s, g, k_range, scene, h_step)
+        path = min((p for p in (free_shortest(s, gh, k_range, scene, h_step) for gh in (
+            [np.array([g[0], g[1], th]) for th in heads] if g.shape == (3,) else [g]))
+            if p is not None), key=lambda p: p.length, default=None)
         if path is not None:
             status = Status.FOUND
         else:
@@ -544,21 +656,42 @@ def first_checks(start: FloatArray, goal: ShotGoal,
 
 
 def end_status(start: FloatArray, goal: FloatArray, scene: Scene) -> Status | None:
-    """The robot's and the object's discs at the start, the object's at the goal: None if fit.
+    """The robot and the box at the start, the box at the goal: None if they fit (kernel).
 
-    A start disc outside the workspace, then a start disc on an obstacle, then the
-    object's disc at the goal outside the workspace (kernel).
+    The robot's footprint or the box outside the workspace at the start, then either on
+    an obstacle, then the box outside the workspace at the goal: at the goal heading (a
+    goal pose), or at every heading (a goal position: its centre nearer a wall than half
+    its smaller side). Exact (no sampling clearance).
     """
-    robot = start[None]
-    obj = object_from_robot(robot, scene.offset)
-    if not (inside_workspace(robot, scene.radii[0], scene.box)
-            and inside_workspace(obj, scene.radii[1], scene.box)):
+    robot = np.asarray(start, float)[None]
+    walls = make_scene((), scene.box, scene.footprint)
+    if not walls.free_each(robot, pad=0.0).all():
         return Status.START_OUTSIDE_WORKSPACE
-    if not scene.free(robot):
+    if not scene.free_each(robot, pad=0.0).all():
         return Status.START_IN_COLLISION
-    if not inside_workspace(np.asarray(goal, float)[None, :2], scene.radii[1], scene.box):
-        return Status.GOAL_OUTSIDE_WORKSPACE
+    g = np.asarray(goal, float)
+    if g.shape == (3,):
+        heads = g[2:]
+        placed_robot = robot_goals(g[:2], heads, scene.offset)
+        inside = bool(walls.free_each(placed_robot, pad=0.0, box=True).any()
+                      or not _box_only_outside(g, scene))
+        if not inside:
+            return Status.GOAL_OUTSIDE_WORKSPACE
+    else:
+        x0, x1, y0, y1 = scene.box
+        least = min(scene.footprint.box_half)
+        if not (x0 + least <= g[0] <= x1 - least and y0 + least <= g[1] <= y1 - least):
+            return Status.GOAL_OUTSIDE_WORKSPACE
     return None
+
+
+def _box_only_outside(goal: FloatArray, scene: Scene) -> bool:
+    """Whether the box alone at a goal pose leaves the workspace."""
+    x0, x1, y0, y1 = scene.box
+    fb = scene.footprint
+    corners = rectangle_corners(goal[:2], goal[2], fb.box_half)
+    return bool((corners[:, 0] < x0).any() or (corners[:, 0] > x1).any()
+                or (corners[:, 1] < y0).any() or (corners[:, 1] > y1).any())
 
 
 def free_shortest(start: FloatArray, goal: FloatArray, k_range: tuple[float, float],
