@@ -286,41 +286,48 @@ from motioncone.planning import EllipticalObstacle  # noqa: E402
 from motioncone.planning.search import PathSearchResult, plan_push_path  # noqa: E402
 
 UNIT = (-1.0, 1.0)
-SMALL = dict(robot_radius=0.3, object_radius=0.2)
-SMALL_PUSH = push_at(0.4)
+#: A small robot (footprint 0.5 x 0.4 m about x = -0.05 in R) and box (0.2 x 0.3 m at 0.4).
+SMALL_ROBOT = (-0.05, 0.0, 0.25, 0.2)
+SMALL = dict(robot=SMALL_ROBOT)
+SMALL_PUSH = PushConfiguration(PAPER_MU, 0.4, depth=0.2, width=0.3)
+#: The Husky's footprint in R, from the paper's numbers: 0.985 m behind the bumper line at
+#: 0.66 - 0.16 = 0.50 m, 0.67 m wide.
+HUSKY_FOOTPRINT = (0.50 - 0.985 / 2, 0.0, 0.985 / 2, 0.335)
 
 
-def assert_valid(result, goal, bounds, obstacles, workspace, radii=(0.3, 0.2), offset=0.4):
+def assert_valid(result, goal, bounds, obstacles, workspace, robot=SMALL_ROBOT, push=None):
+    """The path ends on the goal, holds the bounds, and (shapely, every 1 cm) neither the
+    robot's footprint nor the box overlaps an obstacle or leaves the workspace."""
+    from tests.true_shapes import overlaps
+    push = SMALL_PUSH if push is None else push
     assert result.success and result.path is not None
     path = result.path
     assert all(bounds[0] <= s.curvature <= bounds[1] for s in path.segments)
-    robot, box = path.sample(0.01), path.object_poses(0.01)
+    robot_poses, box = path.sample(0.01), path.object_poses(0.01)
     assert np.allclose(box[-1, :2], goal[:2], atol=1e-7)
-    for pts, r in ((robot, radii[0]), (box, radii[1])):
-        for o in obstacles:
-            assert o.level(pts[:, 0], pts[:, 1], r).min() >= 1 - 1e-3
-        assert pts[:, 0].min() >= workspace[0] + r - 1e-9
-        assert pts[:, 0].max() <= workspace[1] - r + 1e-9
-        assert pts[:, 1].min() >= workspace[2] + r - 1e-9
-        assert pts[:, 1].max() <= workspace[3] - r + 1e-9
-    assert path.offset == (offset, 0.0)
+    if len(goal) == 3:
+        assert abs(wrap(box[-1, 2] - goal[2])) < 1e-7
+    assert overlaps(robot_poses, robot[:2], robot[2:], obstacles, workspace).size == 0
+    half = (float(push.depth) / 2, float(push.width) / 2)
+    assert overlaps(robot_poses, (float(push.d_ro), 0.0), half, obstacles, workspace).size == 0
+    assert path.offset == (float(push.d_ro), 0.0)
 
 
 def test_without_obstacles_the_search_returns_the_analytic_shortest_path():
     r = plan_push_path(SMALL_PUSH, (0, 0, 0), (3, 2), bounds=UNIT, workspace=(-5, 8, -5, 8),
                        **SMALL)
     assert r.success and r.expansions == 0
-    best = shortest_push_path(push_at(0.4), (0, 0, 0), (3, 2), bounds=UNIT)
+    best = shortest_push_path(SMALL_PUSH, (0, 0, 0), (3, 2), bounds=UNIT)
     assert r.path.length == pytest.approx(best.length)
 
 
 @pytest.mark.parametrize("goal", [(5.0, 0.0), (5.0, 0.0, 0.0), (4.0, 1.5)])
 def test_the_search_goes_around_an_obstacle(goal):
-    ws, obs = (-1.5, 7, -2.5, 2.5), [EllipticalObstacle(2.5, 0.0, 0.4, 0.6)]
+    ws, obs = (-1.5, 7, -2.5, 2.5), [EllipticalObstacle(2.5, 0.0, 0.4, 0.9)]
     r = plan_push_path(SMALL_PUSH, (0, 0, 0), goal, bounds=UNIT, workspace=ws, obstacles=obs,
                        **SMALL)
     assert_valid(r, np.array(goal), UNIT, obs, ws)
-    assert r.path.length > shortest_push_path(push_at(0.4), (0, 0, 0), goal, bounds=UNIT).length
+    assert r.path.length > shortest_push_path(SMALL_PUSH, (0, 0, 0), goal, bounds=UNIT).length
 
 
 def test_a_blocked_corridor_has_no_path_at_this_resolution():
@@ -330,16 +337,19 @@ def test_a_blocked_corridor_has_no_path_at_this_resolution():
     assert r.status == "no_plan_at_resolution" and r.path is None and r.expansions > 0
 
 
-def test_the_nmpc_obstacle_blocks_every_forward_path_of_the_paper_scene():
-    # both sharpest turns (radius 3.1 m) already hit the ellipse grown by the discs
+def test_the_nmpc_obstacle_leaves_only_a_loop_in_the_paper_scene():
+    # the straight push and the sharpest left turn (radius 3.1 m) bring the box onto the
+    # ellipse (shapely): the forward paths round it are loops, ~20 m against 3.34 m
+    from tests.true_shapes import overlaps
     obs = [EllipticalObstacle(0.2, 1.1, 0.3, 0.2)]
-    r = plan_push_path(push_at(0.66), (-2, 1, 0), (2, 1), bounds=HUSKY,
+    r = plan_push_path(PAPER_PUSH, (-2, 1, 0), (2, 1), bounds=HUSKY,
                        workspace=(-8, 8, -8, 8), obstacles=obs)
-    assert r.status == "no_plan_at_resolution"
-    for k in (float(HUSKY.k_min), float(HUSKY.k_max)):
-        arc = PushPath((-2.0, 1.0, 0.0), (PathSegment("L" if k > 0 else "R", k, 3.0),))
-        pts = arc.sample(0.01)
-        assert obs[0].level(pts[:, 0], pts[:, 1], 0.59).min() < 1
+    assert_valid(r, np.array([2.0, 1.0]), (float(HUSKY.k_min), float(HUSKY.k_max)), obs,
+                 (-8, 8, -8, 8), robot=HUSKY_FOOTPRINT, push=PAPER_PUSH)
+    assert r.path.length > 15.0
+    for kind, k in (("S", 0.0), ("L", float(HUSKY.k_max))):
+        arc = PushPath((-2.0, 1.0, 0.0), (PathSegment(kind, k, 3.0),))
+        assert overlaps(arc.sample(0.01), (0.66, 0.0), (0.16, 0.24), obs, None).size > 0
 
 
 def test_collisions_at_the_ends_and_the_expansion_limit():
@@ -387,8 +397,14 @@ def test_search_bad_input_names_the_parameter():
         plan_push_path(SMALL_PUSH, (0, 0, 0), (1, 1), bounds=UNIT, obstacles=[(0, 0, 1, 1)], **kw)
     with pytest.raises(ValueError, match="heading_bins"):
         plan_push_path(SMALL_PUSH, (0, 0, 0), (1, 1), bounds=UNIT, heading_bins=2.5, **kw)
-    with pytest.raises(ValueError, match="robot_radius"):
-        plan_push_path(SMALL_PUSH, (0, 0, 0), (1, 1), bounds=UNIT, **dict(kw, robot_radius=0.0))
+    with pytest.raises(ValueError, match="robot"):
+        plan_push_path(SMALL_PUSH, (0, 0, 0), (1, 1), bounds=UNIT,
+                       **dict(kw, robot=(0, 0, 0.0, 0.2)))
+    with pytest.raises(ValueError, match="goal_symmetry"):
+        plan_push_path(SMALL_PUSH, (0, 0, 0), (1, 1, 0), bounds=UNIT, goal_symmetry="pi/2",
+                       **kw)
+    with pytest.raises(ValueError, match="push must have its footprint"):
+        plan_push_path(push_at(0.4), (0, 0, 0), (1, 1), bounds=UNIT, **kw)
     with pytest.raises(ValueError, match="goal"):
         plan_push_path(SMALL_PUSH, (0, 0, 0), (1, 1, 1, 1), bounds=UNIT, **kw)
     with pytest.raises(ValueError, match="status"):
@@ -400,11 +416,11 @@ def test_search_bad_input_names_the_parameter():
 
 def test_searching_on_after_the_first_shot_shortens_the_path():
     # the first shot from the start is a 19 m loop; a detour of 3.5 m exists
-    obs = [EllipticalObstacle(0.8, 1.1, 0.3, 0.2)]
+    obs = [EllipticalObstacle(0.8, 0.9, 0.3, 0.3)]
     kw = dict(workspace=(-8, 8, -8, 8), obstacles=obs)
-    first = plan_push_path(push_at(0.66), (-2, 1, 0), (2, 0), bounds=HUSKY, improve_expansions=0,
+    first = plan_push_path(PAPER_PUSH, (-2, 1, 0), (2, 0), bounds=HUSKY, improve_expansions=0,
                            **kw)
-    better = plan_push_path(push_at(0.66), (-2, 1, 0), (2, 0), bounds=HUSKY, **kw)
+    better = plan_push_path(PAPER_PUSH, (-2, 1, 0), (2, 0), bounds=HUSKY, **kw)
     assert first.success and better.success and better.path.length < 0.5 * first.path.length
     assert_valid(better, np.array([2.0, 0.0]), (float(HUSKY.k_min), float(HUSKY.k_max)), obs,
-                 kw["workspace"], radii=(0.59, 0.29), offset=0.66)
+                 kw["workspace"], robot=HUSKY_FOOTPRINT, push=PAPER_PUSH)

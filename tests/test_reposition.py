@@ -26,12 +26,14 @@ from motioncone.planning.search import (
     plan_push_path,
     shot_tables,
 )
+from motioncone.planning.world import footprint_of
 from motioncone.sim import SimState
 
 START = PAPER_START
 SQUARE = PAPER_WORKSPACE  # the goals' and start's 4 m square plus 1 m
 OBSTACLE = EllipticalObstacle(0.2, 1.1, 0.3, 0.2)
-R_ROBOT, R_BOX = 0.59, 0.29
+#: The Husky's footprint in R (centre, half sizes): 0.985 m behind the bumper line at 0.50 m.
+HUSKY_FOOTPRINT = (0.50 - 0.985 / 2, 0.0, 0.985 / 2, 0.335)
 BOUNDS = compute_curvature_bounds(PAPER_PUSH)
 
 
@@ -57,39 +59,32 @@ def inside_box(points, box, half=(0.16, 0.24)):
     return (np.abs(x) < half[0] - 1e-9) & (np.abs(y) < half[1] - 1e-9)
 
 
-def disc_hits_ellipse(centres, radius, o, n=72):
-    """Whether a disc boundary point lies inside the ellipse (its implicit equation)."""
-    a = np.linspace(0, 2 * np.pi, n, endpoint=False)
-    pts = centres[:, None, :] + radius * np.stack([np.cos(a), np.sin(a)], -1)[None]
-    dx, dy = pts[..., 0] - o.x, pts[..., 1] - o.y
-    c, s = np.cos(o.theta), np.sin(o.theta)
-    ex, ey = c * dx + s * dy, -s * dx + c * dy
-    inside_centre = ((centres[:, 0] - o.x) / o.a) ** 2 + ((centres[:, 1] - o.y) / o.b) ** 2 < 1
-    return bool(((ex / o.a) ** 2 + (ey / o.b) ** 2 < 1).any() or inside_centre.any())
+def densified(poses, step=0.005, turn=0.005):
+    """The poses with poses between neighbours (linear in x, y, theta): no step above
+    ``step`` metres or ``turn`` radians."""
+    d = np.diff(poses, axis=0)
+    n = np.maximum(1, np.ceil(np.maximum(np.hypot(d[:, 0], d[:, 1]) / step,
+                                         np.abs(d[:, 2]) / turn)).astype(int))
+    out = [poses[i] + np.linspace(0, 1, k, endpoint=False)[:, None] * d[i]
+           for i, k in enumerate(n)]
+    return np.vstack([*out, poses[-1:]])
 
 
 def assert_repositioning_is_clear(rep, obstacles, workspace):
-    poses = rep.poses
+    """shapely: the footprint never overlaps the box, an obstacle or a wall."""
+    import shapely
+
+    from tests.true_shapes import overlaps, rectangles
+    poses = densified(rep.poses)
     box = rep.box
-    dist = np.hypot(*(poses[:, :2] - box[:2]).T)
-    # away from the box the robot's disc keeps clear of the box's disc ...
-    far = dist >= R_ROBOT + R_BOX
-    # ... and where it does not (backing off, approaching) it moves straight along its
-    # heading and its footprint never enters the box
-    for i in np.flatnonzero(~far):
-        assert not inside_box(footprint_points(poses[i]), box).any()
-    near = np.flatnonzero(~far)
-    if near.size:
-        assert np.allclose(np.diff(poses[near, 2])[np.diff(near) == 1], 0.0)
-    for i in range(1, len(poses) - 1):
-        assert not inside_box(footprint_points(poses[i]), box).any()
-    for o in obstacles:
-        assert not disc_hits_ellipse(poses[:, :2], R_ROBOT, o)
-    x0, x1, y0, y1 = workspace
-    assert poses[:, 0].min() >= x0 + R_ROBOT - 1e-9 and poses[:, 0].max() <= x1 - R_ROBOT + 1e-9
-    assert poses[:, 1].min() >= y0 + R_ROBOT - 1e-9 and poses[:, 1].max() <= y1 - R_ROBOT + 1e-9
+    assert overlaps(poses, HUSKY_FOOTPRINT[:2], HUSKY_FOOTPRINT[2:], obstacles,
+                    workspace).size == 0
+    box_shape = rectangles(box[None], (0.0, 0.0), (0.16, 0.24))[0]
+    inter = shapely.area(shapely.intersection(
+        rectangles(poses, HUSKY_FOOTPRINT[:2], HUSKY_FOOTPRINT[2:]), box_shape))
+    assert inter.max() < 1e-9
     # it leaves one face and arrives at the other, flush
-    for end, face in ((poses[0], rep.from_face), (poses[-1], rep.to_face)):
+    for end, face in ((rep.poses[0], rep.from_face), (rep.poses[-1], rep.to_face)):
         flush = SimState.against(face_pushes(PAPER_PUSH)[face], box, face=face).robot_W
         assert np.allclose(end[:2], flush[:2], atol=1e-9)
         assert np.isclose(np.remainder(end[2] - flush[2] + np.pi, 2 * np.pi) - np.pi, 0,
@@ -97,16 +92,19 @@ def assert_repositioning_is_clear(rep, obstacles, workspace):
 
 
 def assert_pushes_valid(p, obstacles, workspace):
+    """Bounds held; shapely: neither footprint nor box overlaps an obstacle or a wall."""
+    from tests.true_shapes import overlaps
+    pushes = face_pushes(PAPER_PUSH)
     for ph in p.phases:
         assert all(ph.bounds[0] - 1e-12 <= g.curvature <= ph.bounds[1] + 1e-12
                    for g in ph.path.segments)
-        rob, box = ph.path.sample(0.01), ph.path.object_poses(0.01)
-        for pts, r in ((rob, R_ROBOT), (box, R_BOX)):
-            for o in obstacles:
-                assert not disc_hits_ellipse(pts[:, :2], r - 1e-3, o)
-            x0, x1, y0, y1 = workspace  # all four sides (y_min is goal f's)
-            assert pts[:, 0].min() >= x0 + r - 1e-9 and pts[:, 0].max() <= x1 - r + 1e-9
-            assert pts[:, 1].min() >= y0 + r - 1e-9 and pts[:, 1].max() <= y1 - r + 1e-9
+        rob = ph.path.sample(0.01)
+        push = pushes[ph.face]
+        assert overlaps(rob, HUSKY_FOOTPRINT[:2], HUSKY_FOOTPRINT[2:], obstacles,
+                        workspace).size == 0
+        assert overlaps(rob, (float(push.d_ro), 0.0), (float(push.depth) / 2,
+                                                        float(push.width) / 2),
+                        obstacles, workspace).size == 0
 
 
 # --- faces -------------------------------------------------------------------------------
@@ -178,13 +176,12 @@ def test_a_higher_repositioning_cost_never_buys_more_repositionings():
 
 def test_no_plan_is_reported_for_an_impossible_case():
     # a corridor too narrow to turn in or to drive round the box: the goal is behind
-    kw = dict(workspace=(-3, 6, -0.5, 0.5), robot_radius=0.3, object_radius=0.2)
+    kw = dict(workspace=(-3, 6, -0.45, 0.45))
     push = face_pushes(PAPER_PUSH)
     p = plan_repositioning_push(push, (0, 0, 0), (-2, 0), **kw)
     assert p.status == "no_plan_at_resolution" and not p.success and p.steps == ()
     assert p.cost == np.inf and p.expansions > 0
-    assert repositioning_path(PAPER_PUSH, (0.66, 0, 0), 0, 2, workspace=kw["workspace"],
-                              robot_radius=0.3, object_radius=0.2) is None
+    assert repositioning_path(PAPER_PUSH, (0.66, 0, 0), 0, 2, workspace=kw["workspace"]) is None
     # undecided is not "no plan": the obstacle case needs a repositioning first (its
     # planner expands far more than 5 nodes), so 5 expansions stop it short
     p = plan_repositioning_push(PAPER_PUSH, START, (2, 1), workspace=SQUARE,
@@ -201,8 +198,10 @@ def test_collisions_at_the_ends():
 
 def test_repositioning_to_the_opposite_face_is_a_half_circle():
     # back off to the standoff circle, half a turn round it, approach: closed form
-    r = repositioning_path(PAPER_PUSH, (0, 0, 0), 0, 2, workspace=SQUARE, step=0.01)
-    standoff = R_ROBOT + R_BOX + 0.05
+    r = repositioning_path(PAPER_PUSH, (0, 0, 0), 0, 2, workspace=SQUARE)
+    # the robot's reach (its footprint's farthest corner from the wheel axis), the box's
+    # half diagonal and the clearance
+    standoff = np.hypot(0.5, 0.335) + np.hypot(0.16, 0.24) + 0.05
     exact = 2 * (standoff - 0.66) + np.pi * standoff
     assert r.length == pytest.approx(exact, rel=1e-4)
     assert r.length <= exact
@@ -220,7 +219,7 @@ def test_a_blocked_way_round_takes_the_other_or_the_grid():
     assert long is not None and long.length > short.length
     assert_repositioning_is_clear(long, obs, SQUARE)
     # both ways round blocked near the circle, a way further out exists: the grid finds it
-    obs = [EllipticalObstacle(-0.9, 1.25, 0.15, 0.15), EllipticalObstacle(0.2, -1.25, 0.15, 0.15)]
+    obs = [EllipticalObstacle(-0.7, 1.0, 0.15, 0.15), EllipticalObstacle(0.2, -1.05, 0.15, 0.15)]
     grid = repositioning_path(PAPER_PUSH, box, 0, 2, workspace=SQUARE, obstacles=obs)
     assert grid is not None and np.hypot(*grid.poses[:, :2].T).max() > 1.2
     assert_repositioning_is_clear(grid, obs, SQUARE)
@@ -352,7 +351,8 @@ def test_batched_shots_are_the_shots_one_at_a_time():
                                                           (0.3, -1.6), (-0.4, 1.7)),
                                        strict=True)):
         off = (float(pushes[face].d_ro), float(pushes[face].y_o))
-        scene = make_scene([OBSTACLE] if n % 2 else [], SQUARE, (R_ROBOT, R_BOX), off)
+        scene = make_scene([OBSTACLE] if n % 2 else [], SQUARE,
+                           footprint_of(pushes[face]), 0.01)
         k = (-0.3 - 0.1 * (face % 2), 0.3 + 0.1 * (face % 2))
         heads = np.linspace(-np.pi, np.pi, 36, endpoint=False)
         goals.append(placed(ShotGoal(np.array([0.0, 0.0]), k, heads, 4, 0.05), scene))
