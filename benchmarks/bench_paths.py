@@ -1,4 +1,4 @@
-"""Planning time of the global stable-pushing planner on the paper's scene (issue #16, item 7).
+"""Planning time of the global stable-pushing planner: the paper's scene and a random set.
 
 Run: python benchmarks/bench_paths.py [--repeats 5]
 
@@ -7,7 +7,8 @@ The paper's scene: the robot starts at (-2, 1) facing +x and pushes the 0.32 x 0
 the six goals. Targets: under 50 ms per goal without obstacles, under 1 s with the
 obstacle. The paper does not give its obstacle's position; this uses the ellipse the NMPC
 developer used (centre (0.2, 1.1), semi-axes 0.3 x 0.2, examples/paper_experiments.py).
-Robot disc 0.59 m and box disc 0.29 m as in the NMPC. The workspace is 16 m x 16 m
+The robot's footprint (the Husky's) and the box are tested as the rectangles they are.
+The workspace is 16 m x 16 m
 around the scene (x, y in [-8, 8]): the turning loops these bounds need to reach the goals
 beside the start are 6.2 m across plus the discs, more than the paper's motion-capture area
 holds (the answer to that is repositioning, a later item of the issue). A second obstacle
@@ -24,6 +25,15 @@ tighter rectangle x in [-3, 3], y in [-2, 2] (the goals' 4 m x 2 m bounding box 
 1 m). Times are the median over the repeats, on the shared 2-core machine: wall time
 (what the targets are about) and the process's CPU time (less sensitive to the other
 jobs on the machine).
+
+``--scenes`` plans the seeded random scene set of ``benchmarks/scene_set.py`` (40
+position goals, 8 goal poses, 0-3 ellipses, a quarter of the position goals starting
+facing a wall) with ``plan_repositioning_push`` and prints the success rate, the failures'
+statuses and the CPU time (p50, p95 and max for position goals, the median for goal
+poses); ``--old DIR`` also runs an older checkout in DIR (its own API, in a subprocess,
+in the same run) on the same scenes and prints its figures beside, or ``--old-results
+FILE`` reads that checkout's rows saved before (``python benchmarks/scene_set.py
+SCENES.json`` run with the old checkout on ``PYTHONPATH``).
 
 ``--compare-old DIR`` times a copy of an older motioncone against this one, interleaved
 run by run on the two target scenes, and asserts that both return the same plans (status,
@@ -47,6 +57,9 @@ from motioncone.cases import PAPER_GOALS, PAPER_PUSH, PAPER_START, PAPER_WORKSPA
 from motioncone.planning import EllipticalObstacle
 from motioncone.planning.reposition import PushPhase, plan_repositioning_push
 from motioncone.planning.search import plan_push_path
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import scene_set  # noqa: E402
 
 #: The quasi-static bounds of the paper's push under the ellipsoid (not the exact surface
 #: planning_bounds would use for a short contact: the whole face touches here).
@@ -165,8 +178,76 @@ def compare_old(path, repeats):
     print(f"same plans: yes; load average {' '.join(f'{v:.2f}' for v in os.getloadavg())}")
 
 
+def scene_rows(scenes, goal_symmetry=None):
+    """Plan every scene with this checkout: status, CPU seconds, expansions."""
+    rows = []
+    for sc in scenes:
+        obs = [EllipticalObstacle(*e) for e in sc["ellipses"]]
+        c0 = time.process_time()
+        p = plan_repositioning_push(PAPER_PUSH, sc["start"], sc["goal"],
+                                    workspace=scene_set.WORKSPACE, obstacles=obs,
+                                    goal_symmetry=goal_symmetry)
+        rows.append({"status": str(p.status), "cpu": time.process_time() - c0,
+                     "expansions": p.expansions})
+    return rows
+
+
+def summary(name, scenes, rows):
+    """The success rate, failures and CPU figures of one run of the scene set."""
+    pos = [r for sc, r in zip(scenes, rows, strict=True) if len(sc["goal"]) == 2]
+    poses = [r for sc, r in zip(scenes, rows, strict=True) if len(sc["goal"]) == 3]
+    ok = sum(r["status"] == "found" for r in pos)
+    fails = {}
+    for r in pos:
+        if r["status"] != "found":
+            fails[r["status"]] = fails.get(r["status"], 0) + 1
+    cpu = np.array([r["cpu"] for r in pos]) * 1e3
+    pose_cpu = np.array([r["cpu"] for r in poses]) * 1e3
+    pose_ok = sum(r["status"] == "found" for r in poses)
+    print(f"{name:>8}: position goals {ok}/{len(pos)} found ({100 * ok / len(pos):.0f} %), "
+          f"failures {fails or '-'}; CPU ms p50 {np.median(cpu):.0f}, p95 "
+          f"{np.percentile(cpu, 95):.0f}, max {cpu.max():.0f} | goal poses {pose_ok}/"
+          f"{len(poses)} found, CPU ms median {np.median(pose_cpu):.0f}, max "
+          f"{pose_cpu.max():.0f}")
+
+
+def scene_set_run(old=None, old_results=None):
+    scenes = scene_set.scenes()
+    print(f"\n--- the random scene set ({len(scenes)} scenes, seed 23, workspace "
+          f"{scene_set.WORKSPACE}); load average "
+          f"{' '.join(f'{v:.2f}' for v in os.getloadavg())} ---")
+    rows = scene_rows(scenes)
+    print(f"{'scene':>5} {'wall':>5} {'goal':>5} {'status':>24} {'expanded':>8} {'cpu ms':>8}")
+    for i, (sc, r) in enumerate(zip(scenes, rows, strict=True)):
+        print(f"{i:5d} {str(sc['wall']):>5} {'pose' if len(sc['goal']) == 3 else 'xy':>5} "
+              f"{r['status']:>24} {r['expansions']:8d} {r['cpu'] * 1e3:8.1f}")
+    if old is not None:
+        import json
+        import subprocess
+        import tempfile
+        with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:
+            json.dump(scenes, f)
+        env = dict(os.environ, PYTHONPATH=old)
+        out = subprocess.run([sys.executable, scene_set.__file__, f.name], env=env,
+                             capture_output=True, text=True, check=True).stdout
+        old_rows = json.loads(out)
+    elif old_results is not None:
+        import json
+        with open(old_results) as f:
+            old_rows = json.loads(f.read().strip().splitlines()[-1])
+    else:
+        old_rows = None
+    summary("this", scenes, rows)
+    if old_rows is not None:
+        summary("old", scenes, old_rows)
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--scenes", action="store_true", help="plan the random scene set")
+    p.add_argument("--old", metavar="DIR", help="with --scenes: an older checkout to run too")
+    p.add_argument("--old-results", metavar="FILE",
+                   help="with --scenes: the older checkout's rows saved before")
     p.add_argument("--repeats", type=int, default=5, help="runs per goal (median)")
     p.add_argument("--only-repositioning", action="store_true",
                    help="time only the planner with repositionings")
@@ -175,6 +256,9 @@ def main():
                         "against this one and assert the same plans")
     args = p.parse_args()
     repeats = args.repeats
+    if args.scenes:
+        scene_set_run(args.old, args.old_results)
+        return
     if args.compare_old:
         compare_old(args.compare_old, repeats)
         return

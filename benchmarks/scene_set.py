@@ -7,7 +7,8 @@ Each scene has 0-3 ellipses; a quarter of the position goals start facing a wall
 box's face 0.35-1.3 m from it. Only scenes whose start is free (robot footprint and box
 inside the workspace, clear of the ellipses) and whose goal box centre is at least its
 half diagonal clear of the walls and of every ellipse's bounding box are kept, so every
-scene has a free start and goal.
+scene has a free start and goal; the start keeps 2 cm from walls and ellipses (the planner
+keeps 1 cm at its samples: a start nearer cannot move).
 """
 
 from __future__ import annotations
@@ -22,6 +23,9 @@ WORKSPACE = (-3.0, 3.0, -3.0, 3.0)
 D_RO, DEPTH, WIDTH = 0.66, 0.32, 0.48
 #: The Husky's footprint in R: centre and half sizes (0.985 m behind the bumper line).
 ROBOT = (0.0075, 0.0, 0.4925, 0.335)
+#: Metres the start's footprint and box keep from walls and ellipses: more than the 1 cm
+#: the planner keeps at its samples, so that the robot can move off its start.
+START_CLEARANCE = 0.02
 
 
 def _corners(x, y, th, cx, cy, hx, hy):
@@ -32,20 +36,20 @@ def _corners(x, y, th, cx, cy, hx, hy):
 
 
 def _start_ok(pose, ellipses):
-    from shapely.geometry import Polygon
     from shapely import affinity
-    from shapely.geometry import Point
+    from shapely.geometry import Point, Polygon
     shapes = [Polygon(_corners(*pose, *ROBOT)),
               Polygon(_corners(*pose, D_RO, 0.0, DEPTH / 2, WIDTH / 2))]
     x0, x1, y0, y1 = WORKSPACE
-    room = Polygon([(x0, y0), (x1, y0), (x1, y1), (x0, y1)])
+    m = START_CLEARANCE
+    room = Polygon([(x0 + m, y0 + m), (x1 - m, y0 + m), (x1 - m, y1 - m), (x0 + m, y1 - m)])
     for shp in shapes:
         if not room.contains(shp):
             return False
         for e in ellipses:
             ell = affinity.rotate(affinity.scale(Point(e[0], e[1]).buffer(1.0, 256), e[2],
                                                  e[3]), e[4], use_radians=True)
-            if shp.intersects(ell):
+            if shp.distance(ell) < START_CLEARANCE:
                 return False
     return True
 
