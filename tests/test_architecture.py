@@ -37,9 +37,8 @@ def _imports(name: str, tree: ast.Module) -> list[tuple[str, list[str]]]:
 
 _PACKAGES = {"motioncone", "motioncone.sim", "motioncone.planning", "motioncone.validation"}
 
-#: The simulator is being split into a package (issue #10 item 5, not landed yet): its
-#: long functions and its private import of the exact surface's rectangle kernel are the
-#: known remaining violations, listed here so that nothing else can join them.
+#: Known violations of the simulator package (long functions, private imports), listed
+#: here so that nothing else can join them; empty: there are none.
 _SIM_PENDING: set[str] = set()
 
 
@@ -124,3 +123,11 @@ def test_the_top_level_is_curated():
     for n in ("lp_curvature_bounds", "robot_half_planes", "object_motion_cone"):
         assert n not in motioncone.__all__
         assert hasattr(motioncone.reference, n)
+
+
+def test_dir_lists_the_public_names_and_no_import_helpers():
+    names = dir(motioncone)
+    for helper in ("Any", "TYPE_CHECKING", "annotations", "importlib"):
+        assert helper not in names
+    assert set(motioncone.__all__) <= set(names)
+    assert {"sim", "cases", "numerics"} <= set(names)

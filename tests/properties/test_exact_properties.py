@@ -1,4 +1,4 @@
-"""Property tests of the exact limit surface and of the bounds under it (issue #10, item 7).
+"""Property tests of the exact limit surface and of the bounds under it.
 
 Drawn from the mechanics, with the degenerate cases on purpose: the strategies of
 ``tests/properties/strategies.py`` (point contacts, mu = 0, one-sided segments, contact
@@ -34,7 +34,7 @@ from motioncone import (
     PushConfiguration,
     compute_curvature_bounds,
 )
-from motioncone.bounds import EXACT_SLACK
+from motioncone.exact_bounds import EXACT_SLACK
 from motioncone.motion_cone import robot_twist
 from motioncone.wrench_cone import face_facets
 from tests.properties.strategies import EPS, configurations, examples, finite
