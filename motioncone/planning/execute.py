@@ -637,6 +637,7 @@ class _Setup:
     workspace: Any
     obstacles: tuple[EllipticalObstacle, ...]
     radii: tuple[float, float]
+    robot: Any  # the robot's footprint for the planners (None: the body's)
     clearance: float
     body: RobotBody
     speeds: tuple[float, float, float]
@@ -717,8 +718,7 @@ def _run_reposition(rep: Repositioning, state: SimState, clock: float,
     again = repositioning_path(
         setup.pushes, box_W, rep.from_face, rep.to_face,
         workspace=(-1e9, 1e9, -1e9, 1e9) if setup.workspace is None else setup.workspace,
-        obstacles=setup.obstacles, robot_radius=setup.radii[0],
-        object_radius=setup.radii[1], clearance=setup.clearance)
+        obstacles=setup.obstacles, robot=setup.robot, clearance=setup.clearance)
     way = rep if again is None else again
     robot0 = np.asarray(state.robot_W, float).reshape(-1, 3)[0]
     ctrl = repositioning_controller(np.vstack([robot0, way.poses]), limits=setup.limits,
@@ -761,7 +761,7 @@ def execute_plan(
     replan_distance: float = REPLAN_DISTANCE, replan_heading: float = REPLAN_HEADING,
     slide_threshold: float = SLIDE_THRESHOLD, max_replans: int = MAX_REPLANS,
     planner_options: dict[str, Any] | None = None,
-    disturbances: Sequence[ArrayLike] = (),
+    disturbances: Sequence[ArrayLike] = (), robot: Any = None,
 ) -> PlanExecution:
     """Run a plan on a plant (the simulator by default), step by step (module docs).
 
@@ -782,8 +782,10 @@ def execute_plan(
         :data:`REPLAN_MARGIN`).
     obstacles : sequence of EllipticalObstacle, optional
         Ellipses the discs are checked against (and planned round when planning again).
-    robot_radius, object_radius, clearance : float, optional
-        As given to the planner (the repositionings are planned again with them).
+    robot_radius, object_radius : float, optional
+        The discs checked against the workspace and the obstacles, metres.
+    clearance : float, optional
+        As given to the planner (the repositionings are planned again with it).
     body : RobotBody, optional
         The robot's footprint behind the bumper (default a Husky's, 0.985 x 0.67 m): the
         simulator's body, and the rectangle checked against the box while repositioning.
@@ -825,6 +827,10 @@ def execute_plan(
         Knocks: at ``t`` seconds of the execution (its clock: every step's time), the
         box's pose in W is moved by ``(dx, dy, dtheta)`` (metres, radians), between two
         pieces of the plant's run; the same step's controller carries on from there.
+    robot : optional
+        The robot's footprint as the planners take it (a ``motioncone.cases.Robot``,
+        ``(x, y, half_x, half_y)`` in R, or a ``RobotBody``): the repositionings and the
+        plans made again keep it clear (default ``body``).
 
     Returns
     -------
@@ -874,6 +880,7 @@ def execute_plan(
         ("replan_heading", replan_heading), ("slide_threshold", slide_threshold))]
     knocks = sorted(_disturbance(d) for d in disturbances)
     setup = _Setup(pushes, ws, tuple(obstacles), (nums[0], nums[1]),
+                   body if robot is None else robot,
                    float(as_float_array("clearance", clearance, lower=0.0)), body,
                    (nums[2], nums[3], nums[4]), nums[6], controller,
                    _SimPlant(body, nums[5]) if plant is None else plant,
@@ -936,8 +943,7 @@ def _plan_again(state: SimState, plan: PushPlan, setup: _Setup,
         ws = (float(lo[0]), float(hi[0]), float(lo[1]), float(hi[1]))
     again = plan_repositioning_push(
         setup.pushes, robot, plan.goal, workspace=ws, obstacles=setup.obstacles,
-        start_face=face, robot_radius=setup.radii[0], object_radius=setup.radii[1],
-        clearance=setup.clearance, **options)
+        start_face=face, robot=setup.robot, clearance=setup.clearance, **options)
     return again if again.success else None
 
 
