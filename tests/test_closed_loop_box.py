@@ -209,3 +209,29 @@ def test_bad_disturbance_and_start_are_rejected(plan):
         execute_plan(PAPER_PUSH, plan, start=SimState.flush(PAPER_PUSH))
     with pytest.raises(ValueError, match="plant"):
         execute_plan(PAPER_PUSH, plan, plant=object())
+
+
+class LowFriction:
+    """A plant whose bumper friction is half the planner's: turns at the bounds slide."""
+
+    name = "sim"
+
+    def run(self, push, start, controller, *, duration, control_period):
+        true = PushConfiguration(0.5 * push.mu, **push.geometry)
+        return simulate_push(true, v=np.zeros(start.shape), duration=duration, dt=0.01,
+                             controller=controller, start=start,
+                             control_period=control_period, body=None)
+
+
+def test_a_slide_on_the_bumper_is_detected_and_replanned():
+    """On a plant with less friction than planned the box slides; the slide is measured."""
+    plan = plan_repositioning_push(PAPER_PUSH, START, (2.0, -1.0), faces=(0,),
+                                   workspace=PAPER_WORKSPACE)
+    run = execute_plan(PAPER_PUSH, plan, workspace=PAPER_WORKSPACE, plant=LowFriction(),
+                       max_replans=1)
+    assert "slid" in run.steps[0].left_plan
+    assert run.replans == 1 and run.steps[-1].plan_index == 1
+    # the slide that stopped the step, read from its trajectory: over the 2 cm threshold
+    tr = run.steps[0].trajectory
+    moved = np.hypot(*(tr.object_R[0, -1, :2] - tr.object_R[0, 0, :2]))
+    assert 0.02 < moved < 0.03
