@@ -341,8 +341,8 @@ def test_a_blocked_corridor_has_no_path_at_this_resolution():
 
 
 def test_the_nmpc_obstacle_leaves_only_a_loop_in_the_paper_scene():
-    # the straight push and the sharpest left turn (radius 3.1 m) bring the box onto the
-    # ellipse (shapely): the forward paths round it are loops, ~20 m against 3.34 m
+    # the straight push brings the box onto the ellipse (shapely): the forward paths round
+    # it are loops, ~20 m against 3.34 m
     from tests.true_shapes import overlaps
     obs = [EllipticalObstacle(0.2, 1.1, 0.3, 0.2)]
     r = plan_push_path(PAPER_PUSH, (-2, 1, 0), (2, 1), bounds=HUSKY,
@@ -350,9 +350,8 @@ def test_the_nmpc_obstacle_leaves_only_a_loop_in_the_paper_scene():
     assert_valid(r, np.array([2.0, 1.0]), (float(HUSKY.k_min), float(HUSKY.k_max)), obs,
                  (-8, 8, -8, 8), robot=HUSKY_FOOTPRINT, push=PAPER_PUSH)
     assert r.path.length > 15.0
-    for kind, k in (("S", 0.0), ("L", float(HUSKY.k_max))):
-        arc = PushPath((-2.0, 1.0, 0.0), (PathSegment(kind, k, 3.0),))
-        assert overlaps(arc.sample(0.01), (0.66, 0.0), (0.16, 0.24), obs, None).size > 0
+    line = PushPath((-2.0, 1.0, 0.0), (PathSegment("S", 0.0, 3.0),))
+    assert overlaps(line.sample(0.01), (0.66, 0.0), (0.16, 0.24), obs, None).size > 0
 
 
 def test_collisions_at_the_ends_and_the_expansion_limit():

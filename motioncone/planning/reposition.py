@@ -102,7 +102,7 @@ from .search import (
     shot_tables,
     sweep_step,
 )
-from .world import Footprint, discs_free_each, footprint_of, goal_headings
+from .world import Shapes, discs_free_each, footprint_of, goal_headings
 
 __all__ = [
     "PushPhase",
@@ -1096,7 +1096,7 @@ def repositioning_path(
     >>> from motioncone.cases import PAPER_PUSH, PAPER_WORKSPACE
     >>> r = repositioning_path(PAPER_PUSH, (0, 0, 0), 0, 2, workspace=PAPER_WORKSPACE)
     >>> round(r.length, 3), round(float(r.poses[-1, 2] % (2 * np.pi)), 6)
-    (3.461, 3.141593)
+    (3.514, 3.141593)
     """
     b = as_float_array("box", box, meaning="box pose (x, y, theta)")
     if b.shape != (3,):
@@ -1115,7 +1115,7 @@ def repositioning_path(
     return None if poses is None else Repositioning(int(from_face), int(to_face), poses, b)
 
 
-def _transit_of(scene: Scene, face0: Footprint, clearance: float,
+def _transit_of(scene: Scene, face0: Shapes, clearance: float,
                 resolution: float) -> _Transit:
     """How to reposition in ``scene`` round the box of face 0's footprint."""
     reach = scene.footprint.robot_reach

@@ -58,8 +58,8 @@ from .paths import (
 )
 from .world import (
     EllipticalObstacle,
-    Footprint,
     PolygonalObstacle,
+    Shapes,
     as_workspace,
     footprint_of,
     goal_headings,
@@ -136,7 +136,7 @@ class Scene:
 
     obstacles: tuple[Any, ...]
     box: tuple[float, float, float, float]
-    footprint: Footprint
+    footprint: Shapes
     pad: float = 0.0
     ellipses: tuple[EllipticalObstacle, ...] = field(default=(), compare=False)
     polygons: tuple[PolygonalObstacle, ...] = field(default=(), compare=False)
@@ -474,7 +474,7 @@ def _search(start: FloatArray, goal: ShotGoal, scene: Scene, grid: MoveGrid,
     return (Status.FOUND, path, expansions) if path else (Status.NO_PLAN, None, expansions)
 
 
-def make_scene(obstacles: Sequence[Any], workspace: ArrayLike, footprint: Footprint,
+def make_scene(obstacles: Sequence[Any], workspace: ArrayLike, footprint: Shapes,
                pad: float = 0.0) -> Scene:
     """The checked scene."""
     ells, polys = split_obstacles(obstacles)
@@ -486,7 +486,7 @@ def make_scene(obstacles: Sequence[Any], workspace: ArrayLike, footprint: Footpr
 SWEEP_EXCESS = 0.01
 
 
-def sweep_step(footprint: Footprint, k_abs: float, collision_step: float | None
+def sweep_step(footprint: Shapes, k_abs: float, collision_step: float | None
                ) -> tuple[float, float]:
     """The spacing of the samples along a motion and the clearance that covers it.
 

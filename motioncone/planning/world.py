@@ -4,14 +4,14 @@ Obstacles are ellipses (:class:`EllipticalObstacle`) and convex polygons
 (:class:`PolygonalObstacle`); the workspace is the rectangle ``(x_min, x_max, y_min,
 y_max)``. The planners test the true shapes (:mod:`~motioncone.planning.collision`): the
 robot's footprint and the box are the rectangles they are at the pose's heading
-(:class:`Footprint`, :func:`poses_free`). A pose is **free** when both rectangles lie
+(:class:`Shapes`, :func:`poses_free`). A pose is **free** when both rectangles lie
 inside the workspace and overlap no obstacle.
 
 The disc tests (:func:`discs_free`, :func:`inside_workspace`,
 :func:`clear_of_obstacles`) are exact as well: a disc is clear of an ellipse when its
 centre's distance to the ellipse is at least its radius (the true ellipse-plus-disc set,
 not the ellipse with its semi-axes grown by the radius, which is smaller). A disc that
-contains a footprint at every heading (:attr:`Footprint.robot_reach` about the wheel
+contains a footprint at every heading (:attr:`Shapes.robot_reach` about the wheel
 axis) is what a turn in place sweeps.
 
 Headings of goal poses: :func:`heading_error` measures a box's heading against a goal
@@ -43,7 +43,7 @@ __all__ = [
     "GOAL_HEADING_TOL",
     "GOAL_SYMMETRIES",
     "EllipticalObstacle",
-    "Footprint",
+    "Shapes",
     "PolygonalObstacle",
     "Workspace",
     "as_obstacles",
@@ -321,8 +321,8 @@ def discs_free_each(points: FloatArray, radius: float, obstacles: Sequence[Any],
 
 
 @dataclass(frozen=True)
-class Footprint:
-    """The robot's footprint and the box, rectangles fixed in the robot's frame R.
+class Shapes:
+    """The shapes a planner tests: the robot's footprint and the box, rectangles in R.
 
     Parameters
     ----------
@@ -364,8 +364,8 @@ class Footprint:
         return float(np.hypot(*self.box_half))
 
 
-def footprint_of(push: Any, robot: Any = None) -> Footprint:
-    """The :class:`Footprint` of a push and a robot.
+def footprint_of(push: Any, robot: Any = None) -> Shapes:
+    """The :class:`Shapes` of a push and a robot: the footprint and the box in R.
 
     Parameters
     ----------
@@ -408,12 +408,12 @@ def footprint_of(push: Any, robot: Any = None) -> Footprint:
     if values.shape != (4,) or not np.isfinite(values).all() or not (values[2:] > 0).all():
         raise ValueError(f"robot must give its footprint as (x, y, half_x, half_y) in R, "
                          f"metres, half sizes > 0, got {robot!r}")
-    return Footprint((float(values[0]), float(values[1])), (float(values[2]),
+    return Shapes((float(values[0]), float(values[1])), (float(values[2]),
                                                             float(values[3])),
                      (d_ro, y_o), (0.5 * depth, 0.5 * width))
 
 
-def poses_free(poses: ArrayLike, footprint: Footprint, obstacles: Sequence[Any],
+def poses_free(poses: ArrayLike, footprint: Shapes, obstacles: Sequence[Any],
                workspace: Workspace | None, clearance: float = 0.0,
                box: bool = True) -> BoolArray:
     """Whether the robot's footprint (and the box) at each robot pose is free: ``(...)``.
@@ -425,7 +425,7 @@ def poses_free(poses: ArrayLike, footprint: Footprint, obstacles: Sequence[Any],
     ----------
     poses : array_like, shape (..., 3)
         Robot poses ``(x, y, theta)`` in W.
-    footprint : Footprint
+    footprint : Shapes
         The rectangles in R.
     obstacles : sequence of EllipticalObstacle or PolygonalObstacle
         The obstacles.
