@@ -738,8 +738,8 @@ def _children(pose: FloatArray, face: int, move: _Move, prob: _Problem,
     f = prob.faces[face]
     out: list[tuple[FloatArray, int, _Move, float]] = []
     arcs = [f.grid.after(pose, m) for m in range(len(f.grid.moves))]
-    ok = f.scene.free_each(np.stack(arcs)).all(axis=1)
-    for seg, arc, free in zip(f.grid.moves, arcs, ok.tolist(), strict=True):
+    ok: list[bool] = np.asarray(f.scene.free_each(np.stack(arcs)).all(axis=1)).tolist()
+    for seg, arc, free in zip(f.grid.moves, arcs, ok, strict=True):
         if free:
             out.append((arc[-1], face, seg, f.grid.step))
     if isinstance(move, Repositioning) or (

@@ -480,7 +480,7 @@ def goal_headings(theta: float, goal_symmetry: str | None = None) -> FloatArray:
     [0.5, 3.6416]
     """
     n = _symmetry(goal_symmetry)
-    return float(theta) + 2.0 * np.pi / n * np.arange(n)
+    return np.asarray(float(theta) + 2.0 * np.pi / n * np.arange(n), dtype=float)
 
 
 def heading_error(theta: ArrayLike, goal_theta: float,

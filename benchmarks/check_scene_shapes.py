@@ -1,0 +1,96 @@
+"""Plan the random scene set and check every plan against the true shapes with shapely.
+
+Run: python benchmarks/check_scene_shapes.py
+
+Independent of the planner's own collision tests: the robot's footprint and the box are
+shapely polygons from their corners at every pose (pushes sampled every 1 cm, the
+repositionings' poses densified to 5 mm and 0.005 rad, turns in place included), the
+ellipses polygons circumscribing them (tests/true_shapes.py). Prints, per found plan, the
+least distance of footprint and box to any obstacle and wall, and whether the footprint
+overlaps the box while repositioning; then the worst over the set.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+
+import numpy as np
+import shapely
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+import scene_set  # noqa: E402
+
+from motioncone.cases import PAPER_PUSH  # noqa: E402
+from motioncone.planning import EllipticalObstacle  # noqa: E402
+from motioncone.planning.reposition import face_pushes, plan_repositioning_push  # noqa: E402
+from tests.true_shapes import obstacle_shape, rectangles  # noqa: E402
+
+ROBOT = scene_set.ROBOT
+
+
+def densified(poses, step=0.005, turn=0.005):
+    d = np.diff(poses, axis=0)
+    n = np.maximum(1, np.ceil(np.maximum(np.hypot(d[:, 0], d[:, 1]) / step,
+                                         np.abs(d[:, 2]) / turn)).astype(int))
+    out = [poses[i] + np.linspace(0, 1, k, endpoint=False)[:, None] * d[i]
+           for i, k in enumerate(n)]
+    return np.vstack([*out, poses[-1:]])
+
+
+def clearance(rects, shapes, room):
+    """Least distance of the rectangles to the obstacles and walls (< 0: overlap/outside)."""
+    best = np.inf
+    for shp in shapes:
+        d = shapely.distance(rects, shp)
+        d = np.where(shapely.intersects(rects, shp), -1.0, d)
+        best = min(best, float(d.min()))
+    x0, x1, y0, y1 = scene_set.WORKSPACE
+    inside = shapely.contains(room, rects)
+    bounds = shapely.bounds(rects)
+    walls = np.minimum.reduce([bounds[:, 0] - x0, x1 - bounds[:, 2], bounds[:, 1] - y0,
+                               y1 - bounds[:, 3]])
+    return min(best, float(np.where(inside, walls, -1.0).min()))
+
+
+def main():
+    pushes = face_pushes(PAPER_PUSH)
+    room = shapely.box(*np.array(scene_set.WORKSPACE)[[0, 2, 1, 3]])
+    worst, worst_box_overlap, n = np.inf, 0.0, 0
+    for i, sc in enumerate(scene_set.scenes()):
+        obs = [EllipticalObstacle(*e) for e in sc["ellipses"]]
+        shapes = [obstacle_shape(o) for o in obs]
+        p = plan_repositioning_push(PAPER_PUSH, sc["start"], sc["goal"],
+                                    workspace=scene_set.WORKSPACE, obstacles=obs)
+        if not p.success:
+            continue
+        n += 1
+        least, overlap = np.inf, 0.0
+        for step in p.steps:
+            if hasattr(step, "path"):
+                rob = step.path.sample(0.01)
+                push = pushes[step.face]
+                rects = [rectangles(rob, ROBOT[:2], ROBOT[2:]),
+                         rectangles(rob, (float(push.d_ro), 0.0),
+                                    (float(push.depth) / 2, float(push.width) / 2))]
+            else:
+                rob = densified(step.poses)
+                rects = [rectangles(rob, ROBOT[:2], ROBOT[2:])]
+                box = rectangles(step.box[None], (0.0, 0.0), (0.16, 0.24))[0]
+                overlap = max(overlap, float(shapely.area(
+                    shapely.intersection(rects[0], box)).max()))
+            for r in rects:
+                least = min(least, clearance(r, shapes, room))
+        worst, worst_box_overlap = min(worst, least), max(worst_box_overlap, overlap)
+        print(f"scene {i:2d}: {len(p.phases)} pushes, {len(p.repositionings)} "
+              f"repositionings; least clearance {least * 1e3:7.2f} mm; footprint-box "
+              f"overlap while repositioning {overlap:.2e} m^2", flush=True)
+    print(f"{n} plans: least clearance of footprint or box to any obstacle or wall "
+          f"{worst * 1e3:.2f} mm (negative: an overlap); largest footprint-box overlap "
+          f"{worst_box_overlap:.2e} m^2")
+
+
+if __name__ == "__main__":
+    main()
