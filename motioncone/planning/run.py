@@ -201,7 +201,7 @@ class _Watch:
 
 
 def _inputs(start: ArrayLike, goal: ArrayLike, obstacles: Any,
-            duration: float) -> tuple[FloatArray, FloatArray, list[EllipticalObstacle], float]:
+            duration: float) -> tuple[FloatArray, FloatArray, list[Any], float]:
     """Validated start, goal, obstacles and duration."""
     s = as_float_array("start", start, meaning="robot start pose (x, y, theta)")
     g = as_float_array("goal", goal, meaning="the box's goal (x, y) or pose (x, y, theta)")
