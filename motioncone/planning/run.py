@@ -38,7 +38,7 @@ from motioncone.push import PushConfiguration
 from motioncone.sim import Command, PushTrajectory, SimState
 
 from .limits import RobotLimits, one_push, planning_bounds
-from .world import EllipticalObstacle, as_obstacles, as_workspace
+from .world import as_obstacles, as_workspace
 
 __all__ = ["NMPCPhaseTracking", "PushRun", "delivery_bounds", "run_push"]
 
