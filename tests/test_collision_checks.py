@@ -1,31 +1,38 @@
 """A plan run in the simulator reports the obstacles and the workspace edges it really hit.
 
 :func:`motioncone.planning.execute.execute_plan` checks what the simulator measured, not
-what was planned: ``clear_of_obstacles`` is False as soon as the robot's disc or the
-box's disc overlaps an obstacle at one simulated instant, ``in_workspace`` is False as
-soon as either disc crosses the workspace's edge, and each is reported per step too.
+what was planned: ``clear_of_obstacles`` is False as soon as the robot's footprint or the
+box overlaps an obstacle at one simulated instant, ``in_workspace`` is False as soon as
+either crosses the workspace's edge, and each is reported per step too.
 
 The scene: the paper's push, planned in an empty workspace straight from the robot at
 ``(-2, 1)`` to the box at ``(2, 1)``; then run with obstacles and workspaces the planner
-never saw. Whether a disc truly overlaps an ellipse is decided here by plain geometry on
-the simulated poses (the distance from each disc's centre to points sampled densely on
-the ellipse's boundary, or the centre inside it), not by the library's collision test;
-each scene is built so the answer is clear by centimetres, and scenes that are clear
-check that the report is not simply False.
+never saw. Whether a shape truly overlaps an ellipse is decided here by shapely on the
+simulated poses (the robot's rectangle from the Husky's published sizes, the box's from
+its depth and width, the ellipse as a circumscribed 512-gon), not by the library's
+collision test; each scene is built so the answer is clear by centimetres, and scenes
+that are clear check that the report is not simply False.
 """
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
+import shapely
 
 from motioncone.cases import PAPER_PUSH
 from motioncone.planning.execute import execute_plan
 from motioncone.planning.reposition import plan_repositioning_push
 from motioncone.planning.world import EllipticalObstacle
+from tests.true_shapes import ellipse_polygon, rectangles
 
-ROBOT_RADIUS, OBJECT_RADIUS = 0.59, 0.29  # execute_plan's defaults, given explicitly
 ROOM = (-3.0, 3.0, -3.0, 3.0)
+#: The Husky's footprint in R, from its published sizes (not the library's): 0.985 m deep
+#: behind the bumper line, 0.67 m wide, the bumper line 0.66 - 0.32 / 2 = 0.50 m ahead of
+#: the wheel axis.
+ROBOT_CENTRE, ROBOT_HALF = (0.50 - 0.985 / 2, 0.0), (0.985 / 2, 0.67 / 2)
+#: The box as seen from its pushed face: 0.32 deep, 0.48 wide.
+BOX_HALF = (0.16, 0.24)
 
 
 @pytest.fixture(scope="module")
@@ -35,47 +42,38 @@ def plan():
 
 def run(plan, **kw):
     kw.setdefault("workspace", ROOM)
-    return execute_plan(plan=plan, push=PAPER_PUSH, robot_radius=ROBOT_RADIUS,
-                        object_radius=OBJECT_RADIUS, **kw)
+    return execute_plan(PAPER_PUSH, plan, **kw)
 
 
-def discs(execution):
-    """Every simulated centre of the robot's disc and of the box's disc, ``(n, 2)`` each."""
+def shapes(execution):
+    """shapely polygons of every simulated robot footprint and box of the run."""
     robot = np.concatenate([np.asarray(s.trajectory.robot_W).reshape(-1, 3)
                             for s in execution.steps if s.trajectory is not None])
     box = np.concatenate([np.asarray(s.trajectory.object_W).reshape(-1, 3)
                           for s in execution.steps if s.trajectory is not None])
-    return robot[:, :2], box[:, :2]
+    face = np.concatenate([np.asarray(s.trajectory.face).reshape(-1)
+                           for s in execution.steps if s.trajectory is not None])
+    box_O = box.copy()
+    box_O[:, 2] += 0.5 * np.pi * face
+    return rectangles(robot, ROBOT_CENTRE, ROBOT_HALF), rectangles(box_O, (0.0, 0.0), BOX_HALF)
 
 
-def boundary(x, y, a, b, theta, n=4000):
-    """Points on the ellipse's boundary (a parametric sampling), ``(n, 2)``."""
-    s = np.linspace(0.0, 2.0 * np.pi, n, endpoint=False)
-    ex, ey = a * np.cos(s), b * np.sin(s)
-    c, si = np.cos(theta), np.sin(theta)
-    return np.stack([x + c * ex - si * ey, y + si * ex + c * ey], -1)
+def gap(polygons, ellipse):
+    """Smallest separation of the polygons from the ellipse, metres (< 0: overlap, by the
+    depth of the deepest vertex of the ellipse's 512-gon inside them, roughly)."""
+    e = ellipse_polygon(*ellipse)
+    hit = shapely.intersects(polygons, e)
+    if hit.any():
+        depth = shapely.area(shapely.intersection(polygons[hit], e)).max()
+        return -float(np.sqrt(depth))
+    return float(shapely.distance(polygons, e).min())
 
 
-def inside(points, x, y, a, b, theta):
-    c, s = np.cos(theta), np.sin(theta)
-    dx, dy = points[:, 0] - x, points[:, 1] - y
-    return ((c * dx + s * dy) / a) ** 2 + ((-s * dx + c * dy) / b) ** 2 <= 1.0
-
-
-def gap(centres, radius, ellipse):
-    """Smallest separation of discs at ``centres`` from the ellipse, metres (< 0: overlap)."""
-    edge = boundary(*ellipse)
-    d = np.min(np.hypot(centres[:, None, 0] - edge[None, :, 0],
-                        centres[:, None, 1] - edge[None, :, 1]), axis=1)
-    d = np.where(inside(centres, *ellipse), -d, d)
-    return float(np.min(d - radius))
-
-
-# (x, y, a, b, theta) and which disc truly overlaps it: "robot", "box" or neither
+# (x, y, a, b, theta) and which shape truly overlaps it: "robot", "box" or neither
 SCENES = {
-    "beside the robot's way": ((0.0, 1.65, 0.2, 0.2, 0.0), "robot"),
-    "past the box's goal": ((2.4, 1.0, 0.15, 0.15, 0.0), "box"),
-    "a turned ellipse reaching down": ((-0.5, 2.1, 0.75, 0.1, 0.5 * np.pi), "robot"),
+    "beside the robot's way": ((0.0, 1.50, 0.2, 0.2, 0.0), "robot"),
+    "past the box's goal": ((2.25, 1.0, 0.15, 0.15, 0.0), "box"),
+    "a turned ellipse reaching down": ((-0.5, 2.03, 0.75, 0.1, 0.5 * np.pi), "robot"),
     "a turned ellipse clear above": ((-0.5, 2.4, 0.75, 0.1, 0.5 * np.pi), None),
     "far away": ((0.0, -2.0, 0.3, 0.3, 0.0), None),
 }
@@ -85,8 +83,8 @@ SCENES = {
 def test_an_obstacle_the_run_hits_is_reported(plan, name):
     ellipse, hit = SCENES[name]
     execution = run(plan, obstacles=[EllipticalObstacle(*ellipse)])
-    robot, box = discs(execution)
-    robot_gap, box_gap = gap(robot, ROBOT_RADIUS, ellipse), gap(box, OBJECT_RADIUS, ellipse)
+    robot, box = shapes(execution)
+    robot_gap, box_gap = gap(robot, ellipse), gap(box, ellipse)
     # the scene is what it says, by a margin larger than the sampling's error
     assert (robot_gap < -0.02) == (hit == "robot") and abs(robot_gap) > 0.02, robot_gap
     assert (box_gap < -0.02) == (hit == "box") and abs(box_gap) > 0.02, box_gap
@@ -105,12 +103,12 @@ def test_every_obstacle_is_checked(plan):
     assert run(plan, obstacles=[EllipticalObstacle(*clear)] * 2).clear_of_obstacles is True
 
 
-# (x_min, x_max, y_min, y_max) and whether both discs stay inside, by the test's geometry
+# (x_min, x_max, y_min, y_max) and whether robot and box stay inside, by the test's geometry
 WORKSPACES = {
     "the planning room": (ROOM, True),
-    "the box crosses x_max": ((-3.0, 2.2, -3.0, 3.0), False),
-    "the robot crosses y_max": ((-3.0, 3.0, -3.0, 1.5), False),
-    "the robot starts past x_min": ((-2.5, 3.0, -3.0, 3.0), False),
+    "the box crosses x_max": ((-3.0, 2.1, -3.0, 3.0), False),
+    "the robot crosses y_max": ((-3.0, 3.0, -3.0, 1.3), False),
+    "the robot starts past x_min": ((-2.45, 3.0, -3.0, 3.0), False),
     "snug but inside": ((-2.65, 2.35, 0.35, 1.65), True),
 }
 
@@ -120,9 +118,11 @@ def test_leaving_the_workspace_is_reported(plan, name):
     workspace, stays = WORKSPACES[name]
     execution = run(plan, workspace=workspace)
     x0, x1, y0, y1 = workspace
-    margins = [min(c[:, 0].min() - x0, x1 - c[:, 0].max(), c[:, 1].min() - y0,
-                   y1 - c[:, 1].max()) - r
-               for c, r in zip(discs(execution), (ROBOT_RADIUS, OBJECT_RADIUS), strict=True)]
+    margins = []
+    for polygons in shapes(execution):
+        xy = shapely.get_coordinates(polygons)
+        margins.append(min(xy[:, 0].min() - x0, x1 - xy[:, 0].max(), xy[:, 1].min() - y0,
+                           y1 - xy[:, 1].max()))
     assert (min(margins) > 0.02) if stays else (min(margins) < -0.02), margins
     assert execution.in_workspace is stays
     assert [s.in_workspace for s in execution.steps] == [stays]

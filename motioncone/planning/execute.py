@@ -53,7 +53,7 @@ from .._checks import FloatArray, as_float_array
 from ..bounds import compute_curvature_bounds
 from ..cases import HUSKY_BODY
 from ..outcome import Status
-from ..poses import wrap_angle
+from ..poses import QUARTER_TURN, wrap_angle
 from ..push import PushConfiguration
 from ..sim import Command, PushTrajectory, RobotBody, SimState, simulate_push
 from ..sim.controller import Controller
@@ -70,7 +70,7 @@ from .reposition import (
     repositioning_path,
     robot_from_box,
 )
-from .world import EllipticalObstacle, clear_of_obstacles, inside_workspace
+from .world import EllipticalObstacle
 
 __all__ = ["PlanExecution", "StepResult", "execute_plan", "path_tracking_controller",
            "repositioning_controller"]
@@ -636,7 +636,6 @@ class _Setup:
     pushes: tuple[PushConfiguration, ...]
     workspace: Any
     obstacles: tuple[EllipticalObstacle, ...]
-    radii: tuple[float, float]
     robot: Any  # the robot's footprint for the planners (None: the body's)
     clearance: float
     body: RobotBody
@@ -703,12 +702,46 @@ def _run_push(phase: PushPhase, state: SimState, clock: float,
     res = StepResult(
         "push", phase.face, row["distance"], float(tr.t[-1] - tr.t[0]), slide,
         row["max_violation"], row["max_k_ratio"], float("nan"),
-        inside_workspace(rob, setup.radii[0], setup.workspace, CHECK_TOL)
-        and inside_workspace(box, setup.radii[1], setup.workspace, CHECK_TOL),
-        clear_of_obstacles(rob, setup.radii[0], setup.obstacles, CHECK_TOL)
-        and clear_of_obstacles(box, setup.radii[1], setup.obstacles, CHECK_TOL),
+        *_free(rob, push, setup, box, tr.face[0]),
         float(np.hypot(*(end[:2] - phase.box_pose[:2]))), end.copy(), tr, rob.copy())
     return res, tr.final_state, "" if guard is None else guard.reason
+
+
+def _free(robot_W: FloatArray, push: PushConfiguration, setup: _Setup,
+          box_W: FloatArray | None = None, face: Any = None) -> tuple[bool, bool]:
+    """(inside the workspace, clear of the obstacles) of a step, by the true shapes.
+
+    The robot's footprint at every simulated robot pose and, for a push, the box (the
+    rectangle of its pushed face's depth and width, at its simulated pose and face): exact
+    tests (:mod:`~motioncone.planning.collision`; ellipses to 1e-9 m).
+    """
+    from .collision import (
+        centres_from_poses,
+        rectangles_clear_of_ellipses,
+        rectangles_clear_of_polygons,
+        rectangles_inside_workspace,
+    )
+    from .world import footprint_of, split_obstacles
+
+    shapes = footprint_of(push, setup.robot)
+    rob = np.asarray(robot_W, float).reshape(-1, 3)
+    bodies = [(centres_from_poses(rob, shapes.robot_centre), rob[:, 2], shapes.robot_half)]
+    if box_W is not None:
+        box = np.asarray(box_W, float).reshape(-1, 3)
+        heading = box[:, 2] + np.asarray(face, float).reshape(-1) * QUARTER_TURN
+        half_box = (0.5 * float(push.depth), 0.5 * float(push.width))
+        bodies.append((box[:, :2], heading, half_box))
+    ells, polys = split_obstacles(setup.obstacles)
+    inside, clear = True, True
+    for centres, headings, half in bodies:
+        if setup.workspace is not None:
+            inside &= bool(rectangles_inside_workspace(centres, headings, half,
+                                                        setup.workspace).all())
+        if ells:
+            clear &= bool(rectangles_clear_of_ellipses(centres, headings, half, ells).all())
+        if polys:
+            clear &= bool(rectangles_clear_of_polygons(centres, headings, half, polys).all())
+    return inside, clear
 
 
 def _run_reposition(rep: Repositioning, state: SimState, clock: float,
@@ -744,8 +777,7 @@ def _run_reposition(rep: Repositioning, state: SimState, clock: float,
         "reposition", rep.to_face, float(np.hypot(*np.diff(poses[:, :2], axis=0).T).sum()),
         float(tr.t[-1] - tr.t[0]), 0.0, 0.0, 0.0,
         float(inner.min()) if inner.size else float("inf"),
-        inside_workspace(poses, setup.radii[0], setup.workspace, CHECK_TOL),
-        clear_of_obstacles(poses, setup.radii[0], setup.obstacles, CHECK_TOL), float("nan"),
+        *_free(poses, setup.pushes[rep.to_face], setup), float("nan"),
         boxes[-1].copy(), tr, poses.copy(), again is not None), tr.final_state
 
 
@@ -753,7 +785,7 @@ def execute_plan(
     push: PushConfiguration | Sequence[PushConfiguration], plan: PushPlan, *,
     controller: Callable[[PushPhase, PushConfiguration], Any] | None = None,
     workspace: Any = None, obstacles: Sequence[EllipticalObstacle] = (),
-    robot_radius: float = 0.59, object_radius: float = 0.29, clearance: float = 0.05,
+    clearance: float = 0.05,
     body: RobotBody = HUSKY_BODY, push_speed: float = 0.5, travel_speed: float = 0.5,
     turn_rate: float = 1.0, dt: float = 0.01, control_period: float = 0.05,
     tolerance: float = 0.1, start: SimState | None = None, plant: Any = None,
@@ -777,13 +809,12 @@ def execute_plan(
         phase); default :func:`path_tracking_controller` of the phase's path and bounds
         at ``push_speed``.
     workspace : array_like, shape (4,), optional
-        ``(x_min, x_max, y_min, y_max)`` to check the discs against (default unchecked)
-        and to plan again in (default: the plan's box and robot poses grown by
+        ``(x_min, x_max, y_min, y_max)`` to check the robot's footprint and the box
+        against (default unchecked) and to plan again in (default: the plan's box and robot poses grown by
         :data:`REPLAN_MARGIN`).
-    obstacles : sequence of EllipticalObstacle, optional
-        Ellipses the discs are checked against (and planned round when planning again).
-    robot_radius, object_radius : float, optional
-        The discs checked against the workspace and the obstacles, metres.
+    obstacles : sequence of EllipticalObstacle or PolygonalObstacle, optional
+        What the robot's footprint and the box are checked against, by their true
+        shapes (and planned round when planning again).
     clearance : float, optional
         As given to the planner (the repositionings are planned again with it).
     body : RobotBody, optional
@@ -874,18 +905,17 @@ def execute_plan(
     ws = None if workspace is None else tuple(float(v) for v in as_float_array(
         "workspace", workspace, meaning="(x_min, x_max, y_min, y_max), metres"))
     nums = [float(as_float_array(n, v, lower=0.0, strict=True)) for n, v in (
-        ("robot_radius", robot_radius), ("object_radius", object_radius),
         ("push_speed", push_speed), ("travel_speed", travel_speed), ("turn_rate", turn_rate),
         ("dt", dt), ("control_period", control_period), ("replan_distance", replan_distance),
         ("replan_heading", replan_heading), ("slide_threshold", slide_threshold))]
     knocks = sorted(_disturbance(d) for d in disturbances)
-    setup = _Setup(pushes, ws, tuple(obstacles), (nums[0], nums[1]),
+    setup = _Setup(pushes, ws, tuple(obstacles),
                    body if robot is None else robot,
                    float(as_float_array("clearance", clearance, lower=0.0)), body,
-                   (nums[2], nums[3], nums[4]), nums[6], controller,
-                   _SimPlant(body, nums[5]) if plant is None else plant,
+                   (nums[0], nums[1], nums[2]), nums[4], controller,
+                   _SimPlant(body, nums[3]) if plant is None else plant,
                    RobotLimits() if limits is None else limits,
-                   (nums[7], nums[8], nums[9]) if replan else None, knocks)
+                   (nums[5], nums[6], nums[7]) if replan else None, knocks)
     tol = float(as_float_array("tolerance", tolerance, lower=0.0, strict=True))
     state = _start_state(plan, pushes) if start is None else start
     steps: list[Any] = list(plan.steps)
