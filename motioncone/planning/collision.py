@@ -664,7 +664,7 @@ def _ellipse_overlaps(qx: FloatArray, qy: FloatArray, a: FloatArray,
     return np.asarray(inside | near)
 
 
-def _point_ellipse_distances(qx: FloatArray, qy: FloatArray, a: FloatArray, b: FloatArray,
+def point_ellipse_distances(qx: FloatArray, qy: FloatArray, a: FloatArray, b: FloatArray,
                              tol: float = ELLIPSE_DISTANCE_TOL,
                              decide: float | None = None) -> FloatArray:
     """Lower bounds, within ``tol`` of the truth, of the distance of outside points.
@@ -721,7 +721,7 @@ def _ellipse_distances_apart(r: _Rects, e: FloatArray, qx: FloatArray, qy: Float
     With ``decide``, only whether each is ``>= decide`` is exact (quicker).
     """
     gap, edge = _edge_terms(r, e)
-    corner = _point_ellipse_distances(qx, qy, e[2], e[3], decide=decide).min(axis=1)
+    corner = point_ellipse_distances(qx, qy, e[2], e[3], decide=decide).min(axis=1)
     # every candidate is an upper bound but the corners' (lower, within tol): the least
     # is within tol below the distance; the gap is a lower bound as well
     return np.asarray(np.maximum(np.maximum(np.minimum(corner, edge), gap), 0.0))

@@ -810,8 +810,8 @@ def execute_plan(
         at ``push_speed``.
     workspace : array_like, shape (4,), optional
         ``(x_min, x_max, y_min, y_max)`` to check the robot's footprint and the box
-        against (default unchecked) and to plan again in (default: the plan's box and robot poses grown by
-        :data:`REPLAN_MARGIN`).
+        against (default unchecked) and to plan again in (default: the plan's box and
+        robot poses grown by :data:`REPLAN_MARGIN`).
     obstacles : sequence of EllipticalObstacle or PolygonalObstacle, optional
         What the robot's footprint and the box are checked against, by their true
         shapes (and planned round when planning again).

@@ -33,7 +33,7 @@ from .._checks import FloatArray, as_float_array
 from ..poses import wrap_angle
 from .collision import (
     ConvexPolygon,
-    _point_ellipse_distances,
+    point_ellipse_distances,
     rectangles_clear_of_ellipses,
     rectangles_clear_of_polygons,
     rectangles_inside_workspace,
@@ -259,7 +259,7 @@ def _disc_clear(x: FloatArray, y: FloatArray, radius: float, o: Any,
         idx = np.flatnonzero(near)
         qx, qy = ex.ravel()[idx][:, None], ey.ravel()[idx][:, None]
         n = idx.size
-        d = _point_ellipse_distances(qx, qy, np.full(n, o.a), np.full(n, o.b),
+        d = point_ellipse_distances(qx, qy, np.full(n, o.a), np.full(n, o.b),
                                      decide=need)[:, 0]
         flat = ok.ravel().copy()
         flat[idx] = d >= need
