@@ -41,7 +41,7 @@ nitpicky = True
 # Objects of other libraries are named in text, not linked: the build has no network
 # for their inventories.
 nitpick_ignore_regex = [
-    (r"py:.*", r"(numpy|scipy|matplotlib|mpl_toolkits|sympy|argparse|collections)(\..*)?"),
+    (r"py:.*", r"(numpy|scipy|matplotlib|mpl_toolkits|sympy|argparse|collections|enum)(\..*)?"),
     (r"py:.*", r"(typing\.)?(Any|Callable|Sequence|Literal|Protocol|NamedTuple)"),
 ]
 

@@ -1,8 +1,8 @@
 """The curvature bounds under a limit surface that is no ellipsoid: the root search.
 
 The contact sticks at a command angle ``psi = atan(k d_ro)`` iff the smallest facet value
-of the contact's wrench cone at the surface's wrench (:meth:`~motioncone.LimitSurface.
-unit_wrench`) is >= 0. Each bound is the edge of that set: bracketed from the ellipsoid's
+of the contact's wrench cone at the surface's wrench (the protocol's ``unit_wrench``)
+is >= 0. Each bound is the edge of that set: bracketed from the ellipsoid's
 bounds of the same ``rho`` and located by :func:`~motioncone.numerics.bracket_root`
 (:func:`_exact_fast`), a root of the pinned facet where the set is thin
 (:func:`_exact_thin`), and a scan with golden section and bisection for the rest

@@ -303,8 +303,8 @@ def repositioning_controller(poses: ArrayLike, *, limits: RobotLimits | None = N
         ``(g_x, g_y, g_theta)``, default :data:`FOLLOW_GAINS`.
     docking : bool, optional
         When the poses end driving forward (arriving at a face): on arrival creep on
-        straight at :data:`DOCK_SPEED` until the face lies flush on the bumper (a line
-        contact, ``state.contact == 2``) or :data:`DOCK_REACH` further (default True),
+        straight at ``DOCK_SPEED`` (2 cm/s) until the face lies flush on the bumper (a line
+        contact, ``state.contact == 2``) or ``DOCK_REACH`` (2 cm) further (default True),
         so the push that follows starts flush, not on a corner.
 
     Returns

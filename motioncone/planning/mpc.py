@@ -285,7 +285,7 @@ class StablePushingMPC:
         Husky's 0.97 x 0.67 diagonal, and half the footprint's diagonal).
     margin : float, optional
         Fraction of the bounds' half-width given up on each side
-        (:meth:`CurvatureBounds.shrunk`), in ``[0, 1)``; default 0.
+        (``CurvatureBounds.shrunk``), in ``[0, 1)``; default 0.
     sticking : bool, optional
         Hold the sticking constraint (default True; False is the paper's ablation).
     smoothing : float, optional

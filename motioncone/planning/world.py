@@ -45,7 +45,6 @@ __all__ = [
     "EllipticalObstacle",
     "Shapes",
     "PolygonalObstacle",
-    "Workspace",
     "as_obstacles",
     "as_workspace",
     "clear_of_obstacles",
@@ -65,7 +64,7 @@ GOAL_HEADING_TOL = float(np.radians(5.0))
 #: opposite faces are alike), "half_pi" (a square box).
 GOAL_SYMMETRIES = (None, "pi", "half_pi")
 
-#: A workspace: ``(x_min, x_max, y_min, y_max)`` in W, metres.
+# A workspace: ``(x_min, x_max, y_min, y_max)`` in W, metres (a type alias).
 Workspace = tuple[float, float, float, float]
 BoolArray = NDArray[np.bool_]
 
