@@ -235,8 +235,9 @@ def test_the_execution_check_sees_what_the_plan_did_not():
     away = execute_plan(PAPER_PUSH, p, workspace=SQUARE,
                         obstacles=[EllipticalObstacle(0.0, -2.0, 0.2, 0.2)])
     assert away.clear_of_obstacles
-    # the robot's disc (0.59 m) about y = 1 leaves a workspace starting at y = 0.5
-    narrow = execute_plan(PAPER_PUSH, p, workspace=(-3.0, 3.0, 0.5, 3.0))
+    # the robot's footprint (0.67 m wide) about y = 1 leaves a workspace starting at
+    # y = 0.7 (by 3.5 cm); the box (0.48 m wide) stays inside it
+    narrow = execute_plan(PAPER_PUSH, p, workspace=(-3.0, 3.0, 0.7, 3.0))
     assert narrow.success and not narrow.in_workspace and narrow.clear_of_obstacles
 
 
