@@ -162,16 +162,13 @@ class PushRun:
         flat = replace(tr, **{name: getattr(tr, name)[0] for name in (
             "object_R", "robot_W", "object_W", "mode", "violation", "contact", "command",
             "blocked", "face")}, phase=None if tr.phase is None else tr.phase[0])
-        out = flat.save(path)
-        if out.suffix.lower() == ".npz":
-            with np.load(out) as saved:
-                arrays = dict(saved)
-            ws = np.full(4, np.nan) if self.workspace is None else np.asarray(self.workspace)
-            np.savez(out, **arrays, depth=float(self.push.depth), width=float(self.push.width),
-                     goal=np.asarray(self.goal, float), workspace=ws.astype(float),
-                     status=str(self.status.value),
-                     report=json.dumps(self.report, default=_jsonable))
-        return out
+        if Path(path).suffix.lower() != ".npz":
+            return flat.save(path)
+        ws = np.full(4, np.nan) if self.workspace is None else np.asarray(self.workspace)
+        return flat.save(path, depth=float(self.push.depth), width=float(self.push.width),
+                         goal=np.asarray(self.goal, float), workspace=ws.astype(float),
+                         status=str(self.status.value),
+                         report=json.dumps(self.report, default=_jsonable))
 
 
 def _jsonable(value: Any) -> Any:

@@ -213,7 +213,7 @@ class PushTrajectory:
             for name in parts}
         return replace(pieces[-1], **joined)
 
-    def save(self, path: str | Path) -> Path:
+    def save(self, path: str | Path, **extra: Any) -> Path:
         """Write the trajectory to ``path``: ``.npz`` (every array) or ``.csv`` (a table).
 
         The ``.npz`` holds the fields under their names (``t``, ``robot_W``,
@@ -236,6 +236,9 @@ class PushTrajectory:
         ----------
         path : str or pathlib.Path
             Ends in ``.npz`` or ``.csv``.
+        **extra
+            More arrays an ``.npz`` holds beside the trajectory's (e.g. the scene of a
+            run); a ``.csv`` takes none.
 
         Returns
         -------
@@ -245,7 +248,7 @@ class PushTrajectory:
         Raises
         ------
         ValueError
-            For another suffix.
+            For another suffix, or ``extra`` with a ``.csv``.
 
         Examples
         --------
@@ -265,8 +268,11 @@ class PushTrajectory:
             arrays = {name: getattr(self, name) for name in _PER_STATE + _PER_STEP}
             arrays["face"] = self.face
             arrays["phase"] = _phase_or_minus_one(self)
-            np.savez(out, **arrays, stopped=np.array(self.stopped))
+            np.savez(out, **arrays, stopped=np.array(self.stopped), **extra)
         elif suffix == ".csv":
+            if extra:
+                raise ValueError(f"a .csv holds the trajectory only, got extra arrays "
+                                 f"{sorted(extra)!r}")
             self._write_csv(out)
         else:
             raise ValueError(f"path must end in .npz or .csv, got {str(path)!r}")
