@@ -746,7 +746,7 @@ def test_docs_command_line_synopsis_lists_every_push_option():
 
 
 def test_push_boxer_delivers_the_large_box(capsys, tmp_path):
-    """The issue's Boxer run: the 0.39 x 0.59 m box on its 0.55 m bumper to (1.5, 0.5)."""
+    """The Boxer run: the 0.39 x 0.59 m box on its 0.55 m bumper to (1.5, 0.5)."""
     pytest.importorskip("casadi")
     _run_push_takes("robot")
     out = tmp_path / "run.npz"
