@@ -196,23 +196,46 @@ def nudge_inwards(
     careful: Any = True
     if binding is not None:
         careful = binding[2]
+        end = (3.0 * c_err) / c
         for k_arr, sign, fr in ((lo, 1.0, binding[0]), (hi, -1.0, binding[1])):
             which = np.isfinite(k_arr) & room & ~careful
-            if np.any(which):
-                alpha = np.where(fr, mu, y2 if sign > 0 else -y1)
-                beta = sign * np.where(fr, d, c)
-                _nudge_binding(k_arr, which, sign, alpha, beta, np.where(fr, 0.0, c_err), y)
+            if not np.any(which):
+                continue
+
+            def facet(at: Any, sign: float = sign, fr: Any = fr) -> list[Any]:
+                """``(alpha, beta, beta_err, y_o)`` of the binding facet at rows ``at``."""
+                f, m, d_, c_, ce = (np.broadcast_to(x, shape)[at] for x in (fr, mu, d, c, c_err))
+                yy = np.broadcast_to(y, shape)[at]
+                ends = np.broadcast_to(y2 if sign > 0 else -y1, shape)[at]
+                return [np.where(f, m, ends), sign * np.where(f, d_, c_),
+                        np.where(f, 0.0, ce), yy]
+
+            _nudge_binding(k_arr, which, sign, np.where(fr, 0.0, end), facet)
     for k_arr, sign in ((lo, 1.0), (hi, -1.0)):
         idx = np.flatnonzero(np.isfinite(k_arr) & room & careful)
         if not idx.size:
             continue
         at = np.unravel_index(idx, shape)
 
-        def pick(x: Any, at: Any = at) -> Any:
-            return np.broadcast_to(x, shape)[at] if np.ndim(x) else x
+        def pick(x: Any, at: Any = at, idx: Any = idx) -> Any:
+            if np.ndim(x) == 0:
+                return x
+            if len(shape) == 1 and np.shape(x) == shape:
+                return x[idx]
+            return np.broadcast_to(x, shape)[at]
 
         mu_, d_, y_, c_, ce_, y1_, y2_ = (pick(x) for x in (mu, d, y, c, c_err, y1, y2))
         k = k_arr[at]
+        if idx.size <= SCALAR_ROWS:  # a few rows: the same rounds on floats, no NumPy calls
+            from .scalar_bounds import nudge_bound_scalar
+
+            cols = [np.broadcast_to(x, idx.shape).tolist()
+                    for x in (k, mu_, d_, y_, c_, ce_, y1_, y2_)]
+            k_arr[at] = [nudge_bound_scalar(k0, sign, [(m, -dd, 0.0), (m, dd, 0.0),
+                                                        (-a1, -cc, ce), (a2, cc, ce),
+                                                        (1.0, 0.0, 0.0)], yy)
+                         for k0, m, dd, yy, cc, ce, a1, a2 in zip(*cols, strict=True)]
+            continue
         start = k.copy()
         live = np.arange(idx.size)
         for r in range(NUDGE_ROUNDS + 1):
@@ -234,18 +257,37 @@ def nudge_inwards(
     return lo, hi
 
 
-def _nudge_binding(k_arr: Any, which: Any, sign: float, alpha: Any, beta: Any,
-                   beta_err: Any, y: Any) -> None:
-    """:func:`nudge_inwards` of the bounds ``which`` on their one binding facet, in place."""
-    shape = np.shape(k_arr)
-    if np.all(which):  # the common case: no gather
-        at: Any = ...
-        cols = [np.broadcast_to(x, shape).ravel() for x in (alpha, beta, beta_err, y)]
-        k = k_arr.ravel().copy()
-    else:
-        at = np.unravel_index(np.flatnonzero(which), shape)
-        cols = [np.broadcast_to(x, shape)[at] for x in (alpha, beta, beta_err, y)]
-        k = k_arr[at]
+def _nudge_binding(k_arr: Any, which: Any, sign: float, end: Any, facet: Any) -> None:
+    """:func:`nudge_inwards` of the bounds ``which`` on their one binding facet, in place.
+
+    Such a bound is ``k = q / (1 + y_o q)`` of a cut's end ``q = num / den`` with ``|y_o
+    q| < 1/2`` (else it is ``careful``). Each of those three roundings errs by half an
+    ulp, and ``den`` (``c`` at a contact end) by ``c_rel`` of itself, so ``k`` is within
+    ``(3 eps + 2 c_rel) |k|`` of the exact facet's root to first order (``|1 + y_o q| >
+    1/2`` magnifies ``q``'s error at most twice): a move inwards by ``(7 eps + 3 c_rel)
+    |k|`` (``end``: ``3 c_rel`` at a contact end, 0 at a friction edge) puts it inside
+    with room for its own rounding (half an ulp) and the second-order terms, no facet
+    evaluated. A bound below ``1e-280`` in magnitude (where relative rounding does not
+    hold, 0 included) takes the rounds of :func:`_facet_shortfall` instead, checked with
+    Dekker's exact product on ``facet(rows) = (alpha, beta, beta_err, y_o)``.
+    """
+    with np.errstate(invalid="ignore", over="ignore"):
+        ak = np.abs(k_arr)
+        step = which & (ak >= 1e-280)
+        ak *= end + 7.0 * _EPS
+        k_arr += np.where(step, sign * ak, 0.0)
+    rest = which & ~step
+    if not rest.any():
+        return
+    idx = np.flatnonzero(rest)
+    at = np.unravel_index(idx, np.shape(k_arr))
+    k = k_arr[at]
+    _nudge_rounds(k, sign, facet(at))
+    k_arr[at] = k
+
+
+def _nudge_rounds(k: Any, sign: float, cols: list[Any]) -> None:
+    """Rounds of :func:`_facet_shortfall` on one facet until it holds, ``k`` in place."""
     start = k.copy()
     live = None
     for r in range(NUDGE_ROUNDS + 1):
@@ -260,15 +302,15 @@ def _nudge_binding(k_arr: Any, which: Any, sign: float, alpha: Any, beta: Any,
         with np.errstate(invalid="ignore", over="ignore"):
             k[live] = np.nextafter(k[live] + sign * NUDGE_OVERSHOOT * need, sign * np.inf)
     k[live] = start[live]
-    if at is ...:
-        k_arr[...] = k.reshape(shape)
-    else:
-        k_arr[at] = k
 
 
 def _at(x: Any, i: Any) -> Any:
     """``x[i]`` of an array, ``x`` of a scalar."""
     return x[i] if np.ndim(x) else x
+
+
+#: Careful bounds (of one side, in one chunk) up to this many take the rounds on floats.
+SCALAR_ROWS = 64
 
 
 #: Relative distance of two facets' ends of the cut (or of its width) below which a

@@ -24,7 +24,13 @@ from .bounds_result import (
     REGIME_UNCHECKED,
     regime_code,
 )
-from .ellipsoid_bounds import NUDGE_OVERSHOOT, NUDGE_ROUNDS, POLE_BAND, rho_error
+from .ellipsoid_bounds import (
+    CAREFUL_RTOL,
+    NUDGE_OVERSHOOT,
+    NUDGE_ROUNDS,
+    POLE_BAND,
+    rho_error,
+)
 from .exact_bounds import (
     EXACT_BRACKET,
     EXACT_MIN_SPAN,
@@ -95,9 +101,11 @@ def ellipsoid_bounds_scalar(
     k_min = min(k_min, k_max) + 0.0  # -0.0 reads as 0.0
     k_max += 0.0
     if depth is not None and feasible and (math.isfinite(k_min) or math.isfinite(k_max)):
+        careful = _careful(mu, d, y, cast(float, y1), cast(float, y2), c, q_lo, q_hi)
         k_min, k_max = _nudge_inwards_scalar(k_min, k_max, mu, d, y, depth, cast(float, y1),
                                              cast(float, y2), cast(float, rho),
-                                             cast(float, width))
+                                             cast(float, width),
+                                             None if careful else (lo_friction, hi_friction))
     if not feasible:
         k_min = k_max = np.nan
         lim_min = lim_max = LIMIT_NONE
@@ -136,10 +144,27 @@ def _shortfall_scalar(k: float, facets: list[tuple[float, float, float]], y: flo
     return need
 
 
+def _careful(mu: float, d: float, y: float, y1: float, y2: float, c: float, q_lo: float,
+             q_hi: float) -> bool:
+    """:func:`~motioncone.ellipsoid_bounds._binding`'s ``careful`` of one configuration."""
+    m = mu / d
+    e_lo, e_hi = y2 / c, y1 / c
+    scale = abs(q_lo) + abs(q_hi)
+    return bool(q_hi - q_lo <= CAREFUL_RTOL * scale
+                or abs(m - e_lo) <= CAREFUL_RTOL * (m + abs(e_lo))
+                or abs(m + e_hi) <= CAREFUL_RTOL * (m + abs(e_hi))
+                or not scale > 0 or abs(y) * max(abs(q_lo), abs(q_hi)) >= 0.5)
+
+
 def _nudge_inwards_scalar(k_min: float, k_max: float, mu: float, d: float, y: float,
-                          depth: float, y1: float, y2: float, rho: float,
-                          width: float) -> tuple[float, float]:
-    """:func:`~motioncone.ellipsoid_bounds.nudge_inwards` of one configuration, on floats."""
+                          depth: float, y1: float, y2: float, rho: float, width: float,
+                          binding: tuple[bool, bool] | None) -> tuple[float, float]:
+    """:func:`~motioncone.ellipsoid_bounds.nudge_inwards` of one configuration, on floats.
+
+    ``binding``: ``(lo_friction, hi_friction)`` away from careful configurations (the
+    one-step move of :func:`~motioncone.ellipsoid_bounds._nudge_binding`), ``None`` at
+    a careful one (the rounds over all five facets).
+    """
     if not k_min < k_max:
         return k_min, k_max
     rho_err = float(rho_error(rho, 0.5 * depth, 0.5 * width))
@@ -149,20 +174,32 @@ def _nudge_inwards_scalar(k_min: float, k_max: float, mu: float, d: float, y: fl
     c_err = 2.0 * rho * rho_err + 4.0 * _EPS * c
     facets = [(mu, -d, 0.0), (mu, d, 0.0), (-y1, -c, c_err), (y2, c, c_err), (1.0, 0.0, 0.0)]
     out = []
-    for k, sign in ((k_min, 1.0), (k_max, -1.0)):
-        start = k
-        if math.isfinite(k):
-            for _ in range(NUDGE_ROUNDS):
-                need = _shortfall_scalar(k, facets, y)
-                if not need > 0:
-                    break
-                k = math.nextafter(k + sign * NUDGE_OVERSHOOT * need, sign * math.inf)
-            else:
-                if not _shortfall_scalar(k, facets, y) <= 0:
-                    k = start
-        out.append(k)
+    for k, sign, i in ((k_min, 1.0, 0), (k_max, -1.0, 1)):
+        if not math.isfinite(k):
+            out.append(k)
+        elif binding is None or not abs(k) >= 1e-280:
+            out.append(nudge_bound_scalar(k, sign, facets, y))
+        else:
+            end = 0.0 if binding[i] else (3.0 * c_err) / c
+            out.append(k + sign * (abs(k) * (end + 7.0 * _EPS)))
     lo, hi = out
     return (k_min, k_max) if lo > hi else (lo, hi)
+
+
+def nudge_bound_scalar(k: float, sign: float, facets: list[tuple[float, float, float]],
+                       y: float) -> float:
+    """One finite bound moved inwards (``sign`` +1 for ``k_min``) until every facet holds.
+
+    The rounds of :func:`~motioncone.ellipsoid_bounds.nudge_inwards` over all five
+    facets, on floats: ``k`` as it was where :data:`NUDGE_ROUNDS` do not succeed.
+    """
+    start = k
+    for _ in range(NUDGE_ROUNDS):
+        need = _shortfall_scalar(k, facets, y)
+        if not need > 0:
+            return k
+        k = math.nextafter(k + sign * NUDGE_OVERSHOOT * need, sign * math.inf)
+    return k if _shortfall_scalar(k, facets, y) <= 0 else start
 
 
 class _ExactScalar:

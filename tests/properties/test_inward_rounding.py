@@ -20,7 +20,9 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from motioncone import compute_curvature_bounds
 from tests.properties.mp_reference import facet_values, pinned
@@ -51,18 +53,22 @@ def _uncertifiable(k: float, cfg: dict) -> bool:
 
 
 def _check(cfg: dict, surface: str) -> None:
-    if pinned(cfg, surface):
-        return
     b = compute_curvature_bounds(cfg["mu"], cfg["d_ro"], y_o=cfg["y_o"], depth=cfg["depth"],
                                  width=cfg["width"], contact=cfg["contact"],
                                  limit_surface=surface)
-    lo, hi = float(b.k_min), float(b.k_max)
-    if not b.feasible or (math.isfinite(lo) and math.isfinite(hi) and _narrow(lo, hi, cfg["d_ro"])):
+    _check_bounds(cfg, surface, b.feasible, float(b.k_min), float(b.k_max), str(b.regime))
+
+
+def _check_bounds(cfg: dict, surface: str, feasible: bool, lo: float, hi: float,
+                  regime: str) -> None:
+    if pinned(cfg, surface):
+        return
+    if not feasible or (math.isfinite(lo) and math.isfinite(hi) and _narrow(lo, hi, cfg["d_ro"])):
         return
     for k in (lo, hi):
         if math.isfinite(k) and not _uncertifiable(k, cfg):
             g = facet_values(cfg, k, surface)
-            assert min(g) >= 0, (k, [float(x) for x in g], str(b.regime))
+            assert min(g) >= 0, (k, [float(x) for x in g], regime)
 
 
 @given(configurations())
@@ -75,3 +81,15 @@ def test_every_finite_ellipsoid_bound_sticks_exactly(cfg):
 @settings(max_examples=examples(100), deadline=None)
 def test_every_finite_exact_surface_bound_sticks_exactly(cfg):
     _check(cfg, "exact")
+
+
+@given(st.lists(configurations(), min_size=2, max_size=8))
+@settings(max_examples=examples(100), deadline=None)
+def test_every_finite_batched_ellipsoid_bound_sticks_exactly(cfgs):
+    """The batched path (several configurations in one call) certifies its own way."""
+    arr = {k: np.array([c[k] for c in cfgs]) for k in cfgs[0]}
+    b = compute_curvature_bounds(arr["mu"], arr["d_ro"], y_o=arr["y_o"], depth=arr["depth"],
+                                 width=arr["width"], contact=arr["contact"])
+    for i, cfg in enumerate(cfgs):
+        _check_bounds(cfg, "ellipsoid", bool(b.feasible[i]), float(b.k_min[i]),
+                      float(b.k_max[i]), str(b.regime[i]))
