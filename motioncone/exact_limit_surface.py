@@ -139,6 +139,28 @@ _GL_RULES = {n: (x, w / 2.0) for n, (x, w) in
              ((n, np.polynomial.legendre.leggauss(n)) for n in (4, 6, _GL_POINTS))}
 
 
+#: Twists whose largest component lies outside ``2**-MODERATE .. 2**MODERATE`` are
+#: rescaled by a power of two first (:func:`_moderate`).
+MODERATE = 400
+
+
+def _moderate(t: FloatArray) -> FloatArray:
+    """``t`` with each twist of extreme size scaled by a power of two to about 1.
+
+    The wrench is homogeneous of degree 0 in the twist, and a power of two scales a
+    float exactly, so this changes nothing but the intermediate squares and inverse
+    speeds, which would underflow or overflow (a twist of ``1e-183`` squares to 0).
+    Components more than ``2**1000`` below the largest may round to 0 on the way down:
+    a relative change below ``1e-300``. Twists of moderate size are untouched.
+    """
+    big = np.maximum(np.maximum(np.abs(t[..., 0]), np.abs(t[..., 1])), np.abs(t[..., 2]))
+    extreme = (big < 2.0 ** -MODERATE) | (big > 2.0 ** MODERATE)
+    if not extreme.any():
+        return t
+    _, e = np.frexp(np.where(extreme & (big > 0), big, 1.0))
+    return np.ldexp(t, -e[..., None])
+
+
 def _rectangle_wrench(t: FloatArray, a: FloatArray, b: FloatArray) -> FloatArray:
     """:func:`rectangle_wrench_from_twist` without validation (the hot path).
 
@@ -147,6 +169,7 @@ def _rectangle_wrench(t: FloatArray, a: FloatArray, b: FloatArray) -> FloatArray
     the integrand is analytic on the rectangle and a tensor Gauss-Legendre rule is exact
     to rounding (:data:`_GL_POINTS`). Each branch is evaluated on its own twists only.
     """
+    t = _moderate(t)
     shape = t.shape[:-1]
     if not shape == np.shape(a) == np.shape(b):  # (broadcast_to costs more than the work
         shape = np.broadcast_shapes(shape, np.shape(a), np.shape(b))  # for a few twists)
@@ -276,6 +299,7 @@ def _points_wrench(t: FloatArray, pts: FloatArray, wts: FloatArray) -> FloatArra
     choice that keeps ``w(-t) = -w(t)``). No division is done at such a point, so
     none warns.
     """
+    t = _moderate(t)
     vx = t[..., 0, None] - t[..., 2, None] * pts[:, 1]
     vy = t[..., 1, None] + t[..., 2, None] * pts[:, 0]
     speed = np.hypot(vx, vy)

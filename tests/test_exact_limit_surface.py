@@ -333,3 +333,19 @@ def test_an_ellipsoid_built_for_another_footprint_is_rejected():
     with pytest.raises(ValueError, match="depth = 1.0 m in O .*but depth = 0.32"):
         compute_curvature_bounds(0.2, 0.66, depth=0.32, width=0.48,
                                  limit_surface=EllipsoidalLimitSurface.from_rectangle(1, 1))
+
+
+@pytest.mark.parametrize("surface", [
+    ExactLimitSurface.uniform_rectangle(0.32, 0.48),
+    ExactLimitSurface(PressureDistribution.uniform_disc(0.25)),
+])
+@pytest.mark.parametrize("twist", [(0.0, 2.6e-183, 0.0), (1e-300, 0.0, 3e-300),
+                                   (3e-320, -1e-310, 0.0), (4e99, -1e99, 7e99)])
+def test_a_twist_of_any_size_gives_the_wrench_of_its_direction(surface, twist):
+    """The wrench is homogeneous of degree 0 in the twist: extreme sizes (whose squares
+    under- or overflow) give the wrench of the same direction at size 1, finite."""
+    t = np.array(twist)
+    unit = t / np.abs(t).max()
+    w = surface.wrench_from_twist(t)
+    assert np.all(np.isfinite(w))
+    assert w == pytest.approx(surface.wrench_from_twist(unit), rel=1e-12, abs=1e-15)
