@@ -809,9 +809,6 @@ def test_push_boxer_delivers_the_large_box(capsys, tmp_path):
     assert _npz(out)["object_R"][0, :2].tolist() == pytest.approx([0.375 + 0.195, 0.0])
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "not delivered yet: the global plan for the 1.0 x 0.6 m box is found (faces 0, 3, one "
-    "repositioning) but its tracking ends 1.82 m from the goal with 7 NMPC solver failures"))
 def test_push_big_box_delivered_inside_the_workspace_at_every_instant(capsys, tmp_path):
     """A 1.0 x 0.6 m box at 19.3 deg past an obstacle near its goal: delivered, and at
     every saved instant the box's and the robot's rectangles inside the workspace and

@@ -747,7 +747,9 @@ def _run_push(phase: PushPhase, state: SimState, clock: float,
                                      period=setup.period, push=push)
             if setup.controller is None else setup.controller(phase, push))
     guard = None if setup.thresholds is None else _Guard(ctrl, phase, setup.thresholds)
-    duration = phase.length / setup.speeds[0] + SLACK
+    # the phase's length at the controller's own speed when it says one (the NMPC tracks
+    # its reference at a fraction of its top speed), plus the slack
+    duration = phase.length / float(getattr(ctrl, "speed", setup.speeds[0])) + SLACK
     tr, slide = _drive(push, start, ctrl if guard is None else guard, duration, clock, setup)
     end = tr.object_W[0, -1]
     row = push_metrics(tr, end[None, :2], bounds=compute_curvature_bounds(push))[0]
@@ -860,7 +862,9 @@ def execute_plan(
     controller : callable, optional
         ``controller(phase, push) -> controller`` of one push phase (called once per
         phase); default :func:`path_tracking_controller` of the phase's path and bounds
-        at ``push_speed``.
+        at ``push_speed``. A phase runs for its length at ``push_speed`` plus
+        :data:`SLACK` seconds at most, or at the controller's ``speed`` attribute (m/s)
+        when it has one.
     workspace : array_like, shape (4,), optional
         ``(x_min, x_max, y_min, y_max)`` to check the robot's footprint and the box
         against (default unchecked) and to plan again in (default: the plan's box and

@@ -13,12 +13,18 @@ is a decision variable, tied to the last by an equality). The problem is
 
 subject to ``v >= 0``, ``k_min v <= omega <= k_max v`` (the sticking constraint of a
 :class:`~motioncone.CurvatureBounds`, optionally shrunk by ``margin``), speed and
-acceleration limits (:class:`RobotLimits`) and, for every elliptical obstacle, the
-robot's disc and the object's disc outside the obstacle's ellipse grown by the disc's
-radius (semi-axes ``a + r`` and ``b + r``). That grown ellipse lies *inside* the true
-clearance region (the points within ``r`` of the ellipse): off the axes a disc outside
-it can still overlap the obstacle, by millimetres for the paper's discs round a
-decimetre-sized ellipse. A closed loop's report says how close each disc came
+acceleration limits (:class:`RobotLimits`) and, for every elliptical obstacle, every
+disc modelling the robot and the object clear of it. The discs are one about the wheel
+axis and one about the object's centre (``robot_radius``, ``object_radius``) or, given
+a ``footprint`` (:class:`~motioncone.planning.world.Shapes`), discs covering the robot's
+rectangle and the box's (:func:`~motioncone.planning.world.cover_rectangle`: every point
+of a rectangle in some disc, no disc point more than ``cover_excess`` outside it). A
+disc is held clear of an ellipse by keeping its centre outside an ellipse that contains
+the ellipse plus the disc
+(:meth:`~motioncone.planning.world.EllipticalObstacle.disc_level`): conservative, by
+at most :meth:`~motioncone.planning.world.EllipticalObstacle.disc_axes`' excess (0 for
+a circle, 3.5 mm for the paper's robot disc round a 0.3 x 0.2 m ellipse). A closed
+loop's report says how close each disc came
 (:func:`~motioncone.planning.closed_loop.obstacle_clearance`).
 ``p_o = p_r + R(theta) (d_ro, y_o)`` is the object's centre while the contact sticks.
 The contact ``(d_ro, y_o)`` and the bounds ``(k_min, k_max)`` are parameters of the NLP,
@@ -47,9 +53,14 @@ from .._checks import FloatArray, as_float_array
 from ..bounds import CurvatureBounds
 from ..push import PushConfiguration
 from .limits import RobotLimits, one_push, planning_bounds
-from .world import EllipticalObstacle
+from .world import EllipticalObstacle, Shapes, cover_rectangle
 
-__all__ = ["MPCSolution", "StablePushingMPC", "import_casadi"]
+__all__ = ["COVER_EXCESS", "MPCSolution", "StablePushingMPC", "import_casadi"]
+
+#: Metres: the default ``cover_excess`` of :class:`StablePushingMPC`, the farthest a disc
+#: covering the robot's or the box's rectangle reaches outside it (6 discs each for the
+#: Husky's 0.985 x 0.67 m body and a 1.0 x 0.6 m box; 4 for the paper's 0.32 x 0.48 m box).
+COVER_EXCESS = 0.08
 
 #: The longest horizon an MPC is built with (stages; the paper's is 20).
 MAX_HORIZON = 1000
@@ -199,9 +210,16 @@ class _Problem:
     k_range: tuple[float, float]  # the (shrunk) bounds the plan holds, +-inf for none
     offset: tuple[float, float]  # (d_ro, y_o): the object's centre in R
     obstacles: tuple[EllipticalObstacle, ...]
-    radii: tuple[float, float]  # robot disc, object disc
+    robot_discs: tuple[tuple[float, float, float], ...]  # (x, y, r): in R, about the axis
+    box_discs: tuple[tuple[float, float, float], ...]  # (x, y, r): in R, about the box centre
     smoothing: float
     q_track: float = 0.0  # weight of the reference tracking term when a reference is given
+
+    @property
+    def radii(self) -> tuple[float, float]:
+        """Radii of the discs about the wheel axis and the box's centre holding the discs."""
+        return tuple(max(float(np.hypot(x, y)) + r for x, y, r in discs)  # type: ignore
+                     for discs in (self.robot_discs, self.box_discs))
 
 
 def _path(ca: Any, s: Any, prob: _Problem, offset: Any,
@@ -217,10 +235,11 @@ def _path(ca: Any, s: Any, prob: _Problem, offset: Any,
         g.append(k_par[0] * s[3] - s[4])
     if np.isfinite(k_hi):
         g.append(s[4] - k_par[1] * s[3])
-    po = _object_position(ca, s, offset)
     for obs in prob.obstacles:
-        g.append(1.0 - obs.level(s[0], s[1], prob.radii[0]))
-        g.append(1.0 - obs.level(po[0], po[1], prob.radii[1]))
+        for discs, base in ((prob.robot_discs, (0.0, 0.0)), (prob.box_discs, offset)):
+            for x, y, r in discs:
+                c = _object_position(ca, s, (base[0] + x, base[1] + y))
+                g.append(1.0 - obs.disc_level(c[0], c[1], r))
     return g, [0.0] * len(g)
 
 
@@ -302,8 +321,18 @@ class StablePushingMPC:
     obstacles : sequence of EllipticalObstacle, optional
         Known obstacles in W.
     robot_radius, object_radius : float, optional
-        Radii of the discs bounding robot and object, metres (default 0.59, half the
-        Husky's 0.97 x 0.67 diagonal, and half the footprint's diagonal).
+        Without a ``footprint``: radii of the discs about the wheel axis and the object's
+        centre bounding robot and object, metres (default 0.59, half the Husky's
+        0.97 x 0.67 diagonal, and half the footprint's diagonal).
+    footprint : Shapes, optional
+        The robot's and the box's rectangles in R
+        (:func:`~motioncone.planning.world.footprint_of`): each is modelled by the discs
+        of :func:`~motioncone.planning.world.cover_rectangle` (the box's about its
+        modelled centre), not by one disc; not with ``robot_radius`` or
+        ``object_radius``.
+    cover_excess : float, optional
+        With a ``footprint``: how far, metres, > 0, the covering discs may reach outside
+        a rectangle (default :data:`COVER_EXCESS`).
     margin : float, optional
         Fraction of the bounds' half-width given up on each side
         (``CurvatureBounds.shrunk``), in ``[0, 1)``; default 0.
@@ -367,7 +396,8 @@ class StablePushingMPC:
         horizon: int = 20, dt: float = 0.1, q_goal: float = 1.0, q_v: float = 0.1,
         q_omega: float = 0.1, limits: RobotLimits | None = None,
         obstacles: tuple[EllipticalObstacle, ...] | list[EllipticalObstacle] = (),
-        robot_radius: float = 0.59, object_radius: float | None = None,
+        robot_radius: float | None = None, object_radius: float | None = None,
+        footprint: Shapes | None = None, cover_excess: float = COVER_EXCESS,
         margin: float = 0.0, sticking: bool = True, smoothing: float = 0.01,
         solver: str = "fatrop", q_track: float = 10.0, tolerance: float = 1e-6,
         jit: bool = False, solver_options: dict[str, Any] | None = None,
@@ -397,12 +427,10 @@ class StablePushingMPC:
             raise ValueError(f"solver must be one of {SOLVERS}, got {solver!r}")
         nums = {name: _positive(name, value, strict) for name, value, strict in (
             ("dt", dt, True), ("q_goal", q_goal, False), ("q_v", q_v, False),
-            ("q_omega", q_omega, False), ("robot_radius", robot_radius, False),
-            ("smoothing", smoothing, False), ("q_track", q_track, False),
-            ("tolerance", tolerance, True))}
-        if object_radius is None:
-            object_radius = 0.5 * float(np.hypot(push.depth, push.width))
-        obj_r = _positive("object_radius", object_radius, False)
+            ("q_omega", q_omega, False), ("smoothing", smoothing, False),
+            ("q_track", q_track, False), ("tolerance", tolerance, True))}
+        robot_discs, box_discs = _discs(push, robot_radius, object_radius, footprint,
+                                        cover_excess)
         if isinstance(obstacles, EllipticalObstacle) or not hasattr(obstacles, "__iter__"):
             raise ValueError(f"obstacles must be a sequence of EllipticalObstacle, got "
                              f"{obstacles!r}")
@@ -416,7 +444,7 @@ class StablePushingMPC:
         self.problem = _Problem(
             int(horizon), nums["dt"], (nums["q_goal"], nums["q_v"], nums["q_omega"]),
             (k_lo, k_hi) if sticking else (-np.inf, np.inf),
-            (float(push.d_ro), float(push.y_o)), obstacles, (nums["robot_radius"], obj_r),
+            (float(push.d_ro), float(push.y_o)), obstacles, robot_discs, box_discs,
             nums["smoothing"], nums["q_track"])
         self.tolerance, self.jit = nums["tolerance"], bool(jit)
         if solver_options is not None and not isinstance(solver_options, dict):
@@ -549,6 +577,34 @@ def _check_sticking_bounds(bounds: CurvatureBounds) -> None:
         raise ValueError(f"bounds must admit a sticking motion (k_min <= k_max, feasible) to "
                          f"hold the sticking constraint, got k_min={lo!r}, k_max={hi!r} "
                          f"(regime {str(bounds.regime)!r}); pass sticking=False for none")
+
+
+Discs = tuple[tuple[float, float, float], ...]
+
+
+def _discs(push: PushConfiguration, robot_radius: float | None, object_radius: float | None,
+           footprint: Shapes | None, cover_excess: float) -> tuple[Discs, Discs]:
+    """The robot's discs ``(x, y, r)`` about the wheel axis and the box's about its centre."""
+    if footprint is None:
+        rob = 0.59 if robot_radius is None else _positive("robot_radius", robot_radius,
+                                                          False)
+        box = (0.5 * float(np.hypot(push.depth, push.width)) if object_radius is None
+               else _positive("object_radius", object_radius, False))
+        return ((0.0, 0.0, rob),), ((0.0, 0.0, box),)
+    if not isinstance(footprint, Shapes):
+        raise ValueError(f"footprint must be a Shapes (robot and box rectangles in R), got "
+                         f"{footprint!r}")
+    if robot_radius is not None or object_radius is not None:
+        raise ValueError(f"robot_radius and object_radius model the robot and the box by "
+                         f"one disc each: give them or a footprint, not both (got "
+                         f"robot_radius={robot_radius!r}, object_radius={object_radius!r})")
+    tol = _positive("cover_excess", cover_excess, True)
+    out = []
+    for centre, half in ((footprint.robot_centre, footprint.robot_half),
+                         ((0.0, 0.0), footprint.box_half)):
+        cover = cover_rectangle(centre, half, tol)
+        out.append(tuple((float(x), float(y), cover.radius) for x, y in cover.centres))
+    return out[0], out[1]
 
 
 def _positive(name: str, value: Any, strict: bool) -> float:

@@ -216,9 +216,11 @@ class _Watch:
 
     def __init__(self, inner: Any, duration: float,
                  progress: Callable[[float], None] | None,
-                 share: tuple[float, float] = (0, 1)) -> None:
+                 share: tuple[float, float] = (0, 1), speed: float | None = None) -> None:
         self.inner, self.duration, self.progress = inner, duration, progress
         self.share = share
+        if speed is not None:  # the speed it moves the box along its path at, m/s
+            self.speed = float(speed)
 
     def __call__(self, state: SimState) -> Command:
         v, w, done = self.inner(state)
@@ -600,7 +602,10 @@ class NMPCPhaseTracking:
     :class:`~motioncone.planning.StablePushingMPC` of that push (the obstacles in its
     constraints) and an :class:`~motioncone.planning.MPCController` tracking the
     phase's box path (delivery within :data:`PHASE_TOLERANCE` of the phase's end), and
-    stops the phase's simulation once the box is delivered.
+    stops the phase's simulation once the box is delivered. The NMPC keeps the robot's
+    footprint and the box's rectangle, each covered by discs, clear of the obstacles; a
+    phase's controller has the ``speed`` its reference runs at, so a phase may take its
+    length at that speed (plus :data:`~motioncone.planning.execute.SLACK`).
 
     Parameters
     ----------
@@ -610,6 +615,10 @@ class NMPCPhaseTracking:
         Known obstacles.
     progress : callable, optional
         Called with the fraction of the plan done, as in :func:`run_push`.
+    robot : optional
+        The robot whose footprint the NMPC keeps clear of the obstacles, with the box's
+        rectangle, each covered by discs (the ``robot`` of
+        :func:`~motioncone.planning.world.footprint_of`; default the Husky's body).
 
     Examples
     --------
@@ -627,8 +636,10 @@ class NMPCPhaseTracking:
     def __init__(self, plan: Any, obstacles: Any = (),
                  progress: Callable[[float], None] | None = None, *,
                  bounds: Any = None, floor_friction: float | None = None,
-                 world: Any = None, limits: RobotLimits | None = None) -> None:
+                 world: Any = None, limits: RobotLimits | None = None,
+                 robot: Any = None) -> None:
         self.plan, self.obstacles, self.progress = plan, list(obstacles), progress
+        self.robot = robot
         self.bounds, self.floor_friction, self.world = bounds, floor_friction, world
         self.limits = limits
         self.controllers: list[Any] = []
@@ -637,11 +648,13 @@ class NMPCPhaseTracking:
         """The simulator's controller of one push phase (a new NMPC of its face's push)."""
         from motioncone.planning.closed_loop import MPCController
         from motioncone.planning.mpc import StablePushingMPC
+        from motioncone.planning.world import footprint_of
 
         if phase.length <= 0.0:  # nothing to push: stop at once
             return _Stopped()
         mpc = StablePushingMPC(
             push, obstacles=self.obstacles, floor_friction=self.floor_friction,
+            footprint=footprint_of(push, self.robot),
             bounds=None if self.bounds is None else self.bounds[phase.face],
             limits=self.limits)
         ctrl = MPCController(mpc, phase.box_pose[:2], reference=phase.path,
@@ -651,8 +664,8 @@ class NMPCPhaseTracking:
         i = next((j for j, st in enumerate(self.plan.steps) if st is phase), None)
         share = (0.0, 1.0) if i is None else (i / n, (i + 1) / n)  # a phase planned again
         inner = ctrl if self.world is None else self.world.wrap(ctrl)
-        return _Watch(inner, phase.length / max(float(ctrl.mpc.limits.v_max), 1e-9),
-                      self.progress, share)
+        speed = float(ctrl.reference_speed)  # its reference runs ahead of the box at it
+        return _Watch(inner, phase.length / speed, self.progress, share, speed)
 
     def solver_stats(self) -> tuple[int, float]:
         """Failures and the median solve time over every phase."""
@@ -700,7 +713,7 @@ def _run_global(s: FloatArray, g: FloatArray, obs: list[Any], push: PushConfigur
                        ws)
     tracking = NMPCPhaseTracking(plan, obs, progress, bounds=setting.bounds,
                                  floor_friction=setting.floor_friction, world=setting.world,
-                                 limits=setting.limits)
+                                 limits=setting.limits, robot=robot)
     run = execute_plan(push, plan, controller=tracking, workspace=ws, obstacles=obs,
                        control_period=CONTROL_PERIOD, start=setting.start,
                        plant=setting.plant, body=setting.body, replan=replan,

@@ -42,12 +42,14 @@ from .collision import (
 __all__ = [
     "GOAL_HEADING_TOL",
     "GOAL_SYMMETRIES",
+    "DiscCover",
     "EllipticalObstacle",
     "Shapes",
     "PolygonalObstacle",
     "as_obstacles",
     "as_workspace",
     "clear_of_obstacles",
+    "cover_rectangle",
     "discs_free",
     "discs_free_each",
     "footprint_of",
@@ -117,6 +119,167 @@ class EllipticalObstacle:
     def contains(self, px: ArrayLike, py: ArrayLike, radius: float = 0.0) -> Any:
         """Whether points (or discs of ``radius``) overlap the ellipse."""
         return np.asarray(self.level(np.asarray(px, float), np.asarray(py, float), radius)) < 1
+
+    def disc_axes(self, radius: float) -> tuple[float, float, float]:
+        r"""Semi-axes ``(A, B)`` of an ellipse holding every disc of ``radius`` that overlaps.
+
+        The centres of the discs of radius ``r`` that overlap the ellipse make up the
+        ellipse plus the disc (its Minkowski sum), whose support function is
+        :math:`h(u) = S(u) + r` with :math:`S(u) = \sqrt{a^2 u_x^2 + b^2 u_y^2}` in the
+        ellipse's frame. For any :math:`\mu > 0`,
+        :math:`(S + r)^2 \le (1 + \mu) S^2 + (1 + 1/\mu) r^2` (as
+        :math:`2 r S \le \mu S^2 + r^2/\mu`), so the ellipse of semi-axes
+        :math:`A^2 = (1 + \mu) a^2 + (1 + 1/\mu) r^2` and
+        :math:`B^2 = (1 + \mu) b^2 + (1 + 1/\mu) r^2` contains the sum: a disc whose
+        centre is outside it (``(e_x/A)^2 + (e_y/B)^2 >= 1``) does not overlap the
+        ellipse. ``mu`` is chosen to make the ellipse's largest excess over the sum (the
+        Hausdorff distance, the largest gap of the support functions, reached on one
+        of the axes because the gap is convex in ``S``) the smallest: that excess is the
+        third value returned. It is 0 for a circle (``A = B = a + r``, exact) and for
+        ``r = 0``; unlike the ellipse grown to semi-axes ``(a + r, b + r)``
+        (:meth:`level`), which lies *inside* the sum off the axes.
+
+        Parameters
+        ----------
+        radius : float
+            The discs' radius, metres, >= 0.
+
+        Returns
+        -------
+        tuple of float
+            ``(A, B, excess)``, metres.
+
+        Examples
+        --------
+        >>> [round(v, 6) for v in EllipticalObstacle(0, 0, 0.3, 0.3).disc_axes(0.2)]
+        [0.5, 0.5, 0.0]
+        >>> A, B, excess = EllipticalObstacle(0, 0, 0.3, 0.2).disc_axes(0.59)
+        >>> bool(A > 0.89 and B > 0.79), round(excess, 4)
+        (True, 0.0035)
+        """
+        r = float(as_float_array("radius", radius, lower=0.0, meaning="metres"))
+        lo, hi = sorted((self.a, self.b))
+        if r == 0.0 or hi - lo <= 1e-15 * hi:
+            return self.a + r, self.b + r, 0.0
+
+        def gaps(mu: float) -> tuple[float, float]:
+            big = np.sqrt((1 + mu) * np.array([hi, lo]) ** 2 + (1 + 1 / mu) * r * r)
+            return float(big[0] - hi - r), float(big[1] - lo - r)
+
+        m0, m1 = r / hi, r / lo  # tangent on the long axis (gap there 0), on the short one
+        for _ in range(100):  # the long axis's gap grows with mu, the short one's shrinks
+            mid = 0.5 * (m0 + m1)
+            g_hi, g_lo = gaps(mid)
+            m0, m1 = (mid, m1) if g_hi < g_lo else (m0, mid)
+        mu = 0.5 * (m0 + m1)
+        A, B = (float(np.sqrt((1 + mu) * v * v + (1 + 1 / mu) * r * r))
+                for v in (self.a, self.b))
+        return A, B, max(gaps(mu))
+
+    def disc_level(self, px: Any, py: Any, radius: float) -> Any:
+        """``(e_x/A)^2 + (e_y/B)^2`` of :meth:`disc_axes`: >= 1 only where the disc is clear.
+
+        Conservative by at most the third value of :meth:`disc_axes` (metres); works on
+        floats, NumPy arrays and CasADi expressions alike.
+
+        Examples
+        --------
+        >>> e = EllipticalObstacle(0.0, 0.0, 0.3, 0.2)
+        >>> bool(e.disc_level(0.89 * np.cos(1.0), 0.79 * np.sin(1.0), 0.59) < 1)
+        True
+        """
+        A, B, _ = self.disc_axes(radius)
+        c, s = np.cos(self.theta), np.sin(self.theta)
+        dx, dy = px - self.x, py - self.y
+        ex, ey = c * dx + s * dy, -s * dx + c * dy
+        return (ex / A) ** 2 + (ey / B) ** 2
+
+
+#: The most discs along one side :func:`cover_rectangle` places.
+MAX_COVER_SIDE = 64
+
+
+@dataclass(frozen=True)
+class DiscCover:
+    """Discs covering a rectangle: every point of it is in some disc.
+
+    Parameters
+    ----------
+    centres : numpy.ndarray, shape (n, 2)
+        The discs' centres, in the rectangle's frame (metres).
+    radius : float
+        Their common radius, metres.
+    excess : float
+        The farthest any point of a disc lies from the rectangle, metres.
+    """
+
+    centres: FloatArray
+    radius: float
+    excess: float
+
+
+def cover_rectangle(centre: ArrayLike, half: ArrayLike, excess: float) -> DiscCover:
+    r"""The fewest grid discs covering a rectangle with at most ``excess`` outside it.
+
+    The rectangle is cut into ``n_x x n_y`` equal cells of half sizes
+    ``(h_x, h_y) = (half_x / n_x, half_y / n_y)``, each covered by its circumscribed disc
+    (radius :math:`
+ho = \sqrt{h_x^2 + h_y^2}`, centred on the cell): every point of the
+    rectangle is in its cell's disc. A point of a cell's disc lies at most
+    :math:`
+ho - \min(h_x, h_y)` from its cell (the farthest points are on the cell's
+    axes: off them at most one coordinate can pass the cell), so from the rectangle; an
+    outer cell's disc reaches that far across the rectangle's side. The grid with the
+    fewest cells whose excess is at most ``excess`` is returned (ties: the smaller
+    excess).
+
+    Parameters
+    ----------
+    centre : array_like, shape (2,)
+        The rectangle's centre, metres.
+    half : array_like, shape (2,)
+        Its half sizes along its x and y, metres, > 0.
+    excess : float
+        The largest distance, metres, > 0, a point of a disc may lie from the rectangle.
+
+    Returns
+    -------
+    DiscCover
+
+    Raises
+    ------
+    ValueError
+        For a bad centre, half sizes or excess, or an excess no grid of at most
+        :data:`MAX_COVER_SIDE` discs a side meets.
+
+    Examples
+    --------
+    >>> c = cover_rectangle((0.8, 0.0), (0.3, 0.5), 0.08)
+    >>> len(c.centres), round(c.radius, 4), round(c.excess, 4)
+    (6, 0.2242, 0.0742)
+    """
+    c = as_float_array("centre", centre, meaning="metres")
+    h = as_float_array("half", half, lower=0.0, strict=True, meaning="half sizes, metres")
+    if c.shape != (2,) or h.shape != (2,):
+        raise ValueError(f"centre and half must have shape (2,), got {c.shape} and "
+                         f"{h.shape}")
+    tol = float(as_float_array("excess", excess, lower=0.0, strict=True, meaning="metres"))
+    n = np.arange(1, MAX_COVER_SIDE + 1)
+    hx, hy = h[0] / n[:, None], h[1] / n[None, :]
+    gap = np.hypot(hx, hy) - np.minimum(hx, hy)
+    count = (n[:, None] * n[None, :]).astype(float)
+    ok = gap <= tol
+    if not ok.any():
+        raise ValueError(f"excess must be at least {float(gap.min()):.3g} m for a "
+                         f"{2 * h[0]:g} x {2 * h[1]:g} m rectangle (at most "
+                         f"{MAX_COVER_SIDE} discs a side), got {excess!r}")
+    key = np.where(ok, count + gap / (gap.max() + 1.0), np.inf)
+    i, j = np.unravel_index(int(np.argmin(key)), key.shape)
+    nx, ny = int(n[i]), int(n[j])
+    gx = c[0] + h[0] * ((2 * np.arange(nx) + 1) / nx - 1)
+    gy = c[1] + h[1] * ((2 * np.arange(ny) + 1) / ny - 1)
+    centres = np.stack(np.meshgrid(gx, gy, indexing="ij"), axis=-1).reshape(-1, 2)
+    return DiscCover(centres, float(np.hypot(hx[i, 0], hy[0, j])), float(gap[i, j]))
 
 
 def as_workspace(workspace: ArrayLike) -> Workspace:
