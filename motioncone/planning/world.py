@@ -223,11 +223,9 @@ def cover_rectangle(centre: ArrayLike, half: ArrayLike, excess: float) -> DiscCo
 
     The rectangle is cut into ``n_x x n_y`` equal cells of half sizes
     ``(h_x, h_y) = (half_x / n_x, half_y / n_y)``, each covered by its circumscribed disc
-    (radius :math:`
-ho = \sqrt{h_x^2 + h_y^2}`, centred on the cell): every point of the
+    (radius :math:`\rho = \sqrt{h_x^2 + h_y^2}`, centred on the cell): every point of the
     rectangle is in its cell's disc. A point of a cell's disc lies at most
-    :math:`
-ho - \min(h_x, h_y)` from its cell (the farthest points are on the cell's
+    :math:`\rho - \min(h_x, h_y)` from its cell (the farthest points are on the cell's
     axes: off them at most one coordinate can pass the cell), so from the rectangle; an
     outer cell's disc reaches that far across the rectangle's side. The grid with the
     fewest cells whose excess is at most ``excess`` is returned (ties: the smaller
