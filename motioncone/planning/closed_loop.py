@@ -39,6 +39,7 @@ as the goal.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -51,7 +52,7 @@ from ..poses import QUARTER_TURN, compose, relative_pose
 from ..push import PushConfiguration
 from ..sim import Command, PushTrajectory, SimState
 from ..sim.modes import MODES
-from .limits import planning_bounds
+from .limits import RobotLimits, planning_bounds
 from .mpc import MPCSolution, StablePushingMPC
 
 __all__ = ["MPCController", "PlanRecord", "ReferencePath", "contact_bounds",
@@ -366,33 +367,70 @@ class MPCController:
 
     def _command(self, i: int, pose: FloatArray, ref: FloatArray | None = None) -> FloatArray:
         """One configuration's command: solve, fall back on failure, ramp, project."""
-        prev = self._plans[i]
-        warm = None if prev is None else prev.shifted(self.period, self.mpc.problem.dt)
         b = self._bounds[i]
         k_range = (None if b is self.mpc.bounds
                    else np.asarray(b.shrunk(self.mpc.margin), dtype=float))
-        fresh = self.mpc.solve(np.r_[pose, self._velocity[i]], self.goals[i], warm, ref,
-                               offset=self._offsets[i], k_range=k_range)
-        rec = self.records[i]
-        rec.solve_times.append(fresh.solve_time)
-        sol: MPCSolution | None = fresh
-        if not fresh.success:
-            rec.failures += 1
-            sol = warm
-        self._plans[i] = sol
-        if sol is None:  # no plan yet: brake
-            accel = -np.sign(self._velocity[i]) * [self.mpc.limits.a_max,
-                                                   self.mpc.limits.alpha_max]
-        else:
-            accel = sol.inputs[0]
-        lim = self.mpc.limits
-        v = float(np.clip(self._velocity[i, 0] + accel[0] * self.period, 0.0, lim.v_max))
-        w = float(np.clip(self._velocity[i, 1] + accel[1] * self.period, -lim.omega_max,
-                          lim.omega_max))
+        state = np.r_[pose, self._velocity[i]]
+
+        def solve(warm: MPCSolution | None) -> MPCSolution:
+            return self.mpc.solve(state, self.goals[i], warm, ref, offset=self._offsets[i],
+                                  k_range=k_range)
+
+        self._plans[i], (v, w) = _receding_step(
+            solve, self._plans[i], self._velocity[i], self.records[i], self.mpc.limits,
+            self.period, self.mpc.problem.dt)
         if self.project:
             v_p, w_p = b.project(v, w)
             v, w = float(v_p), float(w_p)
         return np.array([v, w])
+
+
+def _receding_step(solve: Callable[[Any], Any], plan: Any, velocity: FloatArray,
+                  record: PlanRecord, limits: RobotLimits, period: float,
+                  dt: float) -> tuple[Any, tuple[float, float]]:
+    """One receding-horizon step of an MPC controller: solve, fall back, ramp.
+
+    The last plan, shifted by ``period`` (its ``shifted(period, dt)``), warm-starts
+    ``solve(warm)``; the solve's time and a failure are recorded. A converged plan is
+    kept; after a failure the shifted last one is (None before any plan). The command is
+    ``velocity`` plus the kept plan's first accelerations over ``period`` (without a
+    plan: braking at the acceleration limits), within the speed limits, ``v >= 0``.
+
+    Parameters
+    ----------
+    solve : callable
+        ``solve(warm) -> solution`` with ``success``, ``solve_time``, ``inputs`` and
+        ``shifted(by, dt)``.
+    plan : solution or None
+        The plan kept at the last step.
+    velocity : numpy.ndarray, shape (2,)
+        The last command ``(v, omega)``.
+    record : PlanRecord
+        Where the solve time and a failure are counted.
+    limits : RobotLimits
+        Speed and acceleration limits.
+    period, dt : float
+        The control period and the plan's stage length, seconds.
+
+    Returns
+    -------
+    tuple
+        The plan kept and the command ``(v, omega)``.
+    """
+    warm = None if plan is None else plan.shifted(period, dt)
+    fresh = solve(warm)
+    record.solve_times.append(fresh.solve_time)
+    kept = fresh
+    if not fresh.success:
+        record.failures += 1
+        kept = warm
+    if kept is None:  # no plan yet: brake
+        accel = -np.sign(velocity) * [limits.a_max, limits.alpha_max]
+    else:
+        accel = kept.inputs[0]
+    v = float(np.clip(velocity[0] + accel[0] * period, 0.0, limits.v_max))
+    w = float(np.clip(velocity[1] + accel[1] * period, -limits.omega_max, limits.omega_max))
+    return kept, (v, w)
 
 
 def contact_bounds(push: PushConfiguration, offset: ArrayLike, *, speed: float | None = None,

@@ -72,7 +72,13 @@ from numpy.typing import ArrayLike, NDArray
 from .._checks import FloatArray, as_float_array
 from ..push import PushConfiguration
 from ..sim import Command, SimState
-from .closed_loop import PlanRecord, ReferencePath, batch_starts, to_task_frame
+from .closed_loop import (
+    PlanRecord,
+    ReferencePath,
+    _receding_step,
+    batch_starts,
+    to_task_frame,
+)
 from .limits import RobotLimits, one_push
 from .mpc import MAX_HORIZON, NU, NX, import_casadi, unicycle_step
 
@@ -803,22 +809,12 @@ class LTVController:
         return self.reference.at(s + ahead)
 
     def _command(self, i: int, pose: FloatArray, ref: FloatArray) -> FloatArray:
-        prev = self._plans[i]
-        warm = None if prev is None else prev.shifted(self.period, self.mpc.dt)
-        fresh = self.mpc.solve(np.r_[pose, self._velocity[i]], self.goals[i], ref, warm)
-        rec = self.records[i]
-        rec.solve_times.append(fresh.solve_time)
-        sol: LTVSolution | None = fresh
-        if not fresh.success:
-            rec.failures += 1
-            sol = warm
-        self._plans[i] = sol
-        lim = self.mpc.limits
-        if sol is None:  # no plan yet: brake
-            accel = -np.sign(self._velocity[i]) * [lim.a_max, lim.alpha_max]
-        else:
-            accel = sol.inputs[0]
-        v = float(np.clip(self._velocity[i, 0] + accel[0] * self.period, 0.0, lim.v_max))
-        w = float(np.clip(self._velocity[i, 1] + accel[1] * self.period, -lim.omega_max,
-                          lim.omega_max))
-        return np.array([v, w])
+        state = np.r_[pose, self._velocity[i]]
+
+        def solve(warm: LTVSolution | None) -> LTVSolution:
+            return self.mpc.solve(state, self.goals[i], ref, warm)
+
+        self._plans[i], command = _receding_step(
+            solve, self._plans[i], self._velocity[i], self.records[i], self.mpc.limits,
+            self.period, self.mpc.dt)
+        return np.array(command)
