@@ -672,12 +672,16 @@ def obstacle_clearance(points: ArrayLike, radius: float, obstacles: Any) -> Floa
     >>> obstacle_clearance([[1.0, 0.0], [0.0, 0.25]], 0.1, [e]).round(9).tolist()
     [0.6, -0.05]
 
-    The NMPC's constraint, the disc's centre outside the ellipse grown to semi-axes
-    ``(a + r, b + r)``, is weaker off the axes: a centre on the grown ellipse overlaps.
+    The disc's centre outside the ellipse grown to semi-axes ``(a + r, b + r)`` is
+    weaker than clearance off the axes: a centre on the grown ellipse overlaps. The
+    NMPC's constraint (:meth:`~motioncone.planning.world.EllipticalObstacle.disc_level`)
+    is not.
 
     >>> c = np.array([np.cos(1.0) * 0.89, np.sin(1.0) * 0.79])
     >>> bool(e.level(*c, 0.59) >= 1.0), bool(obstacle_clearance(c, 0.59, [e]) < 0)
     (True, True)
+    >>> bool(e.disc_level(*c, 0.59) >= 1.0)
+    False
     """
     from .collision import point_ellipse_distances
     from .world import EllipticalObstacle, as_obstacles

@@ -477,8 +477,8 @@ def run_push(
         smallest signed distance of the NMPC's robot disc and box disc from an obstacle
         over the run, negative where a disc overlapped one; ``None`` without obstacles)
         and ``clearance_violations`` (the states where one did: the NMPC's obstacle
-        constraint, a grown ellipse, lets a disc overlap by millimetres,
-        :mod:`~motioncone.planning.mpc`);
+        constraint is conservative, :mod:`~motioncone.planning.mpc`, but its first
+        state is the measured one and is not constrained);
         a global run adds ``plan_status`` (the planner's
         :attr:`~motioncone.planning.PushPlan.status`, e.g.
         ``"start_outside_workspace"`` when the robot's or the box's disc does not fit
