@@ -1,6 +1,6 @@
 """Batched curvature bounds against the closed form, an LP and the symbolic expressions.
 
-Run: python benchmarks/bench_bounds.py [--n 1000000] [--lp-sample 300]
+Run: python benchmarks/bench_bounds.py [--n 1000000] [--lp-sample 300] [--rounds 7]
 
 All timings are taken in one run on the same arrays of random configurations (line
 contacts in mixed regimes); the script prints ratios, so the shared machine's noise
@@ -63,13 +63,20 @@ def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--n", type=int, default=1_000_000)
     p.add_argument("--lp-sample", type=int, default=300)
+    p.add_argument("--rounds", type=int, default=7, help="interleaved timings of (a) and (b)")
     args = p.parse_args()
     n = args.n
     c = configurations(n)
     input_bytes = sum(v.nbytes for v in c.values())
 
-    t_a, (pa_min, pa_max) = timed(closed_form, c)
-    t_b, b = timed(general, c)
+    # (a) and (b) interleaved, the best of each: a burst of load on the shared machine then
+    # slows both alike instead of one
+    t_a = t_b = np.inf
+    for _ in range(args.rounds):
+        t, _ = timed(closed_form, c, repeat=1)
+        t_a = min(t_a, t)
+        t, b = timed(general, c, repeat=1)
+        t_b = min(t_b, t)
 
     sym = derive_curvature_bounds("line")
     gamma = gamma_rectangle(c["depth"], c["width"])

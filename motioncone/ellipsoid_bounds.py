@@ -181,10 +181,12 @@ def nudge_inwards(
     bounds that need it are evaluated past the first, cheap test.
 
     ``binding``: ``(lo_friction, hi_friction, careful)`` of the cut. Away from
-    ``careful`` configurations (a narrow interval, or two facets of one side that
-    nearly coincide) every other facet holds at a bound by about the interval's width,
-    far beyond any rounding, so only the one that sets it is evaluated (the same
-    shortfall as over all five facets).
+    ``careful`` configurations (a narrow interval, two facets of one side that nearly
+    coincide, or an end near the pole) every other facet holds at a bound by about the
+    interval's width, far beyond any rounding, and the one that sets it is met by a
+    single inward step of an a-priori size (:func:`_nudge_binding`), no facet evaluated;
+    the careful bounds take the rounds over all five facets (on floats where a chunk
+    has at most :data:`SCALAR_ROWS` of them).
     """
     shape = np.shape(k_min)
     lo, hi = np.array(k_min, dtype=float), np.array(k_max, dtype=float)
