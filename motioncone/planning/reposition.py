@@ -767,6 +767,11 @@ class _Problem:
     weight: float
     goal_xy: FloatArray
     switch_cost: dict[int, float]  # the least a repositioning off each face costs
+    pair_cost: dict[tuple[int, int], float]  # the same from one face to another
+    #: A goal pose's box headings (one, or those its symmetry stands for); None: a position.
+    goal_headings: FloatArray | None = None
+    #: The largest ``|k|`` of any face, 1/m: the box turns at most this per metre pushed.
+    k_turn: float = np.inf
 
     def cell(self, robot: FloatArray, face: int) -> tuple[int, int, int, int]:
         """The cell of a node: the box's position and heading, and the face."""
@@ -776,9 +781,18 @@ class _Problem:
                 int(np.floor(box[1] / self.resolution)), th, face)
 
     def heuristic(self, robot: FloatArray, face: int) -> float:
-        """The box's straight-line distance to its goal, weighted."""
+        """The box's straight-line distance to its goal or its turn still needed, weighted.
+
+        For a goal pose, the box's heading error (the least over the headings the goal
+        stands for) divided by :attr:`k_turn`: the box turns with the robot, at most
+        ``k_turn`` per metre pushed, and not at all while the robot repositions.
+        """
         box = box_from_robot(robot, face, self.faces[face].offset)
-        return self.weight * float(np.hypot(*(box[:2] - self.goal_xy)))
+        h = float(np.hypot(box[0] - self.goal_xy[0], box[1] - self.goal_xy[1]))
+        if self.goal_headings is not None:
+            err = np.abs(np.remainder(self.goal_headings - box[2] + np.pi, 2 * np.pi) - np.pi)
+            h = max(h, float(err.min()) / self.k_turn)
+        return self.weight * h
 
 
 _Move = PathSegment | Repositioning | None
@@ -814,11 +828,14 @@ def _steps(nodes: list[_Node], i: int, tail: PushPath,
     return tuple(steps)
 
 
-def _switch_costs(faces: dict[int, _Face], tr: _Transit, fixed: float) -> dict[int, float]:
-    """Per face, a lower bound on the cost of repositioning off it (inf: no other face).
+def _switch_costs(faces: dict[int, _Face], tr: _Transit, fixed: float
+                  ) -> tuple[dict[int, float], dict[tuple[int, int], float]]:
+    """Lower bounds on the cost of repositioning off each face, and per pair of faces.
 
     ``fixed`` plus the two back-offs plus the shortest way between the two standoff
-    points outside the standoff disc: the arc when both lie on the circle, else the chord.
+    points outside the standoff disc: the arc when both lie on the circle, else the chord
+    (the cost of the repositioning round the box where nothing is in the way). Per face,
+    the least over the other faces (inf: no other face).
     """
     box = np.zeros(3)
     ends = {}
@@ -826,7 +843,7 @@ def _switch_costs(faces: dict[int, _Face], tr: _Transit, fixed: float) -> dict[i
         robot = robot_from_box(box, k, f.offset)
         back = _backoff(robot, box[:2], tr.standoff)
         ends[k] = (back, robot[:2] - back * np.array([np.cos(robot[2]), np.sin(robot[2])]))
-    out = {}
+    out, pairs = {}, {}
     for k in faces:
         best = np.inf
         for j in faces:
@@ -836,20 +853,38 @@ def _switch_costs(faces: dict[int, _Face], tr: _Transit, fixed: float) -> dict[i
             on_circle = max(abs(np.hypot(*a) - tr.standoff), abs(np.hypot(*b) - tr.standoff))
             sweep = abs(float(wrap_angle(np.arctan2(b[1], b[0]) - np.arctan2(a[1], a[0]))))
             way = tr.standoff * sweep if on_circle < 1e-9 else float(np.hypot(*(b - a)))
+            pairs[k, j] = fixed + ba + bb + way
             best = min(best, ba + bb + way)
         out[k] = fixed + best
-    return out
+    return out, pairs
 
 
-def _children(pose: FloatArray, face: int, move: _Move, prob: _Problem,
-              budget: float) -> list[tuple[FloatArray, int, _Move, float]]:
+@dataclass(frozen=True)
+class _Pending:
+    """A switch not yet planned: the repositioning is found when its node is first popped.
+
+    ``robot`` is the robot's pose in contact on ``from_face`` of the box at ``box``;
+    ``g`` the cost of the plan up to there.
+    """
+
+    from_face: int
+    to_face: int
+    box: FloatArray = field(compare=False)
+    robot: FloatArray = field(compare=False)
+    g: float
+
+
+def _children(pose: FloatArray, face: int, move: _Move, prob: _Problem, budget: float,
+              g: float = 0.0) -> list[tuple[FloatArray, int, _Move | _Pending, float]]:
     """The free children of a node: pushes on its face, then switches to the others.
 
     Switches are not tried when ``reposition_cost`` plus the heuristic reaches
-    ``budget`` (what a child may cost and still lead to a cheaper plan).
+    ``budget`` (what a child may cost and still lead to a cheaper plan). A switch is a
+    :class:`_Pending` child costed at its repositioning's lower bound (``pair_cost``):
+    its way round the box is planned only if the search reaches it (:func:`_resolve`).
     """
     f = prob.faces[face]
-    out: list[tuple[FloatArray, int, _Move, float]] = []
+    out: list[tuple[FloatArray, int, _Move | _Pending, float]] = []
     arcs = [f.grid.after(pose, m) for m in range(len(f.grid.moves))]
     ok: list[bool] = np.asarray(f.scene.free_each(np.stack(arcs)).all(axis=1)).tolist()
     for seg, arc, free in zip(f.grid.moves, arcs, ok, strict=True):
@@ -859,21 +894,31 @@ def _children(pose: FloatArray, face: int, move: _Move, prob: _Problem,
             prob.switch_cost[face] + prob.heuristic(pose, face) >= budget):
         return out  # two repositionings in a row are one; or no switch can pay
     box = box_from_robot(pose, face, f.offset)
-    back: FloatArray | None | bool = None
     for j, other in prob.faces.items():
         if j == face:
             continue
         target = robot_from_box(box, j, other.offset)
-        if not other.scene.free(target[None]):
-            continue
-        if back is None:
-            left = _leave(pose, box[:2], prob.transit, box)
-            back = False if left is None else left
-        way = _transit(box, pose, target, prob.transit, back)
-        if way is not None:
-            rep = Repositioning(face, j, way, box)
-            out.append((target, j, rep, rep.length + prob.reposition_cost))
+        if other.scene.free(target[None]):
+            out.append((target, j, _Pending(face, j, box, pose, g), prob.pair_cost[face, j]))
     return out
+
+
+def _resolve(pending: _Pending, prob: _Problem,
+             leaves: dict[tuple[float, ...], FloatArray | bool]) -> Repositioning | None:
+    """The repositioning of a pending switch, or None when the robot cannot get round.
+
+    ``leaves`` caches :func:`_leave` per contact pose (False: none), shared by the
+    switches off one node.
+    """
+    key = tuple(pending.robot.tolist())
+    back = leaves.get(key)
+    if back is None:
+        left = _leave(pending.robot, pending.box[:2], prob.transit, pending.box)
+        back = leaves[key] = False if left is None else left
+    target = robot_from_box(pending.box, pending.to_face, prob.faces[pending.to_face].offset)
+    way = _transit(pending.box, pending.robot, target, prob.transit, back)
+    return None if way is None else Repositioning(pending.from_face, pending.to_face, way,
+                                                  pending.box)
 
 
 def _try_shot(nodes: list[_Node], i: int, g: float, prob: _Problem, steps: Any,
@@ -936,9 +981,15 @@ def _exact_first(start: FloatArray, face: int, prob: _Problem) -> tuple[Any, flo
 
 def _search(start: FloatArray, start_face: int, prob: _Problem,
             limits: tuple[int, int]) -> tuple[Status, tuple[Any, ...], float, int]:
-    """The hybrid A* over box poses and faces: status, steps, cost and expansions."""
+    """The hybrid A* over box poses and faces: status, steps, cost and expansions.
+
+    A switch enters the open list at its repositioning's lower bound and is planned when
+    first popped (:func:`_resolve`); it then goes back in at its true cost, shot, or is
+    dropped. Only planned nodes are expanded or count as a cell's best.
+    """
     max_expansions, improve = limits
-    nodes: list[_Node] = [(start, start_face, -1, None)]
+    nodes: list[tuple[FloatArray, int, int, _Move | _Pending]] = [
+        (start, start_face, -1, None)]
     steps, cost = _exact_first(start, start_face, prob)
     best = {prob.cell(start, start_face): 0.0}
     closed: set[tuple[int, int, int, int]] = set()
@@ -946,13 +997,37 @@ def _search(start: FloatArray, start_face: int, prob: _Problem,
     expansions, found_at = 0, (0 if steps else -1)
     shot: set[int] = set()
     tables: dict[int, ShotTable] = {}  # the shots of nodes not yet shot, computed in batches
+    leaves: dict[tuple[float, ...], FloatArray | bool] = {}
+
+    def settle(i: int, cell: tuple[int, int, int, int], table: ShotTable | None = None
+               ) -> None:
+        """Plan node ``i``'s pending repositioning; shoot and queue it if it still pays."""
+        nonlocal steps, cost, found_at
+        pose, face, parent, move = nodes[i]
+        rep = _resolve(move, prob, leaves)
+        if rep is None:
+            return
+        g = move.g + rep.length + prob.reposition_cost
+        if g >= best.get(cell, np.inf) - COST_TOL or g >= cost - COST_TOL:
+            return
+        best[cell] = g
+        nodes[i] = (pose, face, parent, rep)
+        shot.add(i)
+        steps, cost, h = _try_shot(nodes, i, g, prob, steps, cost, table)
+        found_at = expansions if found_at < 0 and steps else found_at
+        heapq.heappush(heap, (g + h, g, i))
+
     while heap:
         f_val, g, i = heapq.heappop(heap)
         if steps and (f_val >= cost - COST_TOL or expansions - found_at >= improve):
             break
-        pose, face, _, move = nodes[i]
+        pose, face, parent, move = nodes[i]
         cell = prob.cell(pose, face)
-        if cell in closed:
+        if cell in closed or (isinstance(move, _Pending)
+                              and g >= best.get(cell, np.inf) - COST_TOL):
+            continue
+        if isinstance(move, _Pending):  # plan the repositioning now
+            settle(i, cell)
             continue
         if i not in shot:
             shot.add(i)
@@ -967,20 +1042,29 @@ def _search(start: FloatArray, start_face: int, prob: _Problem,
             return (Status.FOUND if steps else Status.EXPANSION_LIMIT), steps, cost, expansions
         expansions += 1
         kids = [(k, prob.cell(k[0], k[1]), g + k[3], prob.heuristic(k[0], k[1]))
-                for k in _children(pose, face, move, prob, cost - g)]
+                for k in _children(pose, face, move, prob, cost - g, g)]
         kids = [k for k in kids if not (k[1] in closed or k[2] >= best.get(k[1], np.inf)
                                         - COST_TOL or k[2] + k[3] >= cost - COST_TOL)]
         for ((child, j, m, _), cc, g_new, h), table in zip(kids, _child_tables(kids, prob),
                                                            strict=True):
+            if isinstance(m, _Pending):  # its shot now; its repositioning if that pays
+                fj = prob.faces[j]
+                tail, shortest = bounded_shot(child, fj.goal, fj.scene,
+                                              cost - g_new - COST_TOL, table)
+                h = max(h, min(prob.weight * shortest, prob.switch_cost[j] + h))
+                if g_new + h >= cost - COST_TOL:
+                    continue
+                nodes.append((child, j, i, m))
+                if tail is not None:
+                    settle(len(nodes) - 1, cc, table)
+                else:
+                    heapq.heappush(heap, (g_new + h, g_new, len(nodes) - 1))
+                continue
             if g_new >= best.get(cc, np.inf) - COST_TOL or g_new + h >= cost - COST_TOL:
-                continue  # a sibling reached the cell first, or a switch found a plan
+                continue  # a sibling reached the cell first
             best[cc] = g_new
             nodes.append((child, j, i, m))
-            if isinstance(m, Repositioning):  # a new face: shoot now, not when expanded
-                shot.add(len(nodes) - 1)
-                steps, cost, h = _try_shot(nodes, len(nodes) - 1, g_new, prob, steps, cost,
-                                           table)
-            elif table is not None:
+            if table is not None:
                 tables[len(nodes) - 1] = table
             heapq.heappush(heap, (g_new + h, g_new, len(nodes) - 1))
     return (Status.FOUND if steps else Status.NO_PLAN), steps, cost, expansions
@@ -1168,7 +1252,9 @@ def plan_repositioning_push(
     tr = _transit_of(table[f0].scene, prints[0], extra["clearance"], num["transit_resolution"])
     prob = _Problem(table, tr, num["xy_resolution"], ints["heading_bins"],
                     extra["reposition_cost"], extra["heuristic_weight"], g[:2],
-                    _switch_costs(table, tr, extra["reposition_cost"]))
+                    *_switch_costs(table, tr, extra["reposition_cost"]),
+                    goal_headings(float(g[2]), goal_symmetry) if g.shape == (3,) else None,
+                    max(max(-ks[k][0], ks[k][1]) for k in fs))
     status = end_status(s, g if g.shape == (2,) else
                         np.array([g[0], g[1], g[2] + f0 * QUARTER_TURN]), table[f0].scene)
     if status is not None:
