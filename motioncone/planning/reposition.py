@@ -796,7 +796,7 @@ class _Problem:
 
 
 _Move = PathSegment | Repositioning | None
-_Node = tuple[FloatArray, int, int, _Move]
+_Node = tuple[FloatArray, int, int, "_Move | _Pending"]
 
 
 def _steps(nodes: list[_Node], i: int, tail: PushPath,
@@ -822,7 +822,7 @@ def _steps(nodes: list[_Node], i: int, tail: PushPath,
             close(PushPath(tuple(start), (), prob.faces[face].offset))
             steps.append(move)
             start, face, segs = pose, f, []
-        elif move is not None:
+        elif isinstance(move, PathSegment):
             segs.append(move)
     close(tail)
     return tuple(steps)
@@ -988,8 +988,7 @@ def _search(start: FloatArray, start_face: int, prob: _Problem,
     dropped. Only planned nodes are expanded or count as a cell's best.
     """
     max_expansions, improve = limits
-    nodes: list[tuple[FloatArray, int, int, _Move | _Pending]] = [
-        (start, start_face, -1, None)]
+    nodes: list[_Node] = [(start, start_face, -1, None)]
     steps, cost = _exact_first(start, start_face, prob)
     best = {prob.cell(start, start_face): 0.0}
     closed: set[tuple[int, int, int, int]] = set()
@@ -1004,6 +1003,7 @@ def _search(start: FloatArray, start_face: int, prob: _Problem,
         """Plan node ``i``'s pending repositioning; shoot and queue it if it still pays."""
         nonlocal steps, cost, found_at
         pose, face, parent, move = nodes[i]
+        assert isinstance(move, _Pending)
         rep = _resolve(move, prob, leaves)
         if rep is None:
             return
