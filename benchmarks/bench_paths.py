@@ -209,6 +209,16 @@ def summary(name, scenes, rows):
           f"{np.percentile(cpu, 95):.0f}, max {cpu.max():.0f} | goal poses {pose_ok}/"
           f"{len(poses)} found, CPU ms median {np.median(pose_cpu):.0f}, max "
           f"{pose_cpu.max():.0f}")
+    limited = sum(r["status"] == "expansion_limit" for r in pos + poses)
+    proven = all(r["status"] in ("found", "no_plan_at_resolution") for r in pos)
+    checks = (("position goals >= 95 % found", ok >= 0.95 * len(pos)),
+              ("every failure a proven no_plan", proven),
+              ("position CPU p95 <= 100 ms", np.percentile(cpu, 95) <= 100),
+              ("position CPU max <= 1 s", cpu.max() <= 1000),
+              ("no goal pose at the expansion limit", limited == 0),
+              ("goal-pose CPU median <= 1 s", np.median(pose_cpu) <= 1000))
+    print(f"{'':>8}  targets: " + "; ".join(f"{t} {'met' if m else 'MISSED'}"
+                                            for t, m in checks))
 
 
 def scene_set_run(old=None, old_results=None):

@@ -28,10 +28,15 @@ Every expanded node tries an analytic shot (the shortest forward paths of
 the robot's distance in metres plus a fixed ``reposition_cost`` per repositioning (default
 1 m: stopping, backing off and turning in place cost time that no distance shows). The
 heuristic is the box's straight-line distance to the goal (within a factor
-``sqrt(1 + (k d_ro)^2)``, about 1.03 here, of a lower bound on the robot's), refined
+``sqrt(1 + (k d_ro)^2)``, about 1.03 here, of a lower bound on the robot's) or, for a
+goal pose, the box's heading error over the largest ``|k|`` of the faces when that is
+more (the box turns only while pushed, at most ``|k|`` per metre), refined
 once a node has shot: the smaller of the shot's shortest candidate (obstacles ignored)
 and the least cost of one more repositioning (the fixed cost, both back-offs and the arc
-between the standoff points) plus that distance. Poses are
+between the standoff points) plus that distance. A switch to another face enters the
+open list at that least cost of its repositioning, with its shot's refined heuristic;
+its way round the box is planned only when it is popped (or when its shot would finish
+a cheaper plan), and it then goes back in at its true cost. Poses are
 binned as the box's position on ``xy_resolution`` and its heading on ``heading_bins``,
 per face; when every reachable cell has been expanded with no free shot there is no plan
 at this resolution, and the search is run again with moves of half the ``step``
