@@ -36,7 +36,9 @@ and the least cost of one more repositioning (the fixed cost, both back-offs and
 between the standoff points) plus that distance. A switch to another face enters the
 open list at that least cost of its repositioning, with its shot's refined heuristic;
 its way round the box is planned only when it is popped (or when its shot would finish
-a cheaper plan), and it then goes back in at its true cost. Poses are
+a cheaper plan), and it then goes back in at its true cost. For a goal pose the search
+is ordered by ``g + 2 h`` until its first plan (found sooner, at most twice the optimum
+under the heuristic), then by ``g + h`` while it looks for a cheaper one. Poses are
 binned as the box's position on ``xy_resolution`` and its heading on ``heading_bins``,
 per face; when every reachable cell has been expanded with no free shot there is no plan
 at this resolution, and the search is run again with moves of half the ``step``
@@ -130,6 +132,9 @@ STATUSES = (Status.FOUND, Status.NO_PLAN, Status.EXPANSION_LIMIT, Status.START_I
             Status.GOAL_OUTSIDE_WORKSPACE)
 #: A move's cost must beat a cell's best by this much (metres) to reopen it.
 COST_TOL = 1e-9
+#: For a goal pose, the heuristic's weight in the search's order until a first plan is
+#: found (then 1: the improvement phase orders by the plain ``g + h``).
+FIRST_WEIGHT = 2.0
 #: A piece of a repositioning shorter than this (metres, radians) is no motion.
 MOTION_TOL = 1e-12
 
@@ -997,7 +1002,9 @@ def _search(start: FloatArray, start_face: int, prob: _Problem,
     steps, cost = _exact_first(start, start_face, prob)
     best = {prob.cell(start, start_face): 0.0}
     closed: set[tuple[int, int, int, int]] = set()
-    heap = [(prob.heuristic(start, start_face), 0.0, 0)]
+    inflate = FIRST_WEIGHT if prob.goal_headings is not None else 1.0
+    h0 = prob.heuristic(start, start_face)
+    heap = [(h0 if steps else inflate * h0, h0, 0.0, 0)]
     expansions, found_at = 0, (0 if steps else -1)
     shot: set[int] = set()
     tables: dict[int, ShotTable] = {}  # the shots of nodes not yet shot, computed in batches
@@ -1020,10 +1027,19 @@ def _search(start: FloatArray, start_face: int, prob: _Problem,
         shot.add(i)
         steps, cost, h = _try_shot(nodes, i, g, prob, steps, cost, table)
         found_at = expansions if found_at < 0 and steps else found_at
-        heapq.heappush(heap, (g + h, g, i))
+        queue(g + h, g, i)
 
+    def queue(f: float, g: float, i: int) -> None:
+        """Into the open list: by ``f`` once a plan is known, before by the inflated one."""
+        heapq.heappush(heap, (f if steps else g + inflate * (f - g), f, g, i))
+
+    relaxed = bool(steps)
     while heap:
-        f_val, g, i = heapq.heappop(heap)
+        if steps and not relaxed:  # the first plan: on by the plain f, to improve it
+            heap = [(e[1], *e[1:]) for e in heap]
+            heapq.heapify(heap)
+            relaxed = True
+        _, f_val, g, i = heapq.heappop(heap)
         if steps and (f_val >= cost - COST_TOL or expansions - found_at >= improve):
             break
         pose, face, parent, move = nodes[i]
@@ -1039,7 +1055,7 @@ def _search(start: FloatArray, start_face: int, prob: _Problem,
             steps, cost, h = _try_shot(nodes, i, g, prob, steps, cost, tables.pop(i, None))
             found_at = expansions if found_at < 0 and steps else found_at
             if g + h > f_val + COST_TOL:  # the refined heuristic puts it back in line
-                heapq.heappush(heap, (g + h, g, i))
+                queue(g + h, g, i)
                 continue
         closed.add(cell)
         found_at = expansions if found_at < 0 and steps else found_at
@@ -1063,7 +1079,7 @@ def _search(start: FloatArray, start_face: int, prob: _Problem,
                 if tail is not None:
                     settle(len(nodes) - 1, cc, table)
                 else:
-                    heapq.heappush(heap, (g_new + h, g_new, len(nodes) - 1))
+                    queue(g_new + h, g_new, len(nodes) - 1)
                 continue
             if g_new >= best.get(cc, np.inf) - COST_TOL or g_new + h >= cost - COST_TOL:
                 continue  # a sibling reached the cell first
@@ -1071,7 +1087,7 @@ def _search(start: FloatArray, start_face: int, prob: _Problem,
             nodes.append((child, j, i, m))
             if table is not None:
                 tables[len(nodes) - 1] = table
-            heapq.heappush(heap, (g_new + h, g_new, len(nodes) - 1))
+            queue(g_new + h, g_new, len(nodes) - 1)
     return (Status.FOUND if steps else Status.NO_PLAN), steps, cost, expansions
 
 
