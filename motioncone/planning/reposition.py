@@ -720,11 +720,16 @@ def _transit(box: FloatArray, robot_from: FloatArray, robot_to: FloatArray,
 
 
 def _round_way(box: FloatArray, robot_to: FloatArray, tr: _Transit,
-               back: FloatArray) -> FloatArray | None:
-    """Off the box along ``back``, round it (or by the grid route), onto ``robot_to``."""
+               back: FloatArray, ahead: FloatArray | None | bool = None
+               ) -> FloatArray | None:
+    """Off the box along ``back``, round it (or by the grid route), onto ``robot_to``.
+
+    ``ahead``: :func:`_leave` of ``robot_to`` when already known (False: known to be None).
+    """
     c = np.asarray(box[:2], float)
-    ahead = _leave(robot_to, c, tr, box)
     if ahead is None:
+        ahead = _leave(robot_to, c, tr, box)
+    if isinstance(ahead, bool) or ahead is None:
         return None
     ahead = ahead[::-1]
     a, b = back[-1, :2], ahead[0, :2]
@@ -917,16 +922,23 @@ def _resolve(pending: _Pending, prob: _Problem,
              leaves: dict[tuple[float, ...], FloatArray | bool]) -> Repositioning | None:
     """The repositioning of a pending switch, or None when the robot cannot get round.
 
-    ``leaves`` caches :func:`_leave` per contact pose (False: none), shared by the
-    switches off one node.
+    ``leaves`` caches :func:`_leave` per contact (the robot's and the box's pose; False:
+    none): the way off a node's face is shared by its switches, the way onto a face by
+    the switches to it from the other faces.
     """
-    key = tuple(pending.robot.tolist())
-    back = leaves.get(key)
-    if back is None:
-        left = _leave(pending.robot, pending.box[:2], prob.transit, pending.box)
-        back = leaves[key] = False if left is None else left
+    def leave(robot: FloatArray) -> FloatArray | bool:
+        key = (*robot.tolist(), *pending.box.tolist())
+        out = leaves.get(key)
+        if out is None:
+            left = _leave(robot, pending.box[:2], prob.transit, pending.box)
+            out = leaves[key] = False if left is None else left
+        return out
+
+    back = leave(pending.robot)
+    if isinstance(back, bool):
+        return None
     target = robot_from_box(pending.box, pending.to_face, prob.faces[pending.to_face].offset)
-    way = _transit(pending.box, pending.robot, target, prob.transit, back)
+    way = _round_way(pending.box, target, prob.transit, back, leave(target))
     return None if way is None else Repositioning(pending.from_face, pending.to_face, way,
                                                   pending.box)
 
