@@ -398,3 +398,22 @@ def test_batched_shots_are_the_shots_one_at_a_time():
                 np.testing.assert_allclose(batch[0].object_poses(1.0)[-1, :2], goal.goal,
                                            atol=1e-9)
     assert found >= 2
+
+
+@pytest.mark.parametrize("sense", [1, -1])
+@pytest.mark.parametrize("rb", [0.94, 1.45, 2.2])
+def test_a_way_round_the_box_heads_where_it_goes(sense, rb):
+    """The poses round the box (a spiral where the radius changes) head along the
+    direction of travel: the chord to the next pose, to within the curvature's turn over
+    a step, so a differential drive can follow them."""
+    from motioncone.planning.reposition import _round
+
+    centre = np.array([-1.977, -1.205])
+    a = centre + 1.45 * np.array([np.cos(0.3), np.sin(0.3)])
+    b = centre + rb * np.array([np.cos(0.3 + sense * 1.6), np.sin(0.3 + sense * 1.6)])
+    poses = _round(a, b, centre, sense, 0.01)
+    assert poses[0, :2] == pytest.approx(a) and poses[-1, :2] == pytest.approx(b)
+    chord = np.diff(poses[:, :2], axis=0)
+    travel = np.arctan2(chord[:, 1], chord[:, 0])
+    mid = 0.5 * (poses[:-1, 2] + poses[1:, 2])  # the heading halfway along each chord
+    assert np.abs(np.angle(np.exp(1j * (mid - travel)))).max() < 1e-4

@@ -471,15 +471,21 @@ def _unit_steps(n: int) -> FloatArray:
 
 def _round(a: FloatArray, b: FloatArray, centre: FloatArray, sense: int,
            step: float) -> FloatArray:
-    """Poses ``(n, 3)`` from ``a`` to ``b`` round ``centre`` (``sense`` +1: CCW), tangent."""
+    """Poses ``(n, 3)`` from ``a`` to ``b`` round ``centre`` (``sense`` +1: CCW), tangent.
+
+    The radius changes linearly with the angle swept (a spiral where ``a`` and ``b`` are
+    not equally far from ``centre``), and each heading is the spiral's own tangent: at
+    radius ``rho`` the way ahead makes ``atan2(rho sweep, r_b - r_a)`` with the radius (a
+    quarter turn on a circle), so a differential drive can follow the poses exactly.
+    """
     pa, pb = a - centre, b - centre
     phi_a, phi_b = np.arctan2(pa[1], pa[0]), np.arctan2(pb[1], pb[0])
     sweep = float(np.remainder(sense * (phi_b - phi_a), 2 * np.pi))
     ra, rb = float(np.hypot(*pa)), float(np.hypot(*pb))
     t = _unit_steps(max(1, int(np.ceil(sweep * max(ra, rb) / step))))
     phi, rho = phi_a + sense * sweep * t, ra + (rb - ra) * t
-    return np.stack([centre[0] + rho * np.cos(phi), centre[1] + rho * np.sin(phi),
-                     phi + sense * QUARTER_TURN], -1)
+    heading = phi + np.arctan2(sense * rho * sweep, rb - ra)
+    return np.stack([centre[0] + rho * np.cos(phi), centre[1] + rho * np.sin(phi), heading], -1)
 
 
 def _onto(poses: FloatArray, start_heading: float, end_heading: float) -> FloatArray:
