@@ -10,6 +10,7 @@ scalar path of :mod:`motioncone.scalar_bounds`.
 
 from __future__ import annotations
 
+import math
 from typing import Any, cast
 
 import numpy as np
@@ -229,8 +230,6 @@ def nudge_inwards(
         mu_, d_, y_, c_, ce_, y1_, y2_ = (pick(x) for x in (mu, d, y, c, c_err, y1, y2))
         k = k_arr[at]
         if idx.size <= SCALAR_ROWS:  # a few rows: the same rounds on floats, no NumPy calls
-            from .scalar_bounds import nudge_bound_scalar
-
             cols = [np.broadcast_to(x, idx.shape).tolist()
                     for x in (k, mu_, d_, y_, c_, ce_, y1_, y2_)]
             k_arr[at] = [nudge_bound_scalar(k0, sign, [(m, -dd, 0.0), (m, dd, 0.0),
@@ -309,6 +308,48 @@ def _nudge_rounds(k: Any, sign: float, cols: list[Any]) -> None:
 def _at(x: Any, i: Any) -> Any:
     """``x[i]`` of an array, ``x`` of a scalar."""
     return x[i] if np.ndim(x) else x
+
+
+def _shortfall_scalar(k: float, facets: list[tuple[float, float, float]], y: float) -> float:
+    """:func:`facet_shortfall` of one bound, on floats."""
+    need = 0.0
+    for alpha, beta, beta_err in facets:
+        # a facet that holds by far needs no exact product: then the precise test of the
+        # batched kernel passes too (its error bounds are below 1e-13 of this scale)
+        size = abs(alpha) + abs(k) * (abs(beta) + abs(alpha * y))
+        if alpha + k * (beta - alpha * y) >= 1e-8 * size + 4.0 * (abs(k) * beta_err + _TINY):
+            continue
+        t = 134217729.0 * alpha
+        ah = t - (t - alpha)
+        t = 134217729.0 * y
+        yh = t - (t - y)
+        p = alpha * y
+        e = ((ah * yh - p) + ah * (y - yh) + (alpha - ah) * yh) + (alpha - ah) * (y - yh)
+        s_hi, s_lo = beta - p, -e
+        slope = s_hi + s_lo
+        g = alpha + k * s_hi + k * s_lo
+        err_s = 2.0 * _EPS * abs(s_hi) + beta_err + _EPS * abs(e)
+        bound = 2.0 * (3.0 * _EPS * (abs(alpha) + abs(k * slope)) + abs(k) * err_s + _TINY)
+        if not g >= bound:
+            short = (bound - g) / abs(slope) if slope != 0 else math.inf
+            need = max(need, math.inf if math.isnan(short) else short)
+    return need
+
+
+def nudge_bound_scalar(k: float, sign: float, facets: list[tuple[float, float, float]],
+                       y: float) -> float:
+    """One finite bound moved inwards (``sign`` +1 for ``k_min``) until every facet holds.
+
+    The rounds of :func:`nudge_inwards` over all five
+    facets, on floats: ``k`` as it was where :data:`NUDGE_ROUNDS` do not succeed.
+    """
+    start = k
+    for _ in range(NUDGE_ROUNDS):
+        need = _shortfall_scalar(k, facets, y)
+        if not need > 0:
+            return k
+        k = math.nextafter(k + sign * NUDGE_OVERSHOOT * need, sign * math.inf)
+    return k if _shortfall_scalar(k, facets, y) <= 0 else start
 
 
 #: Careful bounds (of one side, in one chunk) up to this many take the rounds on floats.

@@ -24,13 +24,7 @@ from .bounds_result import (
     REGIME_UNCHECKED,
     regime_code,
 )
-from .ellipsoid_bounds import (
-    CAREFUL_RTOL,
-    NUDGE_OVERSHOOT,
-    NUDGE_ROUNDS,
-    POLE_BAND,
-    rho_error,
-)
+from .ellipsoid_bounds import CAREFUL_RTOL, POLE_BAND, nudge_bound_scalar, rho_error
 from .exact_bounds import (
     EXACT_BRACKET,
     EXACT_MIN_SPAN,
@@ -118,32 +112,6 @@ def ellipsoid_bounds_scalar(
             np.int8(lim_min), np.int8(lim_max), np.float64(half_span))
 
 
-def _shortfall_scalar(k: float, facets: list[tuple[float, float, float]], y: float) -> float:
-    """:func:`~motioncone.ellipsoid_bounds.facet_shortfall` of one bound, on floats."""
-    need = 0.0
-    for alpha, beta, beta_err in facets:
-        # a facet that holds by far needs no exact product: then the precise test of the
-        # batched kernel passes too (its error bounds are below 1e-13 of this scale)
-        size = abs(alpha) + abs(k) * (abs(beta) + abs(alpha * y))
-        if alpha + k * (beta - alpha * y) >= 1e-8 * size + 4.0 * (abs(k) * beta_err + _TINY):
-            continue
-        t = 134217729.0 * alpha
-        ah = t - (t - alpha)
-        t = 134217729.0 * y
-        yh = t - (t - y)
-        p = alpha * y
-        e = ((ah * yh - p) + ah * (y - yh) + (alpha - ah) * yh) + (alpha - ah) * (y - yh)
-        s_hi, s_lo = beta - p, -e
-        slope = s_hi + s_lo
-        g = alpha + k * s_hi + k * s_lo
-        err_s = 2.0 * _EPS * abs(s_hi) + beta_err + _EPS * abs(e)
-        bound = 2.0 * (3.0 * _EPS * (abs(alpha) + abs(k * slope)) + abs(k) * err_s + _TINY)
-        if not g >= bound:
-            short = (bound - g) / abs(slope) if slope != 0 else math.inf
-            need = max(need, math.inf if math.isnan(short) else short)
-    return need
-
-
 def _careful(mu: float, d: float, y: float, y1: float, y2: float, c: float, q_lo: float,
              q_hi: float) -> bool:
     """:func:`~motioncone.ellipsoid_bounds._binding`'s ``careful`` of one configuration."""
@@ -184,22 +152,6 @@ def _nudge_inwards_scalar(k_min: float, k_max: float, mu: float, d: float, y: fl
             out.append(k + sign * (abs(k) * (end + 7.0 * _EPS)))
     lo, hi = out
     return (k_min, k_max) if lo > hi else (lo, hi)
-
-
-def nudge_bound_scalar(k: float, sign: float, facets: list[tuple[float, float, float]],
-                       y: float) -> float:
-    """One finite bound moved inwards (``sign`` +1 for ``k_min``) until every facet holds.
-
-    The rounds of :func:`~motioncone.ellipsoid_bounds.nudge_inwards` over all five
-    facets, on floats: ``k`` as it was where :data:`NUDGE_ROUNDS` do not succeed.
-    """
-    start = k
-    for _ in range(NUDGE_ROUNDS):
-        need = _shortfall_scalar(k, facets, y)
-        if not need > 0:
-            return k
-        k = math.nextafter(k + sign * NUDGE_OVERSHOOT * need, sign * math.inf)
-    return k if _shortfall_scalar(k, facets, y) <= 0 else start
 
 
 class _ExactScalar:

@@ -376,7 +376,7 @@ class MPCController:
             return self.mpc.solve(state, self.goals[i], warm, ref, offset=self._offsets[i],
                                   k_range=k_range)
 
-        self._plans[i], (v, w) = _receding_step(
+        self._plans[i], (v, w) = receding_step(
             solve, self._plans[i], self._velocity[i], self.records[i], self.mpc.limits,
             self.period, self.mpc.problem.dt)
         if self.project:
@@ -385,7 +385,7 @@ class MPCController:
         return np.array([v, w])
 
 
-def _receding_step(solve: Callable[[Any], Any], plan: Any, velocity: FloatArray,
+def receding_step(solve: Callable[[Any], Any], plan: Any, velocity: FloatArray,
                   record: PlanRecord, limits: RobotLimits, period: float,
                   dt: float) -> tuple[Any, tuple[float, float]]:
     """One receding-horizon step of an MPC controller: solve, fall back, ramp.

@@ -75,8 +75,8 @@ from ..sim import Command, SimState
 from .closed_loop import (
     PlanRecord,
     ReferencePath,
-    _receding_step,
     batch_starts,
+    receding_step,
     to_task_frame,
 )
 from .limits import RobotLimits, one_push
@@ -814,7 +814,7 @@ class LTVController:
         def solve(warm: LTVSolution | None) -> LTVSolution:
             return self.mpc.solve(state, self.goals[i], ref, warm)
 
-        self._plans[i], command = _receding_step(
+        self._plans[i], command = receding_step(
             solve, self._plans[i], self._velocity[i], self.records[i], self.mpc.limits,
             self.period, self.mpc.dt)
         return np.array(command)

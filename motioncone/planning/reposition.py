@@ -1007,6 +1007,30 @@ def _exact_first(start: FloatArray, face: int, prob: _Problem) -> tuple[Any, flo
     return (PushPhase(face, path, f.k_range),), path.length
 
 
+def _open_children(pose: FloatArray, face: int, move: Any, prob: _Problem, cost: float,
+                   g: float, closed: set[Any], best: dict[Any, float]) -> list[Any]:
+    """The children of a node worth queueing: ``(child, cell, g, h)`` each."""
+    kids = [(k, prob.cell(k[0], k[1]), g + k[3], prob.heuristic(k[0], k[1]))
+            for k in _children(pose, face, move, prob, cost - g, g)]
+    return [k for k in kids if not (k[1] in closed or k[2] >= best.get(k[1], np.inf)
+                                    - COST_TOL or k[2] + k[3] >= cost - COST_TOL)]
+
+
+def _switch_shot(child: FloatArray, j: int, prob: _Problem, budget: float,
+                 table: ShotTable | None, h: float) -> tuple[Any, float]:
+    """A pending switch's shot on face ``j`` within ``budget``, and its refined heuristic."""
+    fj = prob.faces[j]
+    tail, shortest = bounded_shot(child, fj.goal, fj.scene, budget, table)
+    return tail, max(h, min(prob.weight * shortest, prob.switch_cost[j] + h))
+
+
+def _by_plain_f(heap: list[Any]) -> list[Any]:
+    """The open list ordered by the plain ``f`` (its second entry) from now on."""
+    heap = [(e[1], *e[1:]) for e in heap]
+    heapq.heapify(heap)
+    return heap
+
+
 def _search(start: FloatArray, start_face: int, prob: _Problem,
             limits: tuple[int, int]) -> tuple[Status, tuple[Any, ...], float, int]:
     """The hybrid A* over box poses and faces: status, steps, cost and expansions.
@@ -1029,8 +1053,7 @@ def _search(start: FloatArray, start_face: int, prob: _Problem,
     leaves: dict[tuple[float, ...], FloatArray | bool] = {}
 
     def settle(i: int, cell: tuple[int, int, int, int], table: ShotTable | None = None
-               ) -> None:
-        """Plan node ``i``'s pending repositioning; shoot and queue it if it still pays."""
+               ) -> None:  # plan node i's pending repositioning; shoot, queue if it pays
         nonlocal steps, cost, found_at
         pose, face, parent, move = nodes[i]
         assert isinstance(move, _Pending)
@@ -1047,16 +1070,13 @@ def _search(start: FloatArray, start_face: int, prob: _Problem,
         found_at = expansions if found_at < 0 and steps else found_at
         queue(g + h, g, i)
 
-    def queue(f: float, g: float, i: int) -> None:
-        """Into the open list: by ``f`` once a plan is known, before by the inflated one."""
+    def queue(f: float, g: float, i: int) -> None:  # by f once a plan is known, else inflated
         heapq.heappush(heap, (f if steps else g + inflate * (f - g), f, g, i))
 
     relaxed = bool(steps)
     while heap:
         if steps and not relaxed:  # the first plan: on by the plain f, to improve it
-            heap = [(e[1], *e[1:]) for e in heap]
-            heapq.heapify(heap)
-            relaxed = True
+            heap, relaxed = _by_plain_f(heap), True
         _, f_val, g, i = heapq.heappop(heap)
         if steps and (f_val >= cost - COST_TOL or expansions - found_at >= improve):
             break
@@ -1076,28 +1096,19 @@ def _search(start: FloatArray, start_face: int, prob: _Problem,
                 queue(g + h, g, i)
                 continue
         closed.add(cell)
-        found_at = expansions if found_at < 0 and steps else found_at
         if expansions >= max_expansions:
             return (Status.FOUND if steps else Status.EXPANSION_LIMIT), steps, cost, expansions
         expansions += 1
-        kids = [(k, prob.cell(k[0], k[1]), g + k[3], prob.heuristic(k[0], k[1]))
-                for k in _children(pose, face, move, prob, cost - g, g)]
-        kids = [k for k in kids if not (k[1] in closed or k[2] >= best.get(k[1], np.inf)
-                                        - COST_TOL or k[2] + k[3] >= cost - COST_TOL)]
+        kids = _open_children(pose, face, move, prob, cost, g, closed, best)
         for ((child, j, m, _), cc, g_new, h), table in zip(kids, _child_tables(kids, prob),
                                                            strict=True):
             if isinstance(m, _Pending):  # its shot now; its repositioning if that pays
-                fj = prob.faces[j]
-                tail, shortest = bounded_shot(child, fj.goal, fj.scene,
-                                              cost - g_new - COST_TOL, table)
-                h = max(h, min(prob.weight * shortest, prob.switch_cost[j] + h))
+                tail, h = _switch_shot(child, j, prob, cost - g_new - COST_TOL, table, h)
                 if g_new + h >= cost - COST_TOL:
                     continue
                 nodes.append((child, j, i, m))
-                if tail is not None:
-                    settle(len(nodes) - 1, cc, table)
-                else:
-                    queue(g_new + h, g_new, len(nodes) - 1)
+                (settle(len(nodes) - 1, cc, table) if tail is not None
+                 else queue(g_new + h, g_new, len(nodes) - 1))
                 continue
             if g_new >= best.get(cc, np.inf) - COST_TOL or g_new + h >= cost - COST_TOL:
                 continue  # a sibling reached the cell first
