@@ -127,9 +127,10 @@ def _exact_most_stable(margin: Any, thin: NDArray[np.bool_]) -> tuple[FloatArray
     psi = np.linspace(-np.pi / 2, np.pi / 2, EXACT_GRID)[None, :]
     h_grid = margin(psi)[0]
     j = np.argmax(h_grid, axis=1)
-    step = psi[0, 1] - psi[0, 0]
-    lo = psi[0, 0] + np.maximum(j - 1, 0)[:, None] * step
-    hi = psi[0, 0] + np.minimum(j + 1, EXACT_GRID - 1)[:, None] * step
+    # the grid's own points, not psi_0 + i step (which is off by up to 4e-15 rad: a stable
+    # set narrower than that, tiny mu about psi = 0, would fall outside the bracket)
+    lo = psi[0, np.maximum(j - 1, 0)][:, None]
+    hi = psi[0, np.minimum(j + 1, EXACT_GRID - 1)][:, None]
     r = (np.sqrt(5) - 1) / 2
     x1, x2 = hi - r * (hi - lo), lo + r * (hi - lo)
     f1, f2 = margin(x1)[0], margin(x2)[0]
@@ -167,7 +168,6 @@ def _exact_edges(
     (>= ``-EXACT_SLACK`` where ``strict`` is False), so the bounds are rounded inwards.
     """
     psi = np.linspace(-np.pi / 2, np.pi / 2, EXACT_GRID)[None, :]
-    step = psi[0, 1] - psi[0, 0]
     threshold = np.where(strict, 0.0, -EXACT_SLACK)
     h_grid = margin(psi)[0]
     offset = psi - best
@@ -177,7 +177,11 @@ def _exact_edges(
     k_hi = np.where(above.any(axis=1), np.argmax(above, axis=1), -1)
     bounded = np.stack([k_lo >= 0, k_hi >= 0], axis=1)
     ends = np.array([[-np.pi / 2, np.pi / 2]])
-    grid_pt = psi[0, 0] + np.maximum(np.stack([k_lo, k_hi], axis=1), 0) * step
+    # the outer end is the grid point found unstable, exactly: psi_0 + i step differs from
+    # it by up to 4e-15 rad, which puts it on the other side of the most stable angle of a
+    # stable set narrower than that (tiny mu with a contact end on the centre line), and
+    # the bisection then finds the opposite edge
+    grid_pt = psi[0, np.maximum(np.stack([k_lo, k_hi], axis=1), 0)]
     outer = np.where(bounded, grid_pt, ends)
     inner = np.repeat(best, 2, axis=1)
     for step_no in range(EXACT_EDGE_STEPS):  # from a grid step (0.05 rad) to an ulp

@@ -56,3 +56,56 @@ def test_the_bounds_of_a_tiny_stable_set_stick(y_o, contact):
     b = compute_curvature_bounds(MU, D_RO, y_o=y_o, contact=contact, **PUSH)
     for k in (float(b.k_min), float(b.k_max)):
         assert _facets_at(k, y_o, contact).min() >= 0.0, k
+
+
+#: Tiny friction with a contact end on the centre line, or within a few ulps of it: the
+#: stable set is ``psi = atan(k d_ro)`` in about ``[0, mu]`` or ``[-mu, 0]``, narrower than
+#: the rounding of the search's grid of command angles. ``(mu, d_ro, y_o, depth, width,
+#: contact)``.
+NARROW_SETS = [
+    (1e-15, 1.0, -1.0, 1.0, 0.609375, (-0.0003046875, 0.0)),
+    (1e-15, 0.66, -1.0, 0.32, 0.48, (-0.24, -5e-324)),
+    (1e-15, 0.66, -1.0, 0.32, 0.48, (-1e-30, 0.24)),
+    (1e-15, 0.66, 0.0, 0.32, 0.48, (-0.024, -1e-300)),
+    (1e-15, 0.66, 1.0, 0.32, 0.48, (-0.0003046875, -1e-30)),
+]
+
+
+def _row(b, i=None):
+    pick = (lambda x: x) if i is None else (lambda x: np.asarray(x)[i])
+    return (float(pick(b.k_min)), float(pick(b.k_max)), str(pick(b.regime)),
+            str(pick(b.k_min_limit)), str(pick(b.k_max_limit)))
+
+
+@pytest.mark.parametrize("mu, d_ro, y_o, depth, width, contact", NARROW_SETS)
+def test_a_stable_set_narrower_than_the_grid_rounding_keeps_both_edges(
+        mu, d_ro, y_o, depth, width, contact):
+    """One configuration and a batch (with its mirror image): the contact end bounds one
+    side, the friction edge the other, as under the ellipsoid; both bounds stick in
+    60-digit arithmetic, and the mirror image has the negated, swapped bounds."""
+    from tests.properties.mp_reference import facet_values
+
+    geometry = dict(depth=depth, width=width)
+    mirror = (-contact[1], -contact[0])
+    one = compute_curvature_bounds(mu, d_ro, y_o=y_o, contact=contact, **geometry,
+                                   limit_surface="exact")
+    both = compute_curvature_bounds(mu, d_ro, y_o=[y_o, -y_o], contact=[contact, mirror],
+                                    **geometry, limit_surface="exact")
+    ell = _row(compute_curvature_bounds(mu, d_ro, y_o=y_o, contact=contact, **geometry))
+    assert ell[2] == "contact_limited"
+    cfg = dict(mu=mu, d_ro=d_ro, y_o=y_o, contact=contact, **geometry)
+
+    def psi(k):
+        return np.arctan(k * d_ro)
+
+    for lo, hi, regime, lim_lo, lim_hi in (_row(one), _row(both, 0)):
+        assert lo <= hi and regime == "contact_limited"
+        assert (lim_lo, lim_hi) == (ell[3], ell[4])
+        for k, k_ell in ((lo, ell[0]), (hi, ell[1])):
+            assert min(facet_values(cfg, k, "exact")) >= 0, k
+            # to first order in mu the two surfaces give the same edges
+            assert abs(psi(k) - psi(k_ell)) <= 1e-6 * mu, (k, k_ell)
+    m_lo, m_hi, m_regime, m_lim_lo, m_lim_hi = _row(both, 1)
+    lo, hi = _row(both, 0)[:2]
+    assert abs(psi(m_hi) + psi(lo)) <= 1e-6 * mu and abs(psi(m_lo) + psi(hi)) <= 1e-6 * mu
+    assert m_regime == "contact_limited" and (m_lim_lo, m_lim_hi) == (ell[4], ell[3])
