@@ -100,6 +100,13 @@ def _exact_margin(
 #: so that the bound sticks in exact arithmetic too; it moves a bound by about 1e-13 of
 #: its size.
 EXACT_STICK = 1e-13
+#: The allowance, relative to the size of a facet's own terms ``sum_i |n_i w_i|``, that a
+#: bound keeps where :data:`EXACT_STICK` does not fit in the stable set (tiny friction, a
+#: set narrower than about 1e-12 rad): a hundred times the rounding of the facet's sum,
+#: so that a bound bisected to its last ulps is not left on the sliding side of a facet
+#: it crosses there. It does not cover a torque's absolute error: no float certificate
+#: fits such a set.
+EXACT_STICK_FINE = 1e-14
 #: Rounds of the check-and-step that moves a bound inside :data:`EXACT_STICK`.
 EXACT_STICK_ROUNDS = 12
 #: Factor by which each failed step grows at least (a slope below the margin's rounding,
@@ -231,13 +238,15 @@ class _ExactCase:
         """Smallest facet value: >= 0 iff the contact sticks at ``psi``."""
         return self.values(psi, rows).min(axis=1)
 
-    def margin_at_k(self, k: FloatArray, rows: NDArray[np.intp]) -> FloatArray:
+    def margin_at_k(self, k: FloatArray, rows: NDArray[np.intp],
+                    fine: bool = False) -> FloatArray:
         """Smallest stick margin at the command ``(v, omega) = (1, k)`` (k finite).
 
         Each facet value less :data:`EXACT_STICK` times the size of its terms
         ``sum_i |n_i w_i| + |n_tau| 4 rho (|f_x| + |f_y|)`` (the last for a torque's
         absolute error; ``f_x`` less that share of itself): >= 0 where the bound keeps
-        its rounding's allowance.
+        its rounding's allowance. ``fine``: :data:`EXACT_STICK_FINE` of
+        ``sum_i |n_i w_i|`` instead (a set too narrow for that allowance).
         """
         d = self.d[rows]
         t = robot_twist(np.ones_like(k), k, d, self.y[rows])
@@ -246,6 +255,9 @@ class _ExactCase:
         f = self.facets[rows]
         g = np.einsum("kfi,ki->kf", f, w)
         size = np.einsum("kfi,ki->kf", np.abs(f), np.abs(w))
+        if fine:
+            g -= EXACT_STICK_FINE * size
+            return np.minimum(g.min(axis=1), (1.0 - EXACT_STICK_FINE) * w[:, 0])
         # a torque carries an absolute error of about eps L |f| (L = 4 rho, the object's
         # size: sums of moments of both signs), also where it is itself near 0
         size += np.abs(f[..., 2]) * (4.0 * self.rho[rows] * np.abs(w[:, :2]).sum(axis=1))[:, None]
@@ -287,6 +299,31 @@ def stick_probe(k: Any, g: Any, d: Any) -> Any:
                       np.maximum(8.0 * np.abs(g) * (1.0 + kd * kd) / d, 1e-300))
 
 
+def _stick_side(case: _ExactCase, k: FloatArray, sign: float, rows: NDArray[np.intp],
+                fine: bool) -> tuple[FloatArray, NDArray[np.intp]]:
+    """One side of :func:`_stick_inwards` (``sign`` +1 for ``k_min``).
+
+    Returns the bounds ``k`` with those of ``rows`` moved, and the rows that did not get
+    there.
+    """
+    k = k.copy()
+    live = rows[np.isfinite(k[rows])]
+    last = np.zeros(k.shape)
+    for _ in range(EXACT_STICK_ROUNDS + 1):
+        if not live.size:
+            break
+        g = case.margin_at_k(k[live], live, fine)
+        fail = ~(g >= 0)
+        live, g = live[fail], g[fail]
+        if not live.size or _ == EXACT_STICK_ROUNDS:
+            break
+        dk = stick_probe(k[live], g, case.d[live])
+        probe = case.margin_at_k(k[live] + sign * dk, live, fine)
+        last[live] = stick_step(g, probe, dk, k[live], case.d[live], last[live])
+        k[live] = np.nextafter(k[live] + sign * last[live], sign * np.inf)
+    return k, live
+
+
 def _stick_inwards(case: _ExactCase, k_lo: FloatArray, k_hi: FloatArray,
                    rows: NDArray[np.intp]) -> tuple[FloatArray, FloatArray]:
     """Finite bounds of ``rows`` moved inwards until every facet keeps EXACT_STICK.
@@ -295,28 +332,18 @@ def _stick_inwards(case: _ExactCase, k_lo: FloatArray, k_hi: FloatArray,
     :data:`EXACT_STICK` of its terms' size (:meth:`_ExactCase.margin_at_k`), the bound
     moves by :func:`stick_step` (and an ulp), at most :data:`EXACT_STICK_ROUNDS` times.
     A bound that does not get there, or a pair that would cross (a set narrower than
-    the step), is left as it was.
+    the step), is moved the same way to keep :data:`EXACT_STICK_FINE` instead; where
+    that fails too, or the pair would cross again, it is left as it was.
     """
-    out = []
-    for k, sign in ((k_lo, 1.0), (k_hi, -1.0)):
-        k = k.copy()
-        live = rows[np.isfinite(k[rows])]
-        last = np.zeros(k.shape)
-        for _ in range(EXACT_STICK_ROUNDS + 1):
-            if not live.size:
-                break
-            g = case.margin_at_k(k[live], live)
-            fail = ~(g >= 0)
-            live, g = live[fail], g[fail]
-            if not live.size or _ == EXACT_STICK_ROUNDS:
-                break
-            dk = stick_probe(k[live], g, case.d[live])
-            probe = case.margin_at_k(k[live] + sign * dk, live)
-            last[live] = stick_step(g, probe, dk, k[live], case.d[live], last[live])
-            k[live] = np.nextafter(k[live] + sign * last[live], sign * np.inf)
-        out.append((k, live))
-    (lo, lo_fail), (hi, hi_fail) = out
-    lo[lo_fail], hi[hi_fail] = k_lo[lo_fail], k_hi[hi_fail]
+    (lo, lo_fail), (hi, hi_fail) = (_stick_side(case, k, sign, rows, False)
+                                    for k, sign in ((k_lo, 1.0), (k_hi, -1.0)))
+    crossed_rows = np.flatnonzero(lo > hi)
+    redo = [np.union1d(lo_fail, crossed_rows), np.union1d(hi_fail, crossed_rows)]
+    for k, start, sign, again in ((lo, k_lo, 1.0, redo[0]), (hi, k_hi, -1.0, redo[1])):
+        if again.size:
+            fine, fail = _stick_side(case, start, sign, again, True)
+            k[again] = fine[again]
+            k[fail] = start[fail]
     crossed = lo > hi
     lo[crossed], hi[crossed] = k_lo[crossed], k_hi[crossed]
     return lo, hi

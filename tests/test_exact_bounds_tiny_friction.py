@@ -60,14 +60,15 @@ def test_the_bounds_of_a_tiny_stable_set_stick(y_o, contact):
 
 #: Tiny friction with a contact end on the centre line, or within a few ulps of it: the
 #: stable set is ``psi = atan(k d_ro)`` in about ``[0, mu]`` or ``[-mu, 0]``, narrower than
-#: the rounding of the search's grid of command angles. ``(mu, d_ro, y_o, depth, width,
-#: contact)``.
+#: the rounding of the search's grid of command angles and than the allowance a bound
+#: keeps for the rounding of its facets. ``(mu, d_ro, y_o, depth, width, contact)``.
 NARROW_SETS = [
     (1e-15, 1.0, -1.0, 1.0, 0.609375, (-0.0003046875, 0.0)),
     (1e-15, 0.66, -1.0, 0.32, 0.48, (-0.24, -5e-324)),
     (1e-15, 0.66, -1.0, 0.32, 0.48, (-1e-30, 0.24)),
     (1e-15, 0.66, 0.0, 0.32, 0.48, (-0.024, -1e-300)),
     (1e-15, 0.66, 1.0, 0.32, 0.48, (-0.0003046875, -1e-30)),
+    (1e-15, 0.66, -1.0, 0.32, 0.48, (1e-17, 0.24)),
 ]
 
 
@@ -101,11 +102,13 @@ def test_a_stable_set_narrower_than_the_grid_rounding_keeps_both_edges(
     for lo, hi, regime, lim_lo, lim_hi in (_row(one), _row(both, 0)):
         assert lo <= hi and regime == "contact_limited"
         assert (lim_lo, lim_hi) == (ell[3], ell[4])
-        for k, k_ell in ((lo, ell[0]), (hi, ell[1])):
+        for k, k_ell, lim in ((lo, ell[0], lim_lo), (hi, ell[1], lim_hi)):
             assert min(facet_values(cfg, k, "exact")) >= 0, k
-            # to first order in mu the two surfaces give the same edges
-            assert abs(psi(k) - psi(k_ell)) <= 1e-6 * mu, (k, k_ell)
+            # to first order in mu the two surfaces give the same edges; the one on the
+            # centre line may sit inside it by the rounding of a torque (about 1e-17)
+            tol = 1e-6 * mu if lim == "friction_edge" else 0.05 * mu
+            assert abs(psi(k) - psi(k_ell)) <= tol, (k, k_ell)
     m_lo, m_hi, m_regime, m_lim_lo, m_lim_hi = _row(both, 1)
     lo, hi = _row(both, 0)[:2]
-    assert abs(psi(m_hi) + psi(lo)) <= 1e-6 * mu and abs(psi(m_lo) + psi(hi)) <= 1e-6 * mu
+    assert abs(psi(m_hi) + psi(lo)) <= 0.05 * mu and abs(psi(m_lo) + psi(hi)) <= 0.05 * mu
     assert m_regime == "contact_limited" and (m_lim_lo, m_lim_hi) == (ell[4], ell[3])
