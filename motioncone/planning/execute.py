@@ -863,8 +863,8 @@ def execute_plan(
         ``controller(phase, push) -> controller`` of one push phase (called once per
         phase); default :func:`path_tracking_controller` of the phase's path and bounds
         at ``push_speed``. A phase runs for its length at ``push_speed`` plus
-        :data:`SLACK` seconds at most, or at the controller's ``speed`` attribute (m/s)
-        when it has one.
+        :data:`~motioncone.planning.execute.SLACK` seconds at most, or at the
+        controller's ``speed`` attribute (m/s) when it has one.
     workspace : array_like, shape (4,), optional
         ``(x_min, x_max, y_min, y_max)`` to check the robot's footprint and the box
         against (default unchecked) and to plan again in (default: the plan's box and
