@@ -45,6 +45,19 @@ def test_inside_the_bounds_the_box_rides_the_bumper(scene):
     assert np.allclose(r.object_R[:, 0], float(PAPER_PUSH.d_ro), atol=2e-3)
 
 
+def test_the_bumper_pushes_the_box_at_every_step(scene):
+    """Beyond the bound the box slides along the bumper but never leaves it: the face
+    contact carries load at every engine step (after the first, which starts from the box
+    placed flush with no compression), and O stays d_ro ahead of the wheel axis."""
+    r = run_arc_drake(scene, 1.3 * K_EXACT, duration=0.25, record_every=1)
+    dt = scene.settings.timestep
+    assert len(r.t) == int(round(0.25 / dt)) + 1  # every step recorded
+    pushing = r.trajectory.contact[r.t > 1.5 * dt]
+    assert np.all(pushing > 0), f"no bumper contact at t = {r.t[r.t > 1.5 * dt][pushing == 0]}"
+    # the contact's compression is microns: a box that coasted off would be tens ahead
+    assert np.all(np.abs(r.object_R[:, 0] - float(PAPER_PUSH.d_ro)) < 2e-5)
+
+
 def test_outside_the_bounds_it_slides_the_way_the_simulator_says(scene):
     """At 1.3 k' the box slides along the bumper, to the simulator's side, about as far."""
     k = 1.3 * K_EXACT

@@ -267,6 +267,7 @@ class _Run:
         self.root = self.sim.get_mutable_context()
         self.ctx = scene.plant.GetMyMutableContextFromRoot(self.root)
         self.robot_body = scene.plant.GetBodyByName("robot").index()
+        self.steps = 0  # the plant's discrete updates so far
 
     def place_box(self) -> None:
         (RigidTransform,) = _drake("math", "RigidTransform")
@@ -309,8 +310,22 @@ class _Run:
                    if world in (results.point_pair_contact_info(i).bodyA_index(),
                                 results.point_pair_contact_info(i).bodyB_index()))
 
-    def step_to(self, t: float) -> None:
-        self.sim.AdvanceTo(t)
+    def step(self) -> None:
+        """One discrete update of the plant: exactly one, whatever the clock's rounding.
+
+        The plant updates at the multiples of its step; the simulator is advanced to the
+        middle between two of them. Advancing to ``t0 + (i + 1) dt`` instead lands a
+        rounding error before or after an update instant, and the simulator then does
+        two updates in one call and none in another: in between, the state is a step
+        ahead of the robot's pose set for it, the bumper 50 um behind the box at
+        0.05 m/s, far more than the contact's compression, and the box coasts off it.
+        """
+        self.steps += 1
+        self.sim.AdvanceTo((self.steps - 0.5) * self.scene.settings.timestep)
+        done = self.sim.get_num_discrete_updates() + self.sim.get_num_unrestricted_updates()
+        if done != self.steps:  # pragma: no cover - the clock above rules it out
+            raise RuntimeError(f"the Drake plant made {done} discrete updates in "
+                               f"{self.steps} steps")
 
 
 def run_arc_drake(
@@ -374,10 +389,9 @@ def run_arc_drake(
     # settle: robot and box at rest
     run.set_robot(np.zeros(3), np.zeros(3))
     n_settle = int(round(SETTLE_TIME / dt))
-    for i in range(1, n_settle + 1):
+    for _ in range(n_settle):
         run.set_robot(np.zeros(3), np.zeros(3))
-        run.step_to(i * dt)
-    t0 = n_settle * dt
+        run.step()
     # the box moving with the robot, as if stuck
     (SpatialVelocity,) = _drake("multibody.math", "SpatialVelocity")
 
@@ -396,7 +410,7 @@ def run_arc_drake(
     return drive_arc(
         k, speed, duration, dt, on_arc,
         lambda: (run.box_pose(), run.touches_bumper(), run.floor_contacts()),
-        lambda i: run.step_to(t0 + (i + 1) * dt), supports=len(scene.points),
+        lambda i: run.step(), supports=len(scene.points),
         stop_slide=stop_slide, record_every=record_every)
 
 
@@ -427,7 +441,6 @@ class DrakeWorld(EngineWorld):
         self.engine: _Run | None = None
         self.robot = np.zeros(3)
         self.held = np.zeros(2)
-        self.now = 0.0  # the engine's clock
 
     def _started(self) -> bool:
         return self.engine is not None
@@ -439,8 +452,7 @@ class DrakeWorld(EngineWorld):
         assert self.engine is not None
         th = float(self.robot[2])
         self.engine.set_robot(self.robot, (v * np.cos(th), v * np.sin(th), w))
-        self.now += self.settings.timestep
-        self.engine.step_to(self.now)
+        self.engine.step()
 
     def _place(self, robot_W: FloatArray, object_W: FloatArray, settle: bool) -> None:
         RigidTransform, RotationMatrix = _drake("math", "RigidTransform", "RotationMatrix")
