@@ -58,6 +58,32 @@ def test_the_bumper_pushes_the_box_at_every_step(scene):
     assert np.all(np.abs(r.object_R[:, 0] - float(PAPER_PUSH.d_ro)) < 2e-5)
 
 
+def test_the_bumper_load_does_not_move_the_driven_robot(scene):
+    """The robot is driven: within a step the push's load (about mu_g m g = 49 N) changes
+    its velocity by impulse / mass, F dt / m, well under the box's slip near the
+    threshold (1e-4 m/s): under 1e-6 m/s."""
+    from motioncone.validation.drake_engine import _Run
+
+    run = _Run(scene)
+    run.place_box()
+    plant, dt = scene.plant, scene.settings.timestep
+    for _ in range(100):  # settle
+        run.set_robot(np.zeros(3), np.zeros(3))
+        run.step()
+    recoil, load = [], []
+    for i in range(100):  # straight at 0.05 m/s, the box on the bumper
+        twist = np.array([0.05, 0.0, 0.0])
+        run.set_robot([0.05 * i * dt, 0.0, 0.0], twist)
+        run.step()
+        recoil.append(np.abs(plant.GetVelocities(run.ctx, scene.robot) - twist).max())
+        load.append(-plant.get_generalized_contact_forces_output_port(scene.robot)
+                    .Eval(run.ctx)[0])
+    mass = scene.settings.robot_mass
+    assert max(load[50:]) > 0.4 * 9.81 * scene.settings.mass  # the push carries the load
+    assert max(recoil[50:]) < 1e-6
+    assert recoil[-1] == pytest.approx(load[-1] * dt / mass, rel=0.05)  # Newton
+
+
 def test_outside_the_bounds_it_slides_the_way_the_simulator_says(scene):
     """At 1.3 k' the box slides along the bumper, to the simulator's side, about as far."""
     k = 1.3 * K_EXACT
@@ -83,6 +109,8 @@ def test_the_engine_is_chosen_by_name():
         DrakeSettings(stiction_tolerance=0.0)
     with pytest.raises(ValueError, match="approximation"):
         DrakeSettings(approximation="magic")
+    with pytest.raises(ValueError, match="robot_mass"):
+        DrakeSettings(robot_mass=-1.0)
 
 
 def test_a_controller_runs_on_drake_and_a_second_run_carries_on():

@@ -16,7 +16,13 @@ discrete contact solver. The settings that matter (measured on the paper's case)
 * the bumper low on the box: pushing at height ``h`` moves the centre of friction by
   about ``mu_g h`` against the push (the box's pitch moment shifts its load);
 * Drake's friction combination rule ``2 mu_1 mu_2 / (mu_1 + mu_2)``: the bumper and the
-  box's side carry the same coefficient, so the pair gets the push's ``mu``.
+  box's side carry the same coefficient, so the pair gets the push's ``mu``;
+* a heavy robot (``robot_mass``, default 1e6 kg): the robot's pose and velocity are set
+  before every step, but within the step it is a body of the contact problem, and the
+  bumper's load moves it. At 1e3 kg that recoil (about 5e-5 m/s per step under the push's
+  50 N) is of the order of the box's slip near the threshold, and a box pushed at 1.1 k'
+  slid 2.8 mm in 4 s instead of 4.9 mm, the number depending on the step and on the face
+  spheres' spacing; from 1e5 kg on the slide changes by under 2 %.
 
 :func:`run_arc_drake` drives one arc and measures the slide exactly as
 :func:`~motioncone.validation.run_arc` does (the same
@@ -97,6 +103,9 @@ class DrakeSettings:
     penetration_allowance : float
         Drake's point-contact stiffness is set from this penetration under the weight,
         metres (default 1e-4).
+    robot_mass : float
+        Mass of the kinematically driven robot, kg (default 1e6: heavy enough that the
+        bumper's load does not move it within a step).
     """
 
     timestep: float = 1e-3
@@ -109,10 +118,12 @@ class DrakeSettings:
     approximation: str = "lagged"
     stiction_tolerance: float = 1e-5
     penetration_allowance: float = 1e-4
+    robot_mass: float = 1e6
 
     def __post_init__(self) -> None:
         for name in ("timestep", "mu_g", "mass", "height", "push_height", "grid",
-                     "face_spacing", "stiction_tolerance", "penetration_allowance"):
+                     "face_spacing", "stiction_tolerance", "penetration_allowance",
+                     "robot_mass"):
             value = getattr(self, name)
             if isinstance(value, np.ndarray):
                 raise ValueError(f"{name} must be one positive finite number, got {value!r}")
@@ -218,7 +229,7 @@ def build_drake_scene(push: PushConfiguration,
     # the robot: a heavy body on a planar joint, its pose set every step
     robot = plant.AddModelInstance("robot")
     body = plant.AddRigidBody("robot", robot, SpatialInertia(
-        1e3, np.zeros(3), UnitInertia.SolidBox(1.0, 1.0, 0.2)))
+        settings.robot_mass, np.zeros(3), UnitInertia.SolidBox(1.0, 1.0, 0.2)))
     plant.AddJoint(PlanarJoint("robot_xy", plant.world_frame(), body.body_frame(),
                                np.zeros(3)))
     face_x = float(box_R[0]) - 0.5 * depth
