@@ -58,6 +58,25 @@ def test_the_bumper_pushes_the_box_at_every_step(scene):
     assert np.all(np.abs(r.object_R[:, 0] - float(PAPER_PUSH.d_ro)) < 2e-5)
 
 
+def test_the_face_contact_ends_where_the_push_says():
+    """The row of face spheres spans the push's contact: on a short bumper off-centre its
+    ends are the bumper's (the contact-limited bound moves about 5 % per millimetre)."""
+    from motioncone.validation.sweep import full_cases
+
+    push = {c.name: c for c in full_cases()}["bumper"].push
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        sc = build_drake_scene(push)
+    inspector = sc.diagram.GetSubsystemByName("scene_graph").model_inspector()
+    ys = [inspector.GetPoseInFrame(g).translation()[1]
+          for g in sc.plant.GetCollisionGeometriesForBody(sc.plant.get_body(sc.box.index()))
+          if inspector.GetName(g).split("::")[-1].startswith("face")]
+    lo, hi = (float(c) for c in np.asarray(push.contact))  # a uniform box: its frame is O's
+    assert len(ys) >= (hi - lo) / sc.settings.face_spacing
+    assert min(ys) == pytest.approx(lo, abs=1e-12) and max(ys) == pytest.approx(hi, abs=1e-12)
+    assert np.diff(np.sort(ys)).max() <= sc.settings.face_spacing + 1e-12
+
+
 def test_the_bumper_load_does_not_move_the_driven_robot(scene):
     """The robot is driven: within a step the push's load (about mu_g m g = 49 N) changes
     its velocity by impulse / mass, F dt / m, well under the box's slip near the

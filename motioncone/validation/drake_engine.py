@@ -50,7 +50,8 @@ from .run import SETTLE_TIME, ArcResult, arc_pose, check_record_every, check_run
 from .scene import box_geometry, check_push
 
 __all__ = ["BUMPER_HALF_THICKNESS", "DRAKE_SUPPORT_RADIUS", "FACE_SPHERE_RADIUS", "DrakeScene",
-           "DrakeSettings", "DrakeWorld", "build_drake_scene", "load_drake", "run_arc_drake"]
+           "DrakeSettings", "DrakeWorld", "build_drake_scene", "face_contact", "load_drake",
+           "run_arc_drake"]
 
 #: Radius of a support sphere, metres.
 DRAKE_SUPPORT_RADIUS = 0.004
@@ -93,8 +94,9 @@ class DrakeSettings:
     grid : float
         Support-grid spacing, metres (default 0.04).
     face_spacing : float
-        Spacing of the contact spheres along the box's pushed face, metres (default
-        0.005): the contact's ends are where the last spheres touch the bumper plate.
+        Largest spacing of the contact spheres along the box's pushed face, metres
+        (default 0.005): they span the contact (:func:`face_contact`), the first and the
+        last at its ends.
     approximation : {"lagged", "sap", "similar", "tamsi"}
         Drake's discrete contact approximation (default ``"lagged"``).
     stiction_tolerance : float
@@ -251,10 +253,14 @@ def build_drake_scene(push: PushConfiguration,
     inertia = UnitInertia.SolidBox(depth, width, h).ShiftFromCenterOfMass(-com_B)
     box = plant.AddRigidBody("box", box_instance, SpatialInertia(
         settings.mass, com_B, inertia))
-    n_f = max(2, int(np.ceil(width / settings.face_spacing)) + 1)
+    # the spheres span the contact, the first and the last at its ends (where the face and
+    # the plate overlap at the start): a contact-limited bound moves by about 5 % per
+    # millimetre of its end
+    lo, hi = face_contact(width, box_R, bumper)
+    n_f = max(2, int(np.ceil((hi - lo) / settings.face_spacing)) + 1)
     rf = FACE_SPHERE_RADIUS
     z_push = settings.push_height - DRAKE_SUPPORT_RADIUS - 0.5 * h  # in the box's frame
-    for j, y in enumerate(np.linspace(-0.5 * width + rf, 0.5 * width - rf, n_f)):
+    for j, y in enumerate(np.linspace(lo, hi, n_f)):
         plant.RegisterCollisionGeometry(
             box, RigidTransform([-0.5 * depth + rf, float(y), z_push]), Sphere(rf),
             f"face{j}", CoulombFriction(mu, mu))
@@ -265,6 +271,45 @@ def build_drake_scene(push: PushConfiguration,
     diagram = builder.Build()
     return DrakeScene(diagram, plant, robot, box, bumper_id, push, settings, points, centre,
                       box_R)
+
+
+def face_contact(width: float, box_R: FloatArray, bumper: tuple[float, float]
+                 ) -> tuple[float, float]:
+    """The contact segment on the box's face at the start, in the footprint frame.
+
+    Parameters
+    ----------
+    width : float
+        The face's width, metres (the footprint frame's y from ``-width / 2``).
+    box_R : numpy.ndarray, shape (2,)
+        The footprint frame's origin in R.
+    bumper : (float, float)
+        The bumper's ends in R.
+
+    Returns
+    -------
+    (float, float)
+        Where face and bumper overlap, ``lo < hi``.
+
+    Raises
+    ------
+    ValueError
+        When they do not overlap.
+
+    Examples
+    --------
+    >>> face_contact(0.48, np.array([0.5, 0.0]), (0.04, 0.16))
+    (0.04, 0.16)
+    >>> face_contact(0.48, np.array([0.5, 0.1]), (-1.0, 1.0))
+    (-0.24, 0.24)
+    """
+    y0 = float(box_R[1])
+    lo = max(-0.5 * width, float(bumper[0]) - y0)
+    hi = min(0.5 * width, float(bumper[1]) - y0)
+    if not hi > lo:
+        raise ValueError(f"bumper must overlap the box's face: the bumper {bumper!r} in R, "
+                         f"the face from {y0 - 0.5 * width!r} to {y0 + 0.5 * width!r}")
+    return lo, hi
 
 
 class _Run:
