@@ -1,4 +1,4 @@
-"""motioncone against the MuJoCo physics engine (docs/validation.md).
+"""motioncone against the MuJoCo physics engine, or Drake (docs/validation.md).
 
 By default (a few seconds): the paper's case in MuJoCo -- the curvature where the box
 starts to slide, bracketed to 4 %, next to the exact-surface bound and motioncone.sim's
@@ -12,8 +12,11 @@ threshold under the same slide criterion, and the slide at 1.25 k'.
     python examples/engine_validation.py --facts     # what the engine's settings change
     python examples/engine_validation.py --nmpc      # the NMPC with MuJoCo as the plant
     python examples/engine_validation.py --nmpc-slide   # why the NMPC's box slides there
+    python examples/engine_validation.py --full --engine drake   # the sweep in Drake
 
-Without the ``mujoco`` extra it says so and exits 0.
+``--engine drake`` runs the paper's case, ``--quick`` and ``--full`` in Drake instead
+(extra ``drake``); the other options are MuJoCo's. Without the engine's extra it says so
+and exits 0.
 """
 
 from __future__ import annotations
@@ -28,13 +31,14 @@ from motioncone import PushConfiguration
 from motioncone.cases import PAPER_MU, PAPER_PUSH
 
 
-def paper_case() -> None:
+def paper_case(engine: str = "mujoco") -> None:
     from motioncone.validation.report import agreement
     from motioncone.validation.sweep import quick_cases, run_case
 
-    r = run_case(quick_cases()[0], "k_max", rel_tol=0.04, fractions=(1.1, 1.25))
+    r = run_case(quick_cases()[0], "k_max", rel_tol=0.04, fractions=(1.1, 1.25),
+                 engine=engine)
     a = agreement(r)
-    print("the paper's case (12 deg, d_ro = 0.66 m, 0.32 x 0.48 m box), k_max:")
+    print(f"the paper's case (12 deg, d_ro = 0.66 m, 0.32 x 0.48 m box), k_max, {engine}:")
     for name, k in r.predicted.items():
         print(f"  predicted ({name:<11}) {k:.4f} 1/m")
     print(f"  engine: stuck at {r.engine.stick_k:.4f}, slid at {r.engine.slide_k:.4f} "
@@ -44,7 +48,8 @@ def paper_case() -> None:
     for s in r.slides:
         print(f"  slide at {s['f']:g} k': engine {1e3 * s['engine_slide']:.3f} mm, "
               f"sim {1e3 * s['sim_slide']:.3f} mm")
-    assert r.engine.stick_k >= r.predicted["exact"]  # the predicted bound sticks
+    if engine == "mujoco":  # the planar box: the predicted bound sticks
+        assert r.engine.stick_k >= r.predicted["exact"]
 
 
 def facts() -> None:
@@ -233,9 +238,17 @@ def main(argv: list[str] | None = None) -> int:
                         help="the NMPC goals a-d and the obstacle case, sim vs MuJoCo plant")
     parser.add_argument("--nmpc-slide", action="store_true",
                         help="why the NMPC's box slides in the engine (minutes)")
+    parser.add_argument("--engine", choices=("mujoco", "drake"), default="mujoco",
+                        help="the engine of the paper's case, --quick and --full "
+                             "(default MuJoCo)")
     args = parser.parse_args(argv)
-    if importlib.util.find_spec("mujoco") is None:
-        print('MuJoCo is not installed (pip install "motioncone[mujoco]"): nothing to run')
+    if args.engine == "drake" and (args.facts or args.nmpc or args.nmpc_slide
+                                   or args.stiff_bumper):
+        parser.error("--facts, --nmpc, --nmpc-slide and --stiff-bumper are MuJoCo's")
+    module, extra = ("pydrake", "drake") if args.engine == "drake" else ("mujoco", "mujoco")
+    if importlib.util.find_spec(module) is None:
+        print(f'{args.engine} is not installed (pip install "motioncone[{extra}]"): '
+              "nothing to run")
         return 0
     if args.facts:
         facts()
@@ -247,7 +260,7 @@ def main(argv: list[str] | None = None) -> int:
         nmpc_slide()
         return 0
     if not (args.quick or args.full):
-        paper_case()
+        paper_case(args.engine)
         return 0
     from motioncone.validation import full_cases, quick_cases, run_sweep
     from motioncone.validation.report import plot_results, results_table
@@ -262,10 +275,10 @@ def main(argv: list[str] | None = None) -> int:
 
             cases = [replace(c, settings=replace(c.settings, bumper_solimp=(0.9, 0.95, 0.001)))
                      for c in cases]
-        results = run_sweep(cases, progress=bar)
+        results = run_sweep(cases, progress=bar, engine=args.engine)
     else:
         results = run_sweep(quick_cases(), sides_of=lambda c: ("k_max",), rel_tol=0.01,
-                        fractions=(1.25,), progress=bar)
+                            fractions=(1.25,), progress=bar, engine=args.engine)
     table = results_table(results)
     print(table)
     if args.table:
