@@ -103,8 +103,10 @@ class DrakeSettings:
         Drake's regularised friction: the slip speed below which friction is viscous,
         m/s (default 1e-5).
     penetration_allowance : float
-        Drake's point-contact stiffness is set from this penetration under the weight,
-        metres (default 1e-4).
+        Passed to Drake's ``set_penetration_allowance``, metres (default 1e-4). With the
+        ``"lagged"`` approximation it does not change the point contacts' stiffness
+        (5e5 N/m per contact, measured at 1e-4 and 1e-5: 2 um under the box's weight on
+        96 supports).
     robot_mass : float
         Mass of the kinematically driven robot, kg (default 1e6: heavy enough that the
         bumper's load does not move it within a step).
