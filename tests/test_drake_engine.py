@@ -45,6 +45,64 @@ def test_inside_the_bounds_the_box_rides_the_bumper(scene):
     assert np.allclose(r.object_R[:, 0], float(PAPER_PUSH.d_ro), atol=2e-3)
 
 
+def test_the_bumper_pushes_the_box_at_every_step(scene):
+    """Beyond the bound the box slides along the bumper but never leaves it: the face
+    contact carries load at every engine step (after the first, which starts from the box
+    placed flush with no compression), and O stays d_ro ahead of the wheel axis."""
+    r = run_arc_drake(scene, 1.3 * K_EXACT, duration=0.25, record_every=1)
+    dt = scene.settings.timestep
+    assert len(r.t) == int(round(0.25 / dt)) + 1  # every step recorded
+    pushing = r.trajectory.contact[r.t > 1.5 * dt]
+    assert np.all(pushing > 0), f"no bumper contact at t = {r.t[r.t > 1.5 * dt][pushing == 0]}"
+    # the contact's compression is microns: a box that coasted off would be tens ahead
+    assert np.all(np.abs(r.object_R[:, 0] - float(PAPER_PUSH.d_ro)) < 2e-5)
+
+
+def test_the_face_contact_ends_where_the_push_says():
+    """The row of face spheres spans the push's contact: on a short bumper off-centre its
+    ends are the bumper's (the contact-limited bound moves about 5 % per millimetre)."""
+    from motioncone.validation.sweep import full_cases
+
+    push = {c.name: c for c in full_cases()}["bumper"].push
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        sc = build_drake_scene(push)
+    inspector = sc.diagram.GetSubsystemByName("scene_graph").model_inspector()
+    ys = [inspector.GetPoseInFrame(g).translation()[1]
+          for g in sc.plant.GetCollisionGeometriesForBody(sc.plant.get_body(sc.box.index()))
+          if inspector.GetName(g).split("::")[-1].startswith("face")]
+    lo, hi = (float(c) for c in np.asarray(push.contact))  # a uniform box: its frame is O's
+    assert len(ys) >= (hi - lo) / sc.settings.face_spacing
+    assert min(ys) == pytest.approx(lo, abs=1e-12) and max(ys) == pytest.approx(hi, abs=1e-12)
+    assert np.diff(np.sort(ys)).max() <= sc.settings.face_spacing + 1e-12
+
+
+def test_the_bumper_load_does_not_move_the_driven_robot(scene):
+    """The robot is driven: within a step the push's load (about mu_g m g = 49 N) changes
+    its velocity by impulse / mass, F dt / m, well under the box's slip near the
+    threshold (1e-4 m/s): under 1e-6 m/s."""
+    from motioncone.validation.drake_engine import _Run
+
+    run = _Run(scene)
+    run.place_box()
+    plant, dt = scene.plant, scene.settings.timestep
+    for _ in range(100):  # settle
+        run.set_robot(np.zeros(3), np.zeros(3))
+        run.step()
+    recoil, load = [], []
+    for i in range(100):  # straight at 0.05 m/s, the box on the bumper
+        twist = np.array([0.05, 0.0, 0.0])
+        run.set_robot([0.05 * i * dt, 0.0, 0.0], twist)
+        run.step()
+        recoil.append(np.abs(plant.GetVelocities(run.ctx, scene.robot) - twist).max())
+        load.append(-plant.get_generalized_contact_forces_output_port(scene.robot)
+                    .Eval(run.ctx)[0])
+    mass = scene.settings.robot_mass
+    assert max(load[50:]) > 0.4 * 9.81 * scene.settings.mass  # the push carries the load
+    assert max(recoil[50:]) < 1e-6
+    assert recoil[-1] == pytest.approx(load[-1] * dt / mass, rel=0.05)  # Newton
+
+
 def test_outside_the_bounds_it_slides_the_way_the_simulator_says(scene):
     """At 1.3 k' the box slides along the bumper, to the simulator's side, about as far."""
     k = 1.3 * K_EXACT
@@ -70,6 +128,8 @@ def test_the_engine_is_chosen_by_name():
         DrakeSettings(stiction_tolerance=0.0)
     with pytest.raises(ValueError, match="approximation"):
         DrakeSettings(approximation="magic")
+    with pytest.raises(ValueError, match="robot_mass"):
+        DrakeSettings(robot_mass=-1.0)
 
 
 def test_a_controller_runs_on_drake_and_a_second_run_carries_on():

@@ -16,7 +16,13 @@ discrete contact solver. The settings that matter (measured on the paper's case)
 * the bumper low on the box: pushing at height ``h`` moves the centre of friction by
   about ``mu_g h`` against the push (the box's pitch moment shifts its load);
 * Drake's friction combination rule ``2 mu_1 mu_2 / (mu_1 + mu_2)``: the bumper and the
-  box's side carry the same coefficient, so the pair gets the push's ``mu``.
+  box's side carry the same coefficient, so the pair gets the push's ``mu``;
+* a heavy robot (``robot_mass``, default 1e6 kg): the robot's pose and velocity are set
+  before every step, but within the step it is a body of the contact problem, and the
+  bumper's load moves it. At 1e3 kg that recoil (about 5e-5 m/s per step under the push's
+  50 N) is of the order of the box's slip near the threshold, and a box pushed at 1.1 k'
+  slid 2.8 mm in 4 s instead of 4.9 mm, the number depending on the step and on the face
+  spheres' spacing; from 1e5 kg on the slide changes by under 2 %.
 
 :func:`run_arc_drake` drives one arc and measures the slide exactly as
 :func:`~motioncone.validation.run_arc` does (the same
@@ -44,7 +50,8 @@ from .run import SETTLE_TIME, ArcResult, arc_pose, check_record_every, check_run
 from .scene import box_geometry, check_push
 
 __all__ = ["BUMPER_HALF_THICKNESS", "DRAKE_SUPPORT_RADIUS", "FACE_SPHERE_RADIUS", "DrakeScene",
-           "DrakeSettings", "DrakeWorld", "build_drake_scene", "load_drake", "run_arc_drake"]
+           "DrakeSettings", "DrakeWorld", "build_drake_scene", "face_contact", "load_drake",
+           "run_arc_drake"]
 
 #: Radius of a support sphere, metres.
 DRAKE_SUPPORT_RADIUS = 0.004
@@ -87,16 +94,22 @@ class DrakeSettings:
     grid : float
         Support-grid spacing, metres (default 0.04).
     face_spacing : float
-        Spacing of the contact spheres along the box's pushed face, metres (default
-        0.005): the contact's ends are where the last spheres touch the bumper plate.
+        Largest spacing of the contact spheres along the box's pushed face, metres
+        (default 0.005): they span the contact (:func:`face_contact`), the first and the
+        last at its ends.
     approximation : {"lagged", "sap", "similar", "tamsi"}
         Drake's discrete contact approximation (default ``"lagged"``).
     stiction_tolerance : float
         Drake's regularised friction: the slip speed below which friction is viscous,
         m/s (default 1e-5).
     penetration_allowance : float
-        Drake's point-contact stiffness is set from this penetration under the weight,
-        metres (default 1e-4).
+        Passed to Drake's ``set_penetration_allowance``, metres (default 1e-4). With the
+        ``"lagged"`` approximation it does not change the point contacts' stiffness
+        (5e5 N/m per contact, measured at 1e-4 and 1e-5: 2 um under the box's weight on
+        96 supports).
+    robot_mass : float
+        Mass of the kinematically driven robot, kg (default 1e6: heavy enough that the
+        bumper's load does not move it within a step).
     """
 
     timestep: float = 1e-3
@@ -109,10 +122,12 @@ class DrakeSettings:
     approximation: str = "lagged"
     stiction_tolerance: float = 1e-5
     penetration_allowance: float = 1e-4
+    robot_mass: float = 1e6
 
     def __post_init__(self) -> None:
         for name in ("timestep", "mu_g", "mass", "height", "push_height", "grid",
-                     "face_spacing", "stiction_tolerance", "penetration_allowance"):
+                     "face_spacing", "stiction_tolerance", "penetration_allowance",
+                     "robot_mass"):
             value = getattr(self, name)
             if isinstance(value, np.ndarray):
                 raise ValueError(f"{name} must be one positive finite number, got {value!r}")
@@ -218,7 +233,7 @@ def build_drake_scene(push: PushConfiguration,
     # the robot: a heavy body on a planar joint, its pose set every step
     robot = plant.AddModelInstance("robot")
     body = plant.AddRigidBody("robot", robot, SpatialInertia(
-        1e3, np.zeros(3), UnitInertia.SolidBox(1.0, 1.0, 0.2)))
+        settings.robot_mass, np.zeros(3), UnitInertia.SolidBox(1.0, 1.0, 0.2)))
     plant.AddJoint(PlanarJoint("robot_xy", plant.world_frame(), body.body_frame(),
                                np.zeros(3)))
     face_x = float(box_R[0]) - 0.5 * depth
@@ -240,10 +255,14 @@ def build_drake_scene(push: PushConfiguration,
     inertia = UnitInertia.SolidBox(depth, width, h).ShiftFromCenterOfMass(-com_B)
     box = plant.AddRigidBody("box", box_instance, SpatialInertia(
         settings.mass, com_B, inertia))
-    n_f = max(2, int(np.ceil(width / settings.face_spacing)) + 1)
+    # the spheres span the contact, the first and the last at its ends (where the face and
+    # the plate overlap at the start): a contact-limited bound moves by about 5 % per
+    # millimetre of its end
+    lo, hi = face_contact(width, box_R, bumper)
+    n_f = max(2, int(np.ceil((hi - lo) / settings.face_spacing)) + 1)
     rf = FACE_SPHERE_RADIUS
     z_push = settings.push_height - DRAKE_SUPPORT_RADIUS - 0.5 * h  # in the box's frame
-    for j, y in enumerate(np.linspace(-0.5 * width + rf, 0.5 * width - rf, n_f)):
+    for j, y in enumerate(np.linspace(lo, hi, n_f)):
         plant.RegisterCollisionGeometry(
             box, RigidTransform([-0.5 * depth + rf, float(y), z_push]), Sphere(rf),
             f"face{j}", CoulombFriction(mu, mu))
@@ -254,6 +273,45 @@ def build_drake_scene(push: PushConfiguration,
     diagram = builder.Build()
     return DrakeScene(diagram, plant, robot, box, bumper_id, push, settings, points, centre,
                       box_R)
+
+
+def face_contact(width: float, box_R: FloatArray, bumper: tuple[float, float]
+                 ) -> tuple[float, float]:
+    """The contact segment on the box's face at the start, in the footprint frame.
+
+    Parameters
+    ----------
+    width : float
+        The face's width, metres (the footprint frame's y from ``-width / 2``).
+    box_R : numpy.ndarray, shape (2,)
+        The footprint frame's origin in R.
+    bumper : (float, float)
+        The bumper's ends in R.
+
+    Returns
+    -------
+    (float, float)
+        Where face and bumper overlap, ``lo < hi``.
+
+    Raises
+    ------
+    ValueError
+        When they do not overlap.
+
+    Examples
+    --------
+    >>> face_contact(0.48, np.array([0.5, 0.0]), (0.04, 0.16))
+    (0.04, 0.16)
+    >>> face_contact(0.48, np.array([0.5, 0.1]), (-1.0, 1.0))
+    (-0.24, 0.24)
+    """
+    y0 = float(box_R[1])
+    lo = max(-0.5 * width, float(bumper[0]) - y0)
+    hi = min(0.5 * width, float(bumper[1]) - y0)
+    if not hi > lo:
+        raise ValueError(f"bumper must overlap the box's face: the bumper {bumper!r} in R, "
+                         f"the face from {y0 - 0.5 * width!r} to {y0 + 0.5 * width!r}")
+    return lo, hi
 
 
 class _Run:
@@ -267,6 +325,7 @@ class _Run:
         self.root = self.sim.get_mutable_context()
         self.ctx = scene.plant.GetMyMutableContextFromRoot(self.root)
         self.robot_body = scene.plant.GetBodyByName("robot").index()
+        self.steps = 0  # the plant's discrete updates so far
 
     def place_box(self) -> None:
         (RigidTransform,) = _drake("math", "RigidTransform")
@@ -309,8 +368,22 @@ class _Run:
                    if world in (results.point_pair_contact_info(i).bodyA_index(),
                                 results.point_pair_contact_info(i).bodyB_index()))
 
-    def step_to(self, t: float) -> None:
-        self.sim.AdvanceTo(t)
+    def step(self) -> None:
+        """One discrete update of the plant: exactly one, whatever the clock's rounding.
+
+        The plant updates at the multiples of its step; the simulator is advanced to the
+        middle between two of them. Advancing to ``t0 + (i + 1) dt`` instead lands a
+        rounding error before or after an update instant, and the simulator then does
+        two updates in one call and none in another: in between, the state is a step
+        ahead of the robot's pose set for it, the bumper 50 um behind the box at
+        0.05 m/s, far more than the contact's compression, and the box coasts off it.
+        """
+        self.steps += 1
+        self.sim.AdvanceTo((self.steps - 0.5) * self.scene.settings.timestep)
+        done = self.sim.get_num_discrete_updates() + self.sim.get_num_unrestricted_updates()
+        if done != self.steps:  # pragma: no cover - the clock above rules it out
+            raise RuntimeError(f"the Drake plant made {done} discrete updates in "
+                               f"{self.steps} steps")
 
 
 def run_arc_drake(
@@ -374,10 +447,9 @@ def run_arc_drake(
     # settle: robot and box at rest
     run.set_robot(np.zeros(3), np.zeros(3))
     n_settle = int(round(SETTLE_TIME / dt))
-    for i in range(1, n_settle + 1):
+    for _ in range(n_settle):
         run.set_robot(np.zeros(3), np.zeros(3))
-        run.step_to(i * dt)
-    t0 = n_settle * dt
+        run.step()
     # the box moving with the robot, as if stuck
     (SpatialVelocity,) = _drake("multibody.math", "SpatialVelocity")
 
@@ -396,7 +468,7 @@ def run_arc_drake(
     return drive_arc(
         k, speed, duration, dt, on_arc,
         lambda: (run.box_pose(), run.touches_bumper(), run.floor_contacts()),
-        lambda i: run.step_to(t0 + (i + 1) * dt), supports=len(scene.points),
+        lambda i: run.step(), supports=len(scene.points),
         stop_slide=stop_slide, record_every=record_every)
 
 
@@ -427,7 +499,6 @@ class DrakeWorld(EngineWorld):
         self.engine: _Run | None = None
         self.robot = np.zeros(3)
         self.held = np.zeros(2)
-        self.now = 0.0  # the engine's clock
 
     def _started(self) -> bool:
         return self.engine is not None
@@ -439,8 +510,7 @@ class DrakeWorld(EngineWorld):
         assert self.engine is not None
         th = float(self.robot[2])
         self.engine.set_robot(self.robot, (v * np.cos(th), v * np.sin(th), w))
-        self.now += self.settings.timestep
-        self.engine.step_to(self.now)
+        self.engine.step()
 
     def _place(self, robot_W: FloatArray, object_W: FloatArray, settle: bool) -> None:
         RigidTransform, RotationMatrix = _drake("math", "RigidTransform", "RotationMatrix")
