@@ -1,17 +1,22 @@
 """Plan the random scene set and check every plan against the true shapes with shapely.
 
-Run: python benchmarks/check_scene_shapes.py
+Run: python benchmarks/check_scene_shapes.py [--execute]
 
 Independent of the planner's own collision tests: the robot's footprint and the box are
 shapely polygons from their corners at every pose (pushes sampled every 1 cm, the
 repositionings' poses densified to 5 mm and 0.005 rad, turns in place included), the
 ellipses polygons circumscribing them (tests/true_shapes.py). Prints, per found plan, the
 least distance of footprint and box to any obstacle and wall, and whether the footprint
-overlaps the box while repositioning; then the worst over the set.
+overlaps the box while repositioning; then the worst over the set. ``--execute`` also
+runs each plan in closed loop on the quasi-static simulator (``execute_plan``) and checks
+the run's saved poses the same way (the robot's and the box's poses at every recorded
+instant, the data ``motioncone push --save`` writes): whether the box was delivered, and
+the least clearance of footprint and box along what was driven.
 """
 
 from __future__ import annotations
 
+import argparse
 import os
 import sys
 
@@ -25,6 +30,7 @@ import scene_set  # noqa: E402
 
 from motioncone.cases import PAPER_PUSH  # noqa: E402
 from motioncone.planning import EllipticalObstacle  # noqa: E402
+from motioncone.planning.execute import execute_plan  # noqa: E402
 from motioncone.planning.reposition import face_pushes, plan_repositioning_push  # noqa: E402
 from tests.true_shapes import obstacle_shape, rectangles  # noqa: E402
 
@@ -55,8 +61,24 @@ def clearance(rects, shapes, room):
     return min(best, float(np.where(inside, walls, -1.0).min()))
 
 
+def driven_clearance(plan, obs, shapes, room):
+    """Execute ``plan``; (delivered, least clearance of footprint and box on the run)."""
+    run = execute_plan(PAPER_PUSH, plan, obstacles=obs, workspace=scene_set.WORKSPACE)
+    traj = run.trajectory
+    robot_W, box_W = traj.robot_W.reshape(-1, 3), traj.object_W.reshape(-1, 3)
+    rects = [rectangles(robot_W, ROBOT[:2], ROBOT[2:]),
+             rectangles(box_W, (0.0, 0.0), (float(PAPER_PUSH.depth) / 2,
+                                            float(PAPER_PUSH.width) / 2))]
+    return run.success, min(clearance(r, shapes, room) for r in rects), len(robot_W)
+
+
 def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--execute", action="store_true",
+                        help="also run each plan and check the driven poses")
+    args = parser.parse_args()
     pushes = face_pushes(PAPER_PUSH)
+    driven_worst, delivered, runs = np.inf, 0, 0
     room = shapely.box(*np.array(scene_set.WORKSPACE)[[0, 2, 1, 3]])
     worst, worst_box_overlap, n = np.inf, 0.0, 0
     for i, sc in enumerate(scene_set.scenes()):
@@ -84,12 +106,22 @@ def main():
             for r in rects:
                 least = min(least, clearance(r, shapes, room))
         worst, worst_box_overlap = min(worst, least), max(worst_box_overlap, overlap)
+        driven = ""
+        if args.execute:
+            ok, run_least, samples = driven_clearance(p, obs, shapes, room)
+            runs, delivered = runs + 1, delivered + ok
+            driven_worst = min(driven_worst, run_least)
+            driven = (f"; run: {'delivered' if ok else 'NOT delivered'}, {samples} poses, "
+                      f"least clearance {run_least * 1e3:7.2f} mm")
         print(f"scene {i:2d}: {len(p.phases)} pushes, {len(p.repositionings)} "
               f"repositionings; least clearance {least * 1e3:7.2f} mm; footprint-box "
-              f"overlap while repositioning {overlap:.2e} m^2", flush=True)
+              f"overlap while repositioning {overlap:.2e} m^2{driven}", flush=True)
     print(f"{n} plans: least clearance of footprint or box to any obstacle or wall "
           f"{worst * 1e3:.2f} mm (negative: an overlap); largest footprint-box overlap "
           f"{worst_box_overlap:.2e} m^2")
+    if args.execute:
+        print(f"{runs} runs: {delivered} delivered; least clearance of footprint or box to "
+              f"any obstacle or wall along the driven poses {driven_worst * 1e3:.2f} mm")
 
 
 if __name__ == "__main__":
