@@ -157,3 +157,108 @@ def test_robot_command_from_twist_bad_input_names_the_parameter(args, message):
     with pytest.raises(ValueError) as err:
         robot_command_from_twist(*args)
     assert message in str(err.value)
+
+
+def test_twist_curvature_computes_single_precision_twists_in_double():
+    """A float32 twist gives the double-precision ``k = omega / (v_x + y_o omega)``."""
+    from motioncone.motion_cone import twist_curvature
+    t32 = np.array([0.09, 0.132, 0.2], dtype=np.float32)
+    vx, w = float(t32[0]), float(t32[2])  # the float32 values, exactly, as Python floats
+    k = twist_curvature(t32, 0.05)
+    assert k.dtype == np.float64
+    assert float(k) == w / (vx + 0.05 * w)
+
+
+def test_twist_curvature_of_a_turn_in_place_and_of_rest_is_quiet():
+    """A turn in place has ``k = +-inf`` (the sign of omega), rest has no curvature (NaN):
+    answers, without a floating-point warning."""
+    import warnings
+
+    from motioncone.motion_cone import twist_curvature
+    turns = twist_from_robot_command(0.0, [0.3, -0.3], 0.66, 0.05)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        k = twist_curvature(turns, 0.05)
+        rest = twist_curvature(np.zeros(3), 0.05)
+    np.testing.assert_array_equal(k, [np.inf, -np.inf])
+    assert np.isnan(rest)
+
+
+def test_nonholonomic_plane_normal_of_a_batch_is_one_normal_per_d_ro():
+    """Each row is orthogonal to every twist a robot can give at that ``d_ro``."""
+    from motioncone.motion_cone import nonholonomic_plane_normal
+    d = np.array([0.3, 0.66, 1.2, 2.5])
+    n = nonholonomic_plane_normal(d)
+    assert n.shape == (4, 3)
+    rng = np.random.default_rng(3)
+    v, w, y = rng.normal(size=(3, 5, 1))
+    t = twist_from_robot_command(v, w, d, y)  # (5, 4, 3)
+    np.testing.assert_allclose(np.einsum("ij,kij->ki", n, t), 0.0, atol=1e-15)
+    assert np.all(np.linalg.norm(n, axis=-1) >= 1.0)  # never the zero vector
+
+
+def test_face_cut_half_span_is_the_closed_form_reach():
+    """``l* = mu (depth/2 + rho^2 / d_ro)``, and ``c = rho^2 + d_ro depth/2``."""
+    from motioncone.motion_cone import face_motion_cone_cut
+    mu, d_ro, depth, rho = 0.2, 0.66, 0.32, 0.155
+    cut = face_motion_cone_cut(*map(np.asarray, (mu, d_ro, depth, rho, -0.24, 0.24)))
+    assert float(cut.half_span) == pytest.approx(mu * (depth / 2 + rho**2 / d_ro), rel=1e-15)
+    assert float(cut.end_scale) == pytest.approx(rho**2 + d_ro * depth / 2, rel=1e-15)
+
+
+def test_face_cut_ties_are_friction_edges():
+    """Where a friction edge and a contact end give the same ``q`` bound, the friction edge
+    is reported; one ulp of contact end further out and it is the friction edge alone, one
+    ulp further in and the contact end sets the bound."""
+    from motioncone.motion_cone import face_motion_cone_cut
+    # mu/d_ro = 0.5 and c = rho^2 + d_ro depth/2 = 0.5: a contact end at y = -+0.25 ties (exact)
+    mu, d_ro, depth, rho = (np.asarray(x) for x in (0.5, 1.0, 0.5, 0.5))
+    y_2 = np.array([np.nextafter(0.25, 0.0), 0.25, np.nextafter(0.25, 1.0)])
+    cut = face_motion_cone_cut(mu, d_ro, depth, rho, -y_2, y_2)
+    np.testing.assert_array_equal(cut.lo_friction, [False, True, True])
+    np.testing.assert_array_equal(cut.hi_friction, [False, True, True])
+    np.testing.assert_array_equal(cut.q_hi[1:], 0.5)  # mu / d_ro
+    np.testing.assert_array_equal(cut.q_lo[1:], -0.5)
+    assert cut.q_hi[0] < 0.5 and cut.q_lo[0] > -0.5  # the contact ends, y / c
+
+
+def _command_angle_curvatures(psi, toward, d):
+    """Both the array and the float route of the command-angle curvature."""
+    from motioncone.motion_cone import (
+        curvature_of_command_angle,
+        curvature_of_command_angle_scalar,
+    )
+    arr = curvature_of_command_angle(np.asarray(psi), np.asarray(toward), np.asarray(d))
+    one = np.array([curvature_of_command_angle_scalar(float(p), float(t), d)
+                    for p, t in zip(*np.broadcast_arrays(psi, toward), strict=True)])
+    return arr, one
+
+
+def test_command_angle_curvature_is_infinite_within_the_band_of_a_turn_in_place():
+    from motioncone.motion_cone import TURN_IN_PLACE_BAND as band
+    edge = np.pi / 2 - band  # the band's boundary belongs to the band
+    psi = np.array([np.pi / 2, edge, -np.pi / 2, -edge, np.nextafter(edge, 0.0),
+                    -np.nextafter(edge, 0.0)])
+    for k in _command_angle_curvatures(psi, 0.0, 0.66):
+        np.testing.assert_array_equal(k[:4], [np.inf, np.inf, -np.inf, -np.inf])
+        # just outside the band: the finite tan(psi) / d_ro, about 1 / (band d_ro)
+        assert np.all(np.isfinite(k[4:]))
+        np.testing.assert_allclose(k[4:], np.tan(psi[4:]) / 0.66, rtol=1e-12)
+
+
+def test_command_angle_curvature_is_tan_over_d_ro_one_ulp_towards_the_target():
+    d = 0.66
+    psi = np.linspace(-1.5, 1.5, 12)  # steep and gentle turns of both signs
+    exact = np.tan(psi) / d
+    up_arr, up_one = _command_angle_curvatures(psi, np.inf, d)
+    down_arr, down_one = _command_angle_curvatures(psi, -np.inf, d)
+    for up, down in ((up_arr, down_arr), (up_one, down_one)):
+        np.testing.assert_allclose(up, exact, rtol=1e-15, atol=0.0)
+        np.testing.assert_allclose(down, exact, rtol=1e-15, atol=0.0)
+        # rounded one ulp each way from the same float: exactly two ulps apart
+        np.testing.assert_array_equal(np.nextafter(np.nextafter(down, np.inf), np.inf), up)
+    # straight ahead (tan 0 = 0 exactly): one ulp is the smallest subnormal, or nothing
+    # when the target is the value itself
+    for toward, want in ((1.0, 5e-324), (-1.0, -5e-324), (0.0, 0.0)):
+        for k in _command_angle_curvatures(np.array([0.0]), toward, d):
+            assert k[0] == want
