@@ -275,8 +275,8 @@ def _nudge_binding(k_arr: Any, which: Any, sign: float, end: Any, facet: Any) ->
     with np.errstate(invalid="ignore", over="ignore"):
         ak = np.abs(k_arr)
         step = which & (ak >= 1e-280)
-        ak *= end + 7.0 * _EPS
-        k_arr += np.where(step, sign * ak, 0.0)
+        ak *= (end + 7.0 * _EPS) * sign
+        np.add(k_arr, ak, out=k_arr, where=step)
     rest = which & ~step
     if not rest.any():
         return
