@@ -128,14 +128,15 @@ def obstacle_case(duration):
           f"{mpc.problem.radii[1]:.3f} m", ["obstacle"], goal, rows)
     robot = to_task_frame(START, tr.robot_W[0])
     box = to_task_frame(START, tr.object_W[0])
-    level = min(obstacle.level(robot[:, 0], robot[:, 1], mpc.problem.radii[0]).min(),
-                obstacle.level(box[:, 0], box[:, 1], mpc.problem.radii[1]).min())
+    level = min(obstacle.disc_level(robot[:, 0], robot[:, 1], mpc.problem.radii[0]).min(),
+                obstacle.disc_level(box[:, 0], box[:, 1], mpc.problem.radii[1]).min())
     gap = [float(obstacle_clearance(p[:, :2], r, [obstacle]).min())
            for p, r in ((robot, mpc.problem.radii[0]), (box, mpc.problem.radii[1]))]
     print(f"smallest level of the NMPC's obstacle constraint over the run: {level:.3f} "
           f"(>= 1: the constraint held); the discs' true clearance: robot {gap[0] * 1e3:+.2f} "
-          f"mm, box {gap[1] * 1e3:+.2f} mm (negative: a disc overlapped the ellipse; the "
-          f"grown ellipse is weaker off its axes)")
+          f"mm, box {gap[1] * 1e3:+.2f} mm (the constraint is conservative: an ellipse "
+          f"holding the ellipse plus the disc)")
+    assert level >= 1 - 1e-6 and min(gap) >= 0, "a disc overlapped the obstacle"
 
 
 def ablation(duration):
