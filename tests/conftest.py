@@ -50,17 +50,26 @@ elif os.environ.get("CI"):
     settings.load_profile("ci")
 
 
+#: Set by the controller when it chose ``--dist loadgroup`` itself: xdist's workers parse
+#: the command line again (where no ``--dist`` is), so they learn it from the environment.
+LOADGROUP_ENV = "MOTIONCONE_XDIST_LOADGROUP"
+
+
 @pytest.hookimpl(tryfirst=True)
 def pytest_cmdline_main(config):
     """``-n auto --dist loadgroup`` when pytest-xdist is there and no ``-n`` was given."""
-    # xdist's workers run this hook too (numprocesses None): they must not spawn workers
+    # xdist's workers run this hook too (numprocesses None): they must not spawn workers,
+    # but must send their tests' groups, or the controller schedules them one by one
     if "PYTEST_XDIST_WORKER" in os.environ or hasattr(config, "workerinput"):
+        if os.environ.get(LOADGROUP_ENV) == "1":
+            config.option.loadgroup = True
         return
     if getattr(config.option, "numprocesses", 0) is None and config.pluginmanager.hasplugin(
             "xdist") and not config.getoption("usepdb", False):
         config.option.numprocesses = "auto"
         if config.option.dist == "no":
             config.option.dist = "loadgroup"
+            os.environ[LOADGROUP_ENV] = "1"  # the workers inherit it
 
 
 def pytest_collection_modifyitems(config, items):
