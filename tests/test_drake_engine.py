@@ -77,10 +77,8 @@ def test_the_face_contact_ends_where_the_push_says():
     assert np.diff(np.sort(ys)).max() <= sc.settings.face_spacing + 1e-12
 
 
-def test_the_bumper_load_does_not_move_the_driven_robot(scene):
-    """The robot is driven: within a step the push's load (about mu_g m g = 49 N) changes
-    its velocity by impulse / mass, F dt / m, well under the box's slip near the
-    threshold (1e-4 m/s): under 1e-6 m/s."""
+def _recoil(scene, steps=100):
+    """The driven robot's velocity error and the push's load per step, straight at 0.05 m/s."""
     from motioncone.validation.drake_engine import _Run
 
     run = _Run(scene)
@@ -90,17 +88,35 @@ def test_the_bumper_load_does_not_move_the_driven_robot(scene):
         run.set_robot(np.zeros(3), np.zeros(3))
         run.step()
     recoil, load = [], []
-    for i in range(100):  # straight at 0.05 m/s, the box on the bumper
+    for i in range(steps):  # straight at 0.05 m/s, the box on the bumper
         twist = np.array([0.05, 0.0, 0.0])
         run.set_robot([0.05 * i * dt, 0.0, 0.0], twist)
         run.step()
         recoil.append(np.abs(plant.GetVelocities(run.ctx, scene.robot) - twist).max())
         load.append(-plant.get_generalized_contact_forces_output_port(scene.robot)
                     .Eval(run.ctx)[0])
-    mass = scene.settings.robot_mass
+    return recoil, load
+
+
+def test_the_bumper_load_does_not_move_the_driven_robot(scene):
+    """The robot is driven: within a step the push's load (about mu_g m g = 49 N) changes
+    its velocity by impulse / mass, F dt / m, well under the box's slip near the
+    threshold (1e-4 m/s): under 1e-6 m/s."""
+    recoil, load = _recoil(scene)
+    mass, dt = scene.settings.robot_mass, scene.settings.timestep
     assert max(load[50:]) > 0.4 * 9.81 * scene.settings.mass  # the push carries the load
     assert max(recoil[50:]) < 1e-6
     assert recoil[-1] == pytest.approx(load[-1] * dt / mass, rel=0.05)  # Newton
+
+
+def test_the_robot_has_the_mass_it_is_given():
+    """A lighter robot recoils by F dt / m of its own mass (here 1e4 kg: about 5e-6 m/s)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        light = build_drake_scene(PAPER_PUSH, DrakeSettings(robot_mass=1e4))
+    recoil, load = _recoil(light, steps=60)
+    assert recoil[-1] == pytest.approx(load[-1] * light.settings.timestep / 1e4, rel=0.05)
+    assert recoil[-1] > 1e-6
 
 
 def test_outside_the_bounds_it_slides_the_way_the_simulator_says(scene):

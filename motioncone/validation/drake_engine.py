@@ -14,7 +14,7 @@ discrete contact solver. The settings that matter (measured on the paper's case)
 * a stiction tolerance of ``1e-5`` m/s or lower: Drake's default ``1e-4`` lets a stuck
   box creep about a millimetre in four seconds near the threshold;
 * the bumper low on the box: pushing at height ``h`` moves the centre of friction by
-  about ``mu_g h`` against the push (the box's pitch moment shifts its load);
+  about ``mu_g h`` forwards, away from the robot (the box's pitch moment shifts its load);
 * Drake's friction combination rule ``2 mu_1 mu_2 / (mu_1 + mu_2)``: the bumper and the
   box's side carry the same coefficient, so the pair gets the push's ``mu``;
 * a heavy robot (``robot_mass``, default 1e6 kg): the robot's pose and velocity are set
@@ -22,7 +22,7 @@ discrete contact solver. The settings that matter (measured on the paper's case)
   bumper's load moves it. At 1e3 kg that recoil (about 5e-5 m/s per step under the push's
   50 N) is of the order of the box's slip near the threshold, and a box pushed at 1.1 k'
   slid 2.8 mm in 4 s instead of 4.9 mm, the number depending on the step and on the face
-  spheres' spacing; from 1e5 kg on the slide changes by under 2 %.
+  spheres' spacing; from 1e5 kg on the slide changes by about 2 % (4.84 to 4.94 mm up to 1e7 kg).
 
 :func:`run_arc_drake` drives one arc and measures the slide exactly as
 :func:`~motioncone.validation.run_arc` does (the same
@@ -42,7 +42,7 @@ from typing import Any
 
 import numpy as np
 
-from motioncone._checks import FloatArray, as_scalar
+from motioncone._checks import FloatArray, as_float_array, as_scalar
 from motioncone.push import PushConfiguration
 
 from .plant import EngineWorld
@@ -296,7 +296,8 @@ def face_contact(width: float, box_R: FloatArray, bumper: tuple[float, float]
     Raises
     ------
     ValueError
-        When they do not overlap.
+        For a width that is not a positive finite number, a bumper whose ends are not
+        finite and increasing, or a bumper that does not overlap the face.
 
     Examples
     --------
@@ -305,6 +306,10 @@ def face_contact(width: float, box_R: FloatArray, bumper: tuple[float, float]
     >>> face_contact(0.48, np.array([0.5, 0.1]), (-1.0, 1.0))
     (-0.24, 0.24)
     """
+    width = as_scalar("width", width, lower=0.0, strict=True)
+    ends = as_float_array("bumper", bumper, meaning="its ends in R, metres")
+    if ends.shape != (2,) or not ends[0] < ends[1]:
+        raise ValueError(f"bumper must be its two ends in R, lower first, got {bumper!r}")
     y0 = float(box_R[1])
     lo = max(-0.5 * width, float(bumper[0]) - y0)
     hi = min(0.5 * width, float(bumper[1]) - y0)
