@@ -166,3 +166,20 @@ def test_a_controller_runs_on_drake_and_a_second_run_carries_on():
                        control_period=0.05)
     assert np.allclose(second.object_W[0, 0], first.object_W[0, -1], atol=1e-12)
     assert second.object_W[0, -1, 0] > first.object_W[0, -1, 0] + 0.015
+
+
+def test_the_drake_plant_runs_a_controller_in_drake():
+    """``DrakePlant`` keeps a Drake world and pushes the box ahead of the robot."""
+    from motioncone.planning.plants import DrakePlant
+    from motioncone.sim import Command, SimState
+    from motioncone.validation.drake_engine import DrakeWorld
+
+    plant = DrakePlant()
+    start = SimState.flush(PAPER_PUSH, robot_W=np.zeros((1, 3)))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        tr = plant.run(PAPER_PUSH, start, lambda s: Command(0.1, 0.0), duration=1.0,
+                       control_period=0.05)
+    assert isinstance(plant.world, DrakeWorld)
+    moved = tr.object_W[0, -1, :2] - start.object_W[0, :2]
+    assert moved == pytest.approx([0.1, 0.0], abs=3e-3)

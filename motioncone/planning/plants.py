@@ -183,14 +183,17 @@ class MujocoPlant:
     def run(self, push: PushConfiguration, start: SimState, controller: Controller, *,
             duration: float, control_period: float) -> PushTrajectory:
         """Drive ``controller`` from ``start`` for ``duration`` s at most (class docs)."""
-        from motioncone.validation.plant import EngineWorld
-
         true = push if self.true_push is None else self.true_push.apply(push)
         if self.world is None:
-            face = int(np.asarray(start.face).reshape(-1)[0])
-            self.world = EngineWorld(true, face, self.settings)
+            self.world = self._new_world(true, int(np.asarray(start.face).reshape(-1)[0]))
         return self.world.run(start, controller, duration=duration,
                               control_period=control_period)
+
+    def _new_world(self, push: PushConfiguration, face: int) -> Any:
+        """The engine's world of the first step's (true) push on ``face``."""
+        from motioncone.validation.plant import EngineWorld
+
+        return EngineWorld(push, face, self.settings)
 
 
 class DrakePlant(MujocoPlant):
@@ -210,17 +213,11 @@ class DrakePlant(MujocoPlant):
 
     name = "drake"
 
-    def run(self, push: PushConfiguration, start: SimState, controller: Controller, *,
-            duration: float, control_period: float) -> PushTrajectory:
-        """Drive ``controller`` from ``start`` for ``duration`` s at most (class docs)."""
+    def _new_world(self, push: PushConfiguration, face: int) -> Any:
+        """Drake's world of the first step's (true) push on ``face``."""
         from motioncone.validation.drake_engine import DrakeWorld
 
-        true = push if self.true_push is None else self.true_push.apply(push)
-        if self.world is None:
-            face = int(np.asarray(start.face).reshape(-1)[0])
-            self.world = DrakeWorld(true, face, self.settings)
-        return self.world.run(start, controller, duration=duration,
-                              control_period=control_period)
+        return DrakeWorld(push, face, self.settings)
 
 
 def make_plant(plant: Any, *, body: RobotBody | None = HUSKY_BODY,
