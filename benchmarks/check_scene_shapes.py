@@ -32,18 +32,9 @@ from motioncone.cases import PAPER_PUSH  # noqa: E402
 from motioncone.planning import EllipticalObstacle  # noqa: E402
 from motioncone.planning.execute import execute_plan  # noqa: E402
 from motioncone.planning.reposition import face_pushes, plan_repositioning_push  # noqa: E402
-from tests.true_shapes import obstacle_shape, rectangles  # noqa: E402
+from tests.true_shapes import densified, obstacle_shape, rectangles  # noqa: E402
 
 ROBOT = scene_set.ROBOT
-
-
-def densified(poses, step=0.005, turn=0.005):
-    d = np.diff(poses, axis=0)
-    n = np.maximum(1, np.ceil(np.maximum(np.hypot(d[:, 0], d[:, 1]) / step,
-                                         np.abs(d[:, 2]) / turn)).astype(int))
-    out = [poses[i] + np.linspace(0, 1, k, endpoint=False)[:, None] * d[i]
-           for i, k in enumerate(n)]
-    return np.vstack([*out, poses[-1:]])
 
 
 def clearance(rects, shapes, room):

@@ -29,6 +29,8 @@ from motioncone.planning.search import (
 from motioncone.planning.world import footprint_of
 from motioncone.sim import SimState
 
+from .true_shapes import densified, overlaps, rectangles
+
 START = PAPER_START
 SQUARE = PAPER_WORKSPACE  # the goals' and start's 4 m square plus 1 m
 OBSTACLE = EllipticalObstacle(0.2, 1.1, 0.3, 0.2)
@@ -81,22 +83,10 @@ def inside_box(points, box, half=(0.16, 0.24)):
     return (np.abs(x) < half[0] - 1e-9) & (np.abs(y) < half[1] - 1e-9)
 
 
-def densified(poses, step=0.005, turn=0.005):
-    """The poses with poses between neighbours (linear in x, y, theta): no step above
-    ``step`` metres or ``turn`` radians."""
-    d = np.diff(poses, axis=0)
-    n = np.maximum(1, np.ceil(np.maximum(np.hypot(d[:, 0], d[:, 1]) / step,
-                                         np.abs(d[:, 2]) / turn)).astype(int))
-    out = [poses[i] + np.linspace(0, 1, k, endpoint=False)[:, None] * d[i]
-           for i, k in enumerate(n)]
-    return np.vstack([*out, poses[-1:]])
-
-
 def assert_repositioning_is_clear(rep, obstacles, workspace):
     """shapely: the footprint never overlaps the box, an obstacle or a wall."""
     import shapely
 
-    from tests.true_shapes import overlaps, rectangles
     poses = densified(rep.poses)
     box = rep.box
     assert overlaps(poses, HUSKY_FOOTPRINT[:2], HUSKY_FOOTPRINT[2:], obstacles,
@@ -115,7 +105,6 @@ def assert_repositioning_is_clear(rep, obstacles, workspace):
 
 def assert_pushes_valid(p, obstacles, workspace):
     """Bounds held; shapely: neither footprint nor box overlaps an obstacle or a wall."""
-    from tests.true_shapes import overlaps
     pushes = face_pushes(PAPER_PUSH)
     for ph in p.phases:
         assert all(ph.bounds[0] - 1e-12 <= g.curvature <= ph.bounds[1] + 1e-12

@@ -15,21 +15,12 @@ import shapely
 from motioncone.cases import PAPER_PUSH
 from motioncone.planning.reposition import repositioning_path
 
-from .true_shapes import rectangles
+from .true_shapes import densified, rectangles
 
 WORKSPACE = (-3.0, 3.0, -3.0, 3.0)
 BOX = (1.58, -1.75, 0.0)
 #: The Husky's footprint in R (centre, half sizes), 0.985 m behind the bumper line.
 ROBOT = ((0.0075, 0.0), (0.4925, 0.335))
-
-
-def densified(poses, step=0.005, turn=0.005):
-    d = np.diff(poses, axis=0)
-    n = np.maximum(1, np.ceil(np.maximum(np.hypot(d[:, 0], d[:, 1]) / step,
-                                         np.abs(d[:, 2]) / turn)).astype(int))
-    out = [poses[i] + np.linspace(0, 1, k, endpoint=False)[:, None] * d[i]
-           for i, k in enumerate(n)]
-    return np.vstack([*out, poses[-1:]])
 
 
 @pytest.fixture(scope="module")

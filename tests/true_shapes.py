@@ -16,6 +16,17 @@ from shapely.geometry import Polygon
 SIDES = 512
 
 
+def densified(poses, step=0.005, turn=0.005):
+    """The poses with poses between neighbours (linear in x, y, theta): no step above
+    ``step`` metres or ``turn`` radians."""
+    d = np.diff(poses, axis=0)
+    n = np.maximum(1, np.ceil(np.maximum(np.hypot(d[:, 0], d[:, 1]) / step,
+                                         np.abs(d[:, 2]) / turn)).astype(int))
+    out = [poses[i] + np.linspace(0, 1, k, endpoint=False)[:, None] * d[i]
+           for i, k in enumerate(n)]
+    return np.vstack([*out, poses[-1:]])
+
+
 def ellipse_polygon(x, y, a, b, theta):
     """The polygon of SIDES sides circumscribing the ellipse."""
     t = 2 * np.pi * np.arange(SIDES) / SIDES

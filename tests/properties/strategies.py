@@ -141,3 +141,8 @@ def hard_places(cfg) -> list[str]:
         if ell > 0 and any(abs(abs(e) / ell - 1) < NEAR for e in (y1, y2)):
             out.append("segment end at reach")
     return out
+
+
+def batch(cfgs):
+    """Arrays of a list of configurations, for one batched call."""
+    return {k: np.array([c[k] for c in cfgs], dtype=float) for k in cfgs[0]}

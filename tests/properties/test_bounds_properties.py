@@ -27,7 +27,7 @@ from motioncone import (
     paper_curvature_bounds,
     point_contact_curvature,
 )
-from tests.properties.strategies import configurations, examples, finite, half_span
+from tests.properties.strategies import batch, configurations, examples, finite, half_span
 
 try:
     from tests.helpers import lp_curvature_bounds
@@ -233,17 +233,17 @@ def test_longer_contact_never_shrinks_the_interval(cfg, grow_lo, grow_hi):
 @given(st.lists(configurations(), min_size=1, max_size=12))
 @settings(max_examples=examples(60), deadline=None)
 def test_batch_equals_loop(cfgs):
-    arr = {k: np.array([c[k] for c in cfgs]) for k in cfgs[0]}
-    batch = compute_curvature_bounds(arr["mu"], arr["d_ro"], y_o=arr["y_o"], depth=arr["depth"],
-                                     width=arr["width"], contact=arr["contact"])
+    arr = batch(cfgs)
+    many = compute_curvature_bounds(arr["mu"], arr["d_ro"], y_o=arr["y_o"], depth=arr["depth"],
+                                    width=arr["width"], contact=arr["contact"])
     for i, c in enumerate(cfgs):
         one = _bounds(c)
         for field in ("k_min", "k_max"):
             # equal up to the last bits: NumPy's SIMD transcendentals (asinh in gamma) may
             # round differently for arrays than for scalars
-            assert _same_k(getattr(one, field), getattr(batch, field)[i], c["y_o"], rel=1e-14,
+            assert _same_k(getattr(one, field), getattr(many, field)[i], c["y_o"], rel=1e-14,
                            abs_=0.0)
-        assert one.regime == batch.regime[i] and one.feasible == batch.feasible[i]
+        assert one.regime == many.regime[i] and one.feasible == many.feasible[i]
 
 
 @given(configurations())

@@ -37,7 +37,7 @@ from motioncone import (
 from motioncone.exact_bounds import EXACT_SLACK
 from motioncone.motion_cone import robot_twist
 from motioncone.wrench_cone import face_facets
-from tests.properties.strategies import EPS, configurations, examples, finite
+from tests.properties.strategies import EPS, batch, configurations, examples, finite
 
 #: Agreement of two computed bounds, in psi = atan(k) (radians). The bisection resolves
 #: 1e-15 rad; a thin stable set (point contact, mu = 0) is an argmax of a kinked margin,
@@ -72,12 +72,6 @@ def rectangle_configs(draw, **kinds):
         y2 = max(y2, y1)
     cfg["contact"] = (y1, y2)
     return cfg
-
-
-def batch(cfgs):
-    """Arrays of a list of configurations, for one batched call."""
-    out = {k: np.array([c[k] for c in cfgs], dtype=float) for k in cfgs[0]}
-    return out
 
 
 def exact_bounds(b, **over):

@@ -20,13 +20,12 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from motioncone import compute_curvature_bounds
 from tests.properties.mp_reference import facet_values, pinned
-from tests.properties.strategies import configurations, examples
+from tests.properties.strategies import batch, configurations, examples
 
 #: An interval this many ulps wide (or less) may be narrower than its rounding.
 NARROW_ULPS = 64
@@ -87,7 +86,7 @@ def test_every_finite_exact_surface_bound_sticks_exactly(cfg):
 @settings(max_examples=examples(100), deadline=None)
 def test_every_finite_batched_ellipsoid_bound_sticks_exactly(cfgs):
     """The batched path (several configurations in one call) certifies its own way."""
-    arr = {k: np.array([c[k] for c in cfgs]) for k in cfgs[0]}
+    arr = batch(cfgs)
     b = compute_curvature_bounds(arr["mu"], arr["d_ro"], y_o=arr["y_o"], depth=arr["depth"],
                                  width=arr["width"], contact=arr["contact"])
     for i, cfg in enumerate(cfgs):
