@@ -246,3 +246,20 @@ def test_a_slide_on_the_bumper_is_detected_and_replanned():
     tr = run.steps[0].trajectory
     moved = np.hypot(*(tr.object_R[0, -1, :2] - tr.object_R[0, 0, :2]))
     assert 0.02 < moved < 0.03
+
+
+def test_a_cut_push_with_no_plan_to_replace_it_carries_on_to_its_end():
+    """No re-plan left: the push that slid is not dropped, it is tracked to its path's end."""
+    plan = plan_repositioning_push(PAPER_PUSH, START, (2.0, -1.0), faces=(0,),
+                                   workspace=PAPER_WORKSPACE)
+    run = execute_plan(PAPER_PUSH, plan, workspace=PAPER_WORKSPACE, plant=LowFriction(),
+                       max_replans=0)
+    cut, rest = run.steps
+    assert "slid" in cut.left_plan and not cut.resumed
+    assert rest.kind == "push" and rest.resumed and rest.face == cut.face == 0
+    assert run.replans == 0 and rest.plan_index == 0 and rest.left_plan == ""
+    # the rest starts where the cut stopped and the robot ends at the plan's path end
+    np.testing.assert_allclose(rest.poses[0], cut.poses[-1], atol=1e-9)
+    (phase,) = plan.phases
+    assert np.hypot(*(rest.poses[-1, :2] - phase.path.end[:2])) < 0.02
+    assert cut.distance + rest.distance == pytest.approx(phase.length, rel=0.02)

@@ -33,7 +33,10 @@ rest of the plan is planned again globally
 world: the box where it is, the face on the bumper. At most :data:`MAX_REPLANS` times;
 :attr:`PlanExecution.replans` counts them and each :class:`StepResult` says which plan
 it came from (:attr:`StepResult.plan_index`) and why it left its plan
-(:attr:`StepResult.left_plan`).
+(:attr:`StepResult.left_plan`). When no plan is found from the measured world (or the
+re-plans are used up), the push is not dropped: it carries on from where it stopped,
+its controller tracking the rest of its path, and is not cut again
+(:attr:`StepResult.resumed`); the plan's later steps follow.
 
 **Disturbances** (``disturbances=[(t, dx, dy, dtheta), ...]``): at ``t`` seconds of the
 execution's clock the box is moved by ``(dx, dy, dtheta)`` in W between two pieces of the
@@ -481,7 +484,12 @@ class StepResult:
     left_plan : str
         Why the step was cut short and the rest planned again ("the box 0.151 m off its
         path", "... turned ... deg ...", "... slid ... on the bumper"); "" when it ran
-        to its end.
+        to its end. When no plan is found from there (or ``max_replans`` are used up)
+        the next step is the rest of the same push (:attr:`resumed`).
+    resumed : bool
+        A push: the rest of the push before it, cut short when no new plan took its
+        place; its controller carries on where it stopped, to the end of the path, and
+        is not cut again.
     """
 
     kind: str
@@ -501,6 +509,7 @@ class StepResult:
     replanned: bool = True
     plan_index: int = 0
     left_plan: str = ""
+    resumed: bool = False
 
 
 @dataclass(frozen=True)
@@ -738,15 +747,22 @@ def _drive(push: PushConfiguration, state: SimState, ctrl: Controller, duration:
     return replace(joined, phase=None, final_state=now), slide
 
 
-def _run_push(phase: PushPhase, state: SimState, clock: float,
-              setup: _Setup) -> tuple[StepResult, SimState, str]:
-    """One push phase on the plant from the world as it is; why it left its plan ("")."""
+def _run_push(phase: PushPhase, state: SimState, clock: float, setup: _Setup,
+              resume: Controller | None = None
+              ) -> tuple[StepResult, SimState, str, Controller]:
+    """One push phase on the plant from the world as it is; why it left its plan ("").
+
+    ``resume``: the controller of this phase cut short before, carried on unguarded (it
+    knows how far along the path it was). Also returns the phase's controller.
+    """
     push = setup.pushes[phase.face]
     start = replace(state, t=0.0, face=np.full(state.shape, phase.face, np.intp))
-    ctrl = (path_tracking_controller(phase.path, phase.bounds, speed=setup.speeds[0],
-                                     period=setup.period, push=push)
-            if setup.controller is None else setup.controller(phase, push))
-    guard = None if setup.thresholds is None else _Guard(ctrl, phase, setup.thresholds)
+    ctrl = resume if resume is not None else (
+        path_tracking_controller(phase.path, phase.bounds, speed=setup.speeds[0],
+                                 period=setup.period, push=push)
+        if setup.controller is None else setup.controller(phase, push))
+    guard = (None if setup.thresholds is None or resume is not None
+             else _Guard(ctrl, phase, setup.thresholds))
     # the phase's length at the controller's own speed when it says one (the NMPC tracks
     # its reference at a fraction of its top speed), plus the slack
     duration = phase.length / float(getattr(ctrl, "speed", setup.speeds[0])) + SLACK
@@ -758,8 +774,9 @@ def _run_push(phase: PushPhase, state: SimState, clock: float,
         "push", phase.face, row["distance"], float(tr.t[-1] - tr.t[0]), slide,
         row["max_violation"], row["max_k_ratio"], float("nan"),
         *_free(rob, push, setup, box, tr.face[0]),
-        float(np.hypot(*(end[:2] - phase.box_pose[:2]))), end.copy(), tr, rob.copy())
-    return res, tr.final_state, "" if guard is None else guard.reason
+        float(np.hypot(*(end[:2] - phase.box_pose[:2]))), end.copy(), tr, rob.copy(),
+        resumed=resume is not None)
+    return res, tr.final_state, "" if guard is None else guard.reason, ctrl
 
 
 def _free(robot_W: FloatArray, push: PushConfiguration, setup: _Setup,
@@ -979,22 +996,30 @@ def execute_plan(
     steps: list[Any] = list(plan.steps)
     origin = [0] * len(steps)  # which plan each step is from: 0 the given one
     plans, results, clock, i = [plan], [], 0.0, 0
+    carry: Controller | None = None  # a cut push's controller, to carry it on
     while i < len(steps):
         step = steps[i]
         if isinstance(step, PushPhase):
-            res, state, reason = _run_push(step, state, clock, setup)
+            res, state, reason, ctrl = _run_push(step, state, clock, setup, carry)
         else:
             (res, state), reason = _run_reposition(step, state, clock, setup), ""
         res = replace(res, plan_index=origin[i], left_plan=reason)
         results.append(res)
         clock += res.time
         i += 1
-        if reason and len(plans) <= max_replans:
-            again = _plan_again(state, plan, setup, planner_options or {})
-            if again is not None:
-                plans.append(again)
-                steps = steps[:i] + list(again.steps)
-                origin = origin[:i] + [len(plans) - 1] * len(again.steps)
+        carry = None
+        if not reason:
+            continue
+        again = (_plan_again(state, plan, setup, planner_options or {})
+                 if len(plans) <= max_replans else None)
+        if again is not None:
+            plans.append(again)
+            steps = steps[:i] + list(again.steps)
+            origin = origin[:i] + [len(plans) - 1] * len(again.steps)
+        else:  # no plan from here (or none left to make): the cut push carries on
+            steps.insert(i, step)
+            origin.insert(i, origin[i - 1])
+            carry = ctrl
     return PlanExecution(tuple(results), np.array(plan.goal[:2]), tol, tuple(plans))
 
 
