@@ -15,10 +15,17 @@ pytest.importorskip("casadi")
 from motioncone import PushConfiguration, compute_curvature_bounds  # noqa: E402
 from motioncone.cases import PAPER_PUSH, PAPER_WORKSPACE  # noqa: E402
 from motioncone.planning.closed_loop import MPCController  # noqa: E402
-from motioncone.planning.execute import execute_plan, repositioning_controller  # noqa: E402
+from motioncone.planning.execute import (  # noqa: E402
+    MAX_REPLANS,
+    SLIDE_THRESHOLD,
+    execute_plan,
+    repositioning_controller,
+)
 from motioncone.planning.limits import RobotLimits  # noqa: E402
 from motioncone.planning.mpc import StablePushingMPC  # noqa: E402
+from motioncone.planning.plants import TruePush  # noqa: E402
 from motioncone.planning.reposition import PushPhase, plan_repositioning_push  # noqa: E402
+from motioncone.planning.run import run_push  # noqa: E402
 from motioncone.poses import wrap_angle  # noqa: E402
 from motioncone.sim import SimState, simulate_push  # noqa: E402
 
@@ -263,3 +270,14 @@ def test_a_cut_push_with_no_plan_to_replace_it_carries_on_to_its_end():
     (phase,) = plan.phases
     assert np.hypot(*(rest.poses[-1, :2] - phase.path.end[:2])) < 0.02
     assert cut.distance + rest.distance == pytest.approx(phase.length, rel=0.02)
+
+
+def test_goal_c_on_a_lower_friction_plant_is_delivered_by_carrying_on_the_last_cut():
+    """True friction 9.6 deg, the nominal 12 deg bounds: each plan made again slides
+    again; the push cut after the last re-plan carries on and delivers."""
+    run = run_push(PAPER_PUSH, START, (2.0, -1.0), true_push=TruePush(friction_angle=9.6))
+    assert run.report["replans"] == MAX_REPLANS
+    assert run.report["max_slide"] > SLIDE_THRESHOLD
+    # the plan's one push, then one per re-plan, then the last cut one carried on
+    assert run.segments == (("push", 0),) * (MAX_REPLANS + 2)
+    assert run.success and run.report["final_distance"] < 0.05
