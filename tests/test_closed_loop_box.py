@@ -276,7 +276,7 @@ def test_goal_c_on_a_lower_friction_plant_is_delivered_by_carrying_on_the_last_c
     """True friction 9.6 deg, the nominal 12 deg bounds: each plan made again slides
     again; the push cut after the last re-plan carries on and delivers."""
     run = run_push(PAPER_PUSH, START, (2.0, -1.0), true_push=TruePush(friction_angle=9.6))
-    assert run.report["replans"] == MAX_REPLANS
+    assert run.report["replans"] == MAX_REPLANS and run.report["pushes_carried_on"] == 1
     assert run.report["max_slide"] > SLIDE_THRESHOLD
     # the plan's one push, then one per re-plan, then the last cut one carried on
     assert run.segments == (("push", 0),) * (MAX_REPLANS + 2)

@@ -468,8 +468,9 @@ def run_push(
         ``max_slide`` (m), ``solver_failures``, ``solve_time_median`` (s), ``planner``,
         ``plant`` (its name), ``robot``, ``bounds`` (``{"k_min", "k_max"}``, 1/m, of face
         0 as the planner held them), ``replans`` (plans made again from the measured
-        world), ``goal_heading_error`` (rad, of a goal pose, modulo ``goal_symmetry``;
-        else ``None``: a goal pose is delivered only within
+        world), ``pushes_carried_on`` (global: pushes cut short that no new plan
+        replaced, carried on to their path's end), ``goal_heading_error`` (rad, of a
+        goal pose, modulo ``goal_symmetry``; else ``None``: a goal pose is delivered only within
         :data:`~motioncone.planning.world.GOAL_HEADING_TOL`, 5 deg, of its heading),
         ``blocked_steps`` (steps of the plant the robot's body undid: nothing moved
         over them, though their mode may read ``stick``);
@@ -706,7 +707,8 @@ def _run_global(s: FloatArray, g: FloatArray, obs: list[Any], push: PushConfigur
         report = _report(status, done, 0.0 if done else float("nan"), 0.0, left, 0.0, 0.0, 0,
                          float("nan"), **base, repositionings=0, faces=[],
                          touched_box=False if done else None,  # None: no plan ran
-                         in_workspace=None, repositionings_not_replanned=0, replans=0)
+                         in_workspace=None, repositionings_not_replanned=0, replans=0,
+                         pushes_carried_on=0)
         still = driven_trajectory(np.zeros(1), s[None], box0, 0,
                                   SimState.flush(push, robot_W=s[None]), contact=2)
         return PushRun(status, report, still, g, tuple(obs), push, "global", (("push", 0),),
@@ -726,7 +728,7 @@ def _run_global(s: FloatArray, g: FloatArray, obs: list[Any], push: PushConfigur
         faces=[int(st.face) for st in plan.steps if isinstance(st, PushPhase)],
         touched_box=run.touched, in_workspace=run.in_workspace,
         repositionings_not_replanned=sum(not st.replanned for st in run.steps),
-        replans=run.replans)
+        replans=run.replans, pushes_carried_on=sum(st.resumed for st in run.steps))
     if progress is not None:
         progress(1.0)
     return _stitched(run.status, report, run, g, obs, push, ws)
