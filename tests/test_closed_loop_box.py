@@ -281,3 +281,25 @@ def test_goal_c_on_a_lower_friction_plant_is_delivered_by_carrying_on_the_last_c
     # the plan's one push, then one per re-plan, then the last cut one carried on
     assert run.segments == (("push", 0),) * (MAX_REPLANS + 2)
     assert run.success and run.report["final_distance"] < 0.05
+
+
+def test_a_repositioning_with_no_way_round_the_box_is_planned_again_before_it_drives():
+    """An obstacle the plan did not know stands where the robot would meet face 3: the
+    rest is planned again from the measured world, and the run stays clear of it."""
+    from motioncone.planning import EllipticalObstacle
+    from motioncone.planning.reposition import Repositioning, repositioning_path
+
+    plan = plan_repositioning_push(PAPER_PUSH, START, (0.0, -1.0), workspace=PAPER_WORKSPACE)
+    rep = plan.steps[1]
+    assert isinstance(rep, Repositioning) and rep.to_face == 3
+    obstacle = [EllipticalObstacle(-1.3, 2.2, 0.2, 0.2, 0.0)]
+    # the plan's own way runs into it, and no way round the box avoids it
+    assert not execute_plan(PAPER_PUSH, plan, workspace=PAPER_WORKSPACE, obstacles=obstacle,
+                            replan=False).clear_of_obstacles
+    assert repositioning_path(PAPER_PUSH, rep.box, 0, 3, workspace=PAPER_WORKSPACE,
+                              obstacles=obstacle) is None
+    run = execute_plan(PAPER_PUSH, plan, workspace=PAPER_WORKSPACE, obstacles=obstacle)
+    assert run.replans == 1 and run.steps[0].plan_index == 0
+    assert all(s.plan_index == 1 for s in run.steps[1:])
+    assert run.clear_of_obstacles and run.in_workspace and not run.touched
+    assert all(s.replanned for s in run.steps) and run.success

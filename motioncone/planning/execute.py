@@ -36,7 +36,11 @@ it came from (:attr:`StepResult.plan_index`) and why it left its plan
 (:attr:`StepResult.left_plan`). When no plan is found from the measured world (or the
 re-plans are used up), the push is not dropped: it carries on from where it stopped,
 its controller tracking the rest of its path, and is not cut again
-(:attr:`StepResult.resumed`); the plan's later steps follow.
+(:attr:`StepResult.resumed`); the plan's later steps follow. A repositioning's way is
+planned again round the box where it really lies; when there is none (the box is not
+where the plan left it, or an obstacle the plan did not know is in the way), the rest of
+the plan is planned again from the measured world before the robot moves (a replan; the
+plan's own way is driven only when that fails too).
 
 **Disturbances** (``disturbances=[(t, dx, dy, dtheta), ...]``): at ``t`` seconds of the
 execution's clock the box is moved by ``(dx, dy, dtheta)`` in W between two pieces of the
@@ -816,14 +820,22 @@ def _free(robot_W: FloatArray, push: PushConfiguration, setup: _Setup,
     return inside, clear
 
 
-def _run_reposition(rep: Repositioning, state: SimState, clock: float,
-                    setup: _Setup) -> tuple[StepResult, SimState]:
-    """A repositioning round the box where it really lies, driven on the plant, checked."""
+def _way_round(rep: Repositioning, state: SimState, setup: _Setup) -> Repositioning | None:
+    """``rep``'s way planned again round the box where it really lies (None: none)."""
     box_W = np.asarray(state.object_W, float).reshape(-1, 3)[0]
-    again = repositioning_path(
+    return repositioning_path(
         setup.pushes, box_W, rep.from_face, rep.to_face,
         workspace=(-1e9, 1e9, -1e9, 1e9) if setup.workspace is None else setup.workspace,
         obstacles=setup.obstacles, robot=setup.robot, clearance=setup.clearance)
+
+
+def _run_reposition(rep: Repositioning, state: SimState, clock: float, setup: _Setup,
+                    again: Repositioning | None) -> tuple[StepResult, SimState]:
+    """A repositioning driven on the plant, checked.
+
+    ``again`` is its way round the box where it really lies; None: the plan's own way.
+    """
+    box_W = np.asarray(state.object_W, float).reshape(-1, 3)[0]
     way = rep if again is None else again
     robot0 = np.asarray(state.robot_W, float).reshape(-1, 3)[0]
     ctrl = repositioning_controller(np.vstack([robot0, way.poses]), limits=setup.limits,
@@ -1002,7 +1014,16 @@ def execute_plan(
         if isinstance(step, PushPhase):
             res, state, reason, ctrl = _run_push(step, state, clock, setup, carry)
         else:
-            (res, state), reason = _run_reposition(step, state, clock, setup), ""
+            way = _way_round(step, state, setup)
+            if way is None and setup.thresholds is not None and len(plans) <= max_replans:
+                # no way to the next face round the box where it lies: plan the rest again
+                again = _plan_again(state, plan, setup, planner_options or {})
+                if again is not None:
+                    plans.append(again)
+                    steps = steps[:i] + list(again.steps)
+                    origin = origin[:i] + [len(plans) - 1] * len(again.steps)
+                    continue
+            (res, state), reason = _run_reposition(step, state, clock, setup, way), ""
         res = replace(res, plan_index=origin[i], left_plan=reason)
         results.append(res)
         clock += res.time
