@@ -11,7 +11,10 @@ overlaps the box while repositioning; then the worst over the set. ``--execute``
 runs each plan in closed loop on the quasi-static simulator (``execute_plan``) and checks
 the run's saved poses the same way (the robot's and the box's poses at every recorded
 instant, the data ``motioncone push --save`` writes): whether the box was delivered, and
-the least clearance of footprint and box along what was driven.
+the least clearance of footprint and box along what was driven. ``--run-push`` instead
+runs every scene as ``motioncone push`` does (``run_push``: plan, NMPC tracking of each
+push, replanning), writes the run with ``PushRun.save`` to an ``.npz`` and checks the
+poses read back from that file.
 """
 
 from __future__ import annotations
@@ -63,11 +66,60 @@ def driven_clearance(plan, obs, shapes, room):
     return run.success, min(clearance(r, shapes, room) for r in rects), len(robot_W)
 
 
+def saved_clearance(sc, obs, shapes, room, folder):
+    """``run_push`` the scene, save it, check the saved poses: (run, clearance, poses)."""
+    from motioncone.planning.run import run_push
+
+    run = run_push(PAPER_PUSH, sc["start"], sc["goal"], workspace=scene_set.WORKSPACE,
+                   obstacles=obs)
+    path = os.path.join(folder, "run.npz")
+    run.save(path)
+    with np.load(path) as saved:
+        robot_W, box_W = saved["robot_W"].reshape(-1, 3), saved["object_W"].reshape(-1, 3)
+    rects = [rectangles(robot_W, ROBOT[:2], ROBOT[2:]),
+             rectangles(box_W, (0.0, 0.0), (float(PAPER_PUSH.depth) / 2,
+                                            float(PAPER_PUSH.width) / 2))]
+    return run, min(clearance(r, shapes, room) for r in rects), len(robot_W)
+
+
+def run_push_set():
+    """Every scene through ``run_push``; its saved poses checked against the true shapes."""
+    import tempfile
+    import time
+
+    room = shapely.box(*np.array(scene_set.WORKSPACE)[[0, 2, 1, 3]])
+    rows = []
+    with tempfile.TemporaryDirectory() as folder:
+        for i, sc in enumerate(scene_set.scenes()):
+            obs = [EllipticalObstacle(*e) for e in sc["ellipses"]]
+            shapes = [obstacle_shape(o) for o in obs]
+            t0 = time.perf_counter()
+            run, least, samples = saved_clearance(sc, obs, shapes, room, folder)
+            r = run.report
+            rows.append((len(sc["goal"]), str(r["plan_status"]), bool(run.success), least))
+            print(f"scene {i:2d} ({'pose' if len(sc['goal']) == 3 else 'xy'}): plan "
+                  f"{r['plan_status']}, {r['status']}, final {r['final_distance']:.3f} m, "
+                  f"replans {r['replans']}, carried on {r['pushes_carried_on']}, "
+                  f"{samples} saved poses, least clearance {least * 1e3:7.2f} mm, "
+                  f"{time.perf_counter() - t0:.1f} s", flush=True)
+    for n, name in ((2, "position goals"), (3, "goal poses")):
+        mine = [row for row in rows if row[0] == n]
+        found = [row for row in mine if row[1] == "found"]
+        print(f"{name}: {len(found)}/{len(mine)} planned, "
+              f"{sum(row[2] for row in found)}/{len(found)} of those delivered; least "
+              f"clearance along the saved runs {min(row[3] for row in mine) * 1e3:.2f} mm")
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--execute", action="store_true",
                         help="also run each plan and check the driven poses")
+    parser.add_argument("--run-push", action="store_true",
+                        help="run each scene with run_push, check its saved .npz")
     args = parser.parse_args()
+    if args.run_push:
+        run_push_set()
+        return
     pushes = face_pushes(PAPER_PUSH)
     driven_worst, delivered, runs = np.inf, 0, 0
     room = shapely.box(*np.array(scene_set.WORKSPACE)[[0, 2, 1, 3]])

@@ -696,7 +696,8 @@ REPORT_UNITS = {
 }
 #: Report keys that count things (printed as integers, no unit).
 REPORT_COUNTS = {"solver_failures", "repositionings", "repositionings_not_replanned",
-                 "replans", "faces_pushed", "pushes_carried_on"}
+                 "replans", "faces_pushed", "pushes_carried_on",
+                 "phases_path_tracked"}
 #: Below this a length (metres) or a rate is floating-point rounding: printed as 0.
 ROUNDING = 1e-12
 

@@ -158,3 +158,61 @@ def test_a_footprint_or_radii_not_both():
     one = StablePushingMPC(PAPER_PUSH, horizon=1)
     assert one.problem.radii == pytest.approx((0.59, 0.5 * math.hypot(0.32, 0.48)))
     assert isinstance(footprint_of(PAPER_PUSH), Shapes)
+
+
+def test_obstacle_levels_are_the_nlps_own_obstacle_constraints():
+    """``obstacle_levels`` below 1 exactly where some obstacle row of the NLP is violated
+    (the rows evaluated by CasADi from the built problem), and the least row is 1 - level."""
+    pytest.importorskip("casadi")
+    from motioncone.planning.mpc import StablePushingMPC
+
+    obstacles = [EllipticalObstacle(1.0, 0.5, 0.4, 0.2, 0.4),
+                 EllipticalObstacle(-0.5, 1.5, 0.2, 0.2)]
+    mpc = StablePushingMPC(PAPER_PUSH, obstacles=obstacles, footprint=footprint_of(PAPER_PUSH),
+                           horizon=1, sticking=False)
+    rng = np.random.default_rng(3)
+    poses = np.column_stack([rng.uniform(-1.5, 2.5, 2000), rng.uniform(-1.0, 2.5, 2000),
+                             rng.uniform(-np.pi, np.pi, 2000)])
+    levels = mpc.obstacle_levels(poses)
+    rows = _nmpc_rows(mpc, poses)
+    assert (levels < 1).any() and (levels >= 1).any()
+    np.testing.assert_allclose(1.0 - levels, rows.max(axis=1), rtol=1e-12, atol=1e-12)
+    assert mpc.obstacle_levels(poses.reshape(40, 50, 3)).shape == (40, 50)
+    assert np.isinf(StablePushingMPC(PAPER_PUSH, horizon=1).obstacle_levels(poses)).all()
+    with pytest.raises(ValueError, match="robot_W"):
+        mpc.obstacle_levels([0.0, 1.0])
+
+
+#: A random scene whose second push passes an ellipse nearer than the NMPC's discs allow.
+CLOSE_START = (-0.19926436590700725, -1.7470115002070714, 2.933538936438948)
+CLOSE_GOAL = (-1.3778721722083058, 1.6966424351586475)
+CLOSE_OBSTACLES = [EllipticalObstacle(-1.2881006427505297, -0.5368660983695217,
+                                      0.47701485399844035, 0.3524257635022533,
+                                      1.6278957914701557),
+                   EllipticalObstacle(1.5179793705564943, 0.01852627482356528,
+                                      0.18941819542696597, 0.1958988858471738,
+                                      2.257059718156557)]
+
+
+def test_a_push_the_nmpcs_discs_refuse_is_tracked_along_its_path_and_delivered():
+    """The plan (exactly clear) passes an ellipse closer than the NMPC's covering discs
+    reach: that phase is tracked by the path's tracker, the others by the NMPC."""
+    pytest.importorskip("casadi")
+    from motioncone.planning.execute import execute_plan
+    from motioncone.planning.mpc import StablePushingMPC
+    from motioncone.planning.reposition import face_pushes, plan_repositioning_push
+    from motioncone.planning.run import NMPCPhaseTracking
+
+    workspace = (-3.0, 3.0, -3.0, 3.0)
+    plan = plan_repositioning_push(PAPER_PUSH, CLOSE_START, CLOSE_GOAL, workspace=workspace,
+                                   obstacles=CLOSE_OBSTACLES)
+    pushes = face_pushes(PAPER_PUSH)
+    refused = [float(StablePushingMPC(pushes[p.face], obstacles=CLOSE_OBSTACLES, horizon=1,
+                                      footprint=footprint_of(pushes[p.face]))
+                     .obstacle_levels(p.path.sample(0.02)).min()) < 1 for p in plan.phases]
+    assert refused.count(True) == 1
+    tracking = NMPCPhaseTracking(plan, CLOSE_OBSTACLES)
+    run = execute_plan(PAPER_PUSH, plan, controller=tracking, workspace=workspace,
+                       obstacles=CLOSE_OBSTACLES, control_period=0.05)
+    assert tracking.path_tracked == 1 and len(tracking.controllers) == len(plan.phases) - 1
+    assert run.success and run.clear_of_obstacles and run.in_workspace

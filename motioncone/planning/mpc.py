@@ -465,6 +465,39 @@ class StablePushingMPC:
         self._p = np.zeros(NX + 3 + 2 * n + 4)
         self._p[NX + 3 + 2 * n:] = [*self.problem.offset, k_lo, k_hi]
 
+    def obstacle_levels(self, robot_W: ArrayLike) -> FloatArray:
+        """How far robot poses are inside the NLP's obstacle constraints (>= 1: clear).
+
+        For poses ``(..., 3)`` in W with the object at the push's contact, the least
+        :meth:`~motioncone.planning.world.EllipticalObstacle.disc_level` over every
+        obstacle and every disc modelling the robot and the object: the constraint the
+        NLP holds is ``>= 1``, so a pose below 1 is one the MPC will not drive through
+        (its model is conservative: the discs reach up to ``cover_excess`` outside the
+        rectangles they cover). ``inf`` without obstacles.
+
+        Examples
+        --------
+        >>> from motioncone.cases import PAPER_PUSH
+        >>> from motioncone.planning.world import EllipticalObstacle
+        >>> mpc = StablePushingMPC(PAPER_PUSH, obstacles=[EllipticalObstacle(3, 0, 0.2, 0.2)])
+        >>> levels = mpc.obstacle_levels([[0.0, 0.0, 0.0], [1.5, 0.0, 0.0]])
+        >>> bool(levels[0] > 1), bool(levels[1] < 1)
+        (True, False)
+        """
+        poses = as_float_array("robot_W", robot_W, meaning="robot poses (x, y, theta) in W")
+        if poses.shape[-1:] != (3,):
+            raise ValueError(f"robot_W must have shape (..., 3), got shape {poses.shape}")
+        prob = self.problem
+        least = np.full(poses.shape[:-1], np.inf)
+        c, s = np.cos(poses[..., 2]), np.sin(poses[..., 2])
+        for discs, base in ((prob.robot_discs, (0.0, 0.0)), (prob.box_discs, prob.offset)):
+            for x, y, r in discs:
+                px = poses[..., 0] + c * (base[0] + x) - s * (base[1] + y)
+                py = poses[..., 1] + s * (base[0] + x) + c * (base[1] + y)
+                for obs in prob.obstacles:
+                    least = np.minimum(least, obs.disc_level(px, py, r))
+        return least
+
     def object_position(self, state: ArrayLike,
                         offset: ArrayLike | None = None) -> FloatArray:
         """The object's centre in W of robot states ``(..., >= 3)`` while it sticks.

@@ -469,7 +469,9 @@ def run_push(
         ``plant`` (its name), ``robot``, ``bounds`` (``{"k_min", "k_max"}``, 1/m, of face
         0 as the planner held them), ``replans`` (plans made again from the measured
         world), ``pushes_carried_on`` (global: pushes cut short that no new plan
-        replaced, carried on to their path's end), ``goal_heading_error`` (rad, of a
+        replaced, carried on to their path's end), ``phases_path_tracked`` (global:
+        push phases tracked by the path's tracker because the NMPC's obstacle model
+        refuses their path, :class:`NMPCPhaseTracking`), ``goal_heading_error`` (rad, of a
         goal pose, modulo ``goal_symmetry``; else ``None``: a goal pose is delivered only within
         :data:`~motioncone.planning.world.GOAL_HEADING_TOL`, 5 deg, of its heading),
         ``blocked_steps`` (steps of the plant the robot's body undid: nothing moved
@@ -595,6 +597,12 @@ class _Stopped:
         return Command(0.0, 0.0, True)
 
 
+#: Metres between the samples of a phase's path checked against the NMPC's obstacle model.
+PATH_CHECK_STEP = 0.02
+#: m/s: the path tracker's speed on a phase the NMPC's obstacle model refuses.
+TRACKING_SPEED = 0.5
+
+
 class NMPCPhaseTracking:
     """Per push phase of a plan, the NMPC of the face's push tracking the phase's path.
 
@@ -607,6 +615,13 @@ class NMPCPhaseTracking:
     footprint and the box's rectangle, each covered by discs, clear of the obstacles; a
     phase's controller has the ``speed`` its reference runs at, so a phase may take its
     length at that speed (plus :data:`~motioncone.planning.execute.SLACK`).
+
+    The discs reach up to :data:`~motioncone.planning.mpc.COVER_EXCESS` outside the
+    rectangles, and the planner's exact test lets a path pass closer: a phase whose path
+    (sampled every :data:`PATH_CHECK_STEP`) the NMPC's obstacle constraint would refuse
+    (:meth:`~motioncone.planning.StablePushingMPC.obstacle_levels` below 1) is tracked
+    instead by :func:`~motioncone.planning.execute.path_tracking_controller` at
+    :data:`TRACKING_SPEED` (counted in :attr:`path_tracked`): the NMPC would stall there.
 
     Parameters
     ----------
@@ -644,6 +659,9 @@ class NMPCPhaseTracking:
         self.bounds, self.floor_friction, self.world = bounds, floor_friction, world
         self.limits = limits
         self.controllers: list[Any] = []
+        #: Phases tracked by the path's tracker, not the NMPC (their path nearer an
+        #: obstacle than the NMPC's covering discs allow).
+        self.path_tracked = 0
 
     def __call__(self, phase: Any, push: PushConfiguration) -> _Watch | _Stopped:
         """The simulator's controller of one push phase (a new NMPC of its face's push)."""
@@ -658,14 +676,25 @@ class NMPCPhaseTracking:
             footprint=footprint_of(push, self.robot),
             bounds=None if self.bounds is None else self.bounds[phase.face],
             limits=self.limits)
-        ctrl = MPCController(mpc, phase.box_pose[:2], reference=phase.path,
-                             tolerance=PHASE_TOLERANCE, period=CONTROL_PERIOD)
-        self.controllers.append(ctrl)
         n = len(self.plan.steps)
         i = next((j for j, st in enumerate(self.plan.steps) if st is phase), None)
         share = (0.0, 1.0) if i is None else (i / n, (i + 1) / n)  # a phase planned again
+        ctrl: Any
+        if float(mpc.obstacle_levels(phase.path.sample(PATH_CHECK_STEP)).min()) < 1.0:
+            # the plan passes nearer an obstacle than the NMPC's discs allow: it would
+            # stall; the path's tracker holds the plan (exactly clear of the obstacles)
+            from motioncone.planning.execute import path_tracking_controller
+
+            self.path_tracked += 1
+            ctrl = path_tracking_controller(phase.path, phase.bounds, speed=TRACKING_SPEED,
+                                            period=CONTROL_PERIOD, push=push)
+            speed = TRACKING_SPEED
+        else:
+            ctrl = MPCController(mpc, phase.box_pose[:2], reference=phase.path,
+                                 tolerance=PHASE_TOLERANCE, period=CONTROL_PERIOD)
+            self.controllers.append(ctrl)
+            speed = float(ctrl.reference_speed)  # its reference runs ahead of the box at it
         inner = ctrl if self.world is None else self.world.wrap(ctrl)
-        speed = float(ctrl.reference_speed)  # its reference runs ahead of the box at it
         return _Watch(inner, phase.length / speed, self.progress, share, speed)
 
     def solver_stats(self) -> tuple[int, float]:
@@ -708,7 +737,7 @@ def _run_global(s: FloatArray, g: FloatArray, obs: list[Any], push: PushConfigur
                          float("nan"), **base, repositionings=0, faces=[],
                          touched_box=False if done else None,  # None: no plan ran
                          in_workspace=None, repositionings_not_replanned=0, replans=0,
-                         pushes_carried_on=0)
+                         pushes_carried_on=0, phases_path_tracked=0)
         still = driven_trajectory(np.zeros(1), s[None], box0, 0,
                                   SimState.flush(push, robot_W=s[None]), contact=2)
         return PushRun(status, report, still, g, tuple(obs), push, "global", (("push", 0),),
@@ -728,7 +757,8 @@ def _run_global(s: FloatArray, g: FloatArray, obs: list[Any], push: PushConfigur
         faces=[int(st.face) for st in plan.steps if isinstance(st, PushPhase)],
         touched_box=run.touched, in_workspace=run.in_workspace,
         repositionings_not_replanned=sum(not st.replanned for st in run.steps),
-        replans=run.replans, pushes_carried_on=sum(st.resumed for st in run.steps))
+        replans=run.replans, pushes_carried_on=sum(st.resumed for st in run.steps),
+        phases_path_tracked=tracking.path_tracked)
     if progress is not None:
         progress(1.0)
     return _stitched(run.status, report, run, g, obs, push, ws)
