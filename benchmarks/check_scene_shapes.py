@@ -22,6 +22,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+from collections import Counter
 
 import numpy as np
 import shapely
@@ -105,9 +106,11 @@ def run_push_set():
     for n, name in ((2, "position goals"), (3, "goal poses")):
         mine = [row for row in rows if row[0] == n]
         found = [row for row in mine if row[1] == "found"]
-        print(f"{name}: {len(found)}/{len(mine)} planned, "
-              f"{sum(row[2] for row in found)}/{len(found)} of those delivered; least "
-              f"clearance along the saved runs {min(row[3] for row in mine) * 1e3:.2f} mm")
+        failed = Counter(row[1] for row in mine if not row[2])
+        print(f"{name}: {sum(row[2] for row in mine)}/{len(mine)} delivered ({len(found)} "
+              f"planned, {sum(row[2] for row in found)} of those delivered); not "
+              f"delivered by plan status {dict(failed)}; least clearance along the saved "
+              f"runs {min(row[3] for row in mine) * 1e3:.2f} mm")
 
 
 def main():
