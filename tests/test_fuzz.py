@@ -981,9 +981,11 @@ PERIPHERY: dict[str, Periphery] = {
         extra=dict(push=BAD_PUSHES, face=(4, 1.5, -1))),
     "DrakeSettings": Periphery(
         lambda timestep=0.001, mu_g=0.5, grid=0.04, face_spacing=0.005,
-        stiction_tolerance=1e-5, approximation="lagged": _engine("DrakeSettings")(
+        stiction_tolerance=1e-5, approximation="lagged", robot_mass=1e6:
+        _engine("DrakeSettings")(
             timestep=timestep, mu_g=mu_g, grid=grid, face_spacing=face_spacing,
-            stiction_tolerance=stiction_tolerance, approximation=approximation),
+            stiction_tolerance=stiction_tolerance, approximation=approximation,
+            robot_mass=robot_mass),
         extra=dict(approximation=("magic", 3))),
     "engine_arc": Periphery(
         lambda engine="mujoco": _engine("engine_arc")(_engine("quick_cases")()[0], engine),
