@@ -846,11 +846,32 @@ def rectangles_clear_of_ellipses(centres: ArrayLike, headings: ArrayLike,
     [False, True]
     """
     r = _rects(centres, headings, half_sizes)
-    c = _clearance(clearance)
-    ells = _ellipses(obstacles)
+    return _clear_of_ellipses(r, _ellipses(obstacles), _clearance(clearance)).reshape(r.shape)
+
+
+def ellipse_rows(obstacles: Sequence[Any]) -> FloatArray:
+    """The ellipses as rows ``(k, 5)`` ``x, y, a, b, theta``, checked (kernel)."""
+    return _ellipses(obstacles)
+
+
+def clear_of_ellipse_rows(cx: FloatArray, cy: FloatArray, cos: FloatArray, sin: FloatArray,
+                          hx: FloatArray, hy: FloatArray, ellipses: FloatArray,
+                          clearance: float) -> BoolArray:
+    """:func:`rectangles_clear_of_ellipses` of checked inputs (kernel).
+
+    The rectangles as flat ``(n,)`` arrays: centres, the cosine and sine of their
+    headings and half sizes; ``ellipses`` as :func:`ellipse_rows` gives them; the same
+    test, without the checks and conversions of the inputs.
+    """
+    return _clear_of_ellipses(_Rects((cx.size,), cx, cy, cos, sin, hx, hy), ellipses,
+                              clearance)
+
+
+def _clear_of_ellipses(r: _Rects, ells: FloatArray, c: float) -> BoolArray:
+    """Whether each rectangle of ``r`` keeps ``c`` from every ellipse row: ``(n,)``."""
     ok = np.ones(r.cx.size, dtype=bool)
     if not len(ells):
-        return ok.reshape(r.shape)
+        return ok
     # pairs whose bounding discs come within c, then those the axes do not separate by c
     reach = np.sqrt(r.hx * r.hx + r.hy * r.hy)[:, None] + (ells[:, 2:4].max(axis=1) + c)
     dx, dy = ells[:, 0] - r.cx[:, None], ells[:, 1] - r.cy[:, None]
@@ -865,4 +886,4 @@ def rectangles_clear_of_ellipses(centres: ArrayLike, headings: ArrayLike,
         free[near] = _ellipse_distances_apart(sub.take(near), e[:, near], qx[near], qy[near],
                                               decide=c) >= c
     ok[rows[~free]] = False
-    return ok.reshape(r.shape)
+    return ok

@@ -104,6 +104,7 @@ from .search import (
     bounded_shot,
     coarse_passed,
     end_status,
+    free_groups,
     free_shortest,
     join_path,
     make_scene,
@@ -906,20 +907,21 @@ def _children(pose: FloatArray, face: int, move: _Move, prob: _Problem, budget: 
     """
     f = prob.faces[face]
     out: list[tuple[FloatArray, int, _Move | _Pending, float]] = []
-    arcs = [f.grid.after(pose, m) for m in range(len(f.grid.moves))]
-    ok: list[bool] = np.asarray(f.scene.free_each(np.stack(arcs)).all(axis=1)).tolist()
-    for seg, arc, free in zip(f.grid.moves, arcs, ok, strict=True):
-        if free:
-            out.append((arc[-1], face, seg, f.grid.step))
-    if isinstance(move, Repositioning) or (
-            prob.switch_cost[face] + prob.heuristic(pose, face) >= budget):
-        return out  # two repositionings in a row are one; or no switch can pay
+    arcs = f.grid.after_all(pose)
+    # no switch right after a repositioning (two in a row are one), nor when none can pay
+    switch = not isinstance(move, Repositioning) and (
+        prob.switch_cost[face] + prob.heuristic(pose, face) < budget)
     box = box_from_robot(pose, face, f.offset)
-    for j, other in prob.faces.items():
-        if j == face:
-            continue
-        target = robot_from_box(box, j, other.offset)
-        if other.scene.free(target[None]):
+    others = [(j, robot_from_box(box, j, other.offset), other.scene) for j, other in
+              prob.faces.items() if j != face] if switch else []
+    free = free_groups([(f.scene, arcs, True)] + [(scene, t[None], True)
+                                                  for _, t, scene in others])
+    moves: list[bool] = np.asarray(free[0].all(axis=1)).tolist()
+    for seg, arc, ok in zip(f.grid.moves, arcs, moves, strict=True):
+        if ok:
+            out.append((arc[-1], face, seg, f.grid.step))
+    for (j, target, _), placed_ok in zip(others, free[1:], strict=True):
+        if placed_ok.all():
             out.append((target, j, _Pending(face, j, box, pose, g), prob.pair_cost[face, j]))
     return out
 

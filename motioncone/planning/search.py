@@ -38,8 +38,9 @@ from ..bounds import CurvatureBounds
 from ..outcome import Status
 from ..push import PushConfiguration
 from .collision import (
+    clear_of_ellipse_rows,
+    ellipse_rows,
     rectangle_corners,
-    rectangles_clear_of_ellipses,
     rectangles_clear_of_polygons,
 )
 from .limits import one_push, planning_bounds
@@ -159,56 +160,23 @@ class Scene:
         an obstacle's bounding disc is clear of it (a conservative pre-test), the others
         go to the exact tests of :mod:`~motioncone.planning.collision`.
         """
-        c = self.pad if pad is None else pad
-        f = self.footprint
-        p = np.asarray(poses, float)
-        shape = p.shape[:-1]
-        p = p.reshape(-1, 3)
-        th = p[:, 2]
-        cos, sin = np.cos(th), np.sin(th)
-        bodies = [(f.robot_centre, f.robot_half)]
-        if box:
-            bodies.append((f.box_centre, f.box_half))
-        n = th.size
-        ok = np.ones(n, dtype=bool)
-        x0, x1, y0, y1 = self.box
-        parts = []
-        for (ox, oy), (hx, hy) in bodies:
-            cx = p[:, 0] + cos * ox - sin * oy
-            cy = p[:, 1] + sin * ox + cos * oy
-            ac, as_ = np.abs(cos), np.abs(sin)
-            ex, ey = hx * ac + hy * as_, hx * as_ + hy * ac
-            ok &= ((cx - ex >= x0 + c) & (cx + ex <= x1 - c)
-                   & (cy - ey >= y0 + c) & (cy + ey <= y1 - c))
-            parts.append((cx, cy, hx, hy))
-        if not (self.ellipses or self.polygons) or not ok.any():
-            return ok.reshape(shape)
-        rows, centres, heads, halves = [], [], [], []
-        for cx, cy, hx, hy in parts:
-            near = np.zeros(n, dtype=bool)
-            reach = float(np.hypot(hx, hy)) + c
-            for ocx, ocy, orad in self._bounds:
-                near |= (cx - ocx) ** 2 + (cy - ocy) ** 2 < (reach + orad) ** 2
-            idx = np.flatnonzero(ok & near)
-            if idx.size:
-                rows.append(idx)
-                centres.append(np.stack([cx[idx], cy[idx]], axis=-1))
-                heads.append(th[idx])
-                halves.append(np.broadcast_to([hx, hy], (idx.size, 2)))
-        if rows:
-            idx = np.concatenate(rows)
-            cs, hs, hv = np.concatenate(centres), np.concatenate(heads), np.concatenate(halves)
-            free = np.ones(idx.size, dtype=bool)
-            if self.ellipses:
-                free &= rectangles_clear_of_ellipses(cs, hs, hv, self.ellipses, c)
-            if self.polygons:
-                free &= rectangles_clear_of_polygons(cs, hs, hv, self.polygons, c)
-            bad = idx[~free]
-            ok[bad] = False
-        return ok.reshape(shape)
+        return free_groups([(self, poses, box)], pad)[0]
 
     @functools.cached_property
-    def _bounds(self) -> tuple[tuple[float, float, float], ...]:
+    def bodies(self) -> tuple[tuple[float, float, float, float, float], ...]:
+        """The robot's footprint, then the box: centre in R, half sizes, half diagonal."""
+        f = self.footprint
+        return tuple((float(o[0]), float(o[1]), float(h[0]), float(h[1]),
+                      float(np.hypot(h[0], h[1])))
+                     for o, h in ((f.robot_centre, f.robot_half), (f.box_centre, f.box_half)))
+
+    @functools.cached_property
+    def ellipse_table(self) -> FloatArray:
+        """The ellipses as :func:`~motioncone.planning.collision.ellipse_rows`."""
+        return ellipse_rows(self.ellipses)
+
+    @functools.cached_property
+    def obstacle_discs(self) -> tuple[tuple[float, float, float], ...]:
         """Each obstacle's bounding disc: centre and radius."""
         out = [(o.x, o.y, max(o.a, o.b)) for o in self.ellipses]
         for q in self.polygons:
@@ -220,6 +188,86 @@ class Scene:
     def paths_free(self, poses: FloatArray, sizes: NDArray[np.int_]) -> BoolArray:
         """Whether each of several sampled paths is free, poses ``(n, 3)`` in runs of ``sizes``."""
         return np.logical_and.reduceat(self.free_each(poses), np.cumsum(sizes) - sizes)
+
+
+def free_groups(parts: Sequence[tuple[Scene, FloatArray, bool]],
+                pad: float | None = None) -> list[BoolArray]:
+    """:meth:`Scene.free_each` of several ``(scene, poses (..., 3), box)``, tested at once.
+
+    Scenes that share the workspace, the obstacles and the clearance (they may differ in
+    footprint, as a box's faces do) go to one test of all their rectangles; each result
+    is the one :meth:`Scene.free_each` gives (kernel).
+    """
+    first = parts[0][0]
+    if any((s.box, s.pad, s.obstacles) != (first.box, first.pad, first.obstacles)
+           for s, _, _ in parts[1:]):
+        return [free_groups([part], pad)[0] for part in parts]
+    c = first.pad if pad is None else pad
+    shapes, arrays, chunks, sizes, pose_at, row_at = [], [], [], [], [], []
+    n = rows = 0
+    for scene, poses, box in parts:
+        p = np.asarray(poses, float)
+        shapes.append(p.shape[:-1])
+        p = p.reshape(-1, 3)
+        for body in scene.bodies[: 2 if box else 1]:
+            arrays.append(p)
+            chunks.append(body)
+            sizes.append(p.shape[0])
+            pose_at.append(n)
+            row_at.append(rows)
+            rows += p.shape[0]
+        n += p.shape[0]
+    ok = np.ones(n, dtype=bool)
+    if rows:
+        _clear_rows(first, np.concatenate(arrays) if len(arrays) > 1 else arrays[0],
+                    chunks, np.array(sizes), np.repeat(np.array(pose_at) - np.array(row_at),
+                                                       sizes) + np.arange(rows), c, ok)
+    out, at = [], 0
+    for shape in shapes:
+        size = int(np.prod(shape))
+        out.append(ok[at: at + size].reshape(shape))
+        at += size
+    return out
+
+
+def _clear_rows(scene: Scene, p: FloatArray, chunks: Sequence[tuple[float, ...]],
+                sizes: NDArray[np.int_], owner: NDArray[np.int_], c: float,
+                ok: BoolArray) -> None:
+    """Clear ``ok[owner[i]]`` where rectangle row ``i`` is not free (walls, obstacles).
+
+    Rows ``p`` ``(R, 3)`` are robot poses, each with the rectangle of its chunk
+    (:attr:`Scene.bodies`: centre in R, half sizes, half diagonal), ``sizes`` rows each.
+    """
+    th = p[:, 2]
+    cos, sin = np.cos(th), np.sin(th)
+    ox, oy, hx, hy = np.repeat(np.array(chunks)[:, :4].T, sizes, axis=1)
+    x0, x1, y0, y1 = scene.box
+    cx = p[:, 0] + cos * ox - sin * oy
+    cy = p[:, 1] + sin * ox + cos * oy
+    ac, as_ = np.abs(cos), np.abs(sin)
+    ex, ey = hx * ac + hy * as_, hx * as_ + hy * ac
+    ok[owner[~((cx - ex >= x0 + c) & (cx + ex <= x1 - c)
+               & (cy - ey >= y0 + c) & (cy + ey <= y1 - c))]] = False
+    if not (scene.ellipses or scene.polygons) or not ok.any():
+        return
+    bounds = scene.obstacle_discs
+    limits = np.repeat(np.array([[(body[4] + c + orad) ** 2 for body in chunks]
+                                 for _, _, orad in bounds]), sizes, axis=1)
+    near = np.zeros(th.size, dtype=bool)
+    for (ocx, ocy, _), limit in zip(bounds, limits, strict=True):
+        near |= (cx - ocx) ** 2 + (cy - ocy) ** 2 < limit
+    idx = np.flatnonzero(ok[owner] & near)
+    if not idx.size:
+        return
+    free = np.ones(idx.size, dtype=bool)
+    if scene.ellipses:
+        free &= clear_of_ellipse_rows(cx[idx], cy[idx], cos[idx], sin[idx], hx[idx], hy[idx],
+                                      scene.ellipse_table, c)
+    if scene.polygons:
+        free &= rectangles_clear_of_polygons(np.stack([cx[idx], cy[idx]], axis=-1), th[idx],
+                                             np.stack([hx[idx], hy[idx]], axis=-1),
+                                             scene.polygons, c)
+    ok[owner[idx[~free]]] = False
 
 
 @dataclass(frozen=True)
@@ -289,14 +337,20 @@ def coarse_passed(poses: FloatArray, tables: list[ShotTable], goals: Sequence[Sh
     """The tables with the coarse collision pass of their first candidates done (kernel).
 
     Pose ``i`` shoots with ``tables[i]`` to ``goals[i]`` in ``scenes[i]``; one sampling and
-    one check per scene, whatever the budget will be (it only drops candidates).
+    one check for all (scenes that differ only in footprint are tested together),
+    whatever the budget will be (it only drops candidates).
     """
     groups: dict[int, list[int]] = {}
     for i, s in enumerate(scenes):
         groups.setdefault(id(s), []).append(i)
     out = list(tables)
+    starts: list[tuple[float, float, float]] = []
+    pieces: list[list[tuple[float, float]]] = []
+    owners: list[tuple[int, int]] = []
+    steps: list[float] = []
+    parts: list[tuple[Scene, int, int]] = []
     for members in groups.values():
-        starts, pieces, owners = [], [], []
+        count = len(pieces)
         for i in members:
             ms = tables[i].order[: goals[i].candidates].tolist()
             start = (float(poses[i][0]), float(poses[i][1]), float(poses[i][2]))
@@ -304,16 +358,40 @@ def coarse_passed(poses: FloatArray, tables: list[ShotTable], goals: Sequence[Sh
                 starts.append(start)
                 pieces.append(p)
                 owners.append((i, m))
-        if not pieces:
-            continue
-        step = max(goals[members[0]].collision_step, COARSE_STEP)
-        ok = scenes[members[0]].paths_free(*sample_paths(starts, pieces, step)).tolist()
-        found: dict[int, dict[int, bool]] = {i: {} for i in members}
-        for (i, m), v in zip(owners, ok, strict=True):
-            found[i][m] = v
-        for i in members:
+        if len(pieces) > count:
+            steps.append(max(goals[members[0]].collision_step, COARSE_STEP))
+            parts.append((scenes[members[0]], count, len(pieces)))
+    if not pieces:
+        return out
+    ok = _coarse_free(starts, pieces, steps, parts)
+    found: dict[int, dict[int, bool]] = {i: {} for i in range(len(tables))}
+    for (i, m), v in zip(owners, ok, strict=True):
+        found[i][m] = v
+    for scene, _, _ in parts:
+        for i in groups[id(scene)]:
             out[i] = replace(tables[i], coarse=found[i])
     return out
+
+
+def _coarse_free(starts: list[tuple[float, float, float]],
+                 pieces: list[list[tuple[float, float]]],
+                 steps: list[float], parts: list[tuple[Scene, int, int]]) -> list[bool]:
+    """Whether each path (``pieces[a:b]`` in ``part``'s scene, sampled ``step``) is free.
+
+    One sampling and one collision test for all when the steps agree.
+    """
+    if any(step != steps[0] for step in steps):
+        out: list[bool] = []
+        for (scene, a, b), step in zip(parts, steps, strict=True):
+            out += scene.paths_free(*sample_paths(starts[a:b], pieces[a:b], step)).tolist()
+        return out
+    poses, sizes = sample_paths(starts, pieces, steps[0])
+    ends = np.cumsum(sizes)
+    cut = [int(ends[b - 1]) for _, _, b in parts]
+    chunks = np.split(poses, cut[:-1])
+    free = np.concatenate(free_groups([(scene, chunk, True) for (scene, _, _), chunk
+                                       in zip(parts, chunks, strict=True)]))
+    return np.logical_and.reduceat(free, ends - sizes).tolist()
 
 
 def shot_tables(poses: FloatArray, goals: Sequence[ShotGoal]) -> list[ShotTable]:
@@ -413,6 +491,19 @@ class MoveGrid:
         c, s = np.cos(pose[2]), np.sin(pose[2])
         return np.stack([pose[0] + c * loc[:, 0] - s * loc[:, 1],
                          pose[1] + s * loc[:, 0] + c * loc[:, 1], pose[2] + loc[:, 2]], axis=-1)
+
+    @functools.cached_property
+    def stacked(self) -> FloatArray:
+        """Every move's checked poses from ``(0, 0, 0)``, ``(moves, n, 3)``."""
+        return np.stack(self.local)
+
+    def after_all(self, pose: FloatArray) -> FloatArray:
+        """The checked poses ``(moves, n, 3)`` of every move from ``pose`` (as :meth:`after`)."""
+        loc = self.stacked
+        c, s = np.cos(pose[2]), np.sin(pose[2])
+        return np.stack([pose[0] + c * loc[..., 0] - s * loc[..., 1],
+                         pose[1] + s * loc[..., 0] + c * loc[..., 1], pose[2] + loc[..., 2]],
+                        axis=-1)
 
     def cell(self, pose: FloatArray) -> tuple[int, int, int]:
         """The cell of a pose."""
