@@ -668,12 +668,7 @@ def _pivot(robot: FloatArray, c: FloatArray, tr: _Transit,
     widest = float(np.abs(turns).max())
     fine = 1.8 * max(tr.pad, 1e-3) / tr.reach
     angles = np.linspace(0.0, widest, max(1, int(np.ceil(widest / fine))) + 1)
-    sweeps = np.concatenate([np.repeat(line[:, None, :2], angles.size, axis=1),
-                             (line[:, 2:3] + angles)[..., None]], -1)
-    sweeps = np.stack([sweeps, sweeps.copy()], 1)
-    sweeps[:, 1, :, 2] = line[:, 2:3] - angles
-    ok = tr.free_each(sweeps.reshape(-1, 3), box).reshape(m, 2, angles.size)
-    first_bad = np.where(ok.all(-1), angles.size, np.argmin(ok, axis=-1))
+    first_bad = _first_blocked(line, angles, tr, box)
     room_turn = np.where(first_bad > 0, angles[np.maximum(first_bad - 1, 0)], -1.0)
     order = np.lexsort((np.tile(np.arange(m), turns.size), np.repeat(np.abs(turns), m)))
     t_of, k_of = np.divmod(order, m)
@@ -703,6 +698,39 @@ def _pivot(robot: FloatArray, c: FloatArray, tr: _Transit,
             return np.vstack([back, [[q[i, 0], q[i, 1], h[i]],
                                      [ends[i, 0], ends[i, 1], h[i]]]])
     return None
+
+
+#: Angles of the first block of a pivot's turn tested at once (the next ones double).
+PIVOT_BLOCK = 16
+
+
+def _first_blocked(line: FloatArray, angles: FloatArray, tr: _Transit,
+                   box: FloatArray) -> NDArray[np.int_]:
+    """Where each pose of ``line`` ``(m, 3)`` turning in place first collides: ``(m, 2)``.
+
+    The index in ``angles`` of the first heading (the pose's plus, then minus, each angle)
+    at which the footprint is not free, ``angles.size`` if none: each turn is tested in
+    blocks of growing size, and no further once it has collided.
+    """
+    size = angles.size
+    first = np.full(2 * line.shape[0], size)
+    base = np.repeat(line, 2, axis=0)  # row 2i: point i turning left, 2i + 1: right
+    left = np.tile([True, False], line.shape[0])
+    start, block = 0, PIVOT_BLOCK
+    while start < size:
+        rows = np.flatnonzero(first == size)
+        if rows.size == 0:
+            break
+        ang = angles[start: start + block]
+        b = base[rows]
+        heads = np.where(left[rows, None], b[:, 2:3] + ang, b[:, 2:3] - ang)
+        poses = np.concatenate([np.repeat(b[:, None, :2], ang.size, axis=1),
+                                heads[..., None]], -1)
+        ok = tr.free_each(poses.reshape(-1, 3), box).reshape(rows.size, ang.size)
+        hit = ~ok.all(axis=1)
+        first[rows[hit]] = start + np.argmin(ok[hit], axis=1)
+        start, block = start + ang.size, 2 * block
+    return first.reshape(-1, 2)
 
 
 def _turn_free(pose: FloatArray, c: FloatArray, tr: _Transit) -> bool:
@@ -797,7 +825,10 @@ class _Problem:
 
     def cell(self, robot: FloatArray, face: int) -> tuple[int, int, int, int]:
         """The cell of a node: the box's position and heading, and the face."""
-        box = box_from_robot(robot, face, self.faces[face].offset)
+        return self._cell(box_from_robot(robot, face, self.faces[face].offset), face)
+
+    def _cell(self, box: FloatArray, face: int) -> tuple[int, int, int, int]:
+        """:meth:`cell` of the box's pose."""
         th = int(np.floor(np.mod(box[2], 2 * np.pi) / (2 * np.pi) * self.bins)) % self.bins
         return (int(np.floor(box[0] / self.resolution)),
                 int(np.floor(box[1] / self.resolution)), th, face)
@@ -809,12 +840,21 @@ class _Problem:
         stands for) divided by :attr:`k_turn`: the box turns with the robot, at most
         ``k_turn`` per metre pushed, and not at all while the robot repositions.
         """
-        box = box_from_robot(robot, face, self.faces[face].offset)
+        return self._heuristic(box_from_robot(robot, face, self.faces[face].offset))
+
+    def _heuristic(self, box: FloatArray) -> float:
+        """:meth:`heuristic` of the box's pose."""
         h = float(np.hypot(box[0] - self.goal_xy[0], box[1] - self.goal_xy[1]))
         if self.goal_headings is not None:
             err = np.abs(np.remainder(self.goal_headings - box[2] + np.pi, 2 * np.pi) - np.pi)
             h = max(h, float(err.min()) / self.k_turn)
         return self.weight * h
+
+    def cell_and_heuristic(self, robot: FloatArray, face: int
+                           ) -> tuple[tuple[int, int, int, int], float]:
+        """:meth:`cell` and :meth:`heuristic` of a node, the box's pose found once."""
+        box = box_from_robot(robot, face, self.faces[face].offset)
+        return self._cell(box, face), self._heuristic(box)
 
 
 _Move = PathSegment | Repositioning | None
@@ -1012,10 +1052,14 @@ def _exact_first(start: FloatArray, face: int, prob: _Problem) -> tuple[Any, flo
 def _open_children(pose: FloatArray, face: int, move: Any, prob: _Problem, cost: float,
                    g: float, closed: set[Any], best: dict[Any, float]) -> list[Any]:
     """The children of a node worth queueing: ``(child, cell, g, h)`` each."""
-    kids = [(k, prob.cell(k[0], k[1]), g + k[3], prob.heuristic(k[0], k[1]))
-            for k in _children(pose, face, move, prob, cost - g, g)]
-    return [k for k in kids if not (k[1] in closed or k[2] >= best.get(k[1], np.inf)
-                                    - COST_TOL or k[2] + k[3] >= cost - COST_TOL)]
+    out = []
+    for k in _children(pose, face, move, prob, cost - g, g):
+        cell, h = prob.cell_and_heuristic(k[0], k[1])
+        g_new = g + k[3]
+        if not (cell in closed or g_new >= best.get(cell, np.inf) - COST_TOL
+                or g_new + h >= cost - COST_TOL):
+            out.append((k, cell, g_new, h))
+    return out
 
 
 def _switch_shot(child: FloatArray, j: int, prob: _Problem, budget: float,
