@@ -937,32 +937,32 @@ class _Pending:
 
 
 def _children(pose: FloatArray, face: int, move: _Move, prob: _Problem, budget: float,
-              g: float = 0.0) -> list[tuple[FloatArray, int, _Move | _Pending, float]]:
-    """The free children of a node: pushes on its face, then switches to the others.
+              g: float = 0.0) -> list[tuple[tuple[FloatArray, int, _Move | _Pending, float],
+                                            FloatArray]]:
+    """The children of a node, each with the poses that must be free for it to be one.
 
-    Switches are not tried when ``reposition_cost`` plus the heuristic reaches
-    ``budget`` (what a child may cost and still lead to a cheaper plan). A switch is a
-    :class:`_Pending` child costed at its repositioning's lower bound (``pair_cost``):
-    its way round the box is planned only if the search reaches it (:func:`_resolve`).
+    Pushes on its face (the move's checked poses), then switches to the others (the
+    robot's pose on the other face). Switches are not tried when ``reposition_cost``
+    plus the heuristic reaches ``budget`` (what a child may cost and still lead to a
+    cheaper plan). A switch is a :class:`_Pending` child costed at its repositioning's
+    lower bound (``pair_cost``): its way round the box is planned only if the search
+    reaches it (:func:`_resolve`).
     """
     f = prob.faces[face]
-    out: list[tuple[FloatArray, int, _Move | _Pending, float]] = []
     arcs = f.grid.after_all(pose)
+    out: list[tuple[tuple[FloatArray, int, _Move | _Pending, float], FloatArray]] = [
+        ((arc[-1], face, seg, f.grid.step), arc) for seg, arc in zip(f.grid.moves, arcs,
+                                                                     strict=True)]
     # no switch right after a repositioning (two in a row are one), nor when none can pay
-    switch = not isinstance(move, Repositioning) and (
-        prob.switch_cost[face] + prob.heuristic(pose, face) < budget)
+    if isinstance(move, Repositioning) or (
+            prob.switch_cost[face] + prob.heuristic(pose, face) >= budget):
+        return out
     box = box_from_robot(pose, face, f.offset)
-    others = [(j, robot_from_box(box, j, other.offset), other.scene) for j, other in
-              prob.faces.items() if j != face] if switch else []
-    free = free_groups([(f.scene, arcs, True)] + [(scene, t[None], True)
-                                                  for _, t, scene in others])
-    moves: list[bool] = np.asarray(free[0].all(axis=1)).tolist()
-    for seg, arc, ok in zip(f.grid.moves, arcs, moves, strict=True):
-        if ok:
-            out.append((arc[-1], face, seg, f.grid.step))
-    for (j, target, _), placed_ok in zip(others, free[1:], strict=True):
-        if placed_ok.all():
-            out.append((target, j, _Pending(face, j, box, pose, g), prob.pair_cost[face, j]))
+    for j, other in prob.faces.items():
+        if j != face:
+            target = robot_from_box(box, j, other.offset)
+            out.append(((target, j, _Pending(face, j, box, pose, g), prob.pair_cost[face, j]),
+                        target[None]))
     return out
 
 
@@ -1051,15 +1051,22 @@ def _exact_first(start: FloatArray, face: int, prob: _Problem) -> tuple[Any, flo
 
 def _open_children(pose: FloatArray, face: int, move: Any, prob: _Problem, cost: float,
                    g: float, closed: set[Any], best: dict[Any, float]) -> list[Any]:
-    """The children of a node worth queueing: ``(child, cell, g, h)`` each."""
-    out = []
-    for k in _children(pose, face, move, prob, cost - g, g):
+    """The free children of a node worth queueing: ``(child, cell, g, h)`` each.
+
+    Only the children that may pay are tested for collisions, in one test.
+    """
+    kids, tests = [], []
+    for k, test in _children(pose, face, move, prob, cost - g, g):
         cell, h = prob.cell_and_heuristic(k[0], k[1])
         g_new = g + k[3]
         if not (cell in closed or g_new >= best.get(cell, np.inf) - COST_TOL
                 or g_new + h >= cost - COST_TOL):
-            out.append((k, cell, g_new, h))
-    return out
+            kids.append((k, cell, g_new, h))
+            tests.append((prob.faces[k[1]].scene, test, True))
+    if not kids:
+        return []
+    free = free_groups(tests)
+    return [k for k, ok in zip(kids, free, strict=True) if ok.all()]
 
 
 def _switch_shot(child: FloatArray, j: int, prob: _Problem, budget: float,
