@@ -1010,11 +1010,12 @@ def _try_shot(nodes: list[_Node], i: int, g: float, prob: _Problem, steps: Any,
     return steps, cost, refined
 
 
-def _child_tables(kids: list[Any], prob: _Problem) -> list[ShotTable | None]:
-    """The shots of the children ``((child, face, ...), ...)``, batched.
+def _child_tables(kids: list[Any], prob: _Problem, cost: float) -> list[ShotTable | None]:
+    """The shots of the children ``((child, face, ...), cell, g, h)``, batched.
 
     One batch per number of free goal headings (one batch when every face has as many),
-    so an expansion costs one call instead of one shot per child.
+    so an expansion costs one call instead of one shot per child. Candidates that cannot
+    beat ``cost`` (the best plan's) from a child are not checked for collisions.
     """
     out: list[ShotTable | None] = [None] * len(kids)
     groups: dict[int, list[int]] = {}
@@ -1026,7 +1027,8 @@ def _child_tables(kids: list[Any], prob: _Problem) -> list[ShotTable | None]:
         poses = np.array([kids[n][0][0] for n in members])
         faces = [prob.faces[kids[n][0][1]] for n in members]
         goals = [f.goal for f in faces]
-        tables = coarse_passed(poses, shot_tables(poses, goals), goals, [f.scene for f in faces])
+        tables = coarse_passed(poses, shot_tables(poses, goals), goals, [f.scene for f in faces],
+                               [cost - kids[n][2] - COST_TOL for n in members])
         for n, t in zip(members, tables, strict=True):
             out[n] = t
     return out
@@ -1153,7 +1155,7 @@ def _search(start: FloatArray, start_face: int, prob: _Problem,
             return (Status.FOUND if steps else Status.EXPANSION_LIMIT), steps, cost, expansions
         expansions += 1
         kids = _open_children(pose, face, move, prob, cost, g, closed, best)
-        for ((child, j, m, _), cc, g_new, h), table in zip(kids, _child_tables(kids, prob),
+        for ((child, j, m, _), cc, g_new, h), table in zip(kids, _child_tables(kids, prob, cost),
                                                            strict=True):
             if isinstance(m, _Pending):  # its shot now; its repositioning if that pays
                 tail, h = _switch_shot(child, j, prob, cost - g_new - COST_TOL, table, h)

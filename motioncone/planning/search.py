@@ -333,12 +333,15 @@ class ShotTable:
 
 
 def coarse_passed(poses: FloatArray, tables: list[ShotTable], goals: Sequence[ShotGoal],
-                  scenes: Sequence[Scene]) -> list[ShotTable]:
+                  scenes: Sequence[Scene],
+                  budgets: Sequence[float] | None = None) -> list[ShotTable]:
     """The tables with the coarse collision pass of their first candidates done (kernel).
 
     Pose ``i`` shoots with ``tables[i]`` to ``goals[i]`` in ``scenes[i]``; one sampling and
-    one check for all (scenes that differ only in footprint are tested together),
-    whatever the budget will be (it only drops candidates).
+    one check for all (scenes that differ only in footprint are tested together).
+    ``budgets[i]``: the most pose ``i``'s shot will ever be allowed, so that candidates
+    no shorter are not checked (a later budget only drops candidates; a shot that tries
+    one not checked here checks it itself).
     """
     groups: dict[int, list[int]] = {}
     for i, s in enumerate(scenes):
@@ -353,6 +356,9 @@ def coarse_passed(poses: FloatArray, tables: list[ShotTable], goals: Sequence[Sh
         count = len(pieces)
         for i in members:
             ms = tables[i].order[: goals[i].candidates].tolist()
+            if budgets is not None:
+                ms = [m for m, short in zip(ms, (tables[i].best[ms] < budgets[i]).tolist(),
+                                            strict=True) if short]
             start = (float(poses[i][0]), float(poses[i][1]), float(poses[i][2]))
             for m, p in zip(ms, tables[i].candidates(ms, goals[i].k_range)[1], strict=True):
                 starts.append(start)
