@@ -883,7 +883,22 @@ def _clear_of_ellipses(r: _Rects, ells: FloatArray, c: float) -> BoolArray:
     free = ~_ellipse_overlaps(qx, qy, e[2], e[3])
     if c > 0.0:
         near = np.flatnonzero(free)
-        free[near] = _ellipse_distances_apart(sub.take(near), e[:, near], qx[near], qy[near],
-                                              decide=c) >= c
+        free[near] = _apart_by(sub.take(near), e[:, near], qx[near], qy[near], c)
     ok[rows[~free]] = False
     return ok
+
+
+def _apart_by(r: _Rects, e: FloatArray, qx: FloatArray, qy: FloatArray, c: float) -> BoolArray:
+    """Whether :func:`_ellipse_distances_apart` (``decide=c``) of each pair is ``>= c``.
+
+    That distance is ``max(min(corner, edge), gap, 0)``: at least ``c > 0`` where the
+    axes' gap is, else where both the edges' and the corners' distances are; the corners
+    (Newton's iterations) are found only for the pairs that the first two leave open.
+    """
+    gap, edge = _edge_terms(r, e)
+    out = gap >= c
+    todo = np.flatnonzero(~out & (edge >= c))
+    if todo.size:
+        out[todo] = point_ellipse_distances(qx[todo], qy[todo], e[2, todo], e[3, todo],
+                                            decide=c).min(axis=1) >= c
+    return out
