@@ -674,8 +674,11 @@ def point_ellipse_distances(qx: FloatArray, qy: FloatArray, a: FloatArray, b: Fl
     """
     shape = np.shape(qx)
     y0, y1 = np.abs(qx).ravel(), np.abs(qy).ravel()
-    a = np.broadcast_to(a[:, None], shape).ravel()
-    b = np.broadcast_to(b[:, None], shape).ravel()
+    if len(shape) == 2:  # (p, k): each a and b for its row's k points
+        a, b = np.repeat(a, shape[1]), np.repeat(b, shape[1])
+    else:
+        a = np.broadcast_to(a[:, None], shape).ravel()
+        b = np.broadcast_to(b[:, None], shape).ravel()
     a2, b2 = a * a, b * b
     t = np.maximum(0.0, np.maximum(a * y0 - a2, b * y1 - b2))
     low = np.empty_like(y0)

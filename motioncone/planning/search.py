@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import functools
 import heapq
+import math
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
@@ -202,9 +203,7 @@ def free_groups(parts: Sequence[tuple[Scene, FloatArray, bool]],
     if any((s.box, s.pad, s.obstacles) != (first.box, first.pad, first.obstacles)
            for s, _, _ in parts[1:]):
         return [free_groups([part], pad)[0] for part in parts]
-    c = first.pad if pad is None else pad
-    shapes, arrays, chunks, sizes, pose_at, row_at = [], [], [], [], [], []
-    n = rows = 0
+    shapes, arrays, chunks = [], [], []
     for scene, poses, box in parts:
         p = np.asarray(poses, float)
         shapes.append(p.shape[:-1])
@@ -212,62 +211,62 @@ def free_groups(parts: Sequence[tuple[Scene, FloatArray, bool]],
         for body in scene.bodies[: 2 if box else 1]:
             arrays.append(p)
             chunks.append(body)
-            sizes.append(p.shape[0])
-            pose_at.append(n)
-            row_at.append(rows)
-            rows += p.shape[0]
-        n += p.shape[0]
-    ok = np.ones(n, dtype=bool)
-    if rows:
-        _clear_rows(first, np.concatenate(arrays) if len(arrays) > 1 else arrays[0],
-                    chunks, np.array(sizes), np.repeat(np.array(pose_at) - np.array(row_at),
-                                                       sizes) + np.arange(rows), c, ok)
+    rows = np.concatenate(arrays) if len(arrays) > 1 else arrays[0]
+    free = _clear_rows(first, rows, chunks, [a.shape[0] for a in arrays],
+                       first.pad if pad is None else pad)
     out, at = [], 0
-    for shape in shapes:
-        size = int(np.prod(shape))
-        out.append(ok[at: at + size].reshape(shape))
-        at += size
+    for (_, _, box), shape in zip(parts, shapes, strict=True):
+        size = math.prod(shape)
+        ok = free[at: at + size]
+        if box:
+            ok = ok & free[at + size: at + 2 * size]
+        out.append(ok.reshape(shape))
+        at += 2 * size if box else size
     return out
 
 
 def _clear_rows(scene: Scene, p: FloatArray, chunks: Sequence[tuple[float, ...]],
-                sizes: NDArray[np.int_], owner: NDArray[np.int_], c: float,
-                ok: BoolArray) -> None:
-    """Clear ``ok[owner[i]]`` where rectangle row ``i`` is not free (walls, obstacles).
+                sizes: list[int], c: float) -> BoolArray:
+    """Whether each rectangle row is free (walls, obstacles): ``(R,)``.
 
     Rows ``p`` ``(R, 3)`` are robot poses, each with the rectangle of its chunk
     (:attr:`Scene.bodies`: centre in R, half sizes, half diagonal), ``sizes`` rows each.
     """
     th = p[:, 2]
     cos, sin = np.cos(th), np.sin(th)
-    ox, oy, hx, hy = np.repeat(np.array(chunks)[:, :4].T, sizes, axis=1)
+    if len(chunks) == 1:
+        ox, oy, hx, hy = chunks[0][:4]
+    else:
+        ox, oy, hx, hy = np.repeat(np.array(chunks)[:, :4].T, sizes, axis=1)
     x0, x1, y0, y1 = scene.box
     cx = p[:, 0] + cos * ox - sin * oy
     cy = p[:, 1] + sin * ox + cos * oy
     ac, as_ = np.abs(cos), np.abs(sin)
     ex, ey = hx * ac + hy * as_, hx * as_ + hy * ac
-    ok[owner[~((cx - ex >= x0 + c) & (cx + ex <= x1 - c)
-               & (cy - ey >= y0 + c) & (cy + ey <= y1 - c))]] = False
+    ok = ((cx - ex >= x0 + c) & (cx + ex <= x1 - c) & (cy - ey >= y0 + c)
+          & (cy + ey <= y1 - c))
     if not (scene.ellipses or scene.polygons) or not ok.any():
-        return
+        return ok
     bounds = scene.obstacle_discs
-    limits = np.repeat(np.array([[(body[4] + c + orad) ** 2 for body in chunks]
-                                 for _, _, orad in bounds]), sizes, axis=1)
+    limits = [[(body[4] + c + orad) ** 2 for body in chunks] for _, _, orad in bounds]
     near = np.zeros(th.size, dtype=bool)
     for (ocx, ocy, _), limit in zip(bounds, limits, strict=True):
-        near |= (cx - ocx) ** 2 + (cy - ocy) ** 2 < limit
-    idx = np.flatnonzero(ok[owner] & near)
+        near |= (cx - ocx) ** 2 + (cy - ocy) ** 2 < (
+            limit[0] if len(chunks) == 1 else np.repeat(limit, sizes))
+    idx = np.flatnonzero(ok & near)
     if not idx.size:
-        return
+        return ok
+    half_x, half_y = (np.broadcast_to(np.asarray(h, float), th.shape)[idx] for h in (hx, hy))
     free = np.ones(idx.size, dtype=bool)
     if scene.ellipses:
-        free &= clear_of_ellipse_rows(cx[idx], cy[idx], cos[idx], sin[idx], hx[idx], hy[idx],
+        free &= clear_of_ellipse_rows(cx[idx], cy[idx], cos[idx], sin[idx], half_x, half_y,
                                       scene.ellipse_table, c)
     if scene.polygons:
         free &= rectangles_clear_of_polygons(np.stack([cx[idx], cy[idx]], axis=-1), th[idx],
-                                             np.stack([hx[idx], hy[idx]], axis=-1),
+                                             np.stack([half_x, half_y], axis=-1),
                                              scene.polygons, c)
-    ok[owner[idx[~free]]] = False
+    ok[idx[~free]] = False
+    return ok
 
 
 @dataclass(frozen=True)
@@ -423,7 +422,7 @@ def shot_tables(poses: FloatArray, goals: Sequence[ShotGoal]) -> list[ShotTable]
     total = lengths.sum(-1)  # (W, N, M), NaN where a word does not exist
     total[np.isnan(total)] = np.inf
     best_word = np.argmin(total, axis=0)
-    best = np.take_along_axis(total, best_word[None], axis=0)[0]
+    best = total.min(axis=0)  # the best word's (no NaN left)
     if rg.shape[1] > 2:  # local minima over the final heading first, then the rest
         is_min = ((best <= np.concatenate((best[:, -1:], best[:, :-1]), axis=1))
                   & (best <= np.concatenate((best[:, 1:], best[:, :1]), axis=1)))
