@@ -67,6 +67,7 @@ from __future__ import annotations
 
 import functools
 import heapq
+import math
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
@@ -825,13 +826,7 @@ class _Problem:
 
     def cell(self, robot: FloatArray, face: int) -> tuple[int, int, int, int]:
         """The cell of a node: the box's position and heading, and the face."""
-        return self._cell(box_from_robot(robot, face, self.faces[face].offset), face)
-
-    def _cell(self, box: FloatArray, face: int) -> tuple[int, int, int, int]:
-        """:meth:`cell` of the box's pose."""
-        th = int(np.floor(np.mod(box[2], 2 * np.pi) / (2 * np.pi) * self.bins)) % self.bins
-        return (int(np.floor(box[0] / self.resolution)),
-                int(np.floor(box[1] / self.resolution)), th, face)
+        return self.cell_and_heuristic(robot, face)[0]
 
     def heuristic(self, robot: FloatArray, face: int) -> float:
         """The box's straight-line distance to its goal or its turn still needed, weighted.
@@ -840,21 +835,20 @@ class _Problem:
         stands for) divided by :attr:`k_turn`: the box turns with the robot, at most
         ``k_turn`` per metre pushed, and not at all while the robot repositions.
         """
-        return self._heuristic(box_from_robot(robot, face, self.faces[face].offset))
-
-    def _heuristic(self, box: FloatArray) -> float:
-        """:meth:`heuristic` of the box's pose."""
-        h = float(np.hypot(box[0] - self.goal_xy[0], box[1] - self.goal_xy[1]))
-        if self.goal_headings is not None:
-            err = np.abs(np.remainder(self.goal_headings - box[2] + np.pi, 2 * np.pi) - np.pi)
-            h = max(h, float(err.min()) / self.k_turn)
-        return self.weight * h
+        return self.cell_and_heuristic(robot, face)[1]
 
     def cell_and_heuristic(self, robot: FloatArray, face: int
                            ) -> tuple[tuple[int, int, int, int], float]:
         """:meth:`cell` and :meth:`heuristic` of a node, the box's pose found once."""
-        box = box_from_robot(robot, face, self.faces[face].offset)
-        return self._cell(box, face), self._heuristic(box)
+        x, y, th = box_from_robot(robot, face, self.faces[face].offset).tolist()
+        turn = 2 * math.pi
+        cell = (math.floor(x / self.resolution), math.floor(y / self.resolution),
+                math.floor(th % turn / turn * self.bins) % self.bins, face)
+        h = float(np.hypot(x - self.goal_xy[0], y - self.goal_xy[1]))
+        if self.goal_headings is not None:
+            err = np.abs(np.remainder(self.goal_headings - th + np.pi, turn) - np.pi)
+            h = max(h, float(err.min()) / self.k_turn)
+        return cell, self.weight * h
 
 
 _Move = PathSegment | Repositioning | None

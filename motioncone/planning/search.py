@@ -374,7 +374,8 @@ def coarse_passed(poses: FloatArray, tables: list[ShotTable], goals: Sequence[Sh
         found[i][m] = v
     for scene, _, _ in parts:
         for i in groups[id(scene)]:
-            out[i] = replace(tables[i], coarse=found[i])
+            t = tables[i]
+            out[i] = ShotTable(t.lengths, t.best_word, t.best, t.order, t.shortest, found[i])
     return out
 
 
