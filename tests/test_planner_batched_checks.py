@@ -14,6 +14,7 @@ shapely = pytest.importorskip("shapely", minversion="2.0")
 from motioncone.cases import PAPER_PUSH  # noqa: E402
 from motioncone.planning import EllipticalObstacle  # noqa: E402
 from motioncone.planning.reposition import (  # noqa: E402
+    PIVOT_BLOCK,
     _first_blocked,
     _transit_of,
     face_pushes,
@@ -87,7 +88,7 @@ def test_a_pivots_turns_stop_where_the_full_sweep_first_collides(heading):
     robot = box - np.array([0.66 * np.cos(heading), 0.66 * np.sin(heading), 0.0])
     back = np.linspace(0.0, 0.4, 9)[1:]
     line = robot + back[:, None] * -np.array([np.cos(heading), np.sin(heading), 0.0])
-    angles = np.linspace(0.0, 5.9, 200)
+    angles = np.linspace(0.0, 5.9, 600)  # blocked in the first block and in later ones
     first = _first_blocked(line, angles, tr, box)
     for way, sign in enumerate((1.0, -1.0)):
         sweep = np.concatenate([np.repeat(line[:, None, :2], angles.size, axis=1),
@@ -104,4 +105,5 @@ def test_a_pivots_turns_stop_where_the_full_sweep_first_collides(heading):
             assert (least[:k] >= 0.01 - BAND).all()
             if k < angles.size:
                 assert least[k] < 0.01 + BAND
-    assert (first < angles.size).any() and (first > 0).any()
+    assert (first == angles.size).any()
+    assert ((first > 2 * PIVOT_BLOCK) & (first < angles.size)).any()
