@@ -124,7 +124,10 @@ def advance(pose: FloatArray, k: Any, s: Any) -> FloatArray:
                   (np.sin(th + turn) - np.sin(th)) / safe_k)
     dy = np.where(small, s * np.sin(th + 0.5 * turn),
                   -(np.cos(th + turn) - np.cos(th)) / safe_k)
-    return np.stack(np.broadcast_arrays(x + dx, y + dy, th + turn), axis=-1)
+    parts = (x + dx, y + dy, th + turn)
+    if parts[0].shape == parts[1].shape == parts[2].shape:
+        return np.stack(parts, axis=-1)
+    return np.stack(np.broadcast_arrays(*parts), axis=-1)
 
 
 def _advance_one(pose: tuple[float, float, float], k: float,
