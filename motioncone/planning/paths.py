@@ -410,13 +410,17 @@ def pose_word_lengths(start: FloatArray, goals: FloatArray, k_min: Any, k_max: A
     goals, if already known.
     """
     left, right = 1.0 / np.asarray(k_max, float), -1.0 / np.asarray(k_min, float)
-    starts = np.stack([_centre(start, 1, left), _centre(start, -1, right)])
+    x, y, sin, cos = start[..., 0], start[..., 1], np.sin(start[..., 2]), np.cos(start[..., 2])
+    sides = (1 * left, -1 * right)  # as _centre: the left, then the right circle's
+    starts = np.stack([np.stack([x - r * sin for r in sides]),
+                       np.stack([y + r * cos for r in sides])], axis=-1)
     ends = goal_centres(goals, k_min, k_max) if centres is None else centres
     extra = max(0, ends.ndim - starts.ndim)  # a start for many goals: axes for the goals
     starts = starts.reshape(starts.shape[:1] + (1,) * extra + starts.shape[1:])
     th0, goal_th = start[..., 2], goals[..., 2]
     shape = np.broadcast_shapes(th0.shape, goal_th.shape, ends.shape[1:-1])
-    radii = np.stack(np.broadcast_arrays(left, right))
+    radii = np.stack([left, right] if left.shape == right.shape
+                     else np.broadcast_arrays(left, right))
     radii = radii.reshape((2,) + (1,) * (len(shape) + 1 - radii.ndim) + radii.shape[1:])
     out = np.empty((8, *shape, 3))
     turns = np.empty((5, 4, *shape))
