@@ -826,7 +826,7 @@ class _Problem:
 
     def cell(self, robot: FloatArray, face: int) -> tuple[int, int, int, int]:
         """The cell of a node: the box's position and heading, and the face."""
-        return self.cell_and_heuristic(robot, face)[0]
+        return self._cell(*self._box(robot, face), face)
 
     def heuristic(self, robot: FloatArray, face: int) -> float:
         """The box's straight-line distance to its goal or its turn still needed, weighted.
@@ -835,20 +835,30 @@ class _Problem:
         stands for) divided by :attr:`k_turn`: the box turns with the robot, at most
         ``k_turn`` per metre pushed, and not at all while the robot repositions.
         """
-        return self.cell_and_heuristic(robot, face)[1]
+        return self._heuristic(*self._box(robot, face))
 
     def cell_and_heuristic(self, robot: FloatArray, face: int
                            ) -> tuple[tuple[int, int, int, int], float]:
         """:meth:`cell` and :meth:`heuristic` of a node, the box's pose found once."""
+        box = self._box(robot, face)
+        return self._cell(*box, face), self._heuristic(*box)
+
+    def _box(self, robot: FloatArray, face: int) -> tuple[float, float, float]:
+        """The box's pose ``(x, y, theta)`` pushed on ``face`` from ``robot``."""
         x, y, th = box_from_robot(robot, face, self.faces[face].offset).tolist()
+        return x, y, th
+
+    def _cell(self, x: float, y: float, th: float, face: int) -> tuple[int, int, int, int]:
         turn = 2 * math.pi
-        cell = (math.floor(x / self.resolution), math.floor(y / self.resolution),
+        return (math.floor(x / self.resolution), math.floor(y / self.resolution),
                 math.floor(th % turn / turn * self.bins) % self.bins, face)
+
+    def _heuristic(self, x: float, y: float, th: float) -> float:
         h = float(np.hypot(x - self.goal_xy[0], y - self.goal_xy[1]))
         if self.goal_headings is not None:
-            err = np.abs(np.remainder(self.goal_headings - th + np.pi, turn) - np.pi)
+            err = np.abs(np.remainder(self.goal_headings - th + np.pi, 2 * np.pi) - np.pi)
             h = max(h, float(err.min()) / self.k_turn)
-        return cell, self.weight * h
+        return self.weight * h
 
 
 _Move = PathSegment | Repositioning | None
