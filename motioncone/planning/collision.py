@@ -881,12 +881,16 @@ def _clear_of_ellipses(r: _Rects, ells: FloatArray, c: float) -> BoolArray:
     rows, ks = np.nonzero(dx * dx + dy * dy < reach * reach)
     sub, e = r.take(rows), ells[ks].T
     keep = np.flatnonzero(_axis_gaps(sub, e) < c)
-    rows, sub, e = rows[keep], sub.take(keep), e[:, keep]
+    if keep.size < rows.size:  # (every pair kept: no copies)
+        rows, sub, e = rows[keep], sub.take(keep), e[:, keep]
     qx, qy = _ellipse_frame(sub, e)
     free = ~_ellipse_overlaps(qx, qy, e[2], e[3])
     if c > 0.0:
-        near = np.flatnonzero(free)
-        free[near] = _apart_by(sub.take(near), e[:, near], qx[near], qy[near], c)
+        if free.all():
+            free = _apart_by(sub, e, qx, qy, c)
+        else:
+            near = np.flatnonzero(free)
+            free[near] = _apart_by(sub.take(near), e[:, near], qx[near], qy[near], c)
     ok[rows[~free]] = False
     return ok
 
