@@ -106,4 +106,4 @@ def test_a_pivots_turns_stop_where_the_full_sweep_first_collides(heading):
             if k < angles.size:
                 assert least[k] < 0.01 + BAND
     assert (first == angles.size).any()
-    assert ((first > 2 * PIVOT_BLOCK) & (first < angles.size)).any()
+    assert ((first > PIVOT_BLOCK) & (first < angles.size)).any()

@@ -702,7 +702,7 @@ def _pivot(robot: FloatArray, c: FloatArray, tr: _Transit,
 
 
 #: Angles of the first block of a pivot's turn tested at once (the next ones double).
-PIVOT_BLOCK = 16
+PIVOT_BLOCK = 32
 
 
 def _first_blocked(line: FloatArray, angles: FloatArray, tr: _Transit,
