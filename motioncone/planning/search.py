@@ -199,6 +199,8 @@ def free_groups(parts: Sequence[tuple[Scene, FloatArray, bool]],
     footprint, as a box's faces do) go to one test of all their rectangles; each result
     is the one :meth:`Scene.free_each` gives (kernel).
     """
+    if not parts:
+        return []
     first = parts[0][0]
     if any((s.box, s.pad, s.obstacles) != (first.box, first.pad, first.obstacles)
            for s, _, _ in parts[1:]):
