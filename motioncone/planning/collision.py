@@ -674,8 +674,11 @@ def point_ellipse_distances(qx: FloatArray, qy: FloatArray, a: FloatArray, b: Fl
     """
     shape = np.shape(qx)
     y0, y1 = np.abs(qx).ravel(), np.abs(qy).ravel()
-    a = np.broadcast_to(a[:, None], shape).ravel()
-    b = np.broadcast_to(b[:, None], shape).ravel()
+    if len(shape) == 2:  # (p, k): each a and b for its row's k points
+        a, b = np.repeat(a, shape[1]), np.repeat(b, shape[1])
+    else:
+        a = np.broadcast_to(a[:, None], shape).ravel()
+        b = np.broadcast_to(b[:, None], shape).ravel()
     a2, b2 = a * a, b * b
     t = np.maximum(0.0, np.maximum(a * y0 - a2, b * y1 - b2))
     low = np.empty_like(y0)
@@ -846,23 +849,63 @@ def rectangles_clear_of_ellipses(centres: ArrayLike, headings: ArrayLike,
     [False, True]
     """
     r = _rects(centres, headings, half_sizes)
-    c = _clearance(clearance)
-    ells = _ellipses(obstacles)
+    return _clear_of_ellipses(r, _ellipses(obstacles), _clearance(clearance)).reshape(r.shape)
+
+
+def ellipse_rows(obstacles: Sequence[Any]) -> FloatArray:
+    """The ellipses as rows ``(k, 5)`` ``x, y, a, b, theta``, checked (kernel)."""
+    return _ellipses(obstacles)
+
+
+def clear_of_ellipse_rows(cx: FloatArray, cy: FloatArray, cos: FloatArray, sin: FloatArray,
+                          hx: FloatArray, hy: FloatArray, ellipses: FloatArray,
+                          clearance: float) -> BoolArray:
+    """:func:`rectangles_clear_of_ellipses` of checked inputs (kernel).
+
+    The rectangles as flat ``(n,)`` arrays: centres, the cosine and sine of their
+    headings and half sizes; ``ellipses`` as :func:`ellipse_rows` gives them; the same
+    test, without the checks and conversions of the inputs.
+    """
+    return _clear_of_ellipses(_Rects((cx.size,), cx, cy, cos, sin, hx, hy), ellipses,
+                              clearance)
+
+
+def _clear_of_ellipses(r: _Rects, ells: FloatArray, c: float) -> BoolArray:
+    """Whether each rectangle of ``r`` keeps ``c`` from every ellipse row: ``(n,)``."""
     ok = np.ones(r.cx.size, dtype=bool)
     if not len(ells):
-        return ok.reshape(r.shape)
+        return ok
     # pairs whose bounding discs come within c, then those the axes do not separate by c
     reach = np.sqrt(r.hx * r.hx + r.hy * r.hy)[:, None] + (ells[:, 2:4].max(axis=1) + c)
     dx, dy = ells[:, 0] - r.cx[:, None], ells[:, 1] - r.cy[:, None]
     rows, ks = np.nonzero(dx * dx + dy * dy < reach * reach)
     sub, e = r.take(rows), ells[ks].T
     keep = np.flatnonzero(_axis_gaps(sub, e) < c)
-    rows, sub, e = rows[keep], sub.take(keep), e[:, keep]
+    if keep.size < rows.size:  # (every pair kept: no copies)
+        rows, sub, e = rows[keep], sub.take(keep), e[:, keep]
     qx, qy = _ellipse_frame(sub, e)
     free = ~_ellipse_overlaps(qx, qy, e[2], e[3])
     if c > 0.0:
-        near = np.flatnonzero(free)
-        free[near] = _ellipse_distances_apart(sub.take(near), e[:, near], qx[near], qy[near],
-                                              decide=c) >= c
+        if free.all():
+            free = _apart_by(sub, e, qx, qy, c)
+        else:
+            near = np.flatnonzero(free)
+            free[near] = _apart_by(sub.take(near), e[:, near], qx[near], qy[near], c)
     ok[rows[~free]] = False
-    return ok.reshape(r.shape)
+    return ok
+
+
+def _apart_by(r: _Rects, e: FloatArray, qx: FloatArray, qy: FloatArray, c: float) -> BoolArray:
+    """Whether :func:`_ellipse_distances_apart` (``decide=c``) of each pair is ``>= c``.
+
+    That distance is ``max(min(corner, edge), gap, 0)``: at least ``c > 0`` where the
+    axes' gap is, else where both the edges' and the corners' distances are; the corners
+    (Newton's iterations) are found only for the pairs that the first two leave open.
+    """
+    gap, edge = _edge_terms(r, e)
+    out = gap >= c
+    todo = np.flatnonzero(~out & (edge >= c))
+    if todo.size:
+        out[todo] = point_ellipse_distances(qx[todo], qy[todo], e[2, todo], e[3, todo],
+                                            decide=c).min(axis=1) >= c
+    return out

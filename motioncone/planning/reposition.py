@@ -67,6 +67,7 @@ from __future__ import annotations
 
 import functools
 import heapq
+import math
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
@@ -104,6 +105,7 @@ from .search import (
     bounded_shot,
     coarse_passed,
     end_status,
+    free_groups,
     free_shortest,
     join_path,
     make_scene,
@@ -667,12 +669,7 @@ def _pivot(robot: FloatArray, c: FloatArray, tr: _Transit,
     widest = float(np.abs(turns).max())
     fine = 1.8 * max(tr.pad, 1e-3) / tr.reach
     angles = np.linspace(0.0, widest, max(1, int(np.ceil(widest / fine))) + 1)
-    sweeps = np.concatenate([np.repeat(line[:, None, :2], angles.size, axis=1),
-                             (line[:, 2:3] + angles)[..., None]], -1)
-    sweeps = np.stack([sweeps, sweeps.copy()], 1)
-    sweeps[:, 1, :, 2] = line[:, 2:3] - angles
-    ok = tr.free_each(sweeps.reshape(-1, 3), box).reshape(m, 2, angles.size)
-    first_bad = np.where(ok.all(-1), angles.size, np.argmin(ok, axis=-1))
+    first_bad = _first_blocked(line, angles, tr, box)
     room_turn = np.where(first_bad > 0, angles[np.maximum(first_bad - 1, 0)], -1.0)
     order = np.lexsort((np.tile(np.arange(m), turns.size), np.repeat(np.abs(turns), m)))
     t_of, k_of = np.divmod(order, m)
@@ -702,6 +699,39 @@ def _pivot(robot: FloatArray, c: FloatArray, tr: _Transit,
             return np.vstack([back, [[q[i, 0], q[i, 1], h[i]],
                                      [ends[i, 0], ends[i, 1], h[i]]]])
     return None
+
+
+#: Angles of the first block of a pivot's turn tested at once (the next ones double).
+PIVOT_BLOCK = 32
+
+
+def _first_blocked(line: FloatArray, angles: FloatArray, tr: _Transit,
+                   box: FloatArray) -> NDArray[np.int_]:
+    """Where each pose of ``line`` ``(m, 3)`` turning in place first collides: ``(m, 2)``.
+
+    The index in ``angles`` of the first heading (the pose's plus, then minus, each angle)
+    at which the footprint is not free, ``angles.size`` if none: each turn is tested in
+    blocks of growing size, and no further once it has collided.
+    """
+    size = angles.size
+    first = np.full(2 * line.shape[0], size)
+    base = np.repeat(line, 2, axis=0)  # row 2i: point i turning left, 2i + 1: right
+    left = np.tile([True, False], line.shape[0])
+    start, block = 0, PIVOT_BLOCK
+    while start < size:
+        rows = np.flatnonzero(first == size)
+        if rows.size == 0:
+            break
+        ang = angles[start: start + block]
+        b = base[rows]
+        heads = np.where(left[rows, None], b[:, 2:3] + ang, b[:, 2:3] - ang)
+        poses = np.concatenate([np.repeat(b[:, None, :2], ang.size, axis=1),
+                                heads[..., None]], -1)
+        ok = tr.free_each(poses.reshape(-1, 3), box).reshape(rows.size, ang.size)
+        hit = ~ok.all(axis=1)
+        first[rows[hit]] = start + np.argmin(ok[hit], axis=1)
+        start, block = start + ang.size, 2 * block
+    return first.reshape(-1, 2)
 
 
 def _turn_free(pose: FloatArray, c: FloatArray, tr: _Transit) -> bool:
@@ -796,10 +826,7 @@ class _Problem:
 
     def cell(self, robot: FloatArray, face: int) -> tuple[int, int, int, int]:
         """The cell of a node: the box's position and heading, and the face."""
-        box = box_from_robot(robot, face, self.faces[face].offset)
-        th = int(np.floor(np.mod(box[2], 2 * np.pi) / (2 * np.pi) * self.bins)) % self.bins
-        return (int(np.floor(box[0] / self.resolution)),
-                int(np.floor(box[1] / self.resolution)), th, face)
+        return self._cell(*self._box(robot, face), face)
 
     def heuristic(self, robot: FloatArray, face: int) -> float:
         """The box's straight-line distance to its goal or its turn still needed, weighted.
@@ -808,10 +835,28 @@ class _Problem:
         stands for) divided by :attr:`k_turn`: the box turns with the robot, at most
         ``k_turn`` per metre pushed, and not at all while the robot repositions.
         """
-        box = box_from_robot(robot, face, self.faces[face].offset)
-        h = float(np.hypot(box[0] - self.goal_xy[0], box[1] - self.goal_xy[1]))
+        return self._heuristic(*self._box(robot, face))
+
+    def cell_and_heuristic(self, robot: FloatArray, face: int
+                           ) -> tuple[tuple[int, int, int, int], float]:
+        """:meth:`cell` and :meth:`heuristic` of a node, the box's pose found once."""
+        box = self._box(robot, face)
+        return self._cell(*box, face), self._heuristic(*box)
+
+    def _box(self, robot: FloatArray, face: int) -> tuple[float, float, float]:
+        """The box's pose ``(x, y, theta)`` pushed on ``face`` from ``robot``."""
+        x, y, th = box_from_robot(robot, face, self.faces[face].offset).tolist()
+        return x, y, th
+
+    def _cell(self, x: float, y: float, th: float, face: int) -> tuple[int, int, int, int]:
+        turn = 2 * math.pi
+        return (math.floor(x / self.resolution), math.floor(y / self.resolution),
+                math.floor(th % turn / turn * self.bins) % self.bins, face)
+
+    def _heuristic(self, x: float, y: float, th: float) -> float:
+        h = float(np.hypot(x - self.goal_xy[0], y - self.goal_xy[1]))
         if self.goal_headings is not None:
-            err = np.abs(np.remainder(self.goal_headings - box[2] + np.pi, 2 * np.pi) - np.pi)
+            err = np.abs(np.remainder(self.goal_headings - th + np.pi, 2 * np.pi) - np.pi)
             h = max(h, float(err.min()) / self.k_turn)
         return self.weight * h
 
@@ -896,31 +941,32 @@ class _Pending:
 
 
 def _children(pose: FloatArray, face: int, move: _Move, prob: _Problem, budget: float,
-              g: float = 0.0) -> list[tuple[FloatArray, int, _Move | _Pending, float]]:
-    """The free children of a node: pushes on its face, then switches to the others.
+              g: float = 0.0) -> list[tuple[tuple[FloatArray, int, _Move | _Pending, float],
+                                            FloatArray]]:
+    """The children of a node, each with the poses that must be free for it to be one.
 
-    Switches are not tried when ``reposition_cost`` plus the heuristic reaches
-    ``budget`` (what a child may cost and still lead to a cheaper plan). A switch is a
-    :class:`_Pending` child costed at its repositioning's lower bound (``pair_cost``):
-    its way round the box is planned only if the search reaches it (:func:`_resolve`).
+    Pushes on its face (the move's checked poses), then switches to the others (the
+    robot's pose on the other face). Switches are not tried when ``reposition_cost``
+    plus the heuristic reaches ``budget`` (what a child may cost and still lead to a
+    cheaper plan). A switch is a :class:`_Pending` child costed at its repositioning's
+    lower bound (``pair_cost``): its way round the box is planned only if the search
+    reaches it (:func:`_resolve`).
     """
     f = prob.faces[face]
-    out: list[tuple[FloatArray, int, _Move | _Pending, float]] = []
-    arcs = [f.grid.after(pose, m) for m in range(len(f.grid.moves))]
-    ok: list[bool] = np.asarray(f.scene.free_each(np.stack(arcs)).all(axis=1)).tolist()
-    for seg, arc, free in zip(f.grid.moves, arcs, ok, strict=True):
-        if free:
-            out.append((arc[-1], face, seg, f.grid.step))
+    arcs = f.grid.after_all(pose)
+    out: list[tuple[tuple[FloatArray, int, _Move | _Pending, float], FloatArray]] = [
+        ((arc[-1], face, seg, f.grid.step), arc) for seg, arc in zip(f.grid.moves, arcs,
+                                                                     strict=True)]
+    # no switch right after a repositioning (two in a row are one), nor when none can pay
     if isinstance(move, Repositioning) or (
             prob.switch_cost[face] + prob.heuristic(pose, face) >= budget):
-        return out  # two repositionings in a row are one; or no switch can pay
+        return out
     box = box_from_robot(pose, face, f.offset)
     for j, other in prob.faces.items():
-        if j == face:
-            continue
-        target = robot_from_box(box, j, other.offset)
-        if other.scene.free(target[None]):
-            out.append((target, j, _Pending(face, j, box, pose, g), prob.pair_cost[face, j]))
+        if j != face:
+            target = robot_from_box(box, j, other.offset)
+            out.append(((target, j, _Pending(face, j, box, pose, g), prob.pair_cost[face, j]),
+                        target[None]))
     return out
 
 
@@ -968,11 +1014,12 @@ def _try_shot(nodes: list[_Node], i: int, g: float, prob: _Problem, steps: Any,
     return steps, cost, refined
 
 
-def _child_tables(kids: list[Any], prob: _Problem) -> list[ShotTable | None]:
-    """The shots of the children ``((child, face, ...), ...)``, batched.
+def _child_tables(kids: list[Any], prob: _Problem, cost: float) -> list[ShotTable | None]:
+    """The shots of the children ``((child, face, ...), cell, g, h)``, batched.
 
     One batch per number of free goal headings (one batch when every face has as many),
-    so an expansion costs one call instead of one shot per child.
+    so an expansion costs one call instead of one shot per child. Candidates that cannot
+    beat ``cost`` (the best plan's) from a child are not checked for collisions.
     """
     out: list[ShotTable | None] = [None] * len(kids)
     groups: dict[int, list[int]] = {}
@@ -984,7 +1031,8 @@ def _child_tables(kids: list[Any], prob: _Problem) -> list[ShotTable | None]:
         poses = np.array([kids[n][0][0] for n in members])
         faces = [prob.faces[kids[n][0][1]] for n in members]
         goals = [f.goal for f in faces]
-        tables = coarse_passed(poses, shot_tables(poses, goals), goals, [f.scene for f in faces])
+        tables = coarse_passed(poses, shot_tables(poses, goals), goals, [f.scene for f in faces],
+                               [cost - kids[n][2] - COST_TOL for n in members])
         for n, t in zip(members, tables, strict=True):
             out[n] = t
     return out
@@ -1009,11 +1057,22 @@ def _exact_first(start: FloatArray, face: int, prob: _Problem) -> tuple[Any, flo
 
 def _open_children(pose: FloatArray, face: int, move: Any, prob: _Problem, cost: float,
                    g: float, closed: set[Any], best: dict[Any, float]) -> list[Any]:
-    """The children of a node worth queueing: ``(child, cell, g, h)`` each."""
-    kids = [(k, prob.cell(k[0], k[1]), g + k[3], prob.heuristic(k[0], k[1]))
-            for k in _children(pose, face, move, prob, cost - g, g)]
-    return [k for k in kids if not (k[1] in closed or k[2] >= best.get(k[1], np.inf)
-                                    - COST_TOL or k[2] + k[3] >= cost - COST_TOL)]
+    """The free children of a node worth queueing: ``(child, cell, g, h)`` each.
+
+    Only the children that may pay are tested for collisions, in one test.
+    """
+    kids, tests = [], []
+    for k, test in _children(pose, face, move, prob, cost - g, g):
+        cell, h = prob.cell_and_heuristic(k[0], k[1])
+        g_new = g + k[3]
+        if not (cell in closed or g_new >= best.get(cell, np.inf) - COST_TOL
+                or g_new + h >= cost - COST_TOL):
+            kids.append((k, cell, g_new, h))
+            tests.append((prob.faces[k[1]].scene, test, True))
+    if not kids:
+        return []
+    free = free_groups(tests)
+    return [k for k, ok in zip(kids, free, strict=True) if ok.all()]
 
 
 def _switch_shot(child: FloatArray, j: int, prob: _Problem, budget: float,
@@ -1100,7 +1159,7 @@ def _search(start: FloatArray, start_face: int, prob: _Problem,
             return (Status.FOUND if steps else Status.EXPANSION_LIMIT), steps, cost, expansions
         expansions += 1
         kids = _open_children(pose, face, move, prob, cost, g, closed, best)
-        for ((child, j, m, _), cc, g_new, h), table in zip(kids, _child_tables(kids, prob),
+        for ((child, j, m, _), cc, g_new, h), table in zip(kids, _child_tables(kids, prob, cost),
                                                            strict=True):
             if isinstance(m, _Pending):  # its shot now; its repositioning if that pays
                 tail, h = _switch_shot(child, j, prob, cost - g_new - COST_TOL, table, h)

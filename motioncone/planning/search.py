@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import functools
 import heapq
+import math
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
@@ -38,8 +39,9 @@ from ..bounds import CurvatureBounds
 from ..outcome import Status
 from ..push import PushConfiguration
 from .collision import (
+    clear_of_ellipse_rows,
+    ellipse_rows,
     rectangle_corners,
-    rectangles_clear_of_ellipses,
     rectangles_clear_of_polygons,
 )
 from .limits import one_push, planning_bounds
@@ -159,56 +161,23 @@ class Scene:
         an obstacle's bounding disc is clear of it (a conservative pre-test), the others
         go to the exact tests of :mod:`~motioncone.planning.collision`.
         """
-        c = self.pad if pad is None else pad
-        f = self.footprint
-        p = np.asarray(poses, float)
-        shape = p.shape[:-1]
-        p = p.reshape(-1, 3)
-        th = p[:, 2]
-        cos, sin = np.cos(th), np.sin(th)
-        bodies = [(f.robot_centre, f.robot_half)]
-        if box:
-            bodies.append((f.box_centre, f.box_half))
-        n = th.size
-        ok = np.ones(n, dtype=bool)
-        x0, x1, y0, y1 = self.box
-        parts = []
-        for (ox, oy), (hx, hy) in bodies:
-            cx = p[:, 0] + cos * ox - sin * oy
-            cy = p[:, 1] + sin * ox + cos * oy
-            ac, as_ = np.abs(cos), np.abs(sin)
-            ex, ey = hx * ac + hy * as_, hx * as_ + hy * ac
-            ok &= ((cx - ex >= x0 + c) & (cx + ex <= x1 - c)
-                   & (cy - ey >= y0 + c) & (cy + ey <= y1 - c))
-            parts.append((cx, cy, hx, hy))
-        if not (self.ellipses or self.polygons) or not ok.any():
-            return ok.reshape(shape)
-        rows, centres, heads, halves = [], [], [], []
-        for cx, cy, hx, hy in parts:
-            near = np.zeros(n, dtype=bool)
-            reach = float(np.hypot(hx, hy)) + c
-            for ocx, ocy, orad in self._bounds:
-                near |= (cx - ocx) ** 2 + (cy - ocy) ** 2 < (reach + orad) ** 2
-            idx = np.flatnonzero(ok & near)
-            if idx.size:
-                rows.append(idx)
-                centres.append(np.stack([cx[idx], cy[idx]], axis=-1))
-                heads.append(th[idx])
-                halves.append(np.broadcast_to([hx, hy], (idx.size, 2)))
-        if rows:
-            idx = np.concatenate(rows)
-            cs, hs, hv = np.concatenate(centres), np.concatenate(heads), np.concatenate(halves)
-            free = np.ones(idx.size, dtype=bool)
-            if self.ellipses:
-                free &= rectangles_clear_of_ellipses(cs, hs, hv, self.ellipses, c)
-            if self.polygons:
-                free &= rectangles_clear_of_polygons(cs, hs, hv, self.polygons, c)
-            bad = idx[~free]
-            ok[bad] = False
-        return ok.reshape(shape)
+        return free_groups([(self, poses, box)], pad)[0]
 
     @functools.cached_property
-    def _bounds(self) -> tuple[tuple[float, float, float], ...]:
+    def bodies(self) -> tuple[tuple[float, float, float, float, float], ...]:
+        """The robot's footprint, then the box: centre in R, half sizes, half diagonal."""
+        f = self.footprint
+        return tuple((float(o[0]), float(o[1]), float(h[0]), float(h[1]),
+                      float(np.hypot(h[0], h[1])))
+                     for o, h in ((f.robot_centre, f.robot_half), (f.box_centre, f.box_half)))
+
+    @functools.cached_property
+    def ellipse_table(self) -> FloatArray:
+        """The ellipses as :func:`~motioncone.planning.collision.ellipse_rows`."""
+        return ellipse_rows(self.ellipses)
+
+    @functools.cached_property
+    def obstacle_discs(self) -> tuple[tuple[float, float, float], ...]:
         """Each obstacle's bounding disc: centre and radius."""
         out = [(o.x, o.y, max(o.a, o.b)) for o in self.ellipses]
         for q in self.polygons:
@@ -220,6 +189,86 @@ class Scene:
     def paths_free(self, poses: FloatArray, sizes: NDArray[np.int_]) -> BoolArray:
         """Whether each of several sampled paths is free, poses ``(n, 3)`` in runs of ``sizes``."""
         return np.logical_and.reduceat(self.free_each(poses), np.cumsum(sizes) - sizes)
+
+
+def free_groups(parts: Sequence[tuple[Scene, FloatArray, bool]],
+                pad: float | None = None) -> list[BoolArray]:
+    """:meth:`Scene.free_each` of several ``(scene, poses (..., 3), box)``, tested at once.
+
+    Scenes that share the workspace, the obstacles and the clearance (they may differ in
+    footprint, as a box's faces do) go to one test of all their rectangles; each result
+    is the one :meth:`Scene.free_each` gives (kernel).
+    """
+    if not parts:
+        return []
+    first = parts[0][0]
+    if any((s.box, s.pad, s.obstacles) != (first.box, first.pad, first.obstacles)
+           for s, _, _ in parts[1:]):
+        return [free_groups([part], pad)[0] for part in parts]
+    shapes, arrays, chunks = [], [], []
+    for scene, poses, box in parts:
+        p = np.asarray(poses, float)
+        shapes.append(p.shape[:-1])
+        p = p.reshape(-1, 3)
+        for body in scene.bodies[: 2 if box else 1]:
+            arrays.append(p)
+            chunks.append(body)
+    rows = np.concatenate(arrays) if len(arrays) > 1 else arrays[0]
+    free = _clear_rows(first, rows, chunks, [a.shape[0] for a in arrays],
+                       first.pad if pad is None else pad)
+    out, at = [], 0
+    for (_, _, box), shape in zip(parts, shapes, strict=True):
+        size = math.prod(shape)
+        ok = free[at: at + size]
+        if box:
+            ok = ok & free[at + size: at + 2 * size]
+        out.append(ok.reshape(shape))
+        at += 2 * size if box else size
+    return out
+
+
+def _clear_rows(scene: Scene, p: FloatArray, chunks: Sequence[tuple[float, ...]],
+                sizes: list[int], c: float) -> BoolArray:
+    """Whether each rectangle row is free (walls, obstacles): ``(R,)``.
+
+    Rows ``p`` ``(R, 3)`` are robot poses, each with the rectangle of its chunk
+    (:attr:`Scene.bodies`: centre in R, half sizes, half diagonal), ``sizes`` rows each.
+    """
+    th = p[:, 2]
+    cos, sin = np.cos(th), np.sin(th)
+    if len(chunks) == 1:
+        ox, oy, hx, hy = chunks[0][:4]
+    else:
+        ox, oy, hx, hy = np.repeat(np.array(chunks)[:, :4].T, sizes, axis=1)
+    x0, x1, y0, y1 = scene.box
+    cx = p[:, 0] + cos * ox - sin * oy
+    cy = p[:, 1] + sin * ox + cos * oy
+    ac, as_ = np.abs(cos), np.abs(sin)
+    ex, ey = hx * ac + hy * as_, hx * as_ + hy * ac
+    ok = ((cx - ex >= x0 + c) & (cx + ex <= x1 - c) & (cy - ey >= y0 + c)
+          & (cy + ey <= y1 - c))
+    if not (scene.ellipses or scene.polygons) or not ok.any():
+        return ok
+    bounds = scene.obstacle_discs
+    limits = [[(body[4] + c + orad) ** 2 for body in chunks] for _, _, orad in bounds]
+    near = np.zeros(th.size, dtype=bool)
+    for (ocx, ocy, _), limit in zip(bounds, limits, strict=True):
+        near |= (cx - ocx) ** 2 + (cy - ocy) ** 2 < (
+            limit[0] if len(chunks) == 1 else np.repeat(limit, sizes))
+    idx = np.flatnonzero(ok & near)
+    if not idx.size:
+        return ok
+    half_x, half_y = (np.broadcast_to(np.asarray(h, float), th.shape)[idx] for h in (hx, hy))
+    free = np.ones(idx.size, dtype=bool)
+    if scene.ellipses:
+        free &= clear_of_ellipse_rows(cx[idx], cy[idx], cos[idx], sin[idx], half_x, half_y,
+                                      scene.ellipse_table, c)
+    if scene.polygons:
+        free &= rectangles_clear_of_polygons(np.stack([cx[idx], cy[idx]], axis=-1), th[idx],
+                                             np.stack([half_x, half_y], axis=-1),
+                                             scene.polygons, c)
+    ok[idx[~free]] = False
+    return ok
 
 
 @dataclass(frozen=True)
@@ -285,35 +334,72 @@ class ShotTable:
 
 
 def coarse_passed(poses: FloatArray, tables: list[ShotTable], goals: Sequence[ShotGoal],
-                  scenes: Sequence[Scene]) -> list[ShotTable]:
+                  scenes: Sequence[Scene],
+                  budgets: Sequence[float] | None = None) -> list[ShotTable]:
     """The tables with the coarse collision pass of their first candidates done (kernel).
 
     Pose ``i`` shoots with ``tables[i]`` to ``goals[i]`` in ``scenes[i]``; one sampling and
-    one check per scene, whatever the budget will be (it only drops candidates).
+    one check for all (scenes that differ only in footprint are tested together).
+    ``budgets[i]``: the most pose ``i``'s shot will ever be allowed, so that candidates
+    no shorter are not checked (a later budget only drops candidates; a shot that tries
+    one not checked here checks it itself).
     """
     groups: dict[int, list[int]] = {}
     for i, s in enumerate(scenes):
         groups.setdefault(id(s), []).append(i)
     out = list(tables)
+    starts: list[tuple[float, float, float]] = []
+    pieces: list[list[tuple[float, float]]] = []
+    owners: list[tuple[int, int]] = []
+    steps: list[float] = []
+    parts: list[tuple[Scene, int, int]] = []
     for members in groups.values():
-        starts, pieces, owners = [], [], []
+        count = len(pieces)
         for i in members:
             ms = tables[i].order[: goals[i].candidates].tolist()
+            if budgets is not None:
+                ms = [m for m, short in zip(ms, (tables[i].best[ms] < budgets[i]).tolist(),
+                                            strict=True) if short]
             start = (float(poses[i][0]), float(poses[i][1]), float(poses[i][2]))
             for m, p in zip(ms, tables[i].candidates(ms, goals[i].k_range)[1], strict=True):
                 starts.append(start)
                 pieces.append(p)
                 owners.append((i, m))
-        if not pieces:
-            continue
-        step = max(goals[members[0]].collision_step, COARSE_STEP)
-        ok = scenes[members[0]].paths_free(*sample_paths(starts, pieces, step)).tolist()
-        found: dict[int, dict[int, bool]] = {i: {} for i in members}
-        for (i, m), v in zip(owners, ok, strict=True):
-            found[i][m] = v
-        for i in members:
-            out[i] = replace(tables[i], coarse=found[i])
+        if len(pieces) > count:
+            steps.append(max(goals[members[0]].collision_step, COARSE_STEP))
+            parts.append((scenes[members[0]], count, len(pieces)))
+    if not pieces:
+        return out
+    ok = _coarse_free(starts, pieces, steps, parts)
+    found: dict[int, dict[int, bool]] = {i: {} for i in range(len(tables))}
+    for (i, m), v in zip(owners, ok, strict=True):
+        found[i][m] = v
+    for scene, _, _ in parts:
+        for i in groups[id(scene)]:
+            t = tables[i]
+            out[i] = ShotTable(t.lengths, t.best_word, t.best, t.order, t.shortest, found[i])
     return out
+
+
+def _coarse_free(starts: list[tuple[float, float, float]],
+                 pieces: list[list[tuple[float, float]]],
+                 steps: list[float], parts: list[tuple[Scene, int, int]]) -> list[bool]:
+    """Whether each path (``pieces[a:b]`` in ``part``'s scene, sampled ``step``) is free.
+
+    One sampling and one collision test for all when the steps agree.
+    """
+    if any(step != steps[0] for step in steps):
+        out: list[bool] = []
+        for (scene, a, b), step in zip(parts, steps, strict=True):
+            out += scene.paths_free(*sample_paths(starts[a:b], pieces[a:b], step)).tolist()
+        return out
+    poses, sizes = sample_paths(starts, pieces, steps[0])
+    ends = np.cumsum(sizes)
+    cut = [int(ends[b - 1]) for _, _, b in parts]
+    chunks = np.split(poses, cut[:-1])
+    free = np.concatenate(free_groups([(scene, chunk, True) for (scene, _, _), chunk
+                                       in zip(parts, chunks, strict=True)]))
+    return np.logical_and.reduceat(free, ends - sizes).tolist()
 
 
 def shot_tables(poses: FloatArray, goals: Sequence[ShotGoal]) -> list[ShotTable]:
@@ -339,7 +425,7 @@ def shot_tables(poses: FloatArray, goals: Sequence[ShotGoal]) -> list[ShotTable]
     total = lengths.sum(-1)  # (W, N, M), NaN where a word does not exist
     total[np.isnan(total)] = np.inf
     best_word = np.argmin(total, axis=0)
-    best = np.take_along_axis(total, best_word[None], axis=0)[0]
+    best = total.min(axis=0)  # the best word's (no NaN left)
     if rg.shape[1] > 2:  # local minima over the final heading first, then the rest
         is_min = ((best <= np.concatenate((best[:, -1:], best[:, :-1]), axis=1))
                   & (best <= np.concatenate((best[:, 1:], best[:, :1]), axis=1)))
@@ -413,6 +499,19 @@ class MoveGrid:
         c, s = np.cos(pose[2]), np.sin(pose[2])
         return np.stack([pose[0] + c * loc[:, 0] - s * loc[:, 1],
                          pose[1] + s * loc[:, 0] + c * loc[:, 1], pose[2] + loc[:, 2]], axis=-1)
+
+    @functools.cached_property
+    def stacked(self) -> FloatArray:
+        """Every move's checked poses from ``(0, 0, 0)``, ``(moves, n, 3)``."""
+        return np.stack(self.local)
+
+    def after_all(self, pose: FloatArray) -> FloatArray:
+        """The checked poses ``(moves, n, 3)`` of every move from ``pose`` (as :meth:`after`)."""
+        loc = self.stacked
+        c, s = np.cos(pose[2]), np.sin(pose[2])
+        return np.stack([pose[0] + c * loc[..., 0] - s * loc[..., 1],
+                         pose[1] + s * loc[..., 0] + c * loc[..., 1], pose[2] + loc[..., 2]],
+                        axis=-1)
 
     def cell(self, pose: FloatArray) -> tuple[int, int, int]:
         """The cell of a pose."""
