@@ -14,7 +14,8 @@ instant, the data ``motioncone push --save`` writes): whether the box was delive
 the least clearance of footprint and box along what was driven. ``--run-push`` instead
 runs every scene as ``motioncone push`` does (``run_push``: plan, NMPC tracking of each
 push, replanning), writes the run with ``PushRun.save`` to an ``.npz`` and checks the
-poses read back from that file.
+poses read back from that file (``--plan-margin F``: planned with the bounds shrunk by
+``F``, tracked with the full ones).
 """
 
 from __future__ import annotations
@@ -67,12 +68,12 @@ def driven_clearance(plan, obs, shapes, room):
     return run.success, min(clearance(r, shapes, room) for r in rects), len(robot_W)
 
 
-def saved_clearance(sc, obs, shapes, room, folder):
+def saved_clearance(sc, obs, shapes, room, folder, margin=0.0):
     """``run_push`` the scene, save it, check the saved poses: (run, clearance, poses)."""
     from motioncone.planning.run import run_push
 
     run = run_push(PAPER_PUSH, sc["start"], sc["goal"], workspace=scene_set.WORKSPACE,
-                   obstacles=obs)
+                   obstacles=obs, plan_margin=margin)
     path = os.path.join(folder, "run.npz")
     run.save(path)
     with np.load(path) as saved:
@@ -83,7 +84,7 @@ def saved_clearance(sc, obs, shapes, room, folder):
     return run, min(clearance(r, shapes, room) for r in rects), len(robot_W)
 
 
-def run_push_set():
+def run_push_set(margin=0.0):
     """Every scene through ``run_push``; its saved poses checked against the true shapes."""
     import tempfile
     import time
@@ -95,7 +96,7 @@ def run_push_set():
             obs = [EllipticalObstacle(*e) for e in sc["ellipses"]]
             shapes = [obstacle_shape(o) for o in obs]
             t0 = time.perf_counter()
-            run, least, samples = saved_clearance(sc, obs, shapes, room, folder)
+            run, least, samples = saved_clearance(sc, obs, shapes, room, folder, margin)
             r = run.report
             rows.append((len(sc["goal"]), str(r["plan_status"]), bool(run.success), least))
             print(f"scene {i:2d} ({'pose' if len(sc['goal']) == 3 else 'xy'}): plan "
@@ -119,9 +120,11 @@ def main():
                         help="also run each plan and check the driven poses")
     parser.add_argument("--run-push", action="store_true",
                         help="run each scene with run_push, check its saved .npz")
+    parser.add_argument("--plan-margin", type=float, default=0.0,
+                        help="with --run-push: run_push's plan_margin (default 0)")
     args = parser.parse_args()
     if args.run_push:
-        run_push_set()
+        run_push_set(args.plan_margin)
         return
     pushes = face_pushes(PAPER_PUSH)
     driven_worst, delivered, runs = np.inf, 0, 0

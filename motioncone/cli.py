@@ -379,6 +379,10 @@ def _add_push_scene(s: Any) -> None:
                         "heading)")
     s.add_argument("--degrees", action="store_true",
                    help="every THETA (of --start, --goal, --obstacle) in degrees")
+    s.add_argument("--plan-margin", type=_real, metavar="F",
+                   help="global plan: plan with every face's curvature bounds shrunk by "
+                        "this fraction of their half-width, track with the full bounds "
+                        "(room for the tracker to correct; default 0)")
     s.add_argument("--goal-symmetry", choices=tuple(GOAL_SYMMETRIES),
                    help="with a goal heading: the box's headings that count as the goal's: "
                         "none (the heading as given; the default), pi (modulo pi: opposite "
@@ -563,6 +567,14 @@ def _push_options(args: argparse.Namespace) -> _PushOptions:
         kw["goal_symmetry"] = GOAL_SYMMETRIES[args.goal_symmetry]
     if args.no_replan:
         kw["replan"] = False
+    if args.plan_margin is not None:
+        if args.local:
+            raise ValueError("--plan-margin needs the global planner: the local NMPC has no "
+                             "plan (drop --local)")
+        if not (math.isfinite(args.plan_margin) and 0.0 <= args.plan_margin < 1.0):
+            raise ValueError(f"--plan-margin must be a fraction in [0, 1), got "
+                             f"{args.plan_margin:g}")
+        kw["plan_margin"] = args.plan_margin
     kw.update(_real_world(args))
     return _PushOptions(push, start, goal, kw, robot)
 

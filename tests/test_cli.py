@@ -537,6 +537,9 @@ def test_the_independent_geometry_check_sees_an_overlap():
     (["--goal-symmetry", "pi"], "--goal-symmetry needs a goal heading"),
     (["--seed", "3"], "--seed seeds the noises"),
     (["--local", "--no-replan"], "--no-replan needs the global planner"),
+    (["--local", "--plan-margin", "0.1"], "--plan-margin needs the global planner"),
+    (["--plan-margin", "1"], "--plan-margin must be a fraction in [0, 1), got 1"),
+    (["--plan-margin", "-0.1"], "--plan-margin must be a fraction in [0, 1), got -0.1"),
     (["--actuation-noise", "-0.1"], "--actuation-noise must be a relative standard deviation"),
     (["--goal", "1", "2", "3", "4"], "--goal: expected X Y [THETA], got 4 numbers"),
     (["--goal", "1"], "--goal: expected X Y [THETA], got 1 numbers"),
@@ -635,6 +638,9 @@ def test_push_real_world_options_become_run_push_keywords():
     assert kw["noise"].pose == (0.01, 1.0) and kw["noise"].latency == 2 and kw["seed"] == 7
     assert kw["noise"].actuation == 0.05 and kw["replan"] is False
     assert kw["true_push"].friction_angle == 9.6 and kw["true_push"].box_offset == 0.09
+    assert "plan_margin" not in kw
+    margin = _push_options(build_parser().parse_args(["push", "--plan-margin", "0.1"]))
+    assert margin.keywords["plan_margin"] == 0.1
 
 
 def test_push_goal_outside_the_workspace_exits_1_with_one_line(capsys):

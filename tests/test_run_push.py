@@ -60,6 +60,8 @@ def test_delivery_bounds_reject_bad_input(kw, name):
 @pytest.mark.parametrize("kw, name", [
     (dict(plant="gazebo"), "plant"), (dict(noise=(0.01, 1.0)), "noise"),
     (dict(true_push=9.6), "true_push"), (dict(seed=-1), "seed"),
+    (dict(plan_margin=1.0), "plan_margin"), (dict(plan_margin=-0.1), "plan_margin"),
+    (dict(plan_margin=float("nan")), "plan_margin"),
 ])
 def test_run_push_rejects_bad_knobs(kw, name):
     with pytest.raises(ValueError, match=name):
@@ -114,7 +116,7 @@ def test_success_rate_quick_study_runs(casadi, capsys, monkeypatch):
 
 @pytest.mark.parametrize("kw, name", [
     (dict(goal=(0.0, 1.0, 0.0)), "goal"), (dict(goal_symmetry="pi"), "goal_symmetry"),
-    (dict(workspace=(-5, 5, -5, 5)), "workspace"),
+    (dict(workspace=(-5, 5, -5, 5)), "workspace"), (dict(plan_margin=0.1), "plan_margin"),
 ])
 def test_the_local_planner_refuses_what_it_cannot_honour(kw, name):
     kw = {"goal": (0.0, 1.0), **kw}
@@ -159,3 +161,21 @@ def test_a_delivery_on_mujoco_plans_for_the_engines_floor(casadi):
     turn = planning_bounds(PAPER_PUSH, speed=0.5, floor_friction=0.5)
     assert rep["bounds"]["k_max"] == pytest.approx(float(turn.k_max))
     assert rep["max_slide"] <= 2e-3
+
+
+def test_a_plan_margin_plans_inside_the_bounds_the_trackers_hold(casadi):
+    """plan_margin=0.2: every planned segment within 80 % of the half-width about the
+    bounds' middle (symmetric here: 0.8 k'), the NMPC and the report on the full bounds."""
+    full = planning_bounds(PAPER_PUSH)
+    run = run_push(PAPER_PUSH, PAPER_START, (2.0, -1.0), plan_margin=0.2)
+    assert run.success and run.report["plan_margin"] == 0.2
+    assert run.report["bounds"] == {"k_min": float(full.k_min), "k_max": float(full.k_max)}
+    mid, half = 0.5 * (full.k_min + full.k_max), 0.5 * (full.k_max - full.k_min)
+    (phase,) = run.plan.phases
+    assert phase.bounds == pytest.approx((mid - 0.8 * half, mid + 0.8 * half), rel=1e-12)
+    curvatures = [abs(seg.curvature) for seg in phase.path.segments]
+    assert max(curvatures) <= 0.8 * float(full.k_max) * (1 + 1e-12)
+    # the full plan turns harder than the margin allows: the margin changed the plan
+    nominal = run_push(PAPER_PUSH, PAPER_START, (2.0, -1.0))
+    assert max(abs(seg.curvature) for ph in nominal.plan.phases
+               for seg in ph.path.segments) > 0.8 * float(full.k_max)

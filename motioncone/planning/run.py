@@ -339,6 +339,7 @@ class _Setting:
     body: Any
     robot: str
     limits: RobotLimits | None  # the NMPC's, its top speed capped at ``speed``
+    plan_margin: float = 0.0  # the global planner's bounds: the held ones shrunk by it
 
 
 def _setting(push: PushConfiguration, s: FloatArray, *, robot: Any, plant: Any,
@@ -388,6 +389,7 @@ def run_push(
     robot: Any = None, plant: Any = "sim", friction_range: ArrayLike | None = None,
     floor_friction: float | None = None, speed: float | None = None, noise: Any = None,
     true_push: Any = None, replan: bool = True, goal_symmetry: str | None = None,
+    plan_margin: float = 0.0,
     progress: Callable[[float], None] | None = None, seed: int = 0,
 ) -> PushRun:
     """Push the box of ``push`` from a robot start pose to a goal; what the plant measured.
@@ -448,6 +450,12 @@ def run_push(
         :func:`~motioncone.planning.execute.execute_plan`).
     goal_symmetry : {None, "pi", "half_pi"}, optional
         A goal pose's heading holds modulo this symmetry of the box (global planner).
+    plan_margin : float, optional
+        Global planner: plan with every face's bounds shrunk by this fraction of their
+        half-width (:meth:`~motioncone.CurvatureBounds.shrunk`, in ``[0, 1)``), while
+        the trackers hold the full bounds, so that a push planned at its bound leaves
+        the tracker room to correct (default 0: plans use the full bounds, as the
+        paper's). The report's ``bounds`` are the full ones.
     progress : callable, optional
         Called at every control instant with the fraction of the run done, in
         ``[0, 1]`` (1 when the box is delivered).
@@ -471,7 +479,8 @@ def run_push(
         world), ``pushes_carried_on`` (global: pushes cut short that no new plan
         replaced, carried on to their path's end), ``phases_path_tracked`` (global:
         push phases tracked by the path's tracker because the NMPC's obstacle model
-        refuses their path, :class:`NMPCPhaseTracking`), ``goal_heading_error`` (rad, of a
+        refuses their path, :class:`NMPCPhaseTracking`), ``plan_margin`` (global: as
+        given), ``goal_heading_error`` (rad, of a
         goal pose, modulo ``goal_symmetry``; else ``None``: a goal pose is delivered only within
         :data:`~motioncone.planning.world.GOAL_HEADING_TOL`, 5 deg, of its heading),
         ``blocked_steps`` (steps of the plant the robot's body undid: nothing moved
@@ -513,9 +522,14 @@ def run_push(
         speed = as_scalar("speed", speed, lower=0.0, strict=True, meaning="m/s")
     if not isinstance(planner, str) or planner not in PLANNERS:
         raise ValueError(f"planner must be one of {PLANNERS}, got {planner!r}")
+    margin = as_scalar("plan_margin", plan_margin, lower=0.0, meaning="a fraction in [0, 1)")
+    if margin >= 1.0 or (margin > 0.0 and planner == "local"):
+        raise ValueError(f"plan_margin must be a fraction in [0, 1) of the global planner's "
+                         f"bounds, got {plan_margin!r} with planner={planner!r}")
     setting = _setting(push, s, robot=robot, plant=plant, friction_range=friction_range,
                        floor_friction=floor_friction, speed=speed, noise=noise,
                        true_push=true_push, seed=seed)
+    setting = replace(setting, plan_margin=margin)
     true = push if true_push is None else true_push.apply(push)
     if planner == "local":
         if g.shape != (2,):
@@ -684,9 +698,11 @@ class NMPCPhaseTracking:
             # the plan passes nearer an obstacle than the NMPC's discs allow: it would
             # stall; the path's tracker holds the plan (exactly clear of the obstacles)
             from motioncone.planning.execute import path_tracking_controller
+            from motioncone.planning.paths import curvature_limits
 
             self.path_tracked += 1
-            ctrl = path_tracking_controller(phase.path, phase.bounds, speed=TRACKING_SPEED,
+            ctrl = path_tracking_controller(phase.path, curvature_limits(mpc.bounds),
+                                            speed=TRACKING_SPEED,
                                             period=CONTROL_PERIOD, push=push)
             speed = TRACKING_SPEED
         else:
@@ -716,7 +732,13 @@ def _run_global(s: FloatArray, g: FloatArray, obs: list[Any], push: PushConfigur
     box0 = box_from_robot(s, 0, (float(push.d_ro), float(push.y_o)))
     left = float(np.hypot(*(box0[:2] - g[:2])))
     options: dict[str, Any] = {}
-    if setting.bounds is not None:
+    if setting.plan_margin > 0.0:  # plan inside the bounds the trackers hold
+        from motioncone.planning.reposition import face_pushes
+
+        held = setting.bounds or tuple(planning_bounds(p) for p in face_pushes(push))
+        options["bounds"] = [tuple(float(k) for k in b.shrunk(setting.plan_margin))
+                             for b in held]
+    elif setting.bounds is not None:
         options["bounds"] = list(setting.bounds)
     if goal_symmetry is not None:
         options["goal_symmetry"] = goal_symmetry
@@ -737,7 +759,8 @@ def _run_global(s: FloatArray, g: FloatArray, obs: list[Any], push: PushConfigur
                          float("nan"), **base, repositionings=0, faces=[],
                          touched_box=False if done else None,  # None: no plan ran
                          in_workspace=None, repositionings_not_replanned=0, replans=0,
-                         pushes_carried_on=0, phases_path_tracked=0)
+                         pushes_carried_on=0, phases_path_tracked=0,
+                         plan_margin=setting.plan_margin)
         still = driven_trajectory(np.zeros(1), s[None], box0, 0,
                                   SimState.flush(push, robot_W=s[None]), contact=2)
         return PushRun(status, report, still, g, tuple(obs), push, "global", (("push", 0),),
@@ -758,7 +781,7 @@ def _run_global(s: FloatArray, g: FloatArray, obs: list[Any], push: PushConfigur
         touched_box=run.touched, in_workspace=run.in_workspace,
         repositionings_not_replanned=sum(not st.replanned for st in run.steps),
         replans=run.replans, pushes_carried_on=sum(st.resumed for st in run.steps),
-        phases_path_tracked=tracking.path_tracked)
+        phases_path_tracked=tracking.path_tracked, plan_margin=setting.plan_margin)
     if progress is not None:
         progress(1.0)
     return _stitched(run.status, report, run, g, obs, push, ws)
