@@ -7,8 +7,8 @@ The paper's scene: the robot starts at (-2, 1) facing +x with the
 on the long faces, +-0.287 1/m on the short ones, d_ro = 0.74 there). The workspace is
 the paper's motion-capture area as documented here: the 4 m square spanned by the goals
 and the start (x and y in [-2, 2]) plus a 1 m margin, so x and y in [-3, 3]; the robot's
-disc (0.59 m) and the box's (0.29 m) stay inside it and outside the obstacle (ellipse at
-(0.2, 1.1), semi-axes 0.3 x 0.2, goal (2, 1)).
+footprint and the box (the rectangles they are) stay inside it and outside the obstacle
+(ellipse at (0.2, 1.1), semi-axes 0.3 x 0.2, goal (2, 1)).
 
 For each goal, ``plan_repositioning_push`` plans pushes and repositionings (cost: the
 robot's distance plus 1 m per repositioning) and ``execute_plan`` runs the plan in
@@ -146,10 +146,6 @@ def plot(out, workspace, path):
     o = OBSTACLE
     axes[1].add_patch(Ellipse((o.x, o.y), 2 * o.a, 2 * o.b, angle=np.degrees(o.theta),
                               fc="0.6", ec="k"))
-    for r, ls in ((0.59, ":"), (0.29, "-.")):
-        axes[1].add_patch(Ellipse((o.x, o.y), 2 * (o.a + r), 2 * (o.b + r),
-                                  angle=np.degrees(o.theta), fill=False, ec="0.4", ls=ls,
-                                  lw=0.8))
     axes[0].plot([], [], "k--", lw=0.9, label="robot pushing (wheel axis)")
     axes[0].plot([], [], "k-", lw=1.8, label="box centre")
     axes[0].plot([], [], "k:", lw=1.2, label="robot repositioning")
