@@ -705,6 +705,7 @@ REPORT_UNITS = {
     "solve_time_median": "s", "planning_time": "s", "goal_heading_error": "rad",
     "k_min": "1/m", "k_max": "1/m", "length": "m", "width": "m", "bumper_width": "m",
     "bumper_offset": "m", "axle_to_bumper": "m", "body_length": "m", "depth": "m",
+    "plan_margin": "of each face's half-width",
 }
 #: Report keys that count things (printed as integers, no unit).
 REPORT_COUNTS = {"solver_failures", "repositionings", "repositionings_not_replanned",

@@ -256,15 +256,24 @@ def test_a_slide_on_the_bumper_is_detected_and_replanned():
 
 
 def test_a_cut_push_with_no_plan_to_replace_it_carries_on_to_its_end():
-    """No re-plan left: the push that slid is not dropped, it is tracked to its path's end."""
-    plan = plan_repositioning_push(PAPER_PUSH, START, (2.0, -1.0), faces=(0,),
-                                   workspace=PAPER_WORKSPACE)
-    run = execute_plan(PAPER_PUSH, plan, workspace=PAPER_WORKSPACE, plant=LowFriction(),
-                       max_replans=0)
+    """The box knocked 1.9 m aside, half out of the workspace: no plan from there, so the
+    push's own controller (built once) carries on to the end of its path."""
+    from motioncone.planning.execute import path_tracking_controller
+
+    plan = plan_repositioning_push(PAPER_PUSH, START, (2.0, 1.0), workspace=PAPER_WORKSPACE)
+    built = []
+
+    def tracker(phase, push):
+        built.append(phase)
+        return path_tracking_controller(phase.path, phase.bounds, push=push)
+
+    run = execute_plan(PAPER_PUSH, plan, workspace=PAPER_WORKSPACE, controller=tracker,
+                       disturbances=[(2.0, 0.0, 1.9, 0.0)])
     cut, rest = run.steps
-    assert "slid" in cut.left_plan and not cut.resumed
+    assert "off its path" in cut.left_plan and not cut.resumed
     assert rest.kind == "push" and rest.resumed and rest.face == cut.face == 0
     assert run.replans == 0 and rest.plan_index == 0 and rest.left_plan == ""
+    assert len(built) == 1  # the same controller, not a new one
     # the rest starts where the cut stopped and the robot ends at the plan's path end
     np.testing.assert_allclose(rest.poses[0], cut.poses[-1], atol=1e-9)
     (phase,) = plan.phases
@@ -272,14 +281,40 @@ def test_a_cut_push_with_no_plan_to_replace_it_carries_on_to_its_end():
     assert cut.distance + rest.distance == pytest.approx(phase.length, rel=0.02)
 
 
-def test_goal_c_on_a_lower_friction_plant_is_delivered_by_carrying_on_the_last_cut():
+def test_once_the_replans_are_used_up_no_push_is_cut():
+    """max_replans=0 on a plant with half the friction: the box slides 2 cm and more, but
+    with no plan to be made again the push runs on to its path's end, uncut."""
+    plan = plan_repositioning_push(PAPER_PUSH, START, (2.0, -1.0), faces=(0,),
+                                   workspace=PAPER_WORKSPACE)
+    run = execute_plan(PAPER_PUSH, plan, workspace=PAPER_WORKSPACE, plant=LowFriction(),
+                       max_replans=0)
+    (step,) = run.steps
+    assert step.left_plan == "" and not step.resumed and step.max_slide > SLIDE_THRESHOLD
+    (phase,) = plan.phases
+    assert np.hypot(*(step.poses[-1, :2] - phase.path.end[:2])) < 0.02
+
+
+def test_replanning_takes_the_robot_among_the_planners_options():
+    """A robot given in the planner's options (as run_push does) is the one re-planned with."""
+    from motioncone.cases import HUSKY
+
+    plan = plan_repositioning_push(PAPER_PUSH, START, (0.0, 1.0), workspace=PAPER_WORKSPACE)
+    runs = [execute_plan(PAPER_PUSH, plan, workspace=PAPER_WORKSPACE, planner_options=opt,
+                         disturbances=[(1.5, 0.0, -0.15, 0.0)])
+            for opt in ({}, {"robot": HUSKY})]
+    assert runs[0].replans == runs[1].replans >= 1
+    assert runs[0].final_distance == runs[1].final_distance
+
+
+@pytest.mark.slow
+def test_goal_c_on_a_lower_friction_plant_is_delivered_by_its_last_uncut_push():
     """True friction 9.6 deg, the nominal 12 deg bounds: each plan made again slides
-    again; the push cut after the last re-plan carries on and delivers."""
+    again; the last, with no re-plan left, is not cut and delivers."""
     run = run_push(PAPER_PUSH, START, (2.0, -1.0), true_push=TruePush(friction_angle=9.6))
-    assert run.report["replans"] == MAX_REPLANS and run.report["pushes_carried_on"] == 1
+    assert run.report["replans"] == MAX_REPLANS and run.report["pushes_carried_on"] == 0
     assert run.report["max_slide"] > SLIDE_THRESHOLD
-    # the plan's one push, then one per re-plan, then the last cut one carried on
-    assert run.segments == (("push", 0),) * (MAX_REPLANS + 2)
+    # the plan's one push, then one per re-plan, the last run to its end
+    assert run.segments == (("push", 0),) * (MAX_REPLANS + 1)
     assert run.success and run.report["final_distance"] < 0.05
 
 

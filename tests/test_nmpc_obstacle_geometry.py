@@ -194,6 +194,7 @@ CLOSE_OBSTACLES = [EllipticalObstacle(-1.2881006427505297, -0.5368660983695217,
                                       2.257059718156557)]
 
 
+@pytest.mark.slow
 def test_a_push_the_nmpcs_discs_refuse_is_tracked_along_its_path_and_delivered():
     """The plan (exactly clear) passes an ellipse closer than the NMPC's covering discs
     reach: that phase is tracked by the path's tracker, the others by the NMPC."""

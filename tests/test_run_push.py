@@ -163,9 +163,11 @@ def test_a_delivery_on_mujoco_plans_for_the_engines_floor(casadi):
     assert rep["max_slide"] <= 2e-3
 
 
+@pytest.mark.slow
 def test_a_plan_margin_plans_inside_the_bounds_the_trackers_hold(casadi):
     """plan_margin=0.2: every planned segment within 80 % of the half-width about the
-    bounds' middle (symmetric here: 0.8 k'), the NMPC and the report on the full bounds."""
+    bounds' middle (symmetric here: 0.8 k'), the report on the full bounds; with robust
+    bounds it is those that are shrunk."""
     full = planning_bounds(PAPER_PUSH)
     run = run_push(PAPER_PUSH, PAPER_START, (2.0, -1.0), plan_margin=0.2)
     assert run.success and run.report["plan_margin"] == 0.2
@@ -176,6 +178,16 @@ def test_a_plan_margin_plans_inside_the_bounds_the_trackers_hold(casadi):
     curvatures = [abs(seg.curvature) for seg in phase.path.segments]
     assert max(curvatures) <= 0.8 * float(full.k_max) * (1 + 1e-12)
     # the full plan turns harder than the margin allows: the margin changed the plan
-    nominal = run_push(PAPER_PUSH, PAPER_START, (2.0, -1.0))
-    assert max(abs(seg.curvature) for ph in nominal.plan.phases
+    from motioncone.planning.reposition import plan_repositioning_push
+
+    nominal = plan_repositioning_push(PAPER_PUSH, PAPER_START, (2.0, -1.0),
+                                      workspace=(-3.0, 3.0, -3.0, 3.0))
+    assert max(abs(seg.curvature) for ph in nominal.phases
                for seg in ph.path.segments) > 0.8 * float(full.k_max)
+    robust = delivery_bounds(PAPER_PUSH, friction_range=(9.6, 14.4))
+    run = run_push(PAPER_PUSH, PAPER_START, (2.0, -1.0), plan_margin=0.2,
+                   friction_range=(9.6, 14.4))
+    assert run.report["bounds"]["k_max"] == pytest.approx(float(robust.k_max), rel=1e-12)
+    (phase,) = run.plan.phases
+    assert phase.bounds == pytest.approx(tuple(float(k) for k in robust.shrunk(0.2)),
+                                         rel=1e-12)

@@ -36,7 +36,8 @@ it came from (:attr:`StepResult.plan_index`) and why it left its plan
 (:attr:`StepResult.left_plan`). When no plan is found from the measured world (or the
 re-plans are used up), the push is not dropped: it carries on from where it stopped,
 its controller tracking the rest of its path, and is not cut again
-(:attr:`StepResult.resumed`); the plan's later steps follow. A repositioning's way is
+(:attr:`StepResult.resumed`); the plan's later steps follow, and once the replans are
+used up no push is cut again. A repositioning's way is
 planned again round the box where it really lies; when there is none (the box is not
 where the plan left it, or an obstacle the plan did not know is in the way), the rest of
 the plan is planned again from the measured world before the robot moves (a replan; the
@@ -492,8 +493,8 @@ class StepResult:
         the next step is the rest of the same push (:attr:`resumed`).
     resumed : bool
         A push: the rest of the push before it, cut short when no new plan took its
-        place; its controller carries on where it stopped, to the end of the path, and
-        is not cut again.
+        place; its controller carries on where it stopped (its clock, the state's ``t``,
+        starting again at 0), to the end of the path, and is not cut again.
     """
 
     kind: str
@@ -752,12 +753,14 @@ def _drive(push: PushConfiguration, state: SimState, ctrl: Controller, duration:
 
 
 def _run_push(phase: PushPhase, state: SimState, clock: float, setup: _Setup,
-              resume: Controller | None = None
+              resume: Controller | None = None, guarded: bool = True
               ) -> tuple[StepResult, SimState, str, Controller]:
     """One push phase on the plant from the world as it is; why it left its plan ("").
 
     ``resume``: the controller of this phase cut short before, carried on unguarded (it
-    knows how far along the path it was). Also returns the phase's controller.
+    knows how far along the path it was; its clock starts again at 0). ``guarded``:
+    whether the phase may be cut (False once no plan may be made again). Also returns the
+    phase's controller.
     """
     push = setup.pushes[phase.face]
     start = replace(state, t=0.0, face=np.full(state.shape, phase.face, np.intp))
@@ -765,7 +768,7 @@ def _run_push(phase: PushPhase, state: SimState, clock: float, setup: _Setup,
         path_tracking_controller(phase.path, phase.bounds, speed=setup.speeds[0],
                                  period=setup.period, push=push)
         if setup.controller is None else setup.controller(phase, push))
-    guard = (None if setup.thresholds is None or resume is not None
+    guard = (None if setup.thresholds is None or resume is not None or not guarded
              else _Guard(ctrl, phase, setup.thresholds))
     # the phase's length at the controller's own speed when it says one (the NMPC tracks
     # its reference at a fraction of its top speed), plus the slack
@@ -1012,7 +1015,8 @@ def execute_plan(
     while i < len(steps):
         step = steps[i]
         if isinstance(step, PushPhase):
-            res, state, reason, ctrl = _run_push(step, state, clock, setup, carry)
+            res, state, reason, ctrl = _run_push(step, state, clock, setup, carry,
+                                                 len(plans) <= max_replans)
         else:
             way = _way_round(step, state, setup)
             if way is None and setup.thresholds is not None and len(plans) <= max_replans:
@@ -1075,9 +1079,9 @@ def _plan_again(state: SimState, plan: PushPlan, setup: _Setup,
         pts = np.vstack([plan.box_poses(0.1)[:, :2], box[None, :2], robot[None, :2]])
         lo, hi = pts.min(axis=0) - REPLAN_MARGIN, pts.max(axis=0) + REPLAN_MARGIN
         ws = (float(lo[0]), float(hi[0]), float(lo[1]), float(hi[1]))
-    again = plan_repositioning_push(
-        setup.pushes, robot, plan.goal, workspace=ws, obstacles=setup.obstacles,
-        start_face=face, robot=setup.robot, clearance=setup.clearance, **options)
+    kw = {"robot": setup.robot, "clearance": setup.clearance, **options}  # options first
+    again = plan_repositioning_push(setup.pushes, robot, plan.goal, workspace=ws,
+                                    obstacles=setup.obstacles, start_face=face, **kw)
     return again if again.success else None
 
 

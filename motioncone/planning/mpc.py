@@ -480,9 +480,9 @@ class StablePushingMPC:
         >>> from motioncone.cases import PAPER_PUSH
         >>> from motioncone.planning.world import EllipticalObstacle
         >>> mpc = StablePushingMPC(PAPER_PUSH, obstacles=[EllipticalObstacle(3, 0, 0.2, 0.2)])
-        >>> levels = mpc.obstacle_levels([[0.0, 0.0, 0.0], [1.5, 0.0, 0.0]])
-        >>> bool(levels[0] > 1), bool(levels[1] < 1)
-        (True, False)
+        >>> levels = mpc.obstacle_levels([[0.0, 0.0, 0.0], [2.0, 0.0, 0.0]])
+        >>> bool(levels[0] >= 1), bool(levels[1] < 1)
+        (True, True)
         """
         poses = as_float_array("robot_W", robot_W, meaning="robot poses (x, y, theta) in W")
         if poses.shape[-1:] != (3,):

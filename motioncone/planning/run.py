@@ -475,13 +475,13 @@ def run_push(
         commands while the box touched, against the true push's quasi-static bounds),
         ``max_slide`` (m), ``solver_failures``, ``solve_time_median`` (s), ``planner``,
         ``plant`` (its name), ``robot``, ``bounds`` (``{"k_min", "k_max"}``, 1/m, of face
-        0 as the planner held them), ``replans`` (plans made again from the measured
-        world), ``pushes_carried_on`` (global: pushes cut short that no new plan
-        replaced, carried on to their path's end), ``phases_path_tracked`` (global:
-        push phases tracked by the path's tracker because the NMPC's obstacle model
-        refuses their path, :class:`NMPCPhaseTracking`), ``plan_margin`` (global: as
-        given), ``goal_heading_error`` (rad, of a
-        goal pose, modulo ``goal_symmetry``; else ``None``: a goal pose is delivered only within
+        0 as the trackers held them; the planner's are shrunk by ``plan_margin``),
+        ``replans`` (plans made again from the measured world), ``pushes_carried_on``
+        (pushes cut short that no new plan replaced, carried on to their path's end),
+        ``phases_path_tracked`` (push phases tracked by the path's tracker because the
+        NMPC's obstacle model refuses their path, :class:`NMPCPhaseTracking`; the three
+        0 for a local run), ``plan_margin``, ``goal_heading_error`` (rad, of a goal
+        pose, modulo ``goal_symmetry``; else ``None``: a goal pose is delivered only within
         :data:`~motioncone.planning.world.GOAL_HEADING_TOL`, 5 deg, of its heading),
         ``blocked_steps`` (steps of the plant the robot's body undid: nothing moved
         over them, though their mode may read ``stick``);
@@ -522,10 +522,14 @@ def run_push(
         speed = as_scalar("speed", speed, lower=0.0, strict=True, meaning="m/s")
     if not isinstance(planner, str) or planner not in PLANNERS:
         raise ValueError(f"planner must be one of {PLANNERS}, got {planner!r}")
+    if isinstance(plan_margin, (bool, np.bool_)):
+        raise ValueError(f"plan_margin must be a fraction in [0, 1), got {plan_margin!r}")
     margin = as_scalar("plan_margin", plan_margin, lower=0.0, meaning="a fraction in [0, 1)")
-    if margin >= 1.0 or (margin > 0.0 and planner == "local"):
-        raise ValueError(f"plan_margin must be a fraction in [0, 1) of the global planner's "
-                         f"bounds, got {plan_margin!r} with planner={planner!r}")
+    if margin >= 1.0:
+        raise ValueError(f"plan_margin must be a fraction in [0, 1), got {plan_margin!r}")
+    if margin > 0.0 and planner == "local":
+        raise ValueError(f"plan_margin needs the global planner (the local NMPC has no "
+                         f"plan), got plan_margin={plan_margin!r} with planner='local'")
     setting = _setting(push, s, robot=robot, plant=plant, friction_range=friction_range,
                        floor_friction=floor_friction, speed=speed, noise=noise,
                        true_push=true_push, seed=seed)
@@ -556,6 +560,9 @@ def _completed(run: PushRun, g: FloatArray, setting: _Setting,
 
     report = dict(run.report)
     report.setdefault("replans", 0)
+    report.setdefault("pushes_carried_on", 0)
+    report.setdefault("phases_path_tracked", 0)
+    report.setdefault("plan_margin", setting.plan_margin)
     report.setdefault("blocked_steps", int(np.sum(run.trajectory.blocked)))
     heading = None
     status = run.status
@@ -635,7 +642,8 @@ class NMPCPhaseTracking:
     (sampled every :data:`PATH_CHECK_STEP`) the NMPC's obstacle constraint would refuse
     (:meth:`~motioncone.planning.StablePushingMPC.obstacle_levels` below 1) is tracked
     instead by :func:`~motioncone.planning.execute.path_tracking_controller` at
-    :data:`TRACKING_SPEED` (counted in :attr:`path_tracked`): the NMPC would stall there.
+    :data:`TRACKING_SPEED` or the robot's top speed if lower (counted in
+    :attr:`path_tracked`), holding the NMPC's bounds: the NMPC would stall there.
 
     Parameters
     ----------
@@ -701,10 +709,9 @@ class NMPCPhaseTracking:
             from motioncone.planning.paths import curvature_limits
 
             self.path_tracked += 1
+            speed = min(TRACKING_SPEED, float(mpc.limits.v_max))  # within the run's cap
             ctrl = path_tracking_controller(phase.path, curvature_limits(mpc.bounds),
-                                            speed=TRACKING_SPEED,
-                                            period=CONTROL_PERIOD, push=push)
-            speed = TRACKING_SPEED
+                                            speed=speed, period=CONTROL_PERIOD, push=push)
         else:
             ctrl = MPCController(mpc, phase.box_pose[:2], reference=phase.path,
                                  tolerance=PHASE_TOLERANCE, period=CONTROL_PERIOD)
