@@ -33,11 +33,10 @@ rest of the plan is planned again globally
 world: the box where it is, the face on the bumper. At most :data:`MAX_REPLANS` times;
 :attr:`PlanExecution.replans` counts them and each :class:`StepResult` says which plan
 it came from (:attr:`StepResult.plan_index`) and why it left its plan
-(:attr:`StepResult.left_plan`). When no plan is found from the measured world (or the
-re-plans are used up), the push is not dropped: it carries on from where it stopped,
-its controller tracking the rest of its path, and is not cut again
-(:attr:`StepResult.resumed`); the plan's later steps follow, and once the replans are
-used up no push is cut again. A repositioning's way is
+(:attr:`StepResult.left_plan`). When no plan is found from the measured world, the
+push is not dropped: it carries on from where it stopped, its controller tracking the
+rest of its path, and is not cut again (:attr:`StepResult.resumed`); the plan's later
+steps follow. Once the replans are used up no push is cut. A repositioning's way is
 planned again round the box where it really lies; when there is none (the box is not
 where the plan left it, or an obstacle the plan did not know is in the way), the rest of
 the plan is planned again from the measured world before the robot moves (a replan; the
@@ -489,8 +488,8 @@ class StepResult:
     left_plan : str
         Why the step was cut short and the rest planned again ("the box 0.151 m off its
         path", "... turned ... deg ...", "... slid ... on the bumper"); "" when it ran
-        to its end. When no plan is found from there (or ``max_replans`` are used up)
-        the next step is the rest of the same push (:attr:`resumed`).
+        to its end. When no plan is found from there the next step is the rest of the
+        same push (:attr:`resumed`); once ``max_replans`` are used up no push is cut.
     resumed : bool
         A push: the rest of the push before it, cut short when no new plan took its
         place; its controller carries on where it stopped (its clock, the state's ``t``,
