@@ -261,11 +261,16 @@ def test_a_cut_push_with_no_plan_to_replace_it_carries_on_to_its_end():
     from motioncone.planning.execute import path_tracking_controller
 
     plan = plan_repositioning_push(PAPER_PUSH, START, (2.0, 1.0), workspace=PAPER_WORKSPACE)
-    built = []
+    built, seen = [], []
 
     def tracker(phase, push):
         built.append(phase)
-        return path_tracking_controller(phase.path, phase.bounds, push=push)
+        inner = path_tracking_controller(phase.path, phase.bounds, push=push)
+
+        def controller(state):
+            seen.append(float(state.t))
+            return inner(state)
+        return controller
 
     run = execute_plan(PAPER_PUSH, plan, workspace=PAPER_WORKSPACE, controller=tracker,
                        disturbances=[(2.0, 0.0, 1.9, 0.0)])
@@ -274,6 +279,10 @@ def test_a_cut_push_with_no_plan_to_replace_it_carries_on_to_its_end():
     assert rest.kind == "push" and rest.resumed and rest.face == cut.face == 0
     assert run.replans == 0 and rest.plan_index == 0 and rest.left_plan == ""
     assert len(built) == 1  # the same controller, not a new one
+    # its clock goes on: the rest starts when the cut part ended, no time runs backwards
+    assert rest.trajectory.t[0] == pytest.approx(cut.time)
+    assert np.all(np.diff(seen) >= 0) and seen[-1] == pytest.approx(cut.time + rest.time,
+                                                                      abs=0.06)
     # the rest starts where the cut stopped and the robot ends at the plan's path end
     np.testing.assert_allclose(rest.poses[0], cut.poses[-1], atol=1e-9)
     (phase,) = plan.phases

@@ -474,8 +474,9 @@ class StepResult:
     box_W : numpy.ndarray, shape (3,)
         The box frame's pose at the end.
     trajectory : PushTrajectory
-        Batch shape ``(1,)``, from ``t = 0``: the plant's run of the step (its first
-        state the previous step's last).
+        Batch shape ``(1,)``, from ``t = 0`` (a :attr:`resumed` push: from the time its
+        cut part ran): the plant's run of the step (its first state the previous step's
+        last).
     poses : numpy.ndarray, shape (n, 3)
         The robot's poses.
     replanned : bool
@@ -492,8 +493,9 @@ class StepResult:
         same push (:attr:`resumed`); once ``max_replans`` are used up no push is cut.
     resumed : bool
         A push: the rest of the push before it, cut short when no new plan took its
-        place; its controller carries on where it stopped (its clock, the state's ``t``,
-        starting again at 0), to the end of the path, and is not cut again.
+        place; its controller carries on where it stopped, to the end of the path, and
+        is not cut again. Its :attr:`trajectory` starts at the time the cut part ran
+        (the phase's clock goes on).
     """
 
     kind: str
@@ -752,18 +754,19 @@ def _drive(push: PushConfiguration, state: SimState, ctrl: Controller, duration:
 
 
 def _run_push(phase: PushPhase, state: SimState, clock: float, setup: _Setup,
-              resume: Controller | None = None, guarded: bool = True
+              resume: tuple[Controller, float] | None = None, guarded: bool = True
               ) -> tuple[StepResult, SimState, str, Controller]:
     """One push phase on the plant from the world as it is; why it left its plan ("").
 
-    ``resume``: the controller of this phase cut short before, carried on unguarded (it
-    knows how far along the path it was; its clock starts again at 0). ``guarded``:
-    whether the phase may be cut (False once no plan may be made again). Also returns the
-    phase's controller.
+    ``resume``: the controller of this phase cut short before and the seconds it ran,
+    carried on unguarded from there (it knows how far along the path it was; its clock
+    goes on from those seconds). ``guarded``: whether the phase may be cut (False once no
+    plan may be made again). Also returns the phase's controller.
     """
     push = setup.pushes[phase.face]
-    start = replace(state, t=0.0, face=np.full(state.shape, phase.face, np.intp))
-    ctrl = resume if resume is not None else (
+    ran = 0.0 if resume is None else resume[1]
+    start = replace(state, t=ran, face=np.full(state.shape, phase.face, np.intp))
+    ctrl = resume[0] if resume is not None else (
         path_tracking_controller(phase.path, phase.bounds, speed=setup.speeds[0],
                                  period=setup.period, push=push)
         if setup.controller is None else setup.controller(phase, push))
@@ -772,7 +775,8 @@ def _run_push(phase: PushPhase, state: SimState, clock: float, setup: _Setup,
     # the phase's length at the controller's own speed when it says one (the NMPC tracks
     # its reference at a fraction of its top speed), plus the slack
     duration = phase.length / float(getattr(ctrl, "speed", setup.speeds[0])) + SLACK
-    tr, slide = _drive(push, start, ctrl if guard is None else guard, duration, clock, setup)
+    tr, slide = _drive(push, start, ctrl if guard is None else guard, duration, clock - ran,
+                       setup)
     end = tr.object_W[0, -1]
     row = push_metrics(tr, end[None, :2], bounds=compute_curvature_bounds(push))[0]
     rob, box = tr.robot_W[0], tr.object_W[0]
@@ -1010,7 +1014,7 @@ def execute_plan(
     steps: list[Any] = list(plan.steps)
     origin = [0] * len(steps)  # which plan each step is from: 0 the given one
     plans, results, clock, i = [plan], [], 0.0, 0
-    carry: Controller | None = None  # a cut push's controller, to carry it on
+    carry: tuple[Controller, float] | None = None  # a cut push's controller and its time
     while i < len(steps):
         step = steps[i]
         if isinstance(step, PushPhase):
@@ -1043,7 +1047,7 @@ def execute_plan(
         else:  # no plan from here (or none left to make): the cut push carries on
             steps.insert(i, step)
             origin.insert(i, origin[i - 1])
-            carry = ctrl
+            carry = ctrl, res.time
     return PlanExecution(tuple(results), np.array(plan.goal[:2]), tol, tuple(plans))
 
 
