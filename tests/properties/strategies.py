@@ -20,7 +20,7 @@ import numpy as np
 from hypothesis import settings
 from hypothesis import strategies as st
 
-from motioncone import closed_form_half_span, gamma_rectangle
+from motioncone import closed_form_half_span, compute_curvature_bounds, gamma_rectangle
 
 finite = dict(allow_nan=False, allow_infinity=False)
 
@@ -146,3 +146,12 @@ def hard_places(cfg) -> list[str]:
 def batch(cfgs):
     """Arrays of a list of configurations, for one batched call."""
     return {k: np.array([c[k] for c in cfgs], dtype=float) for k in cfgs[0]}
+
+
+def bounds_of(cfg, limit_surface=None, **over):
+    """``compute_curvature_bounds`` of a configuration or a :func:`batch` of them, with
+    the fields in ``over`` replaced."""
+    c = {**cfg, **over}
+    return compute_curvature_bounds(c["mu"], c["d_ro"], y_o=c["y_o"], depth=c["depth"],
+                                    width=c["width"], contact=c["contact"],
+                                    limit_surface=limit_surface)

@@ -21,24 +21,24 @@ from hypothesis import strategies as st
 from scipy.optimize import linprog, nnls
 
 from motioncone import (
-    compute_curvature_bounds,
     face_wrench_cone_rays,
     gamma_rectangle,
     paper_curvature_bounds,
     point_contact_curvature,
 )
-from tests.properties.strategies import batch, configurations, examples, finite, half_span
+from tests.properties.strategies import (
+    batch,
+    bounds_of,
+    configurations,
+    examples,
+    finite,
+    half_span,
+)
 
 try:
     from tests.helpers import lp_curvature_bounds
 except ImportError:  # the LP oracle lives in the reference module
     from motioncone.reference import lp_curvature_bounds
-
-def _bounds(cfg, **over):
-    c = {**cfg, **over}
-    return compute_curvature_bounds(c["mu"], c["d_ro"], y_o=c["y_o"], depth=c["depth"],
-                                    width=c["width"], contact=c["contact"])
-
 
 def _gamma(cfg):
     return float(gamma_rectangle(cfg["depth"], cfg["width"]))
@@ -108,7 +108,7 @@ def _in_motion_cone(cfg, v, omega, rtol=1e-9):
 @given(configurations())
 @settings(max_examples=examples(300), deadline=None)
 def test_inside_the_closed_form(cfg):
-    b = _bounds(cfg)
+    b = bounds_of(cfg)
     assume(cfg["mu"] * abs(cfg["y_o"]) < cfg["d_ro"] and b.feasible)
     p_min, p_max = paper_curvature_bounds(cfg["mu"], cfg["d_ro"], cfg["y_o"])
     # both formulas cancel in 1 -+ mu y_o / d_ro: rounding grows with its reciprocal
@@ -121,7 +121,7 @@ def test_inside_the_closed_form(cfg):
 @given(configurations())
 @settings(max_examples=examples(200), deadline=None)
 def test_agrees_with_linear_program(cfg):
-    b = _bounds(cfg)
+    b = bounds_of(cfg)
     try:
         lo, hi = lp_curvature_bounds(cfg["mu"], cfg["d_ro"], cfg["y_o"], cfg["depth"],
                                      cfg["contact"], _gamma(cfg))
@@ -173,9 +173,9 @@ def test_agrees_with_linear_program(cfg):
 @given(configurations())
 @settings(max_examples=examples(300), deadline=None)
 def test_mirror_symmetry(cfg):
-    b = _bounds(cfg)
+    b = bounds_of(cfg)
     y1, y2 = cfg["contact"]
-    m = _bounds(cfg, y_o=-cfg["y_o"], contact=(-y2, -y1))
+    m = bounds_of(cfg, y_o=-cfg["y_o"], contact=(-y2, -y1))
     assert bool(b.feasible) == bool(m.feasible)
     if b.feasible:
         assert _same_k(m.k_max, -b.k_min, cfg["y_o"], rel=1e-9)
@@ -185,9 +185,9 @@ def test_mirror_symmetry(cfg):
 @given(configurations(), st.floats(0.01, 100.0, **finite))
 @settings(max_examples=examples(300), deadline=None)
 def test_lengths_scale_curvature_inversely(cfg, s):
-    b = _bounds(cfg)
+    b = bounds_of(cfg)
     y1, y2 = cfg["contact"]
-    scaled = _bounds(cfg, d_ro=s * cfg["d_ro"], y_o=s * cfg["y_o"], depth=s * cfg["depth"],
+    scaled = bounds_of(cfg, d_ro=s * cfg["d_ro"], y_o=s * cfg["y_o"], depth=s * cfg["depth"],
                      width=s * cfg["width"], contact=(s * y1, s * y2))
     # scaling rounds each length once: feasibility may flip only within rounding of a
     # boundary (the strategies' eps >= 1e-12 keep perturbed draws outside that band)
@@ -201,8 +201,8 @@ def test_lengths_scale_curvature_inversely(cfg, s):
 @given(configurations(), st.floats(1.0, 3.0, **finite))
 @settings(max_examples=examples(300), deadline=None)
 def test_more_friction_never_shrinks_the_interval(cfg, factor):
-    b = _bounds(cfg)
-    more = _bounds(cfg, mu=max(cfg["mu"], 1e-3) * factor)
+    b = bounds_of(cfg)
+    more = bounds_of(cfg, mu=max(cfg["mu"], 1e-3) * factor)
     if b.feasible:
         # (within rounding of a boundary either answer is right: a point contact at exactly
         # -l* with mu |y_o| / d_ro - 1 = 9e-17 is a lone turn in place, and with 2 mu it
@@ -217,10 +217,10 @@ def test_more_friction_never_shrinks_the_interval(cfg, factor):
 @given(configurations(), st.floats(0, 1, **finite), st.floats(0, 1, **finite))
 @settings(max_examples=examples(300), deadline=None)
 def test_longer_contact_never_shrinks_the_interval(cfg, grow_lo, grow_hi):
-    b = _bounds(cfg)
+    b = bounds_of(cfg)
     y1, y2 = cfg["contact"]
     half = cfg["width"] / 2
-    longer = _bounds(cfg, contact=(y1 - grow_lo * (y1 + half), y2 + grow_hi * (half - y2)))
+    longer = bounds_of(cfg, contact=(y1 - grow_lo * (y1 + half), y2 + grow_hi * (half - y2)))
     if b.feasible:
         # (within rounding of a boundary either answer is right, as in the previous test)
         assert longer.feasible or _near_a_boundary(cfg, 1e-13)
@@ -233,11 +233,9 @@ def test_longer_contact_never_shrinks_the_interval(cfg, grow_lo, grow_hi):
 @given(st.lists(configurations(), min_size=1, max_size=12))
 @settings(max_examples=examples(60), deadline=None)
 def test_batch_equals_loop(cfgs):
-    arr = batch(cfgs)
-    many = compute_curvature_bounds(arr["mu"], arr["d_ro"], y_o=arr["y_o"], depth=arr["depth"],
-                                    width=arr["width"], contact=arr["contact"])
+    many = bounds_of(batch(cfgs))
     for i, c in enumerate(cfgs):
-        one = _bounds(c)
+        one = bounds_of(c)
         for field in ("k_min", "k_max"):
             # equal up to the last bits: NumPy's SIMD transcendentals (asinh in gamma) may
             # round differently for arrays than for scalars
@@ -249,7 +247,7 @@ def test_batch_equals_loop(cfgs):
 @given(configurations())
 @settings(max_examples=examples(300), deadline=None)
 def test_stable_twists_push_and_regime_is_consistent(cfg):
-    b = _bounds(cfg)
+    b = bounds_of(cfg)
     y_o = cfg["y_o"]
     if not b.feasible:
         assert b.regime == "infeasible" and np.isnan(b.k_min) and np.isnan(b.k_max)
@@ -312,7 +310,7 @@ def test_bounds_admits_and_paper_agree_at_the_pole(cfg):
     """Within ulps of the pole, bounds, admits() and the paper's closed form agree (they did
     not: a finite k_max = 6.1e15 with admits(1, k_max) False; k_min = k_max = +inf with
     admits(0, 1) False; paper k'' = +inf an ulp inside the pole where k_min = -4e14)."""
-    b = _bounds(cfg)
+    b = bounds_of(cfg)
     if b.feasible:
         _assert_admits_its_bounds(b)
         _assert_admits_turns_in_place(b)
@@ -326,7 +324,7 @@ def test_point_contact_is_the_closed_form_up_to_its_reach(cfg):
     """Sec. III-C: one curvature while |y_c| <= l* and the robot need not reverse, none
     beyond l* (the closed form, from outside the cone code)."""
     y_c = cfg["contact"][0]
-    b = _bounds(cfg)
+    b = bounds_of(cfg)
     ell = half_span(cfg["mu"], cfg["d_ro"], cfg["depth"], cfg["width"])
     k = float(point_contact_curvature(cfg["mu"], cfg["d_ro"], cfg["y_o"], cfg["depth"], y_c,
                                       _gamma(cfg)))
@@ -352,8 +350,8 @@ def _q(k, y_o):
 @settings(max_examples=examples(150), deadline=None)
 def test_degenerate_limits_are_continuous(cfg, eps):
     """mu -> 0 and a segment shrinking to a point approach the degenerate answers."""
-    b0 = _bounds(cfg, mu=0.0)
-    be = _bounds(cfg, mu=eps)
+    b0 = bounds_of(cfg, mu=0.0)
+    be = bounds_of(cfg, mu=eps)
     if b0.feasible:
         assert be.feasible
         scale = 1 + abs(float(be.k_max)) + abs(float(be.k_min))
@@ -367,10 +365,10 @@ def test_degenerate_limits_are_continuous(cfg, eps):
     y1, y2 = cfg["contact"]
     half, w = cfg["width"] / 2, eps * cfg["width"]
     yc = 0.5 * (y1 + y2)
-    point = _bounds(cfg, contact=(yc, yc))
+    point = bounds_of(cfg, contact=(yc, yc))
     # a segment of length 2 w that contains yc, shifted inwards at the face's edges
     lo = min(max(yc - w, -half), half - 2 * w)
-    tiny = _bounds(cfg, contact=(lo, lo + 2 * w))
+    tiny = bounds_of(cfg, contact=(lo, lo + 2 * w))
     assert lo <= yc <= lo + 2 * w
     if point.feasible:
         assert tiny.feasible

@@ -37,7 +37,7 @@ from motioncone import (
 from motioncone.exact_bounds import EXACT_SLACK
 from motioncone.motion_cone import robot_twist
 from motioncone.wrench_cone import face_facets
-from tests.properties.strategies import EPS, batch, configurations, examples, finite
+from tests.properties.strategies import EPS, batch, bounds_of, configurations, examples, finite
 
 #: Agreement of two computed bounds, in psi = atan(k) (radians). The bisection resolves
 #: 1e-15 rad; a thin stable set (point contact, mu = 0) is an argmax of a kinked margin,
@@ -76,10 +76,7 @@ def rectangle_configs(draw, **kinds):
 
 def exact_bounds(b, **over):
     """compute_curvature_bounds of a batch under the exact surface of the rectangle."""
-    c = {**b, **over}
-    return compute_curvature_bounds(c["mu"], c["d_ro"], y_o=c["y_o"], depth=c["depth"],
-                                    width=c["width"], contact=c["contact"],
-                                    limit_surface="exact")
+    return bounds_of(b, "exact", **over)
 
 
 #: Leg positions in units of the footprint's sides. Not on the pushed face itself (x =

@@ -23,9 +23,8 @@ import math
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from motioncone import compute_curvature_bounds
 from tests.properties.mp_reference import facet_values, pinned
-from tests.properties.strategies import batch, configurations, examples
+from tests.properties.strategies import batch, bounds_of, configurations, examples
 
 #: An interval this many ulps wide (or less) may be narrower than its rounding.
 NARROW_ULPS = 64
@@ -52,9 +51,7 @@ def _uncertifiable(k: float, cfg: dict) -> bool:
 
 
 def _check(cfg: dict, surface: str) -> None:
-    b = compute_curvature_bounds(cfg["mu"], cfg["d_ro"], y_o=cfg["y_o"], depth=cfg["depth"],
-                                 width=cfg["width"], contact=cfg["contact"],
-                                 limit_surface=surface)
+    b = bounds_of(cfg, surface)
     _check_bounds(cfg, surface, b.feasible, float(b.k_min), float(b.k_max), str(b.regime))
 
 
@@ -86,9 +83,7 @@ def test_every_finite_exact_surface_bound_sticks_exactly(cfg):
 @settings(max_examples=examples(100), deadline=None)
 def test_every_finite_batched_ellipsoid_bound_sticks_exactly(cfgs):
     """The batched path (several configurations in one call) certifies its own way."""
-    arr = batch(cfgs)
-    b = compute_curvature_bounds(arr["mu"], arr["d_ro"], y_o=arr["y_o"], depth=arr["depth"],
-                                 width=arr["width"], contact=arr["contact"])
+    b = bounds_of(batch(cfgs))
     for i, cfg in enumerate(cfgs):
         _check_bounds(cfg, "ellipsoid", bool(b.feasible[i]), float(b.k_min[i]),
                       float(b.k_max[i]), str(b.regime[i]))

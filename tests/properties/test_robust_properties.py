@@ -17,7 +17,7 @@ from motioncone import (
     compute_curvature_bounds,
     compute_robust_curvature_bounds,
 )
-from tests.properties.strategies import configurations, examples, finite
+from tests.properties.strategies import bounds_of, configurations, examples, finite
 from tests.properties.test_bounds_properties import _at_least, _same_k
 
 SAMPLES = 20  # sampled configurations per box
@@ -92,8 +92,7 @@ def test_a_point_box_gives_the_plain_bounds(cfg):
     box = dict(mu=(cfg["mu"], cfg["mu"]), y_o=(cfg["y_o"], cfg["y_o"]), d_ro=cfg["d_ro"],
                depth=cfg["depth"], width=cfg["width"], contact=((y1, y1), (y2, y2)))
     r = robust_bounds(box)
-    b = compute_curvature_bounds(cfg["mu"], cfg["d_ro"], y_o=cfg["y_o"], depth=cfg["depth"],
-                                 width=cfg["width"], contact=cfg["contact"])
+    b = bounds_of(cfg)
     assert bool(r.feasible) == bool(b.feasible)
     assert _same_k(r.k_min, b.k_min, cfg["y_o"], rel=0.0, abs_=0.0)
     assert _same_k(r.k_max, b.k_max, cfg["y_o"], rel=0.0, abs_=0.0)
