@@ -37,6 +37,7 @@ from numpy.typing import ArrayLike, NDArray
 from .._checks import FloatArray, as_float_array
 from ..bounds import CurvatureBounds
 from ..outcome import Status
+from ..poses import compose
 from ..push import PushConfiguration
 from .collision import (
     clear_of_ellipse_rows,
@@ -495,10 +496,7 @@ class MoveGrid:
 
     def after(self, pose: FloatArray, m: int) -> FloatArray:
         """The checked poses ``(n, 3)`` of move ``m`` from ``pose``."""
-        loc = self.local[m]
-        c, s = np.cos(pose[2]), np.sin(pose[2])
-        return np.stack([pose[0] + c * loc[:, 0] - s * loc[:, 1],
-                         pose[1] + s * loc[:, 0] + c * loc[:, 1], pose[2] + loc[:, 2]], axis=-1)
+        return compose(pose, self.local[m])
 
     @functools.cached_property
     def stacked(self) -> FloatArray:
@@ -507,11 +505,7 @@ class MoveGrid:
 
     def after_all(self, pose: FloatArray) -> FloatArray:
         """The checked poses ``(moves, n, 3)`` of every move from ``pose`` (as :meth:`after`)."""
-        loc = self.stacked
-        c, s = np.cos(pose[2]), np.sin(pose[2])
-        return np.stack([pose[0] + c * loc[..., 0] - s * loc[..., 1],
-                         pose[1] + s * loc[..., 0] + c * loc[..., 1], pose[2] + loc[..., 2]],
-                        axis=-1)
+        return compose(pose, self.stacked)
 
     def cell(self, pose: FloatArray) -> tuple[int, int, int]:
         """The cell of a pose."""
