@@ -348,7 +348,18 @@ def goal_centres(goals: FloatArray, k_min: Any, k_max: Any) -> FloatArray:
     What :func:`pose_word_lengths` computes at the goals; pass it as ``centres`` when the
     same goals are reached from many starts.
     """
-    return np.stack([_centre(goals, 1, 1.0 / k_max), _centre(goals, -1, -1.0 / k_min)])
+    return _circle_centres(goals, 1.0 / k_max, -1.0 / k_min)
+
+
+def _circle_centres(pose: FloatArray, left: Any, right: Any) -> FloatArray:
+    """:func:`_centre` of the left circle (radius ``left``) and the right one: ``(2, ..., 2)``.
+
+    The pose's sine and cosine are found once for both.
+    """
+    x, y, sin, cos = pose[..., 0], pose[..., 1], np.sin(pose[..., 2]), np.cos(pose[..., 2])
+    sides = (1 * left, -1 * right)  # side * radius, as _centre
+    return np.stack([np.stack([x - r * sin for r in sides]),
+                     np.stack([y + r * cos for r in sides])], axis=-1)
 
 
 def _csc(th0: FloatArray, goal_th: FloatArray, radii: FloatArray, starts: FloatArray,
@@ -410,10 +421,7 @@ def pose_word_lengths(start: FloatArray, goals: FloatArray, k_min: Any, k_max: A
     goals, if already known.
     """
     left, right = 1.0 / np.asarray(k_max, float), -1.0 / np.asarray(k_min, float)
-    x, y, sin, cos = start[..., 0], start[..., 1], np.sin(start[..., 2]), np.cos(start[..., 2])
-    sides = (1 * left, -1 * right)  # as _centre: the left, then the right circle's
-    starts = np.stack([np.stack([x - r * sin for r in sides]),
-                       np.stack([y + r * cos for r in sides])], axis=-1)
+    starts = _circle_centres(start, left, right)
     ends = goal_centres(goals, k_min, k_max) if centres is None else centres
     extra = max(0, ends.ndim - starts.ndim)  # a start for many goals: axes for the goals
     starts = starts.reshape(starts.shape[:1] + (1,) * extra + starts.shape[1:])
