@@ -1015,6 +1015,18 @@ def execute_plan(
     origin = [0] * len(steps)  # which plan each step is from: 0 the given one
     plans, results, clock, i = [plan], [], 0.0, 0
     carry: tuple[Controller, float] | None = None  # a cut push's controller and its time
+
+    def plan_rest() -> bool:  # the rest, from step i, planned again from the world now
+        nonlocal steps, origin
+        again = (_plan_again(state, plan, setup, planner_options or {})
+                 if len(plans) <= max_replans else None)
+        if again is None:
+            return False
+        plans.append(again)
+        steps = steps[:i] + list(again.steps)
+        origin = origin[:i] + [len(plans) - 1] * len(again.steps)
+        return True
+
     while i < len(steps):
         step = steps[i]
         if isinstance(step, PushPhase):
@@ -1022,29 +1034,16 @@ def execute_plan(
                                                  len(plans) <= max_replans)
         else:
             way = _way_round(step, state, setup)
-            if way is None and setup.thresholds is not None and len(plans) <= max_replans:
-                # no way to the next face round the box where it lies: plan the rest again
-                again = _plan_again(state, plan, setup, planner_options or {})
-                if again is not None:
-                    plans.append(again)
-                    steps = steps[:i] + list(again.steps)
-                    origin = origin[:i] + [len(plans) - 1] * len(again.steps)
-                    continue
+            # no way to the next face round the box where it lies: plan the rest again
+            if way is None and setup.thresholds is not None and plan_rest():
+                continue
             (res, state), reason = _run_reposition(step, state, clock, setup, way), ""
         res = replace(res, plan_index=origin[i], left_plan=reason)
         results.append(res)
         clock += res.time
         i += 1
         carry = None
-        if not reason:
-            continue
-        again = (_plan_again(state, plan, setup, planner_options or {})
-                 if len(plans) <= max_replans else None)
-        if again is not None:
-            plans.append(again)
-            steps = steps[:i] + list(again.steps)
-            origin = origin[:i] + [len(plans) - 1] * len(again.steps)
-        else:  # no plan from here (or none left to make): the cut push carries on
+        if reason and not plan_rest():  # no plan from here: the cut push carries on
             steps.insert(i, step)
             origin.insert(i, origin[i - 1])
             carry = ctrl, res.time
