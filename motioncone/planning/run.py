@@ -559,10 +559,10 @@ def _completed(run: PushRun, g: FloatArray, setting: _Setting,
     from .world import GOAL_HEADING_TOL
 
     report = dict(run.report)
-    report.setdefault("replans", 0)
+    report.setdefault("replans", 0)  # counts a run did not set (no plan, local) are 0
     report.setdefault("pushes_carried_on", 0)
     report.setdefault("phases_path_tracked", 0)
-    report.setdefault("plan_margin", setting.plan_margin)
+    report["plan_margin"] = setting.plan_margin
     report.setdefault("blocked_steps", int(np.sum(run.trajectory.blocked)))
     heading = None
     status = run.status
@@ -765,9 +765,7 @@ def _run_global(s: FloatArray, g: FloatArray, obs: list[Any], push: PushConfigur
         report = _report(status, done, 0.0 if done else float("nan"), 0.0, left, 0.0, 0.0, 0,
                          float("nan"), **base, repositionings=0, faces=[],
                          touched_box=False if done else None,  # None: no plan ran
-                         in_workspace=None, repositionings_not_replanned=0, replans=0,
-                         pushes_carried_on=0, phases_path_tracked=0,
-                         plan_margin=setting.plan_margin)
+                         in_workspace=None, repositionings_not_replanned=0, replans=0)
         still = driven_trajectory(np.zeros(1), s[None], box0, 0,
                                   SimState.flush(push, robot_W=s[None]), contact=2)
         return PushRun(status, report, still, g, tuple(obs), push, "global", (("push", 0),),
@@ -788,7 +786,7 @@ def _run_global(s: FloatArray, g: FloatArray, obs: list[Any], push: PushConfigur
         touched_box=run.touched, in_workspace=run.in_workspace,
         repositionings_not_replanned=sum(not st.replanned for st in run.steps),
         replans=run.replans, pushes_carried_on=sum(st.resumed for st in run.steps),
-        phases_path_tracked=tracking.path_tracked, plan_margin=setting.plan_margin)
+        phases_path_tracked=tracking.path_tracked)
     if progress is not None:
         progress(1.0)
     return _stitched(run.status, report, run, g, obs, push, ws)
