@@ -57,15 +57,20 @@ def clearance(rects, shapes, room):
     return min(best, float(np.where(inside, walls, -1.0).min()))
 
 
+def poses_clearance(robot_W, box_W, shapes, room):
+    """Least clearance of the footprint at robot poses and the box at its poses (T, 3)."""
+    rects = [rectangles(robot_W, ROBOT[:2], ROBOT[2:]),
+             rectangles(box_W, (0.0, 0.0), (float(PAPER_PUSH.depth) / 2,
+                                            float(PAPER_PUSH.width) / 2))]
+    return min(clearance(r, shapes, room) for r in rects)
+
+
 def driven_clearance(plan, obs, shapes, room):
     """Execute ``plan``; (delivered, least clearance of footprint and box on the run)."""
     run = execute_plan(PAPER_PUSH, plan, obstacles=obs, workspace=scene_set.WORKSPACE)
     traj = run.trajectory
     robot_W, box_W = traj.robot_W.reshape(-1, 3), traj.object_W.reshape(-1, 3)
-    rects = [rectangles(robot_W, ROBOT[:2], ROBOT[2:]),
-             rectangles(box_W, (0.0, 0.0), (float(PAPER_PUSH.depth) / 2,
-                                            float(PAPER_PUSH.width) / 2))]
-    return run.success, min(clearance(r, shapes, room) for r in rects), len(robot_W)
+    return run.success, poses_clearance(robot_W, box_W, shapes, room), len(robot_W)
 
 
 def saved_clearance(sc, obs, shapes, room, folder, margin=0.0):
@@ -78,10 +83,7 @@ def saved_clearance(sc, obs, shapes, room, folder, margin=0.0):
     run.save(path)
     with np.load(path) as saved:
         robot_W, box_W = saved["robot_W"].reshape(-1, 3), saved["object_W"].reshape(-1, 3)
-    rects = [rectangles(robot_W, ROBOT[:2], ROBOT[2:]),
-             rectangles(box_W, (0.0, 0.0), (float(PAPER_PUSH.depth) / 2,
-                                            float(PAPER_PUSH.width) / 2))]
-    return run, min(clearance(r, shapes, room) for r in rects), len(robot_W)
+    return run, poses_clearance(robot_W, box_W, shapes, room), len(robot_W)
 
 
 def run_push_set(margin=0.0):
