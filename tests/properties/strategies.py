@@ -11,7 +11,7 @@ every hard place is a few per cent of the draws and none dominates:
   mu |y_o| = (1 +- eps) d_ro, including the float nearest to d_ro / mu itself.
 
 eps is log-uniform in [1e-12, 1e-3]. :func:`hard_places` names the hard places a draw is at,
-for measuring the mix of a strategy (the commit that introduced this module gives the mix).
+for measuring the mix of a strategy.
 """
 
 from __future__ import annotations
