@@ -382,7 +382,8 @@ def _add_push_scene(s: Any) -> None:
     s.add_argument("--plan-margin", type=_real, metavar="F",
                    help="global plan: plan with every face's curvature bounds shrunk by "
                         "this fraction of their half-width, track with the full bounds "
-                        "(room for the tracker to correct; default 0)")
+                        "(room for the tracker to correct; default 0.1; 0 plans at the "
+                        "full bounds)")
     s.add_argument("--goal-symmetry", choices=tuple(GOAL_SYMMETRIES),
                    help="with a goal heading: the box's headings that count as the goal's: "
                         "none (the heading as given; the default), pi (modulo pi: opposite "

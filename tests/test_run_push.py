@@ -15,7 +15,7 @@ from motioncone.bounds import compute_curvature_bounds
 from motioncone.cases import PAPER_PUSH, PAPER_START
 from motioncone.planning.limits import planning_bounds
 from motioncone.planning.plants import Noise, TruePush
-from motioncone.planning.run import delivery_bounds, run_push
+from motioncone.planning.run import DEFAULT_PLAN_MARGIN, delivery_bounds, run_push
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -191,3 +191,24 @@ def test_a_plan_margin_plans_inside_the_bounds_the_trackers_hold(casadi):
     (phase,) = run.plan.phases
     assert phase.bounds == pytest.approx(tuple(float(k) for k in robust.shrunk(0.2)),
                                          rel=1e-12)
+
+
+@pytest.mark.slow
+def test_the_global_planner_plans_inside_the_held_bounds_by_default(casadi):
+    """Without plan_margin the global run plans with the bounds shrunk by
+    DEFAULT_PLAN_MARGIN (0.1) and holds the full ones; plan_margin=0 plans at the full
+    bounds; the local NMPC, which has no plan, reports 0."""
+    full = planning_bounds(PAPER_PUSH)
+    run = run_push(PAPER_PUSH, PAPER_START, (2.0, -1.0))
+    assert DEFAULT_PLAN_MARGIN == 0.1 and run.report["plan_margin"] == DEFAULT_PLAN_MARGIN
+    assert run.success
+    (phase,) = run.plan.phases
+    assert phase.bounds == pytest.approx(tuple(float(k) for k in full.shrunk(0.1)), rel=1e-12)
+    assert max(abs(seg.curvature) for seg in phase.path.segments) <= \
+        0.9 * float(full.k_max) * (1 + 1e-12)
+    at_bounds = run_push(PAPER_PUSH, PAPER_START, (2.0, -1.0), plan_margin=0)
+    assert at_bounds.report["plan_margin"] == 0.0
+    assert at_bounds.plan.phases[0].bounds == pytest.approx(
+        (float(full.k_min), float(full.k_max)), rel=1e-12)
+    local = run_push(PAPER_PUSH, PAPER_START, (2.0, 1.0), planner="local", duration=0.2)
+    assert local.report["plan_margin"] == 0.0

@@ -49,6 +49,10 @@ CONTROL_PERIOD = 0.05
 #: the next phase starts where it was planned.
 PHASE_TOLERANCE = 0.03
 PLANNERS = ("global", "local")
+#: The global planner's default ``plan_margin``: it plans with each face's curvature
+#: bounds shrunk by this fraction of their half-width and the trackers hold the full ones,
+#: so that a push planned at its bound leaves the tracker room to correct.
+DEFAULT_PLAN_MARGIN = 0.1
 #: The box within this distance (metres) of its goal is delivered (the report's success).
 TOLERANCE = 0.1
 
@@ -389,7 +393,7 @@ def run_push(
     robot: Any = None, plant: Any = "sim", friction_range: ArrayLike | None = None,
     floor_friction: float | None = None, speed: float | None = None, noise: Any = None,
     true_push: Any = None, replan: bool = True, goal_symmetry: str | None = None,
-    plan_margin: float = 0.0,
+    plan_margin: float | None = None,
     progress: Callable[[float], None] | None = None, seed: int = 0,
 ) -> PushRun:
     """Push the box of ``push`` from a robot start pose to a goal; what the plant measured.
@@ -454,8 +458,10 @@ def run_push(
         Global planner: plan with every face's bounds shrunk by this fraction of their
         half-width (:meth:`~motioncone.CurvatureBounds.shrunk`, in ``[0, 1)``), while
         the trackers hold the full bounds, so that a push planned at its bound leaves
-        the tracker room to correct (default 0: plans use the full bounds, as the
-        paper's). The report's ``bounds`` are the full ones.
+        the tracker room to correct (default
+        :data:`~motioncone.planning.run.DEFAULT_PLAN_MARGIN`, 0.1, for the global
+        planner; 0 plans at the full bounds, as the paper's planner does; the local NMPC
+        has no plan: 0). The report's ``bounds`` are the full ones.
     progress : callable, optional
         Called at every control instant with the fraction of the run done, in
         ``[0, 1]`` (1 when the box is delivered).
@@ -522,6 +528,8 @@ def run_push(
         speed = as_scalar("speed", speed, lower=0.0, strict=True, meaning="m/s")
     if not isinstance(planner, str) or planner not in PLANNERS:
         raise ValueError(f"planner must be one of {PLANNERS}, got {planner!r}")
+    if plan_margin is None:
+        plan_margin = DEFAULT_PLAN_MARGIN if planner == "global" else 0.0
     if isinstance(plan_margin, (bool, np.bool_)):
         raise ValueError(f"plan_margin must be a fraction in [0, 1), got {plan_margin!r}")
     margin = as_scalar("plan_margin", plan_margin, lower=0.0, meaning="a fraction in [0, 1)")
