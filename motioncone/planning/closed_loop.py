@@ -452,12 +452,20 @@ def contact_bounds(push: PushConfiguration, offset: ArrayLike, *, speed: float |
     >>> round(float(contact_bounds(PAPER_PUSH, (0.66, 0.11)).k_max), 4)
     0.311
     """
-    geometry = {k: v for k, v in push.geometry.items() if k != "contact"}
-    d, y = (float(c) for c in np.asarray(offset, dtype=float))
-    moved = PushConfiguration(push.mu, **dict(geometry, d_ro=d, y_o=y))
     extra = ({} if speed is None or floor_friction is None else
              dict(speed=speed, floor_friction=floor_friction))
-    return planning_bounds(moved, **extra)
+    return planning_bounds(seated(push, offset), **extra)
+
+
+def seated(push: PushConfiguration, offset: ArrayLike) -> PushConfiguration:
+    """``push`` with the object's centre at ``offset`` ``(d_ro, y_o)`` in R (a kernel).
+
+    The contact segment is where the bumper meets the face there; raises ValueError when
+    the face does not meet the bumper.
+    """
+    geometry = {k: v for k, v in push.geometry.items() if k != "contact"}
+    d, y = (float(c) for c in np.asarray(offset, dtype=float))
+    return PushConfiguration(push.mu, **dict(geometry, d_ro=d, y_o=y))
 
 
 def batch_starts(start: ArrayLike, n: int) -> FloatArray:

@@ -64,7 +64,7 @@ from ..poses import QUARTER_TURN, wrap_angle
 from ..push import PushConfiguration
 from ..sim import Command, PushTrajectory, RobotBody, SimState, simulate_push
 from ..sim.controller import Controller
-from .closed_loop import bumper_slide, contact_bounds, push_metrics
+from .closed_loop import bumper_slide, contact_bounds, push_metrics, seated
 from .limits import RobotLimits
 from .paths import PushPath
 from .reposition import (
@@ -461,7 +461,9 @@ class StepResult:
     max_slide, max_violation, max_k_ratio : float
         A push: the box's largest slide on the bumper (m), the largest violation of
         ``k_min v <= omega <= k_max v`` and of ``|k| / bound`` by what the robot drove
-        while touching (0 for a repositioning). A knock (``disturbances``) is no
+        while touching (0 for a repositioning), against the quasi-static bounds of the
+        contact where the box sat on the bumper when the push began (a box docked off
+        the face's centre sticks with that contact's bounds). A knock (``disturbances``) is no
         slide: the slide is measured within the pieces between knocks.
     min_gap : float
         A repositioning: the smallest separation of the robot's footprint from the box
@@ -778,7 +780,7 @@ def _run_push(phase: PushPhase, state: SimState, clock: float, setup: _Setup,
     tr, slide = _drive(push, start, ctrl if guard is None else guard, duration, clock - ran,
                        setup)
     end = tr.object_W[0, -1]
-    row = push_metrics(tr, end[None, :2], bounds=compute_curvature_bounds(push))[0]
+    row = push_metrics(tr, end[None, :2], bounds=_seat_bounds(push, tr))[0]
     rob, box = tr.robot_W[0], tr.object_W[0]
     res = StepResult(
         "push", phase.face, row["distance"], float(tr.t[-1] - tr.t[0]), slide,
@@ -787,6 +789,23 @@ def _run_push(phase: PushPhase, state: SimState, clock: float, setup: _Setup,
         float(np.hypot(*(end[:2] - phase.box_pose[:2]))), end.copy(), tr, rob.copy(),
         resumed=resume is not None)
     return res, tr.final_state, "" if guard is None else guard.reason, ctrl
+
+
+def _seat_bounds(push: PushConfiguration, tr: PushTrajectory) -> CurvatureBounds:
+    """The quasi-static bounds of ``push`` with the box where it sat on the bumper.
+
+    At the phase's first instant in contact: a box docked off the face's centre sticks
+    with the bounds of that contact, not of the centred one (the push's own bounds when
+    it never touched or its face misses the bumper there).
+    """
+    touching = np.flatnonzero(np.asarray(tr.contact).reshape(-1) != 0)
+    if touching.size:
+        seat = np.asarray(tr.object_R, float).reshape(-1, 3)[touching[0], :2]
+        try:
+            return compute_curvature_bounds(seated(push, seat))
+        except ValueError:  # the face off the bumper there
+            pass
+    return compute_curvature_bounds(push)
 
 
 def _free(robot_W: FloatArray, push: PushConfiguration, setup: _Setup,
