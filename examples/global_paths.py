@@ -19,8 +19,10 @@ over with its numbers. ``--plot FILE`` draws the plans to scale. About 10 s.
 
 ``--nmpc`` runs every push phase under the paper's NMPC instead, tracking the phase's
 box path (``NMPCPhaseTracking``: ``MPCController(..., reference=phase.path)``, the face's
-push and bounds, the obstacle in its constraints, each phase ended once delivered; what
-``motioncone push`` runs; needs CasADi, about 10 s more).
+push and bounds, the obstacle in its constraints, each phase ended once delivered),
+planned as ``motioncone push`` plans: with each face's bounds shrunk by
+``DEFAULT_PLAN_MARGIN`` (0.1) of their half-width, so that the NMPC holding the full
+bounds has room to correct (needs CasADi, about 10 s more).
 """
 
 from __future__ import annotations
@@ -33,7 +35,9 @@ import numpy as np
 from motioncone.cases import PAPER_GOALS, PAPER_PUSH, PAPER_START, PAPER_WORKSPACE
 from motioncone.planning import EllipticalObstacle, NMPCPhaseTracking
 from motioncone.planning.execute import execute_plan
-from motioncone.planning.reposition import PushPhase, plan_repositioning_push
+from motioncone.planning.limits import planning_bounds
+from motioncone.planning.reposition import PushPhase, face_pushes, plan_repositioning_push
+from motioncone.planning.run import DEFAULT_PLAN_MARGIN
 
 START = PAPER_START
 GOALS = dict(zip("abcdef", PAPER_GOALS, strict=True))
@@ -44,8 +48,12 @@ PAPER = {"NMPC": (6.53, 13.2), "reactive": (8.53, 58.4)}
 
 
 def run_case(goal, obstacles, workspace, nmpc=False):
+    margin = {}
+    if nmpc:  # as run_push plans: inside the bounds the trackers hold
+        margin["bounds"] = [tuple(float(k) for k in planning_bounds(p).shrunk(
+            DEFAULT_PLAN_MARGIN)) for p in face_pushes(PAPER_PUSH)]
     plan = plan_repositioning_push(PAPER_PUSH, START, goal, workspace=workspace,
-                                   obstacles=obstacles)
+                                   obstacles=obstacles, **margin)
     if not plan.success:
         return plan, None
     run = execute_plan(PAPER_PUSH, plan, workspace=workspace, obstacles=obstacles,
