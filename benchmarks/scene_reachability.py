@@ -1,0 +1,171 @@
+"""Which boxes of the random scene set can reach their goal at all: a check, not a planner.
+
+Run: python benchmarks/scene_reachability.py [--scenes 7 9 10 ...] [--resolution 0.05]
+     [--length 0.1] [--bins 72] [--curvatures 5]
+
+The global planner reports ``no_plan_at_resolution`` for some position goals of
+``benchmarks/scene_set.py``. This asks whether any planner of stable pushes could do
+better there, with the planner's own code out of the loop: a breadth-first search over
+the box's poses (nearest to the goal first; exhaustive when the goal is not reached) in
+which every repositioning is free. At every box pose reached, the
+robot may stand on any of the four faces (centred, the face's push of
+``face_pushes(PAPER_PUSH)``) where its footprint is clear, with no way there needed and
+no cost, and push forward along arcs of ``--curvatures`` curvatures spread evenly over
+the face's sticking bounds ``[k'', k']`` (``planning_bounds``), ``--length`` metres each,
+the robot's footprint (the Husky's, ``scene_set.ROBOT``) and the box tested every 2.5 cm
+as shapely rectangles against the walls of the workspace and against each ellipse's
+*inscribed* 64-gon (so the obstacles are never larger than they are: the check can only
+find more free room than there is). A box pose whose cell (``--resolution`` metres,
+``--bins`` headings) was reached before is not expanded again. The goal is reached when
+the box's centre comes within 0.1 m of it (``run_push``'s tolerance).
+
+"unreachable" means: no sequence of such pushes and teleported repositionings reaches
+the goal from the start at this resolution. Each scene prints its status, the box cells
+reached, the nearest the box came to its goal and the CPU time.
+"""
+
+from __future__ import annotations
+
+import argparse
+import heapq
+import os
+import sys
+import time
+
+import numpy as np
+import shapely
+
+from motioncone.cases import PAPER_PUSH
+from motioncone.planning.limits import planning_bounds
+from motioncone.planning.reposition import box_from_robot, face_pushes, robot_from_box
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import scene_set  # noqa: E402
+
+#: Metres between the collision samples along a push.
+SAMPLE = 0.025
+#: The box within this distance of its goal is delivered (metres).
+TOLERANCE = 0.1
+
+
+def rectangles(poses, cx, cy, hx, hy):
+    """Shapely rectangles of half sizes (hx, hy) centred at (cx, cy) in each pose's frame."""
+    poses = np.asarray(poses, float).reshape(-1, 3)
+    corners = np.stack([scene_set._corners(*p, cx, cy, hx, hy) for p in poses])
+    return shapely.polygons(corners)
+
+
+def inscribed(ellipse, n=64):
+    """The ellipse's inscribed n-gon: its vertices on the ellipse, so inside it."""
+    x, y, a, b, t = ellipse
+    u = np.linspace(0.0, 2 * np.pi, n, endpoint=False)
+    px, py = a * np.cos(u), b * np.sin(u)
+    return shapely.Polygon(np.stack([x + np.cos(t) * px - np.sin(t) * py,
+                                     y + np.sin(t) * px + np.cos(t) * py], -1))
+
+
+def arcs(robot, ks, length):
+    """Robot poses every SAMPLE along forward arcs of curvatures ks: (len(ks), n, 3)."""
+    s = np.linspace(SAMPLE, length, int(round(length / SAMPLE)))
+    x, y, th = robot
+    out = np.empty((len(ks), len(s), 3))
+    for i, k in enumerate(ks):
+        if abs(k) < 1e-12:
+            out[i] = np.stack([x + s * np.cos(th), y + s * np.sin(th), np.full_like(s, th)], -1)
+        else:
+            t = th + k * s
+            out[i] = np.stack([x + (np.sin(t) - np.sin(th)) / k,
+                               y - (np.cos(t) - np.cos(th)) / k, t], -1)
+    return out
+
+
+def reachable(scene, resolution, bins, length, n_k, max_cells=300_000):
+    """('reached' | 'unreachable' | 'undecided', cells, nearest distance to the goal)."""
+    pushes = face_pushes(PAPER_PUSH)
+    offsets = [(float(p.d_ro), float(p.y_o)) for p in pushes]
+    ks = [np.linspace(float(b.k_min), float(b.k_max), n_k)
+          for b in (planning_bounds(p) for p in pushes)]
+    x0, x1, y0, y1 = scene_set.WORKSPACE
+    room_box = shapely.box(x0, y0, x1, y1)
+    shapely.prepare(room_box)
+    obstacles = shapely.union_all([inscribed(e) for e in scene["ellipses"]]) \
+        if scene["ellipses"] else None
+    if obstacles is not None:
+        shapely.prepare(obstacles)
+
+    def free(robot_poses, box_poses):
+        shapes = np.concatenate([rectangles(robot_poses, *scene_set.ROBOT),
+                                 rectangles(box_poses, 0.0, 0.0, scene_set.DEPTH / 2,
+                                            scene_set.WIDTH / 2)])
+        ok = shapely.contains(room_box, shapes)
+        if obstacles is not None:
+            ok &= ~shapely.intersects(obstacles, shapes)
+        n = len(robot_poses)
+        return ok[:n] & ok[n:]
+
+    def cell(b):
+        return (int(round(b[0] / resolution)), int(round(b[1] / resolution)),
+                int(round(b[2] / (2 * np.pi / bins))) % bins)
+
+    goal = np.asarray(scene["goal"][:2], float)
+    start = box_from_robot(np.asarray(scene["start"], float), 0, offsets[0])
+    seen, queue = {cell(start)}, [(0.0, 0, start)]  # nearest to the goal first
+    nearest = float(np.hypot(*(start[:2] - goal)))
+    while queue:
+        if len(seen) > max_cells:
+            return "undecided", len(seen), nearest
+        b = heapq.heappop(queue)[2]
+        for f in range(4):
+            robot = robot_from_box(b, f, offsets[f])
+            if not free(robot[None], b[None])[0]:
+                continue  # no room for the robot on this face
+            paths = arcs(robot, ks[f], length)  # (k, n, 3)
+            flat = paths.reshape(-1, 3)
+            boxes = box_from_robot(flat, f, offsets[f])
+            ok = free(flat, boxes).reshape(paths.shape[:2])
+            boxes = boxes.reshape(paths.shape)
+            for i in range(len(paths)):
+                bad = np.flatnonzero(~ok[i])
+                upto = bad[0] if bad.size else paths.shape[1]
+                if upto == 0:
+                    continue
+                d = np.hypot(*(boxes[i, :upto, :2] - goal).T)
+                nearest = min(nearest, float(d.min()))
+                if d.min() < TOLERANCE:
+                    return "reached", len(seen), nearest
+                if upto < paths.shape[1]:
+                    continue  # blocked before the push's end
+                child = boxes[i, -1]
+                c = cell(child)
+                if c not in seen:
+                    seen.add(c)
+                    heapq.heappush(queue, (float(d[-1]), len(seen), child))
+    return "unreachable", len(seen), nearest
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--scenes", type=int, nargs="+",
+                    default=[7, 9, 10, 12, 13, 20, 31, 33, 34])
+    ap.add_argument("--resolution", type=float, default=0.05)
+    ap.add_argument("--bins", type=int, default=72)
+    ap.add_argument("--length", type=float, default=0.1)
+    ap.add_argument("--curvatures", type=int, default=5)
+    args = ap.parse_args(argv)
+    all_scenes = scene_set.scenes()
+    print(f"cells {args.resolution} m x {360 / args.bins:g} deg, pushes {args.length} m at "
+          f"{args.curvatures} curvatures over [k'', k'], repositioning free")
+    for i in args.scenes:
+        sc = all_scenes[i]
+        if len(sc["goal"]) != 2:
+            print(f"scene {i}: a goal pose, skipped (position goals only)")
+            continue
+        c0 = time.process_time()
+        status, cells, nearest = reachable(sc, args.resolution, args.bins, args.length,
+                                           args.curvatures)
+        print(f"scene {i:2d}: {status:11s} {cells:7d} box cells, nearest {nearest:5.2f} m "
+              f"from the goal, {time.process_time() - c0:6.1f} s CPU", flush=True)
+
+
+if __name__ == "__main__":
+    main()
