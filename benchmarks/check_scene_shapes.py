@@ -15,7 +15,7 @@ the least clearance of footprint and box along what was driven. ``--run-push`` i
 runs every scene as ``motioncone push`` does (``run_push``: plan, NMPC tracking of each
 push, replanning), writes the run with ``PushRun.save`` to an ``.npz`` and checks the
 poses read back from that file (``--plan-margin F``: planned with the bounds shrunk by
-``F``, tracked with the full ones).
+``F``, tracked with the full ones; by default ``run_push``'s own margin, 0.1).
 """
 
 from __future__ import annotations
@@ -73,12 +73,12 @@ def driven_clearance(plan, obs, shapes, room):
     return run.success, poses_clearance(robot_W, box_W, shapes, room), len(robot_W)
 
 
-def saved_clearance(sc, obs, shapes, room, folder, margin=0.0):
+def saved_clearance(sc, obs, shapes, room, folder, margin=None):
     """``run_push`` the scene, save it, check the saved poses: (run, clearance, poses)."""
     from motioncone.planning.run import run_push
 
     run = run_push(PAPER_PUSH, sc["start"], sc["goal"], workspace=scene_set.WORKSPACE,
-                   obstacles=obs, plan_margin=margin)
+                   obstacles=obs, **({} if margin is None else {"plan_margin": margin}))
     path = os.path.join(folder, "run.npz")
     run.save(path)
     with np.load(path) as saved:
@@ -86,7 +86,7 @@ def saved_clearance(sc, obs, shapes, room, folder, margin=0.0):
     return run, poses_clearance(robot_W, box_W, shapes, room), len(robot_W)
 
 
-def run_push_set(margin=0.0):
+def run_push_set(margin=None):
     """Every scene through ``run_push``; its saved poses checked against the true shapes."""
     import tempfile
     import time
@@ -122,8 +122,8 @@ def main():
                         help="also run each plan and check the driven poses")
     parser.add_argument("--run-push", action="store_true",
                         help="run each scene with run_push, check its saved .npz")
-    parser.add_argument("--plan-margin", type=float, default=0.0,
-                        help="with --run-push: run_push's plan_margin (default 0)")
+    parser.add_argument("--plan-margin", type=float, default=None,
+                        help="with --run-push: run_push's plan_margin (default run_push's)")
     args = parser.parse_args()
     if args.run_push:
         run_push_set(args.plan_margin)

@@ -55,10 +55,11 @@ def run_case(goal, obstacles, workspace, nmpc=False):
     plan = plan_repositioning_push(PAPER_PUSH, START, goal, workspace=workspace,
                                    obstacles=obstacles, **margin)
     if not plan.success:
-        return plan, None
+        return plan, None, None
+    tracking = NMPCPhaseTracking(plan, obstacles) if nmpc else None
     run = execute_plan(PAPER_PUSH, plan, workspace=workspace, obstacles=obstacles,
-                       controller=NMPCPhaseTracking(plan, obstacles) if nmpc else None)
-    return plan, run
+                       controller=tracking)
+    return plan, run, tracking
 
 
 def faces_of(plan):
@@ -74,10 +75,10 @@ def table(cases, workspace, nmpc=False):
           f"{workspace[3]}]; start {START}")
     print(f"{'case':>12} {'faces':>10} {'rep':>3} {'plan m':>7} {'sim m':>6} {'sim s':>6} "
           f"{'est s':>6} {'left m':>7} {'slide m':>8} {'viol':>8} {'touch':>5} {'in ws':>5} "
-          f"{'plan ms':>7}")
+          f"{'plan ms':>7}" + (f" {'fails':>5} {'solve ms':>8}" if nmpc else ""))
     out = {}
     for name, (goal, obstacles) in cases.items():
-        plan, run = run_case(goal, obstacles, workspace, nmpc)
+        plan, run, tracking = run_case(goal, obstacles, workspace, nmpc)
         out[name] = (plan, run)
         if run is None:
             print(f"{name:>12} {plan.status} ({plan.expansions} expansions, "
@@ -87,7 +88,11 @@ def table(cases, workspace, nmpc=False):
               f"{plan.distance:7.2f} {run.distance:6.2f} {run.time:6.1f} {plan.time:6.1f} "
               f"{run.final_distance:7.4f} {run.max_slide:8.1e} {run.max_violation:8.1e} "
               f"{str(run.touched):>5} {str(run.in_workspace and run.clear_of_obstacles):>5} "
-              f"{plan.planning_time * 1e3:7.0f}")
+              f"{plan.planning_time * 1e3:7.0f}", end="")
+        if tracking is not None:  # the NMPC's failed solves and median solve time
+            fails, solve = tracking.solver_stats()
+            print(f" {fails:5d} {solve * 1e3:8.1f}", end="")
+        print()
     return out
 
 
