@@ -1,7 +1,7 @@
 """Which boxes of the random scene set can reach their goal at all: a check, not a planner.
 
 Run: python benchmarks/scene_reachability.py [--scenes 7 9 10 ...] [--resolution 0.05]
-     [--length 0.1] [--bins 72] [--curvatures 5]
+     [--length 0.1] [--bins 72] [--curvatures 5] [--offsets 0]
 
 The global planner reports ``no_plan_at_resolution`` for some position goals of
 ``benchmarks/scene_set.py``. This asks whether any planner of stable pushes could do
@@ -9,7 +9,8 @@ better there, with the planner's own code out of the loop: a breadth-first searc
 the box's poses (nearest to the goal first; exhaustive when the goal is not reached) in
 which every repositioning is free. At every box pose reached, the
 robot may stand on any of the four faces (centred, the face's push of
-``face_pushes(PAPER_PUSH)``) where its footprint is clear, with no way there needed and
+``face_pushes(PAPER_PUSH)``, or shifted along the face by each of ``--offsets`` metres,
+with the bounds of that contact) where its footprint is clear, with no way there needed and
 no cost, and push forward along arcs of ``--curvatures`` curvatures spread evenly over
 the face's sticking bounds ``[k'', k']`` (``planning_bounds``), ``--length`` metres each,
 the robot's footprint (the Husky's, ``scene_set.ROBOT``) and the box tested every 2.5 cm
@@ -36,6 +37,7 @@ import numpy as np
 import shapely
 
 from motioncone.cases import PAPER_PUSH
+from motioncone.planning.closed_loop import seated
 from motioncone.planning.limits import planning_bounds
 from motioncone.planning.reposition import box_from_robot, face_pushes, robot_from_box
 
@@ -79,12 +81,24 @@ def arcs(robot, ks, length):
     return out
 
 
-def reachable(scene, resolution, bins, length, n_k, max_cells=300_000):
+def contacts(shifts):
+    """Per contact: (face, (d_ro, y_o) in R, its sticking bounds), every face and shift."""
+    out = []
+    for f, p in enumerate(face_pushes(PAPER_PUSH)):
+        for shift in shifts:
+            try:
+                b = planning_bounds(seated(p, (float(p.d_ro), float(p.y_o) + shift)))
+            except ValueError:  # the face off the bumper there, or nothing sticks
+                continue
+            out.append((f, (float(p.d_ro), float(p.y_o) + shift), b))
+    return out
+
+
+def reachable(scene, resolution, bins, length, n_k, max_cells=300_000, shifts=(0.0,)):
     """('reached' | 'unreachable' | 'undecided', cells, nearest distance to the goal)."""
-    pushes = face_pushes(PAPER_PUSH)
-    offsets = [(float(p.d_ro), float(p.y_o)) for p in pushes]
-    ks = [np.linspace(float(b.k_min), float(b.k_max), n_k)
-          for b in (planning_bounds(p) for p in pushes)]
+    faces = [(f, off, np.linspace(float(b.k_min), float(b.k_max), n_k))
+             for f, off, b in contacts(shifts)]
+    start_offset = (float(PAPER_PUSH.d_ro), float(PAPER_PUSH.y_o))
     x0, x1, y0, y1 = scene_set.WORKSPACE
     room_box = shapely.box(x0, y0, x1, y1)
     shapely.prepare(room_box)
@@ -108,20 +122,20 @@ def reachable(scene, resolution, bins, length, n_k, max_cells=300_000):
                 int(round(b[2] / (2 * np.pi / bins))) % bins)
 
     goal = np.asarray(scene["goal"][:2], float)
-    start = box_from_robot(np.asarray(scene["start"], float), 0, offsets[0])
+    start = box_from_robot(np.asarray(scene["start"], float), 0, start_offset)
     seen, queue = {cell(start)}, [(0.0, 0, start)]  # nearest to the goal first
     nearest = float(np.hypot(*(start[:2] - goal)))
     while queue:
         if len(seen) > max_cells:
             return "undecided", len(seen), nearest
         b = heapq.heappop(queue)[2]
-        for f in range(4):
-            robot = robot_from_box(b, f, offsets[f])
+        for f, offset, ks in faces:
+            robot = robot_from_box(b, f, offset)
             if not free(robot[None], b[None])[0]:
                 continue  # no room for the robot on this face
-            paths = arcs(robot, ks[f], length)  # (k, n, 3)
+            paths = arcs(robot, ks, length)  # (k, n, 3)
             flat = paths.reshape(-1, 3)
-            boxes = box_from_robot(flat, f, offsets[f])
+            boxes = box_from_robot(flat, f, offset)
             ok = free(flat, boxes).reshape(paths.shape[:2])
             boxes = boxes.reshape(paths.shape)
             for i in range(len(paths)):
@@ -151,10 +165,13 @@ def main(argv=None):
     ap.add_argument("--bins", type=int, default=72)
     ap.add_argument("--length", type=float, default=0.1)
     ap.add_argument("--curvatures", type=int, default=5)
+    ap.add_argument("--offsets", type=float, nargs="+", default=[0.0],
+                    help="shifts of the robot along each face, metres (default 0: centred)")
     args = ap.parse_args(argv)
     all_scenes = scene_set.scenes()
     print(f"cells {args.resolution} m x {360 / args.bins:g} deg, pushes {args.length} m at "
-          f"{args.curvatures} curvatures over [k'', k'], repositioning free")
+          f"{args.curvatures} curvatures over [k'', k'], contacts shifted by "
+          f"{' '.join(f'{o:g}' for o in args.offsets)} m, repositioning free")
     for i in args.scenes:
         sc = all_scenes[i]
         if len(sc["goal"]) != 2:
@@ -162,7 +179,7 @@ def main(argv=None):
             continue
         c0 = time.process_time()
         status, cells, nearest = reachable(sc, args.resolution, args.bins, args.length,
-                                           args.curvatures)
+                                           args.curvatures, shifts=tuple(args.offsets))
         print(f"scene {i:2d}: {status:11s} {cells:7d} box cells, nearest {nearest:5.2f} m "
               f"from the goal, {time.process_time() - c0:6.1f} s CPU", flush=True)
 
