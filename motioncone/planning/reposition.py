@@ -1091,12 +1091,18 @@ def _by_plain_f(heap: list[Any]) -> list[Any]:
 
 
 def _search(start: FloatArray, start_face: int, prob: _Problem,
-            limits: tuple[int, int]) -> tuple[Status, tuple[Any, ...], float, int]:
+            limits: tuple[int, int],
+            leaves: dict[tuple[float, ...], FloatArray | bool] | None = None
+            ) -> tuple[Status, tuple[Any, ...], float, int]:
     """The hybrid A* over box poses and faces: status, steps, cost and expansions.
 
     A switch enters the open list at its repositioning's lower bound and is planned when
     first popped (:func:`_resolve`); it then goes back in at its true cost, shot, or is
-    dropped. Only planned nodes are expanded or count as a cell's best.
+    dropped. Only planned nodes are expanded or count as a cell's best. A switch's shot
+    is tried once, when it is made: a shot that missed then misses again within any
+    budget no larger (the same candidates or fewer, the same tests), so the switch goes
+    back in with that shot's heuristic. ``leaves``: :func:`_resolve`'s cache, shared by
+    searches of one scene (the ways off and onto a contact do not depend on the step).
     """
     max_expansions, improve = limits
     nodes: list[_Node] = [(start, start_face, -1, None)]
@@ -1109,13 +1115,16 @@ def _search(start: FloatArray, start_face: int, prob: _Problem,
     expansions, found_at = 0, (0 if steps else -1)
     shot: set[int] = set()
     tables: dict[int, ShotTable] = {}  # the shots of nodes not yet shot, computed in batches
-    leaves: dict[tuple[float, ...], FloatArray | bool] = {}
+    # pending switches whose shot missed: the budget it was tried within, its heuristic
+    missed: dict[int, tuple[float, float]] = {}
+    leaves = {} if leaves is None else leaves
 
     def settle(i: int, cell: tuple[int, int, int, int], table: ShotTable | None = None
                ) -> None:  # plan node i's pending repositioning; shoot, queue if it pays
         nonlocal steps, cost, found_at
         pose, face, parent, move = nodes[i]
         assert isinstance(move, _Pending)
+        tried, stored = missed.pop(i, None), tables.pop(i, None)
         rep = _resolve(move, prob, leaves)
         if rep is None:
             return
@@ -1125,8 +1134,12 @@ def _search(start: FloatArray, start_face: int, prob: _Problem,
         best[cell] = g
         nodes[i] = (pose, face, parent, rep)
         shot.add(i)
-        steps, cost, h = _try_shot(nodes, i, g, prob, steps, cost, table)
-        found_at = expansions if found_at < 0 and steps else found_at
+        if tried is not None and cost - g - COST_TOL <= tried[0]:
+            h = tried[1]  # its shot missed within a budget at least this one
+        else:
+            steps, cost, h = _try_shot(nodes, i, g, prob, steps, cost,
+                                       table if table is not None else stored)
+            found_at = expansions if found_at < 0 and steps else found_at
         queue(g + h, g, i)
 
     def queue(f: float, g: float, i: int) -> None:  # by f once a plan is known, else inflated
@@ -1162,12 +1175,18 @@ def _search(start: FloatArray, start_face: int, prob: _Problem,
         for ((child, j, m, _), cc, g_new, h), table in zip(kids, _child_tables(kids, prob, cost),
                                                            strict=True):
             if isinstance(m, _Pending):  # its shot now; its repositioning if that pays
-                tail, h = _switch_shot(child, j, prob, cost - g_new - COST_TOL, table, h)
+                budget = cost - g_new - COST_TOL
+                tail, h = _switch_shot(child, j, prob, budget, table, h)
                 if g_new + h >= cost - COST_TOL:
                     continue
                 nodes.append((child, j, i, m))
-                (settle(len(nodes) - 1, cc, table) if tail is not None
-                 else queue(g_new + h, g_new, len(nodes) - 1))
+                if tail is not None:
+                    settle(len(nodes) - 1, cc, table)
+                else:
+                    missed[len(nodes) - 1] = budget, h
+                    if table is not None:
+                        tables[len(nodes) - 1] = table
+                    queue(g_new + h, g_new, len(nodes) - 1)
                 continue
             if g_new >= best.get(cc, np.inf) - COST_TOL or g_new + h >= cost - COST_TOL:
                 continue  # a sibling reached the cell first
@@ -1371,8 +1390,10 @@ def plan_repositioning_push(
     elif not any(f.goal.headings.size for f in table.values()):
         status, steps, cost, n = Status.GOAL_IN_COLLISION, (), np.inf, 0
     else:
+        leaves: dict[tuple[float, ...], FloatArray | bool] = {}
         status, steps, cost, n = _search(s, f0, prob, (ints["max_expansions"],
-                                                       int(extra["improve_expansions"])))
+                                                       int(extra["improve_expansions"])),
+                                         leaves)
         for k in range(int(extra["refine"])):  # no plan at this step: the next finer one
             if status != Status.NO_PLAN:
                 break
@@ -1382,7 +1403,7 @@ def plan_repositioning_push(
                     for j, f in table.items()}
             status, steps, cost, m = _search(s, f0, replace(prob, faces=fine),
                                              (ints["max_expansions"],
-                                              int(extra["improve_expansions"])))
+                                              int(extra["improve_expansions"])), leaves)
             n += m
     est = (sum(p.length for p in steps if isinstance(p, PushPhase)) / num["push_speed"]
            + sum(r.duration(num["travel_speed"], num["turn_rate"]) for p in steps
