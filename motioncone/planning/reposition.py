@@ -1092,7 +1092,8 @@ def _by_plain_f(heap: list[Any]) -> list[Any]:
 
 def _search(start: FloatArray, start_face: int, prob: _Problem,
             limits: tuple[int, int],
-            leaves: dict[tuple[float, ...], FloatArray | bool] | None = None
+            leaves: dict[tuple[float, ...], FloatArray | bool] | None = None,
+            first: tuple[Any, float] | None = None
             ) -> tuple[Status, tuple[Any, ...], float, int]:
     """The hybrid A* over box poses and faces: status, steps, cost and expansions.
 
@@ -1101,12 +1102,13 @@ def _search(start: FloatArray, start_face: int, prob: _Problem,
     dropped. Only planned nodes are expanded or count as a cell's best. A switch's shot
     is tried once, when it is made: a shot that missed then misses again within any
     budget no larger (the same candidates or fewer, the same tests), so the switch goes
-    back in with that shot's heuristic. ``leaves``: :func:`_resolve`'s cache, shared by
-    searches of one scene (the ways off and onto a contact do not depend on the step).
+    back in with that shot's heuristic. ``leaves``: :func:`_resolve`'s cache, and
+    ``first``: :func:`_exact_first`, when known: shared by the searches of one scene (the
+    ways off and onto a contact and the exact first push do not depend on the step).
     """
     max_expansions, improve = limits
     nodes: list[_Node] = [(start, start_face, -1, None)]
-    steps, cost = _exact_first(start, start_face, prob)
+    steps, cost = _exact_first(start, start_face, prob) if first is None else first
     best = {prob.cell(start, start_face): 0.0}
     closed: set[tuple[int, int, int, int]] = set()
     inflate = FIRST_WEIGHT if prob.goal_headings is not None else 1.0
@@ -1391,9 +1393,10 @@ def plan_repositioning_push(
         status, steps, cost, n = Status.GOAL_IN_COLLISION, (), np.inf, 0
     else:
         leaves: dict[tuple[float, ...], FloatArray | bool] = {}
+        first = _exact_first(s, f0, prob)
         status, steps, cost, n = _search(s, f0, prob, (ints["max_expansions"],
                                                        int(extra["improve_expansions"])),
-                                         leaves)
+                                         leaves, first)
         for k in range(int(extra["refine"])):  # no plan at this step: the next finer one
             if status != Status.NO_PLAN:
                 break
@@ -1403,7 +1406,8 @@ def plan_repositioning_push(
                     for j, f in table.items()}
             status, steps, cost, m = _search(s, f0, replace(prob, faces=fine),
                                              (ints["max_expansions"],
-                                              int(extra["improve_expansions"])), leaves)
+                                              int(extra["improve_expansions"])), leaves,
+                                             first)
             n += m
     est = (sum(p.length for p in steps if isinstance(p, PushPhase)) / num["push_speed"]
            + sum(r.duration(num["travel_speed"], num["turn_rate"]) for p in steps
