@@ -1055,24 +1055,67 @@ def _exact_first(start: FloatArray, face: int, prob: _Problem) -> tuple[Any, flo
     return (PushPhase(face, path, f.k_range),), path.length
 
 
-def _open_children(pose: FloatArray, face: int, move: Any, prob: _Problem, cost: float,
-                   g: float, closed: set[Any], best: dict[Any, float]) -> list[Any]:
-    """The free children of a node worth queueing: ``(child, cell, g, h)`` each.
+#: Stands for the repositioning of a pending switch not yet planned (:func:`_prepare`).
+_UNPLANNED = Repositioning(0, 0, np.zeros((1, 3)), np.zeros(3))
+#: Nodes whose children are prepared together (:func:`_prepare`): the one expanded and
+#: up to this many minus one of those likely to be expanded next.
+PREPARE_BATCH = 8
 
-    Only the children that may pay are tested for collisions, in one test.
+
+def _prepare(batch: list[tuple[FloatArray, int, Any, float]], prob: _Problem,
+             cost: float) -> list[list[Any]]:
+    """Every child of each node ``(pose, face, move, g)``, tested and shot, in one go.
+
+    For several nodes at once, before the search's bookkeeping filters the children: per
+    node, a list of ``(kid, free, table)``, ``kid`` being ``(child, cell, g, h)`` (the
+    child as :func:`_children` gives it, its cell, its cost and its heuristic), ``free``
+    whether the poses it needs are free and ``table`` its shot's
+    (:func:`_child_tables`) if so. Each child's collision test and shot table depend on
+    its pose alone, and a table made within the budget of ``cost`` serves any later one
+    (:func:`coarse_passed`; a candidate it has not checked is checked by the shot), so
+    :func:`_open_kids` then gives what testing and shooting at the node's expansion would.
     """
-    kids, tests = [], []
-    for k, test in _children(pose, face, move, prob, cost - g, g):
-        cell, h = prob.cell_and_heuristic(k[0], k[1])
+    kids: list[Any] = []
+    tests: list[Any] = []
+    owners: list[int] = []
+    for n, (pose, face, move, g) in enumerate(batch):
+        for k, test in _children(pose, face, move, prob, cost - g, g):
+            cell, h = prob.cell_and_heuristic(k[0], k[1])
+            kids.append((k, cell, g + k[3], h))
+            tests.append((prob.faces[k[1]].scene, test, True))
+            owners.append(n)
+    out: list[list[Any]] = [[] for _ in batch]
+    if not kids:
+        return out
+    free = [bool(ok.all()) for ok in free_groups(tests)]
+    ready = [kid for kid, ok in zip(kids, free, strict=True) if ok]
+    tables = iter(_child_tables(ready, prob, cost))
+    for kid, ok, n in zip(kids, free, owners, strict=True):
+        out[n].append((kid, ok, next(tables) if ok else None))
+    return out
+
+
+def _open_kids(prepared: list[Any], pose: FloatArray, face: int, move: Any, prob: _Problem,
+               cost: float, g: float, closed: set[Any], best: dict[Any, float]
+               ) -> tuple[list[Any], list[ShotTable | None]]:
+    """The free children of a node worth queueing, ``(child, cell, g, h)``, and their shots.
+
+    From :func:`_prepare`'s: those that neither a closed cell, nor a cheaper way to their
+    cell, nor the best plan's cost rules out (switches only where :func:`_children` would
+    still make them at this cost).
+    """
+    switches = not (isinstance(move, Repositioning)
+                    or prob.switch_cost[face] + prob.heuristic(pose, face) >= cost - g)
+    kids, tables = [], []
+    for (k, cell, _, h), ok, table in prepared:
+        if not ok or (isinstance(k[2], _Pending) and not switches):
+            continue
         g_new = g + k[3]
         if not (cell in closed or g_new >= best.get(cell, np.inf) - COST_TOL
                 or g_new + h >= cost - COST_TOL):
             kids.append((k, cell, g_new, h))
-            tests.append((prob.faces[k[1]].scene, test, True))
-    if not kids:
-        return []
-    free = free_groups(tests)
-    return [k for k, ok in zip(kids, free, strict=True) if ok.all()]
+            tables.append(table)
+    return kids, tables
 
 
 def _switch_shot(child: FloatArray, j: int, prob: _Problem, budget: float,
@@ -1102,7 +1145,9 @@ def _search(start: FloatArray, start_face: int, prob: _Problem,
     dropped. Only planned nodes are expanded or count as a cell's best. A switch's shot
     is tried once, when it is made: a shot that missed then misses again within any
     budget no larger (the same candidates or fewer, the same tests), so the switch goes
-    back in with that shot's heuristic. ``leaves``: :func:`_resolve`'s cache, and
+    back in with that shot's heuristic. A node's children are made, tested and shot with
+    those of the next few nodes of the open list (:func:`_prepare`): the same children
+    and shots, in fewer and larger batches. ``leaves``: :func:`_resolve`'s cache, and
     ``first``: :func:`_exact_first`, when known: shared by the searches of one scene (the
     ways off and onto a contact and the exact first push do not depend on the step).
     """
@@ -1119,6 +1164,7 @@ def _search(start: FloatArray, start_face: int, prob: _Problem,
     tables: dict[int, ShotTable] = {}  # the shots of nodes not yet shot, computed in batches
     # pending switches whose shot missed: the budget it was tried within, its heuristic
     missed: dict[int, tuple[float, float]] = {}
+    prepared: dict[int, list[Any]] = {}  # children made before their node's expansion
     leaves = {} if leaves is None else leaves
 
     def settle(i: int, cell: tuple[int, int, int, int], table: ShotTable | None = None
@@ -1173,9 +1219,22 @@ def _search(start: FloatArray, start_face: int, prob: _Problem,
         if expansions >= max_expansions:
             return (Status.FOUND if steps else Status.EXPANSION_LIMIT), steps, cost, expansions
         expansions += 1
-        kids = _open_children(pose, face, move, prob, cost, g, closed, best)
-        for ((child, j, m, _), cc, g_new, h), table in zip(kids, _child_tables(kids, prob, cost),
-                                                           strict=True):
+        if i not in prepared:  # this node's children and those of the next few, at once
+            batch = [(i, g)]
+            for e in heap[: 2 * PREPARE_BATCH]:
+                n = e[3]
+                if len(batch) == PREPARE_BATCH:
+                    break
+                if (n != i and n not in prepared
+                        and prob.cell(nodes[n][0], nodes[n][1]) not in closed):
+                    batch.append((n, e[2]))
+            # a pending switch is expanded, if at all, after its repositioning: no switches
+            made = _prepare([(nodes[n][0], nodes[n][1], _UNPLANNED if isinstance(
+                nodes[n][3], _Pending) else nodes[n][3], g_n) for n, g_n in batch], prob, cost)
+            prepared.update((n, ready) for (n, _), ready in zip(batch, made, strict=True))
+        kids, kid_tables = _open_kids(prepared.pop(i), pose, face, move, prob, cost, g, closed,
+                                      best)
+        for ((child, j, m, _), cc, g_new, h), table in zip(kids, kid_tables, strict=True):
             if isinstance(m, _Pending):  # its shot now; its repositioning if that pays
                 budget = cost - g_new - COST_TOL
                 tail, h = _switch_shot(child, j, prob, budget, table, h)
