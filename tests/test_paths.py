@@ -551,3 +551,16 @@ def test_a_goal_on_a_turning_circles_centre_has_only_candidates_that_reach_it():
                                            goal, atol=1e-9, err_msg=str(w))
                 reached += 1
         assert reached >= 1
+
+
+def test_sampling_many_paths_with_empty_and_zero_length_pieces_is_sampling_each():
+    rng = np.random.default_rng(21)
+    starts = [tuple(rng.uniform(-2, 2, 3)) for _ in range(9)]
+    pieces = [[(float(rng.choice([0.4, 0.0, -0.4, 1e-12])),
+                float(rng.uniform(0, 2)) if rng.random() > 0.2 else 0.0)
+               for _ in range(i % 4)] for i in range(9)]
+    poses, sizes = sample_paths(starts, pieces, 0.07)
+    alone = [sample_paths(s, [p], 0.07) for s, p in zip(starts, pieces, strict=True)]
+    np.testing.assert_array_equal(sizes, [int(a[1][0]) for a in alone])
+    np.testing.assert_array_equal(poses, np.concatenate([a[0] for a in alone]))
+    assert sizes[0] == 1  # a path without pieces is its start

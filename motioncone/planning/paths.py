@@ -244,6 +244,8 @@ def sample_paths(start: tuple[float, float, float] | list[tuple[float, float, fl
     other and the number of poses of each, ``(P,)``.
     """
     firsts = start if isinstance(start, list) else [start] * len(paths)
+    if len(paths) >= MANY_PATHS:
+        return _sample_many(firsts, paths, step)
     starts: list[tuple[float, float, float]] = []
     ks: list[float] = []
     counts: list[int] = []
@@ -269,6 +271,60 @@ def sample_paths(start: tuple[float, float, float] | list[tuple[float, float, fl
     s = (np.arange(first.size) - first + 1) * np.repeat(hs, counts_a)
     return (advance(np.repeat(np.array(starts), counts_a, axis=0), np.repeat(ks, counts_a), s),
             np.array(sizes, dtype=int))
+
+
+#: From this many paths on, :func:`sample_paths` finds the pieces' ends for all paths
+#: at once (one array step per piece), not path by path.
+MANY_PATHS = 4
+
+
+def _sample_many(firsts: list[tuple[float, float, float]],
+                 paths: list[list[tuple[float, float]]],
+                 step: float) -> tuple[FloatArray, NDArray[np.int_]]:
+    """:func:`sample_paths` with the pieces' ends found for all the paths together.
+
+    The same arithmetic as the scalar chain of :func:`_advance_one` (the same operations
+    in the same order), one array operation per piece position.
+    """
+    lens = np.array([len(p) for p in paths], dtype=int)
+    flat = [piece for p in paths for piece in p]
+    ks_p = np.array([k for k, _ in flat], float)
+    ls_p = np.array([n for _, n in flat], float)
+    n_p = np.maximum(1, np.ceil(ls_p / step)).astype(int)
+    # run r of path i: its start (one sample), then its pieces; the runs in order
+    runs = lens + 1
+    run_at = np.cumsum(runs) - runs
+    piece_at = np.cumsum(lens) - lens
+    total = int(runs.sum())
+    starts = np.empty((total, 3))
+    ks = np.zeros(total)
+    counts = np.ones(total, dtype=int)
+    hs = np.zeros(total)
+    cur = np.array(firsts, float).reshape(-1, 3)
+    starts[run_at] = cur
+    for r in range(int(lens.max()) if lens.size else 0):
+        on = np.flatnonzero(lens > r)
+        idx = piece_at[on] + r
+        slot = run_at[on] + 1 + r
+        starts[slot] = cur[on]
+        k, length = ks_p[idx], ls_p[idx]
+        ks[slot], counts[slot], hs[slot] = k, n_p[idx], length / n_p[idx]
+        x, y, th = cur[on, 0], cur[on, 1], cur[on, 2]
+        turn = k * length
+        small = np.abs(turn) < SMALL_TURN
+        safe_k = np.where(small, 1.0, k)
+        mid = th + 0.5 * turn
+        cur[on, 0] = np.where(small, x + length * np.cos(mid),
+                              x + (np.sin(th + turn) - np.sin(th)) / safe_k)
+        cur[on, 1] = np.where(small, y + length * np.sin(mid),
+                              y - (np.cos(th + turn) - np.cos(th)) / safe_k)
+        cur[on, 2] = th + turn
+    sums = np.concatenate([[0], np.cumsum(n_p)])
+    sizes = 1 + sums[piece_at + lens] - sums[piece_at]
+    first = np.repeat(np.cumsum(counts) - counts, counts)
+    s = (np.arange(first.size) - first + 1) * np.repeat(hs, counts)
+    return (advance(np.repeat(starts, counts, axis=0), np.repeat(ks, counts), s),
+            np.asarray(sizes, dtype=int))
 
 
 def object_from_robot(poses: FloatArray, offset: tuple[float, float]) -> FloatArray:
