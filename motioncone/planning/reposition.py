@@ -1062,8 +1062,8 @@ _UNPLANNED = Repositioning(0, 0, np.zeros((1, 3)), np.zeros(3))
 PREPARE_BATCH = 8
 
 
-def _prepare(batch: list[tuple[FloatArray, int, Any, float]], prob: _Problem,
-             cost: float) -> list[list[Any]]:
+def _prepare(batch: list[tuple[FloatArray, int, Any, float, bool]], prob: _Problem,
+             cost: float, closed: set[Any], best: dict[Any, float]) -> list[list[Any]]:
     """Every child of each node ``(pose, face, move, g)``, tested and shot, in one go.
 
     For several nodes at once, before the search's bookkeeping filters the children: per
@@ -1074,17 +1074,27 @@ def _prepare(batch: list[tuple[FloatArray, int, Any, float]], prob: _Problem,
     its pose alone, and a table made within the budget of ``cost`` serves any later one
     (:func:`coarse_passed`; a candidate it has not checked is checked by the shot), so
     :func:`_open_kids` then gives what testing and shooting at the node's expansion would.
+    A child that the search's state already rules out (a closed cell; for a node whose
+    cost ``g`` is final, a cheaper way to its cell or the best plan's cost) is neither
+    tested nor shot: cells only close, and the bests and the plan's cost only fall. It
+    is given as not free (``free`` False: not to be queued).
     """
     kids: list[Any] = []
     tests: list[Any] = []
     owners: list[int] = []
-    for n, (pose, face, move, g) in enumerate(batch):
+    out: list[list[Any]] = [[] for _ in batch]
+    for n, (pose, face, move, g, final) in enumerate(batch):
         for k, test in _children(pose, face, move, prob, cost - g, g):
             cell, h = prob.cell_and_heuristic(k[0], k[1])
-            kids.append((k, cell, g + k[3], h))
+            g_new = g + k[3]
+            kid = (k, cell, g_new, h)
+            if cell in closed or (final and (g_new >= best.get(cell, np.inf) - COST_TOL
+                                             or g_new + h >= cost - COST_TOL)):
+                out[n].append((kid, False, None))
+                continue
+            kids.append(kid)
             tests.append((prob.faces[k[1]].scene, test, True))
             owners.append(n)
-    out: list[list[Any]] = [[] for _ in batch]
     if not kids:
         return out
     free = [bool(ok.all()) for ok in free_groups(tests)]
@@ -1229,8 +1239,9 @@ def _search(start: FloatArray, start_face: int, prob: _Problem,
                         and prob.cell(nodes[n][0], nodes[n][1]) not in closed):
                     batch.append((n, e[2]))
             # a pending switch is expanded, if at all, after its repositioning: no switches
-            made = _prepare([(nodes[n][0], nodes[n][1], _UNPLANNED if isinstance(
-                nodes[n][3], _Pending) else nodes[n][3], g_n) for n, g_n in batch], prob, cost)
+            made = _prepare([(nodes[n][0], nodes[n][1], _UNPLANNED if (
+                pending := isinstance(nodes[n][3], _Pending)) else nodes[n][3], g_n,
+                not pending) for n, g_n in batch], prob, cost, closed, best)
             prepared.update((n, ready) for (n, _), ready in zip(batch, made, strict=True))
         kids, kid_tables = _open_kids(prepared.pop(i), pose, face, move, prob, cost, g, closed,
                                       best)
