@@ -281,50 +281,94 @@ MANY_PATHS = 4
 def _sample_many(firsts: list[tuple[float, float, float]],
                  paths: list[list[tuple[float, float]]],
                  step: float) -> tuple[FloatArray, NDArray[np.int_]]:
-    """:func:`sample_paths` with the pieces' ends found for all the paths together.
+    """:func:`sample_paths` with the pieces' ends found for all the paths together."""
+    runs = SampleRuns.of(firsts, paths, step)
+    return runs.poses(), runs.sizes
 
-    The same arithmetic as the scalar chain of :func:`_advance_one` (the same operations
-    in the same order), one array operation per piece position.
+
+@dataclass(frozen=True)
+class SampleRuns:
+    """The samples of several paths (as :func:`sample_paths`), to be made in parts (kernel).
+
+    A path's samples are runs: its start, then each piece's, ``counts`` samples each
+    ``hs`` apart at curvature ``ks`` from the pose ``starts`` (the piece's first end);
+    ``sizes`` samples per path, ``first_run`` its first run.
     """
-    lens = np.array([len(p) for p in paths], dtype=int)
-    flat = [piece for p in paths for piece in p]
-    ks_p = np.array([k for k, _ in flat], float)
-    ls_p = np.array([n for _, n in flat], float)
-    n_p = np.maximum(1, np.ceil(ls_p / step)).astype(int)
-    # run r of path i: its start (one sample), then its pieces; the runs in order
-    runs = lens + 1
-    run_at = np.cumsum(runs) - runs
-    piece_at = np.cumsum(lens) - lens
-    total = int(runs.sum())
-    starts = np.empty((total, 3))
-    ks = np.zeros(total)
-    counts = np.ones(total, dtype=int)
-    hs = np.zeros(total)
-    cur = np.array(firsts, float).reshape(-1, 3)
-    starts[run_at] = cur
-    for r in range(int(lens.max()) if lens.size else 0):
-        on = np.flatnonzero(lens > r)
-        idx = piece_at[on] + r
-        slot = run_at[on] + 1 + r
-        starts[slot] = cur[on]
-        k, length = ks_p[idx], ls_p[idx]
-        ks[slot], counts[slot], hs[slot] = k, n_p[idx], length / n_p[idx]
-        x, y, th = cur[on, 0], cur[on, 1], cur[on, 2]
-        turn = k * length
-        small = np.abs(turn) < SMALL_TURN
-        safe_k = np.where(small, 1.0, k)
-        mid = th + 0.5 * turn
-        cur[on, 0] = np.where(small, x + length * np.cos(mid),
-                              x + (np.sin(th + turn) - np.sin(th)) / safe_k)
-        cur[on, 1] = np.where(small, y + length * np.sin(mid),
-                              y - (np.cos(th + turn) - np.cos(th)) / safe_k)
-        cur[on, 2] = th + turn
-    sums = np.concatenate([[0], np.cumsum(n_p)])
-    sizes = 1 + sums[piece_at + lens] - sums[piece_at]
-    first = np.repeat(np.cumsum(counts) - counts, counts)
-    s = (np.arange(first.size) - first + 1) * np.repeat(hs, counts)
-    return (advance(np.repeat(starts, counts, axis=0), np.repeat(ks, counts), s),
-            np.asarray(sizes, dtype=int))
+
+    starts: FloatArray
+    ks: FloatArray
+    counts: NDArray[np.int_]
+    hs: FloatArray
+    sizes: NDArray[np.int_]
+    first_run: NDArray[np.int_]
+
+    @classmethod
+    def of(cls, firsts: list[tuple[float, float, float]],
+           paths: list[list[tuple[float, float]]], step: float) -> SampleRuns:
+        """The runs of each path from its start: the pieces' ends found for all at once.
+
+        The same arithmetic as the scalar chain of :func:`_advance_one` (the same
+        operations in the same order), one array operation per piece position.
+        """
+        lens = np.array([len(p) for p in paths], dtype=int)
+        flat = [piece for p in paths for piece in p]
+        ks_p = np.array([k for k, _ in flat], float)
+        ls_p = np.array([n for _, n in flat], float)
+        n_p = np.maximum(1, np.ceil(ls_p / step)).astype(int)
+        runs = lens + 1
+        run_at = np.cumsum(runs) - runs
+        piece_at = np.cumsum(lens) - lens
+        total = int(runs.sum())
+        starts = np.empty((total, 3))
+        ks = np.zeros(total)
+        counts = np.ones(total, dtype=int)
+        hs = np.zeros(total)
+        cur = np.array(firsts, float).reshape(-1, 3)
+        starts[run_at] = cur
+        for r in range(int(lens.max()) if lens.size else 0):
+            on = np.flatnonzero(lens > r)
+            idx = piece_at[on] + r
+            slot = run_at[on] + 1 + r
+            starts[slot] = cur[on]
+            k, length = ks_p[idx], ls_p[idx]
+            ks[slot], counts[slot], hs[slot] = k, n_p[idx], length / n_p[idx]
+            x, y, th = cur[on, 0], cur[on, 1], cur[on, 2]
+            turn = k * length
+            small = np.abs(turn) < SMALL_TURN
+            safe_k = np.where(small, 1.0, k)
+            mid = th + 0.5 * turn
+            cur[on, 0] = np.where(small, x + length * np.cos(mid),
+                                  x + (np.sin(th + turn) - np.sin(th)) / safe_k)
+            cur[on, 1] = np.where(small, y + length * np.sin(mid),
+                                  y - (np.cos(th + turn) - np.cos(th)) / safe_k)
+            cur[on, 2] = th + turn
+        sums = np.concatenate([[0], np.cumsum(n_p)])
+        sizes = 1 + sums[piece_at + lens] - sums[piece_at]
+        return cls(starts, ks, counts, hs, np.asarray(sizes, dtype=int), run_at)
+
+    def poses(self) -> FloatArray:
+        """Every path's samples ``(n, 3)``, one path after the other."""
+        first = np.repeat(np.cumsum(self.counts) - self.counts, self.counts)
+        s = (np.arange(first.size) - first + 1) * np.repeat(self.hs, self.counts)
+        return advance(np.repeat(self.starts, self.counts, axis=0),
+                       np.repeat(self.ks, self.counts), s)
+
+    def part(self, ids: NDArray[np.int_], lo: int, hi: int
+             ) -> tuple[FloatArray, NDArray[np.int_]]:
+        """The samples ``lo`` to ``hi - 1`` of each path ``ids`` (those it has), in order.
+
+        The poses ``(n, 3)``, each the one :meth:`poses` gives, and how many per path.
+        """
+        take = np.clip(self.sizes[ids], lo, hi) - lo
+        path = np.repeat(np.arange(ids.size), take)
+        j = lo + np.arange(path.size) - np.repeat(np.cumsum(take) - take, take)
+        # the run of sample j of a path: its runs' cumulative counts
+        ends = np.cumsum(self.counts)
+        before = ends - self.counts  # each run's first sample, counted over all paths
+        g = (ends[self.first_run] - 1)[ids][path] + j  # run 0 holds one sample
+        run = np.searchsorted(ends, g, side="right")
+        s = (g - before[run] + 1) * self.hs[run]
+        return advance(self.starts[run], self.ks[run], s), take
 
 
 def object_from_robot(poses: FloatArray, offset: tuple[float, float]) -> FloatArray:

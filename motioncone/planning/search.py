@@ -50,6 +50,7 @@ from .paths import (
     POSE_WORDS,
     PathSegment,
     PushPath,
+    SampleRuns,
     advance,
     curvature_limits,
     goal_centres,
@@ -382,25 +383,45 @@ def coarse_passed(poses: FloatArray, tables: list[ShotTable], goals: Sequence[Sh
     return out
 
 
+#: The coarse pass tests each path's first this many samples, then the next four times
+#: as many, and so on, each round only on the paths not yet found blocked (most that
+#: collide do so within their first few samples).
+COARSE_FIRST = 8
+
+
 def _coarse_free(starts: list[tuple[float, float, float]],
                  pieces: list[list[tuple[float, float]]],
                  steps: list[float], parts: list[tuple[Scene, int, int]]) -> list[bool]:
     """Whether each path (``pieces[a:b]`` in ``part``'s scene, sampled ``step``) is free.
 
-    One sampling and one collision test for all when the steps agree.
+    Free when every sample is (the samples of :func:`sample_paths`), tested in rounds of
+    growing length along the paths, a path no further once one of its samples is not
+    free: the answer of testing them all, with less testing. ``parts`` are contiguous
+    and in order; one sampling and one test per round for all when the steps agree.
     """
     if any(step != steps[0] for step in steps):
         out: list[bool] = []
         for (scene, a, b), step in zip(parts, steps, strict=True):
-            out += scene.paths_free(*sample_paths(starts[a:b], pieces[a:b], step)).tolist()
+            out += _coarse_free(starts[a:b], pieces[a:b], [step], [(scene, 0, b - a)])
         return out
-    poses, sizes = sample_paths(starts, pieces, steps[0])
-    ends = np.cumsum(sizes)
-    cut = [int(ends[b - 1]) for _, _, b in parts]
-    chunks = np.split(poses, cut[:-1])
-    free = np.concatenate(free_groups([(scene, chunk, True) for (scene, _, _), chunk
-                                       in zip(parts, chunks, strict=True)]))
-    return np.logical_and.reduceat(free, ends - sizes).tolist()
+    runs = SampleRuns.of(starts, pieces, steps[0])
+    owner = np.concatenate([np.full(b - a, n) for n, (_, a, b) in enumerate(parts)])
+    alive = np.ones(len(pieces), dtype=bool)
+    lo, width = 0, COARSE_FIRST
+    while True:
+        ids = np.flatnonzero(alive & (runs.sizes > lo))
+        if ids.size == 0:
+            break
+        poses, take = runs.part(ids, lo, lo + width)
+        cut = np.cumsum(take)
+        at = np.concatenate([[0], cut])
+        edges = np.searchsorted(owner[ids], np.arange(len(parts) + 1))
+        tests = [(scene, poses[at[i0]: at[i1]], True) for (scene, _, _), i0, i1 in
+                 zip(parts, edges[:-1], edges[1:], strict=True) if i1 > i0]
+        free = np.concatenate(free_groups(tests))
+        alive[ids[~np.logical_and.reduceat(free, cut - take)]] = False
+        lo, width = lo + width, 4 * width
+    return alive.tolist()
 
 
 def shot_tables(poses: FloatArray, goals: Sequence[ShotGoal]) -> list[ShotTable]:
@@ -460,8 +481,9 @@ def bounded_shot(pose: FloatArray, goal: ShotGoal, scene: Scene, budget: float =
     if t.coarse is not None and all(m in t.coarse for m in tried):
         coarse = [t.coarse[m] for m in tried]
     else:  # a coarse pass first, all candidates at once: most that collide do so by far
-        coarse = scene.paths_free(*sample_paths(start, pieces, max(goal.collision_step,
-                                                                   COARSE_STEP))).tolist()
+        coarse = _coarse_free([start] * len(pieces), pieces,
+                              [max(goal.collision_step, COARSE_STEP)],
+                              [(scene, 0, len(pieces))])
     for (word, ns), p, ok in zip(chosen, pieces, coarse, strict=True):
         if ok and scene.free(sample_paths(start, [p], goal.collision_step)[0]):
             k = {1: goal.k_range[1], 0: 0.0, -1: goal.k_range[0]}
