@@ -1058,8 +1058,10 @@ def _exact_first(start: FloatArray, face: int, prob: _Problem) -> tuple[Any, flo
 #: Stands for the repositioning of a pending switch not yet planned (:func:`_prepare`).
 _UNPLANNED = Repositioning(0, 0, np.zeros((1, 3)), np.zeros(3))
 #: Nodes whose children are prepared together (:func:`_prepare`): the one expanded and
-#: up to this many minus one of those likely to be expanded next.
+#: up to this many minus one of those likely to be expanded next ...
 PREPARE_BATCH = 8
+#: ... one more every this many expansions, from one (a short search wastes none).
+PREPARE_RAMP = 4
 
 
 def _prepare(batch: list[tuple[FloatArray, int, Any, float, bool]], prob: _Problem,
@@ -1233,7 +1235,7 @@ def _search(start: FloatArray, start_face: int, prob: _Problem,
             batch = [(i, g)]
             for e in heap[: 2 * PREPARE_BATCH]:
                 n = e[3]
-                if len(batch) == PREPARE_BATCH:
+                if len(batch) >= min(PREPARE_BATCH, 1 + expansions // PREPARE_RAMP):
                     break
                 if (n != i and n not in prepared
                         and prob.cell(nodes[n][0], nodes[n][1]) not in closed):
