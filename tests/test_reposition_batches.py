@@ -11,8 +11,7 @@ import numpy as np
 import pytest
 
 from motioncone.cases import PAPER_PUSH
-from motioncone.planning import EllipticalObstacle
-from motioncone.planning import reposition
+from motioncone.planning import EllipticalObstacle, reposition
 from motioncone.planning.reposition import PushPhase, plan_repositioning_push
 
 WORKSPACE = (-3.0, 3.0, -3.0, 3.0)

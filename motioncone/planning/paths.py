@@ -312,8 +312,18 @@ class SampleRuns:
         """
         lens = np.array([len(p) for p in paths], dtype=int)
         flat = [piece for p in paths for piece in p]
-        ks_p = np.array([k for k, _ in flat], float)
-        ls_p = np.array([n for _, n in flat], float)
+        return cls.of_pieces(np.array(firsts, float).reshape(-1, 3),
+                             np.array([k for k, _ in flat], float),
+                             np.array([n for _, n in flat], float), lens, step)
+
+    @classmethod
+    def of_pieces(cls, firsts: FloatArray, ks_p: FloatArray, ls_p: FloatArray,
+                  lens: NDArray[np.int_], step: float) -> SampleRuns:
+        """:meth:`of` of the paths' starts ``(P, 3)`` and their pieces as arrays.
+
+        The pieces one path after the other: curvatures ``ks_p`` and lengths ``ls_p``,
+        ``lens[i]`` pieces for path ``i``.
+        """
         n_p = np.maximum(1, np.ceil(ls_p / step)).astype(int)
         runs = lens + 1
         run_at = np.cumsum(runs) - runs
@@ -323,7 +333,7 @@ class SampleRuns:
         ks = np.zeros(total)
         counts = np.ones(total, dtype=int)
         hs = np.zeros(total)
-        cur = np.array(firsts, float).reshape(-1, 3)
+        cur = np.array(firsts, float).reshape(-1, 3)  # a copy: the ends are found in it
         starts[run_at] = cur
         for r in range(int(lens.max()) if lens.size else 0):
             on = np.flatnonzero(lens > r)

@@ -344,43 +344,58 @@ def coarse_passed(poses: FloatArray, tables: list[ShotTable], goals: Sequence[Sh
     one check for all (scenes that differ only in footprint are tested together).
     ``budgets[i]``: the most pose ``i``'s shot will ever be allowed, so that candidates
     no shorter are not checked (a later budget only drops candidates; a shot that tries
-    one not checked here checks it itself).
+    one not checked here checks it itself). The candidates are those
+    :meth:`ShotTable.candidates` gives, their pieces taken from the tables' arrays.
     """
     groups: dict[int, list[int]] = {}
     for i, s in enumerate(scenes):
         groups.setdefault(id(s), []).append(i)
     out = list(tables)
-    starts: list[tuple[float, float, float]] = []
-    pieces: list[list[tuple[float, float]]] = []
-    owners: list[tuple[int, int]] = []
-    steps: list[float] = []
-    parts: list[tuple[Scene, int, int]] = []
-    for members in groups.values():
-        count = len(pieces)
-        for i in members:
-            ms = tables[i].order[: goals[i].candidates].tolist()
-            if budgets is not None:
-                ms = [m for m, short in zip(ms, (tables[i].best[ms] < budgets[i]).tolist(),
-                                            strict=True) if short]
-            start = (float(poses[i][0]), float(poses[i][1]), float(poses[i][2]))
-            for m, p in zip(ms, tables[i].candidates(ms, goals[i].k_range)[1], strict=True):
-                starts.append(start)
-                pieces.append(p)
-                owners.append((i, m))
-        if len(pieces) > count:
-            steps.append(max(goals[members[0]].collision_step, COARSE_STEP))
-            parts.append((scenes[members[0]], count, len(pieces)))
-    if not pieces:
+    if not tables:
         return out
-    ok = _coarse_free(starts, pieces, steps, parts)
+    order: NDArray[np.intp] = np.stack([t.order for t in tables]).astype(np.intp, copy=False)
+    best = np.stack([t.best for t in tables])
+    best_word: NDArray[np.intp] = np.stack([t.best_word for t in tables]).astype(np.intp,
+                                                                                 copy=False)
+    lengths = np.stack([t.lengths for t in tables], axis=1)  # (W, N, M, 3)
+    limit = np.full(len(tables), np.inf) if budgets is None else np.asarray(budgets, float)
+    rows_all, ms_all, parts, steps = [], [], [], []
+    count = 0
+    for members in groups.values():
+        idx = np.array(members)
+        first = order[idx, : goals[members[0]].candidates]  # (n, C), all one scene's
+        short = np.take_along_axis(best[idx], first, axis=1) < limit[idx, None]
+        rows, cols = np.nonzero(short)  # by member, then candidate: the tables' order
+        if rows.size:
+            rows_all.append(idx[rows])
+            ms_all.append(first[rows, cols])
+            steps.append(max(goals[members[0]].collision_step, COARSE_STEP))
+            parts.append((scenes[members[0]], count, count + rows.size))
+            count += rows.size
+    if not count:
+        return out
+    who, ms = np.concatenate(rows_all), np.concatenate(ms_all)
+    words = best_word[who, ms]
+    ns = lengths[words, who, ms]  # (K, 3)
+    sign = _WORD_SIGNS[words]
+    k_min = np.array([goals[i].k_range[0] for i in range(len(goals))])[who, None]
+    k_max = np.array([goals[i].k_range[1] for i in range(len(goals))])[who, None]
+    ks = np.where(sign == 1, k_max, np.where(sign == -1, k_min, 0.0))
+    keep = ns > 0
+    ok = _coarse_free_pieces(np.asarray(poses, float)[who], ks[keep], ns[keep],
+                             keep.sum(axis=1), steps, parts)
     found: dict[int, dict[int, bool]] = {i: {} for i in range(len(tables))}
-    for (i, m), v in zip(owners, ok, strict=True):
+    for i, m, v in zip(who.tolist(), ms.tolist(), ok, strict=True):
         found[i][m] = v
     for scene, _, _ in parts:
         for i in groups[id(scene)]:
             t = tables[i]
             out[i] = ShotTable(t.lengths, t.best_word, t.best, t.order, t.shortest, found[i])
     return out
+
+
+#: Each word's turns: +1 (``k_max``), 0 (straight), -1 (``k_min``), :data:`POSE_WORDS`'.
+_WORD_SIGNS = np.array(POSE_WORDS, dtype=int)
 
 
 #: The coarse pass tests each path's first this many samples, then the next four times
@@ -399,14 +414,27 @@ def _coarse_free(starts: list[tuple[float, float, float]],
     free: the answer of testing them all, with less testing. ``parts`` are contiguous
     and in order; one sampling and one test per round for all when the steps agree.
     """
+    lens = np.array([len(p) for p in pieces], dtype=int)
+    flat = [piece for p in pieces for piece in p]
+    return _coarse_free_pieces(np.array(starts, float).reshape(-1, 3),
+                               np.array([k for k, _ in flat], float),
+                               np.array([n for _, n in flat], float), lens, steps, parts)
+
+
+def _coarse_free_pieces(starts: FloatArray, ks: FloatArray, ns: FloatArray,
+                        lens: NDArray[np.int_], steps: list[float],
+                        parts: list[tuple[Scene, int, int]]) -> list[bool]:
+    """:func:`_coarse_free` of the paths as :meth:`SampleRuns.of_pieces` takes them."""
     if any(step != steps[0] for step in steps):
         out: list[bool] = []
+        at = np.concatenate([[0], np.cumsum(lens)])
         for (scene, a, b), step in zip(parts, steps, strict=True):
-            out += _coarse_free(starts[a:b], pieces[a:b], [step], [(scene, 0, b - a)])
+            out += _coarse_free_pieces(starts[a:b], ks[at[a]: at[b]], ns[at[a]: at[b]],
+                                       lens[a:b], [step], [(scene, 0, b - a)])
         return out
-    runs = SampleRuns.of(starts, pieces, steps[0])
+    runs = SampleRuns.of_pieces(starts, ks, ns, lens, steps[0])
     owner = np.concatenate([np.full(b - a, n) for n, (_, a, b) in enumerate(parts)])
-    alive = np.ones(len(pieces), dtype=bool)
+    alive = np.ones(lens.size, dtype=bool)
     lo, width = 0, COARSE_FIRST
     while True:
         ids = np.flatnonzero(alive & (runs.sizes > lo))
