@@ -430,17 +430,28 @@ class _Transit:
         if not near.any():
             return ok
         idx = np.flatnonzero(near)
-        corners = rectangle_corners(box[:2], box[2], self.box_half)
         f = self.scene.footprint
         centres = centres_from_poses(dense[idx], f.robot_centre)
+        x, y, th = box.tolist()
         ok[idx] = rectangles_clear_of_polygons(centres, dense[idx, 2], f.robot_half,
-                                               [ConvexPolygon(corners)], self.pad)
+                                               [_box_polygon(x, y, th, *self.box_half)],
+                                               self.pad)
         return ok
 
     @functools.cached_property
     def grid(self) -> tuple[Any, ...] | None:
         """The fallback route grid (:func:`_route_grid`), computed when first needed."""
         return _route_grid(self)
+
+
+@functools.lru_cache(maxsize=64)
+def _box_polygon(x: float, y: float, th: float, hx: float, hy: float) -> ConvexPolygon:
+    """The box at ``(x, y, th)`` with half sizes ``(hx, hy)`` as a polygon, made once.
+
+    A repositioning tests many poses against one box: its polygon (and the collision
+    tests' stacking of it, cached by the polygon) is not made again for each test.
+    """
+    return ConvexPolygon(rectangle_corners(np.array([x, y]), th, (hx, hy)))
 
 
 def _backoff(robot: FloatArray, centre: FloatArray, standoff: float) -> float:
