@@ -855,9 +855,14 @@ class _Problem:
         return self._cell(*box, face), self._heuristic(*box)
 
     def _box(self, robot: FloatArray, face: int) -> tuple[float, float, float]:
-        """The box's pose ``(x, y, theta)`` pushed on ``face`` from ``robot``."""
-        x, y, th = box_from_robot(robot, face, self.faces[face].offset).tolist()
-        return x, y, th
+        """The box's pose ``(x, y, theta)`` pushed on ``face`` from ``robot``.
+
+        :func:`box_from_robot`'s arithmetic on floats (the same operations, in order).
+        """
+        px, py, th = robot.tolist()
+        d, yo = self.faces[face].offset
+        c1, s1 = math.cos(th), math.sin(th)
+        return px + c1 * d - s1 * yo, py + s1 * d + c1 * yo, th - face * QUARTER_TURN
 
     def _cell(self, x: float, y: float, th: float, face: int) -> tuple[int, int, int, int]:
         turn = 2 * math.pi
