@@ -80,7 +80,7 @@ from scipy.sparse.csgraph import dijkstra
 
 from .._checks import FloatArray, as_float_array, as_scalar
 from ..outcome import Status
-from ..poses import QUARTER_TURN, wrap_angle
+from ..poses import QUARTER_TURN, compose, wrap_angle
 from ..push import PushConfiguration
 from .collision import (
     ConvexPolygon,
@@ -957,8 +957,8 @@ class _Pending:
 
 
 def _children(pose: FloatArray, face: int, move: _Move, prob: _Problem, budget: float,
-              g: float = 0.0) -> list[tuple[tuple[FloatArray, int, _Move | _Pending, float],
-                                            FloatArray]]:
+              g: float = 0.0, arcs: FloatArray | None = None
+              ) -> list[tuple[tuple[FloatArray, int, _Move | _Pending, float], FloatArray]]:
     """The children of a node, each with the poses that must be free for it to be one.
 
     Pushes on its face (the move's checked poses), then switches to the others (the
@@ -966,10 +966,12 @@ def _children(pose: FloatArray, face: int, move: _Move, prob: _Problem, budget: 
     plus the heuristic reaches ``budget`` (what a child may cost and still lead to a
     cheaper plan). A switch is a :class:`_Pending` child costed at its repositioning's
     lower bound (``pair_cost``): its way round the box is planned only if the search
-    reaches it (:func:`_resolve`).
+    reaches it (:func:`_resolve`). ``arcs``: the moves' checked poses from ``pose``
+    (:meth:`~motioncone.planning.search.MoveGrid.after_all`) when already made.
     """
     f = prob.faces[face]
-    arcs = f.grid.after_all(pose)
+    if arcs is None:
+        arcs = f.grid.after_all(pose)
     out: list[tuple[tuple[FloatArray, int, _Move | _Pending, float], FloatArray]] = [
         ((arc[-1], face, seg, f.grid.step), arc) for seg, arc in zip(f.grid.moves, arcs,
                                                                      strict=True)]
@@ -978,11 +980,16 @@ def _children(pose: FloatArray, face: int, move: _Move, prob: _Problem, budget: 
             prob.switch_cost[face] + prob.heuristic(pose, face) >= budget):
         return out
     box = box_from_robot(pose, face, f.offset)
-    for j, other in prob.faces.items():
-        if j != face:
-            target = robot_from_box(box, j, other.offset)
-            out.append(((target, j, _Pending(face, j, box, pose, g), prob.pair_cost[face, j]),
-                        target[None]))
+    others = [j for j in prob.faces if j != face]
+    # robot_from_box of each other face, at once (the same arithmetic per face)
+    th = np.array([float(box[2]) + j * QUARTER_TURN for j in others])
+    d = np.array([prob.faces[j].offset[0] for j in others])
+    yo = np.array([prob.faces[j].offset[1] for j in others])
+    c, s = np.cos(th), np.sin(th)
+    targets = np.stack([box[0] - c * d + s * yo, box[1] - s * d - c * yo, th], axis=-1)
+    for j, target in zip(others, targets, strict=True):
+        out.append(((target, j, _Pending(face, j, box, pose, g), prob.pair_cost[face, j]),
+                    target[None]))
     return out
 
 
@@ -1101,8 +1108,17 @@ def _prepare(batch: list[tuple[FloatArray, int, Any, float, bool]], prob: _Probl
     tests: list[Any] = []
     owners: list[int] = []
     out: list[list[Any]] = [[] for _ in batch]
+    arcs: list[Any] = [None] * len(batch)
+    by_face: dict[int, list[int]] = {}
+    for n, b in enumerate(batch):
+        by_face.setdefault(b[1], []).append(n)
+    for face, members in by_face.items():  # every node's moves on a face, at once
+        poses = np.array([batch[n][0] for n in members])
+        made = compose(poses[:, None, None, :], prob.faces[face].grid.stacked[None])
+        for n, a in zip(members, made, strict=True):
+            arcs[n] = a
     for n, (pose, face, move, g, final) in enumerate(batch):
-        for k, test in _children(pose, face, move, prob, cost - g, g):
+        for k, test in _children(pose, face, move, prob, cost - g, g, arcs[n]):
             cell, h = prob.cell_and_heuristic(k[0], k[1])
             g_new = g + k[3]
             kid = (k, cell, g_new, h)
