@@ -39,7 +39,9 @@ SCENES.json`` run with the old checkout on ``PYTHONPATH``).
 run by run on the two target scenes, and asserts that both return the same plans (status,
 expansions, faces, words, segment lengths, repositioning poses and cost to 1e-9). Make
 the copy with ``git archive <commit> motioncone | tar -x -C DIR`` and rename the package
-``motioncone_old`` (its absolute ``motioncone`` imports too, e.g. with ``sed``).
+``motioncone_old`` (its absolute ``motioncone`` imports too, e.g. with ``sed``). With
+``--scenes`` as well, it plans every scene of the random set and the paper's six goals
+without and with the obstacle once with each and asserts the same plans, scene by scene.
 """
 
 from __future__ import annotations
@@ -144,12 +146,50 @@ def same_plans(a, b):
             assert np.allclose(s.poses, t.poses, rtol=0, atol=1e-9)
 
 
-def compare_old(path, repeats):
-    """Old (a copy under ``path``) against new, interleaved; the plans must be the same."""
+def _old_planner(path):
+    """The copy's planner as ``plan(start, goal, workspace, obstacles)`` and its ellipse."""
+    import inspect
     sys.path.insert(0, path)
     old = importlib.import_module("motioncone_old.planning.reposition")
-    old_push = importlib.import_module("motioncone_old.planning.run").PAPER_PUSH
+    try:
+        old_push = importlib.import_module("motioncone_old.cases").PAPER_PUSH
+    except ImportError:  # an older copy
+        old_push = importlib.import_module("motioncone_old.planning.run").PAPER_PUSH
     old_obstacle = importlib.import_module("motioncone_old.planning").EllipticalObstacle
+    push_first = next(iter(inspect.signature(old.plan_repositioning_push).parameters)) == "push"
+
+    def plan(start, goal, workspace, obstacles):
+        args = (old_push, start, goal) if push_first else (start, goal, old_push)
+        return old.plan_repositioning_push(*args, workspace=workspace, obstacles=obstacles)
+    return plan, old_obstacle
+
+
+def compare_old_scenes(path):
+    """The random scene set and the paper's goals, old against new: the same plans."""
+    plan_old, old_obstacle = _old_planner(path)
+    cases = [(sc["start"], sc["goal"], sc["ellipses"], scene_set.WORKSPACE)
+             for sc in scene_set.scenes()]
+    cases += [(START, g, [(o.x, o.y, o.a, o.b, o.theta) for o in obs], PAPER_WORKSPACE)
+              for obs in ([], [PAPER_OBSTACLE]) for g in GOALS]
+    print(f"\n--- old ({path}) against new on {len(cases)} scenes: the same plans ---")
+    print(f"{'case':>5} {'status':>24} {'expanded':>8} {'cost m':>8} {'old ms':>8} "
+          f"{'new ms':>8}")
+    for n, (start, goal, ells, ws) in enumerate(cases):
+        c0 = time.process_time()
+        a = plan_old(start, goal, ws, [old_obstacle(*e) for e in ells])
+        c1 = time.process_time()
+        b = plan_repositioning_push(PAPER_PUSH, start, goal, workspace=ws,
+                                    obstacles=[EllipticalObstacle(*e) for e in ells])
+        c2 = time.process_time()
+        same_plans(a, b)
+        print(f"{n:5d} {b.status:>24} {b.expansions:8d} {b.cost:8.3f} "
+              f"{(c1 - c0) * 1e3:8.1f} {(c2 - c1) * 1e3:8.1f}")
+    print("same plans: yes")
+
+
+def compare_old(path, repeats):
+    """Old (a copy under ``path``) against new, interleaved; the plans must be the same."""
+    plan_old, old_obstacle = _old_planner(path)
     print(f"\n--- old ({path}) against new, interleaved, {repeats} runs each; load average "
           f"{' '.join(f'{v:.2f}' for v in os.getloadavg())} ---")
     print(f"{'scene':>8} {'goal':>8} {'status':>18} {'cost m':>7} {'expanded':>8} "
@@ -160,8 +200,8 @@ def compare_old(path, repeats):
             times = {"old": ([], []), "new": ([], [])}
             for _ in range(repeats):
                 plans = {}
-                calls = (("old", lambda g=goal, o=old_obstacles: old.plan_repositioning_push(
-                             START, g, old_push, workspace=PAPER_WORKSPACE, obstacles=o)),
+                calls = (("old", lambda g=goal, o=old_obstacles: plan_old(
+                             START, g, PAPER_WORKSPACE, o)),
                          ("new", lambda g=goal, o=obstacles: plan_repositioning_push(
                              PAPER_PUSH, START, g, workspace=PAPER_WORKSPACE, obstacles=o)))
                 for tag, call in calls:
@@ -266,6 +306,9 @@ def main():
                         "against this one and assert the same plans")
     args = p.parse_args()
     repeats = args.repeats
+    if args.scenes and args.compare_old:
+        compare_old_scenes(args.compare_old)
+        return
     if args.scenes:
         scene_set_run(args.old, args.old_results)
         return
