@@ -635,11 +635,32 @@ def _leave(robot: FloatArray, c: FloatArray, tr: _Transit,
     :data:`MANOEUVRE_RADIUS` turning either way after it (the shortest free one): a
     reverse-then-turn manoeuvre. Read backwards, the same poses are an approach.
     """
-    back = _straight(robot, -_backoff(robot, c, tr.standoff), tr.step)
-    if not tr.free(back):
-        return _pivot(robot, c, tr, box)
-    if _turn_free(back[-1], c, tr):
-        return back
+    return _leaves([robot], c, tr, box)[0]
+
+
+def _leaves(robots: list[FloatArray], c: FloatArray, tr: _Transit,
+            box: FloatArray) -> list[FloatArray | None]:
+    """:func:`_leave` of each robot pose off one box, the first tests of all at once.
+
+    The straight backs' collision tests, then the turning discs at their ends, in one
+    test each (each pose's verdict is its own); the manoeuvres and pivots one by one.
+    """
+    backs = [_straight(r, -_backoff(r, c, tr.standoff), tr.step) for r in robots]
+    dense = [tr.dense(b) for b in backs]
+    sizes = np.array([d.shape[0] for d in dense])
+    free = np.logical_and.reduceat(tr.free_each(np.vstack(dense)), np.cumsum(sizes) - sizes)
+    ends = np.array([b[-1] for b in backs])
+    turns = ((np.hypot(ends[:, 0] - c[0], ends[:, 1] - c[1]) >= tr.standoff - 1e-9)
+             & discs_free_each(ends[:, :2], tr.reach + tr.pad, tr.scene.obstacles,
+                               tr.scene.box))
+    return [(_pivot(r, c, tr, box) if not ok else b if turn else _manoeuvre(r, b, c, tr, box))
+            for r, b, ok, turn in zip(robots, backs, free.tolist(), turns.tolist(),
+                                      strict=True)]
+
+
+def _manoeuvre(robot: FloatArray, back: FloatArray, c: FloatArray, tr: _Transit,
+               box: FloatArray) -> FloatArray | None:
+    """After a free straight back with no room to turn: a reverse arc, else a pivot."""
     for turn in MANOEUVRE_TURNS:
         for side in (1.0, -1.0):
             k = side / MANOEUVRE_RADIUS
@@ -782,11 +803,15 @@ def _round_way(box: FloatArray, robot_to: FloatArray, tr: _Transit,
     a, b = back[-1, :2], ahead[0, :2]
     best: FloatArray | None = None
     best_length = np.inf
-    for sense in (1, -1):
-        route = _onto(_round(a, b, c, sense, tr.step), float(back[-1, 2]),
-                      float(ahead[0, 2]))
+    routes = [_onto(_round(a, b, c, sense, tr.step), float(back[-1, 2]), float(ahead[0, 2]))
+              for sense in (1, -1)]
+    dense = [tr.dense(route) for route in routes]  # both ways round tested at once
+    sizes = np.array([d.shape[0] for d in dense])
+    free = np.logical_and.reduceat(tr.free_each(np.vstack(dense), box),
+                                   np.cumsum(sizes) - sizes).tolist()
+    for route, ok in zip(routes, free, strict=True):
         length = _length(route[:, :2])
-        if length < best_length and tr.free(route, box):
+        if length < best_length and ok:
             best, best_length = route, length  # the first free one, then a shorter one
     if best is not None:
         middle = best
@@ -1001,19 +1026,19 @@ def _resolve(pending: _Pending, prob: _Problem,
     none): the way off a node's face is shared by its switches, the way onto a face by
     the switches to it from the other faces.
     """
-    def leave(robot: FloatArray) -> FloatArray | bool:
-        key = (*robot.tolist(), *pending.box.tolist())
-        out = leaves.get(key)
-        if out is None:
-            left = _leave(robot, pending.box[:2], prob.transit, pending.box)
-            out = leaves[key] = False if left is None else left
-        return out
-
-    back = leave(pending.robot)
+    target = robot_from_box(pending.box, pending.to_face, prob.faces[pending.to_face].offset)
+    boxed = pending.box.tolist()
+    keys = [(*r.tolist(), *boxed) for r in (pending.robot, target)]
+    todo = [n for n in (0, 1) if keys[n] not in leaves and keys[n] not in keys[:n]]
+    if todo:  # the ways off this contact and onto that one, tested together
+        made = _leaves([(pending.robot, target)[n] for n in todo], pending.box[:2],
+                       prob.transit, pending.box)
+        for n, left in zip(todo, made, strict=True):
+            leaves[keys[n]] = False if left is None else left
+    back = leaves[keys[0]]
     if isinstance(back, bool):
         return None
-    target = robot_from_box(pending.box, pending.to_face, prob.faces[pending.to_face].offset)
-    way = _round_way(pending.box, target, prob.transit, back, leave(target))
+    way = _round_way(pending.box, target, prob.transit, back, leaves[keys[1]])
     return None if way is None else Repositioning(pending.from_face, pending.to_face, way,
                                                   pending.box)
 
