@@ -80,7 +80,7 @@ from scipy.sparse.csgraph import dijkstra
 
 from .._checks import FloatArray, as_float_array, as_scalar
 from ..outcome import Status
-from ..poses import QUARTER_TURN, wrap_angle
+from ..poses import QUARTER_TURN, compose, wrap_angle
 from ..push import PushConfiguration
 from .collision import (
     ConvexPolygon,
@@ -430,17 +430,28 @@ class _Transit:
         if not near.any():
             return ok
         idx = np.flatnonzero(near)
-        corners = rectangle_corners(box[:2], box[2], self.box_half)
         f = self.scene.footprint
         centres = centres_from_poses(dense[idx], f.robot_centre)
+        x, y, th = box.tolist()
         ok[idx] = rectangles_clear_of_polygons(centres, dense[idx, 2], f.robot_half,
-                                               [ConvexPolygon(corners)], self.pad)
+                                               [_box_polygon(x, y, th, *self.box_half)],
+                                               self.pad)
         return ok
 
     @functools.cached_property
     def grid(self) -> tuple[Any, ...] | None:
         """The fallback route grid (:func:`_route_grid`), computed when first needed."""
         return _route_grid(self)
+
+
+@functools.lru_cache(maxsize=64)
+def _box_polygon(x: float, y: float, th: float, hx: float, hy: float) -> ConvexPolygon:
+    """The box at ``(x, y, th)`` with half sizes ``(hx, hy)`` as a polygon, made once.
+
+    A repositioning tests many poses against one box: its polygon (and the collision
+    tests' stacking of it, cached by the polygon) is not made again for each test.
+    """
+    return ConvexPolygon(rectangle_corners(np.array([x, y]), th, (hx, hy)))
 
 
 def _backoff(robot: FloatArray, centre: FloatArray, standoff: float) -> float:
@@ -624,11 +635,32 @@ def _leave(robot: FloatArray, c: FloatArray, tr: _Transit,
     :data:`MANOEUVRE_RADIUS` turning either way after it (the shortest free one): a
     reverse-then-turn manoeuvre. Read backwards, the same poses are an approach.
     """
-    back = _straight(robot, -_backoff(robot, c, tr.standoff), tr.step)
-    if not tr.free(back):
-        return _pivot(robot, c, tr, box)
-    if _turn_free(back[-1], c, tr):
-        return back
+    return _leaves([robot], c, tr, box)[0]
+
+
+def _leaves(robots: list[FloatArray], c: FloatArray, tr: _Transit,
+            box: FloatArray) -> list[FloatArray | None]:
+    """:func:`_leave` of each robot pose off one box, the first tests of all at once.
+
+    The straight backs' collision tests, then the turning discs at their ends, in one
+    test each (each pose's verdict is its own); the manoeuvres and pivots one by one.
+    """
+    backs = [_straight(r, -_backoff(r, c, tr.standoff), tr.step) for r in robots]
+    dense = [tr.dense(b) for b in backs]
+    sizes = np.array([d.shape[0] for d in dense])
+    free = np.logical_and.reduceat(tr.free_each(np.vstack(dense)), np.cumsum(sizes) - sizes)
+    ends = np.array([b[-1] for b in backs])
+    turns = ((np.hypot(ends[:, 0] - c[0], ends[:, 1] - c[1]) >= tr.standoff - 1e-9)
+             & discs_free_each(ends[:, :2], tr.reach + tr.pad, tr.scene.obstacles,
+                               tr.scene.box))
+    return [(_pivot(r, c, tr, box) if not ok else b if turn else _manoeuvre(r, b, c, tr, box))
+            for r, b, ok, turn in zip(robots, backs, free.tolist(), turns.tolist(),
+                                      strict=True)]
+
+
+def _manoeuvre(robot: FloatArray, back: FloatArray, c: FloatArray, tr: _Transit,
+               box: FloatArray) -> FloatArray | None:
+    """After a free straight back with no room to turn: a reverse arc, else a pivot."""
     for turn in MANOEUVRE_TURNS:
         for side in (1.0, -1.0):
             k = side / MANOEUVRE_RADIUS
@@ -771,11 +803,15 @@ def _round_way(box: FloatArray, robot_to: FloatArray, tr: _Transit,
     a, b = back[-1, :2], ahead[0, :2]
     best: FloatArray | None = None
     best_length = np.inf
-    for sense in (1, -1):
-        route = _onto(_round(a, b, c, sense, tr.step), float(back[-1, 2]),
-                      float(ahead[0, 2]))
+    routes = [_onto(_round(a, b, c, sense, tr.step), float(back[-1, 2]), float(ahead[0, 2]))
+              for sense in (1, -1)]
+    dense = [tr.dense(route) for route in routes]  # both ways round tested at once
+    sizes = np.array([d.shape[0] for d in dense])
+    free = np.logical_and.reduceat(tr.free_each(np.vstack(dense), box),
+                                   np.cumsum(sizes) - sizes).tolist()
+    for route, ok in zip(routes, free, strict=True):
         length = _length(route[:, :2])
-        if length < best_length and tr.free(route, box):
+        if length < best_length and ok:
             best, best_length = route, length  # the first free one, then a shorter one
     if best is not None:
         middle = best
@@ -844,9 +880,14 @@ class _Problem:
         return self._cell(*box, face), self._heuristic(*box)
 
     def _box(self, robot: FloatArray, face: int) -> tuple[float, float, float]:
-        """The box's pose ``(x, y, theta)`` pushed on ``face`` from ``robot``."""
-        x, y, th = box_from_robot(robot, face, self.faces[face].offset).tolist()
-        return x, y, th
+        """The box's pose ``(x, y, theta)`` pushed on ``face`` from ``robot``.
+
+        :func:`box_from_robot`'s arithmetic on floats (the same operations, in order).
+        """
+        px, py, th = robot.tolist()
+        d, yo = self.faces[face].offset
+        c1, s1 = math.cos(th), math.sin(th)
+        return px + c1 * d - s1 * yo, py + s1 * d + c1 * yo, th - face * QUARTER_TURN
 
     def _cell(self, x: float, y: float, th: float, face: int) -> tuple[int, int, int, int]:
         turn = 2 * math.pi
@@ -941,8 +982,8 @@ class _Pending:
 
 
 def _children(pose: FloatArray, face: int, move: _Move, prob: _Problem, budget: float,
-              g: float = 0.0) -> list[tuple[tuple[FloatArray, int, _Move | _Pending, float],
-                                            FloatArray]]:
+              g: float = 0.0, arcs: FloatArray | None = None
+              ) -> list[tuple[tuple[FloatArray, int, _Move | _Pending, float], FloatArray]]:
     """The children of a node, each with the poses that must be free for it to be one.
 
     Pushes on its face (the move's checked poses), then switches to the others (the
@@ -950,10 +991,12 @@ def _children(pose: FloatArray, face: int, move: _Move, prob: _Problem, budget: 
     plus the heuristic reaches ``budget`` (what a child may cost and still lead to a
     cheaper plan). A switch is a :class:`_Pending` child costed at its repositioning's
     lower bound (``pair_cost``): its way round the box is planned only if the search
-    reaches it (:func:`_resolve`).
+    reaches it (:func:`_resolve`). ``arcs``: the moves' checked poses from ``pose``
+    (:meth:`~motioncone.planning.search.MoveGrid.after_all`) when already made.
     """
     f = prob.faces[face]
-    arcs = f.grid.after_all(pose)
+    if arcs is None:
+        arcs = f.grid.after_all(pose)
     out: list[tuple[tuple[FloatArray, int, _Move | _Pending, float], FloatArray]] = [
         ((arc[-1], face, seg, f.grid.step), arc) for seg, arc in zip(f.grid.moves, arcs,
                                                                      strict=True)]
@@ -962,11 +1005,16 @@ def _children(pose: FloatArray, face: int, move: _Move, prob: _Problem, budget: 
             prob.switch_cost[face] + prob.heuristic(pose, face) >= budget):
         return out
     box = box_from_robot(pose, face, f.offset)
-    for j, other in prob.faces.items():
-        if j != face:
-            target = robot_from_box(box, j, other.offset)
-            out.append(((target, j, _Pending(face, j, box, pose, g), prob.pair_cost[face, j]),
-                        target[None]))
+    others = [j for j in prob.faces if j != face]
+    # robot_from_box of each other face, at once (the same arithmetic per face)
+    th = np.array([float(box[2]) + j * QUARTER_TURN for j in others])
+    d = np.array([prob.faces[j].offset[0] for j in others])
+    yo = np.array([prob.faces[j].offset[1] for j in others])
+    c, s = np.cos(th), np.sin(th)
+    targets = np.stack([box[0] - c * d + s * yo, box[1] - s * d - c * yo, th], axis=-1)
+    for j, target in zip(others, targets, strict=True):
+        out.append(((target, j, _Pending(face, j, box, pose, g), prob.pair_cost[face, j]),
+                    target[None]))
     return out
 
 
@@ -978,19 +1026,19 @@ def _resolve(pending: _Pending, prob: _Problem,
     none): the way off a node's face is shared by its switches, the way onto a face by
     the switches to it from the other faces.
     """
-    def leave(robot: FloatArray) -> FloatArray | bool:
-        key = (*robot.tolist(), *pending.box.tolist())
-        out = leaves.get(key)
-        if out is None:
-            left = _leave(robot, pending.box[:2], prob.transit, pending.box)
-            out = leaves[key] = False if left is None else left
-        return out
-
-    back = leave(pending.robot)
+    target = robot_from_box(pending.box, pending.to_face, prob.faces[pending.to_face].offset)
+    boxed = pending.box.tolist()
+    keys = [(*r.tolist(), *boxed) for r in (pending.robot, target)]
+    todo = [n for n in (0, 1) if keys[n] not in leaves and keys[n] not in keys[:n]]
+    if todo:  # the ways off this contact and onto that one, tested together
+        made = _leaves([(pending.robot, target)[n] for n in todo], pending.box[:2],
+                       prob.transit, pending.box)
+        for n, left in zip(todo, made, strict=True):
+            leaves[keys[n]] = False if left is None else left
+    back = leaves[keys[0]]
     if isinstance(back, bool):
         return None
-    target = robot_from_box(pending.box, pending.to_face, prob.faces[pending.to_face].offset)
-    way = _round_way(pending.box, target, prob.transit, back, leave(target))
+    way = _round_way(pending.box, target, prob.transit, back, leaves[keys[1]])
     return None if way is None else Repositioning(pending.from_face, pending.to_face, way,
                                                   pending.box)
 
@@ -1055,24 +1103,88 @@ def _exact_first(start: FloatArray, face: int, prob: _Problem) -> tuple[Any, flo
     return (PushPhase(face, path, f.k_range),), path.length
 
 
-def _open_children(pose: FloatArray, face: int, move: Any, prob: _Problem, cost: float,
-                   g: float, closed: set[Any], best: dict[Any, float]) -> list[Any]:
-    """The free children of a node worth queueing: ``(child, cell, g, h)`` each.
+#: Stands for the repositioning of a pending switch not yet planned (:func:`_prepare`).
+_UNPLANNED = Repositioning(0, 0, np.zeros((1, 3)), np.zeros(3))
+#: Nodes whose children are prepared together (:func:`_prepare`): the one expanded and
+#: up to this many minus one of those likely to be expanded next ...
+PREPARE_BATCH = 8
+#: ... one more every this many expansions, from one (a short search wastes none).
+PREPARE_RAMP = 4
 
-    Only the children that may pay are tested for collisions, in one test.
+
+def _prepare(batch: list[tuple[FloatArray, int, Any, float, bool]], prob: _Problem,
+             cost: float, closed: set[Any], best: dict[Any, float]) -> list[list[Any]]:
+    """Every child of each node ``(pose, face, move, g)``, tested and shot, in one go.
+
+    For several nodes at once, before the search's bookkeeping filters the children: per
+    node, a list of ``(kid, free, table)``, ``kid`` being ``(child, cell, g, h)`` (the
+    child as :func:`_children` gives it, its cell, its cost and its heuristic), ``free``
+    whether the poses it needs are free and ``table`` its shot's
+    (:func:`_child_tables`) if so. Each child's collision test and shot table depend on
+    its pose alone, and a table made within the budget of ``cost`` serves any later one
+    (:func:`coarse_passed`; a candidate it has not checked is checked by the shot), so
+    :func:`_open_kids` then gives what testing and shooting at the node's expansion would.
+    A child that the search's state already rules out (a closed cell; for a node whose
+    cost ``g`` is final, a cheaper way to its cell or the best plan's cost) is neither
+    tested nor shot: cells only close, and the bests and the plan's cost only fall. It
+    is given as not free (``free`` False: not to be queued).
     """
-    kids, tests = [], []
-    for k, test in _children(pose, face, move, prob, cost - g, g):
-        cell, h = prob.cell_and_heuristic(k[0], k[1])
+    kids: list[Any] = []
+    tests: list[Any] = []
+    owners: list[int] = []
+    out: list[list[Any]] = [[] for _ in batch]
+    arcs: list[Any] = [None] * len(batch)
+    by_face: dict[int, list[int]] = {}
+    for n, b in enumerate(batch):
+        by_face.setdefault(b[1], []).append(n)
+    for face, members in by_face.items():  # every node's moves on a face, at once
+        poses = np.array([batch[n][0] for n in members])
+        made = compose(poses[:, None, None, :], prob.faces[face].grid.stacked[None])
+        for n, a in zip(members, made, strict=True):
+            arcs[n] = a
+    for n, (pose, face, move, g, final) in enumerate(batch):
+        for k, test in _children(pose, face, move, prob, cost - g, g, arcs[n]):
+            cell, h = prob.cell_and_heuristic(k[0], k[1])
+            g_new = g + k[3]
+            kid = (k, cell, g_new, h)
+            if cell in closed or (final and (g_new >= best.get(cell, np.inf) - COST_TOL
+                                             or g_new + h >= cost - COST_TOL)):
+                out[n].append((kid, False, None))
+                continue
+            kids.append(kid)
+            tests.append((prob.faces[k[1]].scene, test, True))
+            owners.append(n)
+    if not kids:
+        return out
+    free = [bool(ok.all()) for ok in free_groups(tests)]
+    ready = [kid for kid, ok in zip(kids, free, strict=True) if ok]
+    tables = iter(_child_tables(ready, prob, cost))
+    for kid, ok, n in zip(kids, free, owners, strict=True):
+        out[n].append((kid, ok, next(tables) if ok else None))
+    return out
+
+
+def _open_kids(prepared: list[Any], pose: FloatArray, face: int, move: Any, prob: _Problem,
+               cost: float, g: float, closed: set[Any], best: dict[Any, float]
+               ) -> tuple[list[Any], list[ShotTable | None]]:
+    """The free children of a node worth queueing, ``(child, cell, g, h)``, and their shots.
+
+    From :func:`_prepare`'s: those that neither a closed cell, nor a cheaper way to their
+    cell, nor the best plan's cost rules out (switches only where :func:`_children` would
+    still make them at this cost).
+    """
+    switches = not (isinstance(move, Repositioning)
+                    or prob.switch_cost[face] + prob.heuristic(pose, face) >= cost - g)
+    kids, tables = [], []
+    for (k, cell, _, h), ok, table in prepared:
+        if not ok or (isinstance(k[2], _Pending) and not switches):
+            continue
         g_new = g + k[3]
         if not (cell in closed or g_new >= best.get(cell, np.inf) - COST_TOL
                 or g_new + h >= cost - COST_TOL):
             kids.append((k, cell, g_new, h))
-            tests.append((prob.faces[k[1]].scene, test, True))
-    if not kids:
-        return []
-    free = free_groups(tests)
-    return [k for k, ok in zip(kids, free, strict=True) if ok.all()]
+            tables.append(table)
+    return kids, tables
 
 
 def _switch_shot(child: FloatArray, j: int, prob: _Problem, budget: float,
@@ -1091,16 +1203,26 @@ def _by_plain_f(heap: list[Any]) -> list[Any]:
 
 
 def _search(start: FloatArray, start_face: int, prob: _Problem,
-            limits: tuple[int, int]) -> tuple[Status, tuple[Any, ...], float, int]:
+            limits: tuple[int, int],
+            leaves: dict[tuple[float, ...], FloatArray | bool] | None = None,
+            first: tuple[Any, float] | None = None
+            ) -> tuple[Status, tuple[Any, ...], float, int]:
     """The hybrid A* over box poses and faces: status, steps, cost and expansions.
 
     A switch enters the open list at its repositioning's lower bound and is planned when
     first popped (:func:`_resolve`); it then goes back in at its true cost, shot, or is
-    dropped. Only planned nodes are expanded or count as a cell's best.
+    dropped. Only planned nodes are expanded or count as a cell's best. A switch's shot
+    is tried once, when it is made: a shot that missed then misses again within any
+    budget no larger (the same candidates or fewer, the same tests), so the switch goes
+    back in with that shot's heuristic. A node's children are made, tested and shot with
+    those of the next few nodes of the open list (:func:`_prepare`): the same children
+    and shots, in fewer and larger batches. ``leaves``: :func:`_resolve`'s cache, and
+    ``first``: :func:`_exact_first`, when known: shared by the searches of one scene (the
+    ways off and onto a contact and the exact first push do not depend on the step).
     """
     max_expansions, improve = limits
     nodes: list[_Node] = [(start, start_face, -1, None)]
-    steps, cost = _exact_first(start, start_face, prob)
+    steps, cost = _exact_first(start, start_face, prob) if first is None else first
     best = {prob.cell(start, start_face): 0.0}
     closed: set[tuple[int, int, int, int]] = set()
     inflate = FIRST_WEIGHT if prob.goal_headings is not None else 1.0
@@ -1109,13 +1231,17 @@ def _search(start: FloatArray, start_face: int, prob: _Problem,
     expansions, found_at = 0, (0 if steps else -1)
     shot: set[int] = set()
     tables: dict[int, ShotTable] = {}  # the shots of nodes not yet shot, computed in batches
-    leaves: dict[tuple[float, ...], FloatArray | bool] = {}
+    # pending switches whose shot missed: the budget it was tried within, its heuristic
+    missed: dict[int, tuple[float, float]] = {}
+    prepared: dict[int, list[Any]] = {}  # children made before their node's expansion
+    leaves = {} if leaves is None else leaves
 
     def settle(i: int, cell: tuple[int, int, int, int], table: ShotTable | None = None
                ) -> None:  # plan node i's pending repositioning; shoot, queue if it pays
         nonlocal steps, cost, found_at
         pose, face, parent, move = nodes[i]
         assert isinstance(move, _Pending)
+        tried, stored = missed.pop(i, None), tables.pop(i, None)
         rep = _resolve(move, prob, leaves)
         if rep is None:
             return
@@ -1125,8 +1251,12 @@ def _search(start: FloatArray, start_face: int, prob: _Problem,
         best[cell] = g
         nodes[i] = (pose, face, parent, rep)
         shot.add(i)
-        steps, cost, h = _try_shot(nodes, i, g, prob, steps, cost, table)
-        found_at = expansions if found_at < 0 and steps else found_at
+        if tried is not None and cost - g - COST_TOL <= tried[0]:
+            h = tried[1]  # its shot missed within a budget at least this one
+        else:
+            steps, cost, h = _try_shot(nodes, i, g, prob, steps, cost,
+                                       table if table is not None else stored)
+            found_at = expansions if found_at < 0 and steps else found_at
         queue(g + h, g, i)
 
     def queue(f: float, g: float, i: int) -> None:  # by f once a plan is known, else inflated
@@ -1158,16 +1288,36 @@ def _search(start: FloatArray, start_face: int, prob: _Problem,
         if expansions >= max_expansions:
             return (Status.FOUND if steps else Status.EXPANSION_LIMIT), steps, cost, expansions
         expansions += 1
-        kids = _open_children(pose, face, move, prob, cost, g, closed, best)
-        for ((child, j, m, _), cc, g_new, h), table in zip(kids, _child_tables(kids, prob, cost),
-                                                           strict=True):
+        if i not in prepared:  # this node's children and those of the next few, at once
+            batch = [(i, g)]
+            for e in heap[: 2 * PREPARE_BATCH]:
+                n = e[3]
+                if len(batch) >= min(PREPARE_BATCH, 1 + expansions // PREPARE_RAMP):
+                    break
+                if (n != i and n not in prepared
+                        and prob.cell(nodes[n][0], nodes[n][1]) not in closed):
+                    batch.append((n, e[2]))
+            # a pending switch is expanded, if at all, after its repositioning: no switches
+            made = _prepare([(nodes[n][0], nodes[n][1], _UNPLANNED if (
+                pending := isinstance(nodes[n][3], _Pending)) else nodes[n][3], g_n,
+                not pending) for n, g_n in batch], prob, cost, closed, best)
+            prepared.update((n, ready) for (n, _), ready in zip(batch, made, strict=True))
+        kids, kid_tables = _open_kids(prepared.pop(i), pose, face, move, prob, cost, g, closed,
+                                      best)
+        for ((child, j, m, _), cc, g_new, h), table in zip(kids, kid_tables, strict=True):
             if isinstance(m, _Pending):  # its shot now; its repositioning if that pays
-                tail, h = _switch_shot(child, j, prob, cost - g_new - COST_TOL, table, h)
+                budget = cost - g_new - COST_TOL
+                tail, h = _switch_shot(child, j, prob, budget, table, h)
                 if g_new + h >= cost - COST_TOL:
                     continue
                 nodes.append((child, j, i, m))
-                (settle(len(nodes) - 1, cc, table) if tail is not None
-                 else queue(g_new + h, g_new, len(nodes) - 1))
+                if tail is not None:
+                    settle(len(nodes) - 1, cc, table)
+                else:
+                    missed[len(nodes) - 1] = budget, h
+                    if table is not None:
+                        tables[len(nodes) - 1] = table
+                    queue(g_new + h, g_new, len(nodes) - 1)
                 continue
             if g_new >= best.get(cc, np.inf) - COST_TOL or g_new + h >= cost - COST_TOL:
                 continue  # a sibling reached the cell first
@@ -1371,8 +1521,11 @@ def plan_repositioning_push(
     elif not any(f.goal.headings.size for f in table.values()):
         status, steps, cost, n = Status.GOAL_IN_COLLISION, (), np.inf, 0
     else:
+        leaves: dict[tuple[float, ...], FloatArray | bool] = {}
+        first = _exact_first(s, f0, prob)
         status, steps, cost, n = _search(s, f0, prob, (ints["max_expansions"],
-                                                       int(extra["improve_expansions"])))
+                                                       int(extra["improve_expansions"])),
+                                         leaves, first)
         for k in range(int(extra["refine"])):  # no plan at this step: the next finer one
             if status != Status.NO_PLAN:
                 break
@@ -1382,7 +1535,8 @@ def plan_repositioning_push(
                     for j, f in table.items()}
             status, steps, cost, m = _search(s, f0, replace(prob, faces=fine),
                                              (ints["max_expansions"],
-                                              int(extra["improve_expansions"])))
+                                              int(extra["improve_expansions"])), leaves,
+                                             first)
             n += m
     est = (sum(p.length for p in steps if isinstance(p, PushPhase)) / num["push_speed"]
            + sum(r.duration(num["travel_speed"], num["turn_rate"]) for p in steps
