@@ -671,6 +671,29 @@ def test_push_polygon_obstacle_on_the_start_exits_1(capsys):
     assert r["status"] == "start_in_collision" and "overlaps an obstacle" in err
 
 
+@pytest.mark.slow
+def test_push_round_a_polygon_obstacle_is_delivered_clear_of_it(capsys, tmp_path):
+    """A 0.5 x 0.6 m rectangle across the straight way to (2, 1): the NMPC holds it as its
+    enclosing ellipse, the plan goes round it; the saved footprint and box (shapely, the
+    rectangle itself) never overlap it."""
+    pytest.importorskip("casadi")
+    from motioncone.cases import PAPER_PUSH
+    from motioncone.planning.world import PolygonalObstacle, footprint_of
+    from tests.true_shapes import overlaps
+
+    square = [0.0, 0.8, 0.5, 0.8, 0.5, 1.4, 0.0, 1.4]
+    out = tmp_path / "run.npz"
+    r, _ = _push_json(["--obstacle-polygon", *map(str, square), "--goal", "2", "1",
+                       "--save", str(out)], capsys)
+    assert r["success"] and r["status"] == "delivered" and r["solver_failures"] == 0
+    with np.load(out) as run:
+        robot_W, box_W = run["robot_W"].reshape(-1, 3), run["object_W"].reshape(-1, 3)
+    poly = PolygonalObstacle(np.reshape(square, (4, 2)))
+    shapes = footprint_of(PAPER_PUSH, None)  # the Husky's rectangle in R, the box's size
+    assert len(overlaps(robot_W, shapes.robot_centre, shapes.robot_half, [poly], None)) == 0
+    assert len(overlaps(box_W, (0.0, 0.0), shapes.box_half, [poly], None)) == 0
+
+
 def test_push_saves_its_run_and_the_box_sits_where_its_size_puts_it(capsys, tmp_path):
     """--depth 0.4: the box's centre starts 0.50 + 0.2 m ahead of the wheel axis."""
     pytest.importorskip("casadi")

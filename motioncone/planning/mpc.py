@@ -53,9 +53,10 @@ from .._checks import FloatArray, as_float_array
 from ..bounds import CurvatureBounds
 from ..push import PushConfiguration
 from .limits import RobotLimits, one_push, planning_bounds
-from .world import EllipticalObstacle, Shapes, cover_rectangle
+from .world import ConvexPolygon, EllipticalObstacle, Shapes, cover_rectangle
 
-__all__ = ["COVER_EXCESS", "MPCSolution", "StablePushingMPC", "import_casadi"]
+__all__ = ["COVER_EXCESS", "MPCSolution", "StablePushingMPC", "enclosing_ellipse",
+           "import_casadi"]
 
 #: Metres: the default ``cover_excess`` of :class:`StablePushingMPC`, the farthest a disc
 #: covering the robot's or the box's rectangle reaches outside it (6 discs each for the
@@ -587,6 +588,83 @@ class StablePushingMPC:
         warm_out = {k: np.asarray(out[k], dtype=float).ravel() for k in ("lam_x", "lam_g")}
         return MPCSolution(states, inputs, ok and bool(np.all(np.isfinite(w))), status,
                            elapsed, dict(warm_out, x=w))
+
+
+def enclosing_ellipse(polygon: ConvexPolygon, *, tolerance: float = 1e-12
+                      ) -> EllipticalObstacle:
+    """The least-area ellipse holding a convex polygon: the NMPC's model of a polygon.
+
+    The NMPC's obstacle constraints are ellipses; a convex polygon obstacle (e.g. a
+    :class:`~motioncone.planning.world.PolygonalObstacle`) is held by the ellipse of
+    least area that contains its vertices, hence the whole polygon: conservative, by the
+    area between the two (a square's is its circumscribed circle, 57 % larger; a
+    triangle's its Steiner circumellipse, 2.4 times its area). Khachiyan's algorithm with
+    away steps, until no vertex's lifted distance is more than ``tolerance`` off its
+    optimum (the area then within that fraction of the least), then scaled so that every
+    vertex is inside to round-off.
+
+    Parameters
+    ----------
+    polygon : ConvexPolygon
+        With ``vertices`` of shape (m, 2), m >= 3.
+    tolerance : float, optional
+        Optimality of the vertex weights (default 1e-12), > 0.
+
+    Returns
+    -------
+    EllipticalObstacle
+
+    Raises
+    ------
+    ValueError
+        For a polygon without ``vertices`` of shape (m, 2), m >= 3, not finite, or of no
+        area.
+
+    Examples
+    --------
+    >>> from motioncone.planning.world import PolygonalObstacle
+    >>> e = enclosing_ellipse(PolygonalObstacle([[0, 0], [2, 0], [2, 2], [0, 2]]))
+    >>> round(e.x, 9), round(e.y, 9), round(e.a, 9), round(e.b, 9)
+    (1.0, 1.0, 1.414213562, 1.414213562)
+    """
+    pts = np.asarray(getattr(polygon, "vertices", None), dtype=float)
+    if pts.ndim != 2 or pts.shape[1] != 2 or len(pts) < 3 or not np.all(np.isfinite(pts)):
+        raise ValueError(f"polygon must have finite vertices of shape (m, 2), m >= 3, got "
+                         f"{polygon!r}")
+    tol = _positive("tolerance", tolerance, True)
+    n = len(pts)
+    q = np.vstack([pts.T, np.ones(n)])  # lifted to 3-d: the ellipse is a cone's section
+    u = np.full(n, 1.0 / n)
+    for _ in range(100_000):  # Khachiyan's steps with Todd and Yildirim's away steps
+        try:
+            m = np.einsum("ij,ji->i", q.T, np.linalg.solve((q * u) @ q.T, q))
+        except np.linalg.LinAlgError:
+            raise ValueError(f"polygon must have an area, got {polygon!r}") from None
+        j = int(np.argmax(m))
+        held = np.flatnonzero(u > 0)
+        k = int(held[np.argmin(m[held])])
+        if max(m[j] - 3.0, 3.0 - m[k]) <= tol:
+            break
+        if m[j] - 3.0 >= 3.0 - m[k]:  # towards the vertex farthest out
+            i, step = j, (m[j] - 3.0) / (3.0 * (m[j] - 1.0))
+        else:  # away from the held vertex farthest in
+            i, step = k, -u[k] / (1.0 - u[k])
+            if m[k] > 1.0:
+                step = max((m[k] - 3.0) / (3.0 * (m[k] - 1.0)), step)
+        u = (1.0 - step) * u
+        u[i] += step
+        u[u < 0.0] = 0.0
+    centre = pts.T @ u
+    scatter = (pts.T * u) @ pts - np.outer(centre, centre)
+    shape = np.linalg.inv(scatter) / 2.0  # (p - c)^T shape (p - c) <= 1
+    d = pts - centre
+    shape /= max(float(np.einsum("ij,jk,ik->i", d, shape, d).max()), 1e-300) * (1 + 1e-12)
+    w, v = np.linalg.eigh(shape)
+    if not np.all(w > 0):
+        raise ValueError(f"polygon must have an area, got {polygon!r}")
+    return EllipticalObstacle(float(centre[0]), float(centre[1]), float(1.0 / np.sqrt(w[0])),
+                              float(1.0 / np.sqrt(w[1])),
+                              float(np.arctan2(v[1, 0], v[0, 0])))
 
 
 def _converged(stats: dict[str, Any], solver: str) -> tuple[bool, str]:
