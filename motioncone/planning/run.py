@@ -478,7 +478,10 @@ def run_push(
         delivered: ``"local"`` the first moment within 0.1 m; ``"global"`` every step
         as the plant ran it), ``distance`` (robot, m), ``final_distance`` (m),
         ``max_constraint_violation`` (of ``k_min v <= omega <= k_max v`` by the driven
-        commands while the box touched, against the true push's quasi-static bounds),
+        commands while the box touched: ``"local"`` against the true push's
+        quasi-static bounds; ``"global"`` against the planner's push of each face with the
+        box where it sat on the bumper, each step's ``max_violation`` of
+        :class:`~motioncone.planning.StepResult`; the slide is the true push's),
         ``max_slide`` (m), ``solver_failures``, ``solve_time_median`` (s), ``planner``,
         ``plant`` (its name), ``robot``, ``bounds`` (``{"k_min", "k_max"}``, 1/m, of face
         0 as the trackers held them; the planner's are shrunk by ``plan_margin``),
@@ -657,8 +660,10 @@ class NMPCPhaseTracking:
     ----------
     plan : PushPlan
         The plan being run (to place a phase in the progress).
-    obstacles : sequence of EllipticalObstacle, optional
-        Known obstacles.
+    obstacles : sequence of EllipticalObstacle or PolygonalObstacle, optional
+        Known obstacles; the NMPC holds a convex polygon as its least-area enclosing
+        ellipse (:func:`~motioncone.planning.mpc.enclosing_ellipse`, conservative), and a
+        phase planned nearer the polygon than that ellipse is path-tracked (above).
     progress : callable, optional
         Called with the fraction of the plan done, as in :func:`run_push`.
     robot : optional
@@ -684,7 +689,14 @@ class NMPCPhaseTracking:
                  bounds: Any = None, floor_friction: float | None = None,
                  world: Any = None, limits: RobotLimits | None = None,
                  robot: Any = None) -> None:
-        self.plan, self.obstacles, self.progress = plan, list(obstacles), progress
+        from motioncone.planning.mpc import enclosing_ellipse
+        from motioncone.planning.world import ConvexPolygon
+
+        self.plan, self.progress = plan, progress
+        #: The NMPC's obstacles: the ellipses as given, each convex polygon held by its
+        #: least-area enclosing ellipse (:func:`~motioncone.planning.mpc.enclosing_ellipse`).
+        self.obstacles = [enclosing_ellipse(o) if isinstance(o, ConvexPolygon) else o
+                          for o in obstacles]
         self.robot = robot
         self.bounds, self.floor_friction, self.world = bounds, floor_friction, world
         self.limits = limits
