@@ -49,7 +49,7 @@ from numpy.typing import ArrayLike
 from .._checks import FloatArray, as_float_array, as_scalar, broadcast_named
 from ..bounds import CurvatureBounds
 from ..poses import QUARTER_TURN, compose, relative_pose
-from ..push import PushConfiguration
+from ..push import PushConfiguration, bumper_from_contact
 from ..sim import Command, PushTrajectory, SimState
 from ..sim.modes import MODES
 from .limits import RobotLimits, planning_bounds
@@ -460,11 +460,20 @@ def contact_bounds(push: PushConfiguration, offset: ArrayLike, *, speed: float |
 def seated(push: PushConfiguration, offset: ArrayLike) -> PushConfiguration:
     """``push`` with the object's centre at ``offset`` ``(d_ro, y_o)`` in R (a kernel).
 
-    The contact segment is where the bumper meets the face there; raises ValueError when
-    the face does not meet the bumper.
+    The contact segment is where the bumper meets the face there (a push without a
+    bumper whose contact is part of the face has that contact as its bumper, fixed in R;
+    with the whole face it stays whole); raises ValueError when the face does not meet
+    the bumper.
     """
-    geometry = {k: v for k, v in push.geometry.items() if k != "contact"}
     d, y = (float(c) for c in np.asarray(offset, dtype=float))
+    if push.width is None:  # no footprint: the contact as given
+        return PushConfiguration(push.mu, **dict(push.geometry, d_ro=d, y_o=y))
+    geometry = {k: v for k, v in push.geometry.items() if k != "contact"}
+    if push.bumper is None:
+        lo, hi = (float(c) for c in np.asarray(push.contact, dtype=float))
+        half = 0.5 * float(push.width)
+        if lo > -half or hi < half:  # a partial contact is the bumper's extent
+            geometry["bumper"] = bumper_from_contact(push.contact, push.y_o)
     return PushConfiguration(push.mu, **dict(geometry, d_ro=d, y_o=y))
 
 

@@ -462,9 +462,10 @@ class StepResult:
         A push: the box's largest slide on the bumper (m), the largest violation of
         ``k_min v <= omega <= k_max v`` and of ``|k| / bound`` by what the robot drove
         while touching (0 for a repositioning), against the quasi-static bounds of the
-        contact where the box sat on the bumper when the push began (a box docked off
-        the face's centre sticks with that contact's bounds). A knock (``disturbances``) is no
-        slide: the slide is measured within the pieces between knocks.
+        face's push with the box where it sat on the bumper when the push began (a box
+        docked off the face's centre sticks with that contact's bounds). A knock
+        (``disturbances``) is no slide: the slide is measured within the pieces between
+        knocks.
     min_gap : float
         A repositioning: the smallest separation of the robot's footprint from the box
         between leaving and reaching it, metres (> 0: never touches); NaN for a push.
@@ -794,17 +795,26 @@ def _run_push(phase: PushPhase, state: SimState, clock: float, setup: _Setup,
 def _seat_bounds(push: PushConfiguration, tr: PushTrajectory) -> CurvatureBounds:
     """The quasi-static bounds of ``push`` with the box where it sat on the bumper.
 
-    At the phase's first instant in contact: a box docked off the face's centre sticks
-    with the bounds of that contact, not of the centred one (the push's own bounds when
-    it never touched or its face misses the bumper there).
+    At the phase's first instant with the face flush on the bumper (else its first in
+    contact): a box docked off the face's centre sticks with the bounds of that contact,
+    not of the centred one. The bounds are :func:`~motioncone.compute_curvature_bounds`'
+    (the simulator's physics: its limit surface, e.g. the ellipsoid), not the trackers'
+    :func:`~motioncone.planning.limits.planning_bounds`, which may be narrower. The push's
+    own bounds where the box never touched, its face misses the bumper there, or nothing
+    sticks there (the slide then shows what happened). A seat that changes later in the
+    phase (a slide, a knock) is not followed.
     """
-    touching = np.flatnonzero(np.asarray(tr.contact).reshape(-1) != 0)
+    contact = np.asarray(tr.contact).reshape(-1)
+    flush = np.flatnonzero((contact != 0) & (contact != 1))  # a line, or a flush start
+    touching = flush if flush.size else np.flatnonzero(contact != 0)
     if touching.size:
         seat = np.asarray(tr.object_R, float).reshape(-1, 3)[touching[0], :2]
         try:
-            return compute_curvature_bounds(seated(push, seat))
+            b = compute_curvature_bounds(seated(push, seat))
         except ValueError:  # the face off the bumper there
-            pass
+            b = None
+        if b is not None and not (np.isnan(float(b.k_min)) or np.isnan(float(b.k_max))):
+            return b
     return compute_curvature_bounds(push)
 
 
