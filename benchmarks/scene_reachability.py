@@ -8,21 +8,24 @@ The global planner reports ``no_plan_at_resolution`` for some position goals of
 better there, with the planner's own code out of the loop: a breadth-first search over
 the box's poses (nearest to the goal first; exhaustive when the goal is not reached) in
 which every repositioning is free. At every box pose reached, the
-robot may stand on any of the four faces (centred, the face's push of
-``face_pushes(PAPER_PUSH)``, or shifted along the face by each of ``--offsets`` metres,
-with the bounds of that contact) where its footprint is clear, with no way there needed and
+robot may stand on any of the four faces (the face's push of ``face_pushes(PAPER_PUSH)``
+shifted along the face by each of ``--offsets`` metres, default 0: centred, each contact
+with its own bounds) where its footprint is clear, with no way there needed and
 no cost, and push forward along arcs of ``--curvatures`` curvatures spread evenly over
 the face's sticking bounds ``[k'', k']`` (``planning_bounds``), ``--length`` metres each,
 the robot's footprint (the Husky's, ``scene_set.ROBOT``) and the box tested every 2.5 cm
 as shapely rectangles against the walls of the workspace and against each ellipse's
 *inscribed* 64-gon (so the obstacles are never larger than they are: the check can only
-find more free room than there is). A box pose whose cell (``--resolution`` metres,
-``--bins`` headings) was reached before is not expanded again. The goal is reached when
-the box's centre comes within 0.1 m of it (``run_push``'s tolerance).
+find more free room than there is); a push blocked on its way ends at its last free
+sample. A box pose whose cell (``--resolution`` metres, ``--bins`` headings) was reached
+before is not expanded again. The goal is reached when the box's centre comes within
+0.1 m of it (``run_push``'s tolerance), also where it starts.
 
-"unreachable" means: no sequence of such pushes and teleported repositionings reaches
-the goal from the start at this resolution. Each scene prints its status, the box cells
-reached, the nearest the box came to its goal and the CPU time.
+"unreachable" means: no sequence of such pushes (these curvatures and lengths, these
+contacts) and free repositionings reaches the goal from the start at this resolution;
+it is not a proof for every continuous plan. Each scene prints its status, the box cells
+reached, the box's distance from its goal at the start and the nearest it came, and the
+CPU time.
 """
 
 from __future__ import annotations
@@ -125,6 +128,8 @@ def reachable(scene, resolution, bins, length, n_k, max_cells=300_000, shifts=(0
     start = box_from_robot(np.asarray(scene["start"], float), 0, start_offset)
     seen, queue = {cell(start)}, [(0.0, 0, start)]  # nearest to the goal first
     nearest = float(np.hypot(*(start[:2] - goal)))
+    if nearest < TOLERANCE:
+        return "reached", 1, nearest  # delivered where it starts
     while queue:
         if len(seen) > max_cells:
             return "undecided", len(seen), nearest
@@ -147,9 +152,7 @@ def reachable(scene, resolution, bins, length, n_k, max_cells=300_000, shifts=(0
                 nearest = min(nearest, float(d.min()))
                 if d.min() < TOLERANCE:
                     return "reached", len(seen), nearest
-                if upto < paths.shape[1]:
-                    continue  # blocked before the push's end
-                child = boxes[i, -1]
+                child = boxes[i, upto - 1]  # the push's end, or its last free sample
                 c = cell(child)
                 if c not in seen:
                     seen.add(c)
@@ -180,8 +183,13 @@ def main(argv=None):
         c0 = time.process_time()
         status, cells, nearest = reachable(sc, args.resolution, args.bins, args.length,
                                            args.curvatures, shifts=tuple(args.offsets))
-        print(f"scene {i:2d}: {status:11s} {cells:7d} box cells, nearest {nearest:5.2f} m "
-              f"from the goal, {time.process_time() - c0:6.1f} s CPU", flush=True)
+        at_start = float(np.hypot(sc["start"][0] + float(PAPER_PUSH.d_ro)
+                                  * np.cos(sc["start"][2]) - sc["goal"][0],
+                                  sc["start"][1] + float(PAPER_PUSH.d_ro)
+                                  * np.sin(sc["start"][2]) - sc["goal"][1]))
+        print(f"scene {i:2d}: {status:11s} {cells:7d} box cells, {at_start:6.3f} m from the "
+              f"goal at the start, nearest {nearest:6.3f} m, "
+              f"{time.process_time() - c0:6.1f} s CPU", flush=True)
 
 
 if __name__ == "__main__":

@@ -58,7 +58,7 @@ def run_case(goal, obstacles, workspace, nmpc=False):
         return plan, None, None
     tracking = NMPCPhaseTracking(plan, obstacles) if nmpc else None
     run = execute_plan(PAPER_PUSH, plan, workspace=workspace, obstacles=obstacles,
-                       controller=tracking)
+                       controller=tracking, planner_options=margin)  # replans as planned
     return plan, run, tracking
 
 
