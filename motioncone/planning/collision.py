@@ -511,11 +511,19 @@ def _point_segment_distances(px: FloatArray, py: FloatArray, ax: FloatArray, ay:
     return np.asarray(np.hypot(dx - t * ex, dy - t * ey))
 
 
+@functools.lru_cache(maxsize=16)
+def _next_vertex(m: int) -> NDArray[np.intp]:
+    """``1, 2, ..., m - 1, 0``: each vertex's next one round a polygon of ``m`` (read only)."""
+    out = np.r_[1:m, 0]
+    out.flags.writeable = False
+    return out
+
+
 def _polygon_distances_apart(r: _Rects, poly: _Polygons) -> FloatArray:
     """Exact distances of pairs apart, (p,)."""
     x, y = _corners(r)  # (p, 4)
     vx, vy = poly.vx, poly.vy  # (p, M)
-    nxt = np.r_[1:vx.shape[1], 0]
+    nxt = _next_vertex(vx.shape[1])
     ex, ey = vx[:, nxt] - vx, vy[:, nxt] - vy
     corner = _point_segment_distances(x[:, :, None], y[:, :, None], vx[:, None], vy[:, None],
                                       ex[:, None], ey[:, None]).min(axis=(1, 2))
@@ -613,6 +621,42 @@ def rectangles_clear_of_polygons(centres: ArrayLike, headings: ArrayLike,
     gap[check] = _polygon_distances_apart(sub.take(check), pairs.take(check))
     ok[rows[gap < c]] = False
     return ok.reshape(r.shape)
+
+
+def clear_of_polygon_rows(cx: FloatArray, cy: FloatArray, cos: FloatArray, sin: FloatArray,
+                          half: tuple[float, float], polygon: ConvexPolygon,
+                          clearance: float) -> BoolArray:
+    """:func:`rectangles_clear_of_polygons` of rectangles against one polygon (kernel).
+
+    The rectangles are given as flat arrays ``(n,)`` of centres and of the cosine and
+    sine of their headings, all of half sizes ``half``; nothing is checked. The same
+    arithmetic as :func:`rectangles_clear_of_polygons` (the same verdicts), without its
+    checks and copies: for the many small tests of one robot's footprint against one box.
+
+    Examples
+    --------
+    >>> square = ConvexPolygon([[1, -1], [3, -1], [3, 1], [1, 1]])
+    >>> h = np.array([0.0, np.pi / 4])
+    >>> clear_of_polygon_rows(np.zeros(2), np.zeros(2), np.cos(h), np.sin(h), (0.5, 0.5),
+    ...                       square, 0.4).tolist()
+    [True, False]
+    """
+    poly = _stack((polygon,))
+    ok = np.ones(cx.size, dtype=bool)
+    hx, hy = float(half[0]), float(half[1])
+    reach = np.sqrt(hx * hx + hy * hy) + (poly.radii[0] + clearance)
+    dx, dy = poly.centres[0, 0] - cx, poly.centres[0, 1] - cy
+    rows = np.flatnonzero(dx * dx + dy * dy < reach * reach)
+    if rows.size == 0:
+        return ok
+    n = rows.size
+    sub = _Rects((n,), cx[rows], cy[rows], cos[rows], sin[rows], np.full(n, hx),
+                 np.full(n, hy))
+    gap = _polygon_gaps(sub, poly)  # the polygon's (1, M) rows broadcast over the pairs
+    check = np.flatnonzero((gap >= 0.0) & (gap < clearance))  # apart, nearer than it?
+    gap[check] = _polygon_distances_apart(sub.take(check), poly)
+    ok[rows[gap < clearance]] = False
+    return ok
 
 
 # --- ellipses ------------------------------------------------------------------------

@@ -84,9 +84,8 @@ from ..poses import QUARTER_TURN, compose, wrap_angle
 from ..push import PushConfiguration
 from .collision import (
     ConvexPolygon,
-    centres_from_poses,
+    clear_of_polygon_rows,
     rectangle_corners,
-    rectangles_clear_of_polygons,
 )
 from .limits import planning_bounds
 from .paths import (
@@ -431,11 +430,13 @@ class _Transit:
             return ok
         idx = np.flatnonzero(near)
         f = self.scene.footprint
-        centres = centres_from_poses(dense[idx], f.robot_centre)
-        x, y, th = box.tolist()
-        ok[idx] = rectangles_clear_of_polygons(centres, dense[idx, 2], f.robot_half,
-                                               [_box_polygon(x, y, th, *self.box_half)],
-                                               self.pad)
+        ox, oy = float(f.robot_centre[0]), float(f.robot_centre[1])
+        th = dense[idx, 2]
+        c, s = np.cos(th), np.sin(th)  # centres_from_poses' arithmetic
+        x, y, t = box.tolist()
+        ok[idx] = clear_of_polygon_rows(dense[idx, 0] + c * ox - s * oy,
+                                        dense[idx, 1] + s * ox + c * oy, c, s, f.robot_half,
+                                        _box_polygon(x, y, t, *self.box_half), float(self.pad))
         return ok
 
     @functools.cached_property
