@@ -414,6 +414,26 @@ class _Transit:
         out = poses[first] + t[:, None] * d[first]
         return np.vstack([out, poses[-1:]])
 
+    def dense_many(self, groups: Sequence[FloatArray]) -> tuple[FloatArray, NDArray[np.int_]]:
+        """:meth:`dense` of each of ``groups`` ``(n_i, 3)`` in one step: stacked, and sizes.
+
+        The same poses as :meth:`dense` of each (the same arithmetic per pair of
+        neighbours), so that tests of them give each group's own verdicts.
+        """
+        poses = np.vstack(groups)
+        ends = np.cumsum([g.shape[0] for g in groups]) - 1  # each group's last pose
+        d = np.diff(poses, axis=0)
+        move = np.hypot(d[:, 0], d[:, 1]) + self.reach * np.abs(d[:, 2])
+        n = np.maximum(1, np.ceil(move / (1.8 * max(self.pad, 1e-3))).astype(int))
+        n = np.append(n, 1)
+        n[ends] = 1  # a group's last pose is itself
+        d = np.vstack([d, np.zeros((1, 3))])
+        d[ends] = 0.0
+        first = np.repeat(np.arange(poses.shape[0]), n)
+        t = (np.arange(first.size) - np.repeat(np.cumsum(n) - n, n)) / np.repeat(n, n)
+        sizes = np.add.reduceat(n, np.r_[0, ends[:-1] + 1])
+        return poses[first] + t[:, None] * d[first], sizes
+
     def free(self, poses: FloatArray, box: FloatArray | None = None) -> bool:
         """Whether the robot's footprint along ``poses`` is free (and clear of ``box``)."""
         return bool(self.free_each(self.dense(poses), box).all())
@@ -647,9 +667,8 @@ def _leaves(robots: list[FloatArray], c: FloatArray, tr: _Transit,
     test each (each pose's verdict is its own); the manoeuvres and pivots one by one.
     """
     backs = [_straight(r, -_backoff(r, c, tr.standoff), tr.step) for r in robots]
-    dense = [tr.dense(b) for b in backs]
-    sizes = np.array([d.shape[0] for d in dense])
-    free = np.logical_and.reduceat(tr.free_each(np.vstack(dense)), np.cumsum(sizes) - sizes)
+    dense, sizes = tr.dense_many(backs)
+    free = np.logical_and.reduceat(tr.free_each(dense), np.cumsum(sizes) - sizes)
     ends = np.array([b[-1] for b in backs])
     turns = ((np.hypot(ends[:, 0] - c[0], ends[:, 1] - c[1]) >= tr.standoff - 1e-9)
              & discs_free_each(ends[:, :2], tr.reach + tr.pad, tr.scene.obstacles,
@@ -661,15 +680,31 @@ def _leaves(robots: list[FloatArray], c: FloatArray, tr: _Transit,
 
 def _manoeuvre(robot: FloatArray, back: FloatArray, c: FloatArray, tr: _Transit,
                box: FloatArray) -> FloatArray | None:
-    """After a free straight back with no room to turn: a reverse arc, else a pivot."""
+    """After a free straight back with no room to turn: a reverse arc, else a pivot.
+
+    The arcs are tried in order (each turn, left then right); the first whose end leaves
+    room to turn and whose poses are free is taken. All arcs are made in one step, their
+    ends' turning discs tested at once, then the poses of those with room (each pose's
+    verdict is its own: the same arc as trying them one by one).
+    """
+    ks, ss = [], []
     for turn in MANOEUVRE_TURNS:
         for side in (1.0, -1.0):
-            k = side / MANOEUVRE_RADIUS
-            s = np.linspace(0.0, -turn * MANOEUVRE_RADIUS,
-                            max(2, int(np.ceil(turn * MANOEUVRE_RADIUS / tr.step)) + 1))
-            arc = advance(back[-1], k, s)
-            if _turn_free(arc[-1], c, tr) and tr.free(arc, box):
-                return np.vstack([back, arc[1:]])
+            ss.append(np.linspace(0.0, -turn * MANOEUVRE_RADIUS,
+                                  max(2, int(np.ceil(turn * MANOEUVRE_RADIUS / tr.step)) + 1)))
+            ks.append(np.full(ss[-1].size, side / MANOEUVRE_RADIUS))
+    sizes = np.array([a.size for a in ss])
+    arcs = np.split(advance(back[-1], np.concatenate(ks), np.concatenate(ss)),
+                    np.cumsum(sizes)[:-1])
+    ends = np.array([a[-1] for a in arcs])
+    room = np.flatnonzero((np.hypot(ends[:, 0] - c[0], ends[:, 1] - c[1]) >= tr.standoff - 1e-9)
+                          & discs_free_each(ends[:, :2], tr.reach + tr.pad,
+                                            tr.scene.obstacles, tr.scene.box))
+    if room.size:
+        dense, counts = tr.dense_many([arcs[n] for n in room])
+        free = np.logical_and.reduceat(tr.free_each(dense, box), np.cumsum(counts) - counts)
+        if free.any():
+            return np.vstack([back, arcs[int(room[int(np.argmax(free))])][1:]])
     return _pivot(robot, c, tr, box)
 
 
@@ -721,11 +756,10 @@ def _pivot(robot: FloatArray, c: FloatArray, tr: _Transit,
     for chunk in np.array_split(cand, max(1, int(np.ceil(cand.size / 24)))):
         if chunk.size == 0:
             continue
-        ways = [tr.dense(np.array([[q[i, 0], q[i, 1], h[i]], [ends[i, 0], ends[i, 1], h[i]]]))
-                for i in chunk]
-        sizes = np.array([w.shape[0] for w in ways])
-        ok_ways = np.logical_and.reduceat(tr.free_each(np.vstack(ways), box),
-                                          np.cumsum(sizes) - sizes)
+        ways, sizes = tr.dense_many(np.stack([np.stack([q[chunk, 0], q[chunk, 1], h[chunk]], -1),
+                                              np.stack([ends[chunk, 0], ends[chunk, 1],
+                                                        h[chunk]], -1)], 1))
+        ok_ways = np.logical_and.reduceat(tr.free_each(ways, box), np.cumsum(sizes) - sizes)
         if ok_ways.any():
             i = int(chunk[int(np.argmax(ok_ways))])
             back = _straight(robot, -float(np.hypot(*(q[i, :2] - robot[:2]))), tr.step)
@@ -806,10 +840,8 @@ def _round_way(box: FloatArray, robot_to: FloatArray, tr: _Transit,
     best_length = np.inf
     routes = [_onto(_round(a, b, c, sense, tr.step), float(back[-1, 2]), float(ahead[0, 2]))
               for sense in (1, -1)]
-    dense = [tr.dense(route) for route in routes]  # both ways round tested at once
-    sizes = np.array([d.shape[0] for d in dense])
-    free = np.logical_and.reduceat(tr.free_each(np.vstack(dense), box),
-                                   np.cumsum(sizes) - sizes).tolist()
+    dense, sizes = tr.dense_many(routes)  # both ways round tested at once
+    free = np.logical_and.reduceat(tr.free_each(dense, box), np.cumsum(sizes) - sizes).tolist()
     for route, ok in zip(routes, free, strict=True):
         length = _length(route[:, :2])
         if length < best_length and ok:
