@@ -1,0 +1,121 @@
+"""The repositioning's transit tests: the footprint against one box, dense poses, arcs.
+
+The robot's footprint is tested against the box by a one-polygon kernel: its verdicts are
+checked against shapely's distances, and against :func:`rectangles_clear_of_polygons`
+(whose arithmetic it shares). Several pose sequences made dense in one step must give
+each sequence's own dense poses, no footprint point moving more than 2 pad between
+neighbours. A manoeuvre's arcs tested at once must give the arc that trying them one by
+one, in their order, gives.
+"""
+
+import numpy as np
+import pytest
+import shapely
+from shapely.geometry import Polygon
+
+from motioncone.cases import PAPER_PUSH
+from motioncone.planning import reposition
+from motioncone.planning.collision import (
+    ConvexPolygon,
+    clear_of_polygon_rows,
+    rectangle_corners,
+    rectangles_clear_of_polygons,
+)
+from motioncone.planning.paths import advance
+from motioncone.planning.search import make_scene, sweep_step
+from motioncone.planning.world import footprint_of
+
+BOX_HALF = (0.16, 0.24)
+
+
+def _rectangles(rng, n):
+    centres = rng.uniform(-1.2, 1.2, (n, 2))
+    headings = rng.uniform(-np.pi, np.pi, n)
+    return centres, headings
+
+
+@pytest.mark.parametrize("clearance", [0.0, 0.01, 0.2])
+def test_one_box_kernel_agrees_with_shapely_and_with_the_general_test(clearance):
+    rng = np.random.default_rng(3)
+    centres, headings = _rectangles(rng, 400)
+    half = (0.4925, 0.335)
+    box = ConvexPolygon(rectangle_corners(np.array([0.1, -0.2]), 0.7, BOX_HALF))
+    got = clear_of_polygon_rows(centres[:, 0].copy(), centres[:, 1].copy(), np.cos(headings),
+                                np.sin(headings), half, box, clearance)
+    general = rectangles_clear_of_polygons(centres, headings, half, [box], clearance)
+    np.testing.assert_array_equal(got, general)
+    robots = [Polygon(c) for c in rectangle_corners(centres, headings, half)]
+    ref = shapely.distance(robots, Polygon(box.vertices))
+    assert got[ref >= clearance + 1e-9].all()
+    assert not got[ref < clearance - 1e-9].any()
+    assert got.any() and not got.all()  # both verdicts occur
+
+
+def test_one_box_kernel_far_rectangles_are_clear_without_tests():
+    box = ConvexPolygon(rectangle_corners(np.zeros(2), 0.0, BOX_HALF))
+    x = np.array([5.0, -5.0])
+    ok = clear_of_polygon_rows(x, np.zeros(2), np.ones(2), np.zeros(2), (0.5, 0.3), box, 0.1)
+    assert ok.tolist() == [True, True]
+
+
+@pytest.fixture(scope="module")
+def transit():
+    prints = footprint_of(PAPER_PUSH)
+    _, pad = sweep_step(prints, 0.0, None)
+    scene = make_scene([], (-3.0, 3.0, -3.0, 3.0), prints, pad)
+    return reposition._transit_of(scene, prints, 0.05, 0.1)
+
+
+def test_dense_many_gives_each_sequences_dense_poses(transit):
+    rng = np.random.default_rng(5)
+    groups = [rng.normal(size=(int(k), 3)) * s
+              for k, s in zip(rng.integers(1, 6, 40), rng.choice([1e-3, 0.05, 0.5], 40),
+                              strict=True)]
+    poses, sizes = transit.dense_many(groups)
+    own = [transit.dense(g) for g in groups]
+    assert sizes.tolist() == [o.shape[0] for o in own]
+    np.testing.assert_array_equal(poses, np.vstack(own))
+    # within each sequence no footprint point moves more than 1.8 pad between neighbours
+    at = np.cumsum(sizes) - sizes
+    for start, size, g in zip(at, sizes, groups, strict=True):
+        run = poses[start:start + size]
+        d = np.diff(run, axis=0)
+        move = np.hypot(d[:, 0], d[:, 1]) + transit.reach * np.abs(d[:, 2])
+        assert (move <= 1.8 * transit.pad * (1 + 1e-9)).all()
+        np.testing.assert_array_equal(run[[0, -1]], g[[0, -1]])
+
+
+def _one_by_one(robot, back, c, tr, box):
+    """The manoeuvre by trying each arc in turn (each turn, left then right)."""
+    for turn in reposition.MANOEUVRE_TURNS:
+        for side in (1.0, -1.0):
+            s = np.linspace(0.0, -turn * reposition.MANOEUVRE_RADIUS,
+                            max(2, int(np.ceil(turn * reposition.MANOEUVRE_RADIUS / tr.step))
+                                + 1))
+            arc = advance(back[-1], side / reposition.MANOEUVRE_RADIUS, s)
+            if reposition._turn_free(arc[-1], c, tr) and tr.free(arc, box):
+                return np.vstack([back, arc[1:]])
+    return None
+
+
+def test_manoeuvre_arcs_at_once_give_the_arc_of_one_by_one(transit, monkeypatch):
+    monkeypatch.setattr(reposition, "_pivot", lambda *a: None)  # the arcs alone
+    rng = np.random.default_rng(11)
+    chosen = set()
+    for _ in range(40):
+        # a box near a corner of the workspace, the robot on a random face of it
+        box = np.array([rng.uniform(1.2, 1.9), rng.uniform(-1.9, 1.9), rng.uniform(-3, 3)])
+        face = int(rng.integers(4))
+        robot = reposition.robot_from_box(box, face, transit.scene.footprint.box_centre)
+        back = reposition._straight(robot, -reposition._backoff(robot, box[:2],
+                                                                  transit.standoff),
+                                    transit.step)
+        got = reposition._manoeuvre(robot, back, box[:2], transit, box)
+        ref = _one_by_one(robot, back, box[:2], transit, box)
+        assert (got is None) == (ref is None)
+        if ref is not None:
+            np.testing.assert_array_equal(got, ref)
+            chosen.add(ref.shape[0] - back.shape[0])
+        else:
+            chosen.add(None)
+    assert len(chosen) >= 3  # several different arcs (and no arc) were the answer
