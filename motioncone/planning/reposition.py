@@ -756,9 +756,9 @@ def _pivot(robot: FloatArray, c: FloatArray, tr: _Transit,
     for chunk in np.array_split(cand, max(1, int(np.ceil(cand.size / 24)))):
         if chunk.size == 0:
             continue
-        ways, sizes = tr.dense_many(np.stack([np.stack([q[chunk, 0], q[chunk, 1], h[chunk]], -1),
-                                              np.stack([ends[chunk, 0], ends[chunk, 1],
-                                                        h[chunk]], -1)], 1))
+        ways, sizes = tr.dense_many(list(np.stack(
+            [np.stack([q[chunk, 0], q[chunk, 1], h[chunk]], -1),
+             np.stack([ends[chunk, 0], ends[chunk, 1], h[chunk]], -1)], 1)))
         ok_ways = np.logical_and.reduceat(tr.free_each(ways, box), np.cumsum(sizes) - sizes)
         if ok_ways.any():
             i = int(chunk[int(np.argmax(ok_ways))])
