@@ -1140,9 +1140,9 @@ def _exact_first(start: FloatArray, face: int, prob: _Problem) -> tuple[Any, flo
 _UNPLANNED = Repositioning(0, 0, np.zeros((1, 3)), np.zeros(3))
 #: Nodes whose children are prepared together (:func:`_prepare`): the one expanded and
 #: up to this many minus one of those likely to be expanded next ...
-PREPARE_BATCH = 8
+PREPARE_BATCH = 12
 #: ... one more every this many expansions, from one (a short search wastes none).
-PREPARE_RAMP = 4
+PREPARE_RAMP = 2
 
 
 def _prepare(batch: list[tuple[FloatArray, int, Any, float, bool]], prob: _Problem,
