@@ -119,3 +119,17 @@ def test_manoeuvre_arcs_at_once_give_the_arc_of_one_by_one(transit, monkeypatch)
         else:
             chosen.add(None)
     assert len(chosen) >= 3  # several different arcs (and no arc) were the answer
+
+
+def test_one_polygons_gaps_a_vertex_at_a_time_are_the_axis_reductions():
+    from motioncone.planning import collision
+
+    rng = np.random.default_rng(7)
+    poly = collision._stack((ConvexPolygon(rectangle_corners(np.array([0.1, 0.2]), 0.3,
+                                                             BOX_HALF)),))
+    n = 500
+    h = rng.uniform(-3, 3, n)
+    r = collision._Rects((n,), rng.uniform(-1, 1, n), rng.uniform(-1, 1, n), np.cos(h),
+                         np.sin(h), np.full(n, 0.49), np.full(n, 0.33))
+    np.testing.assert_array_equal(collision._gaps_to_one(r, poly),
+                                  collision._polygon_gaps(r, poly))

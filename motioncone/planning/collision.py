@@ -503,6 +503,36 @@ def _polygon_gaps(r: _Rects, poly: _Polygons) -> FloatArray:
     return np.asarray(np.maximum(np.maximum(gap_u, gap_v), gap_n))
 
 
+def _gaps_to_one(r: _Rects, poly: _Polygons) -> FloatArray:
+    """:func:`_polygon_gaps` of every rectangle to one polygon (``poly`` of one row).
+
+    The same arithmetic, a vertex (and an edge normal) at a time: the least and largest
+    of the columns taken pairwise instead of along an axis (quicker for many rectangles).
+    """
+    vx, vy, nx, ny, off = poly.vx[0], poly.vy[0], poly.nx[0], poly.ny[0], poly.offsets[0]
+    c, s = r.cos, r.sin
+    cu = r.cx * r.cos + r.cy * r.sin
+    cv = -r.cx * r.sin + r.cy * r.cos
+    pu_min = pu_max = vx[0] * c + vy[0] * s
+    pv_min = pv_max = -vx[0] * s + vy[0] * c
+    gap_n = (r.cx * nx[0] + r.cy * ny[0]
+             - (r.hx * np.abs(nx[0] * c + ny[0] * s) + r.hy * np.abs(-nx[0] * s + ny[0] * c))
+             - off[0])
+    for j in range(1, vx.size):
+        pu, pv = vx[j] * c + vy[j] * s, -vx[j] * s + vy[j] * c
+        pu_min, pu_max = np.minimum(pu_min, pu), np.maximum(pu_max, pu)
+        pv_min, pv_max = np.minimum(pv_min, pv), np.maximum(pv_max, pv)
+        reach = r.hx * np.abs(nx[j] * c + ny[j] * s) + r.hy * np.abs(-nx[j] * s + ny[j] * c)
+        gap_n = np.maximum(gap_n, r.cx * nx[j] + r.cy * ny[j] - reach - off[j])
+    gap_u = np.maximum(pu_min - cu - r.hx, cu - r.hx - pu_max)
+    gap_v = np.maximum(pv_min - cv - r.hy, cv - r.hy - pv_max)
+    return np.asarray(np.maximum(np.maximum(gap_u, gap_v), gap_n))
+
+
+#: From this many rectangles on, one polygon's gaps are found a vertex at a time.
+ONE_POLYGON_COLUMNS = 128
+
+
 def _point_segment_distances(px: FloatArray, py: FloatArray, ax: FloatArray, ay: FloatArray,
                              ex: FloatArray, ey: FloatArray) -> FloatArray:
     """Distances of points to segments ``a + t e``, t in [0, 1], broadcast."""
@@ -652,7 +682,8 @@ def clear_of_polygon_rows(cx: FloatArray, cy: FloatArray, cos: FloatArray, sin: 
     n = rows.size
     sub = _Rects((n,), cx[rows], cy[rows], cos[rows], sin[rows], np.full(n, hx),
                  np.full(n, hy))
-    gap = _polygon_gaps(sub, poly)  # the polygon's (1, M) rows broadcast over the pairs
+    # the polygon's (1, M) rows broadcast over the pairs, or a vertex at a time
+    gap = (_gaps_to_one if n >= ONE_POLYGON_COLUMNS else _polygon_gaps)(sub, poly)
     check = np.flatnonzero((gap >= 0.0) & (gap < clearance))  # apart, nearer than it?
     gap[check] = _polygon_distances_apart(sub.take(check), poly)
     ok[rows[gap < clearance]] = False
