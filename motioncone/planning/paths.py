@@ -436,8 +436,33 @@ def curvature_limits(bounds: CurvatureBounds | ArrayLike) -> tuple[float, float]
 
 def _turn(delta: FloatArray) -> FloatArray:
     """``delta`` mod 2 pi in ``[0, 2 pi)``, with near-full turns taken as none."""
-    a = np.mod(delta, TWO_PI)
+    a = mod_two_pi(delta)
     return np.where(a > TWO_PI - ANGLE_TOL, 0.0, a)
+
+
+def mod_two_pi(x: FloatArray) -> FloatArray:
+    """``np.mod(x, TWO_PI)``, bitwise, without its ``fmod`` where ``|x| < 4 pi`` (kernel).
+
+    There ``fmod(x, 2 pi)`` is ``x`` less or plus ``2 pi`` at most once, exactly (the
+    difference of two floats within a factor 2 of each other is a float); NumPy then
+    adds ``2 pi`` to a negative remainder and gives ``+0.0`` for a zero one: the same
+    steps here. Larger values, infinities and NaN go to ``np.mod``.
+
+    Examples
+    --------
+    >>> x = np.array([-7.0, -0.0, 1.0, 6.5, 20.0])
+    >>> bool(np.array_equal(mod_two_pi(x), np.mod(x, TWO_PI)))
+    True
+    """
+    x = np.asarray(x, float)
+    if x.ndim == 0:
+        return np.asarray(np.mod(x, TWO_PI))
+    r = np.where(x >= TWO_PI, x - TWO_PI, np.where(x <= -TWO_PI, x + TWO_PI, x))
+    r = np.where(r < 0.0, r + TWO_PI, r) + 0.0  # + 0.0: a zero remainder is +0.0
+    far = ~(np.abs(x) < 2.0 * TWO_PI)  # also inf and NaN
+    if far.any():
+        r[far] = np.mod(x[far], TWO_PI)
+    return np.asarray(r)
 
 
 def _centre(pose: FloatArray, side: int, radius: Any) -> FloatArray:

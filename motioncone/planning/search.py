@@ -472,7 +472,9 @@ def shot_tables(poses: FloatArray, goals: Sequence[ShotGoal]) -> list[ShotTable]
         centres = np.stack([p[1] for p in places], axis=1)
         k_min, k_max = (np.array([g.k_range[i] for g in goals])[:, None] for i in (0, 1))
     _, lengths = pose_word_lengths(poses[:, None, :], rg, k_min, k_max, centres=centres)
-    total = lengths.sum(-1)  # (W, N, M), NaN where a word does not exist
+    # (W, N, M), NaN where a word does not exist: the three pieces added in order, as
+    # NumPy's sum over that axis does (quicker than reducing an axis of three)
+    total = (lengths[..., 0] + lengths[..., 1]) + lengths[..., 2]
     total[np.isnan(total)] = np.inf
     best_word = np.argmin(total, axis=0)
     best = total.min(axis=0)  # the best word's (no NaN left)
