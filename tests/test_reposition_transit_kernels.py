@@ -133,3 +133,35 @@ def test_one_polygons_gaps_a_vertex_at_a_time_are_the_axis_reductions():
                          np.sin(h), np.full(n, 0.49), np.full(n, 0.33))
     np.testing.assert_array_equal(collision._gaps_to_one(r, poly),
                                   collision._polygon_gaps(r, poly))
+
+
+def test_grid_route_graph_is_the_coo_matrix_of_the_kept_edges(monkeypatch):
+    from scipy.sparse import coo_matrix
+
+    from motioncone.planning import EllipticalObstacle
+
+    prints = footprint_of(PAPER_PUSH)
+    _, pad = sweep_step(prints, 0.0, None)
+    scene = make_scene([EllipticalObstacle(0.0, 1.2, 0.5, 0.3)], (-3.0, 3.0, -3.0, 3.0),
+                       prints, pad)
+    tr = reposition._transit_of(scene, prints, 0.05, 0.1)
+    made = []
+    build = reposition.csr_matrix
+
+    def checked(arg, shape):
+        graph = build(arg, shape=shape)
+        made.append(graph)
+        return graph
+
+    monkeypatch.setattr(reposition, "csr_matrix", checked)
+    centre = np.array([0.0, 0.0])
+    route = reposition._grid_route(np.array([-1.5, -1.0]), np.array([1.5, 1.4]), centre, tr)
+    assert route is not None and len(made) == 1
+    gx, gy, disc_free, _, (rows, cols, wts, _, _) = tr.grid
+    free = ((np.hypot(gx - centre[0], gy - centre[1]) >= tr.standoff) & disc_free).ravel()
+    keep = free[rows] & free[cols]
+    ref = coo_matrix((wts[keep] * tr.resolution, (rows[keep], cols[keep])),
+                     shape=made[0].shape).tocsr()
+    for name in ("indptr", "indices", "data"):
+        np.testing.assert_array_equal(getattr(made[0], name), getattr(ref, name))
+    assert not free.all()  # the box's disc and the ellipse are taken out

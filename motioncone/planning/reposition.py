@@ -75,7 +75,7 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.sparse import coo_matrix
+from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import dijkstra
 
 from .._checks import FloatArray, as_float_array, as_scalar
@@ -578,9 +578,8 @@ def _grid_route(a: FloatArray, b: FloatArray, centre: FloatArray,
     h = tr.resolution
     free = (np.hypot(gx - centre[0], gy - centre[1]) >= tr.standoff) & disc_free
     flat = free.ravel()
-    rows, cols, wts = edges
+    rows, cols, wts, pts, in_rows = edges
     keep = flat[rows] & flat[cols]
-    pts = np.stack([gx.ravel(), gy.ravel()], -1)
     ends = []
     for p in (a, b):  # each end joins its nearest free cell reachable in a straight line
         order = [i for i in np.argsort(np.hypot(*(pts - p).T))[:16] if flat[i]]
@@ -589,7 +588,12 @@ def _grid_route(a: FloatArray, b: FloatArray, centre: FloatArray,
             return None
         ends.append(int(order[int(np.argmax(ok))]))
     n = gx.size
-    graph = coo_matrix((wts[keep] * h, (rows[keep], cols[keep])), shape=(n, n)).tocsr()
+    # the kept edges as the canonical CSR matrix (by row, then column): the edges are kept
+    # in that order (in_rows), each row's count of them gives the row pointers
+    kept = in_rows[keep[in_rows]]
+    graph = csr_matrix((wts[kept] * h, cols[kept],
+                        np.concatenate([[0], np.cumsum(np.bincount(rows[kept], minlength=n))])),
+                       shape=(n, n))
     dist, pred = dijkstra(graph, directed=False, indices=ends[0], return_predecessors=True)
     if not np.isfinite(dist[ends[1]]):
         return None
@@ -623,8 +627,11 @@ def _route_grid(tr: _Transit) -> tuple[Any, ...] | None:
         rows.append(idx[a_sl][ok])
         cols.append(idx[b_sl][ok])
         wts.append(np.full(int(ok.sum()), float(np.hypot(di, dj))))
-    return gx, gy, disc_free, idx, (np.concatenate(rows), np.concatenate(cols),
-                                    np.concatenate(wts))
+    rows_, cols_ = np.concatenate(rows), np.concatenate(cols)
+    # the cells' points, and the edges by row, then column (each pair once)
+    return gx, gy, disc_free, idx, (rows_, cols_, np.concatenate(wts),
+                                    np.stack([gx.ravel(), gy.ravel()], -1),
+                                    np.lexsort((cols_, rows_)))
 
 
 def _shortcut(route: FloatArray, tr: _Transit, centre: FloatArray) -> FloatArray:
