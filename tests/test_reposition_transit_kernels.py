@@ -165,3 +165,56 @@ def test_grid_route_graph_is_the_coo_matrix_of_the_kept_edges(monkeypatch):
     for name in ("indptr", "indices", "data"):
         np.testing.assert_array_equal(getattr(made[0], name), getattr(ref, name))
     assert not free.all()  # the box's disc and the ellipse are taken out
+
+
+def _both_ways_then_shorter(box, robot_to, tr, back):
+    """The way round the box by testing both ways and keeping the shorter free one.
+
+    Also whether both were free and the second the shorter.
+    """
+    c = np.asarray(box[:2], float)
+    ahead = reposition._leave(robot_to, c, tr, box)
+    if ahead is None:
+        return None, False
+    ahead = ahead[::-1]
+    a, b = back[-1, :2], ahead[0, :2]
+    routes = [reposition._onto(reposition._round(a, b, c, sense, tr.step), float(back[-1, 2]),
+                               float(ahead[0, 2])) for sense in (1, -1)]
+    free = [tr.free(r, box) for r in routes]
+    lengths = [reposition._length(r[:, :2]) for r in routes]
+    best = None
+    for r, ok, length in zip(routes, free, lengths, strict=True):
+        if ok and (best is None or length < best[1]):
+            best = (r, length)
+    return None if best is None else best[0], all(free) and lengths[1] < lengths[0]
+
+
+def test_round_way_is_the_shorter_free_way_round():
+    from motioncone.planning import EllipticalObstacle
+
+    prints = footprint_of(PAPER_PUSH)
+    _, pad = sweep_step(prints, 0.0, None)
+    scene = make_scene([EllipticalObstacle(0.9, 0.0, 0.3, 0.25)], (-3.0, 3.0, -3.0, 3.0),
+                       prints, pad)
+    tr = reposition._transit_of(scene, prints, 0.05, 0.1)
+    rng = np.random.default_rng(4)
+    senses, cases = set(), set()
+    for _ in range(40):
+        box = np.array([rng.uniform(-1.2, -0.2), rng.uniform(-0.8, 0.8), rng.uniform(-3, 3)])
+        off = prints.box_centre
+        start, goal = rng.choice(4, 2, replace=False)
+        robot = reposition.robot_from_box(box, int(start), off)
+        robot_to = reposition.robot_from_box(box, int(goal), off)
+        back = reposition._leave(robot, box[:2], tr, box)
+        ref, second = (None, False) if back is None else _both_ways_then_shorter(
+            box, robot_to, tr, back)
+        cases.add("both free, the second shorter" if second else "")
+        if ref is None:
+            continue  # no way off, or none round: the grid route's turn
+        got = reposition._round_way(box, robot_to, tr, back)
+        assert got is not None
+        np.testing.assert_array_equal(got[back.shape[0]: back.shape[0] + ref.shape[0] - 1],
+                                      ref[1:])
+        senses.add(bool(np.sum(np.diff(ref[:, 2])) > 0))
+    assert senses == {True, False}  # both ways round were the answer
+    assert "both free, the second shorter" in cases

@@ -844,15 +844,15 @@ def _round_way(box: FloatArray, robot_to: FloatArray, tr: _Transit,
     ahead = ahead[::-1]
     a, b = back[-1, :2], ahead[0, :2]
     best: FloatArray | None = None
-    best_length = np.inf
     routes = [_onto(_round(a, b, c, sense, tr.step), float(back[-1, 2]), float(ahead[0, 2]))
               for sense in (1, -1)]
-    dense, sizes = tr.dense_many(routes)  # both ways round tested at once
-    free = np.logical_and.reduceat(tr.free_each(dense, box), np.cumsum(sizes) - sizes).tolist()
-    for route, ok in zip(routes, free, strict=True):
-        length = _length(route[:, :2])
-        if length < best_length and ok:
-            best, best_length = route, length  # the first free one, then a shorter one
+    # the shorter free way round (the first on a tie): the shorter tested first, the other
+    # only if it is not free (it mostly is)
+    lengths = [_length(route[:, :2]) for route in routes]
+    for n in ((0, 1) if lengths[0] <= lengths[1] else (1, 0)):
+        if tr.free(routes[n], box):
+            best = routes[n]
+            break
     if best is not None:
         middle = best
     else:
