@@ -673,6 +673,14 @@ def _leaves(robots: list[FloatArray], c: FloatArray, tr: _Transit,
     The straight backs' collision tests, then the turning discs at their ends, in one
     test each (each pose's verdict is its own); the manoeuvres and pivots one by one.
     """
+    backs, free, turns = _backs(robots, c, tr)
+    return [_off(r, b, ok, turn, c, tr, box)
+            for r, b, ok, turn in zip(robots, backs, free, turns, strict=True)]
+
+
+def _backs(robots: list[FloatArray], c: FloatArray, tr: _Transit
+           ) -> tuple[list[FloatArray], list[bool], list[bool]]:
+    """The straight backs of :func:`_leaves`, whether each is free and leaves room to turn."""
     backs = [_straight(r, -_backoff(r, c, tr.standoff), tr.step) for r in robots]
     dense, sizes = tr.dense_many(backs)
     free = np.logical_and.reduceat(tr.free_each(dense), np.cumsum(sizes) - sizes)
@@ -680,9 +688,15 @@ def _leaves(robots: list[FloatArray], c: FloatArray, tr: _Transit,
     turns = ((np.hypot(ends[:, 0] - c[0], ends[:, 1] - c[1]) >= tr.standoff - 1e-9)
              & discs_free_each(ends[:, :2], tr.reach + tr.pad, tr.scene.obstacles,
                                tr.scene.box))
-    return [(_pivot(r, c, tr, box) if not ok else b if turn else _manoeuvre(r, b, c, tr, box))
-            for r, b, ok, turn in zip(robots, backs, free.tolist(), turns.tolist(),
-                                      strict=True)]
+    return backs, free.tolist(), turns.tolist()
+
+
+def _off(robot: FloatArray, back: FloatArray, free: bool, turn: bool, c: FloatArray,
+         tr: _Transit, box: FloatArray) -> FloatArray | None:
+    """:func:`_leave` of a robot pose given its straight back's tests (:func:`_backs`)."""
+    if not free:
+        return _pivot(robot, c, tr, box)
+    return back if turn else _manoeuvre(robot, back, c, tr, box)
 
 
 def _manoeuvre(robot: FloatArray, back: FloatArray, c: FloatArray, tr: _Transit,
@@ -1069,12 +1083,21 @@ def _resolve(pending: _Pending, prob: _Problem,
     target = robot_from_box(pending.box, pending.to_face, prob.faces[pending.to_face].offset)
     boxed = pending.box.tolist()
     keys = [(*r.tolist(), *boxed) for r in (pending.robot, target)]
+    if any(leaves.get(k) is False for k in keys):
+        return None  # no way off this contact, or none onto that one
     todo = [n for n in (0, 1) if keys[n] not in leaves and keys[n] not in keys[:n]]
-    if todo:  # the ways off this contact and onto that one, tested together
-        made = _leaves([(pending.robot, target)[n] for n in todo], pending.box[:2],
-                       prob.transit, pending.box)
-        for n, left in zip(todo, made, strict=True):
-            leaves[keys[n]] = False if left is None else left
+    if todo:  # the straight backs off this contact and onto that one, tested together
+        robots = [(pending.robot, target)[n] for n in todo]
+        c = pending.box[:2]
+        backs, free, turns = _backs(robots, c, prob.transit)
+        # then the way onto the new face first (the one that most often fails): where
+        # there is none, the way off is not needed
+        for at in reversed(range(len(todo))):
+            left = _off(robots[at], backs[at], free[at], turns[at], c, prob.transit,
+                        pending.box)
+            leaves[keys[todo[at]]] = False if left is None else left
+            if left is None:
+                return None
     back = leaves[keys[0]]
     if isinstance(back, bool):
         return None
