@@ -764,6 +764,8 @@ def _pivot(robot: FloatArray, c: FloatArray, tr: _Transit,
     t_of, k_of = np.divmod(order, m)
     turn_ok = np.abs(turns[t_of]) <= room_turn[k_of, (turns[t_of] < 0).astype(int)] + 1e-12
     t_of, k_of = t_of[turn_ok], k_of[turn_ok]
+    if t_of.size == 0:
+        return None  # no point of the line may turn far enough
     q = line[k_of]
     h = q[:, 2] + turns[t_of]
     lengths = np.arange(tr.step, PIVOT_DRIVE + 1e-9, tr.step)
