@@ -5,7 +5,8 @@ checked against shapely's distances, and against :func:`rectangles_clear_of_poly
 (whose arithmetic it shares). Several pose sequences made dense in one step must give
 each sequence's own dense poses, no footprint point moving more than 2 pad between
 neighbours. A manoeuvre's arcs tested at once must give the arc that trying them one by
-one, in their order, gives.
+one, in their order, gives. The way round the box must be the shorter free one of the two
+(both tested), and a grid route's graph the COO matrix of its kept edges.
 """
 
 import numpy as np
