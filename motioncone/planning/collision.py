@@ -503,6 +503,36 @@ def _polygon_gaps(r: _Rects, poly: _Polygons) -> FloatArray:
     return np.asarray(np.maximum(np.maximum(gap_u, gap_v), gap_n))
 
 
+def _gaps_to_one(r: _Rects, poly: _Polygons) -> FloatArray:
+    """:func:`_polygon_gaps` of every rectangle to one polygon (``poly`` of one row).
+
+    The same arithmetic, a vertex (and an edge normal) at a time: the least and largest
+    of the columns taken pairwise instead of along an axis (quicker for many rectangles).
+    """
+    vx, vy, nx, ny, off = poly.vx[0], poly.vy[0], poly.nx[0], poly.ny[0], poly.offsets[0]
+    c, s = r.cos, r.sin
+    cu = r.cx * r.cos + r.cy * r.sin
+    cv = -r.cx * r.sin + r.cy * r.cos
+    pu_min = pu_max = vx[0] * c + vy[0] * s
+    pv_min = pv_max = -vx[0] * s + vy[0] * c
+    gap_n = (r.cx * nx[0] + r.cy * ny[0]
+             - (r.hx * np.abs(nx[0] * c + ny[0] * s) + r.hy * np.abs(-nx[0] * s + ny[0] * c))
+             - off[0])
+    for j in range(1, vx.size):
+        pu, pv = vx[j] * c + vy[j] * s, -vx[j] * s + vy[j] * c
+        pu_min, pu_max = np.minimum(pu_min, pu), np.maximum(pu_max, pu)
+        pv_min, pv_max = np.minimum(pv_min, pv), np.maximum(pv_max, pv)
+        reach = r.hx * np.abs(nx[j] * c + ny[j] * s) + r.hy * np.abs(-nx[j] * s + ny[j] * c)
+        gap_n = np.maximum(gap_n, r.cx * nx[j] + r.cy * ny[j] - reach - off[j])
+    gap_u = np.maximum(pu_min - cu - r.hx, cu - r.hx - pu_max)
+    gap_v = np.maximum(pv_min - cv - r.hy, cv - r.hy - pv_max)
+    return np.asarray(np.maximum(np.maximum(gap_u, gap_v), gap_n))
+
+
+#: From this many rectangles on, one polygon's gaps are found a vertex at a time.
+ONE_POLYGON_COLUMNS = 128
+
+
 def _point_segment_distances(px: FloatArray, py: FloatArray, ax: FloatArray, ay: FloatArray,
                              ex: FloatArray, ey: FloatArray) -> FloatArray:
     """Distances of points to segments ``a + t e``, t in [0, 1], broadcast."""
@@ -511,11 +541,19 @@ def _point_segment_distances(px: FloatArray, py: FloatArray, ax: FloatArray, ay:
     return np.asarray(np.hypot(dx - t * ex, dy - t * ey))
 
 
+@functools.lru_cache(maxsize=16)
+def _next_vertex(m: int) -> NDArray[np.intp]:
+    """``1, 2, ..., m - 1, 0``: each vertex's next one round a polygon of ``m`` (read only)."""
+    out = np.r_[1:m, 0]
+    out.flags.writeable = False
+    return out
+
+
 def _polygon_distances_apart(r: _Rects, poly: _Polygons) -> FloatArray:
     """Exact distances of pairs apart, (p,)."""
     x, y = _corners(r)  # (p, 4)
     vx, vy = poly.vx, poly.vy  # (p, M)
-    nxt = np.r_[1:vx.shape[1], 0]
+    nxt = _next_vertex(vx.shape[1])
     ex, ey = vx[:, nxt] - vx, vy[:, nxt] - vy
     corner = _point_segment_distances(x[:, :, None], y[:, :, None], vx[:, None], vy[:, None],
                                       ex[:, None], ey[:, None]).min(axis=(1, 2))
@@ -613,6 +651,43 @@ def rectangles_clear_of_polygons(centres: ArrayLike, headings: ArrayLike,
     gap[check] = _polygon_distances_apart(sub.take(check), pairs.take(check))
     ok[rows[gap < c]] = False
     return ok.reshape(r.shape)
+
+
+def clear_of_polygon_rows(cx: FloatArray, cy: FloatArray, cos: FloatArray, sin: FloatArray,
+                          half: tuple[float, float], polygon: ConvexPolygon,
+                          clearance: float) -> BoolArray:
+    """:func:`rectangles_clear_of_polygons` of rectangles against one polygon (kernel).
+
+    The rectangles are given as flat arrays ``(n,)`` of centres and of the cosine and
+    sine of their headings, all of half sizes ``half``; nothing is checked. The same
+    arithmetic as :func:`rectangles_clear_of_polygons` (the same verdicts), without its
+    checks and copies: for the many small tests of one robot's footprint against one box.
+
+    Examples
+    --------
+    >>> square = ConvexPolygon([[1, -1], [3, -1], [3, 1], [1, 1]])
+    >>> h = np.array([0.0, np.pi / 4])
+    >>> clear_of_polygon_rows(np.zeros(2), np.zeros(2), np.cos(h), np.sin(h), (0.5, 0.5),
+    ...                       square, 0.4).tolist()
+    [True, False]
+    """
+    poly = _stack((polygon,))
+    ok = np.ones(cx.size, dtype=bool)
+    hx, hy = float(half[0]), float(half[1])
+    reach = np.sqrt(hx * hx + hy * hy) + (poly.radii[0] + clearance)
+    dx, dy = poly.centres[0, 0] - cx, poly.centres[0, 1] - cy
+    rows = np.flatnonzero(dx * dx + dy * dy < reach * reach)
+    if rows.size == 0:
+        return ok
+    n = rows.size
+    sub = _Rects((n,), cx[rows], cy[rows], cos[rows], sin[rows], np.full(n, hx),
+                 np.full(n, hy))
+    # the polygon's (1, M) rows broadcast over the pairs, or a vertex at a time
+    gap = (_gaps_to_one if n >= ONE_POLYGON_COLUMNS else _polygon_gaps)(sub, poly)
+    check = np.flatnonzero((gap >= 0.0) & (gap < clearance))  # apart, nearer than it?
+    gap[check] = _polygon_distances_apart(sub.take(check), poly)
+    ok[rows[gap < clearance]] = False
+    return ok
 
 
 # --- ellipses ------------------------------------------------------------------------

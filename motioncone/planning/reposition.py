@@ -75,7 +75,7 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.sparse import coo_matrix
+from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import dijkstra
 
 from .._checks import FloatArray, as_float_array, as_scalar
@@ -84,9 +84,8 @@ from ..poses import QUARTER_TURN, compose, wrap_angle
 from ..push import PushConfiguration
 from .collision import (
     ConvexPolygon,
-    centres_from_poses,
+    clear_of_polygon_rows,
     rectangle_corners,
-    rectangles_clear_of_polygons,
 )
 from .limits import planning_bounds
 from .paths import (
@@ -415,6 +414,26 @@ class _Transit:
         out = poses[first] + t[:, None] * d[first]
         return np.vstack([out, poses[-1:]])
 
+    def dense_many(self, groups: Sequence[FloatArray]) -> tuple[FloatArray, NDArray[np.int_]]:
+        """:meth:`dense` of each of ``groups`` ``(n_i, 3)`` in one step: stacked, and sizes.
+
+        The same poses as :meth:`dense` of each (the same arithmetic per pair of
+        neighbours), so that tests of them give each group's own verdicts.
+        """
+        poses = np.vstack(groups)
+        ends = np.cumsum([g.shape[0] for g in groups]) - 1  # each group's last pose
+        d = np.diff(poses, axis=0)
+        move = np.hypot(d[:, 0], d[:, 1]) + self.reach * np.abs(d[:, 2])
+        n = np.maximum(1, np.ceil(move / (1.8 * max(self.pad, 1e-3))).astype(int))
+        n = np.append(n, 1)
+        n[ends] = 1  # a group's last pose is itself
+        d = np.vstack([d, np.zeros((1, 3))])
+        d[ends] = 0.0
+        first = np.repeat(np.arange(poses.shape[0]), n)
+        t = (np.arange(first.size) - np.repeat(np.cumsum(n) - n, n)) / np.repeat(n, n)
+        sizes = np.add.reduceat(n, np.r_[0, ends[:-1] + 1])
+        return poses[first] + t[:, None] * d[first], sizes
+
     def free(self, poses: FloatArray, box: FloatArray | None = None) -> bool:
         """Whether the robot's footprint along ``poses`` is free (and clear of ``box``)."""
         return bool(self.free_each(self.dense(poses), box).all())
@@ -431,11 +450,13 @@ class _Transit:
             return ok
         idx = np.flatnonzero(near)
         f = self.scene.footprint
-        centres = centres_from_poses(dense[idx], f.robot_centre)
-        x, y, th = box.tolist()
-        ok[idx] = rectangles_clear_of_polygons(centres, dense[idx, 2], f.robot_half,
-                                               [_box_polygon(x, y, th, *self.box_half)],
-                                               self.pad)
+        ox, oy = float(f.robot_centre[0]), float(f.robot_centre[1])
+        th = dense[idx, 2]
+        c, s = np.cos(th), np.sin(th)  # centres_from_poses' arithmetic
+        x, y, t = box.tolist()
+        ok[idx] = clear_of_polygon_rows(dense[idx, 0] + c * ox - s * oy,
+                                        dense[idx, 1] + s * ox + c * oy, c, s, f.robot_half,
+                                        _box_polygon(x, y, t, *self.box_half), float(self.pad))
         return ok
 
     @functools.cached_property
@@ -557,9 +578,8 @@ def _grid_route(a: FloatArray, b: FloatArray, centre: FloatArray,
     h = tr.resolution
     free = (np.hypot(gx - centre[0], gy - centre[1]) >= tr.standoff) & disc_free
     flat = free.ravel()
-    rows, cols, wts = edges
+    rows, cols, wts, pts, in_rows = edges
     keep = flat[rows] & flat[cols]
-    pts = np.stack([gx.ravel(), gy.ravel()], -1)
     ends = []
     for p in (a, b):  # each end joins its nearest free cell reachable in a straight line
         order = [i for i in np.argsort(np.hypot(*(pts - p).T))[:16] if flat[i]]
@@ -568,7 +588,12 @@ def _grid_route(a: FloatArray, b: FloatArray, centre: FloatArray,
             return None
         ends.append(int(order[int(np.argmax(ok))]))
     n = gx.size
-    graph = coo_matrix((wts[keep] * h, (rows[keep], cols[keep])), shape=(n, n)).tocsr()
+    # the kept edges as the canonical CSR matrix (by row, then column): the edges are kept
+    # in that order (in_rows), each row's count of them gives the row pointers
+    kept = in_rows[keep[in_rows]]
+    graph = csr_matrix((wts[kept] * h, cols[kept],
+                        np.concatenate([[0], np.cumsum(np.bincount(rows[kept], minlength=n))])),
+                       shape=(n, n))
     dist, pred = dijkstra(graph, directed=False, indices=ends[0], return_predecessors=True)
     if not np.isfinite(dist[ends[1]]):
         return None
@@ -602,8 +627,11 @@ def _route_grid(tr: _Transit) -> tuple[Any, ...] | None:
         rows.append(idx[a_sl][ok])
         cols.append(idx[b_sl][ok])
         wts.append(np.full(int(ok.sum()), float(np.hypot(di, dj))))
-    return gx, gy, disc_free, idx, (np.concatenate(rows), np.concatenate(cols),
-                                    np.concatenate(wts))
+    rows_, cols_ = np.concatenate(rows), np.concatenate(cols)
+    # the cells' points, and the edges by row, then column (each pair once)
+    return gx, gy, disc_free, idx, (rows_, cols_, np.concatenate(wts),
+                                    np.stack([gx.ravel(), gy.ravel()], -1),
+                                    np.lexsort((cols_, rows_)))
 
 
 def _shortcut(route: FloatArray, tr: _Transit, centre: FloatArray) -> FloatArray:
@@ -645,30 +673,59 @@ def _leaves(robots: list[FloatArray], c: FloatArray, tr: _Transit,
     The straight backs' collision tests, then the turning discs at their ends, in one
     test each (each pose's verdict is its own); the manoeuvres and pivots one by one.
     """
+    backs, free, turns = _backs(robots, c, tr)
+    return [_off(r, b, ok, turn, c, tr, box)
+            for r, b, ok, turn in zip(robots, backs, free, turns, strict=True)]
+
+
+def _backs(robots: list[FloatArray], c: FloatArray, tr: _Transit
+           ) -> tuple[list[FloatArray], list[bool], list[bool]]:
+    """The straight backs of :func:`_leaves`, whether each is free and leaves room to turn."""
     backs = [_straight(r, -_backoff(r, c, tr.standoff), tr.step) for r in robots]
-    dense = [tr.dense(b) for b in backs]
-    sizes = np.array([d.shape[0] for d in dense])
-    free = np.logical_and.reduceat(tr.free_each(np.vstack(dense)), np.cumsum(sizes) - sizes)
+    dense, sizes = tr.dense_many(backs)
+    free = np.logical_and.reduceat(tr.free_each(dense), np.cumsum(sizes) - sizes)
     ends = np.array([b[-1] for b in backs])
     turns = ((np.hypot(ends[:, 0] - c[0], ends[:, 1] - c[1]) >= tr.standoff - 1e-9)
              & discs_free_each(ends[:, :2], tr.reach + tr.pad, tr.scene.obstacles,
                                tr.scene.box))
-    return [(_pivot(r, c, tr, box) if not ok else b if turn else _manoeuvre(r, b, c, tr, box))
-            for r, b, ok, turn in zip(robots, backs, free.tolist(), turns.tolist(),
-                                      strict=True)]
+    return backs, free.tolist(), turns.tolist()
+
+
+def _off(robot: FloatArray, back: FloatArray, free: bool, turn: bool, c: FloatArray,
+         tr: _Transit, box: FloatArray) -> FloatArray | None:
+    """:func:`_leave` of a robot pose given its straight back's tests (:func:`_backs`)."""
+    if not free:
+        return _pivot(robot, c, tr, box)
+    return back if turn else _manoeuvre(robot, back, c, tr, box)
 
 
 def _manoeuvre(robot: FloatArray, back: FloatArray, c: FloatArray, tr: _Transit,
                box: FloatArray) -> FloatArray | None:
-    """After a free straight back with no room to turn: a reverse arc, else a pivot."""
+    """After a free straight back with no room to turn: a reverse arc, else a pivot.
+
+    The arcs are tried in order (each turn, left then right); the first whose end leaves
+    room to turn and whose poses are free is taken. All arcs are made in one step, their
+    ends' turning discs tested at once, then the poses of those with room (each pose's
+    verdict is its own: the same arc as trying them one by one).
+    """
+    ks, ss = [], []
     for turn in MANOEUVRE_TURNS:
         for side in (1.0, -1.0):
-            k = side / MANOEUVRE_RADIUS
-            s = np.linspace(0.0, -turn * MANOEUVRE_RADIUS,
-                            max(2, int(np.ceil(turn * MANOEUVRE_RADIUS / tr.step)) + 1))
-            arc = advance(back[-1], k, s)
-            if _turn_free(arc[-1], c, tr) and tr.free(arc, box):
-                return np.vstack([back, arc[1:]])
+            ss.append(np.linspace(0.0, -turn * MANOEUVRE_RADIUS,
+                                  max(2, int(np.ceil(turn * MANOEUVRE_RADIUS / tr.step)) + 1)))
+            ks.append(np.full(ss[-1].size, side / MANOEUVRE_RADIUS))
+    sizes = np.array([a.size for a in ss])
+    arcs = np.split(advance(back[-1], np.concatenate(ks), np.concatenate(ss)),
+                    np.cumsum(sizes)[:-1])
+    ends = np.array([a[-1] for a in arcs])
+    room = np.flatnonzero((np.hypot(ends[:, 0] - c[0], ends[:, 1] - c[1]) >= tr.standoff - 1e-9)
+                          & discs_free_each(ends[:, :2], tr.reach + tr.pad,
+                                            tr.scene.obstacles, tr.scene.box))
+    if room.size:
+        dense, counts = tr.dense_many([arcs[n] for n in room])
+        free = np.logical_and.reduceat(tr.free_each(dense, box), np.cumsum(counts) - counts)
+        if free.any():
+            return np.vstack([back, arcs[int(room[int(np.argmax(free))])][1:]])
     return _pivot(robot, c, tr, box)
 
 
@@ -707,6 +764,8 @@ def _pivot(robot: FloatArray, c: FloatArray, tr: _Transit,
     t_of, k_of = np.divmod(order, m)
     turn_ok = np.abs(turns[t_of]) <= room_turn[k_of, (turns[t_of] < 0).astype(int)] + 1e-12
     t_of, k_of = t_of[turn_ok], k_of[turn_ok]
+    if t_of.size == 0:
+        return None  # no point of the line may turn far enough
     q = line[k_of]
     h = q[:, 2] + turns[t_of]
     lengths = np.arange(tr.step, PIVOT_DRIVE + 1e-9, tr.step)
@@ -720,11 +779,10 @@ def _pivot(robot: FloatArray, c: FloatArray, tr: _Transit,
     for chunk in np.array_split(cand, max(1, int(np.ceil(cand.size / 24)))):
         if chunk.size == 0:
             continue
-        ways = [tr.dense(np.array([[q[i, 0], q[i, 1], h[i]], [ends[i, 0], ends[i, 1], h[i]]]))
-                for i in chunk]
-        sizes = np.array([w.shape[0] for w in ways])
-        ok_ways = np.logical_and.reduceat(tr.free_each(np.vstack(ways), box),
-                                          np.cumsum(sizes) - sizes)
+        ways, sizes = tr.dense_many(list(np.stack(
+            [np.stack([q[chunk, 0], q[chunk, 1], h[chunk]], -1),
+             np.stack([ends[chunk, 0], ends[chunk, 1], h[chunk]], -1)], 1)))
+        ok_ways = np.logical_and.reduceat(tr.free_each(ways, box), np.cumsum(sizes) - sizes)
         if ok_ways.any():
             i = int(chunk[int(np.argmax(ok_ways))])
             back = _straight(robot, -float(np.hypot(*(q[i, :2] - robot[:2]))), tr.step)
@@ -802,17 +860,15 @@ def _round_way(box: FloatArray, robot_to: FloatArray, tr: _Transit,
     ahead = ahead[::-1]
     a, b = back[-1, :2], ahead[0, :2]
     best: FloatArray | None = None
-    best_length = np.inf
     routes = [_onto(_round(a, b, c, sense, tr.step), float(back[-1, 2]), float(ahead[0, 2]))
               for sense in (1, -1)]
-    dense = [tr.dense(route) for route in routes]  # both ways round tested at once
-    sizes = np.array([d.shape[0] for d in dense])
-    free = np.logical_and.reduceat(tr.free_each(np.vstack(dense), box),
-                                   np.cumsum(sizes) - sizes).tolist()
-    for route, ok in zip(routes, free, strict=True):
-        length = _length(route[:, :2])
-        if length < best_length and ok:
-            best, best_length = route, length  # the first free one, then a shorter one
+    # the shorter free way round (the first on a tie): the shorter tested first, the other
+    # only if it is not free (it mostly is)
+    lengths = [_length(route[:, :2]) for route in routes]
+    for n in ((0, 1) if lengths[0] <= lengths[1] else (1, 0)):
+        if tr.free(routes[n], box):
+            best = routes[n]
+            break
     if best is not None:
         middle = best
     else:
@@ -1029,12 +1085,21 @@ def _resolve(pending: _Pending, prob: _Problem,
     target = robot_from_box(pending.box, pending.to_face, prob.faces[pending.to_face].offset)
     boxed = pending.box.tolist()
     keys = [(*r.tolist(), *boxed) for r in (pending.robot, target)]
+    if any(leaves.get(k) is False for k in keys):
+        return None  # no way off this contact, or none onto that one
     todo = [n for n in (0, 1) if keys[n] not in leaves and keys[n] not in keys[:n]]
-    if todo:  # the ways off this contact and onto that one, tested together
-        made = _leaves([(pending.robot, target)[n] for n in todo], pending.box[:2],
-                       prob.transit, pending.box)
-        for n, left in zip(todo, made, strict=True):
-            leaves[keys[n]] = False if left is None else left
+    if todo:  # the straight backs off this contact and onto that one, tested together
+        robots = [(pending.robot, target)[n] for n in todo]
+        c = pending.box[:2]
+        backs, free, turns = _backs(robots, c, prob.transit)
+        # then the way onto the new face first (the one that most often fails): where
+        # there is none, the way off is not needed
+        for at in reversed(range(len(todo))):
+            left = _off(robots[at], backs[at], free[at], turns[at], c, prob.transit,
+                        pending.box)
+            leaves[keys[todo[at]]] = False if left is None else left
+            if left is None:
+                return None
     back = leaves[keys[0]]
     if isinstance(back, bool):
         return None
@@ -1107,9 +1172,9 @@ def _exact_first(start: FloatArray, face: int, prob: _Problem) -> tuple[Any, flo
 _UNPLANNED = Repositioning(0, 0, np.zeros((1, 3)), np.zeros(3))
 #: Nodes whose children are prepared together (:func:`_prepare`): the one expanded and
 #: up to this many minus one of those likely to be expanded next ...
-PREPARE_BATCH = 8
+PREPARE_BATCH = 12
 #: ... one more every this many expansions, from one (a short search wastes none).
-PREPARE_RAMP = 4
+PREPARE_RAMP = 2
 
 
 def _prepare(batch: list[tuple[FloatArray, int, Any, float, bool]], prob: _Problem,
