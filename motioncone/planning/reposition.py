@@ -69,7 +69,7 @@ import functools
 import heapq
 import math
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -1327,6 +1327,9 @@ def _search(start: FloatArray, start_face: int, prob: _Problem,
     def queue(f: float, g: float, i: int) -> None:  # by f once a plan is known, else inflated
         heapq.heappush(heap, (f if steps else g + inflate * (f - g), f, g, i))
 
+    def incumbent() -> float:  # the best plan's cost now
+        return cost
+
     relaxed = bool(steps)
     while heap:
         if steps and not relaxed:  # the first plan: on by the plain f, to improve it
@@ -1354,44 +1357,70 @@ def _search(start: FloatArray, start_face: int, prob: _Problem,
             return (Status.FOUND if steps else Status.EXPANSION_LIMIT), steps, cost, expansions
         expansions += 1
         if i not in prepared:  # this node's children and those of the next few, at once
-            batch = [(i, g)]
-            for e in heap[: 2 * PREPARE_BATCH]:
-                n = e[3]
-                if len(batch) >= min(PREPARE_BATCH, 1 + expansions // PREPARE_RAMP):
-                    break
-                if (n != i and n not in prepared
-                        and prob.cell(nodes[n][0], nodes[n][1]) not in closed):
-                    batch.append((n, e[2]))
-            # a pending switch is expanded, if at all, after its repositioning: no switches
-            made = _prepare([(nodes[n][0], nodes[n][1], _UNPLANNED if (
-                pending := isinstance(nodes[n][3], _Pending)) else nodes[n][3], g_n,
-                not pending) for n, g_n in batch], prob, cost, closed, best)
-            prepared.update((n, ready) for (n, _), ready in zip(batch, made, strict=True))
+            _prepare_batch(i, g, heap, nodes, prepared, prob, cost, closed, best, expansions)
         kids, kid_tables = _open_kids(prepared.pop(i), pose, face, move, prob, cost, g, closed,
                                       best)
-        for ((child, j, m, _), cc, g_new, h), table in zip(kids, kid_tables, strict=True):
-            if isinstance(m, _Pending):  # its shot now; its repositioning if that pays
-                budget = cost - g_new - COST_TOL
-                tail, h = _switch_shot(child, j, prob, budget, table, h)
-                if g_new + h >= cost - COST_TOL:
-                    continue
-                nodes.append((child, j, i, m))
-                if tail is not None:
-                    settle(len(nodes) - 1, cc, table)
-                else:
-                    missed[len(nodes) - 1] = budget, h
-                    if table is not None:
-                        tables[len(nodes) - 1] = table
-                    queue(g_new + h, g_new, len(nodes) - 1)
-                continue
-            if g_new >= best.get(cc, np.inf) - COST_TOL or g_new + h >= cost - COST_TOL:
-                continue  # a sibling reached the cell first
-            best[cc] = g_new
-            nodes.append((child, j, i, m))
-            if table is not None:
-                tables[len(nodes) - 1] = table
-            queue(g_new + h, g_new, len(nodes) - 1)
+        _queue_children(kids, kid_tables, i, nodes, prob, best, tables, missed, incumbent,
+                        settle, queue)
     return (Status.FOUND if steps else Status.NO_PLAN), steps, cost, expansions
+
+
+def _prepare_batch(i: int, g: float, heap: list[Any], nodes: list[_Node],
+                   prepared: dict[int, list[Any]], prob: _Problem, cost: float,
+                   closed: set[tuple[int, int, int, int]],
+                   best: dict[tuple[int, int, int, int], float], expansions: int) -> None:
+    """Make node ``i``'s children and those of the next few open nodes, into ``prepared``.
+
+    The batch grows with the search (:data:`PREPARE_BATCH`, :data:`PREPARE_RAMP`); nodes
+    already prepared or in a closed cell are left out. A pending switch is expanded, if at
+    all, after its repositioning: its children hold no switches.
+    """
+    batch = [(i, g)]
+    for e in heap[: 2 * PREPARE_BATCH]:
+        n = e[3]
+        if len(batch) >= min(PREPARE_BATCH, 1 + expansions // PREPARE_RAMP):
+            break
+        if n != i and n not in prepared and prob.cell(nodes[n][0], nodes[n][1]) not in closed:
+            batch.append((n, e[2]))
+    made = _prepare([(nodes[n][0], nodes[n][1], _UNPLANNED if (
+        pending := isinstance(nodes[n][3], _Pending)) else nodes[n][3], g_n,
+        not pending) for n, g_n in batch], prob, cost, closed, best)
+    prepared.update((n, ready) for (n, _), ready in zip(batch, made, strict=True))
+
+
+def _queue_children(kids: list[Any], kid_tables: list[Any], i: int, nodes: list[_Node],
+                    prob: _Problem, best: dict[tuple[int, int, int, int], float],
+                    tables: dict[int, ShotTable], missed: dict[int, tuple[float, float]],
+                    cost: Callable[[], float], settle: Callable[..., None],
+                    queue: Callable[[float, float, int], None]) -> None:
+    """Node ``i``'s opened children into the search.
+
+    A switch is shot now and planned if that pays (``settle``), else queued with its
+    missed shot; a push child is queued unless a sibling reached its cell first.
+    ``cost()``: the incumbent's cost now (a switch settled on the way may lower it).
+    """
+    for ((child, j, m, _), cc, g_new, h), table in zip(kids, kid_tables, strict=True):
+        if isinstance(m, _Pending):  # its shot now; its repositioning if that pays
+            budget = cost() - g_new - COST_TOL
+            tail, h = _switch_shot(child, j, prob, budget, table, h)
+            if g_new + h >= cost() - COST_TOL:
+                continue
+            nodes.append((child, j, i, m))
+            if tail is not None:
+                settle(len(nodes) - 1, cc, table)
+            else:
+                missed[len(nodes) - 1] = budget, h
+                if table is not None:
+                    tables[len(nodes) - 1] = table
+                queue(g_new + h, g_new, len(nodes) - 1)
+            continue
+        if g_new >= best.get(cc, np.inf) - COST_TOL or g_new + h >= cost() - COST_TOL:
+            continue  # a sibling reached the cell first
+        best[cc] = g_new
+        nodes.append((child, j, i, m))
+        if table is not None:
+            tables[len(nodes) - 1] = table
+        queue(g_new + h, g_new, len(nodes) - 1)
 
 
 def _pushes(push: Any) -> tuple[PushConfiguration, ...]:
