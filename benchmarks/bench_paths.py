@@ -174,6 +174,7 @@ def compare_old_scenes(path):
     print(f"\n--- old ({path}) against new on {len(cases)} scenes: the same plans ---")
     print(f"{'case':>5} {'status':>24} {'expanded':>8} {'cost m':>8} {'old ms':>8} "
           f"{'new ms':>8}")
+    cpu = []
     for n, (start, goal, ells, ws) in enumerate(cases):
         c0 = time.process_time()
         a = plan_old(start, goal, ws, [old_obstacle(*e) for e in ells])
@@ -182,9 +183,18 @@ def compare_old_scenes(path):
                                     obstacles=[EllipticalObstacle(*e) for e in ells])
         c2 = time.process_time()
         same_plans(a, b)
+        cpu.append((c1 - c0, c2 - c1))
         print(f"{n:5d} {b.status:>24} {b.expansions:8d} {b.cost:8.3f} "
               f"{(c1 - c0) * 1e3:8.1f} {(c2 - c1) * 1e3:8.1f}")
     print("same plans: yes")
+    sets = scene_set.scenes()
+    scene_cpu = list(zip(cpu[: len(sets)], sets, strict=True))  # the paper's come after
+    xy = np.array([c for c, sc in scene_cpu if len(sc["goal"]) == 2]) * 1e3
+    pose = np.array([c for c, sc in scene_cpu if len(sc["goal"]) == 3]) * 1e3
+    for k, who in enumerate(("old", "new")):  # interleaved scene by scene: the same load
+        print(f"{who}: position goals CPU ms p50 {np.median(xy[:, k]):.0f}, p95 "
+              f"{np.percentile(xy[:, k], 95):.0f}, max {xy[:, k].max():.0f} | goal poses "
+              f"median {np.median(pose[:, k]):.0f}, max {pose[:, k].max():.0f}")
 
 
 def compare_old(path, repeats):
