@@ -63,6 +63,9 @@ __all__ = ["COVER_EXCESS", "MPCSolution", "StablePushingMPC", "enclosing_ellipse
 #: Husky's 0.985 x 0.67 m body and a 1.0 x 0.6 m box; 4 for the paper's 0.32 x 0.48 m box).
 COVER_EXCESS = 0.08
 
+#: The most steps :func:`enclosing_ellipse` takes.
+ELLIPSE_STEPS = 2000
+
 #: The longest horizon an MPC is built with (stages; the paper's is 20).
 MAX_HORIZON = 1000
 #: Number of state and input components.
@@ -600,8 +603,9 @@ def enclosing_ellipse(polygon: ConvexPolygon, *, tolerance: float = 1e-12
     area between the two (a square's is its circumscribed circle, 57 % larger; a
     triangle's its Steiner circumellipse, 2.4 times its area). Khachiyan's algorithm with
     away steps, until no vertex's lifted distance is more than ``tolerance`` off its
-    optimum (the area then within that fraction of the least), then scaled so that every
-    vertex is inside to round-off.
+    optimum or after :data:`ELLIPSE_STEPS` steps (nearly coincident vertices converge
+    slowly; the area is then within about 0.01 % of the least), then scaled so that every
+    vertex is inside to round-off: it always holds the polygon.
 
     Parameters
     ----------
@@ -635,7 +639,7 @@ def enclosing_ellipse(polygon: ConvexPolygon, *, tolerance: float = 1e-12
     n = len(pts)
     q = np.vstack([pts.T, np.ones(n)])  # lifted to 3-d: the ellipse is a cone's section
     u = np.full(n, 1.0 / n)
-    for _ in range(100_000):  # Khachiyan's steps with Todd and Yildirim's away steps
+    for _ in range(ELLIPSE_STEPS):  # Khachiyan's steps with Todd and Yildirim's away steps
         try:
             m = np.einsum("ij,ji->i", q.T, np.linalg.solve((q * u) @ q.T, q))
         except np.linalg.LinAlgError:

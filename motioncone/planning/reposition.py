@@ -714,6 +714,8 @@ def _manoeuvre(robot: FloatArray, back: FloatArray, c: FloatArray, tr: _Transit,
             ss.append(np.linspace(0.0, -turn * MANOEUVRE_RADIUS,
                                   max(2, int(np.ceil(turn * MANOEUVRE_RADIUS / tr.step)) + 1)))
             ks.append(np.full(ss[-1].size, side / MANOEUVRE_RADIUS))
+    if not ss:  # no manoeuvre turns: straight to the pivots
+        return _pivot(robot, c, tr, box)
     sizes = np.array([a.size for a in ss])
     arcs = np.split(advance(back[-1], np.concatenate(ks), np.concatenate(ss)),
                     np.cumsum(sizes)[:-1])
