@@ -212,3 +212,18 @@ def test_the_global_planner_plans_inside_the_held_bounds_by_default(casadi):
         (float(full.k_min), float(full.k_max)), rel=1e-12)
     local = run_push(PAPER_PUSH, PAPER_START, (2.0, 1.0), planner="local", duration=0.2)
     assert local.report["plan_margin"] == 0.0
+
+
+@pytest.mark.slow
+def test_a_global_runs_violation_is_against_the_true_push(casadi):
+    """The bumper's friction 9.6 deg where the planner's is 12: the NMPC holds the 12 deg
+    bounds, so against the true push its turns violate the bounds and the box slides
+    (the simulator, independently); with the robust bounds over 9.6-14.4 deg nothing
+    violates the true push's bounds and nothing slides."""
+    low = TruePush(friction_angle=9.6)
+    nominal = run_push(PAPER_PUSH, PAPER_START, (2.0, 0.0), true_push=low).report
+    assert nominal["max_slide"] > 0.01
+    assert nominal["max_constraint_violation"] > 1e-3
+    robust = run_push(PAPER_PUSH, PAPER_START, (2.0, 0.0), true_push=low,
+                      friction_range=(9.6, 14.4)).report
+    assert robust["max_slide"] < 1e-6 and robust["max_constraint_violation"] < 1e-9

@@ -15,7 +15,7 @@ from motioncone.bounds import compute_curvature_bounds
 from motioncone.cases import PAPER_PUSH
 from motioncone.outcome import Status
 from motioncone.planning.closed_loop import bumper_slide, push_metrics, seated
-from motioncone.planning.execute import _seat_bounds, execute_plan
+from motioncone.planning.execute import execute_plan, seat_bounds
 from motioncone.planning.paths import PathSegment, PushPath
 from motioncone.planning.reposition import PushPhase, PushPlan
 from motioncone.sim import Command, SimState, simulate_push
@@ -36,7 +36,7 @@ def test_the_seat_bounds_are_the_bounds_of_the_contact_where_the_box_sits():
     tr = _run(OVERHANG, 0.0, duration=0.2)
     seat = compute_curvature_bounds(seated(PAPER_PUSH, (float(PAPER_PUSH.d_ro), OVERHANG)))
     nominal = compute_curvature_bounds(PAPER_PUSH)
-    got = _seat_bounds(PAPER_PUSH, tr)
+    got = seat_bounds(PAPER_PUSH, tr)
     assert float(got.k_max) == pytest.approx(float(seat.k_max), rel=1e-12)
     assert float(got.k_min) == pytest.approx(float(seat.k_min), rel=1e-12)
     assert float(seat.k_max) < float(nominal.k_max) - 5e-3  # overhanging: narrower
@@ -51,14 +51,14 @@ def test_a_turn_inside_the_centred_bounds_slides_an_overhanging_box_and_is_a_vio
     tr = _run(OVERHANG, k)
     assert float(bumper_slide(tr).max()) > 1e-3  # it slides
     end = tr.object_W[0, -1][None, :2]
-    held = push_metrics(tr, end, bounds=_seat_bounds(PAPER_PUSH, tr))[0]
+    held = push_metrics(tr, end, bounds=seat_bounds(PAPER_PUSH, tr))[0]
     centred = push_metrics(tr, end, bounds=nominal)[0]
     assert held["max_violation"] > 1e-3 and centred["max_violation"] == 0.0
     # just inside the seat's bound it sticks, and the check finds nothing
     tr = _run(OVERHANG, float(seat.k_max) * (1 - 1e-3))
     assert float(bumper_slide(tr).max()) < 1e-9
     assert push_metrics(tr, tr.object_W[0, -1][None, :2],
-                        bounds=_seat_bounds(PAPER_PUSH, tr))[0]["max_violation"] == 0.0
+                        bounds=seat_bounds(PAPER_PUSH, tr))[0]["max_violation"] == 0.0
 
 
 class _Turn:
@@ -110,7 +110,7 @@ def test_a_bumperless_partial_contact_keeps_its_segment_where_the_box_sits():
     start = SimState.flush(push, robot_W=[[0.0, 0.0, 0.0]])
     tr = simulate_push(push, v=[0.5], omega=[0.5 * 0.15], duration=2.0, start=start)
     assert float(bumper_slide(tr).max()) > 1e-2  # k = 0.15 > that contact's k' (about 0)
-    held = push_metrics(tr, tr.object_W[0, -1][None, :2], bounds=_seat_bounds(push, tr))[0]
+    held = push_metrics(tr, tr.object_W[0, -1][None, :2], bounds=seat_bounds(push, tr))[0]
     assert held["max_violation"] > 1e-3
 
 
@@ -121,5 +121,5 @@ def test_where_nothing_sticks_the_push_own_bounds_are_kept():
     assert np.isnan(float(compute_curvature_bounds(far).k_max))
     start = SimState.flush(far, robot_W=[[0.0, 0.0, 0.0]])
     tr = simulate_push(PAPER_PUSH, v=[0.5], omega=[0.0], duration=0.2, start=start)
-    got = _seat_bounds(PAPER_PUSH, tr)
+    got = seat_bounds(PAPER_PUSH, tr)
     assert float(got.k_max) == pytest.approx(float(compute_curvature_bounds(PAPER_PUSH).k_max))

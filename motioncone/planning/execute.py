@@ -781,7 +781,7 @@ def _run_push(phase: PushPhase, state: SimState, clock: float, setup: _Setup,
     tr, slide = _drive(push, start, ctrl if guard is None else guard, duration, clock - ran,
                        setup)
     end = tr.object_W[0, -1]
-    row = push_metrics(tr, end[None, :2], bounds=_seat_bounds(push, tr))[0]
+    row = push_metrics(tr, end[None, :2], bounds=seat_bounds(push, tr))[0]
     rob, box = tr.robot_W[0], tr.object_W[0]
     res = StepResult(
         "push", phase.face, row["distance"], float(tr.t[-1] - tr.t[0]), slide,
@@ -792,8 +792,8 @@ def _run_push(phase: PushPhase, state: SimState, clock: float, setup: _Setup,
     return res, tr.final_state, "" if guard is None else guard.reason, ctrl
 
 
-def _seat_bounds(push: PushConfiguration, tr: PushTrajectory) -> CurvatureBounds:
-    """The quasi-static bounds of ``push`` with the box where it sat on the bumper.
+def seat_bounds(push: PushConfiguration, tr: PushTrajectory) -> CurvatureBounds:
+    """The quasi-static bounds of ``push`` with the box where it sat on the bumper (kernel).
 
     At the phase's first instant with the face flush on the bumper (else its first in
     contact): a box docked off the face's centre sticks with the bounds of that contact,

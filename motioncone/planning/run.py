@@ -478,10 +478,10 @@ def run_push(
         delivered: ``"local"`` the first moment within 0.1 m; ``"global"`` every step
         as the plant ran it), ``distance`` (robot, m), ``final_distance`` (m),
         ``max_constraint_violation`` (of ``k_min v <= omega <= k_max v`` by the driven
-        commands while the box touched: ``"local"`` against the true push's
-        quasi-static bounds; ``"global"`` against the planner's push of each face with the
-        box where it sat on the bumper, each step's ``max_violation`` of
-        :class:`~motioncone.planning.StepResult`; the slide is the true push's),
+        commands while the box touched, against the true push's quasi-static bounds;
+        ``"global"``: of each face, with the box where it sat on the bumper; the steps'
+        own ``max_violation``, :class:`~motioncone.planning.StepResult`, are against the
+        planner's push),
         ``max_slide`` (m), ``solver_failures``, ``solve_time_median`` (s), ``planner``,
         ``plant`` (its name), ``robot``, ``bounds`` (``{"k_min", "k_max"}``, 1/m, of face
         0 as the trackers held them; the planner's are shrunk by ``plan_margin``),
@@ -800,7 +800,8 @@ def _run_global(s: FloatArray, g: FloatArray, obs: list[Any], push: PushConfigur
     fails, median = tracking.solver_stats()
     report = _report(
         run.status, run.success, run.time if run.success else float("nan"), run.distance,
-        run.final_distance, run.max_violation, run.max_slide, fails, median, **base,
+        run.final_distance, run.max_violation if true is push else _true_violation(run, true),
+        run.max_slide, fails, median, **base,
         repositionings=len(plan.repositionings),
         faces=[int(st.face) for st in plan.steps if isinstance(st, PushPhase)],
         touched_box=run.touched, in_workspace=run.in_workspace,
@@ -810,6 +811,29 @@ def _run_global(s: FloatArray, g: FloatArray, obs: list[Any], push: PushConfigur
     if progress is not None:
         progress(1.0)
     return _stitched(run.status, report, run, g, obs, push, ws)
+
+
+def _true_violation(run: Any, true: PushConfiguration) -> float:
+    """The largest sticking violation of a plan's pushes against the true push's bounds.
+
+    Each push step's driven commands while the box touched, against the true push of
+    its face with the box where it sat (:func:`~motioncone.planning.execute.seat_bounds`),
+    as a :class:`~motioncone.planning.StepResult`'s ``max_violation`` measures them
+    against the planner's.
+    """
+    from motioncone.planning.closed_loop import push_metrics
+    from motioncone.planning.execute import seat_bounds
+    from motioncone.planning.reposition import face_pushes
+
+    faces = face_pushes(true)
+    worst = 0.0
+    for st in run.steps:
+        if st.kind == "push":
+            tr = st.trajectory
+            end = np.asarray(tr.object_W, float)[0, -1]
+            row = push_metrics(tr, end[None, :2], bounds=seat_bounds(faces[st.face], tr))[0]
+            worst = max(worst, float(row["max_violation"]))
+    return worst
 
 
 def _stitched(status: Status, report: dict[str, Any], run: Any, g: FloatArray,
