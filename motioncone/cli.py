@@ -395,7 +395,8 @@ def _add_push_scene(s: Any) -> None:
     s.add_argument("--obstacle-polygon", type=_real, nargs="+", action=_Numbers, default=[],
                    usage="X1 Y1 X2 Y2 X3 Y3 ...",
                    help="a convex polygonal obstacle: its corners in W, metres, in either "
-                        "order round it (clockwise ones are reversed); repeatable")
+                        "order round it (clockwise ones are reversed); the NMPC holds it as "
+                        "its least-area enclosing ellipse; repeatable")
     s.add_argument("--workspace", type=_real, nargs=4, metavar=("X0", "X1", "Y0", "Y1"),
                    help="global plan: the rectangle robot and box stay in, metres (default "
                         "the paper's, -3 3 -3 3)")
@@ -533,7 +534,6 @@ def _push_options(args: argparse.Namespace) -> _PushOptions:
                          "take their path's length at the top speed plus 5 s")
     if args.local:
         for option, given in (("--workspace", args.workspace is not None),
-                              ("--obstacle-polygon", bool(args.obstacle_polygon)),
                               ("a goal heading (--goal X Y THETA)",
                                args.goal is not None and len(args.goal) == 3)):
             if given:

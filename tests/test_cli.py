@@ -532,8 +532,6 @@ def test_the_independent_geometry_check_sees_an_overlap():
     (["--duration", "3"], "--duration applies to --local only"),
     (["--local", "--workspace", "-4", "4", "-4", "4"], "--workspace needs the global planner"),
     (["--local", "--goal", "1", "1", "0"], "a goal heading (--goal X Y THETA) needs the global"),
-    (["--local", "--obstacle-polygon", "0", "0", "1", "0", "0", "1"],
-     "--obstacle-polygon needs the global planner"),
     (["--goal-symmetry", "pi"], "--goal-symmetry needs a goal heading"),
     (["--seed", "3"], "--seed seeds the noises"),
     (["--local", "--no-replan"], "--no-replan needs the global planner"),
@@ -692,6 +690,23 @@ def test_push_round_a_polygon_obstacle_is_delivered_clear_of_it(capsys, tmp_path
     shapes = footprint_of(PAPER_PUSH, None)  # the Husky's rectangle in R, the box's size
     assert len(overlaps(robot_W, shapes.robot_centre, shapes.robot_half, [poly], None)) == 0
     assert len(overlaps(box_W, (0.0, 0.0), shapes.box_half, [poly], None)) == 0
+
+
+@pytest.mark.slow
+def test_the_local_nmpc_keeps_clear_of_a_polygon_it_holds_as_an_ellipse(capsys):
+    """--local with a square beside the straight way to (0, 1): the NMPC holds the square's
+    enclosing circle, delivers, and its discs keep clear of the square itself."""
+    pytest.importorskip("casadi")
+    square = ["-1.2", "1.6", "-0.8", "1.6", "-0.8", "2.0", "-1.2", "2.0"]
+    r, _ = _push_json(["--local", "--obstacle-polygon", *square, "--goal", "0", "1"], capsys)
+    assert r["success"] and r["solver_failures"] == 0
+    assert r["min_robot_clearance"] > 0 and r["min_box_clearance"] > 0
+    # a square reaching to 0.4 m of the way, inside the 0.59 m robot disc's sweep: the NMPC
+    # holds back (the local planner stops in front of obstacles) and never overlaps it
+    near = ["-0.9", "1.4", "-0.5", "1.4", "-0.5", "1.8", "-0.9", "1.8"]
+    r, _ = _push_json(["--local", "--obstacle-polygon", *near, "--goal", "0", "1",
+                       "--duration", "8"], capsys, code=None)
+    assert r["min_robot_clearance"] >= 0 and r["clearance_violations"] == 0
 
 
 def test_push_saves_its_run_and_the_box_sits_where_its_size_puts_it(capsys, tmp_path):
