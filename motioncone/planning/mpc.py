@@ -322,8 +322,9 @@ class StablePushingMPC:
         Terminal and stage weights (default 1, 0.1, 0.1, the paper's).
     limits : RobotLimits, optional
         Speed and acceleration limits (default :class:`RobotLimits`).
-    obstacles : sequence of EllipticalObstacle, optional
-        Known obstacles in W.
+    obstacles : sequence of EllipticalObstacle or PolygonalObstacle, optional
+        Known obstacles in W; a convex polygon is held as its least-area enclosing
+        ellipse (:func:`enclosing_ellipse`: conservative).
     robot_radius, object_radius : float, optional
         Without a ``footprint``: radii of the discs about the wheel axis and the object's
         centre bounding robot and object, metres (default 0.59, half the Husky's
@@ -435,13 +436,16 @@ class StablePushingMPC:
             ("q_track", q_track, False), ("tolerance", tolerance, True))}
         robot_discs, box_discs = _discs(push, robot_radius, object_radius, footprint,
                                         cover_excess)
-        if isinstance(obstacles, EllipticalObstacle) or not hasattr(obstacles, "__iter__"):
-            raise ValueError(f"obstacles must be a sequence of EllipticalObstacle, got "
-                             f"{obstacles!r}")
-        obstacles = tuple(obstacles)
+        if isinstance(obstacles, EllipticalObstacle | ConvexPolygon) or not hasattr(
+                obstacles, "__iter__"):
+            raise ValueError(f"obstacles must be a sequence of EllipticalObstacle or "
+                             f"PolygonalObstacle, got {obstacles!r}")
+        obstacles = tuple(enclosing_ellipse(o) if isinstance(o, ConvexPolygon) else o
+                          for o in obstacles)
         for obs in obstacles:
             if not isinstance(obs, EllipticalObstacle):
-                raise ValueError(f"obstacles must be EllipticalObstacle, got {obs!r}")
+                raise ValueError(f"obstacles must be EllipticalObstacle or PolygonalObstacle, "
+                                 f"got {obs!r}")
         k_lo, k_hi = (float(k) for k in self.bounds.shrunk(_positive("margin", margin, False)))
         self.margin, self.sticking, self.solver_name = float(margin), bool(sticking), solver
         self.limits = lim

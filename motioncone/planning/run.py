@@ -606,8 +606,7 @@ def _run_local(g: FloatArray, obs: list[Any], dur: float, push: PushConfiguratio
     from motioncone.planning.closed_loop import MPCController, push_metrics
     from motioncone.planning.mpc import StablePushingMPC
 
-    mpc = StablePushingMPC(push, obstacles=_nmpc_obstacles(obs),
-                           floor_friction=setting.floor_friction,
+    mpc = StablePushingMPC(push, obstacles=obs, floor_friction=setting.floor_friction,
                            bounds=None if setting.bounds is None else setting.bounds[0],
                            limits=setting.limits)
     ctrl = MPCController(mpc, g, period=CONTROL_PERIOD)  # the plant runs in W
@@ -623,14 +622,6 @@ def _run_local(g: FloatArray, obs: list[Any], dur: float, push: PushConfiguratio
                      **{k: row.get(k) for k in CLEARANCE_KEYS},
                      clearance_violations=row.get("clearance_violations", 0))
     return PushRun(status, report, tr, g, tuple(obs), push)
-
-
-def _nmpc_obstacles(obstacles: Any) -> list[Any]:
-    """The NMPC's obstacles: ellipses as given, convex polygons as enclosing ellipses."""
-    from motioncone.planning.mpc import enclosing_ellipse
-    from motioncone.planning.world import ConvexPolygon
-
-    return [enclosing_ellipse(o) if isinstance(o, ConvexPolygon) else o for o in obstacles]
 
 
 class _Stopped:
@@ -700,10 +691,7 @@ class NMPCPhaseTracking:
                  bounds: Any = None, floor_friction: float | None = None,
                  world: Any = None, limits: RobotLimits | None = None,
                  robot: Any = None) -> None:
-        self.plan, self.progress = plan, progress
-        #: The NMPC's obstacles: the ellipses as given, each convex polygon held by its
-        #: least-area enclosing ellipse (:func:`~motioncone.planning.mpc.enclosing_ellipse`).
-        self.obstacles = _nmpc_obstacles(obstacles)
+        self.plan, self.obstacles, self.progress = plan, list(obstacles), progress
         self.robot = robot
         self.bounds, self.floor_friction, self.world = bounds, floor_friction, world
         self.limits = limits
