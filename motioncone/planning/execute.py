@@ -781,7 +781,7 @@ def _run_push(phase: PushPhase, state: SimState, clock: float, setup: _Setup,
     tr, slide = _drive(push, start, ctrl if guard is None else guard, duration, clock - ran,
                        setup)
     end = tr.object_W[0, -1]
-    row = push_metrics(tr, end[None, :2], bounds=seat_bounds(push, tr))[0]
+    row = seat_metrics(push, tr)
     rob, box = tr.robot_W[0], tr.object_W[0]
     res = StepResult(
         "push", phase.face, row["distance"], float(tr.t[-1] - tr.t[0]), slide,
@@ -790,6 +790,15 @@ def _run_push(phase: PushPhase, state: SimState, clock: float, setup: _Setup,
         float(np.hypot(*(end[:2] - phase.box_pose[:2]))), end.copy(), tr, rob.copy(),
         resumed=resume is not None)
     return res, tr.final_state, "" if guard is None else guard.reason, ctrl
+
+
+def seat_metrics(push: PushConfiguration, tr: PushTrajectory) -> dict[str, Any]:
+    """:func:`~motioncone.planning.closed_loop.push_metrics` of a push phase's run (kernel).
+
+    Its goal the box's end, its sticking violation against :func:`seat_bounds`.
+    """
+    end = np.asarray(tr.object_W, float)[0, -1]
+    return push_metrics(tr, end[None, :2], bounds=seat_bounds(push, tr))[0]
 
 
 def seat_bounds(push: PushConfiguration, tr: PushTrajectory) -> CurvatureBounds:

@@ -816,19 +816,12 @@ def _true_violation(run: Any, true: PushConfiguration) -> float:
     as a :class:`~motioncone.planning.StepResult`'s ``max_violation`` measures them
     against the planner's.
     """
-    from motioncone.planning.closed_loop import push_metrics
-    from motioncone.planning.execute import seat_bounds
+    from motioncone.planning.execute import seat_metrics
     from motioncone.planning.reposition import face_pushes
 
     faces = face_pushes(true)
-    worst = 0.0
-    for st in run.steps:
-        if st.kind == "push":
-            tr = st.trajectory
-            end = np.asarray(tr.object_W, float)[0, -1]
-            row = push_metrics(tr, end[None, :2], bounds=seat_bounds(faces[st.face], tr))[0]
-            worst = max(worst, float(row["max_violation"]))
-    return worst
+    return max((float(seat_metrics(faces[st.face], st.trajectory)["max_violation"])
+                for st in run.steps if st.kind == "push"), default=0.0)
 
 
 def _stitched(status: Status, report: dict[str, Any], run: Any, g: FloatArray,
