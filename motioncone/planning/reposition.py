@@ -44,19 +44,21 @@ per face; when every reachable cell has been expanded with no free shot there is
 at this resolution, and the search is run again with moves of half the ``step``
 (``refine`` times: coarse to fine).
 
-**Repositioning.** The robot reverses along its heading until its disc is
-``clearance`` clear of the box's disc (``standoff = robot_radius + object_radius +
-clearance`` from the box's centre), turns in place onto the standoff circle, drives round
-it (either way, the shorter free one), turns in place to face the new face and drives
-forward onto it. Its disc stays inside the workspace and outside every obstacle grown by
-its radius. When both ways round are blocked, a shortest path on a grid of
+**Repositioning.** The robot reverses along its heading until it may turn in place
+clear of the box: its turning disc (the footprint's farthest corner from the wheel axis)
+off the box's corners by ``clearance`` (the ``standoff`` circle about the box's centre).
+It then turns in place onto that circle, drives round it (either way, the shorter free
+one), turns in place to face the new face and drives forward onto it. The robot's
+footprint is tested as the rectangle it is at every pose of the way (sampled so that no
+point of it moves more than the scene's pad between samples) against the walls, the
+obstacles and the box; turning in place and the fallback grid use the turning disc, a
+conservative test. When both ways round are blocked, a shortest path on a grid of
 ``transit_resolution`` (8-connected, Dijkstra, then shortened by line of sight) over the
-disc-free cells outside the standoff circle is used instead, complete at that resolution.
-While backing off and approaching, the robot's bounding disc overlaps the box's disc (the
-robot's footprint does not: it moves straight away from the face it touched).
-Near a wall, where backing straight off leaves no room to turn in place, the robot
-reverses on an arc after backing off or, failing that, pivots: backs off a little, turns
-in place where the turn clears the wall and the box, and drives straight on to room.
+cells where the turning disc is free outside the standoff circle is used instead, its
+poses then tested as the others. Near a wall, where backing straight off leaves no room
+to turn in place, the robot reverses on an arc after backing off or, failing that,
+pivots: backs off a little, turns in place where the turn clears the wall and the box,
+and drives straight on to room.
 
 **Time.** A plan's estimated time drives the pushes at ``push_speed`` and each
 repositioning's pieces at ``travel_speed`` or ``turn_rate``, whichever is slower per piece
