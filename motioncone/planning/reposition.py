@@ -762,7 +762,16 @@ def _pivot(robot: FloatArray, c: FloatArray, tr: _Transit,
     widest = float(np.abs(turns).max())
     fine = 1.8 * max(tr.pad, 1e-3) / tr.reach
     angles = np.linspace(0.0, widest, max(1, int(np.ceil(widest / fine))) + 1)
-    first_bad = _first_blocked(line, angles, tr, box)
+    # a point turning either way first at the least turn's angle: where that pose is not
+    # free, the turn is blocked before the least turn (its first block there or sooner)
+    least = int(np.searchsorted(angles + 1e-12, float(np.abs(turns).min())))
+    probe = np.concatenate([line[:, :2], line[:, 2:3] + angles[least]], -1)
+    probe = np.vstack([probe, np.concatenate([line[:, :2], line[:, 2:3] - angles[least]], -1)])
+    alive = tr.free_each(probe, box).reshape(2, m).any(axis=0)
+    if not alive.any():
+        return None  # no point of the line may turn far enough
+    first_bad = np.full((m, 2), least)
+    first_bad[alive] = _first_blocked(line[alive], angles, tr, box)
     room_turn = np.where(first_bad > 0, angles[np.maximum(first_bad - 1, 0)], -1.0)
     order = np.lexsort((np.tile(np.arange(m), turns.size), np.repeat(np.abs(turns), m)))
     t_of, k_of = np.divmod(order, m)
