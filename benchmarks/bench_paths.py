@@ -35,6 +35,11 @@ in the same run) on the same scenes and prints its figures beside, or ``--old-re
 FILE`` reads that checkout's rows saved before (``python benchmarks/scene_set.py
 SCENES.json`` run with the old checkout on ``PYTHONPATH``).
 
+``--plan-margin M`` (with ``--scenes``) plans inside each face's bounds shrunk by ``M``
+of their half-width, as ``run_push`` and ``motioncone push`` do by default (``M`` = 0.1,
+``DEFAULT_PLAN_MARGIN``): the planning time a user of those sees; default 0, the
+planner's own default (the full bounds).
+
 ``--compare-old DIR`` times a copy of an older motioncone against this one, interleaved
 run by run on the two target scenes, and asserts that both return the same plans (status,
 expansions, faces, words, segment lengths, repositioning poses and cost to 1e-9). Make
@@ -228,15 +233,27 @@ def compare_old(path, repeats):
     print(f"same plans: yes; load average {' '.join(f'{v:.2f}' for v in os.getloadavg())}")
 
 
-def scene_rows(scenes, goal_symmetry=None):
-    """Plan every scene with this checkout: status, CPU seconds, expansions."""
+def held_bounds(margin):
+    """Each face's bounds as ``run_push`` plans with them at ``plan_margin=margin``."""
+    from motioncone.planning import planning_bounds
+    from motioncone.planning.reposition import face_pushes
+    return [tuple(float(k) for k in planning_bounds(f).shrunk(margin))
+            for f in face_pushes(PAPER_PUSH)]
+
+
+def scene_rows(scenes, goal_symmetry=None, margin=0.0):
+    """Plan every scene with this checkout: status, CPU seconds, expansions.
+
+    ``margin`` > 0: with the bounds ``run_push`` plans with at that ``plan_margin``.
+    """
+    bounds = held_bounds(margin) if margin > 0 else None
     rows = []
     for sc in scenes:
         obs = [EllipticalObstacle(*e) for e in sc["ellipses"]]
         c0 = time.process_time()
         p = plan_repositioning_push(PAPER_PUSH, sc["start"], sc["goal"],
                                     workspace=scene_set.WORKSPACE, obstacles=obs,
-                                    goal_symmetry=goal_symmetry)
+                                    goal_symmetry=goal_symmetry, bounds=bounds)
         rows.append({"status": str(p.status), "cpu": time.process_time() - c0,
                      "expansions": p.expansions})
     return rows
@@ -271,12 +288,14 @@ def summary(name, scenes, rows):
                                             for t, m in checks))
 
 
-def scene_set_run(old=None, old_results=None):
+def scene_set_run(old=None, old_results=None, margin=0.0):
     scenes = scene_set.scenes()
+    held = (f"each face's bounds shrunk by {margin:g} (as run_push plans)" if margin > 0
+            else "each face's full planning_bounds (the planner's default)")
     print(f"\n--- the random scene set ({len(scenes)} scenes, seed 23, workspace "
-          f"{scene_set.WORKSPACE}); load average "
+          f"{scene_set.WORKSPACE}), {held}; load average "
           f"{' '.join(f'{v:.2f}' for v in os.getloadavg())} ---")
-    rows = scene_rows(scenes)
+    rows = scene_rows(scenes, margin=margin)
     print(f"{'scene':>5} {'wall':>5} {'goal':>5} {'status':>24} {'expanded':>8} {'cpu ms':>8}")
     for i, (sc, r) in enumerate(zip(scenes, rows, strict=True)):
         print(f"{i:5d} {str(sc['wall']):>5} {'pose' if len(sc['goal']) == 3 else 'xy':>5} "
@@ -314,13 +333,23 @@ def main():
     p.add_argument("--compare-old", metavar="DIR",
                    help="time a copy of an older motioncone (package motioncone_old in DIR) "
                         "against this one and assert the same plans")
+    p.add_argument("--plan-margin", type=float, default=0.0, metavar="M",
+                   help="with --scenes: plan inside each face's bounds shrunk by M, as "
+                        "run_push does (its default 0.1); default 0: the full bounds")
     args = p.parse_args()
     repeats = args.repeats
+    if args.plan_margin and not args.scenes:
+        p.error("--plan-margin applies to --scenes only")
+    if args.plan_margin and (args.compare_old or args.old or args.old_results):
+        p.error("--plan-margin does not apply to --compare-old, --old or --old-results "
+                "(the older checkouts plan with their own defaults)")
+    if not 0.0 <= args.plan_margin < 1.0:
+        p.error(f"--plan-margin must be in [0, 1), got {args.plan_margin}")
     if args.scenes and args.compare_old:
         compare_old_scenes(args.compare_old)
         return
     if args.scenes:
-        scene_set_run(args.old, args.old_results)
+        scene_set_run(args.old, args.old_results, args.plan_margin)
         return
     if args.compare_old:
         compare_old(args.compare_old, repeats)
