@@ -25,10 +25,10 @@ before is not expanded again. The goal is reached when the box's centre comes wi
 contacts) and free repositionings reaches the goal from the start at this resolution;
 it is not a proof for every continuous plan. "reached" is optimistic the other way:
 a free repositioning may put the robot on a contact from which no motion of its footprint
-leads out. Scene 20's route, for one, needs contacts in the corner pocket above the
-ellipse and against the top wall where a lattice search of the footprint's straight and
-turning moves (1 cm, 1 degree, no clearance) finds no way out; the planner's
-``no_plan_at_resolution`` there is no missed plan. Each scene prints its status, the box cells
+leads out. Scene 20's route, for one, switches faces at contacts (in the corner pocket
+above the ellipse, against the top wall) from which a lattice search of the footprint's
+straight and turning moves (1 cm, 1 degree, no clearance) finds no way out. Each scene
+prints its status, the box cells
 reached, the box's distance from its goal at the start and the nearest it came, and the
 CPU time.
 """
