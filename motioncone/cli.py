@@ -554,6 +554,10 @@ def _push_options(args: argparse.Namespace) -> _PushOptions:
     goal: tuple[float, ...] = tuple(PAPER_GOALS[0]) if args.goal is None else tuple(args.goal)
     if len(goal) == 3:
         goal = (goal[0], goal[1], _angle(goal[2], deg, "--goal"))
+    for row in args.obstacle:
+        if not all(map(math.isfinite, row)) or min(row[2], row[3]) <= 0.0:
+            raise ValueError(f"--obstacle {' '.join(f'{v:g}' for v in row)}: expected X Y A B "
+                             "THETA, finite, with semi-axes A and B > 0 metres")
     obstacles: list[Any] = [(x, y, a, b, _angle(th, deg, "--obstacle"))
                             for x, y, a, b, th in args.obstacle]
     obstacles += [_polygon(v) for v in args.obstacle_polygon]
@@ -561,6 +565,10 @@ def _push_options(args: argparse.Namespace) -> _PushOptions:
     if args.duration is not None:
         kw["duration"] = args.duration
     if args.workspace is not None:
+        x0, x1, y0, y1 = args.workspace
+        if not (all(map(math.isfinite, args.workspace)) and x0 < x1 and y0 < y1):
+            raise ValueError(f"--workspace {x0:g} {x1:g} {y0:g} {y1:g}: expected X0 X1 Y0 Y1, "
+                             "finite, with X0 < X1 and Y0 < Y1")
         kw["workspace"] = tuple(args.workspace)
     if robot != HUSKY:
         kw["robot"] = robot

@@ -356,12 +356,14 @@ def test_push_global_in_a_workspace_too_small_says_no_plan(capsys):
     r = json.loads(capsys.readouterr().out)
     assert r["success"] and r["repositionings"] == 0 and r["faces_pushed"] == [0]
     assert main(["push", "--workspace", "1", "-1", "0", "1"]) == 2
-    assert "workspace must be" in capsys.readouterr().err
+    assert "--workspace 1 -1 0 1: expected X0 X1 Y0 Y1" in capsys.readouterr().err
 
 
 def test_push_rejects_bad_obstacles(capsys):
     assert main(["push", "--obstacle", "0", "1", "-0.3", "0.2", "0"]) == 2
-    assert "a must be" in capsys.readouterr().err
+    assert "--obstacle 0 1 -0.3 0.2 0: expected X Y A B THETA" in capsys.readouterr().err
+    assert main(["push", "--obstacle", "0", "1", "0.3", "0", "0"]) == 2
+    assert "semi-axes A and B > 0 metres" in capsys.readouterr().err
 
 
 def test_push_plot_and_progress_bar(capsys, tmp_path):
@@ -562,6 +564,8 @@ def test_the_independent_geometry_check_sees_an_overlap():
     (["--floor-friction", "-1"], "--floor-friction must be a friction coefficient > 0"),
     (["--pose-noise", "-0.01", "1"], "--pose-noise takes standard deviations >= 0"),
     (["--plant", "gazebo"], "invalid choice: 'gazebo'"),
+    (["--workspace", "-3", "3", "2", "2"], "--workspace -3 3 2 2: expected X0 X1 Y0 Y1"),
+    (["--obstacle", "1", "1", "0", "0.3", "0"], "--obstacle 1 1 0 0.3 0: expected X Y A B"),
     (["--save", "run.txt"], "cannot write --save run.txt: the extension '.txt' is not one of "
                             ".npz, .csv"),
     (["--save", "/no/such/dir/run.npz"], "no such directory"),
