@@ -727,6 +727,18 @@ def test_push_saves_its_run_and_the_box_sits_where_its_size_puts_it(capsys, tmp_
         r["box_distance_to_goal"], abs=1e-9)
 
 
+def test_a_saved_run_that_starts_by_repositioning_keeps_the_boxs_heading(capsys, tmp_path):
+    """The run's first step backs off face 0 to push another face: the saved box heading
+    still starts at the box's own, 0 (the robot's, facing +x), and moves on continuously."""
+    pytest.importorskip("casadi")
+    out = tmp_path / "run.csv"
+    r, _ = _push_json(["--goal", "-2", "-2", "--save", str(out)], capsys)
+    t = _csv(out)
+    assert r["success"] and r["repositionings"] >= 1 and t["face"][0] != 0
+    assert t["box_theta"][0] == pytest.approx(0.0, abs=1e-12)
+    assert np.abs(np.diff(t["box_theta"])).max() < 0.01
+
+
 def test_push_d_ro_moves_the_bumper_line_and_the_box_with_it(capsys, tmp_path):
     """--d-ro 0.8: the box's centre starts 0.8 m ahead of the wheel axis, in R and in W."""
     pytest.importorskip("casadi")

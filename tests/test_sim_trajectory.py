@@ -1,6 +1,7 @@
 """The trajectory type: saved and read back equal to its arrays, joined in time, drawn."""
 
 import csv
+import dataclasses
 
 import numpy as np
 import pytest
@@ -69,6 +70,23 @@ def test_concatenated_pieces_equal_one_run():
     np.testing.assert_array_equal(both.command, one.command)
     assert both.phase.tolist() == [0] * len(a.t) + [1] * (len(b.t) - 1)
     assert both.final_state is b.final_state
+
+
+@pytest.mark.parametrize("face", [0, 1, 2, 3])
+def test_the_box_heading_goes_on_from_the_starts_whatever_the_face(face):
+    """B's heading in W starts at the start state's own whichever face the run is to push:
+    the robot flush on face 0 and backing off to reposition onto ``face`` (the face's own
+    push), from headings on either side of the +-pi seam. Not a whole turn away, as O's
+    pose in R, wrapped, would make it; and the box stays where it is."""
+    from motioncone.planning.reposition import face_pushes
+
+    for heading in (0.0, 0.3, 3.1, -3.1, -1.0):
+        flush = SimState.flush(PUSH, robot_W=(0.4, -0.2, heading))
+        start = dataclasses.replace(flush, face=np.array(face))
+        tr = simulate_push(face_pushes(PUSH)[face], v=-0.1, duration=0.2, start=start)
+        assert tr.object_W[0, 2] == pytest.approx(heading, abs=1e-12)
+        np.testing.assert_allclose(tr.object_W, np.broadcast_to(flush.object_W,
+                                                                tr.object_W.shape), atol=1e-12)
 
 
 def test_concatenate_leaves_an_unknown_step_between_pieces_apart_in_time():

@@ -312,6 +312,14 @@ class _Run:
         self.command = np.zeros((n, n_steps, 2))
         self.blocked = np.zeros((n, n_steps), dtype=bool)
         self.obj[:, 0], self.rob[:, 0], self.face, cmd, self.start_mode = _initial(model, start)
+        # B's heading goes on from the start's own (not a turn away from it): a whole number
+        # of turns taken off where O's relative pose came back wrapped (a face's quarter turns)
+        self.turns = np.zeros(n)
+        if start is not None:
+            given = np.broadcast_to(np.asarray(start.object_W, float)[..., 2],
+                                    model.shape).reshape(n)
+            made = _box_W(self.rob[:, 0], self.obj[:, 0], self.face)[:, 2]
+            self.turns = 2 * np.pi * np.round((given - made) / (2 * np.pi))
         self.calls: np.ndarray | None = None
         if controller is None:
             cmd = np.stack([model.v, model.omega], -1)
@@ -390,7 +398,7 @@ class _Run:
             self._see_contact(k)
         shape = self.model.shape
         rob = self.rob[:, k]
-        box = _box_W(rob, self.obj[:, k], self.face)
+        box = _box_W(rob, self.obj[:, k], self.face, self.turns)
         mode = self.start_mode if k == 0 else self.mode[:, k - 1]
 
         def batch(a: np.ndarray, *tail: int) -> Any:
@@ -406,7 +414,7 @@ class _Run:
         final = self.state_at(n)
         shape = self.model.shape
         rob, obj = self.rob[:, : n + 1], self.obj[:, : n + 1]
-        obj_w = _box_W(rob, obj, self.face[:, None])
+        obj_w = _box_W(rob, obj, self.face[:, None], self.turns[:, None])
 
         def batch(a: np.ndarray, *tail: int) -> Any:
             return a.reshape((*shape, *a.shape[1:]))
@@ -429,10 +437,15 @@ def _describe(state: SimState) -> str:
             f"{show(state.object_R)}{more}")
 
 
-def _box_W(rob_W: FloatArray, obj_R: FloatArray, face: NDArray[np.intp]) -> FloatArray:
-    """World pose of the box frame B from the robot's pose and O's pose in R."""
+def _box_W(rob_W: FloatArray, obj_R: FloatArray, face: NDArray[np.intp],
+           turns: FloatArray | float = 0.0) -> FloatArray:
+    """World pose of the box frame B from the robot's pose and O's pose in R.
+
+    ``turns``: whole turns (radians) added to B's heading, so that it goes on from the
+    start's.
+    """
     ox, oy = rotate(rob_W[..., 2], obj_R[..., 0], obj_R[..., 1])
-    yaw = rob_W[..., 2] + obj_R[..., 2] - face * QUARTER_TURN
+    yaw = rob_W[..., 2] + obj_R[..., 2] - face * QUARTER_TURN + turns
     return np.stack([rob_W[..., 0] + ox, rob_W[..., 1] + oy, yaw], -1)
 
 

@@ -233,7 +233,9 @@ class PushTrajectory:
         ``mode`` -- that step's mode name; ``contact`` -- touching points now;
         ``face`` -- the pushed face, 0 to 3; ``phase`` -- the phase index (-1
         without phases). The last row has no step: its ``v``, ``omega`` are empty,
-        its ``mode`` is empty.
+        its ``mode`` is empty. Headings are continuous along the trajectory, not
+        wrapped to ``(-pi, pi]``: the box's starts at its start state's own and
+        turns only with the box.
 
         Parameters
         ----------
