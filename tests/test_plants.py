@@ -187,3 +187,21 @@ def test_mujoco_plant_is_one_continuous_world(mujoco):
                       lambda s: Command(0.0, 0.0), duration=0.1, control_period=0.05)
     assert np.allclose(moved.object_W[0, 0], knocked[0], atol=1e-6)
     assert int(moved.contact[0, 0]) == 0  # knocked off the bumper
+
+
+def test_both_plants_give_one_continuous_box_heading_across_the_seam(mujoco):
+    """Pushed on a turn from just below pi to past it, the box's heading goes on smoothly
+    from the start's in the simulator and in the engine alike (the engine's yaw comes
+    wrapped to (-pi, pi]); the two agree, and so does a start a whole turn along."""
+    for turns in (0, -1):
+        robot0 = np.array([0.0, 0.0, np.pi - 0.05 + 2 * np.pi * turns])
+        start = SimState.flush(PAPER_PUSH, robot_W=robot0[None])
+        tracks = []
+        for plant in (SimPlant(), MujocoPlant()):
+            tr = plant.run(PAPER_PUSH, start, lambda s: Command(0.2, 0.2 * 0.3),
+                           duration=2.0, control_period=0.05)
+            th = tr.object_W[0, :, 2]
+            assert th[0] == pytest.approx(float(start.object_W[0, 2]), abs=1e-3)
+            assert np.abs(np.diff(th)).max() < 0.05 and th[-1] > th[0] + 0.1  # past the seam
+            tracks.append(th[-1])
+        assert abs(tracks[0] - tracks[1]) < 5e-3

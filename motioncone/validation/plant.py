@@ -31,6 +31,7 @@ from .run import (
     MAX_DURATION,
     SETTLE_TIME,
     SupportFriction,
+    continuous_heading,
     engine_contact,
     engine_state,
     engine_trajectory,
@@ -366,6 +367,7 @@ class EngineWorld:
             self._step(v, w)
             self.robot = advance_pose(self.robot, v, w, dt)
         self.held = np.array([v, w])
+        rec["obj"] = list(continuous_heading(np.asarray(rec["obj"], float), float(obj0[2])))
         return world_trajectory(rec, face, stopped)
 
 

@@ -34,8 +34,8 @@ from ._engine import load_mujoco
 from .scene import SUPPORT_RADIUS, EngineSettings, Scene, build_scene
 
 __all__ = ["ENGINE_FLUSH_YAW", "REFERENCE_TIME", "SETTLE_TIME", "ArcResult", "SupportFriction",
-           "arc_pose", "engine_contact", "engine_state", "engine_trajectory", "run_arc",
-           "sim_slide"]
+           "arc_pose", "continuous_heading", "engine_contact", "engine_state",
+           "engine_trajectory", "run_arc", "sim_slide"]
 
 #: Seconds the box settles on the floor (robot and box at rest) before the push.
 SETTLE_TIME = 0.2
@@ -161,7 +161,8 @@ def engine_trajectory(t: Any, robot_W: Any, object_W: Any, touching: Any, comman
         ``final_state`` the last instant's (:func:`engine_state`).
     """
     t_ = np.asarray(t, dtype=float)
-    rob, box = np.asarray(robot_W, dtype=float), np.asarray(object_W, dtype=float)
+    rob = np.asarray(robot_W, dtype=float)
+    box = continuous_heading(np.asarray(object_W, dtype=float), float(rob[0, 2]))
     touch = np.asarray(touching, dtype=bool)
     cmd = np.asarray(command, dtype=float).reshape(-1, 2)
     rel = relative_pose(rob, box)
@@ -174,6 +175,25 @@ def engine_trajectory(t: Any, robot_W: Any, object_W: Any, touching: Any, comman
         mode=np.full(n - 1, UNKNOWN, np.int8), violation=np.full(n - 1, np.nan),
         contact=engine_contact(touch, rel), command=cmd, blocked=np.zeros(n - 1, bool),
         final_state=final, stopped=stopped, face=np.zeros(n, np.intp))
+
+
+def continuous_heading(poses: FloatArray, reference: float) -> FloatArray:
+    """``poses`` ``(T, 3)`` with the heading continuous, starting within pi of ``reference``.
+
+    An engine reports the box's yaw wrapped to ``(-pi, pi]``: it would jump by a turn
+    where the box crosses the seam, and start a turn away from a start state's heading
+    that is not wrapped (the simulator's and the robot's are continuous).
+
+    Examples
+    --------
+    >>> p = np.array([[0, 0, 3.1], [0, 0, -3.1], [0, 0, -3.0]])
+    >>> continuous_heading(p, -3.2)[:, 2].round(4).tolist()
+    [-3.1832, -3.1, -3.0]
+    """
+    out = np.array(poses, dtype=float)
+    turned = np.unwrap(out[:, 2] - reference)
+    out[:, 2] = reference + turned - 2 * np.pi * np.round(turned[0] / (2 * np.pi))
+    return out
 
 
 def arc_pose(k: float, speed: float, t: FloatArray | float) -> tuple[Any, Any, Any, Any, Any]:
