@@ -35,6 +35,7 @@ from motioncone.planning.collision import (  # noqa: E402
     rectangles_clear_of_polygons,
     rectangles_inside_workspace,
 )
+from motioncone.sim import RobotBody  # noqa: E402
 
 #: Vertices of the polygons that bracket an ellipse.
 SIDES = 720
@@ -450,6 +451,10 @@ def test_centres_from_poses_and_body_rectangle():
     (lambda: ConvexPolygon([[0, 0], [0, 1], [1, 0]]), "got clockwise ones"),
     (lambda: ConvexPolygon([[0, 0], [2, 0], [1, 0.2], [1, 1]]), "convex"),
     (lambda: ConvexPolygon([[0, 0], [1, 0], [1, 0], [0, 1]]), "repeat"),
+    (lambda: ConvexPolygon([[0, 0], [1, 0], [2, 0]]), "got vertices on one line"),
+    (lambda: ConvexPolygon([[0, 0], [2, 2], [1, 1]]), "got vertices on one line"),
+    (lambda: RobotBody.disc(-1.0), "radius must be finite and > 0"),
+    (lambda: RobotBody.disc([0.2, 0.3]), "radius must be one number"),
     # a pentagram: every turn left, but two turns in all
     (lambda: ConvexPolygon([[np.cos(a), np.sin(a)] for a in np.arange(5) * 4 * np.pi / 5]),
      "convex"),

@@ -62,6 +62,8 @@ def test_delivery_bounds_reject_bad_input(kw, name):
     (dict(true_push=9.6), "true_push"), (dict(seed=-1), "seed"),
     (dict(plan_margin=1.0), "plan_margin"), (dict(plan_margin=-0.1), "plan_margin"),
     (dict(plan_margin=float("nan")), "plan_margin"),
+    (dict(robot="husky"), "robot must be a motioncone.cases.Robot"),
+    (dict(progress=3), "progress must be callable"), (dict(replan="no"), "replan must be"),
 ])
 def test_run_push_rejects_bad_knobs(kw, name):
     with pytest.raises(ValueError, match=name):

@@ -13,6 +13,7 @@ from motioncone.planning.reposition import (
     repositioning_path,
     robot_from_box,
 )
+from motioncone.planning.search import plan_push_path
 from motioncone.planning.world import goal_headings
 from tests.test_reposition import assert_pushes_valid, assert_repositioning_is_clear
 
@@ -86,3 +87,54 @@ def test_a_quarter_turn_goal_pose_is_planned_in_a_few_hundred_expansions():
     for rep in p.repositionings:
         assert_repositioning_is_clear(rep, (), PAPER_WORKSPACE)
     assert len(face_pushes(PAPER_PUSH)) == 4
+
+
+@pytest.mark.parametrize("heading, symmetry", [
+    (np.pi, "pi"), (np.pi / 2, "half_pi"), (-np.pi / 2, "half_pi"), (2 * np.pi, None),
+    (-2 * np.pi, None)])
+def test_a_box_at_its_goal_up_to_its_symmetry_is_there(heading, symmetry):
+    """The box on the bumper already at the goal pose, its heading 0 equal to the goal's
+    modulo the symmetry (or a whole turn): an empty plan, not a loop or no plan."""
+    box = (PAPER_START[0] + 0.66, PAPER_START[1], heading)
+    path = plan_push_path(PAPER_PUSH, PAPER_START, box, workspace=PAPER_WORKSPACE,
+                          goal_symmetry=symmetry)
+    assert path.status == "found" and path.expansions == 0 and path.path.length == 0.0
+    plan = plan_repositioning_push(PAPER_PUSH, PAPER_START, box, workspace=PAPER_WORKSPACE,
+                                   goal_symmetry=symmetry)
+    assert plan.status == "found" and plan.cost == 0.0 and not plan.repositionings
+
+
+def test_goal_headings_are_wrapped_the_given_one_first():
+    """Each heading a goal stands for once, in [-pi, pi): a whole turn is the same one."""
+    for theta, symmetry, n in ((3.0, "pi", 2), (7.0, "half_pi", 4), (-9.0, None, 1)):
+        heads = goal_headings(theta, symmetry)
+        assert heads.size == n and np.all((heads >= -np.pi) & (heads < np.pi))
+        assert np.cos(heads[0] - theta) == pytest.approx(1.0)
+        gaps = np.sort(np.mod(heads - theta, 2 * np.pi))
+        np.testing.assert_allclose(gaps, 2 * np.pi / n * np.arange(n), atol=1e-12)
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    (dict(collision_step=1e-9), "collision_step must be >= MIN_COLLISION_STEP"),
+    (dict(step=float("nan")), "step must be finite"), (dict(step=-1.0), "step must be"),
+    (dict(xy_resolution=0.0), "xy_resolution must be"),
+    (dict(heuristic_weight=float("nan")), "heuristic_weight must be finite")])
+def test_every_search_option_is_checked_though_the_first_shot_is_free(kwargs, match):
+    """The straight shot reaches the goal at once (no search): bad options still raise."""
+    with pytest.raises(ValueError, match=match):
+        plan_push_path(PAPER_PUSH, PAPER_START, (2.0, 1.0), workspace=(-8, 8, -8, 8),
+                       **kwargs)
+    with pytest.raises(ValueError, match="refine must be a whole number"):
+        plan_repositioning_push(PAPER_PUSH, PAPER_START, (0.0, 0.0), workspace=PAPER_WORKSPACE,
+                                refine=1.5)
+    if "collision_step" in kwargs:
+        with pytest.raises(ValueError, match=match):
+            plan_repositioning_push(PAPER_PUSH, PAPER_START, (0.0, 0.0),
+                                    workspace=PAPER_WORKSPACE, **kwargs)
+
+
+def test_a_path_refuses_samples_finer_than_it_can_hold():
+    path = plan_push_path(PAPER_PUSH, PAPER_START, (2.0, 1.0), workspace=(-8, 8, -8, 8)).path
+    assert path.sample(0.5).shape == (1 + int(np.ceil(path.length / 0.5)), 3)
+    with pytest.raises(ValueError, match="MAX_SAMPLES"):
+        path.sample(1e-9)

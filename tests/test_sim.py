@@ -267,3 +267,14 @@ def test_full_face_slide_matches_the_analytic_solution(k, full_face_slides):
         np.testing.assert_allclose(tr.object_R[i, :, 0], 0.66, atol=1e-12)  # stays flush
         errors.append(abs(tr.object_R[i, -1, 1] / y_exact - 1))
     assert errors[0] < 1e-4 and errors[1] < errors[0] / 8  # first order in dt
+
+
+def test_a_simulation_too_long_to_record_is_refused_up_front():
+    """Steps past MAX_STEPS, or a batch past MAX_RECORD configuration-steps: a ValueError
+    naming dt, not hours of stepping or a failed allocation."""
+    push = PushConfiguration(PAPER_MU, 0.66, depth=0.32, width=0.48)
+    with pytest.raises(ValueError, match=r"dt = 1e-09 s over duration = 1.0 s makes 1e\+09"):
+        simulate_push(push, v=0.1, duration=1.0, dt=1e-9)
+    with pytest.raises(ValueError, match="MAX_RECORD"):
+        simulate_push(push, v=np.full(100_000, 0.1), duration=1.0, dt=1e-3)
+    assert len(simulate_push(push, v=0.1, duration=1.0, dt=1e-3).t) == 1001  # fine

@@ -143,6 +143,11 @@ class ConvexPolygon:
         nxt = np.roll(edges, -1, axis=0)
         cross = edges[:, 0] * nxt[:, 1] - edges[:, 1] * nxt[:, 0]
         turn = np.arctan2(cross, np.sum(edges * nxt, axis=1))
+        x, y = v[:, 0], v[:, 1]
+        area = 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
+        if abs(area) <= 1e-12 * scale * scale:
+            raise ValueError(f"vertices must enclose an area, got vertices on one line: "
+                             f"{v.tolist()}")
         if np.all(cross <= 1e-12 * length * np.roll(length, -1)):
             raise ValueError(f"vertices must be counter-clockwise, got clockwise ones "
                              f"(reverse their order): {v.tolist()}")

@@ -36,6 +36,7 @@ from scipy.optimize import minimize_scalar
 
 from .._checks import FloatArray, as_float_array, as_scalar
 from ..bounds import CurvatureBounds
+from ..poses import wrap_angle
 from ..push import PushConfiguration
 from .limits import one_push, planning_bounds
 
@@ -76,6 +77,10 @@ _CSC_FIRST, _CSC_LAST = np.array([1.0, -1.0, 1.0, -1.0]), np.array([1.0, -1.0, -
 _CCC_FIRST, _CCC_BRANCH = np.array([1.0, 1.0, -1.0, -1.0]), np.array([1.0, -1.0, 1.0, -1.0])
 # Which radius and centre (0 left, 1 right) each of those turns uses.
 _CSC_I1, _CSC_I3, _CCC_I1 = ((s < 0).astype(int) for s in (_CSC_FIRST, _CSC_LAST, _CCC_FIRST))
+
+
+#: The most poses :meth:`PushPath.sample` makes (a finer ``step`` is refused).
+MAX_SAMPLES = 10_000_000
 
 
 @dataclass(frozen=True)
@@ -215,6 +220,9 @@ class PushPath:
             Poses in W; the heading is unwrapped (continuous).
         """
         h = float(as_float_array("step", step, lower=0.0, strict=True, meaning="metres"))
+        if self.length / h > MAX_SAMPLES:
+            raise ValueError(f"step = {step!r} m along the {self.length:.6g} m path makes more "
+                             f"than MAX_SAMPLES = {MAX_SAMPLES} poses: expected a larger step")
         pieces = [(g.curvature, g.length) for g in self.segments]
         return sample_paths(self.start, [pieces], h)[0]
 
@@ -793,7 +801,9 @@ def offset_push_path(start: ArrayLike, goal: ArrayLike, k_range: tuple[float, fl
             or not 8 <= heading_samples <= MAX_HEADING_SAMPLES):
         raise ValueError(f"heading_samples must be an integer in 8..{MAX_HEADING_SAMPLES}, "
                          f"got {heading_samples!r}")
-    if g.shape == (3,):
+    if g.shape == (3,):  # the goal heading nearest the start's: the same pose, a turn apart,
+        # is the same float (else the circles of the two ends are apart by rounding)
+        g = np.array([g[0], g[1], s[2] + float(wrap_angle(g[2] - s[2]))])
         rg = robot_goals(g[:2], g[2:], off)
         words, lengths = pose_word_lengths(s, rg, k_min, k_max)
         w, _ = _best(words, lengths)

@@ -105,6 +105,7 @@ from .search import (
     ShotTable,
     bounded_shot,
     coarse_passed,
+    collision_spacing,
     end_status,
     free_groups,
     free_shortest,
@@ -1590,8 +1591,7 @@ def plan_repositioning_push(
     prints = [footprint_of(p, robot) for p in pushes]
     k_abs = max(max(-k[0], k[1]) for k in ks)
     h_step, pad = sweep_step(max(prints, key=lambda f: f.box_reach), k_abs,
-                             None if collision_step is None
-                             else positive("collision_step", collision_step))
+                             collision_spacing(collision_step))
     num = {n: positive(n, v) for n, v in (
         ("step", step), ("xy_resolution", xy_resolution), ("collision_step", h_step),
         ("transit_resolution", transit_resolution), ("push_speed", push_speed),
@@ -1603,6 +1603,9 @@ def plan_repositioning_push(
         ("clearance", clearance), ("reposition_cost", reposition_cost),
         ("heuristic_weight", heuristic_weight), ("improve_expansions", improve_expansions),
         ("refine", refine))}
+    if extra["refine"] != int(extra["refine"]):
+        raise ValueError(f"refine must be a whole number of finer searches >= 0, got "
+                         f"{refine!r}")
     table, shared = {}, {}
     for k in fs:
         off = (float(pushes[k].d_ro), float(pushes[k].y_o))

@@ -31,7 +31,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from motioncone._checks import FloatArray, as_float_array, as_scalar
 from motioncone.bounds import CurvatureBounds, compute_curvature_bounds
-from motioncone.cases import HUSKY_BODY, PAPER_WORKSPACE
+from motioncone.cases import HUSKY_BODY, PAPER_WORKSPACE, Robot
 from motioncone.outcome import Status
 from motioncone.poses import wrap_angle
 from motioncone.push import PushConfiguration
@@ -543,6 +543,14 @@ def run_push(
     if margin > 0.0 and planner == "local":
         raise ValueError(f"plan_margin needs the global planner (the local NMPC has no "
                          f"plan), got plan_margin={plan_margin!r} with planner='local'")
+    if robot is not None and not isinstance(robot, Robot):
+        raise ValueError(f"robot must be a motioncone.cases.Robot (e.g. HUSKY, BOXER), got "
+                         f"{robot!r}")
+    if progress is not None and not callable(progress):
+        raise ValueError(f"progress must be callable (it is called with the fraction done), "
+                         f"got {progress!r}")
+    if not isinstance(replan, (bool, np.bool_)):
+        raise ValueError(f"replan must be True or False, got {replan!r}")
     setting = _setting(push, s, robot=robot, plant=plant, friction_range=friction_range,
                        floor_friction=floor_friction, speed=speed, noise=noise,
                        true_push=true_push, seed=seed)

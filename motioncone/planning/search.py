@@ -647,6 +647,22 @@ def sweep_step(footprint: Shapes, k_abs: float, collision_step: float | None
     return collision_step, 0.5 * collision_step * gain
 
 
+#: The finest spacing of the collision checks, metres: finer samples cost memory and time
+#: (a path of metres at 1e-9 m is billions of poses) for nothing.
+MIN_COLLISION_STEP = 1e-4
+
+
+def collision_spacing(value: float | None) -> float | None:
+    """``collision_step`` checked: None, or one number >= :data:`MIN_COLLISION_STEP`."""
+    if value is None:
+        return None
+    h = positive("collision_step", value)
+    if h < MIN_COLLISION_STEP:
+        raise ValueError(f"collision_step must be >= MIN_COLLISION_STEP = "
+                         f"{MIN_COLLISION_STEP} m, got {value!r}")
+    return h
+
+
 def positive(name: str, value: float, integer: bool = False) -> float:
     """One number > 0 (an integer >= 1 if ``integer``), checked."""
     v = as_float_array(name, value, lower=0.0, strict=True)
@@ -743,15 +759,17 @@ def plan_push_path(
     if g.shape not in ((2,), (3,)):
         raise ValueError(f"goal must have shape (2,) or (3,), got shape {g.shape}")
     footprint = footprint_of(push, robot)
-    h_step, pad = sweep_step(footprint, max(-k_range[0], k_range[1]), None if
-                             collision_step is None else positive("collision_step",
-                                                                  collision_step))
+    h_step, pad = sweep_step(footprint, max(-k_range[0], k_range[1]),
+                             collision_spacing(collision_step))
     scene = make_scene(obstacles, workspace, footprint, pad)
     ints = {n: int(positive(n, v, True)) for n, v in (
         ("heading_bins", heading_bins), ("shot_headings", shot_headings),
         ("shot_candidates", shot_candidates), ("shot_every", shot_every),
         ("max_expansions", max_expansions))}
     improve = int(as_float_array("improve_expansions", improve_expansions, lower=0.0))
+    # every option checked now, whether or not the search comes to use it
+    move_step, resolution = positive("step", step), positive("xy_resolution", xy_resolution)
+    weight = float(as_float_array("heuristic_weight", heuristic_weight, lower=0.0))
     heads = goal_headings(g[2], goal_symmetry) if g.shape == (3,) else \
         np.linspace(-np.pi, np.pi, ints["shot_headings"], endpoint=False)
     target = ShotGoal(g, k_range, heads, ints["shot_candidates"], h_step)
@@ -764,11 +782,8 @@ def plan_push_path(
         if path is not None:
             status = Status.FOUND
         else:
-            grid = move_grid(positive("step", step), positive("xy_resolution", xy_resolution),
-                         ints["heading_bins"], k_range, h_step)
-            limits = (ints["max_expansions"], ints["shot_every"],
-                      float(as_float_array("heuristic_weight", heuristic_weight, lower=0.0)),
-                      improve)
+            grid = move_grid(move_step, resolution, ints["heading_bins"], k_range, h_step)
+            limits = (ints["max_expansions"], ints["shot_every"], weight, improve)
             status, path, n = _search(s, target, scene, grid, limits)
     return PathSearchResult(status, path, n, time.perf_counter() - t0)
 

@@ -650,11 +650,13 @@ def goal_headings(theta: float, goal_symmetry: str | None = None) -> FloatArray:
 
     Examples
     --------
+    Each in ``[-pi, pi)``, the given one first.
+
     >>> goal_headings(0.5, "pi").round(4).tolist()
-    [0.5, 3.6416]
+    [0.5, -2.6416]
     """
     n = _symmetry(goal_symmetry)
-    return np.asarray(float(theta) + 2.0 * np.pi / n * np.arange(n), dtype=float)
+    return np.asarray(wrap_angle(float(theta) + 2.0 * np.pi / n * np.arange(n)), dtype=float)
 
 
 def heading_error(theta: ArrayLike, goal_theta: float,

@@ -100,8 +100,16 @@ class RobotBody:
         Returns
         -------
         RobotBody
+
+        Raises
+        ------
+        ValueError
+            For a radius that is not one finite number > 0.
         """
-        return cls("disc", 2.0 * radius, 2.0 * radius, offset)
+        r = as_float_array("radius", radius, lower=0.0, strict=True, meaning="metres")
+        if r.ndim:
+            raise ValueError(f"radius must be one number of metres, got {radius!r}")
+        return cls("disc", 2.0 * float(r), 2.0 * float(r), offset)
 
 
 class BoxExtent(NamedTuple):

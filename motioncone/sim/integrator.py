@@ -63,6 +63,10 @@ MAX_SUBSTEPS = 1000
 #: A duration within this fraction of a step of a whole number of steps is that number
 #: of steps (the rounding of ``duration / dt``); otherwise the last step is shortened.
 STEP_ROUNDING = 1e-9
+#: The most steps one simulation records, and the most configuration-steps (each about
+#: 80 bytes of record): ``duration / dt`` or the batch beyond these is refused, not run.
+MAX_STEPS = 2_000_000
+MAX_RECORD = 50_000_000
 
 
 def _time_grid(duration: Any, dt: Any, t0: float) -> tuple[FloatArray, float]:
@@ -79,7 +83,12 @@ def _time_grid(duration: Any, dt: Any, t0: float) -> tuple[FloatArray, float]:
     dur, step = values
     if step > dur:
         raise ValueError(f"dt must not exceed duration = {dur!r}, got {step!r}")
-    n_steps = max(1, int(np.ceil(dur / step - STEP_ROUNDING)))
+    steps = np.ceil(dur / step - STEP_ROUNDING)
+    if not steps <= MAX_STEPS:
+        raise ValueError(f"dt = {step!r} s over duration = {dur!r} s makes {steps:.3g} steps, "
+                         f"more than MAX_STEPS = {MAX_STEPS}: expected a larger dt or a "
+                         "shorter duration")
+    n_steps = max(1, int(steps))
     t = t0 + np.arange(n_steps + 1, dtype=np.float64) * step
     t[-1] = t0 + dur
     return t, step
@@ -277,6 +286,11 @@ def simulate_push(
     if body is not None and not isinstance(body, RobotBody):
         raise ValueError(f"body must be a RobotBody, got {body!r}")
     model = model_from_push(push, gap_, commands, () if start is None else start.shape)
+    if len(model.mu) * (len(t) - 1) > MAX_RECORD:
+        raise ValueError(f"{len(model.mu)} configurations x {len(t) - 1} steps of dt = "
+                         f"{step!r} s is more than MAX_RECORD = {MAX_RECORD} configuration-"
+                         "steps to record: expected a larger dt, a shorter duration or a "
+                         "smaller batch")
     run = _Run(model, t, step, start, controller, body, steps_per_call(control_period, step))
     run.advance()
     return run.trajectory()
