@@ -14,7 +14,7 @@ with one noise level and one friction mismatch:
 * friction mismatch: the true bumper friction angle ``0`` or ``-20`` % off the planner's
   12 deg (9.6 deg);
 * ``--robust``: the planner and the NMPC hold the robust bounds over the friction angle's
-  range 12 deg -20 % / +20 % (``run_push(friction_range=(9.6, 14.4))``) instead of the
+  range 12 deg -20 % / +20 % (``run_push(friction_range=np.radians((9.6, 14.4)))``) instead of the
   nominal bounds;
 * ``--plan-margin F``: ``run_push(plan_margin=F)``, the planner's bounds shrunk by F of
   each face's half-width (the trackers hold the full ones).
@@ -45,8 +45,8 @@ from motioncone.planning.run import run_push
 #: The noise levels by name.
 LEVELS = {
     "none": Noise(),
-    "1cm": Noise(pose=(0.01, 1.0), latency=1),
-    "2cm": Noise(pose=(0.02, 2.0), latency=2),
+    "1cm": Noise(pose=(0.01, np.radians(1.0)), latency=1),
+    "2cm": Noise(pose=(0.02, np.radians(2.0)), latency=2),
 }
 #: The paper's goals by letter.
 GOALS = dict(zip("abcdef", PAPER_GOALS, strict=True))
@@ -57,8 +57,9 @@ def cell(goals: list[str], level: str, mismatch: float, seeds: int, plant: str,
          ) -> dict[str, Any]:
     """One row: the runs of every goal and seed at one noise level and friction mismatch."""
     angle = PAPER_FRICTION_ANGLE * (1.0 + mismatch / 100.0)
-    true = TruePush(friction_angle=angle) if mismatch else None
-    rng = (0.8 * PAPER_FRICTION_ANGLE, 1.2 * PAPER_FRICTION_ANGLE) if robust else None
+    true = TruePush(friction_angle=np.radians(angle)) if mismatch else None
+    rng = (np.radians((0.8 * PAPER_FRICTION_ANGLE, 1.2 * PAPER_FRICTION_ANGLE)) if robust
+           else None)
     noise = LEVELS[level]
     runs = []
     for letter in goals:

@@ -41,7 +41,7 @@ BODY = BOXER.body
 #: The box's goals in the robot's start frame, metres (the paper does not give its own):
 #: ahead, ahead-left and ahead-right, each one sticking arc away.
 GOALS = np.array([[3.0, 0.0], [3.0, 1.5], [3.0, -1.5]])
-NOISE = Noise(pose=(0.01, 1.0), latency=1, actuation=0.05)
+NOISE = Noise(pose=(0.01, np.radians(1.0)), latency=1, actuation=0.05)
 PERIOD = 0.05
 DURATION = 14.0
 #: The controller stops when it measures the box this close to its goal, metres: closer

@@ -608,7 +608,7 @@ def _real_world(args: argparse.Namespace) -> dict[str, Any]:
         if not 0.0 < lo <= hi < 90.0:
             raise ValueError(f"--friction-range must be LO <= HI in (0, 90) degrees, got "
                              f"{lo:g} {hi:g}")
-        kw["friction_range"] = (lo, hi)
+        kw["friction_range"] = (math.radians(lo), math.radians(hi))
     if args.pose_noise is not None or args.latency is not None \
             or args.actuation_noise is not None:
         m, deg = (0.0, 0.0) if args.pose_noise is None else args.pose_noise
@@ -629,7 +629,8 @@ def _real_world(args: argparse.Namespace) -> dict[str, Any]:
                              f"got {act:g}")
         from .planning.plants import Noise
 
-        kw["noise"] = Noise(pose=(m, deg), latency=round(periods), actuation=act)
+        kw["noise"] = Noise(pose=(m, math.radians(deg)), latency=round(periods),
+                            actuation=act)
         if args.seed is not None:
             kw["seed"] = args.seed
     if args.true_friction_angle is not None or args.box_offset is not None:
@@ -641,7 +642,8 @@ def _real_world(args: argparse.Namespace) -> dict[str, Any]:
             raise ValueError(f"--box-offset must be a number of metres, got {offset:g}")
         from .planning.plants import TruePush
 
-        kw["true_push"] = TruePush(friction_angle=true, box_offset=offset)
+        kw["true_push"] = TruePush(friction_angle=None if true is None
+                                   else math.radians(true), box_offset=offset)
     return kw
 
 

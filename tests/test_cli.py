@@ -636,10 +636,12 @@ def test_push_real_world_options_become_run_push_keywords():
         "--true-friction-angle", "9.6", "--box-offset", "0.09",
         "--friction-range", "9.6", "14.4", "--floor-friction", "0.5", "--speed", "0.3"])).keywords
     assert kw["plant"] == "mujoco" and kw["speed"] == 0.3 and kw["floor_friction"] == 0.5
-    assert kw["friction_range"] == (9.6, 14.4)
-    assert kw["noise"].pose == (0.01, 1.0) and kw["noise"].latency == 2 and kw["seed"] == 7
+    assert kw["friction_range"] == pytest.approx(np.radians((9.6, 14.4)), abs=1e-15)
+    assert kw["noise"].pose == pytest.approx((0.01, np.radians(1.0)), abs=1e-15)
+    assert kw["noise"].latency == 2 and kw["seed"] == 7
     assert kw["noise"].actuation == 0.05 and kw["replan"] is False
-    assert kw["true_push"].friction_angle == 9.6 and kw["true_push"].box_offset == 0.09
+    assert kw["true_push"].friction_angle == pytest.approx(np.radians(9.6), abs=1e-15)
+    assert kw["true_push"].box_offset == 0.09
     assert "plan_margin" not in kw
     margin = _push_options(build_parser().parse_args(["push", "--plan-margin", "0.1"]))
     assert margin.keywords["plan_margin"] == 0.1

@@ -319,7 +319,8 @@ def test_replanning_takes_the_robot_among_the_planners_options():
 def test_goal_c_on_a_lower_friction_plant_is_delivered_by_its_last_uncut_push():
     """True friction 9.6 deg, the nominal 12 deg bounds: each plan made again slides
     again; the last, with no re-plan left, is not cut and delivers."""
-    run = run_push(PAPER_PUSH, START, (2.0, -1.0), true_push=TruePush(friction_angle=9.6))
+    run = run_push(PAPER_PUSH, START, (2.0, -1.0),
+                   true_push=TruePush(friction_angle=np.radians(9.6)))
     assert run.report["replans"] == MAX_REPLANS and run.report["pushes_carried_on"] == 0
     assert run.report["max_slide"] > SLIDE_THRESHOLD
     # the plan's one push, then one per re-plan, the last run to its end

@@ -669,7 +669,8 @@ WORKSPACES = (WORKSPACE[::-1], (0.0, 0.0, 0.0, 0.0), (1.0, 1.0, -2.0, 2.0),
 OBSTACLES = ([ON_START], [ON_GOAL], [SQUARE_ON_START], [(0.2, 0.0, 0.2, 0.2, 0.0)],
              [(0.2, 0.0, -0.2, 0.2, 0.0)], [(math.nan, 0.0, 0.2, 0.2, 0.0)], [object()],
              ON_START, [[0.2, 0.0]])
-INTERVALS = ((14.4, 9.6), (math.nan, 10.0), (0.0, 0.0), (-5.0, 10.0), (10.0, 95.0), (10.0,))
+INTERVALS = ((0.25, 0.17), (math.nan, 0.17), (0.0, 0.0), (-0.1, 0.17), (0.17, 1.6), (0.17,),
+             (9.6, 14.4))
 BOUND_PAIRS = ((0.3, -0.3), (math.nan, math.nan), (math.nan, 0.3), (-math.inf, math.nan),
                (0.3,), BOUNDS["infeasible"], BOUNDS["batch"])
 POSES = ((0.0, 0.0), (math.nan, 0.0, 0.0), (0.0, 0.0, math.inf), np.zeros((3, 3)),

@@ -68,19 +68,19 @@ def test_sim_plant_true_push_slides_where_the_planner_does_not():
         return Command(0.3, 0.3 * k)
 
     nominal = SimPlant().run(PAPER_PUSH, start, ctrl, duration=3.0, control_period=0.05)
-    true = SimPlant(true_push=TruePush(friction_angle=9.6)).run(
+    true = SimPlant(true_push=TruePush(friction_angle=np.radians(9.6))).run(
         PAPER_PUSH, start, ctrl, duration=3.0, control_period=0.05)
     assert float(nominal.max_slide[0]) < 1e-12
     assert float(true.max_slide[0]) > 1e-3
 
 
 def test_true_push_changes_friction_and_surface_only():
-    true = TruePush(friction_angle=9.6, limit_surface="exact").apply(PAPER_PUSH)
+    true = TruePush(friction_angle=np.radians(9.6), limit_surface="exact").apply(PAPER_PUSH)
     assert float(true.mu) == pytest.approx(np.tan(np.radians(9.6)), abs=1e-15)
     assert float(true.d_ro) == float(PAPER_PUSH.d_ro) and true.limit_surface is not None
     assert TruePush().apply(PAPER_PUSH) is PAPER_PUSH
     with pytest.raises(ValueError, match="friction_angle"):
-        TruePush(friction_angle=95.0)
+        TruePush(friction_angle=95.0)  # degrees meant: refused
 
 
 def test_latency_delays_commands_by_exactly_k_periods():
@@ -97,7 +97,7 @@ def test_latency_delays_commands_by_exactly_k_periods():
 
 def test_seeded_noise_reproduces_and_has_its_spread():
     state = SimState.flush(PAPER_PUSH, robot_W=np.zeros((1, 3)))
-    noise = Noise(pose=(0.01, 2.0))
+    noise = Noise(pose=(0.01, np.radians(2.0)))
 
     def draws(seed, n=2000):
         world = RealWorld(noise, seed)

@@ -27,7 +27,7 @@ def _mu(deg):
 def test_robust_bounds_are_inside_the_nominal_ones_and_the_low_frictions():
     """Over a friction range the bounds are those of its lowest friction (they grow with mu)."""
     nominal = delivery_bounds(PAPER_PUSH)
-    safe = delivery_bounds(PAPER_PUSH, friction_range=(9.6, 14.4))
+    safe = delivery_bounds(PAPER_PUSH, friction_range=np.radians((9.6, 14.4)))
     low = compute_curvature_bounds(replace(PAPER_PUSH, mu=_mu(9.6)))
     assert nominal.k_min < safe.k_min < 0.0 < safe.k_max < nominal.k_max
     assert float(safe.k_max) == pytest.approx(float(low.k_max), rel=1e-9)
@@ -41,13 +41,14 @@ def test_floor_friction_gives_the_steady_turn_at_the_speed_limit():
         float(planning_bounds(PAPER_PUSH, speed=0.5, floor_friction=0.5).k_max))
     slow = delivery_bounds(PAPER_PUSH, floor_friction=0.5, speed=0.2)
     assert turn.k_max < slow.k_max < delivery_bounds(PAPER_PUSH).k_max
-    both = delivery_bounds(PAPER_PUSH, friction_range=(9.6, 14.4), floor_friction=0.5)
+    both = delivery_bounds(PAPER_PUSH, friction_range=np.radians((9.6, 14.4)), floor_friction=0.5)
     assert both.k_max < min(turn.k_max, delivery_bounds(
-        PAPER_PUSH, friction_range=(9.6, 14.4)).k_max)
+        PAPER_PUSH, friction_range=np.radians((9.6, 14.4))).k_max)
 
 
 @pytest.mark.parametrize("kw, name", [
-    (dict(friction_range=(14.0, 9.0)), "friction_range"),
+    (dict(friction_range=(0.25, 0.16)), "friction_range"),
+    (dict(friction_range=(9.6, 14.4)), "angles are radians"),
     (dict(friction_range=(5.0,)), "friction_range"),
     (dict(speed=0.3), "speed"),
     (dict(floor_friction=-1.0), "floor_friction"),
@@ -78,11 +79,11 @@ def casadi():
 @pytest.mark.slow
 def test_robust_bounds_deliver_a_box_on_lower_friction_without_a_slide(casadi):
     """True friction 9.6 deg, planned as 9.6-14.4 deg: goal b delivered, the box never slides."""
-    run = run_push(PAPER_PUSH, PAPER_START, (2.0, 0.0), friction_range=(9.6, 14.4),
-                   true_push=TruePush(friction_angle=9.6))
+    run = run_push(PAPER_PUSH, PAPER_START, (2.0, 0.0), friction_range=np.radians((9.6, 14.4)),
+                   true_push=TruePush(friction_angle=np.radians(9.6)))
     rep = run.report
     assert run.success and rep["max_slide"] <= 1e-3
-    safe = delivery_bounds(PAPER_PUSH, friction_range=(9.6, 14.4))
+    safe = delivery_bounds(PAPER_PUSH, friction_range=np.radians((9.6, 14.4)))
     assert rep["bounds"] == {"k_min": float(safe.k_min), "k_max": float(safe.k_max)}
     for key in ("replans", "plant", "bounds", "robot", "goal_heading_error"):
         assert key in rep
@@ -93,7 +94,7 @@ def test_robust_bounds_deliver_a_box_on_lower_friction_without_a_slide(casadi):
 @pytest.mark.slow
 def test_noise_and_latency_runs_are_reproduced_by_their_seed(casadi):
     """A straight delivery (goal d) under 1 cm / 1 deg noise and one period of latency."""
-    noise = Noise(pose=(0.01, 1.0), latency=1)
+    noise = Noise(pose=(0.01, np.radians(1.0)), latency=1)
     a, b, c = (run_push(PAPER_PUSH, PAPER_START, (0.0, 1.0), noise=noise, seed=s)
                for s in (5, 5, 6))
     assert a.success and c.success
@@ -186,9 +187,9 @@ def test_a_plan_margin_plans_inside_the_bounds_the_trackers_hold(casadi):
                                       workspace=(-3.0, 3.0, -3.0, 3.0))
     assert max(abs(seg.curvature) for ph in nominal.phases
                for seg in ph.path.segments) > 0.8 * float(full.k_max)
-    robust = delivery_bounds(PAPER_PUSH, friction_range=(9.6, 14.4))
+    robust = delivery_bounds(PAPER_PUSH, friction_range=np.radians((9.6, 14.4)))
     run = run_push(PAPER_PUSH, PAPER_START, (2.0, -1.0), plan_margin=0.2,
-                   friction_range=(9.6, 14.4))
+                   friction_range=np.radians((9.6, 14.4)))
     assert run.report["bounds"]["k_max"] == pytest.approx(float(robust.k_max), rel=1e-12)
     (phase,) = run.plan.phases
     assert phase.bounds == pytest.approx(tuple(float(k) for k in robust.shrunk(0.2)),
@@ -222,10 +223,10 @@ def test_a_global_runs_violation_is_against_the_true_push(casadi):
     bounds, so against the true push its turns violate the bounds and the box slides
     (the simulator, independently); with the robust bounds over 9.6-14.4 deg nothing
     violates the true push's bounds and nothing slides."""
-    low = TruePush(friction_angle=9.6)
+    low = TruePush(friction_angle=np.radians(9.6))
     nominal = run_push(PAPER_PUSH, PAPER_START, (2.0, 0.0), true_push=low).report
     assert nominal["max_slide"] > 0.01
     assert nominal["max_constraint_violation"] > 1e-3
     robust = run_push(PAPER_PUSH, PAPER_START, (2.0, 0.0), true_push=low,
-                      friction_range=(9.6, 14.4)).report
+                      friction_range=np.radians((9.6, 14.4))).report
     assert robust["max_slide"] < 1e-6 and robust["max_constraint_violation"] < 1e-9

@@ -57,6 +57,10 @@ class Plant(Protocol):
         ...
 
 
+#: Said after an angle too large to be meant in radians.
+_DEGREES_HINT = " (angles are radians: np.radians of degrees)"
+
+
 @dataclass(frozen=True)
 class TruePush:
     """How the true push differs from the planner's.
@@ -64,7 +68,7 @@ class TruePush:
     Parameters
     ----------
     friction_angle : float, optional
-        The true bumper-box friction angle, degrees, in (0, 90) (default: the
+        The true bumper-box friction angle, radians, in (0, pi / 2) (default: the
         planner's friction).
     box_offset : float, optional
         The true box's offset along the bumper at the start, metres (default 0): the
@@ -79,7 +83,7 @@ class TruePush:
     Examples
     --------
     >>> from motioncone.cases import PAPER_PUSH
-    >>> true = TruePush(friction_angle=9.6).apply(PAPER_PUSH)
+    >>> true = TruePush(friction_angle=np.radians(9.6)).apply(PAPER_PUSH)
     >>> round(float(true.mu), 4), float(true.d_ro)
     (0.1691, 0.66)
     """
@@ -90,10 +94,10 @@ class TruePush:
 
     def __post_init__(self) -> None:
         if self.friction_angle is not None:
-            a = float(as_float_array("friction_angle", self.friction_angle, meaning="degrees"))
-            if not 0.0 < a < 90.0:
-                raise ValueError(f"friction_angle must be in (0, 90) degrees, got "
-                                 f"{self.friction_angle!r}")
+            a = float(as_float_array("friction_angle", self.friction_angle, meaning="radians"))
+            if not 0.0 < a < np.pi / 2:
+                raise ValueError(f"friction_angle must be in (0, pi / 2) radians, got "
+                                 f"{self.friction_angle!r}{_DEGREES_HINT if a >= 1.5 else ''}")
             object.__setattr__(self, "friction_angle", a)
         object.__setattr__(self, "box_offset", float(as_float_array(
             "box_offset", self.box_offset, meaning="metres along the bumper")))
@@ -102,7 +106,7 @@ class TruePush:
         """The true push of the planner's ``push`` (its friction and limit surface)."""
         changes: dict[str, Any] = {}
         if self.friction_angle is not None:
-            changes["mu"] = float(np.tan(np.radians(self.friction_angle)))
+            changes["mu"] = float(np.tan(self.friction_angle))
         if self.limit_surface is not None:
             changes["limit_surface"] = self.limit_surface
         return replace(push, **changes) if changes else push
@@ -259,7 +263,7 @@ class Noise:
     ----------
     pose : (float, float), optional
         Standard deviations of the measurement noise on the robot's and the box's
-        poses: metres on ``x`` and ``y`` each, degrees on the yaw (default none).
+        poses: metres on ``x`` and ``y`` each, radians on the yaw (default none).
     latency : int, optional
         Whole control periods between a measurement and the command computed from it
         reaching the robot (default 0); the robot holds still until the first arrives.
@@ -269,8 +273,8 @@ class Noise:
 
     Examples
     --------
-    >>> Noise(pose=(0.01, 1.0), latency=1)
-    Noise(pose=(0.01, 1.0), latency=1, actuation=0.0)
+    >>> Noise(pose=(0.01, 0.02), latency=1)
+    Noise(pose=(0.01, 0.02), latency=1, actuation=0.0)
     """
 
     pose: tuple[float, float] = (0.0, 0.0)
@@ -279,9 +283,9 @@ class Noise:
 
     def __post_init__(self) -> None:
         pose = as_float_array("pose", self.pose, lower=0.0,
-                              meaning="(metres, degrees) standard deviations")
+                              meaning="(metres, radians) standard deviations")
         if pose.shape != (2,):
-            raise ValueError(f"pose must be (metres, degrees), got {self.pose!r}")
+            raise ValueError(f"pose must be (metres, radians), got {self.pose!r}")
         object.__setattr__(self, "pose", (float(pose[0]), float(pose[1])))
         if isinstance(self.latency, bool) or not isinstance(self.latency, (int, np.integer)) \
                 or self.latency < 0:
@@ -330,10 +334,10 @@ class RealWorld:
 
     def measure(self, state: SimState) -> SimState:
         """The state as measured: Gaussian noise on the robot's and the box's poses."""
-        m, deg = self.noise.pose
-        if m == 0.0 and deg == 0.0:
+        m, rad = self.noise.pose
+        if m == 0.0 and rad == 0.0:
             return state
-        scale = np.array([m, m, np.radians(deg)])
+        scale = np.array([m, m, rad])
         rob = np.asarray(state.robot_W, float)
         box = np.asarray(state.object_W, float)
         return replace(state, robot_W=rob + scale * self.rng.standard_normal(rob.shape),

@@ -254,7 +254,7 @@ def delivery_bounds(push: PushConfiguration, *, friction_range: ArrayLike | None
 
     * Nothing said: :func:`~motioncone.planning.limits.planning_bounds` of ``push``
       (quasi-static, the nominal friction).
-    * ``friction_range=(lo, hi)`` (degrees): the robust bounds over that range of the
+    * ``friction_range=(lo, hi)`` (radians): the robust bounds over that range of the
       bumper's friction angle
       (:func:`motioncone.robust.compute_robust_curvature_bounds` with ``mu_range``),
       which stick for every friction in it (under the exact limit surface where
@@ -269,7 +269,7 @@ def delivery_bounds(push: PushConfiguration, *, friction_range: ArrayLike | None
     push : PushConfiguration
         One push with its footprint.
     friction_range : (float, float), optional
-        ``(lo, hi)``, degrees, ``0 < lo <= hi < 90``.
+        ``(lo, hi)``, radians, ``0 < lo <= hi < pi / 2``.
     floor_friction : float, optional
         The floor's friction coefficient, > 0.
     speed : float, optional
@@ -290,7 +290,7 @@ def delivery_bounds(push: PushConfiguration, *, friction_range: ArrayLike | None
     --------
     >>> from motioncone.cases import PAPER_PUSH
     >>> nominal = delivery_bounds(PAPER_PUSH)
-    >>> safe = delivery_bounds(PAPER_PUSH, friction_range=(9.6, 14.4))
+    >>> safe = delivery_bounds(PAPER_PUSH, friction_range=np.radians([9.6, 14.4]))
     >>> bool(nominal.k_min < safe.k_min < 0 < safe.k_max < nominal.k_max)
     True
     """
@@ -309,11 +309,13 @@ def delivery_bounds(push: PushConfiguration, *, friction_range: ArrayLike | None
         turn = dict(speed=v, floor_friction=mu_g)
     if friction_range is None:
         return planning_bounds(push, **turn)
-    rng = as_float_array("friction_range", friction_range, meaning="(lo, hi) degrees")
-    if rng.shape != (2,) or not 0.0 < rng[0] <= rng[1] < 90.0:
-        raise ValueError(f"friction_range must be (lo, hi) degrees with 0 < lo <= hi < 90, "
-                         f"got {friction_range!r}")
-    mus = np.tan(np.radians(rng))
+    rng = as_float_array("friction_range", friction_range, meaning="(lo, hi) radians")
+    if rng.shape != (2,) or not 0.0 < rng[0] <= rng[1] < np.pi / 2:
+        hint = " (angles are radians: np.radians of degrees)" if rng.size and np.max(
+            rng) >= 1.5 else ""
+        raise ValueError(f"friction_range must be (lo, hi) radians with 0 < lo <= hi < "
+                         f"pi / 2, got {friction_range!r}{hint}")
+    mus = np.tan(rng)
     nominal = compute_curvature_bounds(push)
     if push.limit_surface is None and str(nominal.regime) in ("contact_limited",
                                                               "single_curvature"):
@@ -432,7 +434,7 @@ def run_push(
         ``mujoco``; ``"drake"``: the same in Drake, extra ``drake``; or any
         :class:`~motioncone.planning.plants.Plant`).
     friction_range : (float, float), optional
-        The bumper's friction angle is only known to lie in ``(lo, hi)`` degrees: the
+        The bumper's friction angle is only known to lie in ``(lo, hi)`` radians: the
         planner and the NMPC hold the robust bounds over it (:func:`delivery_bounds`).
         Default: the push's friction is trusted.
     floor_friction : float, optional
