@@ -670,6 +670,9 @@ def _why_not_delivered(run: Any, options: _PushOptions) -> str:
                                    f"workspace {ws}: try --workspace or another --start",
         "goal_outside_workspace": f"the box at its goal {goal} is not inside the workspace "
                                   f"{ws}: try --workspace",
+        "unsteerable": "the push sticks on no curvature on one side of straight (bounds "
+                       f"{_bounds_text(report.get('bounds'))}): nothing can steer the box; "
+                       "try more --friction-angle or a wider contact",
     }
     if status in reasons:
         return reasons[status]
@@ -693,6 +696,13 @@ def _why_not_delivered(run: Any, options: _PushOptions) -> str:
     else:
         hint = "see the report, or draw the run with --plot FILE"
     return f"not delivered: {where}: {hint}"
+
+
+def _bounds_text(bounds: Any) -> str:
+    """A report's ``bounds`` as ``k_min .. k_max 1/m``."""
+    if not isinstance(bounds, dict):
+        return "n/a"
+    return f"{_sig(float(bounds['k_min']))} .. {_sig(float(bounds['k_max']))} 1/m"
 
 
 def _sig(x: float, digits: int = 3) -> str:

@@ -44,6 +44,10 @@ class Status(str, Enum):
     GOAL_OUTSIDE_WORKSPACE = "goal_outside_workspace"
     #: A run ended (its time or its steps) without delivering the box.
     NOT_DELIVERED = "not_delivered"
+    #: The push's sticking bounds leave no curvature on one side of straight
+    #: (``k_min < 0 < k_max`` fails: zero friction, a point contact, a contact off the
+    #: centre line, no sticking motion at all): no planner can steer the box with it.
+    UNSTEERABLE = "unsteerable"
 
     def __str__(self) -> str:
         return str(self.value)

@@ -52,7 +52,7 @@ from ..poses import QUARTER_TURN, compose, relative_pose
 from ..push import PushConfiguration, bumper_from_contact
 from ..sim import Command, PushTrajectory, SimState
 from ..sim.modes import MODES
-from .limits import RobotLimits, planning_bounds
+from .limits import RobotLimits, sticking_bounds
 from .mpc import MPCSolution, StablePushingMPC
 
 __all__ = ["MPCController", "PlanRecord", "ReferencePath", "contact_bounds",
@@ -454,7 +454,7 @@ def contact_bounds(push: PushConfiguration, offset: ArrayLike, *, speed: float |
     """
     extra = ({} if speed is None or floor_friction is None else
              dict(speed=speed, floor_friction=floor_friction))
-    return planning_bounds(seated(push, offset), **extra)
+    return sticking_bounds(seated(push, offset), **extra)
 
 
 def seated(push: PushConfiguration, offset: ArrayLike) -> PushConfiguration:

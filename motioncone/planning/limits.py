@@ -110,8 +110,9 @@ def planning_bounds(push: PushConfiguration, *, speed: float | None = None,
     Raises
     ------
     ValueError
-        For a batch, a push without footprint, bounds where nothing sticks, a bad
-        ``speed`` or ``floor_friction``, or one of the two without the other.
+        For a batch, a push without footprint, a bad ``speed`` or ``floor_friction``, or
+        one of the two without the other. Bounds where nothing sticks are an answer:
+        ``feasible`` False (the planners then say ``unsteerable``).
 
     Examples
     --------
@@ -138,7 +139,18 @@ def planning_bounds(push: PushConfiguration, *, speed: float | None = None,
         k_min, k_max = steady_turn_bounds(push, speed, floor_friction=floor_friction)
         b = replace(b, k_min=np.float64(k_min), k_max=np.float64(k_max),
                     feasible=np.bool_(bool(b.feasible) and not np.isnan(k_max)))
+    return b
+
+
+def sticking_bounds(push: PushConfiguration, **turn: float) -> CurvatureBounds:
+    """:func:`planning_bounds` where something must stick: a ValueError naming ``push`` else.
+
+    For the callers that hold a sticking constraint (the NMPC, a shortest path, the
+    bounds at a measured contact) rather than answer that nothing sticks.
+    """
+    b = planning_bounds(push, **turn)
     if not bool(b.feasible):
         raise ValueError(f"push admits no sticking motion (bounds {b.k_min}, {b.k_max}"
-                         + ("" if speed is None else f" at speed {speed!r}") + ")")
+                         + ("" if "speed" not in turn else f" at speed {turn['speed']!r}")
+                         + ")")
     return b

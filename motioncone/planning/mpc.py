@@ -52,7 +52,7 @@ from numpy.typing import ArrayLike
 from .._checks import FloatArray, as_float_array
 from ..bounds import CurvatureBounds
 from ..push import PushConfiguration
-from .limits import RobotLimits, one_push, planning_bounds
+from .limits import RobotLimits, one_push, sticking_bounds
 from .world import ConvexPolygon, EllipticalObstacle, Shapes, cover_rectangle
 
 __all__ = ["COVER_EXCESS", "MPCSolution", "StablePushingMPC", "enclosing_ellipse",
@@ -417,7 +417,7 @@ class StablePushingMPC:
         lim = RobotLimits() if limits is None else limits
         own_bounds = bounds is None
         if bounds is None:  # the steady turn's at v_max when the floor's friction is known
-            bounds = planning_bounds(push, **({} if floor_friction is None else dict(
+            bounds = sticking_bounds(push, **({} if floor_friction is None else dict(
                 speed=lim.v_max, floor_friction=floor_friction)))
         self.bounds = bounds
         if not isinstance(self.bounds, CurvatureBounds) or self.bounds.shape != ():

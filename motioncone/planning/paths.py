@@ -38,7 +38,7 @@ from .._checks import FloatArray, as_float_array, as_scalar
 from ..bounds import CurvatureBounds
 from ..poses import wrap_angle
 from ..push import PushConfiguration
-from .limits import one_push, planning_bounds
+from .limits import one_push, sticking_bounds
 
 __all__ = [
     "PathSegment",
@@ -399,6 +399,33 @@ def object_from_robot(poses: FloatArray, offset: tuple[float, float]) -> FloatAr
     c, s = np.cos(poses[..., 2]), np.sin(poses[..., 2])
     return np.stack([poses[..., 0] + c * d - s * y, poses[..., 1] + s * d + c * y,
                      poses[..., 2]], axis=-1)
+
+
+def steering_limits(bounds: CurvatureBounds | ArrayLike) -> tuple[float, float] | None:
+    """:func:`curvature_limits`, or None where the bounds leave no turn on one side.
+
+    None is the mechanics' answer, not an error: bounds that stick on no motion at all,
+    or on curvatures of one sign only (``k_min >= 0`` or ``k_max <= 0``: zero friction
+    gives ``(0, 0)``, a point contact one curvature). Malformed bounds (a batch, NaN in
+    a pair, ``k_min > k_max``, an infinite bound with room on both sides) still raise.
+
+    Examples
+    --------
+    >>> steering_limits((-0.5, 0.25)), steering_limits((0.0, 0.0))
+    ((-0.5, 0.25), None)
+    """
+    if isinstance(bounds, CurvatureBounds):
+        pair = np.array([np.asarray(bounds.k_min, float), np.asarray(bounds.k_max, float)])
+        if pair.ndim == 1 and (not bool(np.all(bounds.feasible))
+                               or not pair[0] <= pair[1]):  # no sticking motion
+            return None
+    else:
+        pair = as_float_array("bounds", bounds, finite=False, meaning="(k_min, k_max), 1/m")
+        if pair.shape == (2,) and not np.isnan(pair).any() and pair[0] > pair[1]:
+            raise ValueError(f"bounds must have k_min <= k_max, got ({pair[0]}, {pair[1]})")
+    if pair.shape == (2,) and not np.isnan(pair).any() and not pair[0] < 0.0 < pair[1]:
+        return None
+    return curvature_limits(bounds)
 
 
 def curvature_limits(bounds: CurvatureBounds | ArrayLike) -> tuple[float, float]:
@@ -782,7 +809,7 @@ def shortest_push_path(push: PushConfiguration, start: ArrayLike, goal: ArrayLik
     ('S', 3.34, [2.0, 1.0])
     """
     one_push(push)
-    k_range = curvature_limits(planning_bounds(push) if bounds is None else bounds)
+    k_range = curvature_limits(sticking_bounds(push) if bounds is None else bounds)
     return offset_push_path(start, goal, k_range, (float(push.d_ro), float(push.y_o)),
                             heading_samples)
 

@@ -94,11 +94,12 @@ from .paths import (
     PathSegment,
     PushPath,
     advance,
-    curvature_limits,
     object_from_robot,
     robot_goals,
+    steering_limits,
 )
 from .search import (
+    STATUSES,
     MoveGrid,
     Scene,
     ShotGoal,
@@ -131,9 +132,6 @@ __all__ = [
 #: The faces of the box, :class:`~motioncone.sim.SimState`'s convention.
 FACES = (0, 1, 2, 3)
 #: What :attr:`PushPlan.status` may say.
-STATUSES = (Status.FOUND, Status.NO_PLAN, Status.EXPANSION_LIMIT, Status.START_IN_COLLISION,
-            Status.GOAL_IN_COLLISION, Status.START_OUTSIDE_WORKSPACE,
-            Status.GOAL_OUTSIDE_WORKSPACE)
 #: A move's cost must beat a cell's best by this much (metres) to reopen it.
 COST_TOL = 1e-9
 #: For a goal pose, the heuristic's weight in the search's order until a first plan is
@@ -1450,15 +1448,18 @@ def _pushes(push: Any) -> tuple[PushConfiguration, ...]:
 
 
 def _face_bounds(pushes: tuple[PushConfiguration, ...],
-                 bounds: Any) -> list[tuple[float, float]]:
-    """``(k_min, k_max)`` per face: :func:`planning_bounds` of its push, or given."""
+                 bounds: Any) -> list[tuple[float, float] | None]:
+    """``(k_min, k_max)`` per face: :func:`planning_bounds` of its push, or given.
+
+    None for a face whose bounds leave no turn on one side (:func:`steering_limits`).
+    """
     if bounds is None:
-        return [curvature_limits(planning_bounds(p)) for p in pushes]
+        return [steering_limits(planning_bounds(p)) for p in pushes]
     given = list(bounds) if isinstance(bounds, Sequence) else []
     if len(given) != 4:
         raise ValueError(f"bounds must be four (k_min, k_max) pairs or CurvatureBounds "
                          f"(one per face), got {bounds!r}")
-    return [curvature_limits(b) for b in given]
+    return [steering_limits(b) for b in given]
 
 
 def _faces(faces: Any, start_face: Any) -> tuple[tuple[int, ...], int]:
@@ -1586,8 +1587,10 @@ def plan_repositioning_push(
     if g.shape not in ((2,), (3,)):
         raise ValueError(f"goal must have shape (2,) or (3,), got shape {g.shape}")
     pushes = _pushes(push)
-    ks = _face_bounds(pushes, bounds)
+    steer = _face_bounds(pushes, bounds)
     fs, f0 = _faces(faces, start_face)
+    unsteerable = any(steer[k] is None for k in fs)  # an answer, once the options are checked
+    ks = [(-1.0, 1.0) if b is None else b for b in steer]
     prints = [footprint_of(p, robot) for p in pushes]
     k_abs = max(max(-k[0], k[1]) for k in ks)
     h_step, pad = sweep_step(max(prints, key=lambda f: f.box_reach), k_abs,
@@ -1624,8 +1627,9 @@ def plan_repositioning_push(
                     *_switch_costs(table, tr, extra["reposition_cost"]),
                     goal_headings(float(g[2]), goal_symmetry) if g.shape == (3,) else None,
                     max(max(-ks[k][0], ks[k][1]) for k in fs))
-    status = end_status(s, g if g.shape == (2,) else
-                        np.array([g[0], g[1], g[2] + f0 * QUARTER_TURN]), table[f0].scene)
+    status = Status.UNSTEERABLE if unsteerable else end_status(
+        s, g if g.shape == (2,) else np.array([g[0], g[1], g[2] + f0 * QUARTER_TURN]),
+        table[f0].scene)
     if status is not None:
         steps, cost, n = (), np.inf, 0
     elif not any(f.goal.headings.size for f in table.values()):

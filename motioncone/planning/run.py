@@ -38,6 +38,7 @@ from motioncone.push import PushConfiguration
 from motioncone.sim import Command, PushTrajectory, SimState
 
 from .limits import RobotLimits, one_push, planning_bounds
+from .paths import steering_limits
 from .world import as_obstacles, as_workspace
 
 __all__ = ["NMPCPhaseTracking", "PushRun", "delivery_bounds", "run_push"]
@@ -283,8 +284,8 @@ def delivery_bounds(push: PushConfiguration, *, friction_range: ArrayLike | None
     Raises
     ------
     ValueError
-        For a bad range, friction or speed, ``speed`` without ``floor_friction``, or
-        bounds where nothing sticks.
+        For a bad range, friction or speed, or ``speed`` without ``floor_friction``.
+        Bounds where nothing sticks over the range are an answer: ``feasible`` False.
 
     Examples
     --------
@@ -326,9 +327,8 @@ def delivery_bounds(push: PushConfiguration, *, friction_range: ArrayLike | None
                 for m in mus]
         b = replace(b, k_min=np.float64(max(float(b.k_min), *(float(e.k_min) for e in ends))),
                     k_max=np.float64(min(float(b.k_max), *(float(e.k_max) for e in ends))))
-    if not bool(b.feasible) or not float(b.k_min) <= float(b.k_max):
-        raise ValueError(f"push admits no sticking motion over friction_range "
-                         f"{friction_range!r} (bounds {b.k_min}, {b.k_max})")
+    if not float(b.k_min) <= float(b.k_max):  # nothing sticks over the whole range
+        b = replace(b, feasible=np.bool_(False))
     return b
 
 
@@ -558,6 +558,12 @@ def run_push(
                        true_push=true_push, seed=seed)
     setting = replace(setting, plan_margin=margin)
     true = push if true_push is None else true_push.apply(push)
+    held = setting.bounds[0] if setting.bounds is not None else planning_bounds(push)
+    if steering_limits(held) is None:  # nothing to steer the box with: an answer
+        return _completed(_still(Status.UNSTEERABLE, s, g, obs, push, None if planner ==
+                                 "local" else as_workspace(workspace), planner,
+                                 {"planner": planner, "plan_status": Status.UNSTEERABLE,
+                                  "planning_time": 0.0}), g, setting, goal_symmetry)
     if planner == "local":
         if g.shape != (2,):
             raise ValueError(f"goal must have shape (2,) for the local planner (it takes no "
@@ -757,7 +763,6 @@ def _run_global(s: FloatArray, g: FloatArray, obs: list[Any], push: PushConfigur
                 progress: Callable[[float], None] | None, setting: _Setting, replan: bool,
                 goal_symmetry: str | None, true: PushConfiguration, robot: Any) -> PushRun:
     """Plan pushes and repositionings, run the plan with the NMPC tracking each push."""
-    from motioncone.planning.closed_loop import driven_trajectory
     from motioncone.planning.execute import execute_plan
     from motioncone.planning.reposition import PushPhase, box_from_robot, plan_repositioning_push
 
@@ -786,15 +791,7 @@ def _run_global(s: FloatArray, g: FloatArray, obs: list[Any], push: PushConfigur
         base = {"planner": "global", "plan_status": status,
                 "planning_time": plan.planning_time}
     if plan is None or not plan.success:
-        done = plan is None
-        report = _report(status, done, 0.0 if done else float("nan"), 0.0, left, 0.0, 0.0, 0,
-                         float("nan"), **base, repositionings=0, faces=[],
-                         touched_box=False if done else None,  # None: no plan ran
-                         in_workspace=None, repositionings_not_replanned=0, replans=0)
-        still = driven_trajectory(np.zeros(1), s[None], box0, 0,
-                                  SimState.flush(push, robot_W=s[None]), contact=2)
-        return PushRun(status, report, still, g, tuple(obs), push, "global", (("push", 0),),
-                       ws)
+        return _still(status, s, g, obs, push, ws, "global", base)
     tracking = NMPCPhaseTracking(plan, obs, progress, bounds=setting.bounds,
                                  floor_friction=setting.floor_friction, world=setting.world,
                                  limits=setting.limits, robot=robot)
@@ -816,6 +813,28 @@ def _run_global(s: FloatArray, g: FloatArray, obs: list[Any], push: PushConfigur
     if progress is not None:
         progress(1.0)
     return _stitched(run.status, report, run, g, obs, push, ws)
+
+
+def _still(status: Status, s: FloatArray, g: FloatArray, obs: list[Any],
+           push: PushConfiguration, ws: tuple[float, float, float, float] | None,
+           planner: str, base: dict[str, Any]) -> PushRun:
+    """The run of a delivery where nothing moved: delivered at the start, or not begun.
+
+    ``base``: the planner's keys of the report (its ``plan_status`` and planning time).
+    """
+    from motioncone.planning.closed_loop import driven_trajectory
+    from motioncone.planning.reposition import box_from_robot
+
+    box0 = box_from_robot(s, 0, (float(push.d_ro), float(push.y_o)))
+    done = status.success
+    report = _report(status, done, 0.0 if done else float("nan"), 0.0,
+                     float(np.hypot(*(box0[:2] - g[:2]))), 0.0, 0.0, 0, float("nan"), **base,
+                     repositionings=0, faces=[],
+                     touched_box=False if done else None,  # None: no plan ran
+                     in_workspace=None, repositionings_not_replanned=0, replans=0)
+    still = driven_trajectory(np.zeros(1), s[None], box0, 0,
+                              SimState.flush(push, robot_W=s[None]), contact=2)
+    return PushRun(status, report, still, g, tuple(obs), push, planner, (("push", 0),), ws)
 
 
 def _true_violation(run: Any, true: PushConfiguration) -> float:

@@ -52,13 +52,13 @@ from .paths import (
     PushPath,
     SampleRuns,
     advance,
-    curvature_limits,
     goal_centres,
     object_from_robot,
     offset_push_path,
     pose_word_lengths,
     robot_goals,
     sample_paths,
+    steering_limits,
 )
 from .world import (
     EllipticalObstacle,
@@ -75,7 +75,7 @@ __all__ = ["PathSearchResult", "plan_push_path"]
 #: What :attr:`PathSearchResult.status` may say.
 STATUSES = (Status.FOUND, Status.NO_PLAN, Status.EXPANSION_LIMIT, Status.START_IN_COLLISION,
             Status.GOAL_IN_COLLISION, Status.START_OUTSIDE_WORKSPACE,
-            Status.GOAL_OUTSIDE_WORKSPACE)
+            Status.GOAL_OUTSIDE_WORKSPACE, Status.UNSTEERABLE)
 #: A move's cost must beat a cell's best by this much (metres) to reopen it.
 COST_TOL = 1e-9
 BoolArray = NDArray[np.bool_]
@@ -751,7 +751,8 @@ def plan_push_path(
     """
     t0 = time.perf_counter()
     one_push(push)
-    k_range = curvature_limits(planning_bounds(push) if bounds is None else bounds)
+    steering = steering_limits(planning_bounds(push) if bounds is None else bounds)
+    k_range = (-1.0, 1.0) if steering is None else steering  # (the options' checks)
     s = as_float_array("start", start, meaning="robot pose (x, y, theta)")
     g = as_float_array("goal", goal, meaning="object goal (x, y[, theta])")
     if s.shape != (3,):
@@ -772,6 +773,8 @@ def plan_push_path(
     weight = float(as_float_array("heuristic_weight", heuristic_weight, lower=0.0))
     heads = goal_headings(g[2], goal_symmetry) if g.shape == (3,) else \
         np.linspace(-np.pi, np.pi, ints["shot_headings"], endpoint=False)
+    if steering is None:  # nothing to steer the box with: an answer, not an error
+        return PathSearchResult(Status.UNSTEERABLE, None, 0, time.perf_counter() - t0)
     target = ShotGoal(g, k_range, heads, ints["shot_candidates"], h_step)
     status, target = first_checks(s, target, scene)
     path, n = None, 0
