@@ -4,8 +4,12 @@ The quasi-static bounds (:func:`motioncone.compute_curvature_bounds`) hold as th
 goes to zero. On an arc of constant ``(v, omega)`` the stuck box's centre of mass circles
 the instantaneous centre, and the bumper must supply its centripetal force on top of the
 floor's quasi-static wrench: :func:`steady_turn_bounds` is where that sum leaves the
-contact's wrench cone. The deficit grows with ``v^2``, so bounds computed at a speed
-limit are safe at every lower speed.
+contact's wrench cone. For a contact that straddles the centre line the deficit grows
+with ``v^2``, so bounds computed at a speed limit are safe at every lower speed; for one
+to one side of it a bound can move out with the speed (the centripetal force helps on
+that side): intersected with the quasi-static bounds
+(:func:`motioncone.planning.planning_bounds` does) they are safe at every lower speed,
+since a curvature's bumper wrench is affine in ``v^2``.
 """
 
 from __future__ import annotations
@@ -78,8 +82,9 @@ def steady_turn_bounds(push: PushConfiguration, speed: float, *, floor_friction:
     contact's wrench cone. Relative to the floor friction ``mu_g m g`` the extra force is
     ``v^2 k / (mu_g g)`` across the push, so the floor's friction ``mu_g`` enters, unlike
     the quasi-static bounds; for a full-face contact the bound falls by about
-    ``v^2 |k'| / (mu mu_g g)`` (the force relative to the bumper's friction). The
-    deficit grows with ``v^2``: bounds at a speed are safe at every lower one.
+    ``v^2 |k'| / (mu mu_g g)`` (the force relative to the bumper's friction). The search
+    starts straight ahead where that sticks, else in the middle of the quasi-static
+    bounds (a contact to one side of the centre line, whose bounds have one sign).
 
     Parameters
     ----------
@@ -127,13 +132,17 @@ def steady_turn_bounds(push: PushConfiguration, speed: float, *, floor_friction:
                          f"within {MAGNITUDE_RANGE[1]:g} (a centripetal force a float "
                          f"can hold), got speed={speed!r}, floor_friction={floor_friction!r}")
     qs = compute_curvature_bounds(push)
-    if not _sticks_in_turn(push, rays, surface, 0.0, inertia):
+    q_lo, q_hi = float(qs.k_min), float(qs.k_max)
+    k0 = _sticking_start(push, rays, surface, inertia, q_lo, q_hi, bool(qs.feasible))
+    if k0 is None:
         return float("nan"), float("nan")
     out = []
-    for side, k_qs in ((-1.0, float(qs.k_min)), (1.0, float(qs.k_max))):
-        scale = abs(k_qs) if np.isfinite(k_qs) and k_qs != 0 else 1.0
+    for side, k_qs in ((-1.0, q_lo), (1.0, q_hi)):
+        # outwards from k0, in steps of the quasi-static bound's distance from it
+        reach = abs(k_qs - k0)
+        scale = reach if np.isfinite(reach) and reach > 0 else 1.0
         lo, hi = 0.0, scale
-        while _sticks_in_turn(push, rays, surface, side * hi, inertia):
+        while _sticks_in_turn(push, rays, surface, k0 + side * hi, inertia):
             lo, hi = hi, 2.0 * hi
             if hi > 100.0 * scale:
                 break
@@ -141,7 +150,30 @@ def steady_turn_bounds(push: PushConfiguration, speed: float, *, floor_friction:
             out.append(side * float("inf"))
             continue
         edge = bisect_last_true(
-            lambda k, s=side: _sticks_in_turn(push, rays, surface, s * k, inertia), lo, hi,
-            rel_tol * scale)
-        out.append(side * edge)
+            lambda t, s=side: _sticks_in_turn(push, rays, surface, k0 + s * t, inertia), lo,
+            hi, rel_tol * scale)
+        out.append(k0 + side * edge)
     return out[0], out[1]
+
+
+def _sticking_start(push: PushConfiguration, rays: FloatArray, surface: Any, inertia: float,
+                    q_lo: float, q_hi: float, feasible: bool) -> float | None:
+    """A curvature that sticks in the turn to search outwards from, or None.
+
+    Straight ahead (0) where the quasi-static bounds hold it (the bounds of a contact
+    that straddles the centre line: the search is then the one from 0), else the middle
+    of the quasi-static bounds (a contact to one side of the centre line: its bounds are
+    of one sign), else none: nothing sticks.
+    """
+    if not feasible or not q_lo <= q_hi:
+        return None
+    candidates = [0.0] if q_lo <= 0.0 <= q_hi else []
+    if np.isfinite(q_lo) and np.isfinite(q_hi):
+        candidates.append(0.5 * (q_lo + q_hi))
+    elif np.isfinite(q_lo) or np.isfinite(q_hi):  # one side unbounded: a step in from the other
+        end = q_lo if np.isfinite(q_lo) else q_hi
+        candidates.append(end + (1.0 if np.isfinite(q_lo) else -1.0) * max(abs(end), 1.0))
+    for k in candidates:
+        if _sticks_in_turn(push, rays, surface, k, inertia):
+            return k
+    return None

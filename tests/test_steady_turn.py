@@ -135,3 +135,45 @@ def test_the_nmpc_with_the_floor_friction_only_creeps_on_goal_c_in_the_engine():
     assert ctrl.records[0].reached is not None
     along = np.abs(et.object_R[:, 1] - et.object_R[0, 1]).max()
     assert along < 2.0e-3, along
+
+
+#: Contacts to one side of the centre line (bounds of one sign), one ending on it.
+ONE_SIDED = [(0.01, 0.24), (-0.24, -0.01), (0.0, 0.24)]
+
+
+@pytest.mark.parametrize("contact", ONE_SIDED)
+def test_at_rest_a_one_sided_contact_turns_as_its_quasi_static_bounds(contact):
+    """The nnls wrench-cone test at speed 0 against the bounds machinery: the same
+    interval (to the bisection's tolerance), finite where the quasi-static one is."""
+    push = PushConfiguration(PAPER_MU, 0.66, depth=0.32, width=0.48, contact=contact)
+    qs = compute_curvature_bounds(push)
+    lo, hi = steady_turn_bounds(push, 0.0, floor_friction=0.5)
+    scale = max(abs(float(qs.k_min)), abs(float(qs.k_max)))
+    assert lo == pytest.approx(float(qs.k_min), abs=1e-5 * scale)
+    assert hi == pytest.approx(float(qs.k_max), abs=1e-5 * scale)
+
+
+@pytest.mark.parametrize("contact", ONE_SIDED)
+def test_planning_bounds_at_a_speed_stick_at_every_lower_speed(contact):
+    """For a one-sided contact the turn's bound moves out with the speed on one side;
+    planning_bounds intersects it with the quasi-static ones, and both of its ends then
+    stick at every speed from rest to the limit (the wrench is affine in v^2)."""
+    from motioncone.steady_turn import _sticks_in_turn
+    from motioncone.wrench_cone import face_wrench_cone_rays
+
+    push = PushConfiguration(PAPER_MU, 0.66, depth=0.32, width=0.48, contact=contact)
+    qs = planning_bounds(push)
+    b = planning_bounds(push, speed=0.5, floor_friction=0.5)
+    assert float(qs.k_min) <= float(b.k_min) <= float(b.k_max) <= float(qs.k_max)
+    rays = np.asarray(face_wrench_cone_rays(push.mu, push.depth, push.contact), float)
+    surface = push.surface()
+    for v in np.linspace(0.0, 0.5, 6):
+        inertia = v * v / (0.5 * 9.81)
+        for k in (float(b.k_min), float(b.k_max)):
+            k_in = k + np.sign(float(b.k_min) + float(b.k_max) - 2 * k) * 1e-6  # just inside
+            assert _sticks_in_turn(push, rays, surface, k_in, inertia), (v, k)
+    if 0.0 not in contact:  # wholly to one side: the turn alone moves a bound out
+        from dataclasses import replace
+
+        raw = steady_turn_bounds(replace(push, limit_surface="exact"), 0.5, floor_friction=0.5)
+        assert raw[0] < float(qs.k_min) - 1e-3 or raw[1] > float(qs.k_max) + 1e-3

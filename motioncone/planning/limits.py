@@ -89,9 +89,13 @@ def planning_bounds(push: PushConfiguration, *, speed: float | None = None,
     they are instead the bounds of a steady turn at ``speed`` under the same surface
     (:func:`motioncone.steady_turn.steady_turn_bounds`): the bumper also supplies the
     box's centripetal force, which narrows the bounds by about
-    ``v^2 |k'| / (mu mu_g g)`` for a full face (7.6 % at 0.5 m/s, ``mu_g = 0.5``). The
-    narrowing grows with ``v^2``, so bounds at a speed limit are safe at every lower
-    speed. Their ``regime`` and limit fields stay the quasi-static bounds'.
+    ``v^2 |k'| / (mu mu_g g)`` for a full face (7.6 % at 0.5 m/s, ``mu_g = 0.5``),
+    intersected with the quasi-static bounds: then they are safe at every speed up to
+    ``speed`` (the bumper's wrench at a curvature is affine in ``v^2``, so a curvature
+    that sticks at rest and at ``speed`` sticks at every speed between; for a contact to
+    one side of the centre line a bound can move *out* with the speed, and the
+    intersection keeps it). Their ``regime`` and limit fields stay the quasi-static
+    bounds'.
 
     Parameters
     ----------
@@ -136,9 +140,15 @@ def planning_bounds(push: PushConfiguration, *, speed: float | None = None,
         push = replace(push, limit_surface="exact")
         b = compute_curvature_bounds(push)
     if speed is not None and floor_friction is not None:
+        # with the quasi-static bounds: safe at every speed up to ``speed`` (a curvature's
+        # bumper wrench is affine in v^2, so one that sticks at 0 and at speed sticks
+        # between; for a contact to one side of the centre line a turn's bound can move
+        # out with the speed, and the intersection keeps the slower turns safe)
         k_min, k_max = steady_turn_bounds(push, speed, floor_friction=floor_friction)
+        k_min, k_max = max(k_min, float(b.k_min)), min(k_max, float(b.k_max))
         b = replace(b, k_min=np.float64(k_min), k_max=np.float64(k_max),
-                    feasible=np.bool_(bool(b.feasible) and not np.isnan(k_max)))
+                    feasible=np.bool_(bool(b.feasible) and not np.isnan(k_max)
+                                      and k_min <= k_max))
     return b
 
 
