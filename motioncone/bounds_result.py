@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._checks import FloatArray, as_float_array, scalar_or_array
+from ._checks import FloatArray, as_float_array, broadcast_named, scalar_or_array
 
 __all__ = ["LIMITS", "REGIMES", "CurvatureBounds", "bounds_result", "regime_code",
            "regime_codes"]
@@ -251,6 +251,7 @@ class CurvatureBounds:
             raise ValueError(f"rtol must be a single number, got shape {rtol_.shape}")
         rtol = float(rtol_)
         k_lo, k_hi = np.asarray(self.k_min), np.asarray(self.k_max)
+        broadcast_named(v=v_, omega=w_, bounds=k_lo)  # names every shape if they clash
         tol = rtol * (np.abs(v_) + np.abs(w_))
         v_ = np.where((v_ < 0) & (v_ >= -tol), 0.0, v_)  # a hair backwards is at rest
         moving = v_ > 0

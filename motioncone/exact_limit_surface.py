@@ -609,13 +609,18 @@ class ExactLimitSurface:
         Raises
         ------
         ValueError
-            For a load concentrated at the centre of friction (``gamma = inf``).
+            For a load concentrated at the centre of friction (``gamma = inf``), or
+            ``samples`` not a whole number >= 3.
         """
         if not np.isfinite(self.gamma):
             raise ValueError(
                 "a load concentrated at the centre of friction has no ellipsoid to fit "
                 "(gamma = inf: its limit surface is the flat disc |f| <= mu_g N, tau = 0)"
             )
+        if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) \
+                or samples < 3:
+            raise ValueError(f"samples must be a whole number of twists >= 3 (an ellipsoid "
+                             f"has 2 parameters to fit), got {samples!r}")
         rng = np.random.default_rng(seed)
         t = rng.normal(size=(samples, 3))
         size = max(float(np.max(self.footprint)), 1e-300)

@@ -239,3 +239,10 @@ def test_projection_keeps_turns_in_place_where_only_they_stick():
     v, w = b.project([0.1, 0.0, 0.1], [0.05, 0.3, -0.2])
     assert v.tolist() == [0.0, 0.0, 0.0] and w.tolist() == [0.05, 0.3, 0.0]
     assert b.admits(v, w).all()
+
+
+def test_admits_names_the_shapes_that_do_not_broadcast():
+    b = compute_curvature_bounds(0.2, 0.66, depth=0.32, width=0.48)
+    with pytest.raises(ValueError, match=r"v with shape \(2,\), omega with shape \(3,\)"):
+        b.admits(v=[0.1, 0.2], omega=[0.0, 0.0, 0.0])
+    assert b.admits(v=[0.1, 0.2], omega=0.0).tolist() == [True, True]

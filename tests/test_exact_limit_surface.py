@@ -349,3 +349,9 @@ def test_a_twist_of_any_size_gives_the_wrench_of_its_direction(surface, twist):
     w = surface.wrench_from_twist(t)
     assert np.all(np.isfinite(w))
     assert w == pytest.approx(surface.wrench_from_twist(unit), rel=1e-12, abs=1e-15)
+
+
+@pytest.mark.parametrize("samples", [-1, 0, 2, 2.5, True])
+def test_fitting_an_ellipsoid_needs_a_whole_number_of_samples(samples):
+    with pytest.raises(ValueError, match="samples must be a whole number of twists >= 3"):
+        ExactLimitSurface(depth=0.32, width=0.48).fit_ellipsoid(samples=samples)
