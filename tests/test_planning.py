@@ -191,3 +191,13 @@ def test_bench_plan_runs(casadi, capsys, monkeypatch):
         assert stop.code in (0, None)
     out = capsys.readouterr().out
     assert "fatrop (default: tol 1e-6)" in out and "load average" in out
+
+
+def test_a_warm_start_that_is_no_solution_is_refused(casadi):
+    from motioncone.planning import StablePushingMPC
+    from motioncone.planning.ltv_mpc import LTVPushingMPC
+
+    for mpc, kind in ((StablePushingMPC(PUSH), "MPCSolution"), (LTVPushingMPC(PUSH),
+                                                                "LTVSolution")):
+        with pytest.raises(ValueError, match=f"warm must be an {kind}"):
+            mpc.solve((0, 0, 0, 0, 0), (2, 0), warm="x")

@@ -607,6 +607,9 @@ class LTVPushingMPC:
         """
         x0 = self._vector("state", state, NX)
         g = self._vector("goal", goal, 2)
+        if warm is not None and not isinstance(warm, LTVSolution):
+            raise ValueError(f"warm must be an LTVSolution (a previous solve's) or None, got "
+                             f"{warm!r}")
         n = self.horizon
         if reference is None:
             ref, on = np.zeros((n, 2)), 0.0

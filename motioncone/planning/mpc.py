@@ -552,6 +552,9 @@ class StablePushingMPC:
         if x0.shape != (NX,) or g.shape != (2,):
             raise ValueError(f"state must have shape (5,) and goal (2,), got {x0.shape}, "
                              f"{g.shape}")
+        if warm is not None and not isinstance(warm, MPCSolution):
+            raise ValueError(f"warm must be an MPCSolution (a previous solve's) or None, got "
+                             f"{warm!r}")
         n = self.problem.horizon
         p = self._p.copy()
         p[:NX], p[NX:NX + 2] = x0, g
