@@ -180,6 +180,9 @@ def test_a_run_blocked_at_every_step_reads_blocked_not_clean():
     free = simulate_push(push, v=[0.1], omega=[0.1 * k], duration=1.0, dt=0.01)
     row = push_metrics(free, (2.0, 0.0))[0]
     assert row["blocked_steps"] == 0 and math.isnan(row["first_blocked"])
+    for bad in ("x", [], [object()]):  # one record per configuration, of the right kind
+        with pytest.raises(ValueError, match="records must be one controller record"):
+            push_metrics(free, (2.0, 0.0), records=bad)
 
 
 # ---------------------------------------------------- clearance from the obstacles

@@ -585,6 +585,14 @@ def push_metrics(traj: PushTrajectory, goals: ArrayLike, *, start: ArrayLike = (
     """
     g, st, tol, obs, rad = _metrics_inputs(traj, goals, start, tolerance, obstacles, radii,
                                            bounds)
+    if records is not None and (
+            isinstance(records, (str, bytes)) or not hasattr(records, "__len__")
+            or len(records) != len(g) or not all(
+                all(hasattr(r, a) for a in ("reached", "failures", "solve_times"))
+                for r in records)):
+        raise ValueError(f"records must be one controller record per configuration "
+                         f"({len(g)}: PlanRecord, or with reached, failures and "
+                         f"solve_times), got {records!r}")
     rob = to_task_frame(st, traj.robot_W)
     obj = to_task_frame(st, traj.object_W)
     dist = np.hypot(*np.moveaxis(obj[..., :2] - g[:, None, :], -1, 0))
