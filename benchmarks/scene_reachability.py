@@ -96,7 +96,9 @@ def contacts(shifts):
         for shift in shifts:
             try:
                 b = planning_bounds(seated(p, (float(p.d_ro), float(p.y_o) + shift)))
-            except ValueError:  # the face off the bumper there, or nothing sticks
+            except ValueError:  # the face off the bumper there
+                continue
+            if not bool(b.feasible):  # nothing sticks there
                 continue
             out.append((f, (float(p.d_ro), float(p.y_o) + shift), b))
     return out

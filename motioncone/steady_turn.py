@@ -104,8 +104,9 @@ def steady_turn_bounds(push: PushConfiguration, speed: float, *, floor_friction:
     Returns
     -------
     k_min, k_max : float
-        1/m; NaN when even ``k = 0`` does not stick, +-inf when the side is unbounded
-        up to 100 times the quasi-static bound.
+        1/m; NaN when nothing sticks (not straight ahead, nor at any of the points of
+        the quasi-static bounds tried: :func:`_sticking_start`), +-inf when a side is
+        unbounded up to 100 times the quasi-static bound's distance from that start.
 
     Raises
     ------
@@ -156,20 +157,26 @@ def steady_turn_bounds(push: PushConfiguration, speed: float, *, floor_friction:
     return out[0], out[1]
 
 
+#: Where in the quasi-static bounds a start is looked for (the middle first): at speed the
+#: sticking interval of a one-sided contact shrinks and moves, and may miss the middle.
+START_FRACTIONS = (0.5, *np.linspace(0.0, 1.0, 33)[1:-1].tolist())
+
+
 def _sticking_start(push: PushConfiguration, rays: FloatArray, surface: Any, inertia: float,
                     q_lo: float, q_hi: float, feasible: bool) -> float | None:
     """A curvature that sticks in the turn to search outwards from, or None.
 
     Straight ahead (0) where the quasi-static bounds hold it (the bounds of a contact
     that straddles the centre line: the search is then the one from 0), else the middle
-    of the quasi-static bounds (a contact to one side of the centre line: its bounds are
-    of one sign), else none: nothing sticks.
+    of the quasi-static bounds or, failing that, 31 points across them
+    (:data:`START_FRACTIONS`; a contact to one side of the centre line: its bounds are
+    of one sign), else none: nothing sticks there (to that sampling).
     """
     if not feasible or not q_lo <= q_hi:
         return None
     candidates = [0.0] if q_lo <= 0.0 <= q_hi else []
-    if np.isfinite(q_lo) and np.isfinite(q_hi):
-        candidates.append(0.5 * (q_lo + q_hi))
+    if np.isfinite(q_lo) and np.isfinite(q_hi):  # the middle first, then across
+        candidates += [q_lo + f * (q_hi - q_lo) for f in START_FRACTIONS]
     elif np.isfinite(q_lo) or np.isfinite(q_hi):  # one side unbounded: a step in from the other
         end = q_lo if np.isfinite(q_lo) else q_hi
         candidates.append(end + (1.0 if np.isfinite(q_lo) else -1.0) * max(abs(end), 1.0))

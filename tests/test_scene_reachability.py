@@ -64,3 +64,12 @@ def test_an_ellipse_ahead_and_a_wall_beside_leave_no_way_to_the_goal(check):
              "ellipses": [(0.16 + 0.01 + 0.3, 2.6, 0.3, 0.4, 0.0)]}
     status, _, nearest = check.reachable(scene, 0.05, 72, 0.1, 5)
     assert status == "unreachable" and nearest == pytest.approx(y, abs=1e-9)
+
+
+def test_contacts_where_nothing_sticks_are_left_out(check):
+    """Shifted 0.4 m along a face the contact is a sliver of the box's end: where its
+    bounds stick on nothing it is no contact of the check (no NaN curvatures)."""
+    rows = check.contacts((0.0, 0.4))
+    assert rows and all(bool(b.feasible) and math.isfinite(float(b.k_min))
+                        and math.isfinite(float(b.k_max)) for _, _, b in rows)
+    assert {f for f, _, _ in rows} == {0, 1, 2, 3}  # the centred contact of every face

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -165,15 +167,34 @@ def test_planning_bounds_at_a_speed_stick_at_every_lower_speed(contact):
     qs = planning_bounds(push)
     b = planning_bounds(push, speed=0.5, floor_friction=0.5)
     assert float(qs.k_min) <= float(b.k_min) <= float(b.k_max) <= float(qs.k_max)
+    exact = replace(push, limit_surface="exact")  # the surface planning_bounds uses here
     rays = np.asarray(face_wrench_cone_rays(push.mu, push.depth, push.contact), float)
-    surface = push.surface()
+    surface = exact.surface()
     for v in np.linspace(0.0, 0.5, 6):
         inertia = v * v / (0.5 * 9.81)
         for k in (float(b.k_min), float(b.k_max)):
             k_in = k + np.sign(float(b.k_min) + float(b.k_max) - 2 * k) * 1e-6  # just inside
             assert _sticks_in_turn(push, rays, surface, k_in, inertia), (v, k)
     if 0.0 not in contact:  # wholly to one side: the turn alone moves a bound out
-        from dataclasses import replace
-
-        raw = steady_turn_bounds(replace(push, limit_surface="exact"), 0.5, floor_friction=0.5)
+        raw = steady_turn_bounds(exact, 0.5, floor_friction=0.5)
         assert raw[0] < float(qs.k_min) - 1e-3 or raw[1] > float(qs.k_max) + 1e-3
+
+
+def test_a_fast_turn_of_a_one_sided_contact_still_finds_where_it_sticks():
+    """At 1.5 m/s the sticking interval of a one-sided contact has moved off the middle
+    of the quasi-static bounds: found by the scan, every end checked by the nnls test
+    (and one step beyond each end does not stick)."""
+    from motioncone.steady_turn import _sticks_in_turn
+    from motioncone.wrench_cone import face_wrench_cone_rays
+
+    push = PushConfiguration(np.tan(np.radians(9.6)), 0.66, depth=0.32, width=0.48,
+                             contact=(0.01, 0.24), limit_surface="exact")
+    lo, hi = steady_turn_bounds(push, 1.5, floor_friction=0.5)
+    qs = compute_curvature_bounds(push)
+    assert np.isfinite(lo) and np.isfinite(hi) and lo < hi
+    assert 0.5 * (float(qs.k_min) + float(qs.k_max)) < lo  # the middle does not stick
+    rays = np.asarray(face_wrench_cone_rays(push.mu, push.depth, push.contact), float)
+    inertia = 1.5 ** 2 / (0.5 * 9.81)
+    stick = [_sticks_in_turn(push, rays, push.surface(), k, inertia)
+             for k in (lo, hi, lo - 1e-3, hi + 1e-3)]
+    assert stick == [True, True, False, False]

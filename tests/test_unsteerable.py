@@ -87,3 +87,37 @@ def test_the_command_line_says_why_in_one_line(capsys):
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "sticks on no curvature on one side" in err[0]
     assert "0 .. 0 1/m" in err[0]
+
+
+def test_an_end_of_the_range_where_nothing_sticks_at_speed_makes_it_all_unsafe():
+    """Robust over a friction range and at a speed: where an end of the range has no
+    sticking turn at that speed the result says so (feasible False), not the rest."""
+    from motioncone.steady_turn import steady_turn_bounds
+
+    push = PushConfiguration(PAPER_MU, 0.66, contact=(0.01, 0.24), **BOX)
+    ends = [planning_bounds(PushConfiguration(np.tan(a), 0.66, contact=(0.01, 0.24), **BOX),
+                            speed=3.0, floor_friction=0.5) for a in np.radians((9.6, 14.4))]
+    b = delivery_bounds(push, friction_range=np.radians((9.6, 14.4)), floor_friction=0.5,
+                        speed=3.0)
+    assert [bool(e.feasible) for e in ends] == [False, True]  # the low friction end fails
+    assert not bool(b.feasible) and np.isnan(float(b.k_min)) and np.isnan(float(b.k_max))
+    slower = delivery_bounds(push, friction_range=np.radians((9.6, 14.4)), floor_friction=0.5,
+                             speed=1.5)  # both ends stick: the intersection of them all
+    ends = [planning_bounds(PushConfiguration(np.tan(a), 0.66, contact=(0.01, 0.24), **BOX),
+                            speed=1.5, floor_friction=0.5) for a in np.radians((9.6, 14.4))]
+    assert bool(slower.feasible) and all(
+        float(e.k_min) <= float(slower.k_min) <= float(slower.k_max) <= float(e.k_max)
+        for e in ends)
+    assert np.isnan(steady_turn_bounds(push, 3.0, floor_friction=0.5)[0]) == (
+        not bool(planning_bounds(push, speed=3.0, floor_friction=0.5).feasible))
+
+
+@pytest.mark.parametrize("kw, match", [
+    (dict(planner="local", goal=(1.0, 1.0, 0.5)), "goal must have shape"),
+    (dict(planner="local", goal_symmetry="pi"), "goal_symmetry needs the global planner"),
+    (dict(planner="local", workspace=(-4, 4, -4, 4)), "workspace needs the global planner"),
+    (dict(goal=(1.0, 1.0, 0.5), goal_symmetry="bogus"), "goal_symmetry must be")])
+def test_run_push_checks_its_options_before_it_answers_unsteerable(kw, match):
+    goal = kw.pop("goal", (1.0, 1.0))
+    with pytest.raises(ValueError, match=match):
+        run_push(FRICTIONLESS, PAPER_START, goal, **kw)

@@ -286,6 +286,9 @@ class Noise:
                               meaning="(metres, radians) standard deviations")
         if pose.shape != (2,):
             raise ValueError(f"pose must be (metres, radians), got {self.pose!r}")
+        if pose[1] >= 1.5:
+            raise ValueError(f"pose's yaw standard deviation must be < 1.5 radians, got "
+                             f"{self.pose!r}{_DEGREES_HINT}")
         object.__setattr__(self, "pose", (float(pose[0]), float(pose[1])))
         if isinstance(self.latency, bool) or not isinstance(self.latency, (int, np.integer)) \
                 or self.latency < 0:

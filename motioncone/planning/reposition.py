@@ -131,7 +131,6 @@ __all__ = [
 
 #: The faces of the box, :class:`~motioncone.sim.SimState`'s convention.
 FACES = (0, 1, 2, 3)
-#: What :attr:`PushPlan.status` may say.
 #: A move's cost must beat a cell's best by this much (metres) to reopen it.
 COST_TOL = 1e-9
 #: For a goal pose, the heuristic's weight in the search's order until a first plan is
@@ -233,7 +232,8 @@ class PushPlan:
         expanded, no plan at this resolution); ``EXPANSION_LIMIT`` (undecided);
         ``START_OUTSIDE_WORKSPACE`` (the robot's or the box's disc);
         ``START_IN_COLLISION``; ``GOAL_OUTSIDE_WORKSPACE`` (the box's disc);
-        ``GOAL_IN_COLLISION`` (no free placement at the goal on any face).
+        ``GOAL_IN_COLLISION`` (no free placement at the goal on any face);
+        ``UNSTEERABLE`` (a face's bounds leave no turn on one side: nothing planned).
     steps : tuple of PushPhase and Repositioning
         In order (empty without a plan).
     goal : tuple of float

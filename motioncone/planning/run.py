@@ -74,8 +74,9 @@ class PushRun:
     ----------
     status : Status
         ``DELIVERED`` (the box within 0.1 m of its goal), ``DELIVERED_AT_START``,
-        ``NOT_DELIVERED``, or for a global run without a plan the planner's
-        :attr:`~motioncone.planning.PushPlan.status`.
+        ``NOT_DELIVERED``, ``UNSTEERABLE`` (the push's bounds leave no turn on one
+        side: nothing moved, either planner), or for a global run without a plan the
+        planner's :attr:`~motioncone.planning.PushPlan.status`.
     report : dict
         What the simulator measured (keys :data:`REPORT_KEYS`, then the planner's own:
         :func:`run_push`); JSON-serialisable.
@@ -325,6 +326,9 @@ def delivery_bounds(push: PushConfiguration, *, friction_range: ArrayLike | None
     if turn:
         ends = [planning_bounds(replace(push, mu=float(m)), **turn)
                 for m in mus]
+        if not all(bool(e.feasible) for e in ends):  # an end where nothing sticks at speed
+            return replace(b, k_min=np.float64(np.nan), k_max=np.float64(np.nan),
+                           feasible=np.bool_(False))
         b = replace(b, k_min=np.float64(max(float(b.k_min), *(float(e.k_min) for e in ends))),
                     k_max=np.float64(min(float(b.k_max), *(float(e.k_max) for e in ends))))
     if not float(b.k_min) <= float(b.k_max):  # nothing sticks over the whole range
@@ -558,12 +562,6 @@ def run_push(
                        true_push=true_push, seed=seed)
     setting = replace(setting, plan_margin=margin)
     true = push if true_push is None else true_push.apply(push)
-    held = setting.bounds[0] if setting.bounds is not None else planning_bounds(push)
-    if steering_limits(held) is None:  # nothing to steer the box with: an answer
-        return _completed(_still(Status.UNSTEERABLE, s, g, obs, push, None if planner ==
-                                 "local" else as_workspace(workspace), planner,
-                                 {"planner": planner, "plan_status": Status.UNSTEERABLE,
-                                  "planning_time": 0.0}), g, setting, goal_symmetry)
     if planner == "local":
         if g.shape != (2,):
             raise ValueError(f"goal must have shape (2,) for the local planner (it takes no "
@@ -575,6 +573,11 @@ def run_push(
             raise ValueError(f"workspace needs the global planner (the local NMPC keeps to "
                              f"no workspace), got workspace={workspace!r} with "
                              f"planner='local'")
+        held = setting.bounds[0] if setting.bounds is not None else planning_bounds(push)
+        if steering_limits(held) is None:  # nothing to steer the box with: an answer
+            return _completed(_still(Status.UNSTEERABLE, s, g, obs, push, None, "local",
+                                     {"planner": "local", "plan_status": Status.UNSTEERABLE,
+                                      "planning_time": 0.0}), g, setting, goal_symmetry)
         run = _run_local(g, obs, dur, push, progress, setting, true)
     else:
         run = _run_global(s, g, obs, push, as_workspace(workspace), progress, setting, replan,
@@ -774,6 +777,7 @@ def _run_global(s: FloatArray, g: FloatArray, obs: list[Any], push: PushConfigur
 
         held = setting.bounds or tuple(planning_bounds(p) for p in face_pushes(push))
         options["bounds"] = [tuple(float(k) for k in b.shrunk(setting.plan_margin))
+                             if steering_limits(b) is not None else b  # unsteerable: as is
                              for b in held]
     elif setting.bounds is not None:
         options["bounds"] = list(setting.bounds)

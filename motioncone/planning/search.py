@@ -96,7 +96,8 @@ class PathSearchResult:
         (the robot's or the object's disc at the start); ``START_IN_COLLISION``;
         ``GOAL_OUTSIDE_WORKSPACE`` (the object's disc at the goal);
         ``GOAL_IN_COLLISION`` (no free placement of the robot and object at the goal;
-        for a goal position, at none of the ``shot_headings`` final headings).
+        for a goal position, at none of the ``shot_headings`` final headings);
+        ``UNSTEERABLE`` (the bounds leave no turn on one side: nothing searched).
     path : PushPath or None
         The collision-free path when found.
     expansions : int
