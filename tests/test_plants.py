@@ -198,8 +198,14 @@ def test_both_plants_give_one_continuous_box_heading_across_the_seam(mujoco):
         start = SimState.flush(PAPER_PUSH, robot_W=robot0[None])
         tracks = []
         for plant in (SimPlant(), MujocoPlant()):
-            tr = plant.run(PAPER_PUSH, start, lambda s: Command(0.2, 0.2 * 0.3),
-                           duration=2.0, control_period=0.05)
+            seen = []
+
+            def ctrl(s, seen=seen):
+                seen.append(float(np.asarray(s.object_W).reshape(-1)[2]))
+                return Command(0.2, 0.2 * 0.3)
+
+            tr = plant.run(PAPER_PUSH, start, ctrl, duration=2.0, control_period=0.05)
+            assert np.abs(np.diff(seen)).max() < 0.05  # the controller sees it smooth too
             th = tr.object_W[0, :, 2]
             assert th[0] == pytest.approx(float(start.object_W[0, 2]), abs=1e-3)
             assert np.abs(np.diff(th)).max() < 0.05 and th[-1] > th[0] + 0.1  # past the seam

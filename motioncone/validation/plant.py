@@ -31,7 +31,6 @@ from .run import (
     MAX_DURATION,
     SETTLE_TIME,
     SupportFriction,
-    continuous_heading,
     engine_contact,
     engine_state,
     engine_trajectory,
@@ -347,9 +346,11 @@ class EngineWorld:
         held = np.asarray(start.command, float).reshape(2).copy()
         v, w = (float(x) for x in self.held)
         stopped = False
+        heading = float(obj0[2])  # the box's yaw goes on from the start's, as the sim's
         for i in range(n_steps + 1):
             if i % every == 0:
                 rob, obj, touch = self._measure()
+                obj[2] = heading = heading + float(wrap_angle(obj[2] - heading))
                 before = rec["touch"][-1] if rec["touch"] else None
                 for key, value in (("t", t0 + i * dt), ("rob", rob), ("obj", obj),
                                    ("touch", touch)):
@@ -367,7 +368,6 @@ class EngineWorld:
             self._step(v, w)
             self.robot = advance_pose(self.robot, v, w, dt)
         self.held = np.array([v, w])
-        rec["obj"] = list(continuous_heading(np.asarray(rec["obj"], float), float(obj0[2])))
         return world_trajectory(rec, face, stopped)
 
 
