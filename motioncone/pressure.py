@@ -326,8 +326,14 @@ class PressureDistribution:
         y = _grid(n, -width / 2, width / 2)
         xx, yy = np.meshgrid(x, y, indexing="ij")
         # any scale: normalised by the largest value before the magnitude checks
-        p = as_float_array("density", np.broadcast_to(density(xx, yy), xx.shape), lower=0.0,
-                           finite=False)
+        value = np.asarray(density(xx, yy))
+        try:
+            value = np.broadcast_to(value, xx.shape)
+        except ValueError:
+            raise ValueError(f"density(x, y) must give one value per point (shape "
+                             f"{xx.shape} for this grid, or a scalar), got shape "
+                             f"{value.shape}") from None
+        p = as_float_array("density", value, lower=0.0, finite=False)
         if not np.isfinite(p).all():
             raise ValueError("density must be finite on the footprint, got "
                              f"{p[~np.isfinite(p)].flat[0]!r}")

@@ -370,3 +370,10 @@ def test_exact_surface_force_torque_bounds_and_maximum_dissipation(data, mu_g, w
     power = w @ t.T  # power[i, j] = w(t_i) . t_j
     scale = fmax * np.linalg.norm(t * [1, 1, dist.mean_radius], axis=1)
     assert np.all(np.diag(power)[None, :] >= power - 1e-12 * scale[None, :])
+
+
+def test_a_density_of_the_wrong_shape_is_named():
+    with pytest.raises(ValueError, match=r"density\(x, y\) must give one value per point"):
+        PressureDistribution.from_density(lambda x, y: np.ones(3), 0.32, 0.48)
+    uniform = PressureDistribution.from_density(lambda x, y: 2.0, 0.32, 0.48, resolution=8)
+    assert np.allclose(uniform.weights, uniform.weights[0])  # a scalar is every cell's
