@@ -6,12 +6,15 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
 
 from motioncone import PushConfiguration, compute_curvature_bounds
 from motioncone.cases import PAPER_MU
 from motioncone.limit_surface import gamma_rectangle
 from motioncone.planning import RobotLimits, StablePushingMPC, planning_bounds
 from motioncone.steady_turn import steady_turn_bounds
+from tests.properties.strategies import examples
 
 PAPER = PushConfiguration(PAPER_MU, 0.66, depth=0.32, width=0.48)
 SHORT = PushConfiguration(np.tan(np.radians(20)), 0.5, y_o=0.05, depth=0.32, width=0.48,
@@ -198,3 +201,35 @@ def test_a_fast_turn_of_a_one_sided_contact_still_finds_where_it_sticks():
     stick = [_sticks_in_turn(push, rays, push.surface(), k, inertia)
              for k in (lo, hi, lo - 1e-3, hi + 1e-3)]
     assert stick == [True, True, False, False]
+
+
+@settings(max_examples=examples(12), deadline=None)
+@given(lo=st.floats(-0.24, 0.2), length=st.floats(0.03, 0.48), angle=st.floats(5.0, 30.0),
+       speed=st.floats(0.1, 1.2))
+def test_any_contact_at_rest_and_held_at_speed(lo, length, angle, speed):
+    """Any contact segment of the face (straddling the centre line or to one side): at rest
+    the steady turn is the quasi-static push; planning_bounds at a speed lie inside the
+    quasi-static bounds and both ends stick at rest, halfway and at the speed."""
+    from motioncone.steady_turn import _sticks_in_turn
+    from motioncone.wrench_cone import face_wrench_cone_rays
+
+    hi = min(lo + length, 0.24)
+    push = PushConfiguration(np.tan(np.radians(angle)), 0.66, depth=0.32, width=0.48,
+                             contact=(lo, hi), limit_surface="exact")
+    qs = compute_curvature_bounds(push)
+    assume(bool(qs.feasible) and np.isfinite(float(qs.k_min)) and np.isfinite(float(qs.k_max))
+           and float(qs.k_max) - float(qs.k_min) > 1e-3)
+    rest = steady_turn_bounds(push, 0.0, floor_friction=0.5)
+    scale = max(abs(float(qs.k_min)), abs(float(qs.k_max)))
+    assert rest[0] == pytest.approx(float(qs.k_min), abs=1e-5 * scale)
+    assert rest[1] == pytest.approx(float(qs.k_max), abs=1e-5 * scale)
+    b = planning_bounds(push, speed=speed, floor_friction=0.5)
+    if not bool(b.feasible):
+        return
+    assert float(qs.k_min) <= float(b.k_min) <= float(b.k_max) <= float(qs.k_max)
+    rays = np.asarray(face_wrench_cone_rays(push.mu, push.depth, push.contact), float)
+    inward = 1e-6 * scale
+    for v in (0.0, 0.5 * speed, speed):
+        inertia = v * v / (0.5 * 9.81)
+        for k in (float(b.k_min) + inward, float(b.k_max) - inward):
+            assert _sticks_in_turn(push, rays, push.surface(), k, inertia), (v, k)
