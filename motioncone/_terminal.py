@@ -10,15 +10,20 @@ __all__ = ["ProgressBar", "print_result"]
 
 
 def print_result(text: str) -> int:
-    """Print a command's result: 0, or 1 when the reader closed the pipe (``| head``).
+    """Print a command's result: 0, or 1 when stdout could not take it.
 
-    A closed pipe ends quietly: stdout is pointed at the null device so that Python's
-    flush at exit raises nothing either.
+    A reader that closed the pipe (``| head``) or a stdout that fails (a full disk: one
+    line on stderr says why) gives 1. A closed pipe ends quietly: stdout is pointed at
+    the null device so that Python's flush at exit raises nothing either.
     """
     try:
         print(text, flush=True)
     except BrokenPipeError:  # the reader went away: end quietly
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 1
+    except OSError as exc:  # e.g. a full disk: one line, not a traceback
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        print(f"motioncone: cannot write the output: {exc.strerror or exc}", file=sys.stderr)
         return 1
     return 0
 

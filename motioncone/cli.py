@@ -1,7 +1,8 @@
 """Command-line interface: ``motioncone bounds`` and friends.
 
 Exit codes: 0 success (an infeasible configuration is an answer, not an
-error); 1 the output pipe closed early (``motioncone bounds | head -1``; quietly);
+error); 1 the output could not be written: the pipe closed early
+(``motioncone bounds | true``; quietly) or stdout failed (a full disk: one line on stderr);
 2 bad options, bad parameter values, a result floating point cannot represent,
 or a bare ``motioncone`` (one line on stderr, printed before any result).
 ``motioncone push``: 0 delivered, 1 not delivered (the report, and one line on stderr
@@ -151,8 +152,9 @@ def build_parser() -> argparse.ArgumentParser:
                "them with the signed difference, marked unsafe where the ellipsoid admits "
                "curvatures beyond the exact bounds; --json keeps the chosen surface's "
                "bounds as k_min, k_max and both under 'models'. " + JSON_NULL
-               + " Exit codes: 0 success (also when no motion sticks), 1 output pipe closed "
-               "early, 2 bad options or values, options that do "
+               + " Exit codes: 0 success (also when no motion sticks), 1 the output could "
+               "not be written (the pipe closed early, or a full disk), 2 bad options or "
+               "values, options that do "
                "not apply (--centre-region without --load unknown, --plot with it, a "
                "footprint or --plot with --closed-form-only), a result floating point cannot "
                "represent, or a --plot file that cannot be written.",
@@ -785,7 +787,7 @@ def _push_main(args: argparse.Namespace) -> int:
     for option, path, types in (("--plot", args.plot, PLOT_TYPES),
                                 ("--save", args.save, SAVE_TYPES),
                                 ("--animate", args.animate, ANIMATION_TYPES)):
-        problem = _unwritable(path, types) if path else ""
+        problem = _unwritable(path, types) if path is not None else ""
         if not problem and option == "--animate" and path:
             problem = _no_writer(path)
         if problem:  # before a long run: a file that cannot be written is an error now
@@ -1159,10 +1161,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         from .validation.command import validate_main
 
         return validate_main(args)
+    if args.plot is not None and (problem := _unwritable(args.plot)):
+        print(f"motioncone: error: cannot write --plot {args.plot}: {problem}",
+              file=sys.stderr)
+        return 2
     try:
         report = _bounds_report(args)
     except ValueError as exc:
-        print(f"motioncone: error: {_plain(exc)}", file=sys.stderr)
+        print(f"motioncone: error: {_as_options(_plain(exc))}", file=sys.stderr)
         return 2
     if args.plot:  # before anything is printed: an error leaves stdout empty
         try:
@@ -1199,8 +1205,20 @@ SAVE_TYPES = (".npz", ".csv")
 ANIMATION_TYPES = (".gif", ".mp4")
 
 
+#: ``motioncone bounds``' options named as the library's parameters in its errors.
+BOUNDS_OPTIONS = ("mu", "d_ro", "y_o", "depth", "width", "contact", "gamma", "centre_region")
+
+
+def _as_options(message: str) -> str:
+    """A library error about ``d_ro`` (etc.) as one about ``--d-ro``: the option given."""
+    return re.sub(rf"^({'|'.join(BOUNDS_OPTIONS)})\b",
+                  lambda m: "--" + m.group(1).replace("_", "-"), message)
+
+
 def _unwritable(path: str, types: tuple[str, ...] = PLOT_TYPES) -> str:
     """Why ``path`` cannot take a file of one of ``types`` (an empty string when it can)."""
+    if not path or path.endswith(("/", os.sep)) or os.path.isdir(path):
+        return "expected a file name, got a directory or nothing"
     ext = os.path.splitext(path)[1].lower()
     if ext not in types:
         return f"the extension {ext or '(none)'!r} is not one of {', '.join(types)}"

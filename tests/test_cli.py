@@ -63,9 +63,12 @@ def test_closed_form_only(capsys):
 @pytest.mark.parametrize(
     "argv, match",
     [
-        (["bounds", "--mu", "-1"], "mu must be finite and >= 0.0"),
-        (["bounds", "--d-ro", "0"], "d_ro must be"),
-        (["bounds", "--contact", "0.3", "0.4"], "contact must lie on the pushed face"),
+        (["bounds", "--mu", "-1"], "--mu must be finite and >= 0.0"),
+        (["bounds", "--d-ro", "0"], "--d-ro must be"),
+        (["bounds", "--contact", "0.3", "0.4"], "--contact must lie on the pushed face"),
+        (["bounds", "--plot", "."], "cannot write --plot .: expected a file name"),
+        (["bounds", "--plot", ""], "cannot write --plot : expected a file name"),
+        (["bounds", "--plot", "bounds"], "the extension '(none)' is not one of"),
         (["bounds", "--friction-angle", "95"], "--friction-angle must be in"),
         (["bounds", "--mu", "0.2", "--friction-angle", "10"], "not allowed with"),
         (["bounds", "--bogus"], "unrecognized arguments"),
@@ -167,13 +170,14 @@ def test_bare_command_prints_usage_and_exits_2(capsys):
 @pytest.mark.parametrize(
     "argv, match",
     [
-        (["bounds", "--d-ro", "1e308"], "d_ro must be finite and > 0.0 and within 1e-100..1e+100"),
-        (["bounds", "--d-ro", "1e-300"], "d_ro must be finite and > 0.0 and within"),
+        (["bounds", "--d-ro", "1e308"],
+         "--d-ro must be finite and > 0.0 and within 1e-100..1e+100"),
+        (["bounds", "--d-ro", "1e-300"], "--d-ro must be finite and > 0.0 and within"),
         (["bounds", "--d-ro", "1e200", "--depth", "1e-200", "--width", "1e-200"],
-         "d_ro must be finite and > 0.0 and within"),
+         "--d-ro must be finite and > 0.0 and within"),
         (["bounds", "--d-ro", "1e90", "--depth", "1e-90", "--width", "1e-90"],
          "cannot be represented"),
-        (["bounds", "--y-o", "1e308"], "y_o must be finite and at most 1e+100 in magnitude"),
+        (["bounds", "--y-o", "1e308"], "--y-o must be finite and at most 1e+100 in magnitude"),
         (["bounds", "--d-ro", "1" + "0" * 400], "too large for a floating-point number"),
         (["bounds", "--mu", "9" * 5000], "too large for a floating-point number"),
     ],
@@ -855,7 +859,7 @@ def test_docs_state_every_exit_code():
 
     text = (pathlib.Path(__file__).parents[1] / "docs" / "index.md").read_text()
     section = " ".join(text.split("## Command line", 1)[1].split("```{toctree}")[0].split())
-    assert "1 the output pipe closed early" in section and "1 not delivered" in section
+    assert "1 the output could not be written" in section and "1 not delivered" in section
     assert section.count("Exit codes: 0") == 2 and "2 bad options" in section
 
 
@@ -1030,3 +1034,29 @@ def test_push_goal_pose_and_its_symmetry(capsys):
     r, _ = _push_json(["--goal", "-0.6", "1", "180", "--degrees", "--goal-symmetry", "pi"],
                       capsys)
     assert r["success"] and abs(r["goal_heading_error"]) < 0.05
+
+
+def test_an_output_that_cannot_be_taken_is_one_line_and_exit_1():
+    """stdout on a full disk: exit 1 and one line on stderr, no traceback."""
+    import os
+
+    if not os.path.exists("/dev/full"):
+        pytest.skip("no /dev/full here")
+    with open("/dev/full", "w") as full:
+        run = subprocess.run([sys.executable, "-m", "motioncone", "bounds"], stdout=full,
+                             stderr=subprocess.PIPE, text=True)
+    assert run.returncode == 1 and "Traceback" not in run.stderr
+    assert run.stderr.strip().splitlines() == [
+        "motioncone: cannot write the output: No space left on device"]
+
+
+def test_validate_refuses_an_output_under_a_file_before_the_sweep(tmp_path, capsys):
+    (tmp_path / "f").write_text("")
+    assert main(["validate", "--quick", "-o", str(tmp_path / "f" / "sub")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "is a file, not a directory" in err[0]
+
+
+def test_push_refuses_an_empty_save_path(capsys):
+    assert main(["push", "--goal", "1", "1", "--save", ""]) == 2
+    assert "cannot write --save : expected a file name" in capsys.readouterr().err

@@ -153,8 +153,10 @@ def _unusable(out: pathlib.Path) -> str:
     if out.exists() and not out.is_dir():
         return "it exists and is not a directory"
     parent = out.resolve()
-    while not parent.exists():  # the nearest existing ancestor must be writable
+    while not parent.exists():  # the nearest existing ancestor must be a writable folder
         parent = parent.parent
+    if not parent.is_dir():
+        return f"{parent} is a file, not a directory"
     if not os.access(parent, os.W_OK):
         return f"{parent} is not writable"
     return ""
