@@ -968,7 +968,7 @@ def _bounds_report(args: argparse.Namespace) -> dict[str, Any]:
         b = _represented(compute_curvature_bounds, push)
     paper = _represented(paper_curvature_bounds, mu, args.d_ro, args.y_o)
     k_min, k_max = float(b.k_min) + 0.0, float(b.k_max) + 0.0
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # 1/k of k ~ 0: inf
         r_max, r_min = (float(np.divide(1.0, k)) for k in (k_max, k_min))
     half = float(b.closed_form_half_span)
     checked = not args.closed_form_only
@@ -1079,7 +1079,7 @@ def _table(r: dict[str, Any]) -> str:
         ("k' (k_max)", _num(lead["k_max"], " 1/m") + f"   [{lead['k_max_limit']}]"),
         ("k'' (k_min)", _num(lead["k_min"], " 1/m") + f"   [{lead['k_min_limit']}]"),
     ]
-    with np.errstate(divide="ignore"):
+    with np.errstate(divide="ignore", over="ignore"):  # 1/k of k ~ 0: inf
         radii = [float(np.divide(1.0, lead[k])) for k in ("k_max", "k_min")]
     rows += [
         ("turning radius 1/k', 1/k''", f"{_num(radii[0], ' m')}, {_num(radii[1], ' m')}"),

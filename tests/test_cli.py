@@ -1060,3 +1060,15 @@ def test_validate_refuses_an_output_under_a_file_before_the_sweep(tmp_path, caps
 def test_push_refuses_an_empty_save_path(capsys):
     assert main(["push", "--goal", "1", "1", "--save", ""]) == 2
     assert "cannot write --save : expected a file name" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("argv", [["--mu", "1e-320"], ["--friction-angle", "1e-320"],
+                                  ["--y-o", "1e20"]])
+def test_a_curvature_near_zero_has_an_infinite_radius_and_no_warning(argv):
+    run = subprocess.run([sys.executable, "-W", "error::RuntimeWarning", "-m", "motioncone",
+                          "bounds", "--json", *argv], capture_output=True, text=True)
+    assert run.returncode == 0 and run.stderr == ""
+    r = json.loads(run.stdout)
+    for side in ("k_max", "k_min"):  # JSON's null for the infinite radius of a k ~ 0
+        radius = r[f"turning_radius_at_{side}"]
+        assert radius is None or abs(radius) > 1e15, (side, r[side], radius)
