@@ -1069,6 +1069,10 @@ def test_a_curvature_near_zero_has_an_infinite_radius_and_no_warning(argv):
                           "bounds", "--json", *argv], capture_output=True, text=True)
     assert run.returncode == 0 and run.stderr == ""
     r = json.loads(run.stdout)
-    for side in ("k_max", "k_min"):  # JSON's null for the infinite radius of a k ~ 0
-        radius = r[f"turning_radius_at_{side}"]
-        assert radius is None or abs(radius) > 1e15, (side, r[side], radius)
+    for side in ("k_max", "k_min"):  # JSON's null for inf: a k ~ 0's radius, or k itself
+        k, radius = r[side], r[f"turning_radius_at_{side}"]
+        if k is None:  # an unbounded side: radius 0
+            assert radius == 0.0
+        else:
+            assert (radius is None or abs(radius) > 1e15) if abs(k) < 1e-15 else (
+                radius == pytest.approx(1.0 / k)), (side, k, radius)
