@@ -106,6 +106,8 @@ def _in_motion_cone(cfg, v, omega, rtol=1e-9):
 
 
 @given(configurations())
+@example(cfg={"mu": 0.47265625, "d_ro": 1.9375, "y_o": 4.099173553719008, "depth": 1.0,
+              "width": 1.0, "contact": (0.27203803559673223, 0.27203803559673223)})  # a pole
 @settings(max_examples=examples(300), deadline=None)
 def test_inside_the_closed_form(cfg):
     b = bounds_of(cfg)
@@ -114,8 +116,16 @@ def test_inside_the_closed_form(cfg):
     # both formulas cancel in 1 -+ mu y_o / d_ro: rounding grows with its reciprocal
     cond = 1.0 / (1.0 - cfg["mu"] * abs(cfg["y_o"]) / cfg["d_ro"])
     tol = 1e-12 * cond * (1 + abs(float(p_max)) + abs(float(p_min)))
-    assert float(b.k_max) <= float(p_max) + tol
-    assert float(b.k_min) >= float(p_min) - tol
+    k_min, k_max = float(b.k_min), float(b.k_max)
+    if cond * np.finfo(float).eps > 1e-3:  # 1 - mu y_o / d_ro within rounding of 0: the
+        # closed form's bound on that side is the pole (-2e15 say, its rounding), where the
+        # library's own rounding may fall on the far side and say -inf: the same bound
+        if k_min == -np.inf and float(p_min) < 0:
+            k_min = float(p_min)
+        if k_max == np.inf and float(p_max) > 0:
+            k_max = float(p_max)
+    assert k_max <= float(p_max) + tol
+    assert k_min >= float(p_min) - tol
 
 
 @given(configurations())
