@@ -31,8 +31,25 @@ __all__ = [
     "as_y_o",
     "broadcast_named",
     "check_contact",
+    "degrees_hint",
     "scalar_or_array",
 ]
+
+#: An angle from which a refused value was most likely meant in degrees, radians.
+DEGREES_LIKELY = 1.5
+
+
+def degrees_hint(angles: Any) -> str:
+    """The end of an error message for a refused angle: a hint where it looks like degrees.
+
+    Examples
+    --------
+    >>> degrees_hint(9.6), degrees_hint([0.2, 0.3])
+    (' (angles are radians: np.radians of degrees)', '')
+    """
+    a = np.abs(np.asarray(angles, dtype=float))
+    return " (angles are radians: np.radians of degrees)" if a.size and np.nanmax(
+        a, initial=0.0) >= DEGREES_LIKELY else ""
 
 
 def _describe(value: NDArray[Any], bad: NDArray[np.bool_]) -> str:

@@ -84,7 +84,8 @@ def steady_turn_bounds(push: PushConfiguration, speed: float, *, floor_friction:
     the quasi-static bounds; for a full-face contact the bound falls by about
     ``v^2 |k'| / (mu mu_g g)`` (the force relative to the bumper's friction). The search
     starts straight ahead where that sticks, else in the middle of the quasi-static
-    bounds (a contact to one side of the centre line, whose bounds have one sign).
+    bounds or across them (a contact to one side of the centre line, whose bounds have
+    one sign).
 
     Parameters
     ----------
@@ -159,7 +160,7 @@ def steady_turn_bounds(push: PushConfiguration, speed: float, *, floor_friction:
 
 #: Where in the quasi-static bounds a start is looked for (the middle first): at speed the
 #: sticking interval of a one-sided contact shrinks and moves, and may miss the middle.
-START_FRACTIONS = (0.5, *np.linspace(0.0, 1.0, 33)[1:-1].tolist())
+START_FRACTIONS = (0.5, *(f for f in np.linspace(0.0, 1.0, 33)[1:-1].tolist() if f != 0.5))
 
 
 def _sticking_start(push: PushConfiguration, rays: FloatArray, surface: Any, inertia: float,
@@ -168,7 +169,7 @@ def _sticking_start(push: PushConfiguration, rays: FloatArray, surface: Any, ine
 
     Straight ahead (0) where the quasi-static bounds hold it (the bounds of a contact
     that straddles the centre line: the search is then the one from 0), else the middle
-    of the quasi-static bounds or, failing that, 31 points across them
+    of the quasi-static bounds or, failing that, 30 more points across them
     (:data:`START_FRACTIONS`; a contact to one side of the centre line: its bounds are
     of one sign), else none: nothing sticks there (to that sampling).
     """

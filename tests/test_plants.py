@@ -81,6 +81,10 @@ def test_true_push_changes_friction_and_surface_only():
     assert TruePush().apply(PAPER_PUSH) is PAPER_PUSH
     with pytest.raises(ValueError, match="friction_angle"):
         TruePush(friction_angle=95.0)  # degrees meant: refused
+    with pytest.raises(ValueError, match=r"friction_angle .*angles are radians"):
+        TruePush(friction_angle=12.0)
+    with pytest.raises(ValueError, match=r"yaw standard deviation .*angles are radians"):
+        Noise(pose=(0.01, 2.0))
 
 
 def test_latency_delays_commands_by_exactly_k_periods():

@@ -33,7 +33,7 @@ from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 
-from .._checks import as_float_array
+from .._checks import DEGREES_LIKELY, as_float_array, degrees_hint
 from ..cases import HUSKY_BODY
 from ..push import PushConfiguration
 from ..sim import Command, Controller, PushTrajectory, RobotBody, SimState, simulate_push
@@ -55,10 +55,6 @@ class Plant(Protocol):
             duration: float, control_period: float) -> PushTrajectory:
         """Drive ``controller`` from ``start`` until it stops or ``duration`` passes."""
         ...
-
-
-#: Said after an angle too large to be meant in radians.
-_DEGREES_HINT = " (angles are radians: np.radians of degrees)"
 
 
 @dataclass(frozen=True)
@@ -97,7 +93,7 @@ class TruePush:
             a = float(as_float_array("friction_angle", self.friction_angle, meaning="radians"))
             if not 0.0 < a < np.pi / 2:
                 raise ValueError(f"friction_angle must be in (0, pi / 2) radians, got "
-                                 f"{self.friction_angle!r}{_DEGREES_HINT if a >= 1.5 else ''}")
+                                 f"{self.friction_angle!r}{degrees_hint(a)}")
             object.__setattr__(self, "friction_angle", a)
         object.__setattr__(self, "box_offset", float(as_float_array(
             "box_offset", self.box_offset, meaning="metres along the bumper")))
@@ -286,9 +282,9 @@ class Noise:
                               meaning="(metres, radians) standard deviations")
         if pose.shape != (2,):
             raise ValueError(f"pose must be (metres, radians), got {self.pose!r}")
-        if pose[1] >= 1.5:
-            raise ValueError(f"pose's yaw standard deviation must be < 1.5 radians, got "
-                             f"{self.pose!r}{_DEGREES_HINT}")
+        if pose[1] >= DEGREES_LIKELY:
+            raise ValueError(f"pose's yaw standard deviation must be < {DEGREES_LIKELY} "
+                             f"radians, got {self.pose!r}{degrees_hint(pose[1])}")
         object.__setattr__(self, "pose", (float(pose[0]), float(pose[1])))
         if isinstance(self.latency, bool) or not isinstance(self.latency, (int, np.integer)) \
                 or self.latency < 0:

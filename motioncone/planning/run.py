@@ -29,7 +29,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from motioncone._checks import FloatArray, as_float_array, as_scalar
+from motioncone._checks import FloatArray, as_float_array, as_scalar, degrees_hint
 from motioncone.bounds import CurvatureBounds, compute_curvature_bounds
 from motioncone.cases import HUSKY_BODY, PAPER_WORKSPACE, Robot
 from motioncone.outcome import Status
@@ -313,10 +313,8 @@ def delivery_bounds(push: PushConfiguration, *, friction_range: ArrayLike | None
         return planning_bounds(push, **turn)
     rng = as_float_array("friction_range", friction_range, meaning="(lo, hi) radians")
     if rng.shape != (2,) or not 0.0 < rng[0] <= rng[1] < np.pi / 2:
-        hint = " (angles are radians: np.radians of degrees)" if rng.size and np.max(
-            rng) >= 1.5 else ""
         raise ValueError(f"friction_range must be (lo, hi) radians with 0 < lo <= hi < "
-                         f"pi / 2, got {friction_range!r}{hint}")
+                         f"pi / 2, got {friction_range!r}{degrees_hint(rng)}")
     mus = np.tan(rng)
     nominal = compute_curvature_bounds(push)
     if push.limit_surface is None and str(nominal.regime) in ("contact_limited",
@@ -573,8 +571,7 @@ def run_push(
             raise ValueError(f"workspace needs the global planner (the local NMPC keeps to "
                              f"no workspace), got workspace={workspace!r} with "
                              f"planner='local'")
-        held = setting.bounds[0] if setting.bounds is not None else planning_bounds(push)
-        if steering_limits(held) is None:  # nothing to steer the box with: an answer
+        if steering_limits(setting.reported) is None:  # nothing to steer with: an answer
             return _completed(_still(Status.UNSTEERABLE, s, g, obs, push, None, "local",
                                      {"planner": "local", "plan_status": Status.UNSTEERABLE,
                                       "planning_time": 0.0}), g, setting, goal_symmetry)
