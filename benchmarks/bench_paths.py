@@ -33,7 +33,11 @@ statuses and the CPU time (p50, p95 and max for position goals, the median for g
 poses); ``--old DIR`` also runs an older checkout in DIR (its own API, in a subprocess,
 in the same run) on the same scenes and prints its figures beside, or ``--old-results
 FILE`` reads that checkout's rows saved before (``python benchmarks/scene_set.py
-SCENES.json`` run with the old checkout on ``PYTHONPATH``).
+SCENES.json`` run with the old checkout on ``PYTHONPATH``). A second line gives the
+figures as ``run_push`` meets them: a box that starts within its 0.1 m tolerance of a
+position goal is delivered there without a plan (``delivered_at_start``, planning time
+0), where the planner alone, asked for the exact point, may search to prove that no
+push reaches it (a point a few centimetres to the side of a 3 m turn radius).
 
 ``--plan-margin M`` (with ``--scenes``) plans inside each face's bounds shrunk by ``M``
 of their half-width, as ``run_push`` and ``motioncone push`` do by default (``M`` = 0.1,
@@ -62,7 +66,8 @@ import numpy as np
 from motioncone import compute_curvature_bounds
 from motioncone.cases import PAPER_GOALS, PAPER_PUSH, PAPER_START, PAPER_WORKSPACE
 from motioncone.planning import EllipticalObstacle
-from motioncone.planning.reposition import PushPhase, plan_repositioning_push
+from motioncone.planning.reposition import PushPhase, box_from_robot, plan_repositioning_push
+from motioncone.planning.run import TOLERANCE
 from motioncone.planning.search import plan_push_path
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -241,6 +246,15 @@ def held_bounds(margin):
             for f in face_pushes(PAPER_PUSH)]
 
 
+def delivered_at_start(sc):
+    """Whether the box starts within ``run_push``'s tolerance of a position goal."""
+    if len(sc["goal"]) != 2:
+        return False
+    box = box_from_robot(np.asarray(sc["start"], float), 0,
+                         (float(PAPER_PUSH.d_ro), float(PAPER_PUSH.y_o)))
+    return bool(np.hypot(*(box[:2] - np.asarray(sc["goal"], float))) < TOLERANCE)
+
+
 def scene_rows(scenes, goal_symmetry=None, margin=0.0):
     """Plan every scene with this checkout: status, CPU seconds, expansions.
 
@@ -276,11 +290,23 @@ def summary(name, scenes, rows):
           f"{np.percentile(cpu, 95):.0f}, max {cpu.max():.0f} | goal poses {pose_ok}/"
           f"{len(poses)} found, CPU ms median {np.median(pose_cpu):.0f}, max "
           f"{pose_cpu.max():.0f}")
+    # as run_push plans: a box already within its tolerance of a position goal is
+    # delivered where it starts, and nothing is planned (planning time 0)
+    at_start = np.array([delivered_at_start(sc) for sc in scenes if len(sc["goal"]) == 2])
+    met = ok + sum(r["status"] != "found" for r, a in zip(pos, at_start, strict=True) if a)
+    cpu_run = np.where(at_start, 0.0, cpu)
+    print(f"{'':>8}  as run_push plans ({int(at_start.sum())} box(es) start within "
+          f"{TOLERANCE} m of the goal: delivered there, not planned): position goals "
+          f"{met}/{len(pos)} delivered or planned; CPU ms p50 {np.median(cpu_run):.0f}, "
+          f"p95 {np.percentile(cpu_run, 95):.0f}, max {cpu_run.max():.0f}")
     limited = sum(r["status"] == "expansion_limit" for r in pos + poses)
-    proven = all(r["status"] in ("found", "no_plan_at_resolution") for r in pos)
-    checks = (("position goals >= 95 % found", ok >= 0.95 * len(pos)),
+    proven = all(r["status"] in ("found", "no_plan_at_resolution") or a
+                 for r, a in zip(pos, at_start, strict=True))
+    checks = (("position goals >= 95 % found or delivered at the start",
+               met >= 0.95 * len(pos)),
               ("every failure a proven no_plan", proven),
-              ("position CPU p95 <= 100 ms", np.percentile(cpu, 95) <= 100),
+              ("position CPU p95 <= 100 ms (planner alone)", np.percentile(cpu, 95) <= 100),
+              ("(as run_push plans)", np.percentile(cpu_run, 95) <= 100),
               ("position CPU max <= 1 s", cpu.max() <= 1000),
               ("no goal pose at the expansion limit", limited == 0),
               ("goal-pose CPU median <= 1 s", np.median(pose_cpu) <= 1000))
