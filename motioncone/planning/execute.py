@@ -20,7 +20,7 @@ plant runs the steps instead.
   :class:`~motioncone.planning.limits.RobotLimits`) on the plant, the robot's body
   against the box at rest where it lies. It is checked: the robot's footprint (a
   rectangle behind the bumper line) must not touch the box's rectangle between leaving
-  one face and reaching the next, and its disc must stay in the workspace and out of the
+  one face and reaching the next, and must stay in the workspace and out of the
   obstacles.
 
 **Replanning** (``replan=True``, the default). During a push phase the measured box is
@@ -470,7 +470,9 @@ class StepResult:
         A repositioning: the smallest separation of the robot's footprint from the box
         between leaving and reaching it, metres (> 0: never touches); NaN for a push.
     in_workspace, clear_of_obstacles : bool
-        Whether both discs stayed inside the workspace and outside every obstacle.
+        Whether the robot's footprint and (pushing) the box stayed inside the workspace
+        and clear of every obstacle at every simulated instant, tested as the
+        rectangles they are.
     end_error : float
         A push: the box's distance from where the plan ends the phase, metres (NaN for
         a repositioning).

@@ -230,8 +230,9 @@ class PushPlan:
     status : Status
         :attr:`~motioncone.outcome.Status.FOUND`; ``NO_PLAN`` (every reachable cell
         expanded, no plan at this resolution); ``EXPANSION_LIMIT`` (undecided);
-        ``START_OUTSIDE_WORKSPACE`` (the robot's or the box's disc);
-        ``START_IN_COLLISION``; ``GOAL_OUTSIDE_WORKSPACE`` (the box's disc);
+        ``START_OUTSIDE_WORKSPACE`` (the robot's footprint or the box);
+        ``START_IN_COLLISION``; ``GOAL_OUTSIDE_WORKSPACE`` (the box at the goal: at the
+        goal's heading, or for a goal position at every heading);
         ``GOAL_IN_COLLISION`` (no free placement at the goal on any face);
         ``UNSTEERABLE`` (a face's bounds leave no turn on one side: nothing planned).
     steps : tuple of PushPhase and Repositioning
@@ -1516,9 +1517,11 @@ def plan_repositioning_push(
     goal : array_like, shape (2,) or (3,)
         The box's goal position (heading free) or the pose of its frame B, in W.
     workspace : array_like, shape (4,)
-        ``(x_min, x_max, y_min, y_max)``: both discs stay inside, metres.
-    obstacles : sequence of EllipticalObstacle, optional
-        Ellipses both discs avoid, pushing and repositioning.
+        ``(x_min, x_max, y_min, y_max)``: the robot's footprint and the box stay inside,
+        metres.
+    obstacles : sequence of EllipticalObstacle or PolygonalObstacle, optional
+        Obstacles the robot's footprint and the box avoid (true shapes), pushing and
+        repositioning.
     faces : sequence of int, optional
         The faces that may be pushed (default all four; ``(0,)``: forward pushes only).
     start_face : int, optional

@@ -425,7 +425,8 @@ def run_push(
         Pushes and repositionings tracked by the NMPC (default), or the paper's local
         NMPC alone (module docs).
     workspace : array_like, shape (4,), optional
-        ``(x_min, x_max, y_min, y_max)`` the global plan keeps both discs in (default
+        ``(x_min, x_max, y_min, y_max)`` the global plan keeps the robot's footprint and
+        the box in (default
         :data:`motioncone.cases.PAPER_WORKSPACE`).
     robot : motioncone.cases.Robot, optional
         The robot (its body behind the bumper, its name in the report; default the
@@ -508,7 +509,7 @@ def run_push(
         state is the measured one and is not constrained);
         a global run adds ``plan_status`` (the planner's
         :attr:`~motioncone.planning.PushPlan.status`, e.g.
-        ``"start_outside_workspace"`` when the robot's or the box's disc does not fit
+        ``"start_outside_workspace"`` when the robot's footprint or the box does not fit
         there, or ``"delivered_at_start"``), ``planning_time`` (s), ``repositionings``,
         ``faces`` (pushed, in order), ``touched_box`` (the robot's footprint while
         repositioning) and ``in_workspace`` (both ``None`` when no plan was found),

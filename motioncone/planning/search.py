@@ -5,12 +5,15 @@ metres forward at one of the three curvatures ``k_max``, ``0`` and ``k_min`` (so
 path holds the sticking constraint ``k_min <= omega / v <= k_max`` with ``v >= 0``); its
 cost is the robot's path length. Poses are binned on a grid of ``xy_resolution`` metres
 and ``heading_bins`` headings, and a cell is expanded once (the hybrid A* of Dolgov,
-Thrun, Montemerlo and Diebel, 2008). A pose is free when the robot's disc (radius
-``robot_radius``, at ``p_r``) and the object's disc (``object_radius``, at
-``p_o = p_r + R(theta) (d_ro, y_o)``) lie outside every
-:class:`~motioncone.planning.EllipticalObstacle` grown by the disc's radius (as in
-:class:`~motioncone.planning.StablePushingMPC`) and inside the rectangular workspace;
-moves and paths are checked every ``collision_step`` metres.
+Thrun, Montemerlo and Diebel, 2008). A pose is free when the robot's footprint (the
+rectangle behind its bumper line, at the robot's heading) and the object (its ``depth x
+width`` rectangle, centred at ``p_o = p_r + R(theta) (d_ro, y_o)``) lie inside the
+rectangular workspace and clear of every
+:class:`~motioncone.planning.EllipticalObstacle` and
+:class:`~motioncone.planning.world.PolygonalObstacle`, tested as the shapes they are
+(:mod:`~motioncone.planning.collision`); moves and paths are checked every
+``collision_step`` metres, with a clearance that covers the motion between the samples
+(conservative by at most :data:`SWEEP_EXCESS`).
 
 The goal is reached only by an *analytic shot*: from an expanded pose, the shortest
 obstacle-free paths of :mod:`~motioncone.planning.paths` to the object's goal (for a goal
@@ -93,8 +96,9 @@ class PathSearchResult:
         :attr:`~motioncone.outcome.Status.FOUND`; ``NO_PLAN`` (every reachable cell
         expanded, no free shot: no path at this resolution); ``EXPANSION_LIMIT``
         (undecided: the search stopped at ``max_expansions``); ``START_OUTSIDE_WORKSPACE``
-        (the robot's or the object's disc at the start); ``START_IN_COLLISION``;
-        ``GOAL_OUTSIDE_WORKSPACE`` (the object's disc at the goal);
+        (the robot's footprint or the object at the start); ``START_IN_COLLISION``;
+        ``GOAL_OUTSIDE_WORKSPACE`` (the object at the goal: at the goal's heading, or
+        for a goal position at every heading);
         ``GOAL_IN_COLLISION`` (no free placement of the robot and object at the goal;
         for a goal position, at none of the ``shot_headings`` final headings);
         ``UNSTEERABLE`` (the bounds leave no turn on one side: nothing searched).
