@@ -175,14 +175,14 @@ def build_parser() -> argparse.ArgumentParser:
                    help="x of the object centre in the robot frame (default %(default)s)")
     b.add_argument("--y-o", type=_real, default=PAPER["y_o"], metavar="M",
                    help="y of the object centre in the robot frame (default %(default)s)")
-    b.add_argument("--depth", type=_real, default=PAPER["depth"], metavar="M",
-                   help="object extent along the push (default %(default)s)")
-    b.add_argument("--width", type=_real, default=PAPER["width"], metavar="M",
-                   help="extent of the pushed face (default %(default)s)")
+    b.add_argument("--depth", type=_real, metavar="M",
+                   help=f"object extent along the push (default {PAPER['depth']})")
+    b.add_argument("--width", type=_real, metavar="M",
+                   help=f"extent of the pushed face (default {PAPER['width']})")
     b.add_argument("--contact", type=_real, nargs=2, metavar=("Y1", "Y2"),
                    help="contact segment on the face in the object frame (default: whole face)")
     ls = b.add_mutually_exclusive_group()
-    ls.add_argument("--limit-surface", choices=("ellipsoid", "exact"), default="ellipsoid",
+    ls.add_argument("--limit-surface", choices=("ellipsoid", "exact"),
                     help="the box's limit surface for uniform pressure on the footprint "
                          "(default: the paper's ellipsoid)")
     ls.add_argument("--gamma", type=_real, metavar="1/M",
@@ -916,9 +916,6 @@ def _unknown_load_bounds(push: PushConfiguration, args: argparse.Namespace) -> C
     """``--load unknown``: bounds for every load distribution (:mod:`motioncone.loads`)."""
     from .loads import compute_unknown_load_bounds
 
-    if args.closed_form_only or args.gamma is not None or args.limit_surface != "ellipsoid":
-        raise ValueError("--load unknown needs the footprint and sets the limit surface "
-                         "itself: drop --closed-form-only, --gamma and --limit-surface")
     return compute_unknown_load_bounds(push, centre_region=_centre_region(args.centre_region))
 
 
@@ -939,20 +936,38 @@ def _centre_region(given: list[str] | None) -> Any:
     return region
 
 
+def _footprint_defaults(args: argparse.Namespace) -> dict[str, bool]:
+    """Which footprint options were given; the others set to their defaults in ``args``."""
+    given = {"--depth": args.depth is not None, "--width": args.width is not None,
+             "--limit-surface": args.limit_surface is not None}
+    args.depth = PAPER["depth"] if args.depth is None else args.depth
+    args.width = PAPER["width"] if args.width is None else args.width
+    args.limit_surface = args.limit_surface or "ellipsoid"
+    return given
+
+
 def _bounds_options(args: argparse.Namespace) -> None:
-    """Options that do not apply to the others given: a ValueError naming them."""
+    """Options that do not apply to the others given: a ValueError naming them.
+
+    An option counts as given when it is on the command line, even at its default value.
+    """
+    given_footprint = _footprint_defaults(args)
     if args.centre_region is not None and args.load != "unknown":
         raise ValueError("--centre-region bounds the centre of friction of an unknown load: "
                          "give --load unknown too")
     if args.plot and args.load == "unknown":
         raise ValueError("--plot draws the ellipsoid's construction of a uniform load, not "
                          "the bounds of every load: drop --plot or --load unknown")
+    if args.load == "unknown" and (args.closed_form_only or args.gamma is not None
+                                   or given_footprint["--limit-surface"]):
+        raise ValueError("--load unknown needs the footprint and sets the limit surface "
+                         "itself: drop --closed-form-only, --gamma and --limit-surface")
     if args.closed_form_only:
-        given = [o for o, v in (("--depth", args.depth != PAPER["depth"]),
-                                ("--width", args.width != PAPER["width"]),
+        given = [o for o, v in (("--depth", given_footprint["--depth"]),
+                                ("--width", given_footprint["--width"]),
                                 ("--contact", args.contact is not None),
                                 ("--gamma", args.gamma is not None),
-                                ("--limit-surface", args.limit_surface != "ellipsoid"),
+                                ("--limit-surface", given_footprint["--limit-surface"]),
                                 ("--plot", bool(args.plot))) if v]
         if given:
             raise ValueError(f"--closed-form-only takes no footprint: drop {', '.join(given)}")

@@ -50,6 +50,11 @@ def test_vertices_are_glued_only_after_the_centre_region():
     (["bounds", "--closed-form-only", "--contact", "-0.1", "0.1"], "--contact"),
     (["bounds", "--closed-form-only", "--limit-surface", "exact"], "--limit-surface"),
     (["bounds", "--closed-form-only", "--plot", "x.png"], "--plot"),
+    # given at their default values, they are given all the same
+    (["bounds", "--closed-form-only", "--depth", "0.32"], "--depth"),
+    (["bounds", "--closed-form-only", "--width", "0.48"], "--width"),
+    (["bounds", "--load", "unknown", "--limit-surface", "ellipsoid"], "--limit-surface"),
+    (["bounds", "--load", "unknown", "--limit-surface", "exact"], "--limit-surface"),
     (["push", "--duration", "10"], "--duration"),
     (["push", "--local", "--workspace", "-3", "3", "-3", "3"], "--workspace"),
     (["push", "--local", "--no-replan"], "--no-replan"),
