@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import sys
+
 import numpy as np
 import pytest
 
@@ -215,3 +217,22 @@ def test_both_plants_give_one_continuous_box_heading_across_the_seam(mujoco):
             assert np.abs(np.diff(th)).max() < 0.05 and th[-1] > th[0] + 0.1  # past the seam
             tracks.append(th[-1])
         assert abs(tracks[0] - tracks[1]) < 5e-3
+
+
+@pytest.mark.parametrize(("name", "module", "extra"), [("mujoco", "mujoco", "motioncone[mujoco]"),
+                                                       ("drake", "pydrake", "motioncone[drake]")])
+def test_an_engine_plant_without_its_engine_says_which_extra_at_once(monkeypatch, name, module,
+                                                                      extra):
+    monkeypatch.setitem(sys.modules, module, None)  # as if not installed
+    with pytest.raises(ImportError, match=extra.replace("[", r"\[").replace("]", r"\]")):
+        make_plant(name)
+
+
+def test_push_with_a_missing_engine_is_an_option_error_before_any_planning(monkeypatch, capsys):
+    from motioncone.cli import main
+
+    monkeypatch.setitem(sys.modules, "pydrake", None)
+    # the goal is outside the workspace: planning would fail first (exit 1) if it ran
+    assert main(["push", "--plant", "drake", "--goal", "10", "10"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "motioncone[drake]" in err

@@ -177,8 +177,16 @@ class MujocoPlant:
     def __init__(self, settings: Any = None, true_push: TruePush | None = None) -> None:
         if true_push is not None and not isinstance(true_push, TruePush):
             raise ValueError(f"true_push must be a TruePush, got {true_push!r}")
+        self._load_engine()  # a missing extra is said now, before anything is planned
         self.settings, self.true_push = settings, true_push
         self.world: Any = None
+
+    @staticmethod
+    def _load_engine() -> None:
+        """Import the engine: an ImportError naming the extra when it is not installed."""
+        from motioncone.validation._engine import load_mujoco
+
+        load_mujoco()
 
     def run(self, push: PushConfiguration, start: SimState, controller: Controller, *,
             duration: float, control_period: float) -> PushTrajectory:
@@ -213,6 +221,13 @@ class DrakePlant(MujocoPlant):
 
     name = "drake"
 
+    @staticmethod
+    def _load_engine() -> None:
+        """Import Drake: an ImportError naming the extra when it is not installed."""
+        from motioncone.validation.drake_engine import load_drake
+
+        load_drake()
+
     def _new_world(self, push: PushConfiguration, face: int) -> Any:
         """Drake's world of the first step's (true) push on ``face``."""
         from motioncone.validation.drake_engine import DrakeWorld
@@ -228,6 +243,9 @@ def make_plant(plant: Any, *, body: RobotBody | None = HUSKY_BODY,
     ------
     ValueError
         For an unknown name or an object without ``run``.
+    ImportError
+        For ``"mujoco"`` or ``"drake"`` when that engine is not installed (the message
+        names the extra), at once rather than at the first run.
     """
     if isinstance(plant, str):
         if plant == "sim":
