@@ -145,6 +145,18 @@ def test_a_saved_run_reads_back_without_its_batch_axis(tmp_path):
         assert json.loads(str(z["report"]))["plant"] == "sim"
 
 
+@pytest.mark.parametrize("planner", ["global", "local"])
+def test_both_planners_call_a_box_already_at_its_goal_delivered_at_start(casadi, planner):
+    box = (PAPER_START[0] + 0.66, PAPER_START[1] + 0.05)  # 5 cm off: within 0.1 m
+    run = run_push(PAPER_PUSH, PAPER_START, box, planner=planner)
+    assert str(run.status) == "delivered_at_start" and run.success
+    assert run.report["time"] == 0.0 and run.report["distance"] == 0.0
+    far = (PAPER_START[0] + 0.66, PAPER_START[1] + 0.2)  # 20 cm off: it has to be pushed
+    if planner == "local":
+        assert str(run_push(PAPER_PUSH, PAPER_START, far, planner="local",
+                            duration=0.5).status) != "delivered_at_start"
+
+
 @pytest.mark.slow
 def test_a_box_off_the_bumpers_centre_is_delivered(casadi):
     """The true box 9 cm off the bumper's centre at the start: delivered within 3 cm."""

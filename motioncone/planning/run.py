@@ -73,8 +73,8 @@ class PushRun:
     Parameters
     ----------
     status : Status
-        ``DELIVERED`` (the box within 0.1 m of its goal), ``DELIVERED_AT_START``,
-        ``NOT_DELIVERED``, ``UNSTEERABLE`` (the push's bounds leave no turn on one
+        ``DELIVERED`` (the box within 0.1 m of its goal), ``DELIVERED_AT_START`` (within
+        it before anything moved, either planner), ``NOT_DELIVERED``, ``UNSTEERABLE`` (the push's bounds leave no turn on one
         side: nothing moved, either planner), or for a global run without a plan the
         planner's :attr:`~motioncone.planning.PushPlan.status`.
     report : dict
@@ -633,6 +633,8 @@ def _run_local(g: FloatArray, obs: list[Any], dur: float, push: PushConfiguratio
     row = push_metrics(tr, g, bounds=compute_curvature_bounds(true), records=ctrl.records,
                        obstacles=obs, radii=mpc.problem.radii)[0]
     status = Status.DELIVERED if row["success"] else Status.NOT_DELIVERED
+    if row["success"] and row["time"] == 0.0:  # within the tolerance before anything moved
+        status = Status.DELIVERED_AT_START
     report = _report(status, status.success, row["time"], row["distance"],
                      row["final_distance"], row["max_violation"], row["max_slide"],
                      row["failures"], row["solve_time_median"], planner="local",
