@@ -77,7 +77,14 @@ from .reposition import (
     repositioning_path,
     robot_from_box,
 )
-from .world import EllipticalObstacle, Obstacle, as_obstacles, as_workspace
+from .world import (
+    GOAL_HEADING_TOL,
+    EllipticalObstacle,
+    Obstacle,
+    as_obstacles,
+    as_workspace,
+    heading_error,
+)
 
 __all__ = ["PlanExecution", "StepResult", "execute_plan", "path_tracking_controller",
            "repositioning_controller"]
@@ -532,18 +539,22 @@ class PlanExecution:
     steps : tuple of StepResult
         One per step run, in order (the given plan's, then those of the plans made
         again).
-    goal : numpy.ndarray, shape (2,)
-        The box's goal.
+    goal : numpy.ndarray, shape (2,) or (3,)
+        The box's goal: a position, or the pose of its frame B.
     tolerance : float
         Delivery distance, metres.
     plans : tuple of PushPlan
         The plan given, then every plan made again from the measured world.
+    goal_symmetry : None, "pi" or "half_pi", optional
+        For a goal pose, the box's heading is compared modulo pi or pi / 2
+        (:func:`~motioncone.planning.world.heading_error`); default None: as given.
     """
 
     steps: tuple[StepResult, ...]
     goal: FloatArray = field(compare=False)
     tolerance: float = 0.1
     plans: tuple[PushPlan, ...] = field(default=(), compare=False)
+    goal_symmetry: str | None = None
 
     @property
     def replans(self) -> int:
@@ -569,13 +580,31 @@ class PlanExecution:
         return float(np.hypot(*(self.steps[-1].box_W[:2] - self.goal[:2])))
 
     @property
+    def heading_error(self) -> float | None:
+        """A goal pose: the box's heading error at the end, radians (modulo the symmetry).
+
+        None for a goal position.
+        """
+        if np.shape(self.goal) != (3,):
+            return None
+        return float(heading_error(self.steps[-1].box_W[2], float(self.goal[2]),
+                                   self.goal_symmetry))
+
+    @property
     def status(self) -> Status:
-        """``DELIVERED`` (the box ended within ``tolerance`` of its goal) or ``NOT_DELIVERED``."""
-        return Status.DELIVERED if self.final_distance < self.tolerance else Status.NOT_DELIVERED
+        """``DELIVERED`` or ``NOT_DELIVERED``.
+
+        Delivered: the box ended within ``tolerance`` of its goal and, for a goal pose,
+        within :data:`~motioncone.planning.world.GOAL_HEADING_TOL` (5 deg) of its heading.
+        """
+        error = self.heading_error
+        there = self.final_distance < self.tolerance and (error is None
+                                                          or error <= GOAL_HEADING_TOL)
+        return Status.DELIVERED if there else Status.NOT_DELIVERED
 
     @property
     def success(self) -> bool:
-        """Whether the box ended within ``tolerance`` of its goal."""
+        """Whether the box was delivered (:attr:`status`)."""
         return self.status.success
 
     @property
@@ -1087,7 +1116,8 @@ def execute_plan(
             steps.insert(i, step)
             origin.insert(i, origin[i - 1])
             carry = ctrl, res.time
-    return PlanExecution(tuple(results), np.array(plan.goal[:2]), tol, tuple(plans))
+    return PlanExecution(tuple(results), np.array(plan.goal), tol, tuple(plans),
+                         plan.goal_symmetry)
 
 
 def _disturbance(d: ArrayLike) -> tuple[float, float, float, float]:
@@ -1121,7 +1151,8 @@ def _plan_again(state: SimState, plan: PushPlan, setup: _Setup,
         pts = np.vstack([plan.box_poses(0.1)[:, :2], box[None, :2], robot[None, :2]])
         lo, hi = pts.min(axis=0) - REPLAN_MARGIN, pts.max(axis=0) + REPLAN_MARGIN
         ws = (float(lo[0]), float(hi[0]), float(lo[1]), float(hi[1]))
-    kw = {"robot": setup.robot, "clearance": setup.clearance, **options}  # options first
+    kw = {"robot": setup.robot, "clearance": setup.clearance,  # options first
+          "goal_symmetry": plan.goal_symmetry, **options}
     again = plan_repositioning_push(setup.pushes, robot, plan.goal, workspace=ws,
                                     obstacles=setup.obstacles, start_face=face, **kw)
     return again if again.success else None

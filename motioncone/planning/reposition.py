@@ -247,6 +247,9 @@ class PushPlan:
         Nodes expanded.
     planning_time : float
         Wall time, seconds.
+    goal_symmetry : None, "pi" or "half_pi", optional
+        For a goal pose, the symmetry it was planned under (the box's heading modulo pi
+        or pi / 2; default None: as given); None for a goal position.
 
     Examples
     --------
@@ -261,8 +264,12 @@ class PushPlan:
     time: float
     expansions: int
     planning_time: float
+    goal_symmetry: str | None = None
 
     def __post_init__(self) -> None:
+        if self.goal_symmetry not in (None, "pi", "half_pi"):
+            raise ValueError(f"goal_symmetry must be None, 'pi' or 'half_pi', got "
+                             f"{self.goal_symmetry!r}")
         if self.status not in STATUSES:
             raise ValueError(f"status must be one of {[str(s) for s in STATUSES]}, got "
                              f"{self.status!r}")
@@ -1659,7 +1666,7 @@ def plan_repositioning_push(
            + sum(r.duration(num["travel_speed"], num["turn_rate"]) for p in steps
                  if isinstance(r := p, Repositioning))) if steps else np.inf
     return PushPlan(status, steps, tuple(float(v) for v in g), float(cost), float(est), n,
-                    time.perf_counter() - t0)
+                    time.perf_counter() - t0, goal_symmetry if g.shape == (3,) else None)
 
 
 def repositioning_path(

@@ -33,7 +33,6 @@ from motioncone._checks import FloatArray, as_float_array, as_scalar, degrees_hi
 from motioncone.bounds import CurvatureBounds, compute_curvature_bounds
 from motioncone.cases import HUSKY_BODY, PAPER_WORKSPACE, Robot
 from motioncone.outcome import Status
-from motioncone.poses import wrap_angle
 from motioncone.push import PushConfiguration
 from motioncone.sim import Command, PushTrajectory, SimState
 
@@ -74,8 +73,9 @@ class PushRun:
     ----------
     status : Status
         ``DELIVERED`` (the box within 0.1 m of its goal), ``DELIVERED_AT_START`` (within
-        it before anything moved, either planner), ``NOT_DELIVERED``, ``UNSTEERABLE`` (the push's bounds leave no turn on one
-        side: nothing moved, either planner), or for a global run without a plan the
+        it before anything moved, either planner), ``NOT_DELIVERED``, ``UNSTEERABLE``
+        (the push's bounds leave no turn on one side: nothing moved, either planner), or
+        for a global run without a plan the
         planner's :attr:`~motioncone.planning.PushPlan.status`.
     report : dict
         What the simulator measured (keys :data:`REPORT_KEYS`, then the planner's own:
@@ -586,7 +586,7 @@ def run_push(
 def _completed(run: PushRun, g: FloatArray, setting: _Setting,
                goal_symmetry: str | None) -> PushRun:
     """The run with the report's keys every run has: plant, robot, bounds, heading error."""
-    from .world import GOAL_HEADING_TOL
+    from .world import GOAL_HEADING_TOL, heading_error
 
     report = dict(run.report)
     report.setdefault("replans", 0)  # counts a run did not set (no plan, local) are 0
@@ -597,9 +597,7 @@ def _completed(run: PushRun, g: FloatArray, setting: _Setting,
     heading = None
     status = run.status
     if g.shape == (3,):
-        n = {None: 1, "pi": 2, "half_pi": 4}.get(goal_symmetry, 1)
-        err = float(run.object_W[-1, 2] - g[2])
-        heading = abs(float(wrap_angle(n * err)) / n)
+        heading = float(heading_error(run.object_W[-1, 2], float(g[2]), goal_symmetry))
         if heading > GOAL_HEADING_TOL and status.success:  # there, but turned wrong
             status = Status.NOT_DELIVERED
             report.update(status=status, success=False)

@@ -699,7 +699,8 @@ def plan_push_path(
     goal : array_like, shape (2,) or (3,)
         The object's goal position (heading free) or pose ``(x, y, theta)`` in W (the
         plan ends on it exactly: heading error 0, within the
-        :data:`~motioncone.planning.world.GOAL_HEADING_TOL` an execution is held to).
+        :data:`~motioncone.planning.world.GOAL_HEADING_TOL` that ``execute_plan`` and
+        ``run_push`` hold a delivery to).
     workspace : array_like, shape (4,)
         ``(x_min, x_max, y_min, y_max)``: the robot's footprint and the box stay inside,
         metres.
