@@ -317,7 +317,8 @@ def _add_push_parser(sub: Any) -> None:
     m = p.add_argument_group("the planner")
     m.add_argument("--local", action="store_true",
                    help="the paper's local NMPC alone, pulled by the goal (no global plan, "
-                        "no repositioning, no workspace, no goal heading, ellipses only)")
+                        "no repositioning, no workspace, no goal heading; a polygon is held "
+                        "as its least-area enclosing ellipse)")
     m.add_argument("--duration", type=_real, metavar="S",
                    help="--local only: simulated seconds at most (default 30)")
     m.add_argument("--no-replan", action="store_true",
@@ -433,8 +434,8 @@ def _add_push_world(w: Any, period: float) -> None:
                         "bounds that stick over the whole range (robust bounds)")
     w.add_argument("--floor-friction", type=_real, metavar="MU",
                    help="the floor-box friction coefficient: bounds that stick at the speed "
-                        "limit with the box's inertia (steady-turn bounds); also the MuJoCo "
-                        "floor's")
+                        "limit with the box's inertia (steady-turn bounds); also the engine's "
+                        "floor with --plant mujoco or drake")
     w.add_argument("--speed", type=_real, metavar="M/S",
                    help="the robot's top speed while pushing (the NMPC's limit), m/s (default "
                         "0.5); with --floor-friction also the speed of the steady-turn bounds")
@@ -534,7 +535,7 @@ def _push_options(args: argparse.Namespace) -> _PushOptions:
     global_plan = not args.local
     if global_plan and args.duration is not None:
         raise ValueError("--duration applies to --local only: a global plan's push phases "
-                         "take their path's length at the top speed plus 5 s")
+                         "take their path's length at the tracker's speed plus 5 s")
     if args.local:
         for option, given in (("--workspace", args.workspace is not None),
                               ("a goal heading (--goal X Y THETA)",

@@ -1,7 +1,10 @@
 """Planning: the paper's stable-pushing NMPC, a reactive baseline, closed loops (extra: plan).
 
-* :mod:`~motioncone.planning.world`: :class:`EllipticalObstacle`, the workspace and the
-  test of which discs are free of both (NumPy only);
+* :mod:`~motioncone.planning.world`: :class:`EllipticalObstacle` and
+  :class:`~motioncone.planning.world.PolygonalObstacle`, the workspace, the robot's
+  footprint and the box as rectangles and which of their poses are free (NumPy only);
+* :mod:`~motioncone.planning.collision`: the exact tests of rectangles against
+  ellipses, convex polygons and the workspace's walls (NumPy only);
 * :mod:`~motioncone.planning.limits`: :class:`RobotLimits` and :func:`planning_bounds`
   (NumPy only);
 * :mod:`~motioncone.planning.mpc`: :class:`StablePushingMPC` (CasADi, imported on
@@ -14,7 +17,8 @@
 * :mod:`~motioncone.planning.paths`: shortest forward stable-pushing paths (Dubins paths
   with the two turn radii of the bounds), :class:`PushPath` (NumPy and SciPy only);
 * :mod:`~motioncone.planning.search`: :func:`plan_push_path`, a hybrid A* around
-  elliptical obstacles in a rectangular workspace (NumPy and SciPy only);
+  elliptical and convex polygonal obstacles in a rectangular workspace (NumPy and SciPy
+  only);
 * :mod:`~motioncone.planning.reposition`: :func:`plan_repositioning_push`, plans that push
   the box from several faces with repositionings round it (NumPy and SciPy only);
 * :mod:`~motioncone.planning.execute`: :func:`execute_plan`, such a plan run in

@@ -91,8 +91,6 @@ __all__ = ["PlanExecution", "StepResult", "execute_plan", "path_tracking_control
 
 #: Lateral (1/m^2) and heading (1/m) gains of :func:`path_tracking_controller`.
 TRACKING_GAINS = (4.0, 2.0)
-#: Slack of the simulated discs' workspace and obstacle checks (metres; the ellipse's level).
-CHECK_TOL = 1e-9
 #: Extra simulated seconds a phase may take beyond its length at the speed.
 SLACK = 5.0
 
@@ -1014,7 +1012,8 @@ def execute_plan(
         Plans made again at most (default :data:`MAX_REPLANS`).
     planner_options : dict, optional
         Keywords for :func:`~motioncone.planning.reposition.plan_repositioning_push` when
-        planning again (besides the world's: workspace, obstacles, radii, clearance).
+        planning again (besides those the execution sets: workspace, obstacles, robot,
+        clearance, the start face and the plan's goal symmetry).
     disturbances : sequence of (t, dx, dy, dtheta), optional
         Knocks: at ``t`` seconds of the execution (its clock: every step's time), the
         box's pose in W is moved by ``(dx, dy, dtheta)`` (metres, radians), between two

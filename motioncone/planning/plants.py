@@ -1,7 +1,7 @@
 """Where a plan runs: the plant interface, its plants, the real world's knobs.
 
-The quasi-static simulator and MuJoCo as plants (NumPy only at import; MuJoCo is
-imported on first use).
+The quasi-static simulator, MuJoCo and Drake as plants (NumPy only at import; an
+engine is imported when its plant is made).
 
 A **plant** is anything with a ``name`` and ``run(push, start, controller, *, duration,
 control_period) -> PushTrajectory`` (:class:`Plant`): it drives the controller (the one
@@ -17,6 +17,8 @@ from. ``push`` is the planner's push of the step; a plant may simulate another o
   ``mujoco``), one scene kept across calls, so a delivery of several pushes and
   repositionings is one continuous world (a state that differs from the engine's last
   one, e.g. a knock, is put into it).
+* :class:`DrakePlant`: the same in Drake (extra ``drake``,
+  :mod:`motioncone.validation.drake_engine`).
 
 **The real world's knobs** (:class:`Noise`) act on the controller, not on the plant, so
 they work on every plant: :class:`RealWorld` wraps any controller so that it sees the

@@ -28,9 +28,10 @@ Every expanded node tries an analytic shot (the shortest forward paths of
 the robot's distance in metres plus a fixed ``reposition_cost`` per repositioning (default
 1 m: stopping, backing off and turning in place cost time that no distance shows). The
 heuristic is the box's straight-line distance to the goal (within a factor
-``sqrt(1 + (k d_ro)^2)``, about 1.03 here, of a lower bound on the robot's) or, for a
-goal pose, the box's heading error over the largest ``|k|`` of the faces when that is
-more (the box turns only while pushed, at most ``|k|`` per metre), refined
+``sqrt(1 + (k d_ro)^2)``, about 1.022 for the paper's push, of a lower bound on the
+robot's) or, for a goal pose, the box's heading error over the largest ``|k|`` of the
+faces when that is more (the box turns only while pushed, at most ``|k|`` per metre),
+refined
 once a node has shot: the smaller of the shot's shortest candidate (obstacles ignored)
 and the least cost of one more repositioning (the fixed cost, both back-offs and the arc
 between the standoff points) plus that distance. A switch to another face enters the
@@ -1683,7 +1684,9 @@ def repositioning_path(
     Parameters
     ----------
     push : PushConfiguration or sequence of four
-        As in :func:`plan_repositioning_push` (only each face's ``d_ro``, ``y_o`` matter).
+        As in :func:`plan_repositioning_push`: each face's ``d_ro`` and ``y_o`` place the
+        robot at that face, and the push's ``depth x width`` is the box its footprint
+        keeps clear of (a push without a footprint is refused).
     box : array_like, shape (3,)
         The box frame's pose in W.
     from_face, to_face : int

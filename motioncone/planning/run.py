@@ -1,7 +1,9 @@
 """One closed-loop push of a box to a goal: what ``motioncone push`` runs.
 
 A push (the paper's, :data:`motioncone.cases.PAPER_PUSH`, by default on the command line)
-in closed loop at 20 Hz with :func:`motioncone.sim.simulate_push`, by one of two planners:
+in closed loop at 20 Hz on a plant (by default the quasi-static simulator,
+:func:`motioncone.sim.simulate_push`; MuJoCo or Drake by ``plant=``), by one of two
+planners:
 
 * ``"global"`` (the default): :func:`~motioncone.planning.reposition.plan_repositioning_push`
   plans pushes from several faces and repositionings round the box inside the workspace
@@ -9,7 +11,8 @@ in closed loop at 20 Hz with :func:`motioncone.sim.simulate_push`, by one of two
   :func:`~motioncone.planning.execute.execute_plan` runs it, every push phase under the
   paper's NMPC tracking the phase's box path
   (:class:`~motioncone.planning.closed_loop.MPCController` with a reference) with the
-  robot's body (:data:`motioncone.cases.HUSKY_BODY`) in the simulator;
+  robot's body in the simulator (by default the Husky's,
+  :data:`motioncone.cases.HUSKY_BODY`; any ``Robot`` by ``robot=``);
 * ``"local"``: the paper's local NMPC
   (:class:`~motioncone.planning.mpc.StablePushingMPC`) alone, pulled by the goal.
 
@@ -88,8 +91,8 @@ class PushRun:
         nothing ran.
     goal : numpy.ndarray, shape (2,)
         The box's goal in W.
-    obstacles : tuple of EllipticalObstacle
-        The obstacles.
+    obstacles : tuple of EllipticalObstacle or PolygonalObstacle
+        The obstacles, checked.
     push : PushConfiguration
         The push (its ``depth`` and ``width`` draw the box).
     planner : str
@@ -420,7 +423,7 @@ def run_push(
     duration : float, optional
         The local planner's seconds at most (default 30); the run ends when the box is
         delivered. A global plan's push phase may take its path's length at the
-        robot's top speed plus 5 s.
+        speed its tracker runs at (the NMPC's reference, 0.8 of the top speed) plus 5 s.
     planner : {"global", "local"}, optional
         Pushes and repositionings tracked by the NMPC (default), or the paper's local
         NMPC alone (module docs).
