@@ -241,6 +241,17 @@ def test_projection_keeps_turns_in_place_where_only_they_stick():
     assert b.admits(v, w).all()
 
 
+@pytest.mark.parametrize(("pair", "want"), [
+    ((-0.2, 0.5), (0.15 - 0.9 * 0.35, 0.15 + 0.9 * 0.35)),  # a fraction of the half-width
+    ((0.3, np.inf), (0.3 + 0.1 * 0.3, np.inf)),  # beside an infinite bound: m |k|
+    ((-np.inf, -0.4), (-np.inf, -0.4 - 0.1 * 0.4)),
+    ((0.0, np.inf), (0.0, np.inf)),  # k = 0 beside an infinite bound: no margin
+])
+def test_shrunk_gives_up_the_margin_inwards(pair, want):
+    b = CurvatureBounds(*pair, np.True_, np.int8(0), np.int8(0), np.int8(0), np.True_, np.nan)
+    assert tuple(float(k) for k in b.shrunk(0.1)) == pytest.approx(want, rel=1e-12)
+
+
 def test_admits_names_the_shapes_that_do_not_broadcast():
     b = compute_curvature_bounds(0.2, 0.66, depth=0.32, width=0.48)
     with pytest.raises(ValueError, match=r"v with shape \(2,\), omega with shape \(3,\)"):

@@ -91,3 +91,22 @@ def test_docs_fit_table_is_current():
     page = (ROOT / "docs" / "limit_surfaces.md").read_text()
     shown = re.search(r"<!-- fit-table -->\n(.*?)\n<!-- /fit-table -->", page, re.S).group(1)
     assert shown.strip() == study.fit_table().strip()
+
+
+def test_the_fit_lowers_the_average_error_more_than_the_worst_as_the_page_says():
+    """The page's prose against its own table (kept current above)."""
+    page = (ROOT / "docs" / "limit_surfaces.md").read_text()
+    table = re.search(r"<!-- fit-table -->\n(.*?)\n<!-- /fit-table -->", page, re.S).group(1)
+    cuts = []
+    for line in table.splitlines()[2:]:
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        paper = [float(v) for v in re.findall(r"([0-9.]+) %", cells[2])]
+        fitted = [float(v) for v in re.findall(r"([0-9.]+) %", cells[5])]
+        cuts.append([1 - f / p for p, f in zip(paper, fitted, strict=True)])
+    mean_cut, worst_cut = np.array(cuts).T
+    assert (worst_cut > 0).all() and (mean_cut > worst_cut).all()
+    stated = re.search(r"lowers the average error \(by (\d+) % to (\d+) %\)\s+and the worst "
+                       r"one less \(by (\d+) % to (\d+) %\)", page).groups()
+    shown = [round(100 * v) for v in (mean_cut.min(), mean_cut.max(), worst_cut.min(),
+                                      worst_cut.max())]
+    assert shown == [int(v) for v in stated]
