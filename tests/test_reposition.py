@@ -406,3 +406,26 @@ def test_a_way_round_the_box_heads_where_it_goes(sense, rb):
     travel = np.arctan2(chord[:, 1], chord[:, 0])
     mid = 0.5 * (poses[:-1, 2] + poses[1:, 2])  # the heading halfway along each chord
     assert np.abs(np.angle(np.exp(1j * (mid - travel)))).max() < 1e-4
+
+
+TIGHT = (-3.0, 3.0, -2.0, 2.0)  # the goals' 4 m x 2 m bounding box plus 1 m
+
+
+@pytest.mark.parametrize(("goal", "faces"), [((0, 0), [0, 2]), ((0, -1), [0, 3])])
+def test_a_tighter_workspace_still_reaches_the_turning_goals(goal, faces):
+    """Goals e and f in [-3, 3] x [-2, 2]: e pushed past and back from face 2, f from face 3."""
+    p = plan_repositioning_push(PAPER_PUSH, START, goal, workspace=TIGHT)
+    assert p.success and [ph.face for ph in p.phases] == faces
+    assert_pushes_valid(p, [], TIGHT)
+
+
+def test_the_obstacle_case_plans_alike_in_the_tighter_workspace():
+    """Its plan in the larger square already fits the tighter rectangle."""
+    tight = plan_repositioning_push(PAPER_PUSH, START, (2, 1), workspace=TIGHT,
+                                    obstacles=[OBSTACLE])
+    square = plan_repositioning_push(PAPER_PUSH, START, (2, 1), workspace=SQUARE,
+                                     obstacles=[OBSTACLE])
+    assert tight.success and square.success
+    assert [ph.face for ph in tight.phases] == [ph.face for ph in square.phases]
+    assert tight.cost == pytest.approx(square.cost, rel=1e-12)
+    assert_pushes_valid(tight, [OBSTACLE], TIGHT)
