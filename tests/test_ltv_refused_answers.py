@@ -165,6 +165,10 @@ def test_answers_refused_are_the_answers_that_break_a_constraint(case, qrqp):
         xs, us, fs = unpack(log.calls[-1][1])  # the answer returned is the one checked
         assert np.array_equal(sol.states, xs) and np.array_equal(sol.forces, fs)
     assert over[-1] is breaks  # a refused and an accepted answer are both met
+    if breaks:  # what the baselines page reports of goal d: speed and acceleration, not cones
+        assert worst[-1]["0 <= v <= v_max"] == pytest.approx(0.105, abs=0.005)
+        assert worst[-1]["|a| <= a_max"] == pytest.approx(0.114, abs=0.005)
+        assert worst[-1]["friction cones"] <= TOLERANCE
 
 
 def test_a_refused_answer_is_not_applied(qrqp):
