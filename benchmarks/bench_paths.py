@@ -34,10 +34,12 @@ poses); ``--old DIR`` also runs an older checkout in DIR (its own API, in a subp
 in the same run) on the same scenes and prints its figures beside, or ``--old-results
 FILE`` reads that checkout's rows saved before (``python benchmarks/scene_set.py
 SCENES.json`` run with the old checkout on ``PYTHONPATH``). A second line gives the
-figures as ``run_push`` meets them: a box that starts within its 0.1 m tolerance of a
+figures as ``run_push`` starts: a box that starts within its 0.1 m tolerance of a
 position goal is delivered there without a plan (``delivered_at_start``, planning time
 0), where the planner alone, asked for the exact point, may search to prove that no
-push reaches it (a point a few centimetres to the side of a 3 m turn radius).
+push reaches it (a point a few centimetres to the side of a 3 m turn radius); the other
+scenes keep the planner's times with the bounds the run used (``--plan-margin 0.1`` for
+``run_push``'s own).
 
 ``--plan-margin M`` (with ``--scenes``) plans inside each face's bounds shrunk by ``M``
 of their half-width, as ``run_push`` and ``motioncone push`` do by default (``M`` = 0.1,
@@ -295,8 +297,9 @@ def summary(name, scenes, rows):
     at_start = np.array([delivered_at_start(sc) for sc in scenes if len(sc["goal"]) == 2])
     met = ok + sum(r["status"] != "found" for r, a in zip(pos, at_start, strict=True) if a)
     cpu_run = np.where(at_start, 0.0, cpu)
-    print(f"{'':>8}  as run_push plans ({int(at_start.sum())} box(es) start within "
-          f"{TOLERANCE} m of the goal: delivered there, not planned): position goals "
+    print(f"{'':>8}  as run_push starts ({int(at_start.sum())} box(es) within "
+          f"{TOLERANCE} m of the goal at the start: delivered there, not planned; the others "
+          f"with the bounds above): position goals "
           f"{met}/{len(pos)} delivered or planned; CPU ms p50 {np.median(cpu_run):.0f}, "
           f"p95 {np.percentile(cpu_run, 95):.0f}, max {cpu_run.max():.0f}")
     limited = sum(r["status"] == "expansion_limit" for r in pos + poses)
@@ -306,7 +309,8 @@ def summary(name, scenes, rows):
                met >= 0.95 * len(pos)),
               ("every failure a proven no_plan", proven),
               ("position CPU p95 <= 100 ms (planner alone)", np.percentile(cpu, 95) <= 100),
-              ("(as run_push plans)", np.percentile(cpu_run, 95) <= 100),
+              ("position CPU p95 <= 100 ms (as run_push starts)",
+               np.percentile(cpu_run, 95) <= 100),
               ("position CPU max <= 1 s", cpu.max() <= 1000),
               ("no goal pose at the expansion limit", limited == 0),
               ("goal-pose CPU median <= 1 s", np.median(pose_cpu) <= 1000))

@@ -938,9 +938,15 @@ def _centre_region(given: list[str] | None) -> Any:
 
 
 def _footprint_defaults(args: argparse.Namespace) -> dict[str, bool]:
-    """Which footprint options were given; the others set to their defaults in ``args``."""
+    """Which footprint options were given; the others set to their defaults in ``args``.
+
+    Found once per parsed ``args`` (a second call answers the same).
+    """
+    if hasattr(args, "footprint_given"):
+        return dict(args.footprint_given)
     given = {"--depth": args.depth is not None, "--width": args.width is not None,
              "--limit-surface": args.limit_surface is not None}
+    args.footprint_given = dict(given)
     args.depth = PAPER["depth"] if args.depth is None else args.depth
     args.width = PAPER["width"] if args.width is None else args.width
     args.limit_surface = args.limit_surface or "ellipsoid"

@@ -105,8 +105,15 @@ def test_the_fit_lowers_the_average_error_more_than_the_worst_as_the_page_says()
         cuts.append([1 - f / p for p, f in zip(paper, fitted, strict=True)])
     mean_cut, worst_cut = np.array(cuts).T
     assert (worst_cut > 0).all() and (mean_cut > worst_cut).all()
-    stated = re.search(r"lowers the average error \(by (\d+) % to (\d+) %\)\s+and the worst "
-                       r"one less \(by (\d+) % to (\d+) %\)", page).groups()
+    prose = " ".join(page.split())  # the sentences, their line breaks as spaces
+    stated = re.search(r"lowers the average error \(by (\d+) % to (\d+) %\) and the worst "
+                       r"one less \(by (\d+) % to (\d+) %\)", prose).groups()
     shown = [round(100 * v) for v in (mean_cut.min(), mean_cut.max(), worst_cut.min(),
                                       worst_cut.max())]
     assert shown == [int(v) for v in stated]
+    # and the paper's worst errors it quotes: the uniform box's and the largest of all
+    worst = {line.strip("|").split("|")[0].strip(): float(re.findall(
+        r"([0-9.]+) %", line.strip("|").split("|")[2])[1]) for line in table.splitlines()[2:]}
+    uniform, largest = (float(v) for v in re.search(
+        r"up to ([0-9.]+) % \(uniform box\) and ([0-9.]+) %", prose).groups())
+    assert uniform == round(worst["uniform"], 1) and largest == round(max(worst.values()), 1)

@@ -69,3 +69,40 @@ def test_a_plan_keeps_the_symmetry_it_was_planned_under():
     position = plan_repositioning_push(PAPER_PUSH, PAPER_START, ahead,
                                        workspace=PAPER_WORKSPACE, goal_symmetry="pi")
     assert position.success and position.goal_symmetry is None
+
+
+def test_plans_made_again_keep_the_plans_symmetry():
+    """A knock mid-push: the plans made again aim at the goal modulo pi, as the first did.
+
+    The box heads 0 for a goal at heading pi: alike modulo pi, so no plan need turn it
+    round (planned for heading pi exactly, the first plan made again here takes four
+    repositionings round the box).
+    """
+    from motioncone.cases import PAPER_START, PAPER_WORKSPACE
+    from motioncone.planning.reposition import plan_repositioning_push
+
+    ahead = (PAPER_START[0] + D_RO + 1.5, PAPER_START[1])
+    first = plan_repositioning_push(PAPER_PUSH, PAPER_START, (*ahead, np.pi),
+                                    workspace=PAPER_WORKSPACE, goal_symmetry="pi")
+    assert first.success and not first.repositionings
+    run = execute_plan(PAPER_PUSH, first, workspace=PAPER_WORKSPACE,
+                       disturbances=[(1.0, 0.0, 0.0, np.radians(15.0))])
+    assert run.replans >= 1
+    assert all(p.goal_symmetry == "pi" for p in run.plans)
+    assert max(len(p.repositionings) for p in run.plans) <= 1
+    assert run.success and run.heading_error <= np.radians(5.0)
+
+
+@pytest.mark.parametrize(("options", "match"), [
+    ({"workspace": (-3, 3, -3, 3)}, "workspace"), ({"start_face": 1}, "start_face"),
+    ({"obstacles": []}, "obstacles"), ({"goal_symmetry": None}, "goal_symmetry"),
+    ("step=0.2", "dict"),
+])
+def test_planner_options_may_not_hold_what_the_execution_sets(options, match):
+    with pytest.raises(ValueError, match=match):
+        execute_plan(PAPER_PUSH, _plan((*END, np.pi), "pi"), planner_options=options)
+
+
+def test_a_goal_position_takes_no_symmetry():
+    with pytest.raises(ValueError, match="goal pose"):
+        _plan(END, "pi")

@@ -242,3 +242,13 @@ def test_a_global_runs_violation_is_against_the_true_push(casadi):
     robust = run_push(PAPER_PUSH, PAPER_START, (2.0, 0.0), true_push=low,
                       friction_range=np.radians((9.6, 14.4))).report
     assert robust["max_slide"] < 1e-6 and robust["max_constraint_violation"] < 1e-9
+
+
+def test_a_goal_symmetry_with_a_goal_position_changes_nothing():
+    """The symmetry is of a heading: a goal position has none, and delivers as without."""
+    pytest.importorskip("casadi")
+    goal = (PAPER_START[0] + 0.66 + 0.5, PAPER_START[1])
+    plain, symmetric = (run_push(PAPER_PUSH, PAPER_START, goal, **kw)
+                        for kw in ({}, {"goal_symmetry": "pi"}))
+    assert plain.success and symmetric.success
+    assert symmetric.report["time"] == plain.report["time"]

@@ -33,4 +33,4 @@ def test_a_straight_push_beside_a_wall_is_refused_only_within_the_excess(excess)
         end = r.path.sample(0.05)[-1]
         assert np.allclose(end[1:], (PAPER_START[1], 0.0), atol=1e-9)
     else:  # truly free by 9.5 mm, but nearer than the clearance: refused (conservative)
-        assert not r.success
+        assert str(r.status) == "no_plan_at_resolution"  # the start fits; it cannot move

@@ -1012,8 +1012,10 @@ def execute_plan(
         Plans made again at most (default :data:`MAX_REPLANS`).
     planner_options : dict, optional
         Keywords for :func:`~motioncone.planning.reposition.plan_repositioning_push` when
-        planning again (besides those the execution sets: workspace, obstacles, robot,
-        clearance, the start face and the plan's goal symmetry).
+        planning again. The execution sets the workspace, the obstacles and the start face
+        itself (they may not be given here) and, for a goal pose, the plan's goal symmetry
+        (given here, it must be the plan's); ``robot`` and ``clearance`` given here
+        replace the execution's.
     disturbances : sequence of (t, dx, dy, dtheta), optional
         Knocks: at ``t`` seconds of the execution (its clock: every step's time), the
         box's pose in W is moved by ``(dx, dy, dtheta)`` (metres, radians), between two
@@ -1064,6 +1066,7 @@ def execute_plan(
         raise ValueError(f"limits must be RobotLimits, got {limits!r}")
     if not isinstance(max_replans, int | np.integer) or max_replans < 0:
         raise ValueError(f"max_replans must be an integer >= 0, got {max_replans!r}")
+    _planner_options(planner_options, plan)
     ws = None if workspace is None else as_workspace(workspace)
     nums = [float(as_float_array(n, v, lower=0.0, strict=True)) for n, v in (
         ("push_speed", push_speed), ("travel_speed", travel_speed), ("turn_rate", turn_rate),
@@ -1117,6 +1120,28 @@ def execute_plan(
             carry = ctrl, res.time
     return PlanExecution(tuple(results), np.array(plan.goal), tol, tuple(plans),
                          plan.goal_symmetry)
+
+
+#: Keywords of the planner the execution sets itself when it plans again.
+_OWN_OPTIONS = ("workspace", "obstacles", "start_face")
+
+
+def _planner_options(options: Any, plan: PushPlan) -> None:
+    """``planner_options`` checked: a dict without the execution's own keywords."""
+    if options is None:
+        return
+    if not isinstance(options, dict):
+        raise ValueError(f"planner_options must be a dict of plan_repositioning_push's "
+                         f"keywords, got {options!r}")
+    own = [k for k in _OWN_OPTIONS if k in options]
+    if own:
+        raise ValueError(f"planner_options must not hold {', '.join(own)}: the execution "
+                         f"sets them itself (give workspace and obstacles to execute_plan)")
+    if len(plan.goal) == 3 and options.get("goal_symmetry",
+                                           plan.goal_symmetry) != plan.goal_symmetry:
+        raise ValueError(f"planner_options' goal_symmetry {options['goal_symmetry']!r} is "
+                         f"not the plan's ({plan.goal_symmetry!r}): plans made again keep "
+                         f"the plan's goal")
 
 
 def _disturbance(d: ArrayLike) -> tuple[float, float, float, float]:

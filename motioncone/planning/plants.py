@@ -172,6 +172,11 @@ class MujocoPlant:
     true_push : TruePush, optional
         The true push (its friction is the bumper's in the scene; its limit surface's
         load, if any, the box's support weights).
+
+    Raises
+    ------
+    ImportError
+        When MuJoCo is not installed (the message names the extra).
     """
 
     name = "mujoco"
@@ -219,6 +224,11 @@ class DrakePlant(MujocoPlant):
         The scene's settings (its ``mu_g`` is the floor's friction).
     true_push : TruePush, optional
         The true push.
+
+    Raises
+    ------
+    ImportError
+        When Drake is not installed (the message names the extra).
     """
 
     name = "drake"

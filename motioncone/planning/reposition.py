@@ -271,6 +271,9 @@ class PushPlan:
         if self.goal_symmetry not in (None, "pi", "half_pi"):
             raise ValueError(f"goal_symmetry must be None, 'pi' or 'half_pi', got "
                              f"{self.goal_symmetry!r}")
+        if self.goal_symmetry is not None and len(self.goal) != 3:
+            raise ValueError(f"goal_symmetry is for a goal pose (x, y, theta), got "
+                             f"goal_symmetry={self.goal_symmetry!r} with goal {self.goal!r}")
         if self.status not in STATUSES:
             raise ValueError(f"status must be one of {[str(s) for s in STATUSES]}, got "
                              f"{self.status!r}")

@@ -526,7 +526,8 @@ def run_push(
         For a bad push, start, goal, obstacle, duration, planner, workspace, plant,
         friction range, floor friction, speed, noise, true push or seed.
     ImportError
-        Without the ``plan`` extra (CasADi), or the ``mujoco`` extra for that plant.
+        Without the ``plan`` extra (CasADi), or the ``mujoco`` or ``drake`` extra for
+        that plant.
 
     Examples
     --------
@@ -782,7 +783,7 @@ def _run_global(s: FloatArray, g: FloatArray, obs: list[Any], push: PushConfigur
                              for b in held]
     elif setting.bounds is not None:
         options["bounds"] = list(setting.bounds)
-    if goal_symmetry is not None:
+    if goal_symmetry is not None and g.shape == (3,):  # a position has no heading
         options["goal_symmetry"] = goal_symmetry
     if robot is not None:  # its footprint for the planner's collision tests
         options["robot"] = robot
