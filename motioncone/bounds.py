@@ -40,7 +40,10 @@ LENGTH_RANGE = (1e-60, 1e60)
 def _exact_dispatch(
     shape: tuple[int, ...], push: PushConfiguration, surface: LimitSurface
 ) -> CurvatureBounds:
-    """:func:`_exact_bounds`, or :func:`_exact_scalar` for one uniform-rectangle case.
+    """``exact_bounds``, or ``exact_bounds_scalar`` for one uniform-rectangle case.
+
+    :func:`~motioncone.exact_bounds.exact_bounds` and
+    :func:`~motioncone.scalar_bounds.exact_bounds_scalar`.
 
     The scalar path takes the surfaces whose wrench has the closed form of a uniform
     rectangle (:attr:`~motioncone.LimitSurface.rectangle_sides`): ``"exact"`` and a

@@ -17,7 +17,8 @@ It is evaluated
   ``c``, ``∫ (r-c)/|r-c|`` and ``∫ |r-c|`` over a rectangle have elementary
   antiderivatives. For a centre farther than 4 (half-depth + half-width) from
   the middle, where these cancel catastrophically, the integrand is analytic on
-  the rectangle and a 12 x 12 Gauss-Legendre rule is exact to rounding;
+  the rectangle and a tensor Gauss-Legendre rule is exact to rounding: 10 x 10
+  points from 4 (a + b) out, 6 x 6 from 16 (a + b), 4 x 4 from 64 (a + b);
 * for any other :class:`~motioncone.pressure.PressureDistribution`, by its
   quadrature rule (see that module for the error). A support point with zero
   velocity contributes nothing (the subgradient choice at a kink of the
@@ -261,9 +262,10 @@ def rectangle_wrench_scalar(vx: float, vy: float, om: float, a: float,
     Returns
     -------
     tuple of float
-        ``(f_x, f_y, tau)`` with ``mu_g N = 1``: the same branches and the same
-        floating-point operations as the batched kernel, but its sums may be
-        accumulated in another order (as the batched kernel's own differ with the
+        ``(f_x, f_y, tau)`` with ``mu_g N = 1``: the same closed form as the batched
+        kernel near the centre, but always the 10-point rule in the far field (the
+        batched kernel takes 6 or 4 points beyond 16 or 64 (a + b)), and sums that may
+        be accumulated in another order (as the batched kernel's own differ with the
         batch size): the two agree to about 1e-13 relative.
     """
     if not abs(om) * _NEAR * (a + b) > math.hypot(vx, vy):

@@ -16,8 +16,8 @@ friction, i.e. the reciprocal of the mean distance of the patch from it.
 ``mu_g`` and ``N`` scale ``H`` and never change a motion cone or a curvature
 bound; only ``gamma`` does.
 
-Closed forms of ``gamma`` are given for a uniform rectangle, disc and convex
-polygon, and a weighted sum for sampled pressure distributions.
+Closed forms of ``gamma`` are given for a uniform rectangle, a disc and any simple
+polygon (convex or not), and a weighted sum for sampled pressure distributions.
 """
 
 from __future__ import annotations

@@ -2,7 +2,7 @@
 
 :func:`bracket_root` is Chandrupatla's method (inverse quadratic interpolation where
 the three last points allow it, else bisection) vectorised over a batch of brackets:
-the exact-limit-surface bounds (:mod:`motioncone.bounds`) and the simulator's exact
+the exact-limit-surface bounds (:mod:`motioncone.exact_bounds`) and the simulator's exact
 contact modes use it; :func:`bracket_root_scalar` is the same steps on Python floats
 for one configuration (the bounds' scalar path). :func:`bisect_last_true` bisects a
 yes/no question (the steady-turn bounds: does the contact stick at ``k``?), where no
@@ -32,8 +32,8 @@ from ._checks import FloatArray
 __all__ = ["MAX_STEPS", "bisect_last_true", "bracket_root", "bracket_root_scalar"]
 
 #: Steps of the bracketing root search at most (it needs about eight from the
-#: ellipsoid's bracket in the bounds; a step that fails to halve the bracket is
-#: followed by a bisection).
+#: ellipsoid's bracket in the bounds). Each step interpolates where Chandrupatla's
+#: condition allows it and bisects otherwise.
 MAX_STEPS = 100
 
 

@@ -41,7 +41,8 @@ __all__ = [
 #: singular value relative to the largest, an angle in radians) below which a geometric
 #: decision -- parallel, in the plane, rank deficient, not pointed -- is taken.
 DEFAULT_TOL = 1e-9
-#: Relative length below which a generator is a zero vector and dropped.
+#: Length below which a generator is a zero vector and dropped: relative to the
+#: longest generator, absolute (metres or newtons) when none is longer than 1.
 ZERO_TOL = 1e-12
 
 
@@ -217,7 +218,8 @@ def cone_from_rays(rays: ArrayLike, *, tol: float = DEFAULT_TOL) -> PolyhedralCo
     tol : float, optional
         Relative tolerance of the rank, coplanarity, parallelism and pointedness
         decisions (:data:`DEFAULT_TOL`, 1e-9); generators shorter than
-        :data:`ZERO_TOL` times the longest are dropped.
+        :data:`ZERO_TOL` times the longest, or than ``ZERO_TOL`` itself when none is
+        longer than 1, are dropped.
 
     Returns
     -------

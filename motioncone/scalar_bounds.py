@@ -2,8 +2,9 @@
 
 The same kernels and the same floating-point operations in the same order as the
 batched paths (:mod:`motioncone.ellipsoid_bounds`, :mod:`motioncone.exact_bounds`;
-``tests/properties`` checks batch == loop), without NumPy's per-call overhead on 0-d
-arrays: :func:`ellipsoid_bounds_scalar` for the ellipsoid and
+``tests/properties`` checks batch == loop; for the exact surface the batched kernel
+takes fewer quadrature points far from the box, agreeing to about 1e-13), without
+NumPy's per-call overhead on 0-d arrays: :func:`ellipsoid_bounds_scalar` for the ellipsoid and
 :func:`exact_bounds_scalar` for the exact surface of a uniform rectangle (whose wrench
 has a closed form on floats, :func:`~motioncone.exact_limit_surface.rectangle_wrench_scalar`).
 """

@@ -81,8 +81,9 @@ def steady_turn_bounds(push: PushConfiguration, speed: float, *, floor_friction:
     stuck twist) *plus* ``m omega^2 (ICR - c)``. The bound is where that sum leaves the
     contact's wrench cone. Relative to the floor friction ``mu_g m g`` the extra force is
     ``v^2 k / (mu_g g)`` across the push, so the floor's friction ``mu_g`` enters, unlike
-    the quasi-static bounds; for a full-face contact the bound falls by about
-    ``v^2 |k'| / (mu mu_g g)`` (the force relative to the bumper's friction). The search
+    the quasi-static bounds; for a full-face contact the bound falls by a fraction of
+    about ``v^2 |k'| / (mu mu_g g)`` (the force relative to the bumper's friction):
+    ``k'(v) ~ k'(0) (1 - v^2 |k'| / (mu mu_g g))``. The search
     starts straight ahead where that sticks, else in the middle of the quasi-static
     bounds or across them (a contact to one side of the centre line, whose bounds have
     one sign).

@@ -168,7 +168,7 @@ class ExactModeSolver:
         ``rel = z b`` with ``b = cons_0 x cons_1``; ``z`` is the root of
         ``n . W(t_rob + z b)`` with ``n = cols_0 x cols_1``, found by a scan in
         ``asinh(z)`` over ``|z| <= PIVOT_SCAN_SPAN |t_rob|`` and Chandrupatla's method
-        in the first bracket (:func:`~motioncone.bounds.bracket_root`).
+        in the first bracket (:func:`~motioncone.numerics.bracket_root`).
         """
         k = len(rows)
         line = np.cross(cons[:, 0], cons[:, 1])
