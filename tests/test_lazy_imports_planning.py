@@ -6,7 +6,6 @@ building an MPC where it cannot be imported raises one ImportError that tells th
 what to install.
 """
 
-import subprocess
 import sys
 
 import pytest
@@ -14,16 +13,11 @@ import pytest
 from motioncone.cases import PAPER_PUSH
 from motioncone.planning import LTVPushingMPC, StablePushingMPC
 
-
-def _modules_after(code):
-    out = subprocess.run([sys.executable, "-c", f"{code}\nimport sys\n"
-                          "print(' '.join(sorted(sys.modules)))"],
-                         capture_output=True, text=True, check=True).stdout.split()
-    return set(out)
+from .helpers import modules_after
 
 
 def test_import_motioncone_planning_does_not_import_casadi():
-    loaded = _modules_after("import motioncone\nimport motioncone.planning\n"
+    loaded = modules_after("import motioncone\nimport motioncone.planning\n"
                             "from motioncone.planning import StablePushingMPC, LTVPushingMPC")
     assert "motioncone.planning.mpc" in loaded  # the MPC's module itself was imported
     assert not {m for m in loaded if m.split(".")[0] == "casadi"}

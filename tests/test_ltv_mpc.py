@@ -16,6 +16,8 @@ from motioncone.cases import HUSKY_BODY, PAPER_PUSH
 from motioncone.limit_surface import gamma_rectangle
 from motioncone.planning.closed_loop import bumper_slide
 
+from .helpers import unicycle_rk4
+
 casadi = pytest.importorskip("casadi")
 
 from motioncone.planning.ltv_mpc import (  # noqa: E402
@@ -27,17 +29,6 @@ from motioncone.planning.ltv_mpc import (  # noqa: E402
 @pytest.fixture(scope="module")
 def mpc():
     return LTVPushingMPC(PAPER_PUSH)
-
-
-def _unicycle_rk4(x, u, dt):
-    """One RK4 step of (x, y, theta, v, omega) with accelerations (a, alpha)."""
-    def f(s):
-        return np.array([s[3] * np.cos(s[2]), s[3] * np.sin(s[2]), s[4], u[0], u[1]])
-    k1 = f(x)
-    k2 = f(x + 0.5 * dt * k1)
-    k3 = f(x + 0.5 * dt * k2)
-    k4 = f(x + dt * k3)
-    return x + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
 
 
 def test_planned_forces_lie_in_the_friction_cones_and_move_the_box_with_the_robot(mpc):
@@ -68,11 +59,11 @@ def test_linearisation_matches_finite_differences_of_the_model(mpc):
     x = np.array([0.3, -0.2, 0.7, 0.35, -0.12])
     u = np.array([0.2, -0.4])
     A, B, c = mpc.linearize(x, u)
-    np.testing.assert_allclose(c, _unicycle_rk4(x, u, mpc.dt), atol=1e-12)
+    np.testing.assert_allclose(c, unicycle_rk4(x, u, mpc.dt), atol=1e-12)
     h = 1e-6
-    fd_a = np.stack([(_unicycle_rk4(x + h * e, u, mpc.dt) - _unicycle_rk4(x - h * e, u, mpc.dt))
+    fd_a = np.stack([(unicycle_rk4(x + h * e, u, mpc.dt) - unicycle_rk4(x - h * e, u, mpc.dt))
                      / (2 * h) for e in np.eye(5)], -1)
-    fd_b = np.stack([(_unicycle_rk4(x, u + h * e, mpc.dt) - _unicycle_rk4(x, u - h * e, mpc.dt))
+    fd_b = np.stack([(unicycle_rk4(x, u + h * e, mpc.dt) - unicycle_rk4(x, u - h * e, mpc.dt))
                      / (2 * h) for e in np.eye(2)], -1)
     np.testing.assert_allclose(A, fd_a, atol=1e-8)
     np.testing.assert_allclose(B, fd_b, atol=1e-8)

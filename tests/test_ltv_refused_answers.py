@@ -19,6 +19,8 @@ import pytest
 from motioncone import simulate_push
 from motioncone.cases import PAPER_PUSH, PAPER_START
 
+from .helpers import unicycle_rk4
+
 pytest.importorskip("casadi")
 
 from motioncone.planning.ltv_mpc import (  # noqa: E402
@@ -56,13 +58,7 @@ def unpack(w):
 
 def rk4(x, u):
     """One RK4 step of the unicycle with integrators ``(x, y, theta, v, omega)``."""
-    def f(s):
-        return np.array([s[3] * np.cos(s[2]), s[3] * np.sin(s[2]), s[4], u[0], u[1]])
-    k1 = f(x)
-    k2 = f(x + 0.5 * DT * k1)
-    k3 = f(x + 0.5 * DT * k2)
-    k4 = f(x + DT * k3)
-    return x + DT / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+    return unicycle_rk4(x, u, DT)
 
 
 def linearised_step(xbar, ubar, x, u, h=1e-6):

@@ -7,6 +7,8 @@ from pathlib import Path
 import pytest
 import tomllib
 
+from .helpers import modules_after
+
 ROOT = Path(__file__).resolve().parents[1]
 PROJECT = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
 
@@ -38,22 +40,15 @@ def test_plain_pytest_needs_no_plugin():
     assert "--nbmake" not in addopts
 
 
-def _modules_after(code):
-    out = subprocess.run([sys.executable, "-c", f"{code}\nimport sys\n"
-                          "print(' '.join(sorted(sys.modules)))"],
-                         capture_output=True, text=True, check=True).stdout.split()
-    return set(out)
-
-
 def test_import_motioncone_is_lazy():
-    loaded = _modules_after("import motioncone")
+    loaded = modules_after("import motioncone")
     heavy = {m for m in loaded if m.split(".")[0] in ("scipy", "matplotlib", "sympy")}
     assert not heavy
     assert not {m for m in loaded if m.startswith(("motioncone.sim", "motioncone.bounds"))}
 
 
 def test_the_bounds_load_neither_plot_nor_symbolic_nor_the_simulator():
-    loaded = _modules_after("from motioncone import compute_curvature_bounds\n"
+    loaded = modules_after("from motioncone import compute_curvature_bounds\n"
                             "compute_curvature_bounds(0.2, 0.66, depth=0.32, width=0.48)")
     assert not {m for m in loaded if m.split(".")[0] in ("matplotlib", "sympy")}
     assert "motioncone.sim" not in loaded
