@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import example, given
 from hypothesis import strategies as st
 
 from motioncone.planning.mpc import enclosing_ellipse
@@ -57,6 +57,7 @@ def test_a_triangle_is_held_by_its_steiner_circumellipse():
 
 @given(st.lists(st.tuples(st.floats(-3, 3), st.floats(-3, 3)), min_size=3, max_size=12,
                 unique=True))
+@example([(0.0, 0.0), (0.0, 1e-12), (1.0, 0.0), (1.0, 1.0)])  # two vertices 1e-12 apart
 def test_every_vertex_is_inside_and_no_larger_than_a_circle_that_holds_them(points):
     from scipy.spatial import ConvexHull, QhullError
 
@@ -68,6 +69,9 @@ def test_every_vertex_is_inside_and_no_larger_than_a_circle_that_holds_them(poin
     if hull.volume < 1e-3:
         return
     poly = pts[hull.vertices]  # counter-clockwise
+    edges = np.hypot(*(np.roll(poly, -1, axis=0) - poly).T)
+    if edges.min() <= 1e-9:  # vertices a polygon refuses as repeated (its own test)
+        return
     e = enclosing_ellipse(PolygonalObstacle(poly))
     assert _inside(e, poly).max() <= 1.0 + 1e-9
     r = np.hypot(*(poly - poly.mean(axis=0)).T).max()
