@@ -415,8 +415,10 @@ def _bounds_core(
 
     k_min, k_max, feasible, clip_lo, clip_hi = _curvature_from_q(q_lo, q_hi, y, feasible, ends,
                                                                  pole_free)
-    shapes = tuple(getattr(x, "shape", ()) for x in (k_min, k_max, half_span))
-    shape = shapes[0] if shapes[0] == shapes[1] == shapes[2] else np.broadcast_shapes(*shapes)
+    # y_o's shape too: where y_o is 0 everywhere k is q, which need not carry its shape
+    shapes = tuple(getattr(x, "shape", ()) for x in (k_min, k_max, half_span, y))
+    shape = (shapes[0] if shapes[0] == shapes[1] == shapes[2] == shapes[3]
+             else np.broadcast_shapes(*shapes))
     # fresh arrays (edited in place below); an interval narrower than the rounding of its
     # ends is one curvature (NaN, only where infeasible, is overwritten below)
     k_max = np.array(fit_shape(k_max, shape))

@@ -538,9 +538,11 @@ def gamma_from_points(points: ArrayLike, weights: ArrayLike | None = None) -> Fl
         raise ValueError("weights must not all be zero, got a total weight of 0.0")
     centre = np.einsum("...n,...nk->...k", w, p) / total[..., None]
     mean_r = np.einsum("...n,...n->...", w, np.linalg.norm(p - centre[..., None, :], axis=-1))
-    if (mean_r <= 0).any():
+    with np.errstate(over="ignore", divide="ignore"):
+        gamma = total / mean_r
+    if not np.isfinite(gamma).all():  # (all but a subnormal weight) at the centre too
         raise ValueError("points must not all sit at the centre of friction (gamma = inf)")
-    return total / mean_r
+    return gamma
 
 
 @dataclass(frozen=True)

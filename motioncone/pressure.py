@@ -292,6 +292,9 @@ class PressureDistribution:
                 f"loads must have one value per support point: points of shape {pts.shape}, "
                 f"loads of shape {w.shape}"
             )
+        if not w.sum() > 0:
+            raise ValueError(f"loads must not all be zero (nothing would press on the floor), "
+                             f"got {w.tolist()}")
         return cls(pts, w, _side("depth", depth), _side("width", width))
 
     @classmethod

@@ -14,6 +14,7 @@ from hypothesis import strategies as st
 from motioncone import (
     CurvatureBounds,
     EllipsoidalLimitSurface,
+    PushConfiguration,
     closed_form_half_span,
     compute_curvature_bounds,
     gamma_rectangle,
@@ -257,3 +258,17 @@ def test_admits_names_the_shapes_that_do_not_broadcast():
     with pytest.raises(ValueError, match=r"v with shape \(2,\), omega with shape \(3,\)"):
         b.admits(v=[0.1, 0.2], omega=[0.0, 0.0, 0.0])
     assert b.admits(v=[0.1, 0.2], omega=0.0).tolist() == [True, True]
+
+
+@pytest.mark.parametrize("surface", [None, "exact"])
+@pytest.mark.parametrize("y_o", [np.array([0.0]), np.zeros((2, 1)), np.array([0.0, 0.05])])
+def test_a_batch_in_y_o_alone_has_its_shape_also_where_y_o_is_zero(surface, y_o):
+    """y_o = 0 takes a shortcut (k = q): the bounds keep y_o's batch shape all the same."""
+    push = PushConfiguration(0.2, 0.66, y_o, 0.32, 0.48, None, surface)
+    b = compute_curvature_bounds(push)
+    assert np.shape(b.k_min) == np.shape(b.k_max) == np.shape(b.regime) == y_o.shape
+    for idx in np.ndindex(y_o.shape):  # each entry is the scalar push's
+        one = compute_curvature_bounds(PushConfiguration(0.2, 0.66, float(y_o[idx]), 0.32,
+                                                         0.48, None, surface))
+        assert (float(b.k_min[idx]), float(b.k_max[idx])) == pytest.approx(
+            (float(one.k_min), float(one.k_max)), rel=1e-12)  # the scalar path's sums

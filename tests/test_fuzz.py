@@ -608,6 +608,21 @@ def test_gamma_from_points_weights_of_more_dimensions():
     run("gamma_from_points", dict(weights=[[1.0], [1.0]]))
 
 
+def test_point_supports_with_no_load_name_the_loads():
+    """All loads zero: the error names ``loads`` (the parameter), not the class's field."""
+    run("PressureDistribution.point_supports", dict(loads=np.array([0.0, 0.0])))
+
+
+def test_gamma_from_points_with_all_but_a_subnormal_weight_at_the_centre():
+    """The mean radius rounds to a subnormal and gamma to inf: the same error as radius 0."""
+    run("gamma_from_points", dict(weights=np.array([0.0, 1.0, 2.22507386e-311])))
+
+
+def test_a_push_batched_in_y_o_alone_at_zero():
+    """y_o = [0.] with every other parameter scalar: bounds of shape (1,)."""
+    run("PushConfiguration", dict(y_o=np.array([0.0])))
+
+
 @pytest.mark.parametrize("name", ["PressureDistribution.uniform_rectangle_of",
                                   "PressureDistribution.uniform_disc",
                                   "PressureDistribution.uniform_polygon",
