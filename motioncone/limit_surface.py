@@ -545,6 +545,24 @@ def gamma_from_points(points: ArrayLike, weights: ArrayLike | None = None) -> Fl
     return gamma
 
 
+#: The force scale ``mu_g N`` (newtons) and ``gamma / (mu_g N)`` must lie within this
+#: factor of 1 either way, as every scalar the library takes: then ``H``'s entries lie
+#: within its square, and a wrench of a twist of ordinary size stays representable.
+SCALE_LIMIT = 1e100
+
+
+def _representable(g: FloatArray, mg: FloatArray, nf: FloatArray) -> bool:
+    """Whether ``mu_g N`` and ``gamma / (mu_g N)`` lie within :data:`SCALE_LIMIT` of 1."""
+    lo, hi = 1.0 / SCALE_LIMIT, SCALE_LIMIT
+    if g.ndim == mg.ndim == nf.ndim == 0:  # on floats: the common case, quick
+        fs = float(mg) * float(nf)
+        return lo <= fs <= hi and lo <= float(g) / fs <= hi
+    with np.errstate(all="ignore"):
+        scale = np.asarray(mg * nf)
+        ratio = np.asarray(g / scale)
+    return bool(((lo <= scale) & (scale <= hi)).all() and ((lo <= ratio) & (ratio <= hi)).all())
+
+
 @dataclass(frozen=True)
 class EllipsoidalLimitSurface:
     """The ellipsoidal limit surface ``w^T H w = 1``.
@@ -563,6 +581,13 @@ class EllipsoidalLimitSurface:
         (:meth:`from_rectangle` sets it; then the resolver checks it against the
         object's); ``None``: an ellipsoid given by ``gamma`` alone, not tied to a
         footprint.
+
+    Raises
+    ------
+    ValueError
+        For a ``gamma``, ``mu_g`` or ``normal_force`` that is not finite and > 0, or a
+        force scale ``mu_g N`` or ``gamma / (mu_g N)`` outside
+        :data:`SCALE_LIMIT` of 1 (1e-100..1e100: ``H`` would not be representable).
 
     Examples
     --------
@@ -585,6 +610,11 @@ class EllipsoidalLimitSurface:
         object.__setattr__(self, "gamma", g)
         mg = as_float_array("mu_g", self.mu_g, lower=0.0, strict=True)
         nf = as_float_array("normal_force", self.normal_force, lower=0.0, strict=True)
+        if not _representable(g, mg, nf):
+            raise ValueError(f"mu_g * normal_force (= {np.asarray(mg * nf).tolist()} N) and "
+                             f"gamma / (mu_g * normal_force) (gamma = {g.tolist()} 1/m) must "
+                             f"lie within 1e-100..1e100: give forces in newtons and lengths "
+                             f"in metres of ordinary size")
         object.__setattr__(self, "mu_g", mg)
         object.__setattr__(self, "normal_force", nf)
 

@@ -618,6 +618,14 @@ def test_gamma_from_points_with_all_but_a_subnormal_weight_at_the_centre():
     run("gamma_from_points", dict(weights=np.array([0.0, 1.0, 2.22507386e-311])))
 
 
+@pytest.mark.parametrize("name", ["EllipsoidalLimitSurface",
+                                  "EllipsoidalLimitSurface.from_rectangle"])
+@pytest.mark.parametrize("force", [1.9e-98, 1.16e77])
+def test_an_ellipsoid_whose_force_scale_squares_out_of_range(name, force):
+    """mu_g and N each in range, their product's square under- or overflowing."""
+    run(name, dict(mu_g=force, normal_force=force))
+
+
 def test_a_push_batched_in_y_o_alone_at_zero():
     """y_o = [0.] with every other parameter scalar: bounds of shape (1,)."""
     run("PushConfiguration", dict(y_o=np.array([0.0])))
