@@ -35,7 +35,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ._checks import FloatArray, as_float_array
+from ._checks import MAGNITUDE_RANGE, FloatArray, as_float_array
 from .limit_surface import POLYGON_RTOL, mean_radius_rectangle, simple_polygon
 
 __all__ = ["PressureDistribution"]
@@ -189,6 +189,10 @@ class PressureDistribution:
             Polar midpoint rule with exact cell areas.
         """
         r_ = _side("radius", radius)
+        if 2.0 * r_ > MAGNITUDE_RANGE[1]:  # its footprint box, 2R, is a side too
+            raise ValueError(f"radius must be at most {0.5 * MAGNITUDE_RANGE[1]:g} m (the "
+                             f"footprint's side 2 radius at most {MAGNITUDE_RANGE[1]:g}), "
+                             f"got {r_!r}")
         n = _resolution(resolution)
         pts, wts = [], []
         edges = np.linspace(0.0, r_, n + 1)

@@ -626,6 +626,11 @@ def test_an_ellipsoid_whose_force_scale_squares_out_of_range(name, force):
     run(name, dict(mu_g=force, normal_force=force))
 
 
+def test_a_disc_whose_footprint_side_is_out_of_range_names_its_radius():
+    """Radius 5e99 is in range, its footprint's side 2R = 1e100 just beyond."""
+    run("PressureDistribution.uniform_disc", dict(radius=5.000000000000001e99))
+
+
 def test_a_push_batched_in_y_o_alone_at_zero():
     """y_o = [0.] with every other parameter scalar: bounds of shape (1,)."""
     run("PushConfiguration", dict(y_o=np.array([0.0])))
