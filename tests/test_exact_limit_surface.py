@@ -257,7 +257,7 @@ def test_bad_inputs():
         PressureDistribution.uniform_disc(0.2, resolution=0)
     with pytest.raises(ValueError, match="pressure must be a PressureDistribution"):
         ExactLimitSurface("rectangle")
-    with pytest.raises(ValueError, match="weights must not all be zero"):
+    with pytest.raises(ValueError, match="loads must not all be zero"):
         PressureDistribution.point_supports([(0, 0)], [0], depth=1, width=1)
 
 
