@@ -31,7 +31,15 @@ from typing import Any, cast
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ._checks import FloatArray, as_d_ro, as_float_array, as_y_o, broadcast_named, check_contact
+from ._checks import (
+    MAGNITUDE_RANGE,
+    FloatArray,
+    as_d_ro,
+    as_float_array,
+    as_y_o,
+    broadcast_named,
+    check_contact,
+)
 from .exact_limit_surface import ExactLimitSurface
 from .limit_surface import EllipsoidalLimitSurface, LimitSurface, gamma_rectangle
 from .pressure import PressureDistribution
@@ -419,6 +427,12 @@ class PushConfiguration:
                 "d_centre must put the centre of friction ahead of the wheel axis, d_centre + "
                 f"{cx!r} > 0 (the centre of friction is {cx!r} m ahead of the footprint's "
                 f"centre), got d_centre = {_show(d)}"
+            )
+        lo, hi = MAGNITUDE_RANGE
+        if np.any(d + cx < lo) or np.any(d + cx > hi):  # d_ro, the centre's distance
+            raise ValueError(
+                f"d_centre + {cx!r} (the centre of friction's distance ahead of the wheel "
+                f"axis, d_ro) must be within {lo:g}..{hi:g} m, got d_centre = {_show(d)}"
             )
         if contact is None:
             face = np.array(surface.face_O)

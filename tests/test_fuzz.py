@@ -631,6 +631,13 @@ def test_a_disc_whose_footprint_side_is_out_of_range_names_its_radius():
     run("PressureDistribution.uniform_disc", dict(radius=5.000000000000001e99))
 
 
+def test_a_centre_of_friction_a_hair_ahead_of_the_axle_names_d_centre():
+    """d_centre = 5e-168: d_ro out of range, said of the parameter given."""
+    uniform = PressureDistribution.uniform_rectangle_of(0.32, 0.48)  # its centre at 0
+    run("PushConfiguration.from_pressure", dict(d_centre=5.02853492697329e-168,
+                                                pressure=uniform))
+
+
 def test_a_push_batched_in_y_o_alone_at_zero():
     """y_o = [0.] with every other parameter scalar: bounds of shape (1,)."""
     run("PushConfiguration", dict(y_o=np.array([0.0])))
