@@ -24,7 +24,7 @@ import dataclasses
 
 import numpy as np
 import pytest
-from hypothesis import assume, given, settings
+from hypothesis import assume, example, given, settings
 from hypothesis import strategies as st
 
 from motioncone import (
@@ -170,6 +170,12 @@ def _check_bounds_stick(mu, d_ro, y_o, depth, width, contact, surface, b):
         at = facet_margin(mu, d_ro, y_o, depth, width, contact, surface, k)
         assert at >= -STICK_TOL, (k, at)
         out = k + outward * OUTSIDE * max(abs(k), 1e-3 / d_ro)
+        # at a large |k| that step turns the twist by ~ OUTSIDE / |k| only, below the
+        # margin's rounding: step the twist's direction psi = atan(k) by OUTSIDE as well,
+        # and take the farther of the two (none where that passes a turn in place)
+        psi_out = float(_psi(k)) + outward * OUTSIDE
+        if abs(psi_out) < 0.5 * np.pi:
+            out = outward * max(outward * out, outward * float(np.tan(psi_out)))
         beyond = facet_margin(mu, d_ro, y_o, depth, width, contact, surface, out)
         assert beyond < 0, (k, out, beyond)
 
@@ -198,6 +204,8 @@ def _check_regime(b):
 
 @given(st.lists(rectangle_configs(), min_size=1, max_size=8))
 @settings(SLOW, max_examples=examples(25))
+@example([{"mu": 0.07297038400710502, "d_ro": 2.0, "y_o": -27.40837981344956,
+           "depth": 0.15625, "width": 0.1875, "contact": (-0.005859375, 0.005859375)}])
 def test_rectangle_bounds_stick_and_slide_just_outside(cfgs):
     """(a) Every finite bound sticks (all facets >= -1e-12 at its exact wrench), and a
     curvature 1e-6 relative outside it slides; (g) the regime says what the bounds are."""
