@@ -940,25 +940,22 @@ def _centre_region(given: list[str] | None) -> Any:
 def _footprint_defaults(args: argparse.Namespace) -> dict[str, bool]:
     """Which footprint options were given; the others set to their defaults in ``args``.
 
-    Found once per parsed ``args`` (a second call answers the same).
+    Called once, on the parsed arguments (the parser leaves these None when not given).
     """
-    if hasattr(args, "footprint_given"):
-        return dict(args.footprint_given)
     given = {"--depth": args.depth is not None, "--width": args.width is not None,
              "--limit-surface": args.limit_surface is not None}
-    args.footprint_given = dict(given)
     args.depth = PAPER["depth"] if args.depth is None else args.depth
     args.width = PAPER["width"] if args.width is None else args.width
     args.limit_surface = args.limit_surface or "ellipsoid"
     return given
 
 
-def _bounds_options(args: argparse.Namespace) -> None:
+def _bounds_options(args: argparse.Namespace, given_footprint: dict[str, bool]) -> None:
     """Options that do not apply to the others given: a ValueError naming them.
 
-    An option counts as given when it is on the command line, even at its default value.
+    An option counts as given when it is on the command line, even at its default value
+    (``given_footprint``: :func:`_footprint_defaults`).
     """
-    given_footprint = _footprint_defaults(args)
     if args.centre_region is not None and args.load != "unknown":
         raise ValueError("--centre-region bounds the centre of friction of an unknown load: "
                          "give --load unknown too")
@@ -980,8 +977,8 @@ def _bounds_options(args: argparse.Namespace) -> None:
             raise ValueError(f"--closed-form-only takes no footprint: drop {', '.join(given)}")
 
 
-def _bounds_report(args: argparse.Namespace) -> dict[str, Any]:
-    _bounds_options(args)
+def _bounds_report(args: argparse.Namespace, given: dict[str, bool]) -> dict[str, Any]:
+    _bounds_options(args, given)
     mu = _friction(args)
     push: PushConfiguration = _represented(_push, args, mu)
     if args.load == "unknown":
@@ -1183,12 +1180,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         from .validation.command import validate_main
 
         return validate_main(args)
+    given = _footprint_defaults(args)  # before anything reads depth, width, surface
     if args.plot is not None and (problem := _unwritable(args.plot)):
         print(f"motioncone: error: cannot write --plot {args.plot}: {problem}",
               file=sys.stderr)
         return 2
     try:
-        report = _bounds_report(args)
+        report = _bounds_report(args, given)
     except ValueError as exc:
         print(f"motioncone: error: {_as_options(_plain(exc))}", file=sys.stderr)
         return 2
