@@ -28,7 +28,7 @@ from typing import Any, Protocol, cast, runtime_checkable
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ._checks import FloatArray, as_float_array, broadcast_named
+from ._checks import MAGNITUDE_RANGE, FloatArray, as_float_array, broadcast_named
 
 __all__ = [
     "EllipsoidalLimitSurface",
@@ -545,15 +545,13 @@ def gamma_from_points(points: ArrayLike, weights: ArrayLike | None = None) -> Fl
     return gamma
 
 
-#: The force scale ``mu_g N`` (newtons) and ``gamma / (mu_g N)`` must lie within this
-#: factor of 1 either way, as every scalar the library takes: then ``H``'s entries lie
-#: within its square, and a wrench of a twist of ordinary size stays representable.
-SCALE_LIMIT = 1e100
-
-
 def _representable(g: FloatArray, mg: FloatArray, nf: FloatArray) -> bool:
-    """Whether ``mu_g N`` and ``gamma / (mu_g N)`` lie within :data:`SCALE_LIMIT` of 1."""
-    lo, hi = 1.0 / SCALE_LIMIT, SCALE_LIMIT
+    """Whether ``mu_g N`` and ``gamma / (mu_g N)`` lie in the library's ``MAGNITUDE_RANGE``.
+
+    As every scalar it takes: then ``H``'s entries lie within the range's square, and a
+    wrench of a twist of ordinary size stays representable.
+    """
+    lo, hi = MAGNITUDE_RANGE
     if g.ndim == mg.ndim == nf.ndim == 0:  # on floats: the common case, quick
         fs = float(mg) * float(nf)
         return lo <= fs <= hi and lo <= float(g) / fs <= hi
@@ -586,8 +584,8 @@ class EllipsoidalLimitSurface:
     ------
     ValueError
         For a ``gamma``, ``mu_g`` or ``normal_force`` that is not finite and > 0, or a
-        force scale ``mu_g N`` or ``gamma / (mu_g N)`` outside
-        :data:`SCALE_LIMIT` of 1 (1e-100..1e100: ``H`` would not be representable).
+        force scale ``mu_g N`` or ``gamma / (mu_g N)`` outside 1e-100..1e100 (the range
+        of every scalar the library takes: ``H`` would not be representable).
 
     Examples
     --------
@@ -613,7 +611,8 @@ class EllipsoidalLimitSurface:
         if not _representable(g, mg, nf):
             raise ValueError(f"mu_g * normal_force (= {np.asarray(mg * nf).tolist()} N) and "
                              f"gamma / (mu_g * normal_force) (gamma = {g.tolist()} 1/m) must "
-                             f"lie within 1e-100..1e100: give forces in newtons and lengths "
+                             f"lie within {MAGNITUDE_RANGE[0]:g}..{MAGNITUDE_RANGE[1]:g}: give "
+                             f"forces in newtons and lengths "
                              f"in metres of ordinary size")
         object.__setattr__(self, "mu_g", mg)
         object.__setattr__(self, "normal_force", nf)
