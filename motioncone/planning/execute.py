@@ -64,6 +64,7 @@ from ..poses import QUARTER_TURN, wrap_angle
 from ..push import PushConfiguration
 from ..sim import Command, PushTrajectory, RobotBody, SimState, simulate_push
 from ..sim.controller import Controller
+from . import world
 from .closed_loop import bumper_slide, contact_bounds, push_metrics, seated
 from .limits import RobotLimits
 from .paths import PushPath
@@ -77,14 +78,7 @@ from .reposition import (
     repositioning_path,
     robot_from_box,
 )
-from .world import (
-    GOAL_HEADING_TOL,
-    EllipticalObstacle,
-    Obstacle,
-    as_obstacles,
-    as_workspace,
-    heading_error,
-)
+from .world import EllipticalObstacle, Obstacle, as_obstacles, as_workspace, heading_error
 
 __all__ = ["PlanExecution", "StepResult", "execute_plan", "path_tracking_controller",
            "repositioning_controller"]
@@ -596,8 +590,8 @@ class PlanExecution:
         within :data:`~motioncone.planning.world.GOAL_HEADING_TOL` (5 deg) of its heading.
         """
         error = self.heading_error
-        there = self.final_distance < self.tolerance and (error is None
-                                                          or error <= GOAL_HEADING_TOL)
+        there = self.final_distance < self.tolerance and (
+            error is None or error <= world.GOAL_HEADING_TOL)  # read here: one tolerance
         return Status.DELIVERED if there else Status.NOT_DELIVERED
 
     @property

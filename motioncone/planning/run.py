@@ -589,8 +589,12 @@ def run_push(
 
 def _completed(run: PushRun, g: FloatArray, setting: _Setting,
                goal_symmetry: str | None) -> PushRun:
-    """The run with the report's keys every run has: plant, robot, bounds, heading error."""
-    from .world import GOAL_HEADING_TOL, heading_error
+    """The run with the report's keys every run has: plant, robot, bounds, heading error.
+
+    A goal pose's heading is held to by the execution (``PlanExecution.status``): only
+    global runs take one.
+    """
+    from .world import heading_error
 
     report = dict(run.report)
     report.setdefault("replans", 0)  # counts a run did not set (no plan, local) are 0
@@ -599,18 +603,14 @@ def _completed(run: PushRun, g: FloatArray, setting: _Setting,
     report["plan_margin"] = setting.plan_margin
     report.setdefault("blocked_steps", int(np.sum(run.trajectory.blocked)))
     heading = None
-    status = run.status
     if g.shape == (3,):
         heading = float(heading_error(run.object_W[-1, 2], float(g[2]), goal_symmetry))
-        if heading > GOAL_HEADING_TOL and status.success:  # there, but turned wrong
-            status = Status.NOT_DELIVERED
-            report.update(status=status, success=False)
     report.update(plant=str(getattr(setting.plant, "name", type(setting.plant).__name__)),
                   robot=setting.robot,
                   bounds={"k_min": float(setting.reported.k_min),
                           "k_max": float(setting.reported.k_max)},
                   goal_heading_error=heading)
-    return replace(run, status=status, report=report, goal=g[:2].copy())
+    return replace(run, report=report, goal=g[:2].copy())
 
 
 def _report(*values: Any, **extra: Any) -> dict[str, Any]:
