@@ -119,7 +119,7 @@ from .search import (
     shot_tables,
     sweep_step,
 )
-from .world import Shapes, discs_free_each, footprint_of, goal_headings
+from .world import GOAL_SYMMETRIES, Shapes, discs_free_each, footprint_of, goal_headings
 
 __all__ = [
     "PushPhase",
@@ -268,8 +268,8 @@ class PushPlan:
     goal_symmetry: str | None = None
 
     def __post_init__(self) -> None:
-        if self.goal_symmetry not in (None, "pi", "half_pi"):
-            raise ValueError(f"goal_symmetry must be None, 'pi' or 'half_pi', got "
+        if self.goal_symmetry not in GOAL_SYMMETRIES:
+            raise ValueError(f"goal_symmetry must be one of {GOAL_SYMMETRIES}, got "
                              f"{self.goal_symmetry!r}")
         if self.goal_symmetry is not None and len(self.goal) != 3:
             raise ValueError(f"goal_symmetry is for a goal pose (x, y, theta), got "
