@@ -41,8 +41,7 @@ def test_steering_limits_of_pairs(pair, expect):
 
 
 @pytest.mark.parametrize("pair, match", [
-    ((0.3, -0.3), "k_min <= k_max"), ((np.nan, 0.3), "not NaN"), ((-0.3, np.inf), "finite"),
-    ((0.1,), "shape")])
+    ((0.3, -0.3), "k_min <= k_max"), ((np.nan, 0.3), "not NaN"), ((0.1,), "shape")])
 def test_malformed_bounds_still_raise(pair, match):
     with pytest.raises(ValueError, match=match):
         steering_limits(pair)

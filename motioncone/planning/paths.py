@@ -389,6 +389,11 @@ class SampleRuns:
         return advance(self.starts[run], self.ks[run], s), take
 
 
+#: The curvature (1/m) a planner turns at on a side the sticking bounds leave unbounded
+#: (:func:`steering_limits`): a 0.5 m radius, the order of a mobile base's length.
+UNBOUNDED_SIDE_CURVATURE = 2.0
+
+
 def object_from_robot(poses: FloatArray, offset: tuple[float, float]) -> FloatArray:
     """Object poses ``(..., 3)`` of robot poses ``(..., 3)`` (kernel)."""
     d, y = offset
@@ -402,30 +407,42 @@ def object_from_robot(poses: FloatArray, offset: tuple[float, float]) -> FloatAr
 
 
 def steering_limits(bounds: CurvatureBounds | ArrayLike) -> tuple[float, float] | None:
-    """:func:`curvature_limits`, or None where the bounds leave no turn on one side.
+    """The curvatures a planner turns within; None where the bounds leave no turn one way.
 
-    None is the mechanics' answer, not an error: bounds that stick on no motion at all,
-    or on curvatures of one sign only (``k_min >= 0`` or ``k_max <= 0``: zero friction
-    gives ``(0, 0)``, a point contact one curvature). Malformed bounds (a batch, NaN in
-    a pair, ``k_min > k_max``, an infinite bound with room on both sides) still raise.
+    :func:`curvature_limits` of the bounds, with an unbounded side (the object sticks
+    however tight the turn, e.g. ``mu |y_o| > d_ro``: regime ``"unbounded"``) held at
+    :data:`UNBOUNDED_SIDE_CURVATURE`, or at the other side's magnitude when that is
+    larger: every curvature within the bounds sticks, so this is safe, and the paths
+    keep a turn radius. None is the mechanics' answer, not an error: bounds that stick on
+    no motion at all, or on curvatures of one sign only (``k_min >= 0`` or
+    ``k_max <= 0``: zero friction gives ``(0, 0)``, a point contact one curvature).
+    Malformed bounds (a batch, NaN in a pair, ``k_min > k_max``) still raise.
 
     Examples
     --------
     >>> steering_limits((-0.5, 0.25)), steering_limits((0.0, 0.0))
     ((-0.5, 0.25), None)
+    >>> steering_limits((-np.inf, 0.625))
+    (-2.0, 0.625)
     """
     if isinstance(bounds, CurvatureBounds):
         pair = np.array([np.asarray(bounds.k_min, float), np.asarray(bounds.k_max, float)])
-        if pair.ndim == 1 and (not bool(np.all(bounds.feasible))
-                               or not pair[0] <= pair[1]):  # no sticking motion
+        if pair.ndim != 1:
+            return curvature_limits(bounds)  # a batch: its error
+        if not bool(np.all(bounds.feasible)) or not pair[0] <= pair[1]:  # nothing sticks
             return None
     else:
         pair = as_float_array("bounds", bounds, finite=False, meaning="(k_min, k_max), 1/m")
         if pair.shape == (2,) and not np.isnan(pair).any() and pair[0] > pair[1]:
             raise ValueError(f"bounds must have k_min <= k_max, got ({pair[0]}, {pair[1]})")
-    if pair.shape == (2,) and not np.isnan(pair).any() and not pair[0] < 0.0 < pair[1]:
-        return None
-    return curvature_limits(bounds)
+    if pair.shape == (2,) and not np.isnan(pair).any():
+        if not pair[0] < 0.0 < pair[1]:
+            return None
+        if np.isinf(pair).any():  # an unbounded side: a finite turn within it
+            finite = np.abs(pair[np.isfinite(pair)])
+            cap = max(UNBOUNDED_SIDE_CURVATURE, float(finite.max(initial=0.0)))
+            pair = np.clip(pair, -cap, cap)
+    return curvature_limits(pair)
 
 
 def curvature_limits(bounds: CurvatureBounds | ArrayLike) -> tuple[float, float]:
@@ -785,7 +802,8 @@ def shortest_push_path(push: PushConfiguration, start: ArrayLike, goal: ArrayLik
         position ``(x, y)`` (heading free: the robot's final heading is searched on
         ``heading_samples`` values and refined, see the module docstring).
     bounds : CurvatureBounds or array_like, shape (2,), optional
-        ``(k_min, k_max)`` to hold instead, ``k_min < 0 < k_max``.
+        ``(k_min, k_max)`` to hold instead, ``k_min < 0 < k_max``. An unbounded side is
+        turned at :data:`UNBOUNDED_SIDE_CURVATURE` (:func:`steering_limits`).
     heading_samples : int, optional
         Final headings tried for a goal position (default 720), an integer in
         ``8..MAX_HEADING_SAMPLES`` (100 000).
@@ -809,7 +827,10 @@ def shortest_push_path(push: PushConfiguration, start: ArrayLike, goal: ArrayLik
     ('S', 3.34, [2.0, 1.0])
     """
     one_push(push)
-    k_range = curvature_limits(sticking_bounds(push) if bounds is None else bounds)
+    b = sticking_bounds(push) if bounds is None else bounds
+    k_range = steering_limits(b)
+    if k_range is None:  # a turn of one sign only: curvature_limits says why
+        k_range = curvature_limits(b)
     return offset_push_path(start, goal, k_range, (float(push.d_ro), float(push.y_o)),
                             heading_samples)
 

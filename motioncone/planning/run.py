@@ -742,11 +742,11 @@ class NMPCPhaseTracking:
             # the plan passes nearer an obstacle than the NMPC's discs allow: it would
             # stall; the path's tracker holds the plan (exactly clear of the obstacles)
             from motioncone.planning.execute import path_tracking_controller
-            from motioncone.planning.paths import curvature_limits
-
             self.path_tracked += 1
             speed = min(TRACKING_SPEED, float(mpc.limits.v_max))  # within the run's cap
-            ctrl = path_tracking_controller(phase.path, curvature_limits(mpc.bounds),
+            held = steering_limits(mpc.bounds)  # the plan's turns are within them
+            assert held is not None
+            ctrl = path_tracking_controller(phase.path, held,
                                             speed=speed, period=CONTROL_PERIOD, push=push)
         else:
             ctrl = MPCController(mpc, phase.box_pose[:2], reference=phase.path,

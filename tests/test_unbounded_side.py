@@ -1,0 +1,57 @@
+"""A push that sticks however tight the turn on one side (regime ``"unbounded"``): the
+planners turn there at a finite curvature inside the bounds, and the box arrives without
+slipping."""
+
+import numpy as np
+import pytest
+
+from motioncone import PushConfiguration
+from motioncone.outcome import Status
+from motioncone.planning import plan_repositioning_push, run_push, shortest_push_path
+from motioncone.planning.limits import planning_bounds
+from motioncone.planning.paths import UNBOUNDED_SIDE_CURVATURE, steering_limits
+
+#: The box 1 m to the robot's left, 0.3 m ahead: mu |y_o| > d_ro, so any right turn sticks.
+FAR = PushConfiguration(0.5, 0.3, y_o=1.0, depth=0.32, width=0.48)
+GOAL = (2.0, 1.0)
+
+
+@pytest.mark.parametrize("pair, expect", [
+    ((-np.inf, 0.625), (-UNBOUNDED_SIDE_CURVATURE, 0.625)),
+    ((-0.3, np.inf), (-0.3, UNBOUNDED_SIDE_CURVATURE)),
+    ((-np.inf, 5.0), (-5.0, 5.0)),  # the other side's turn, when it is tighter
+    ((-np.inf, np.inf), (-UNBOUNDED_SIDE_CURVATURE, UNBOUNDED_SIDE_CURVATURE)),
+    ((0.0, np.inf), None), ((-np.inf, -0.1), None)])  # still one sign only
+def test_an_unbounded_side_is_held_at_a_finite_turn(pair, expect):
+    assert steering_limits(pair) == expect
+
+
+def test_the_push_is_unbounded_on_the_right():
+    b = planning_bounds(FAR)
+    assert str(b.regime) == "unbounded" and np.isneginf(b.k_min) and 0 < float(b.k_max) < 1
+    assert steering_limits(b) == (-UNBOUNDED_SIDE_CURVATURE, float(b.k_max))
+
+
+def _curvatures(path):
+    return [s.curvature for s in path.segments if s.length > 0.0]
+
+
+def test_the_shortest_path_and_the_planner_turn_inside_the_bounds():
+    b = planning_bounds(FAR)
+    path = shortest_push_path(FAR, (0, 0, 0), GOAL)
+    ks = _curvatures(path)
+    assert min(ks) == -UNBOUNDED_SIDE_CURVATURE  # it takes the tight right turn
+    assert all(b.admits(1.0, k) for k in ks)
+    assert np.allclose(path.object_poses(0.05)[-1, :2], GOAL, atol=1e-9)
+    plan = plan_repositioning_push(FAR, (0, 0, 0), GOAL, workspace=(-3, 3, -3, 3))
+    assert plan.status == Status.FOUND
+    for phase in plan.phases:
+        assert all(b.admits(1.0, k) for k in _curvatures(phase.path))
+    assert np.allclose(plan.phases[-1].path.object_poses(0.05)[-1, :2], GOAL, atol=1e-9)
+
+
+@pytest.mark.parametrize("planner", ["global", "local"])
+def test_run_push_delivers_it_without_slipping(planner):
+    run = run_push(FAR, (0, 0, 0), GOAL, planner=planner)
+    assert run.status == Status.DELIVERED
+    assert run.report["max_slide"] == 0.0 and run.report["max_constraint_violation"] == 0.0
