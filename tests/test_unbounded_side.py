@@ -4,6 +4,8 @@ slipping."""
 
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from motioncone import PushConfiguration
 from motioncone.outcome import Status
@@ -24,6 +26,21 @@ GOAL = (2.0, 1.0)
     ((0.0, np.inf), None), ((-np.inf, -0.1), None)])  # still one sign only
 def test_an_unbounded_side_is_held_at_a_finite_turn(pair, expect):
     assert steering_limits(pair) == expect
+
+
+SIDES = st.one_of(st.floats(-1e6, 1e6), st.sampled_from([-np.inf, np.inf, 0.0, -0.0]))
+
+
+@given(SIDES, SIDES)
+def test_steering_limits_keep_every_finite_side_and_stay_inside(a, b):
+    k_min, k_max = min(a, b), max(a, b)
+    out = steering_limits((k_min, k_max))
+    if not k_min < 0.0 < k_max:
+        assert out is None
+        return
+    assert out is not None and np.isfinite(out).all() and k_min <= out[0] < 0.0 < out[1] <= k_max
+    for given_k, held in zip((k_min, k_max), out, strict=True):
+        assert held == given_k if np.isfinite(given_k) else abs(held) >= UNBOUNDED_SIDE_CURVATURE
 
 
 def test_the_push_is_unbounded_on_the_right():
