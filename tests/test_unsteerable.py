@@ -6,13 +6,15 @@ import pytest
 
 from motioncone import PushConfiguration, compute_curvature_bounds
 from motioncone.bounds import CurvatureBounds
-from motioncone.cases import PAPER_MU, PAPER_START, PAPER_WORKSPACE
+from motioncone.cases import PAPER_MU, PAPER_PUSH, PAPER_START, PAPER_WORKSPACE
 from motioncone.cli import main
 from motioncone.outcome import Status
 from motioncone.planning import plan_push_path, plan_repositioning_push, run_push
 from motioncone.planning.limits import planning_bounds
 from motioncone.planning.paths import steering_limits
+from motioncone.planning.reposition import face_pushes
 from motioncone.planning.run import delivery_bounds
+from tests.test_reposition import assert_pushes_valid
 
 BOX = dict(depth=0.32, width=0.48)
 #: Zero friction: the closed form k = sin(phi) / (...) is 0 on both sides (straight only).
@@ -120,3 +122,28 @@ def test_run_push_checks_its_options_before_it_answers_unsteerable(kw, match):
     goal = kw.pop("goal", (1.0, 1.0))
     with pytest.raises(ValueError, match=match):
         run_push(FRICTIONLESS, PAPER_START, goal, **kw)
+
+
+def _sides_unsteerable():
+    """Four pushes whose side faces' contacts lie wholly to one side of the centre line."""
+    faces = face_pushes(PAPER_PUSH)
+    side = PushConfiguration(PAPER_MU, float(faces[1].d_ro), depth=float(faces[1].depth),
+                             width=float(faces[1].width), contact=(0.08, 0.15))
+    return (faces[0], side, faces[2], side)
+
+
+@pytest.mark.parametrize("goal", [(0.0, 0.0), (0.0, 1.0, 1.0)])
+def test_a_face_that_cannot_steer_is_left_out_and_the_others_plan(goal):
+    pushes = _sides_unsteerable()
+    assert [steering_limits(planning_bounds(p)) is None for p in pushes] == [
+        False, True, False, True]
+    plan = plan_repositioning_push(pushes, PAPER_START, goal, workspace=PAPER_WORKSPACE)
+    assert plan.status == Status.FOUND and len(plan.repositionings) >= 1
+    assert {ph.face for ph in plan.phases} <= {0, 2}
+    assert_pushes_valid(plan, [], PAPER_WORKSPACE)  # the bounds held, the true shapes clear
+    end = plan.box_poses(0.01)[-1]
+    assert np.allclose(end[:2], goal[:2], atol=1e-7)
+    # starting on a face that cannot steer is the answer
+    start_side = plan_repositioning_push(pushes, PAPER_START, goal, workspace=PAPER_WORKSPACE,
+                                         start_face=1)
+    assert start_side.status == Status.UNSTEERABLE and start_side.steps == ()

@@ -235,7 +235,8 @@ class PushPlan:
         ``START_IN_COLLISION``; ``GOAL_OUTSIDE_WORKSPACE`` (the box at the goal: at the
         goal's heading, or for a goal position at every heading);
         ``GOAL_IN_COLLISION`` (no free placement at the goal on any face);
-        ``UNSTEERABLE`` (a face's bounds leave no turn on one side: nothing planned).
+        ``UNSTEERABLE`` (the start face's bounds leave no turn on one side: nothing
+        planned; another face whose bounds leave none is not pushed).
     steps : tuple of PushPhase and Repositioning
         In order (empty without a plan).
     goal : tuple of float
@@ -1535,6 +1536,8 @@ def plan_repositioning_push(
         repositioning.
     faces : sequence of int, optional
         The faces that may be pushed (default all four; ``(0,)``: forward pushes only).
+        Of these, one whose bounds leave no turn on one side
+        (:func:`~motioncone.planning.paths.steering_limits`) is not pushed.
     start_face : int, optional
         The face on the bumper at the start (default 0).
     bounds : sequence of four, optional
@@ -1603,10 +1606,13 @@ def plan_repositioning_push(
     pushes = _pushes(push)
     steer = _face_bounds(pushes, bounds)
     fs, f0 = _faces(faces, start_face)
-    unsteerable = any(steer[k] is None for k in fs)  # an answer, once the options are checked
+    # a face whose bounds leave no turn on one side is not pushed; the start face's is an
+    # answer, once the options are checked
+    unsteerable = steer[f0] is None
+    fs = fs if unsteerable else tuple(k for k in fs if steer[k] is not None)
     ks = [(-1.0, 1.0) if b is None else b for b in steer]
     prints = [footprint_of(p, robot) for p in pushes]
-    k_abs = max(max(-k[0], k[1]) for k in ks)
+    k_abs = max((max(-b[0], b[1]) for b in steer if b is not None), default=1.0)
     h_step, pad = sweep_step(max(prints, key=lambda f: f.box_reach), k_abs,
                              collision_spacing(collision_step))
     num = {n: positive(n, v) for n, v in (
