@@ -16,6 +16,13 @@ runs every scene as ``motioncone push`` does (``run_push``: plan, NMPC tracking 
 push, replanning), writes the run with ``PushRun.save`` to an ``.npz`` and checks the
 poses read back from that file (``--plan-margin F``: planned with the bounds shrunk by
 ``F``, tracked with the full ones; by default ``run_push``'s own margin, 0.1).
+``--random-pushes N`` runs ``N`` random pushes the same way, each with its own robot (the
+Husky or the Boxer, ``Robot.push``), box (0.2-0.8 m deep, 0.3-0.9 m wide), friction angle
+(10-30 degrees), workspace ([-3, 3]^2 or [-4, 4]^2), 0-2 obstacles (ellipses and convex
+polygons), start, and goal (a position, or a pose modulo pi for a quarter of them); it
+checks that every delivered run is clear of everything at every saved instant and ends
+within 0.1 m of its goal, and that a start refused as in collision or outside does
+overlap.
 """
 
 from __future__ import annotations
@@ -42,14 +49,14 @@ from tests.true_shapes import densified, obstacle_shape, rectangles  # noqa: E40
 ROBOT = scene_set.ROBOT
 
 
-def clearance(rects, shapes, room):
+def clearance(rects, shapes, room, workspace=scene_set.WORKSPACE):
     """Least distance of the rectangles to the obstacles and walls (< 0: overlap/outside)."""
     best = np.inf
     for shp in shapes:
         d = shapely.distance(rects, shp)
         d = np.where(shapely.intersects(rects, shp), -1.0, d)
         best = min(best, float(d.min()))
-    x0, x1, y0, y1 = scene_set.WORKSPACE
+    x0, x1, y0, y1 = workspace
     inside = shapely.contains(room, rects)
     bounds = shapely.bounds(rects)
     walls = np.minimum.reduce([bounds[:, 0] - x0, x1 - bounds[:, 2], bounds[:, 1] - y0,
@@ -116,6 +123,77 @@ def run_push_set(margin=None):
               f"runs {min(row[3] for row in mine) * 1e3:.2f} mm")
 
 
+def random_push(rng):
+    """One random robot, box, workspace, obstacle set, start and goal."""
+    from scipy.spatial import ConvexHull
+
+    from motioncone.cases import BOXER, HUSKY
+    from motioncone.planning.world import PolygonalObstacle
+
+    robot = (HUSKY, BOXER)[int(rng.integers(2))]
+    depth, width = rng.uniform(0.2, 0.8), rng.uniform(0.3, 0.9)
+    push = robot.push(depth, width, float(np.tan(np.radians(rng.uniform(10, 30)))))
+    half = 3.0 if rng.random() < 0.6 else 4.0
+    obstacles = []
+    for _ in range(int(rng.integers(0, 3))):
+        c = rng.uniform(-half + 0.5, half - 0.5, 2)
+        if rng.random() < 0.5:
+            obstacles.append(EllipticalObstacle(c[0], c[1], rng.uniform(0.1, 0.5),
+                                                rng.uniform(0.1, 0.5), rng.uniform(-3, 3)))
+        else:
+            pts = c + rng.uniform(-0.4, 0.4, (6, 2))
+            obstacles.append(PolygonalObstacle(pts[ConvexHull(pts).vertices]))
+    start = np.array([*rng.uniform(-half + 1, half - 1, 2), rng.uniform(-np.pi, np.pi)])
+    pose = rng.random() < 0.25
+    goal = np.array([*rng.uniform(-half + 0.7, half - 0.7, 2)]
+                    + ([rng.uniform(-np.pi, np.pi)] if pose else []))
+    return robot, push, (-half, half, -half, half), obstacles, start, goal
+
+
+def random_pushes(n, seed=0):
+    """``n`` random pushes through ``run_push``, their saved runs checked (module docs)."""
+    import tempfile
+
+    from motioncone.planning.run import run_push
+
+    rng = np.random.default_rng(seed)
+    rows, wrong = [], []
+    with tempfile.TemporaryDirectory() as folder:
+        for i in range(n):
+            robot, push, ws, obs, start, goal = random_push(rng)
+            run = run_push(push, start, goal, obstacles=obs, workspace=ws, robot=robot,
+                           goal_symmetry="pi" if goal.size == 3 else None)
+            path = os.path.join(folder, "run.npz")
+            run.save(path)
+            with np.load(path) as saved:
+                robot_W, box_W = saved["robot_W"].reshape(-1, 3), saved["object_W"].reshape(-1, 3)
+            x, y, hx, hy = robot.footprint
+            room = shapely.box(ws[0], ws[2], ws[1], ws[3])
+            shapes = [obstacle_shape(o) for o in obs]
+            least = min(clearance(rectangles(robot_W, (x, y), (hx, hy)), shapes, room, ws),
+                        clearance(rectangles(box_W, (0.0, 0.0), (float(push.depth) / 2,
+                                                                 float(push.width) / 2)),
+                                  shapes, room, ws))
+            r = run.report
+            if run.success and (least < 0 or np.hypot(*(box_W[-1, :2] - goal[:2])) > 0.1):
+                wrong.append(f"push {i}: delivered with clearance {least} m, box at "
+                             f"{box_W[-1].round(3).tolist()}")
+            refused = str(r["status"]) in ("start_in_collision", "start_outside_workspace")
+            if refused and least >= 0:
+                wrong.append(f"push {i}: start refused ({r['status']}) but clear by {least} m")
+            rows.append((str(r["plan_status"]), bool(run.success)))
+            print(f"push {i:2d}: {robot.name}, box {float(push.depth):.2f} x "
+                  f"{float(push.width):.2f} m, mu {float(push.mu):.2f}, workspace "
+                  f"{ws[1]:.0f}, {len(obs)} obstacles, goal {'pose' if goal.size == 3 else 'xy'}"
+                  f": plan {r['plan_status']}, {r['status']}, max slide "
+                  f"{r['max_slide'] * 1e3:.2f} mm, least clearance {least * 1e3:.2f} mm",
+                  flush=True)
+    found = [ok for status, ok in rows if status == "found"]
+    print(f"{sum(ok for _, ok in rows)}/{n} delivered; {sum(found)}/{len(found)} of the planned "
+          f"delivered; not planned: {dict(Counter(s for s, _ in rows if s != 'found'))}")
+    print("every check held" if not wrong else "\n".join(wrong))
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--execute", action="store_true",
@@ -124,7 +202,12 @@ def main():
                         help="run each scene with run_push, check its saved .npz")
     parser.add_argument("--plan-margin", type=float, default=None,
                         help="with --run-push: run_push's plan_margin (default run_push's)")
+    parser.add_argument("--random-pushes", type=int, default=0, metavar="N",
+                        help="run N random robots, boxes and scenes with run_push instead")
     args = parser.parse_args()
+    if args.random_pushes:
+        random_pushes(args.random_pushes)
+        return
     if args.run_push:
         run_push_set(args.plan_margin)
         return
