@@ -16,12 +16,12 @@ from __future__ import annotations
 import numpy as np
 
 from motioncone import PushConfiguration, compute_curvature_bounds
-from motioncone.cases import PAPER_MU
-from motioncone.sim import MODES, RobotBody, pursuit_controller, simulate_push
+from motioncone.cases import HUSKY_BODY, PAPER_MU
+from motioncone.sim import MODES, pursuit_controller, simulate_push
 
 MU = PAPER_MU
 PUSH = PushConfiguration.from_bumper(MU, 0.66, depth=0.32, width=0.48, bumper_width=0.48)
-BODY = RobotBody.rectangle(0.99, 0.67)  # a Husky-sized base behind the bumper
+BODY = HUSKY_BODY  # the Husky behind its bumper line
 GOALS = np.array([[3.5, 1.0], [2.0, 1.5], [1.5, -2.0]])  # box goals in the world, metres
 
 

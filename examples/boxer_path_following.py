@@ -1,6 +1,6 @@
 """The Boxer follows reference waypoints while pushing: the cross-track error.
 
-Run: python examples/boxer_path_following.py [--json]
+Run: python examples/boxer_path_following.py [--json] [--plot FILE]
 
 The paper's path-following run: the Boxer (``motioncone.cases.BOXER``) pushes the
 0.32 x 0.48 m box with a sponge sheet on it, ``k' = -k'' = 0.4`` (the friction angle
@@ -12,7 +12,7 @@ The paper does not publish its waypoints; these are every 0.5 m along a smooth w
 The NMPC tracks the waypoint polyline (``MPCController`` with ``reference=``) in closed
 loop with the simulator (the Boxer's body behind the bumper) at 20 Hz. Measured: the
 largest and the RMS distance of the box's centre from the waypoint polyline and from
-the smooth wave, the largest slide, the largest |k| / bound. About 5 s.
+the smooth wave, the largest slide, the largest |k| / bound. About 2 s.
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """The Boxer pushes a box around the room: waypoints through the global planner.
 
-Run: python examples/boxer_room.py [--json]
+Run: python examples/boxer_room.py [--json] [--plot FILE]
 
 The paper's Boxer (``motioncone.cases.BOXER``) pushes the 0.32 x 0.48 m box
 (theta_mu = 12 deg) through a sequence of waypoints in a 6 x 6 m room: along one wall,
@@ -10,7 +10,7 @@ tracking each push, the Boxer's body in the simulator), from where the last leg 
 robot and the box. A leg ending on another face of the box starts the next leg with that
 face's push (:func:`~motioncone.planning.face_pushes`). The waypoints are chosen, as
 the paper's were, so that the turns cannot be pushed at the bound's radius inside the
-room: the planner switches face at each corner. About 10 s of CPU.
+room: the planner switches face at each corner. A few seconds.
 """
 
 from __future__ import annotations

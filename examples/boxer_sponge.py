@@ -12,7 +12,8 @@ uniform rectangle.
 
 Each bound is then checked in the simulator the way the paper's sensitivity experiment
 pushes: 0.1 m/s along a circle of curvature k = 0.4 for 4 s, the box's slide on the
-bumper measured, at the sponge's friction and at the paper's 12 deg, under both surfaces.
+bumper measured, at the sponge's friction under both surfaces and at the paper's 12 deg
+under the ellipsoid.
 About 5 s.
 """
 

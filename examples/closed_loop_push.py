@@ -15,11 +15,11 @@ from __future__ import annotations
 import numpy as np
 
 from motioncone import PushConfiguration, compute_curvature_bounds
-from motioncone.cases import PAPER_MU
-from motioncone.sim import Command, RobotBody, SimState, simulate_push
+from motioncone.cases import HUSKY_BODY, PAPER_MU
+from motioncone.sim import Command, SimState, simulate_push
 
 MU = PAPER_MU
-BODY = RobotBody.rectangle(0.99, 0.67)
+BODY = HUSKY_BODY  # the Husky behind its bumper line
 MARGIN = 0.1  # give up a tenth of the bounds' half-width on each side
 
 

@@ -1,12 +1,12 @@
 """motioncone against the MuJoCo physics engine, or Drake (docs/validation.md).
 
 By default (a few seconds): the paper's case in MuJoCo -- the curvature where the box
-starts to slide, bracketed to 4 %, next to the exact-surface bound and motioncone.sim's
+starts to slide, bracketed to 2 %, next to the exact-surface bound and motioncone.sim's
 threshold under the same slide criterion, and the slide at 1.25 k'.
 
     python examples/engine_validation.py             # the paper's case (seconds)
     python examples/engine_validation.py --quick     # three cases (under a minute)
-    python examples/engine_validation.py --full --plot docs/validation.png
+    python examples/engine_validation.py --full --plot docs/validation.png --table FILE
                                                      # the published sweep (minutes)
     python examples/engine_validation.py --full --stiff-bumper   # MuJoCo's default solimp
     python examples/engine_validation.py --facts     # what the engine's settings change
@@ -28,7 +28,7 @@ import sys
 import numpy as np
 
 from motioncone import PushConfiguration
-from motioncone.cases import PAPER_MU, PAPER_PUSH
+from motioncone.cases import PAPER_MU, PAPER_PUSH, PAPER_START
 
 
 def paper_case(engine: str = "mujoco") -> None:
@@ -72,7 +72,7 @@ def facts() -> None:
         for f in fractions:
             r = run_arc(push, f * kp, settings=settings)
             parts.append(f"{f:g}k': {1e3 * r.slid_distance:.3f} mm "
-                         f"({r.floor_contacts} supports down)")
+                         f"(at least {r.floor_contacts} supports down)")
         print(f"{label:<34}", "; ".join(parts), flush=True)
 
     show("explicit floor friction", base)
@@ -98,11 +98,11 @@ def nmpc() -> None:
 
     from motioncone import simulate_push
     from motioncone.planning import EllipticalObstacle, StablePushingMPC
-    from motioncone.planning.closed_loop import MPCController
+    from motioncone.planning.closed_loop import MPCController, to_task_frame
     from motioncone.validation import engine_closed_loop
 
-    push = _nmpc_push()
-    start = (-2.0, 1.0, 0.0)
+    push = PAPER_PUSH
+    start = PAPER_START
     obstacle = EllipticalObstacle(0.2, 1.1, 0.3, 0.2)
     cases = [("a", (2, 1), []), ("b", (2, 0), []), ("c", (2, -1), []), ("d", (0, 1), []),
              ("a + obstacle", (2, 1), [obstacle])]
@@ -124,15 +124,11 @@ def nmpc() -> None:
             wall = time.perf_counter() - t0
             d = rel - rel[0]
             reached = ctrl.records[0].reached
-            final = np.hypot(*(np.asarray(goal) - _task(start, box[-1])[:2]))
+            final = np.hypot(*(np.asarray(goal) - to_task_frame(start, box[-1])[:2]))
             print(f"{label:>13} {plant:>7} {'-' if reached is None else f'{reached:.2f}':>9} "
                   f"{final:7.3f} {1e3 * np.hypot(d[:, 0], d[:, 1]).max():8.3f} "
                   f"{1e3 * np.abs(d[:, 1]).max():8.3f} {1e3 * np.abs(d[:, 2]).max():8.3f} "
                   f"{100 * touch.mean():7.1f} {wall:6.1f}", flush=True)
-
-
-def _nmpc_push() -> PushConfiguration:
-    return PAPER_PUSH
 
 
 def nmpc_slide() -> None:
@@ -150,7 +146,7 @@ def nmpc_slide() -> None:
     from motioncone.validation import engine_closed_loop
     from motioncone.validation.sweep import exact_push
 
-    push = _nmpc_push()
+    push = PAPER_PUSH
     kx = float(compute_curvature_bounds(exact_push(push)).k_max)
     print(f"steady arcs (exact k' = {kx:.4f} 1/m, mu_g = 0.5): along-bumper slide, mm, "
           "during the ramp / over the 1 m hold; 'cancelled': no centripetal inertia")
@@ -204,7 +200,7 @@ def _nmpc_variants(push, kx) -> None:
     for label, kw, cancel in variants:
         for goal in ((2, -1), (2, 0)):
             mpc = StablePushingMPC(push, **kw)
-            ctrl = MPCController(mpc, [goal], start=(-2.0, 1.0, 0.0), period=0.05)
+            ctrl = MPCController(mpc, [goal], start=PAPER_START, period=0.05)
             et = engine_closed_loop(push, ctrl, duration=8.0 / mpc.limits.v_max,
                                     cancel_centripetal=cancel)
             v, w = et.command[:, 0], et.command[:, 1]
@@ -215,13 +211,6 @@ def _nmpc_variants(push, kx) -> None:
                   f"{1e3 * np.abs(et.object_R[:, 1] - et.object_R[0, 1]).max():8.2f} "
                   f"{k.max():7.4f} {0.05 * np.count_nonzero(k > 0.99 * held):10.2f} "
                   f"{(v * v * k).max():9.4f}", flush=True)
-
-
-def _task(start, pose_W):
-    """A pose of the plant's frame (robot starting at the origin) in the task frame."""
-    c, s = np.cos(start[2]), np.sin(start[2])
-    return np.array([start[0] + c * pose_W[0] - s * pose_W[1],
-                     start[1] + s * pose_W[0] + c * pose_W[1], start[2] + pose_W[2]])
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -15,7 +15,7 @@ robot's distance plus 1 m per repositioning) and ``execute_plan`` runs the plan 
 ``motioncone.sim`` phase by phase (the path-tracking controller, 0.5 m/s, 20 Hz, the
 Husky's body behind the bumper; repositionings kinematic at 0.5 m/s and 1 rad/s). The
 table gives what the simulator measured and compares the goals the paper's NMPC averages
-over with its numbers. ``--plot FILE`` draws the plans to scale. About 10 s.
+over with its numbers. ``--plot FILE`` draws the plans to scale. A few seconds.
 
 ``--nmpc`` runs every push phase under the paper's NMPC instead, tracking the phase's
 box path (``NMPCPhaseTracking``: ``MPCController(..., reference=phase.path)``, the face's
@@ -34,6 +34,7 @@ import numpy as np
 
 from motioncone.cases import PAPER_GOALS, PAPER_PUSH, PAPER_START, PAPER_WORKSPACE
 from motioncone.planning import EllipticalObstacle, NMPCPhaseTracking
+from motioncone.planning.collision import rectangle_corners
 from motioncone.planning.execute import execute_plan
 from motioncone.planning.limits import planning_bounds
 from motioncone.planning.reposition import PushPhase, face_pushes, plan_repositioning_push
@@ -116,10 +117,7 @@ def plot(out, workspace, path):
     from matplotlib.patches import Ellipse, Polygon, Rectangle
 
     def box_corners(pose):
-        d, w = 0.16, 0.24
-        c = np.array([(-d, -w), (d, -w), (d, w), (-d, w)])
-        rot = np.array([[np.cos(pose[2]), -np.sin(pose[2])], [np.sin(pose[2]), np.cos(pose[2])]])
-        return c @ rot.T + pose[:2]
+        return rectangle_corners(pose[:2], pose[2], (0.16, 0.24))
 
     fig, axes = plt.subplots(1, 2, figsize=(12, 6))
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]

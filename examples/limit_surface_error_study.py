@@ -1,6 +1,6 @@
 """How wrong is the paper's closed form? Ellipsoid versus exact limit surface.
 
-Run: python examples/limit_surface_error_study.py [--markdown]
+Run: python examples/limit_surface_error_study.py [--markdown] [--fits]
 
 For full-face contacts, over friction angles 5-40 deg, d_ro from just behind the object
 to 2 m, three box aspects and five load distributions, compare

@@ -1,6 +1,6 @@
 """The paper's Table II measured: the NMPC, the LTV MPC baseline and the reactive baseline.
 
-Run: python examples/paper_comparison.py [--full] [--json]
+Run: python examples/paper_comparison.py [--full | --quick] [--json]
 
 All three push the paper's 0.32 x 0.48 box (theta_mu = 12 deg, d_ro = 0.66, a 0.67 m
 bumper, the Husky's body in the simulator) from (-2, 1) facing +x at 20 Hz:
@@ -26,9 +26,12 @@ runs 30 s per goal, all six goals, and every QP solver in closed loop on goal d.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
+import os
 import sys
 import time
+from collections.abc import Iterator
 
 import numpy as np
 
@@ -105,6 +108,23 @@ def cross_track(tr, reference: ReferencePath) -> float:
     return float(np.hypot(*np.moveaxis(box[:, None] - near, -1, 0)).min(axis=1).max())
 
 
+@contextlib.contextmanager
+def _quiet_stderr(quiet: bool) -> Iterator[None]:
+    """Standard error (the C library's too, where CasADi logs) to /dev/null, if ``quiet``."""
+    if not quiet:
+        yield
+        return
+    sys.stderr.flush()
+    saved, null = os.dup(2), os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(null, 2)
+        yield
+    finally:
+        os.dup2(saved, 2)
+        os.close(null)
+        os.close(saved)
+
+
 def cold_solves() -> dict:
     """Which solvers solve each formulation from rest at the start, to the six goals."""
     out: dict[str, dict] = {"NMPC": {}, "LTV MPC": {}}
@@ -131,11 +151,12 @@ def cold_solves() -> dict:
                 opts.update(structure_detection="auto", equality=prob["equality"],
                             fatrop=dict(print_level=0))
             try:
-                s = ca.nlpsol("ltv_nlp", solver, prob["nlp"], opts)
-            except RuntimeError as err:
+                with _quiet_stderr(solver == "fatrop"):  # its structure detection's log
+                    s = ca.nlpsol("ltv_nlp", solver, prob["nlp"], opts)
+            except RuntimeError as err:  # the structure is the goal's as much as any other's
                 note = str(err).split("Fatrop:")[-1].split(".")[0][:100].strip()
-                ok.append(False)
-                continue
+                ok = [False] * len(GOALS)
+                break
             s(x0=prob["x0"], lbg=prob["lbg"], ubg=prob["ubg"], lbx=prob["lbx"],
               ubx=prob["ubx"])
             st = s.stats()

@@ -45,7 +45,13 @@ from motioncone import (
     compute_robust_curvature_bounds,
     simulate_push,
 )
-from motioncone.cases import HUSKY_BODY, PAPER_FRICTION_ANGLE, PAPER_GOALS, PAPER_START
+from motioncone.cases import (
+    HUSKY_BODY,
+    PAPER_FRICTION_ANGLE,
+    PAPER_GOALS,
+    PAPER_PUSH,
+    PAPER_START,
+)
 from motioncone.loads import compute_unknown_load_bounds
 from motioncone.pressure import PressureDistribution
 
@@ -57,6 +63,7 @@ except ImportError:
 
 from motioncone.planning import EllipticalObstacle, StablePushingMPC
 from motioncone.planning.closed_loop import MPCController, push_metrics, to_task_frame
+from motioncone.planning.collision import rectangle_corners
 
 DEG = PAPER_FRICTION_ANGLE
 BUMPER = (-0.335, 0.335)
@@ -73,7 +80,7 @@ def mu_of(deg):
     return float(np.tan(np.radians(deg)))
 
 
-NOMINAL = PushConfiguration(mu_of(DEG), 0.66, **BOX, bumper=BUMPER)
+NOMINAL = PAPER_PUSH  # the paper's box on the Husky's bumper
 TRUE_FRICTION = PushConfiguration(mu_of(0.8 * DEG), 0.66, **BOX, bumper=BUMPER)
 LEGS = PressureDistribution.point_supports(
     [(-0.13, -0.22), (-0.13, 0.22), (0.13, -0.22), (0.13, 0.22)], [1, 1, 3, 3], **BOX)
@@ -172,11 +179,7 @@ def plot(path, duration):
     tro, rowso = closed_loop(NOMINAL, omp, ALL_GOALS[:1], duration)
 
     def box_corners(pose):
-        x, y, th = pose
-        d, w = BOX["depth"] / 2, BOX["width"] / 2
-        c = np.array([(-d, -w), (d, -w), (d, w), (-d, w)])
-        rot = np.array([[np.cos(th), -np.sin(th)], [np.sin(th), np.cos(th)]])
-        return c @ rot.T + (x, y)
+        return rectangle_corners(pose[:2], pose[2], (BOX["depth"] / 2, BOX["width"] / 2))
 
     fig, axes = plt.subplots(1, 2, figsize=(12, 5.2))
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]

@@ -40,7 +40,7 @@ def main() -> None:
                             k=np.array([0.8, 1.2]) * k_prime)
     print(f"exact limit surface: at 0.8 k': {exact[0] * 100:.3f} cm, at 1.2 k': "
           f"{exact[1] * 100:.3f} cm")
-    # a front-heavy box (3:1 on the front legs): its centre of friction is 7 cm forward
+    # a front-heavy box (3:1 on the front legs): its centre of friction is 6.5 cm forward
     legs = PressureDistribution.point_supports(
         [(-0.13, -0.22), (-0.13, 0.22), (0.13, -0.22), (0.13, 0.22)], [1, 1, 3, 3],
         depth=0.32, width=0.48)

@@ -13,7 +13,7 @@ For each surface: its own bound k' (the paper's push: d_ro = 0.66, the 0.32 x 0.
 a 0.67 m bumper), the slide at 0.8 k', k' and 1.2 k' of cardboard's bound, and the
 curvature where the slide reaches the paper's 5 cm, under the ellipsoidal and the exact
 limit surface. (The rearranged contents of Fig. 8b: ``examples/load_sensitivity.py``.)
-About 5 s.
+About 1 s.
 """
 
 from __future__ import annotations

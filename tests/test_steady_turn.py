@@ -119,7 +119,7 @@ def test_the_mpc_holds_the_steady_turn_bounds_at_its_speed_limit():
 @pytest.mark.mujoco
 def test_the_nmpc_with_the_floor_friction_only_creeps_on_goal_c_in_the_engine():
     # docs/validation.md, "Why the turns slide": goal c from (-2, 1, 0) at 0.5 m/s slides
-    # 12.35 mm along the bumper with the quasi-static bound, 4.06 mm with margin 0.05
+    # 13.13 mm along the bumper with the quasi-static bound, 4.32 mm with margin 0.05
     # (short of the 7.6 % deficit); every variant that leaves the deficit's room (the
     # steady-turn margin 0.076, margins 0.1 and 0.2, the centripetal force cancelled)
     # slides 1.67-1.79 mm, the engine's creep. 2 mm: above that creep level, well below
