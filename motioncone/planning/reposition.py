@@ -1475,8 +1475,13 @@ def _face_bounds(pushes: tuple[PushConfiguration, ...],
     return [steering_limits(b) for b in given]
 
 
-def _faces(faces: Any, start_face: Any) -> tuple[tuple[int, ...], int]:
-    """The faces that may be pushed and the one in contact at the start, checked."""
+def _faces(faces: Any, start_face: Any, steer: list[tuple[float, float] | None]
+           ) -> tuple[tuple[int, ...], int, bool]:
+    """The faces that may be pushed, the one in contact at the start, whether it cannot steer.
+
+    A face whose bounds leave no turn on one side (``steer`` None) is not pushed; on the
+    start face that is the answer (``unsteerable``), once the options are checked.
+    """
     if isinstance(faces, (str, bytes)) or not isinstance(faces, (Sequence, np.ndarray)):
         raise ValueError(f"faces must be a sequence of integers 0 to 3, got {faces!r}")
     fs = tuple(faces)
@@ -1486,7 +1491,9 @@ def _faces(faces: Any, start_face: Any) -> tuple[tuple[int, ...], int]:
     if (not isinstance(start_face, (int, np.integer)) or isinstance(start_face, bool)
             or start_face not in fs):
         raise ValueError(f"start_face must be one of faces {fs}, got {start_face!r}")
-    return tuple(sorted({int(f) for f in fs})), int(start_face)
+    f0, unsteerable = int(start_face), steer[int(start_face)] is None
+    return (tuple(sorted({int(f) for f in fs if unsteerable or steer[int(f)] is not None})),
+            f0, unsteerable)
 
 
 def _shot_goal(goal: FloatArray, face: int, k_range: tuple[float, float], headings: int,
@@ -1605,11 +1612,7 @@ def plan_repositioning_push(
         raise ValueError(f"goal must have shape (2,) or (3,), got shape {g.shape}")
     pushes = _pushes(push)
     steer = _face_bounds(pushes, bounds)
-    fs, f0 = _faces(faces, start_face)
-    # a face whose bounds leave no turn on one side is not pushed; the start face's is an
-    # answer, once the options are checked
-    unsteerable = steer[f0] is None
-    fs = fs if unsteerable else tuple(k for k in fs if steer[k] is not None)
+    fs, f0, unsteerable = _faces(faces, start_face, steer)
     ks = [(-1.0, 1.0) if b is None else b for b in steer]
     prints = [footprint_of(p, robot) for p in pushes]
     k_abs = max((max(-b[0], b[1]) for b in steer if b is not None), default=1.0)
