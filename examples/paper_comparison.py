@@ -155,7 +155,7 @@ def cold_solves() -> dict:
                     s = ca.nlpsol("ltv_nlp", solver, prob["nlp"], opts)
             except RuntimeError as err:  # the structure is the goal's as much as any other's
                 note = str(err).split("Fatrop:")[-1].split(".")[0][:100].strip()
-                ok = [False] * len(GOALS)
+                ok += [False] * (len(GOALS) - len(ok))
                 break
             s(x0=prob["x0"], lbg=prob["lbg"], ubg=prob["ubg"], lbx=prob["lbx"],
               ubx=prob["ubx"])

@@ -12,6 +12,7 @@ from motioncone.outcome import Status
 from motioncone.planning import plan_repositioning_push, run_push, shortest_push_path
 from motioncone.planning.limits import planning_bounds
 from motioncone.planning.paths import UNBOUNDED_SIDE_CURVATURE, steering_limits
+from motioncone.planning.plants import Noise
 
 #: The box 1 m to the robot's left, 0.3 m ahead: mu |y_o| > d_ro, so any right turn sticks.
 FAR = PushConfiguration(0.5, 0.3, y_o=1.0, depth=0.32, width=0.48)
@@ -72,3 +73,22 @@ def test_run_push_delivers_it_without_slipping(planner):
     run = run_push(FAR, (0, 0, 0), GOAL, planner=planner)
     assert run.status == Status.DELIVERED
     assert run.report["max_slide"] == 0.0 and run.report["max_constraint_violation"] == 0.0
+
+
+def test_run_push_delivers_it_with_pose_noise():
+    """The tracker holds the measured contact's bounds, unbounded on the right too (the
+    noise puts the measured contact off by millimetres: a slide below 1 mm)."""
+    run = run_push(FAR, (0, 0, 0), GOAL, noise=Noise(pose=(0.005, 0.01)))
+    assert run.status == Status.DELIVERED and run.report["max_slide"] < 1e-3
+
+
+def test_a_tight_turn_that_moves_the_box_faster_than_the_robot_is_given_its_time():
+    """On the right turn at the cap the box, 1 m to the side, moves 3 times as fast as the
+    robot: the phase is given the box's path length, not the robot's."""
+    plan = plan_repositioning_push(FAR, (0, 0, 0), (-1.5, 1.0), workspace=(-3, 3, -3, 3))
+    path = plan.phases[0].path
+    box = path.object_poses(0.01)
+    box_length = float(np.hypot(*np.diff(box[:, :2], axis=0).T).sum())
+    assert box_length > 2.5 * path.length  # independent: the sampled box path
+    run = run_push(FAR, (0, 0, 0), (-1.5, 1.0))
+    assert run.status == Status.DELIVERED and run.report["max_slide"] == 0.0

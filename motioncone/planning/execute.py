@@ -49,6 +49,7 @@ plant's run (a knock); the step's controller carries on from the moved world.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
 from typing import Any
@@ -799,8 +800,13 @@ def _run_push(phase: PushPhase, state: SimState, clock: float, setup: _Setup,
     guard = (None if setup.thresholds is None or resume is not None or not guarded
              else _Guard(ctrl, phase, setup.thresholds))
     # the phase's length at the controller's own speed when it says one (the NMPC tracks
-    # its reference at a fraction of its top speed), plus the slack
-    duration = phase.length / float(getattr(ctrl, "speed", setup.speeds[0])) + SLACK
+    # its reference at a fraction of its top speed), plus the slack; the robot's path or
+    # the box's, whichever is longer (on a tight turn with the box to one side, the box's)
+    d, y = phase.path.offset
+    box_length = sum(g.length * math.hypot(1.0 - g.curvature * y, g.curvature * d)
+                     for g in phase.path.segments)
+    duration = (max(phase.length, box_length)
+                / float(getattr(ctrl, "speed", setup.speeds[0])) + SLACK)
     tr, slide = _drive(push, start, ctrl if guard is None else guard, duration, clock - ran,
                        setup)
     end = tr.object_W[0, -1]

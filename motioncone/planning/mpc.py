@@ -53,6 +53,7 @@ from .._checks import FloatArray, as_float_array
 from ..bounds import CurvatureBounds
 from ..push import PushConfiguration
 from .limits import RobotLimits, one_push, sticking_bounds
+from .paths import UNBOUNDED_SIDE_CURVATURE
 from .world import ConvexPolygon, EllipticalObstacle, Shapes, cover_rectangle
 
 __all__ = ["COVER_EXCESS", "MPCSolution", "StablePushingMPC", "enclosing_ellipse",
@@ -540,7 +541,10 @@ class StablePushingMPC:
         k_range : array_like, shape (2,), optional
             ``(k_min, k_max)`` to hold at this solve, 1/m (the bounds of the measured
             contact, shrunk by ``margin`` as the MPC's own are); default the MPC's.
-            Ignored without the sticking constraint.
+            An infinite side (the contact sticks at any turn that way) is held at
+            :data:`~motioncone.planning.paths.UNBOUNDED_SIDE_CURVATURE` or the largest
+            finite turn of these and the MPC's bounds. Ignored without the sticking
+            constraint.
 
         Returns
         -------
@@ -571,10 +575,14 @@ class StablePushingMPC:
                                  f"shape {o.shape}")
             p[NX + 3 + 2 * n:NX + 5 + 2 * n] = o
         if k_range is not None:
-            k = as_float_array("k_range", k_range, meaning="(k_min, k_max), 1/m")
+            k = as_float_array("k_range", k_range, finite=False, meaning="(k_min, k_max), 1/m")
             if k.shape != (2,) or not k[0] <= 0.0 <= k[1]:
                 raise ValueError(f"k_range must be (k_min, k_max) with k_min <= 0 <= k_max, "
                                  f"got {k_range!r}")
+            if np.isinf(k).any():  # an unbounded side: a finite turn within it
+                turns = [abs(v) for v in (*k, *self.problem.k_range) if np.isfinite(v)]
+                cap = max([UNBOUNDED_SIDE_CURVATURE, *turns])
+                k = np.clip(k, -cap, cap)
             p[NX + 5 + 2 * n:] = k
         args = dict(p=p, lbx=self._lbx, ubx=self._ubx, lbg=self._data["lbg"],
                     ubg=self._data["ubg"])

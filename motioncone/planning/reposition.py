@@ -236,7 +236,8 @@ class PushPlan:
         goal's heading, or for a goal position at every heading);
         ``GOAL_IN_COLLISION`` (no free placement at the goal on any face);
         ``UNSTEERABLE`` (the start face's bounds leave no turn on one side: nothing
-        planned; another face whose bounds leave none is not pushed).
+        planned; another face whose bounds leave none is not pushed, and ``NO_PLAN``
+        and ``GOAL_IN_COLLISION`` speak of the faces that can steer).
     steps : tuple of PushPhase and Repositioning
         In order (empty without a plan).
     goal : tuple of float

@@ -744,8 +744,10 @@ class NMPCPhaseTracking:
             from motioncone.planning.execute import path_tracking_controller
             self.path_tracked += 1
             speed = min(TRACKING_SPEED, float(mpc.limits.v_max))  # within the run's cap
-            held = steering_limits(mpc.bounds)  # the plan's turns are within them
-            assert held is not None
+            from motioncone.planning.paths import curvature_limits
+
+            # the plan's turns are within them (curvature_limits: the error of none)
+            held = steering_limits(mpc.bounds) or curvature_limits(mpc.bounds)
             ctrl = path_tracking_controller(phase.path, held,
                                             speed=speed, period=CONTROL_PERIOD, push=push)
         else:

@@ -705,7 +705,8 @@ def plan_push_path(
         ``(x_min, x_max, y_min, y_max)``: the robot's footprint and the box stay inside,
         metres.
     bounds : CurvatureBounds or array_like, shape (2,), optional
-        ``(k_min, k_max)`` to hold instead, ``k_min < 0 < k_max``.
+        ``(k_min, k_max)`` to hold instead, ``k_min < 0 < k_max``. An unbounded side is
+        held at a finite turn inside it (:func:`~motioncone.planning.paths.steering_limits`).
     obstacles : sequence of EllipticalObstacle or PolygonalObstacle, optional
         Obstacles the robot's footprint and the box avoid (true shapes).
     robot : optional
