@@ -140,7 +140,10 @@ def test_a_face_that_cannot_steer_is_left_out_and_the_others_plan(goal):
     plan = plan_repositioning_push(pushes, PAPER_START, goal, workspace=PAPER_WORKSPACE)
     assert plan.status == Status.FOUND and len(plan.repositionings) >= 1
     assert {ph.face for ph in plan.phases} <= {0, 2}
-    assert_pushes_valid(plan, [], PAPER_WORKSPACE)  # the bounds held, the true shapes clear
+    assert_pushes_valid(plan, [], PAPER_WORKSPACE)  # the true shapes clear
+    for ph in plan.phases:  # every turn sticks under the face's own bounds, computed here
+        b = planning_bounds(pushes[ph.face])
+        assert all(b.admits(1.0, g.curvature) for g in ph.path.segments)
     end = plan.box_poses(0.01)[-1]
     assert np.allclose(end[:2], goal[:2], atol=1e-7)
     # starting on a face that cannot steer is the answer
