@@ -392,6 +392,14 @@ class SampleRuns:
 #: The curvature (1/m) a planner turns at on a side the sticking bounds leave unbounded
 #: (:func:`steering_limits`): a 0.5 m radius, the order of a mobile base's length.
 UNBOUNDED_SIDE_CURVATURE = 2.0
+#: The tightest turn (1/m) a planner plans (:func:`steering_limits`): a 0.1 m radius, as
+#: good as a turn in place for a mobile base; tighter bounds are held at it (their
+#: collision checks would need samples closer than a millimetre).
+MAX_STEERING_CURVATURE = 10.0
+#: The largest curvature magnitude (1/m) the paths' arithmetic takes
+#: (:func:`curvature_limits`): a 1 mm turn radius. Beyond it the words' circle
+#: geometry loses accuracy to rounding (1e-8 m at 1e4 1/m, the goal itself at 1e8).
+MAX_PATH_CURVATURE = 1e3
 
 
 def object_from_robot(poses: FloatArray, offset: tuple[float, float]) -> FloatArray:
@@ -410,20 +418,22 @@ def steering_limits(bounds: CurvatureBounds | ArrayLike) -> tuple[float, float] 
     """The curvatures a planner turns within; None where the bounds leave no turn one way.
 
     :func:`curvature_limits` of the bounds, with an unbounded side (the object sticks
-    however tight the turn, e.g. ``mu |y_o| > d_ro``: regime ``"unbounded"``) held at
+    however tight the turn, e.g. ``mu |y_o| >= d_ro``: regime ``"unbounded"``) held at
     :data:`UNBOUNDED_SIDE_CURVATURE`, or at the other side's magnitude when that is
-    larger: every curvature within the bounds sticks, so this is safe, and the paths
-    keep a turn radius. None is the mechanics' answer, not an error: bounds that stick on
-    no motion at all, or on curvatures of one sign only (``k_min >= 0`` or
-    ``k_max <= 0``: zero friction gives ``(0, 0)``, a point contact one curvature).
+    larger, and both sides at most :data:`MAX_STEERING_CURVATURE`: every curvature
+    within the bounds sticks, so this is safe, and the paths keep a turn radius their
+    arithmetic and collision checks can hold. None is the mechanics' answer, not an
+    error: bounds that stick on no motion at all, or on curvatures of one sign only
+    (``k_min >= 0`` or ``k_max <= 0``: zero friction gives ``(0, 0)``, a point contact
+    one curvature).
     Malformed bounds (a batch, NaN in a pair, ``k_min > k_max``) still raise.
 
     Examples
     --------
     >>> steering_limits((-0.5, 0.25)), steering_limits((0.0, 0.0))
     ((-0.5, 0.25), None)
-    >>> steering_limits((-np.inf, 0.625))
-    (-2.0, 0.625)
+    >>> steering_limits((-np.inf, 0.625)), steering_limits((-1e8, np.inf))
+    ((-2.0, 0.625), (-10.0, 10.0))
     """
     if isinstance(bounds, CurvatureBounds):
         pair = np.array([np.asarray(bounds.k_min, float), np.asarray(bounds.k_max, float)])
@@ -442,6 +452,7 @@ def steering_limits(bounds: CurvatureBounds | ArrayLike) -> tuple[float, float] 
             finite = np.abs(pair[np.isfinite(pair)])
             cap = max(UNBOUNDED_SIDE_CURVATURE, float(finite.max(initial=0.0)))
             pair = np.clip(pair, -cap, cap)
+        pair = np.clip(pair, -MAX_STEERING_CURVATURE, MAX_STEERING_CURVATURE)
     return curvature_limits(pair)
 
 
@@ -452,7 +463,7 @@ def curvature_limits(bounds: CurvatureBounds | ArrayLike) -> tuple[float, float]
     ----------
     bounds : CurvatureBounds or array_like, shape (2,)
         Scalar bounds with ``k_min < 0 < k_max``, both finite (a path planner needs a
-        minimum turn radius on each side).
+        minimum turn radius on each side) and within :data:`MAX_PATH_CURVATURE`.
 
     Returns
     -------
@@ -462,7 +473,8 @@ def curvature_limits(bounds: CurvatureBounds | ArrayLike) -> tuple[float, float]
     Raises
     ------
     ValueError
-        For a batch, a bound that is infinite or NaN, or ``k_min >= 0`` or ``k_max <= 0``.
+        For a batch, a bound that is infinite, NaN or beyond :data:`MAX_PATH_CURVATURE`,
+        or ``k_min >= 0`` or ``k_max <= 0``.
 
     Examples
     --------
@@ -481,6 +493,9 @@ def curvature_limits(bounds: CurvatureBounds | ArrayLike) -> tuple[float, float]
     if not (np.isfinite(k_min) and np.isfinite(k_max)):
         raise ValueError(f"bounds must be finite for a path (turn radii > 0), got "
                          f"({k_min}, {k_max})")
+    if max(-k_min, k_max) > MAX_PATH_CURVATURE:
+        raise ValueError(f"bounds must be within +-MAX_PATH_CURVATURE = {MAX_PATH_CURVATURE}"
+                         f" 1/m for a path (turn radii >= 1 mm), got ({k_min}, {k_max})")
     if not k_min < 0.0 < k_max:
         raise ValueError(f"bounds must have k_min < 0 < k_max, got ({k_min}, {k_max})")
     return k_min, k_max
