@@ -12,7 +12,8 @@ Tolerances. The search under an exact surface works in the command angle
 (1e-12 of ``mu_g N``) only where the stable set has no interior (point contacts, mu = 0).
 Comparisons of two computed bounds are therefore made in ``psi`` (:func:`_same_k`), where
 an infinite bound is ``+-pi/2`` and a turn-in-place pole is no singularity, to
-:data:`PSI_TOL`; a bound checked against the facets themselves is held to 1e-12.
+:data:`PSI_TOL`; a bound checked against the facets themselves is held to 1e-12 (and
+the few ulps by which this file's recomputation of the facets may round otherwise).
 
 The exact path costs a few ms per configuration, so most tests draw a small batch and
 make one batched call.
@@ -46,6 +47,11 @@ PSI_TOL = 1e-9
 #: A returned bound must stick: every facet of the wrench cone >= -STICK_TOL (relative to
 #: mu_g N; the slack the search allows where the stable set has no interior).
 STICK_TOL = 1e-12
+#: What this file's recomputation of the facets (:func:`facet_margin`: ``face_facets``
+#: and one ``einsum``, in another order than the search's own margin) may differ from
+#: the search's by: a few ulps of the facets' terms, which are O(1) relative to mu_g N.
+#: A bound the search put exactly at ``-STICK_TOL`` may read one ulp beyond it here.
+RECOMPUTED = 16 * np.finfo(float).eps
 #: How far outside a finite bound (relative) a curvature must slide.
 OUTSIDE = 1e-6
 
@@ -168,7 +174,7 @@ def _check_bounds_stick(mu, d_ro, y_o, depth, width, contact, surface, b):
         if not np.isfinite(k):
             continue
         at = facet_margin(mu, d_ro, y_o, depth, width, contact, surface, k)
-        assert at >= -STICK_TOL, (k, at)
+        assert at >= -STICK_TOL - RECOMPUTED, (k, at)
         out = k + outward * OUTSIDE * max(abs(k), 1e-3 / d_ro)
         # at a large |k| that step turns the twist by ~ OUTSIDE / |k| only, below the
         # margin's rounding: step the twist's direction psi = atan(k) by OUTSIDE as well,
@@ -221,6 +227,15 @@ def test_rectangle_bounds_stick_and_slide_just_outside(cfgs):
 
 @given(off_centre_pushes())
 @settings(SLOW, max_examples=examples(25))
+# friction so small (1e-303) that the stable set's interior is below rounding: the search
+# takes its slack, and k' = 2.4e-12 1/m reads -1e-12 - 2e-28 here (one ulp)
+@example((PushConfiguration.from_pressure(
+    PressureDistribution.point_supports([(0.14276181008464398, 0.0), (0.0, 0.0),
+                                         (0.0, 0.054931640625)],
+                                        [1.9, 0.6678948766822168, 0.1],
+                                        depth=0.28552362016928795, width=0.703125),
+    9.985279144598168e-304, 0.31268368508464395, 0.0,
+    contact=(0.0, 0.0020589881972153555)), None))
 def test_off_centre_load_bounds_stick_and_slide_just_outside(drawn):
     """(a) and (g) for loads whose centre of friction is off the box centre."""
     push, _ = drawn
