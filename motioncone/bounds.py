@@ -96,9 +96,12 @@ def _rescaled(push: PushConfiguration) -> tuple[PushConfiguration, Any]:
     surface = push.limit_surface
     if surface is not None and (surface.pressure is not None or (
             surface.matrix is None and surface.rectangle_sides is None)):
+        off = ", ".join(f"{n} = {_extremes(getattr(push, n))} m" for n in names
+                        if outside([getattr(push, n)], []))
         raise ValueError(
-            f"lengths outside {LENGTH_RANGE} m cannot be used with a limit surface of a "
-            "pressure distribution: describe the object in metres of ordinary size"
+            f"{off}: lengths outside {lo:g}..{hi:g} m cannot be used with a limit surface "
+            "of a pressure distribution (it is not rescaled): describe the object in "
+            "metres of ordinary size"
         )
     d = push.d_ro
     depth = width = contact = None
@@ -118,6 +121,12 @@ def _rescaled(push: PushConfiguration) -> tuple[PushConfiguration, Any]:
             "represented in floating point"
         )
     return out, 1.0 / d
+
+
+def _extremes(x: Any) -> str:
+    """A length for a message: the value, or an array's least and largest."""
+    arr = np.asarray(x, dtype=float)
+    return repr(float(arr)) if arr.ndim == 0 else f"{float(arr.min())!r}..{float(arr.max())!r}"
 
 
 def _scaled(b: CurvatureBounds, factor: Any, model: str) -> CurvatureBounds:

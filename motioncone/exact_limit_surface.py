@@ -678,9 +678,12 @@ def twist_from_wrench_direction(
     Returns
     -------
     numpy.ndarray, shape (k, 3)
-        The twists, scaled so that ``w_dir . t = 1``. Rows where Newton's method
-        does not reach ``|grad| <= 1e-11`` (kinks and flat pieces of the surface) are
-        solved by a derivative-free minimisation of the convex dissipation.
+        The twists, scaled so that ``w_dir . t = 1``: one Newton step more once every
+        row reaches ``|grad| <= 1e-11`` (that bounds a twist's error only by 1e-11 over
+        the dissipation's curvature, which is small where the surface is nearly flat:
+        the step takes it to the rounding). Rows where Newton's method does not reach
+        it (kinks and flat pieces of the surface) are solved by a derivative-free
+        minimisation of the convex dissipation.
     """
     k = w_dir.shape[0]
     e = np.where(np.abs(w_dir[:, :1]) < 0.9, np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0]))
@@ -696,8 +699,7 @@ def twist_from_wrench_direction(
         t = w_dir + np.einsum("kij,kj->ki", basis, z)
         grad = np.einsum("kij,ki->kj", basis, unit_wrench(t))
         converged = np.linalg.norm(grad, axis=1) <= 1e-11
-        if converged.all():
-            break
+        done = bool(converged.all())
         h = 1e-6 * np.linalg.norm(t, axis=1)
         hess = np.empty((k, 2, 2))
         for j in range(2):
@@ -709,6 +711,8 @@ def twist_from_wrench_direction(
         limit = np.linalg.norm(t, axis=1, keepdims=True)
         size = np.linalg.norm(step, axis=1, keepdims=True)
         z = z - np.where(size > limit, step * limit / np.maximum(size, 1e-300), step)
+        if done:  # after one more step: |grad| <= 1e-11 bounds the error only by 1e-11
+            break  # over the curvature, loose where the surface is nearly flat
     for i in np.flatnonzero(~converged):  # rare: a kink or a flat piece of the surface
         z[i] = _minimise_dissipation(unit_wrench, w_dir[i], basis[i], z[i])
     return w_dir + np.einsum("kij,kj->ki", basis, z)

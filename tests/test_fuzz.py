@@ -151,7 +151,9 @@ def check_push(p: Any) -> None:
     try:
         b = mc.compute_curvature_bounds(p)
     except ValueError as exc:  # a valid push whose lengths no float can rescale
-        assert "span more than" in str(exc), exc
+        assert "span more than" in str(exc) or (  # or, on a pressure's surface, not rescaled
+            "cannot be used with a limit surface of a pressure distribution" in str(exc)
+            and " m: lengths outside" in str(exc)), exc
         return
     check_bounds(b)
 
@@ -629,6 +631,15 @@ def test_an_ellipsoid_whose_force_scale_squares_out_of_range(name, force):
 def test_a_disc_whose_footprint_side_is_out_of_range_names_its_radius():
     """Radius 5e99 is in range, its footprint's side 2R = 1e100 just beyond."""
     run("PressureDistribution.uniform_disc", dict(radius=5.000000000000001e99))
+
+
+def test_a_pressure_push_beyond_the_length_range_names_the_length():
+    """d_centre = 1e60 (a hair beyond): a valid push whose pressure surface is not rescaled."""
+    uniform = PressureDistribution.uniform_rectangle_of(0.32, 0.48)
+    push = PushConfiguration.from_pressure(uniform, 0.2, 1.0000000000000001e60)
+    with pytest.raises(ValueError, match=r"^d_ro = 1\.0000000000000001e\+60 m: lengths outside"):
+        mc.compute_curvature_bounds(push)
+    check_push(push)
 
 
 def test_a_centre_of_friction_a_hair_ahead_of_the_axle_names_d_centre():

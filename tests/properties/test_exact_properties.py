@@ -433,6 +433,9 @@ def twists(draw):
 
 @given(st.lists(twists(), min_size=1, max_size=6))
 @settings(SLOW, max_examples=examples(30))
+# nearly a translation of a 10:1 rectangle across its long side: the surface nearly flat
+# there, 4.8e-8 off when Newton stopped at |gradient| <= 1e-11
+@example([(0.5, 0.05, np.array([0.0, -95.7, 1.0]))])
 def test_twist_from_wrench_inverts_wrench_from_twist(drawn):
     """(f) The twist of the exact wrench of a twist is that twist (directions to 1e-8)."""
     for depth, width, t in drawn:
@@ -443,15 +446,10 @@ def test_twist_from_wrench_inverts_wrench_from_twist(drawn):
         assert np.linalg.norm(u - v) <= 1e-8, (depth, width, t, back)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "twist_from_wrench stops Newton at |gradient| <= 1e-11, which bounds the twist's "
-    "direction only by 1e-11 / (the dissipation's curvature): where the surface is nearly "
-    "flat the round trip is off by more than 1e-8. A 0.96484375 x 0.05 rectangle, t = (0, "
-    "-1.01484375, 1) (rotation about (1.01484375, 0), twice the half-sides' sum out along "
-    "the long axis): the direction of twist_from_wrench(wrench_from_twist(t)) is 1.41e-8 "
-    "from t's (the wrench itself is exact to 2e-16). Found by the thorough profile"))
 def test_twist_from_wrench_of_a_thin_rectangle():
-    """(f) beyond the aspect ratios the hypothesis test draws."""
+    """(f) beyond the aspect ratios the hypothesis test draws: a 0.96484375 x 0.05 rectangle
+    rotating about (1.01484375, 0), where the surface is nearly flat (Newton stopped at
+    |gradient| <= 1e-11 left the direction 1.41e-8 off; one step more takes it to 1e-13)."""
     ls = ExactLimitSurface.uniform_rectangle(0.96484375, 0.05)
     t = np.array([0.0, -1.01484375, 1.0])
     back = ls.twist_from_wrench(ls.wrench_from_twist(t))
