@@ -378,9 +378,12 @@ def test_push_plot_and_progress_bar(capsys, tmp_path):
                  "--progress", "--local"]) == 0
     cap = capsys.readouterr()
     r = json.loads(cap.out)
-    # a straight push: the box's centre starts d_ro ahead of the robot at x = -2 and is
-    # delivered 0.1 m short of x = 0, so the robot drives 2 - 0.66 - 0.1 m
-    assert r["success"] and r["robot_distance"] == pytest.approx(2 - 0.66 - 0.1, abs=0.01)
+    # a straight push: the box's centre starts d_ro ahead of the robot at x = -2 and the
+    # local run stops it LOCAL_STOP_TOLERANCE short of x = 0: the robot drives 2 - 0.66 -
+    # 0.03 m
+    from motioncone.planning.run import LOCAL_STOP_TOLERANCE
+    assert r["success"] and r["robot_distance"] == pytest.approx(
+        2 - 0.66 - LOCAL_STOP_TOLERANCE, abs=0.01)
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert cap.err.rstrip().endswith("100%") and "pushing [" in cap.err
     assert main(["push", "--goal", "0", "1", "--no-progress"]) == 0

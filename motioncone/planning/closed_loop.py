@@ -67,6 +67,9 @@ REFERENCE_SPEED_FRACTION = 0.8
 #: The measured contact's bounds are recomputed when its ``(d_ro, y_o)`` moves by more
 #: than this, metres.
 CONTACT_RESOLUTION = 1e-3
+#: Seconds over which :class:`MPCController` averages the object's measured distance to
+#: its goal to tell whether it still gets nearer (``stop_tolerance``).
+SETTLE_WINDOW = 0.5
 
 
 def to_task_frame(start: ArrayLike, pose: ArrayLike) -> FloatArray:
@@ -212,6 +215,9 @@ class PlanRecord:
         ``(t, v, omega)`` sent to the simulator.
     reached : float or None
         Time the object first came within the tolerance of its goal, seconds.
+    stopped : float or None
+        Time the robot stopped, seconds: when it was reached, or later where the
+        controller's ``stop_tolerance`` kept it pushing nearer.
     progress : list of float
         With a reference: the object's progress along it at every step, metres.
     contacts : list of tuple
@@ -223,6 +229,7 @@ class PlanRecord:
     failures: int = 0
     commands: list[tuple[float, float, float]] = field(default_factory=list)
     reached: float | None = None
+    stopped: float | None = None
     progress: list[float] = field(default_factory=list)
     contacts: list[tuple[float, ...]] = field(default_factory=list)
 
@@ -260,6 +267,15 @@ class MPCController:
     measure_contact : bool, optional
         Model the box where it is measured on the bumper, with that contact's bounds
         (default True, module docs); False models it where the MPC's push puts it.
+    stop_tolerance : float, optional
+        Once the object is within ``tolerance`` (delivered, ``reached``), keep pushing
+        until it is within this distance of its goal, metres, or until it gets no nearer
+        (it stalls or passes by), then stop (``stopped``). Default
+        None: stop at ``tolerance``, where the object then lies at the edge of it, so
+        that a measurement off by millimetres leaves the true object outside. At most
+        ``tolerance``. Nearer is judged on the mean distance over
+        :data:`SETTLE_WINDOW` seconds against the window before. An object within
+        ``tolerance`` at the first step is not pushed.
 
     Examples
     --------
@@ -278,7 +294,7 @@ class MPCController:
                  start: ArrayLike = (0, 0, 0), period: float = 0.05,
                  tolerance: float = 0.1, project: bool | None = None,
                  reference: Any = None, reference_speed: float | None = None,
-                 measure_contact: bool = True) -> None:
+                 measure_contact: bool = True, stop_tolerance: float | None = None) -> None:
         if not isinstance(mpc, StablePushingMPC):
             raise ValueError(f"mpc must be a StablePushingMPC, got {type(mpc).__name__}")
         given = None if goals is None else _goals(goals, [])
@@ -288,6 +304,11 @@ class MPCController:
         self.start = batch_starts(start, len(self.goals))
         self.period = as_scalar("period", period, lower=0.0, strict=True, meaning="seconds")
         self.tolerance = as_scalar("tolerance", tolerance, lower=0.0, meaning="metres")
+        self.stop_tolerance = None if stop_tolerance is None else as_scalar(
+            "stop_tolerance", stop_tolerance, lower=0.0, meaning="metres")
+        if self.stop_tolerance is not None and self.stop_tolerance > self.tolerance:
+            raise ValueError(f"stop_tolerance must be at most tolerance ({self.tolerance:g} "
+                             f"m), got {stop_tolerance!r}")
         speed = (REFERENCE_SPEED_FRACTION * mpc.limits.v_max if reference_speed is None
                  else reference_speed)
         self.reference_speed = as_scalar("reference_speed", speed, lower=0.0, strict=True,
@@ -299,6 +320,7 @@ class MPCController:
         self._plans: list[MPCSolution | None] = [None] * n
         self._velocity = np.zeros((n, 2))
         self._progress = np.zeros(n)
+        self._since: list[list[float]] = [[] for _ in range(n)]  # distances once reached
         self.measure_contact = bool(measure_contact)
         nominal = (float(mpc.push.d_ro), float(mpc.push.y_o))
         #: Per configuration: the contact ``(d_ro, y_o)`` modelled and its bounds.
@@ -325,17 +347,35 @@ class MPCController:
             rec.contacts.append((t, *self._offsets[i], float(on_bumper[i, 2]),
                                  float(b.k_min), float(b.k_max)))
             ref, path = self._track(i, obj[i, :2]), self.references[i]
-            if (rec.reached is None and np.hypot(*(obj[i, :2] - self.goals[i])) < self.tolerance
+            left = float(np.hypot(*(obj[i, :2] - self.goals[i])))
+            if (rec.reached is None and left < self.tolerance
                     and (path is None or self._progress[i] >= path.length
                          - 2 * self.tolerance)):
                 rec.reached = t
-            if rec.reached is not None:
+            if rec.reached is not None and rec.stopped is None:
+                self._settle(i, t, left)
+            if rec.stopped is not None:
                 self._velocity[i] = 0.0
             else:
                 self._velocity[i] = self._command(i, robot[i], ref)
             rec.commands.append((t, float(self._velocity[i, 0]), float(self._velocity[i, 1])))
-        stop = np.array([r.reached is not None for r in self.records])
+        stop = np.array([r.stopped is not None for r in self.records])
         return Command(self._velocity[:, 0].copy(), self._velocity[:, 1].copy(), stop)
+
+    def _settle(self, i: int, t: float, left: float) -> None:
+        """Stop configuration ``i`` (reached, ``left`` metres off) unless it gets nearer.
+
+        Nearer: the mean distance over the last :data:`SETTLE_WINDOW` seconds below the
+        mean over the window before (the NMPC slows to millimetres a step near the goal,
+        less than a measurement's noise: one step against the last says nothing).
+        """
+        seen = self._since[i]
+        seen.append(left)
+        n = max(1, round(SETTLE_WINDOW / self.period))
+        if (self.stop_tolerance is None or not self.records[i].commands  # there at the start
+                or left < self.stop_tolerance
+                or (len(seen) >= 2 * n and np.mean(seen[-n:]) >= np.mean(seen[-2 * n:-n]))):
+            self.records[i].stopped = t
 
     def _measure(self, i: int, on_bumper: FloatArray) -> None:
         """Model configuration ``i``'s box at its measured contact, with its bounds."""

@@ -14,7 +14,9 @@ planners:
   robot's body in the simulator (by default the Husky's,
   :data:`motioncone.cases.HUSKY_BODY`; any ``Robot`` by ``robot=``);
 * ``"local"``: the paper's local NMPC
-  (:class:`~motioncone.planning.mpc.StablePushingMPC`) alone, pulled by the goal.
+  (:class:`~motioncone.planning.mpc.StablePushingMPC`) alone, pulled by the goal; once
+  the box is within :data:`TOLERANCE` it pushes on until the box is within
+  :data:`LOCAL_STOP_TOLERANCE` or gets no nearer, then stops.
 
 :func:`run_push` returns a :class:`PushRun`: its :class:`~motioncone.outcome.Status`,
 the report of what the simulator measured
@@ -58,6 +60,12 @@ PLANNERS = ("global", "local")
 DEFAULT_PLAN_MARGIN = 0.1
 #: The box within this distance (metres) of its goal is delivered (the report's success).
 TOLERANCE = 0.1
+#: The local run pushes on, once the box is within :data:`TOLERANCE`, until it is within
+#: this distance of its goal (metres) or gets no nearer
+#: (:class:`~motioncone.planning.closed_loop.MPCController`'s ``stop_tolerance``): stopped
+#: at :data:`TOLERANCE` itself, the box lay at its edge, and a measurement off by
+#: millimetres left the true box outside.
+LOCAL_STOP_TOLERANCE = 0.03
 
 #: A local run's report: the smallest signed clearance of the robot's and the box's disc
 #: from the obstacles over the run, metres (negative: the disc overlapped one; ``None``
@@ -628,7 +636,8 @@ def _run_local(g: FloatArray, obs: list[Any], dur: float, push: PushConfiguratio
     mpc = StablePushingMPC(push, obstacles=obs, floor_friction=setting.floor_friction,
                            bounds=None if setting.bounds is None else setting.bounds[0],
                            limits=setting.limits)
-    ctrl = MPCController(mpc, g, period=CONTROL_PERIOD)  # the plant runs in W
+    ctrl = MPCController(mpc, g, period=CONTROL_PERIOD,  # the plant runs in W
+                         stop_tolerance=LOCAL_STOP_TOLERANCE)
     inner = ctrl if setting.world is None else setting.world.wrap(ctrl)
     tr = setting.plant.run(push, setting.start, _Watch(inner, dur, progress), duration=dur,
                            control_period=CONTROL_PERIOD)
