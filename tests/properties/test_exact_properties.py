@@ -446,6 +446,21 @@ def test_twist_from_wrench_inverts_wrench_from_twist(drawn):
         assert np.linalg.norm(u - v) <= 1e-8, (depth, width, t, back)
 
 
+def test_twist_from_wrench_at_a_vertex_of_two_supports():
+    """(f) Two nearly symmetric supports, a nearly pure torque: a vertex of the faceted
+    surface, where the Hessian is near-singular and a Newton step from |gradient| 1e-11 is
+    noise (it turned the twist so that its wrench was a pure force, 89.9 deg off). The
+    twist returned must have the wrench asked for (its direction is not unique there)."""
+    legs = PressureDistribution.point_supports(
+        [(-0.04101781482004339, 0.2327667812694154), (0.04098298235291028, -0.2325691149311715)],
+        [0.4997876089725101, 0.5002123910274899], depth=0.6, width=0.6)
+    ls = ExactLimitSurface(legs)
+    w = ls.wrench_from_twist([0.013802874487103491, 0.0024326113532772563, 0.3605200715291141])
+    back = ls.wrench_from_twist(ls.twist_from_wrench(w))
+    cos = w @ back / (np.linalg.norm(w) * np.linalg.norm(back))
+    assert np.arccos(min(cos, 1.0)) <= 1e-6
+
+
 def test_twist_from_wrench_of_a_thin_rectangle():
     """(f) beyond the aspect ratios the hypothesis test draws: a 0.96484375 x 0.05 rectangle
     rotating about (1.01484375, 0), where the surface is nearly flat (Newton stopped at
