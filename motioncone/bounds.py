@@ -96,8 +96,9 @@ def _rescaled(push: PushConfiguration) -> tuple[PushConfiguration, Any]:
     surface = push.limit_surface
     if surface is not None and (surface.pressure is not None or (
             surface.matrix is None and surface.rectangle_sides is None)):
-        off = ", ".join(f"{n} = {_extremes(getattr(push, n))} m" for n in names
-                        if outside([getattr(push, n)], []))
+        off = "; ".join(f"{n} ({_extremes(getattr(push, n))} m)"
+                        if np.ndim(getattr(push, n)) else f"{n} = {_extremes(getattr(push, n))} m"
+                        for n in names if outside([getattr(push, n)], []))
         raise ValueError(
             f"{off}: lengths outside {lo:g}..{hi:g} m cannot be used with a limit surface "
             "of a pressure distribution (it is not rescaled): describe the object in "
@@ -124,9 +125,14 @@ def _rescaled(push: PushConfiguration) -> tuple[PushConfiguration, Any]:
 
 
 def _extremes(x: Any) -> str:
-    """A length for a message: the value, or an array's least and largest."""
+    """A length out of range for a message: the value, or an array's extremes beyond it."""
     arr = np.asarray(x, dtype=float)
-    return repr(float(arr)) if arr.ndim == 0 else f"{float(arr.min())!r}..{float(arr.max())!r}"
+    if arr.ndim == 0:
+        return repr(float(arr))
+    lo, hi = LENGTH_RANGE
+    parts = ([f"smallest {float(arr.min())!r}"] if arr.min() < lo else []) + (
+        [f"largest {float(arr.max())!r}"] if arr.max() > hi else [])
+    return ", ".join(parts)
 
 
 def _scaled(b: CurvatureBounds, factor: Any, model: str) -> CurvatureBounds:

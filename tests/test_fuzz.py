@@ -153,7 +153,7 @@ def check_push(p: Any) -> None:
     except ValueError as exc:  # a valid push whose lengths no float can rescale
         assert "span more than" in str(exc) or (  # or, on a pressure's surface, not rescaled
             "cannot be used with a limit surface of a pressure distribution" in str(exc)
-            and " m: lengths outside" in str(exc)), exc
+            and ": lengths outside" in str(exc)), exc
         return
     check_bounds(b)
 
@@ -640,6 +640,10 @@ def test_a_pressure_push_beyond_the_length_range_names_the_length():
     with pytest.raises(ValueError, match=r"^d_ro = 1\.0000000000000001e\+60 m: lengths outside"):
         mc.compute_curvature_bounds(push)
     check_push(push)
+    batch = PushConfiguration.from_pressure(uniform, 0.2, [0.5, 2e60])
+    with pytest.raises(ValueError, match=r"^d_ro \(largest 2e\+60 m\): lengths outside"):
+        mc.compute_curvature_bounds(batch)
+    check_push(batch)
 
 
 def test_a_centre_of_friction_a_hair_ahead_of_the_axle_names_d_centre():

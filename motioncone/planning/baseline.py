@@ -205,7 +205,7 @@ class ReactivePushController:
         for i, goal in enumerate(self.goals):
             rec, st = self.records[i], self._states[i]
             if rec.reached is None and np.hypot(*(obj[i, :2] - goal)) < self.tolerance:
-                rec.reached = t
+                rec.reached = rec.stopped = t
             if blocked[i] and st.phase in (PUSH, APPROACH):  # the body ran into the box
                 st.phase, st.since = BACK, t
                 st.bumps += 1

@@ -4,8 +4,9 @@
 controller of the library's protocol, ``controller(state) -> Command(v, omega, stop)``
 (:mod:`motioncone.sim.controller`), one plan per configuration of the batch,
 warm-started from the previous plan shifted by the control period; a configuration
-whose box is delivered asks to stop. The command held over a period is the plan's
-velocity after its first acceleration for that period, projected into the bounds
+whose box is delivered asks to stop (with ``stop_tolerance``, once it is settled
+nearer). The command held over a period is the plan's velocity after its first
+acceleration for that period, projected into the bounds
 (:meth:`~motioncone.CurvatureBounds.project`) so that rounding never commands the
 simulator outside them. A failed solve is not applied: the shifted previous plan is
 used instead, and counted.
@@ -39,6 +40,7 @@ as the goal.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
@@ -216,8 +218,8 @@ class PlanRecord:
     reached : float or None
         Time the object first came within the tolerance of its goal, seconds.
     stopped : float or None
-        Time the robot stopped, seconds: when it was reached, or later where the
-        controller's ``stop_tolerance`` kept it pushing nearer.
+        Time the robot stopped, seconds: when it was reached, or later where an
+        :class:`MPCController`'s ``stop_tolerance`` kept it pushing nearer.
     progress : list of float
         With a reference: the object's progress along it at every step, metres.
     contacts : list of tuple
@@ -250,8 +252,8 @@ class MPCController:
         Control period, seconds: the simulator's ``dt`` (default 0.05, 20 Hz).
     tolerance : float, optional
         The object within this distance of its goal is delivered: the robot stops
-        (default 0.1 m). With a reference, the object must also have progressed to
-        within ``2 * tolerance`` of the reference's end.
+        (default 0.1 m; with ``stop_tolerance``, later). With a reference, the object
+        must also have progressed to within ``2 * tolerance`` of the reference's end.
     project : bool, optional
         Project commands into the bounds (default: when the MPC holds them).
     reference : optional
@@ -273,9 +275,10 @@ class MPCController:
         (it stalls or passes by), then stop (``stopped``). Default
         None: stop at ``tolerance``, where the object then lies at the edge of it, so
         that a measurement off by millimetres leaves the true object outside. At most
-        ``tolerance``. Nearer is judged on the mean distance over
-        :data:`SETTLE_WINDOW` seconds against the window before. An object within
-        ``tolerance`` at the first step is not pushed.
+        ``tolerance``. Nearer is judged on the mean measured distance over
+        :data:`SETTLE_WINDOW` seconds (at least two steps) against the window before,
+        so a stalled object stops ``2 n - 1`` steps after it was reached at the
+        earliest. An object within ``tolerance`` at the first step is not pushed.
 
     Examples
     --------
@@ -328,7 +331,7 @@ class MPCController:
         self._bounds: list[CurvatureBounds] = [mpc.bounds] * n
 
     def __call__(self, state: SimState) -> Command:
-        """Commands ``(v, omega)`` and ``stop`` (delivered), shape (B,), for the batch's state."""
+        """Commands ``(v, omega)`` and ``stop`` (stopped), shape (B,), for the batch's state."""
         t = float(state.t)
         robot_W = np.asarray(state.robot_W, dtype=float).reshape(-1, 3)
         object_W = np.asarray(state.object_W, dtype=float).reshape(-1, 3)
@@ -365,13 +368,14 @@ class MPCController:
     def _settle(self, i: int, t: float, left: float) -> None:
         """Stop configuration ``i`` (reached, ``left`` metres off) unless it gets nearer.
 
-        Nearer: the mean distance over the last :data:`SETTLE_WINDOW` seconds below the
-        mean over the window before (the NMPC slows to millimetres a step near the goal,
-        less than a measurement's noise: one step against the last says nothing).
+        Nearer: the mean of the last ``n`` measured distances below the mean of the ``n``
+        before, ``n`` the control steps in :data:`SETTLE_WINDOW` (at least 2): the NMPC
+        slows to millimetres a step near the goal, less than a measurement's noise, so
+        one step against the last says nothing.
         """
         seen = self._since[i]
         seen.append(left)
-        n = max(1, round(SETTLE_WINDOW / self.period))
+        n = max(2, math.ceil(SETTLE_WINDOW / self.period - 1e-9))
         if (self.stop_tolerance is None or not self.records[i].commands  # there at the start
                 or left < self.stop_tolerance
                 or (len(seen) >= 2 * n and np.mean(seen[-n:]) >= np.mean(seen[-2 * n:-n]))):

@@ -788,7 +788,7 @@ class LTVController:
                       or self._progress[i] >= self.reference.length - 2 * self.tolerance)
             if (rec.reached is None and at_end
                     and np.hypot(*(obj[i, :2] - self.goals[i])) < self.tolerance):
-                rec.reached = t
+                rec.reached = rec.stopped = t
             self._velocity[i] = 0.0 if rec.reached is not None else self._command(
                 i, robot[i], ref)
             rec.commands.append((t, float(self._velocity[i, 0]), float(self._velocity[i, 1])))

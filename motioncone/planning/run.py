@@ -430,7 +430,8 @@ def run_push(
         least-area enclosing ellipse (:func:`~motioncone.planning.mpc.enclosing_ellipse`).
     duration : float, optional
         The local planner's seconds at most (default 30); the run ends when the box is
-        delivered. A global plan's push phase may take its path's length at the
+        delivered (the local one once the box is within :data:`LOCAL_STOP_TOLERANCE` or
+        gets no nearer). A global plan's push phase may take its path's length at the
         speed its tracker runs at (the NMPC's reference, 0.8 of the top speed) plus 5 s.
     planner : {"global", "local"}, optional
         Pushes and repositionings tracked by the NMPC (default), or the paper's local
