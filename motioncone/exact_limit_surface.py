@@ -699,7 +699,8 @@ def twist_from_wrench_direction(
     for _ in range(iterations):
         t = w_dir + np.einsum("kij,kj->ki", basis, z)
         grad = np.einsum("kij,ki->kj", basis, unit_wrench(t))
-        converged = np.linalg.norm(grad, axis=1) <= 1e-11
+        gnorm = np.linalg.norm(grad, axis=1)
+        converged = gnorm <= 1e-11
         done = bool(converged.all())
         h = 1e-6 * np.linalg.norm(t, axis=1)
         hess = np.empty((k, 2, 2))
@@ -720,7 +721,7 @@ def twist_from_wrench_direction(
         # vertex of a faceted surface the Hessian is near-singular and the step is noise)
         after = np.einsum("kij,ki->kj", basis, unit_wrench(w_dir + np.einsum(
             "kij,kj->ki", basis, moved)))
-        better = np.linalg.norm(after, axis=1) <= np.linalg.norm(grad, axis=1)
+        better = np.linalg.norm(after, axis=1) <= gnorm
         z = np.where(better[:, None], moved, z)
         break
     for i in np.flatnonzero(~converged):  # rare: a kink or a flat piece of the surface

@@ -20,6 +20,7 @@ from motioncone.planning.paths import (
     MAX_PATH_CURVATURE,
     MAX_STEERING_CURVATURE,
     UNBOUNDED_SIDE_CURVATURE,
+    hold_unbounded_side,
     shortest_path_to_point,
     steering_limits,
 )
@@ -128,3 +129,14 @@ def test_a_push_tracked_along_its_path_near_an_obstacle_is_delivered():
     run = run_push(FAR, (0, 0, 0), GOAL, obstacles=[EllipticalObstacle(1.0, 1.6, 0.15, 0.15)])
     assert run.report["phases_path_tracked"] >= 1
     assert run.status == Status.DELIVERED and run.report["max_slide"] == 0.0
+
+
+def test_an_unbounded_side_is_held_at_the_largest_finite_turn_given():
+    """The hold the planners and the NMPC share: 2 1/m, or a larger finite turn among the
+    pair and the others given (the NMPC's own bounds); finite sides are kept."""
+    pair = np.array([-np.inf, 0.5])
+    assert hold_unbounded_side(pair).tolist() == [-UNBOUNDED_SIDE_CURVATURE, 0.5]
+    assert hold_unbounded_side(pair, (-4.0, 3.0)).tolist() == [-4.0, 0.5]
+    assert hold_unbounded_side(np.array([-7.0, np.inf]), (-1.0, 1.0)).tolist() == [-7.0, 7.0]
+    finite = np.array([-30.0, 0.2])
+    assert hold_unbounded_side(finite, (-1.0, 1.0)) is finite  # nothing to hold

@@ -49,7 +49,6 @@ plant's run (a knock); the step's controller carries on from the moved world.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
 from typing import Any
@@ -802,10 +801,7 @@ def _run_push(phase: PushPhase, state: SimState, clock: float, setup: _Setup,
     # the phase's length at the controller's own speed when it says one (the NMPC tracks
     # its reference at a fraction of its top speed), plus the slack; the robot's path or
     # the box's, whichever is longer (on a tight turn with the box to one side, the box's)
-    d, y = phase.path.offset
-    box_length = sum(g.length * math.hypot(1.0 - g.curvature * y, g.curvature * d)
-                     for g in phase.path.segments)
-    duration = (max(phase.length, box_length)
+    duration = (max(phase.length, phase.path.object_length)
                 / float(getattr(ctrl, "speed", setup.speeds[0])) + SLACK)
     tr, slide = _drive(push, start, ctrl if guard is None else guard, duration, clock - ran,
                        setup)

@@ -53,7 +53,7 @@ from .._checks import FloatArray, as_float_array
 from ..bounds import CurvatureBounds
 from ..push import PushConfiguration
 from .limits import RobotLimits, one_push, sticking_bounds
-from .paths import UNBOUNDED_SIDE_CURVATURE
+from .paths import hold_unbounded_side
 from .world import ConvexPolygon, EllipticalObstacle, Shapes, cover_rectangle
 
 __all__ = ["COVER_EXCESS", "MPCSolution", "StablePushingMPC", "enclosing_ellipse",
@@ -579,11 +579,7 @@ class StablePushingMPC:
             if k.shape != (2,) or not k[0] <= 0.0 <= k[1]:
                 raise ValueError(f"k_range must be (k_min, k_max) with k_min <= 0 <= k_max, "
                                  f"got {k_range!r}")
-            if np.isinf(k).any():  # an unbounded side: a finite turn within it
-                turns = [abs(v) for v in (*k, *self.problem.k_range) if np.isfinite(v)]
-                cap = max([UNBOUNDED_SIDE_CURVATURE, *turns])
-                k = np.clip(k, -cap, cap)
-            p[NX + 5 + 2 * n:] = k
+            p[NX + 5 + 2 * n:] = hold_unbounded_side(k, self.problem.k_range)
         args = dict(p=p, lbx=self._lbx, ubx=self._ubx, lbg=self._data["lbg"],
                     ubg=self._data["ubg"])
         if warm is None:

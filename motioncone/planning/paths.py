@@ -27,6 +27,7 @@ refinement's tolerance whenever the sampling brackets the minimiser, which 720 s
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -192,6 +193,24 @@ class PushPath:
     def length(self) -> float:
         """Total path length of the robot, metres."""
         return float(sum(g.length for g in self.segments))
+
+    @property
+    def object_length(self) -> float:
+        """Total path length of the object's centre, metres.
+
+        On an arc of curvature ``k`` the centre ``(d_ro, y_o)`` moves
+        ``hypot(1 - k y_o, k d_ro)`` times as far as the robot: more on a tight turn with
+        the object to one side.
+
+        Examples
+        --------
+        >>> quarter = PathSegment("L", 1.0, np.pi / 2)  # a quarter turn of radius 1 m
+        >>> round(PushPath((0.0, 0.0, 0.0), (quarter,), offset=(1.0, 0.0)).object_length, 6)
+        2.221441
+        """
+        d, y = self.offset
+        return float(sum(g.length * math.hypot(1.0 - g.curvature * y, g.curvature * d)
+                         for g in self.segments))
 
     @property
     def word(self) -> str:
@@ -414,6 +433,19 @@ def object_from_robot(poses: FloatArray, offset: tuple[float, float]) -> FloatAr
                      poses[..., 2]], axis=-1)
 
 
+def hold_unbounded_side(pair: FloatArray, others: Sequence[float] = ()) -> FloatArray:
+    """``(k_min, k_max)`` with an infinite side held at a finite turn inside it (kernel).
+
+    At :data:`UNBOUNDED_SIDE_CURVATURE`, or at the largest finite magnitude among the
+    pair and ``others`` when that is larger; finite sides are kept.
+    """
+    if not np.isinf(pair).any():
+        return pair
+    turns = [abs(float(v)) for v in (*pair, *others) if np.isfinite(v)]
+    cap = max([UNBOUNDED_SIDE_CURVATURE, *turns])
+    return np.clip(pair, -cap, cap)
+
+
 def steering_limits(bounds: CurvatureBounds | ArrayLike) -> tuple[float, float] | None:
     """The curvatures a planner turns within; None where the bounds leave no turn one way.
 
@@ -448,11 +480,8 @@ def steering_limits(bounds: CurvatureBounds | ArrayLike) -> tuple[float, float] 
     if pair.shape == (2,) and not np.isnan(pair).any():
         if not pair[0] < 0.0 < pair[1]:
             return None
-        if np.isinf(pair).any():  # an unbounded side: a finite turn within it
-            finite = np.abs(pair[np.isfinite(pair)])
-            cap = max(UNBOUNDED_SIDE_CURVATURE, float(finite.max(initial=0.0)))
-            pair = np.clip(pair, -cap, cap)
-        pair = np.clip(pair, -MAX_STEERING_CURVATURE, MAX_STEERING_CURVATURE)
+        pair = np.clip(hold_unbounded_side(pair), -MAX_STEERING_CURVATURE,
+                       MAX_STEERING_CURVATURE)
     return curvature_limits(pair)
 
 

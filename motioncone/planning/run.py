@@ -752,10 +752,10 @@ class NMPCPhaseTracking:
             # the plan passes nearer an obstacle than the NMPC's discs allow: it would
             # stall; the path's tracker holds the plan (exactly clear of the obstacles)
             from motioncone.planning.execute import path_tracking_controller
-            self.path_tracked += 1
-            speed = min(TRACKING_SPEED, float(mpc.limits.v_max))  # within the run's cap
             from motioncone.planning.paths import curvature_limits
 
+            self.path_tracked += 1
+            speed = min(TRACKING_SPEED, float(mpc.limits.v_max))  # within the run's cap
             # the plan's turns are within them (curvature_limits: the error of none)
             held = steering_limits(mpc.bounds) or curvature_limits(mpc.bounds)
             ctrl = path_tracking_controller(phase.path, held,
