@@ -64,12 +64,18 @@ def clearance(rects, shapes, room, workspace=scene_set.WORKSPACE):
     return min(best, float(np.where(inside, walls, -1.0).min()))
 
 
-def poses_clearance(robot_W, box_W, shapes, room):
-    """Least clearance of the footprint at robot poses and the box at its poses (T, 3)."""
-    rects = [rectangles(robot_W, ROBOT[:2], ROBOT[2:]),
-             rectangles(box_W, (0.0, 0.0), (float(PAPER_PUSH.depth) / 2,
-                                            float(PAPER_PUSH.width) / 2))]
-    return min(clearance(r, shapes, room) for r in rects)
+def poses_clearance(robot_W, box_W, shapes, room, robot=None, push=None,
+                    workspace=scene_set.WORKSPACE):
+    """Least clearance of the footprint at robot poses and the box at its poses (T, 3).
+
+    ``robot`` ``(x, y, half_x, half_y)``, ``push`` (its box) and ``workspace``: the
+    scene set's unless given.
+    """
+    x, y, hx, hy = ROBOT if robot is None else robot
+    box = PAPER_PUSH if push is None else push
+    rects = [rectangles(robot_W, (x, y), (hx, hy)),
+             rectangles(box_W, (0.0, 0.0), (float(box.depth) / 2, float(box.width) / 2))]
+    return min(clearance(r, shapes, room, workspace) for r in rects)
 
 
 def driven_clearance(plan, obs, shapes, room):
@@ -86,11 +92,16 @@ def saved_clearance(sc, obs, shapes, room, folder, margin=None):
 
     run = run_push(PAPER_PUSH, sc["start"], sc["goal"], workspace=scene_set.WORKSPACE,
                    obstacles=obs, **({} if margin is None else {"plan_margin": margin}))
+    robot_W, box_W = saved_poses(run, folder)
+    return run, poses_clearance(robot_W, box_W, shapes, room), len(robot_W)
+
+
+def saved_poses(run, folder):
+    """``run`` written with ``PushRun.save`` into ``folder`` and its poses read back."""
     path = os.path.join(folder, "run.npz")
     run.save(path)
     with np.load(path) as saved:
-        robot_W, box_W = saved["robot_W"].reshape(-1, 3), saved["object_W"].reshape(-1, 3)
-    return run, poses_clearance(robot_W, box_W, shapes, room), len(robot_W)
+        return saved["robot_W"].reshape(-1, 3), saved["object_W"].reshape(-1, 3)
 
 
 def run_push_set(margin=None):
@@ -163,17 +174,10 @@ def random_pushes(n, seed=0):
             robot, push, ws, obs, start, goal = random_push(rng)
             run = run_push(push, start, goal, obstacles=obs, workspace=ws, robot=robot,
                            goal_symmetry="pi" if goal.size == 3 else None)
-            path = os.path.join(folder, "run.npz")
-            run.save(path)
-            with np.load(path) as saved:
-                robot_W, box_W = saved["robot_W"].reshape(-1, 3), saved["object_W"].reshape(-1, 3)
-            x, y, hx, hy = robot.footprint
+            robot_W, box_W = saved_poses(run, folder)
             room = shapely.box(ws[0], ws[2], ws[1], ws[3])
-            shapes = [obstacle_shape(o) for o in obs]
-            least = min(clearance(rectangles(robot_W, (x, y), (hx, hy)), shapes, room, ws),
-                        clearance(rectangles(box_W, (0.0, 0.0), (float(push.depth) / 2,
-                                                                 float(push.width) / 2)),
-                                  shapes, room, ws))
+            least = poses_clearance(robot_W, box_W, [obstacle_shape(o) for o in obs], room,
+                                    robot.footprint, push, ws)
             r = run.report
             if run.success and (least < 0 or np.hypot(*(box_W[-1, :2] - goal[:2])) > 0.1):
                 wrong.append(f"push {i}: delivered with clearance {least} m, box at "
